@@ -1,0 +1,112 @@
+/*
+ * abs.h - the per-wheel phase-logic ABS controller (MODEL.md section 7), the
+ * hydraulic modulator law (7.5) and the improved, eigenvalue-driven rear
+ * slip threshold (section 8).  Pure: the controller is a state machine over
+ * a plain state struct that the caller owns; abs_tick() is called once per
+ * controller period Ts with the sensed signals at that instant.
+ */
+#ifndef ABSIM_ABS_H
+#define ABSIM_ABS_H
+
+#define ABS_NWHEELS 4
+
+typedef enum { ABS_OFF = 0, ABS_FIXED = 1, ABS_VARIABLE = 2 } abs_mode;
+typedef enum { ABS_REF_TRUE = 0, ABS_REF_ESTIMATED = 1 } abs_reference;
+
+/* Valve commands (MODEL.md 7.5). */
+typedef enum {
+	VALVE_APPLY = 0, VALVE_FAST = 1, VALVE_SLOW = 2, VALVE_HOLD = 3, VALVE_DUMP = 4
+} abs_valve;
+
+/* Phases (MODEL.md 7.4): 0 no ABS, 1 build/passive, 2 slow build,
+ * 3 reduction, 4 re-acceleration, 5 fast re-apply. */
+typedef enum {
+	ABS_PHASE_NONE = 0, ABS_PHASE_BUILD = 1, ABS_PHASE_SLOW = 2,
+	ABS_PHASE_DUMP = 3, ABS_PHASE_REACCEL = 4, ABS_PHASE_REAPPLY = 5
+} abs_phase;
+
+typedef struct {
+	abs_mode mode;
+	abs_reference reference;
+	double period_s;            /* Ts, controller sample period            */
+	double a_dec_g;             /* -a threshold, in g (> 0)                 */
+	double a_acc_g;             /* +a threshold, in g                       */
+	double slip_threshold_front;     /* lam1_f                             */
+	double slip_threshold_rear;      /* lam1_r, fixed mode                 */
+	double slip_threshold_rear_min;  /* lam_r,min, variable mode           */
+	double slip_threshold_rear_max;  /* lam_r,max, variable mode           */
+	double dlam_s;              /* slip-only trigger margin above lam1      */
+	double lam_hi;              /* absolute slip limit                      */
+	double kappa5;              /* fast re-apply target, fraction of P_dump */
+	double rec_frac;            /* RECOVERED when lam < rec_frac lam1       */
+	double V_min_mps;           /* passive below this reference speed       */
+	double P_arm_Pa;            /* passive below this line pressure         */
+	int phase4_hold;            /* 1: phase 4 holds instead of dumping      */
+	double tau_h_s;             /* modulator lag                            */
+	double R_fast_Paps;         /* fast build rate, Pa/s                    */
+	double R_slow_Paps;         /* slow build rate, Pa/s                    */
+	double R_dump_Paps;         /* dump rate, Pa/s                          */
+	double zeta_lo, zeta_hi;    /* damping mapping bounds (8.2)             */
+	double sigma_spin;          /* spin margin, 1/s (9.3)                   */
+	double tau_zeta_s;          /* damping filter time constant (8.1)       */
+	double ref_decel_g;         /* estimated reference: a_ref in g; <= 0 = auto
+	                               (0.5 g when mu < 0.5, 1.0 g otherwise)  */
+} abs_params;
+
+/* Signals sampled at a tick. */
+typedef struct {
+	double t_s;
+	double omega_radps[ABS_NWHEELS];  /* wheel speeds                       */
+	double V_true_mps[ABS_NWHEELS];   /* true contact-point speeds (3.2)    */
+	double P_line_Pa[ABS_NWHEELS];    /* line pressure of each wheel's circuit */
+	double Pw_Pa[ABS_NWHEELS];        /* wheel-cylinder pressures           */
+	double rw_m;                      /* rolling radius                     */
+	double mu_road;                   /* for the automatic a_ref            */
+} abs_sense;
+
+typedef struct {
+	abs_phase phase[ABS_NWHEELS];
+	abs_valve valve[ABS_NWHEELS];
+	double P_dump_Pa[ABS_NWHEELS];
+	double omega_prev[ABS_NWHEELS];
+	int have_prev;                    /* 0 before the first tick            */
+	int cycles[ABS_NWHEELS];          /* entries into phase 3               */
+	int passive[ABS_NWHEELS];         /* 1 while the passive condition holds */
+	double aw_mps2[ABS_NWHEELS];      /* last wheel acceleration (7.1)      */
+	double lam[ABS_NWHEELS];          /* last controller slip (7.2)         */
+	double V_ref_mps[ABS_NWHEELS];    /* last reference speed               */
+	double V_ref_est_mps;             /* estimated reference speed state    */
+	double lam1_rear;                 /* rear threshold in force            */
+	double zeta_f;                    /* filtered damping ratio (8.1)       */
+	int zeta_init;                    /* 0 until the first update           */
+} abs_state;
+
+/* Start of a run (MODEL.md 14.5): phase 1, APPLY, previous samples omega0,
+ * rear threshold lam_r,min (variable) or lam1_r (fixed); V0 starts the
+ * estimated reference. */
+void abs_init(const abs_params *p, abs_state *s, const double omega0[ABS_NWHEELS],
+              double V0_mps);
+
+/* One controller tick (MODEL.md 7.4, order of work).  Does nothing to the
+ * phases when mode is ABS_OFF (phase stays 0).  Returns a bit mask of the
+ * wheels whose valve command changed. */
+unsigned abs_tick(const abs_params *p, abs_state *s, const abs_sense *in);
+
+/* Improved ABS (8.1)-(8.3): update the rear threshold from the lateral-yaw
+ * damping ratio zeta_pair (NaN is ignored) and the spin flag; dt_s is the
+ * update interval (10 ms).  No effect unless mode is ABS_VARIABLE. */
+void abs_update_threshold(const abs_params *p, abs_state *s, double zeta_pair,
+                          int spin, double dt_s);
+
+/* Modulator law (7.3): dPw/dt for a valve command. */
+double abs_modulator_rate(const abs_params *p, abs_valve v, double Pw_Pa,
+                          double P_line_Pa);
+
+/* Slip threshold lam1 of wheel k in force. */
+double abs_threshold(const abs_params *p, const abs_state *s, int k);
+
+const char *abs_phase_name(abs_phase ph);   /* "build", "slow", "dump", ... */
+const char *abs_valve_name(abs_valve v);
+const char *abs_mode_name(abs_mode m);      /* "off", "fixed", "variable" */
+
+#endif

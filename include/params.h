@@ -1,0 +1,63 @@
+/*
+ * params.h - the complete parameter set of a run: what a preset file holds
+ * (man absim-preset.5).  Plain data, SI units unless a field name says
+ * otherwise (user-facing maneuver inputs keep the units of their preset keys:
+ * km/h, deg, kgf).
+ */
+#ifndef ABSIM_PARAMS_H
+#define ABSIM_PARAMS_H
+
+#include "abs.h"
+#include "brake.h"
+#include "tire.h"
+#include "vehicle.h"
+
+typedef enum { WHEEL_IDA = 0, WHEEL_ANALYTIC = 1 } wheel_integrator;
+typedef enum { JAC_FREEZE_SLIP = 0, JAC_FREEZE_OMEGA = 1 } jac_freeze;
+
+typedef struct {
+	double speed_kph;       /* initial speed V_0                           */
+	double radius_m;        /* target steady-turn radius; 0 = straight     */
+	double steer_deg;       /* road-wheel angle; NAN = trim to radius_m    */
+	double steer_ramp_s;    /* t_str                                       */
+	double brake_start_s;   /* t_b                                         */
+	double pedal_kgf;       /* Fp_max in kgf                               */
+	double pedal_tau_s;     /* Tc                                          */
+	double t_end_s;         /* end of the run if the car has not stopped   */
+	double trim_time_s;     /* t_trim of MODEL.md 12.2 (2.5 s)             */
+	double speed_kp;        /* Kp of (14.1), N m s/m                       */
+	double speed_ki;        /* Ki of (14.1), N m/m                         */
+	double V_stop_mps;      /* stop criterion                              */
+} maneuver_params;
+
+typedef struct {
+	wheel_integrator wheel;
+	double rtol;
+	double atol;
+	double dt_out_s;        /* output interval, a multiple of abs.period_s */
+	double stab_dt_s;       /* stability / variable-threshold grid (10 ms) */
+	double h_analytic_s;    /* macro step of the analytic variant (1 ms)   */
+	int wheel_dvdt;         /* analytic variant keeps the dV/dt terms (2.2) */
+	double V_eps_mps;       /* low-speed regularisation                    */
+	double omega_eps_radps; /* lock regularisation of the DAE (2.1)        */
+	double omega_lock_radps;/* a wheel counts as locked at or below this   */
+	double max_step_s;      /* IDA maximum step; 0 = none                  */
+	jac_freeze jac;         /* what the stability Jacobian holds frozen    */
+} solver_params;
+
+typedef struct {
+	char description[256];
+	char tire_type[24];
+	vehicle_params vehicle;
+	tire_params tire;
+	double mu;              /* road friction level                         */
+	maneuver_params maneuver;
+	brake_params brake;
+	abs_params abs;
+	solver_params solver;
+} absim_params;
+
+/* MODEL.md defaults for every field. */
+void params_default(absim_params *p);
+
+#endif

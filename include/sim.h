@@ -1,0 +1,113 @@
+/*
+ * sim.h - the one stepping API.  A sim owns the state of one run: the
+ * continuous state, the solver (IDA or the analytic wheel variant), the ABS
+ * controller, the stability analysis on its 10 ms grid, and the lock and
+ * stop events.  Both front ends (headless `absim run` and the dashboard)
+ * drive it through these calls only.
+ *
+ * Call order:
+ *   sim *s = sim_new(&params, err, sizeof err);   trims the steer angle
+ *   sim_initial_sample(s, &smp);                   optional, the t = 0 row
+ *   while ((st = sim_step(s, &smp)) == SIM_RUNNING) ...one row per dt_out...
+ *   (st is SIM_STOPPED or SIM_END for the last row, or an error)
+ *   sim_free(s);
+ * Live changes (sim_set_*) may be made between steps; they act from the
+ * current time on.  After an error the sim refuses to step further; the
+ * last good sample stays valid.
+ */
+#ifndef ABSIM_SIM_H
+#define ABSIM_SIM_H
+
+#include <stddef.h>
+#include "params.h"
+#include "stability.h"
+
+typedef struct sim sim;
+
+typedef enum {
+	SIM_RUNNING = 0,     /* a sample was produced, more to come             */
+	SIM_STOPPED = 1,     /* final sample at the stop (V < V_stop after t_b) */
+	SIM_END = 2,         /* final sample at t_end                           */
+	SIM_ERR_SOLVER = -1, /* the solver failed: see sim_error()              */
+	SIM_ERR_NONFINITE = -2, /* a state became NaN or infinite               */
+	SIM_ERR_REVERSE = -3 /* vx <= 0 before the stop criterion (MODEL.md 3)  */
+} sim_status;
+
+typedef struct {
+	double omega_radps, slip, alpha_rad;
+	double Fx_N, Fy_N, Fz_N;       /* body axes                             */
+	double FB_N, FL_N;             /* tire-model outputs                    */
+	double V_mps;                  /* contact-point speed along heading     */
+	double p_Pa;                   /* wheel-cylinder pressure               */
+	double p_line_Pa;              /* line pressure of its circuit          */
+	double Tb_Nm;                  /* brake torque applied                  */
+	double Td_Nm;                  /* drive torque                          */
+	int phase;                     /* ABS phase (0 = ABS off)               */
+	int valve;                     /* abs_valve in force                    */
+	int abs_cycles;                /* entries into phase 3 so far           */
+	double lam_ctrl;               /* slip seen by the controller           */
+	double t_lock_s;               /* first lock time (absolute), NaN if none */
+	int lock_passive;              /* the first lock came with the ABS passive */
+} sim_wheel_sample;
+
+typedef struct {
+	double t_s;
+	double vx_mps, vy_mps, r_radps, rdot_radps2, ax_mps2, ay_mps2;
+	double X_m, Y_m, psi_rad, delta_rad, pedal_N;
+	double V_mps;
+	double FX_N, FY_N, MZ_Nm;
+	sim_wheel_sample w[4];
+	stability_result stab;         /* latest analysis (10 ms grid)          */
+	double t_stab_s;               /* when it was computed                  */
+	double slip_thr_front, slip_thr_rear;  /* NaN when ABS off              */
+	int abs_mode;                  /* abs_mode in force                     */
+	double mu_road;
+	double kinetic_energy_J;
+	double peak_coeff_max;         /* largest peak F_B/Fz of the 4 tires now */
+	int braking;                   /* t >= brake onset                       */
+} sim_sample;
+
+typedef struct {
+	long steps;              /* integrator steps                          */
+	long residual_evals;     /* model evaluations by the integrator       */
+	long jacobian_evals;     /* solver Jacobian evaluations               */
+	long reinits;            /* solver restarts (discontinuities, valves) */
+	long valve_restarts;     /* of which for an ABS valve change          */
+	long trim_iterations;    /* secant iterations of the steer trim       */
+	double wall_s;           /* wall time spent in sim_new + sim_step     */
+} sim_stats;
+
+/* Create a run.  Trims the steer angle when maneuver.steer_deg is NaN and
+ * radius_m > 0 (MODEL.md 12.2).  Returns NULL with a message in err on
+ * failure (bad parameters, solver failure in the trim). */
+sim *sim_new(const absim_params *p, char *err, size_t errlen);
+void sim_free(sim *s);                  /* sim_free(NULL) is a no-op */
+
+/* The sample at the current time without advancing. */
+void sim_current_sample(const sim *s, sim_sample *out);
+
+/* Advance one output interval (or to the stop / t_end, whichever is first)
+ * and fill *out with the sample there. */
+sim_status sim_step(sim *s, sim_sample *out);
+
+/* Advance, sample by sample, until t >= t_target_s or the run ends; calls
+ * sink(ctx, sample) for every sample produced (sink may be NULL).  Returns
+ * the status of the last step, or SIM_RUNNING if t_target was reached. */
+typedef void (*sim_sink_fn)(void *ctx, const sim_sample *smp);
+sim_status sim_advance(sim *s, double t_target_s, sim_sink_fn sink, void *ctx);
+
+int sim_done(const sim *s);             /* stopped, ended or failed */
+double sim_time(const sim *s);
+const absim_params *sim_params(const sim *s);  /* as running (after trims, live changes) */
+double sim_steer_trimmed_deg(const sim *s);    /* steer angle in use (deg) */
+void sim_get_stats(const sim *s, sim_stats *out);
+const char *sim_error(const sim *s);           /* message of the last error */
+const char *sim_strstatus(sim_status st);
+
+/* Live what-if changes, effective from the current time. */
+void sim_set_pedal_kgf(sim *s, double kgf);   /* new first-order rise from now */
+void sim_set_steer_deg(sim *s, double deg);   /* step to the new road-wheel angle */
+void sim_set_mu(sim *s, double mu);
+void sim_set_abs_mode(sim *s, abs_mode m);
+
+#endif

@@ -1,0 +1,109 @@
+/*
+ * vehicle.h - the 7-DOF body and wheel model (MODEL.md sections 1-4, 10).
+ *
+ * Body axes at the CG: x forward, y right, z down; yaw rate r > 0 turns
+ * right.  Wheels in the order FL, FR, RL, RR (MODEL.md 0.4).  All SI.
+ * Pure functions over plain structs: no globals, no I/O.
+ */
+#ifndef ABSIM_VEHICLE_H
+#define ABSIM_VEHICLE_H
+
+#include "tire.h"
+
+enum { W_FL = 0, W_FR = 1, W_RL = 2, W_RR = 3, NWHEELS = 4 };
+
+#define ABSIM_G 9.80665          /* m/s^2, also 1 kgf = 9.80665 N */
+
+typedef struct {
+	double mass_kg;          /* m, whole car                              */
+	double Iz_kgm2;          /* yaw inertia about the CG                  */
+	double a_m;              /* CG to front axle                          */
+	double b_m;              /* CG to rear axle                           */
+	double track_front_m;    /* Tf                                        */
+	double track_rear_m;     /* Tr                                        */
+	double cg_height_m;      /* h                                         */
+	double Iw_kgm2;          /* spin inertia of one wheel                 */
+	double rw_m;             /* rolling radius                            */
+	double Fz_min_N;         /* floor of each normal load (4.1)           */
+	int lat_load_transfer;   /* [X] (4.3), 0 = off                        */
+	double roll_share_front; /* chi_f of (4.3)                            */
+	double c_rr;             /* [X] rolling resistance coefficient        */
+	double CdA_m2;           /* [X] drag area                             */
+	double rho_air_kgm3;     /* [X] air density                           */
+} vehicle_params;
+
+/* Everything the model function needs (parameters, not state). */
+typedef struct {
+	vehicle_params veh;
+	tire_params tire;
+	double mu_road;          /* road friction level                       */
+	double V_eps_mps;        /* low-speed regularisation speed (3.3, 3.5) */
+	double omega_eps_radps;  /* lock regularisation (2.1); 0 = none       */
+} model_params;
+
+/* Inputs held during one evaluation. */
+typedef struct {
+	double delta_rad;        /* front road-wheel steer angle              */
+	double Tb_Nm[NWHEELS];   /* brake torque, >= 0                        */
+	double Td_Nm[NWHEELS];   /* drive torque, >= 0                        */
+} vehicle_input;
+
+/* Velocity state of the car: body (vx, vy, r) and wheel spins. */
+typedef struct {
+	double vx_mps, vy_mps, r_radps;
+	double omega_radps[NWHEELS];
+} vehicle_motion;
+
+/* Everything one evaluation computes, for derivatives and output. */
+typedef struct {
+	double u_mps[NWHEELS], v_mps[NWHEELS];  /* contact-point velocity (3.1) */
+	double V_mps[NWHEELS];                  /* along the wheel heading (3.2) */
+	double alpha_rad[NWHEELS];              /* tire slip angle (3.4)        */
+	double slip[NWHEELS];                   /* slip ratio (3.5)             */
+	double Fz_N[NWHEELS];                   /* normal loads (4.1)           */
+	double FB_N[NWHEELS], FL_N[NWHEELS];    /* tire-model outputs           */
+	double Fx_N[NWHEELS], Fy_N[NWHEELS];    /* body axes (1.4), (1.5)       */
+	double Tb_eff_Nm[NWHEELS];              /* brake torque after (2.1) reg. */
+	double FX_N, FY_N, MZ_Nm;               /* sums (1.6), (1.7)            */
+	double dvx, dvy, dr;                    /* body derivatives (1.1)-(1.3) */
+	double domega[NWHEELS];                 /* wheel derivatives (2.1)      */
+	double ax_mps2, ay_mps2;                /* FX/m, FY/m (1.8)             */
+} vehicle_eval_out;
+
+/* Geometry: contact point of wheel k in body axes (MODEL.md 0.4). */
+void vehicle_wheel_position(const vehicle_params *p, int k, double *x_m, double *y_m);
+
+/* Normal loads (4.1) (and (4.3) when lat_load_transfer), floored at Fz_min. */
+void vehicle_loads(const vehicle_params *p, double ax_mps2, double ay_mps2,
+                   double Fz_N[NWHEELS]);
+
+/* One evaluation with the loads taken at the given CG accelerations (the
+ * algebraic variables of the DAE).  ay_mps2 is used only with lateral load
+ * transfer.  If omega_eps > 0 the brake torque is regularised (2.1). */
+void vehicle_eval(const model_params *p, const vehicle_input *in,
+                  const vehicle_motion *x, double ax_mps2, double ay_mps2,
+                  vehicle_eval_out *out);
+
+/* The same with the load-transfer loop (4.2) solved by fixed-point
+ * iteration from ax0 (|change| < 1e-10 m/s^2 or 30 iterations).  Returns the
+ * number of iterations used. */
+int vehicle_eval_consistent(const model_params *p, const vehicle_input *in,
+                            const vehicle_motion *x, double ax0_mps2,
+                            double ay0_mps2, vehicle_eval_out *out);
+
+/* Body rates f(vx, vy, r) = (dvx, dvy, dr) with the slip ratios (when
+ * slip != NULL) or else the wheel speeds omega, and the loads Fz, frozen:
+ * the function linearised by the stability analysis (MODEL.md 9.1). */
+void vehicle_body_rates_frozen(const model_params *p, const vehicle_input *in,
+                               const double xb[3], const double *slip,
+                               const double *omega, const double Fz_N[NWHEELS],
+                               double f[3]);
+
+/* Kinetic energy: translation, yaw and wheel spin (J). */
+double vehicle_kinetic_energy(const vehicle_params *p, const vehicle_motion *x);
+
+/* Ground-frame position rates (10.1)-(10.3). */
+void vehicle_position_rates(double vx, double vy, double r, double psi,
+                            double *dX, double *dY, double *dpsi);
+
+#endif
