@@ -1,0 +1,31 @@
+/*
+ * cli.h - shared pieces of the command-line front ends (absim run, show,
+ * presets, plot, tui).  Each cmd_* returns the process exit status:
+ * 0 success, 1 simulation failed, 2 usage or preset error, 3 I/O error.
+ */
+#ifndef ABSIM_CLI_H
+#define ABSIM_CLI_H
+
+#include <stddef.h>
+#include "params.h"
+
+enum { EXIT_SIM = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
+
+/* Print "absim: " + message to stderr. */
+void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+/* Resolve and load PRESET, apply the --set assignments in order, validate.
+ * On error prints the message and returns EXIT_USAGE (preset content or
+ * --set) or EXIT_USAGE for a missing file as well (INTERFACE.md: a preset
+ * that cannot be read is a usage error); 0 on success.  name_out (may be
+ * NULL) gets the preset's name (file name without .ini). */
+int cli_load_params(const char *preset, const char *const *sets, int nsets,
+                    absim_params *p, char *name_out, size_t namelen);
+
+int cmd_run(int argc, char **argv);
+int cmd_show(int argc, char **argv);
+int cmd_presets(int argc, char **argv);
+int cmd_plot(int argc, char **argv);
+int cmd_tui(int argc, char **argv);
+
+#endif
