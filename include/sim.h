@@ -63,7 +63,6 @@ typedef struct {
 	int abs_mode;                  /* abs_mode in force                     */
 	double mu_road;
 	double kinetic_energy_J;
-	double peak_coeff_max;         /* largest peak F_B/Fz of the 4 tires now */
 	int braking;                   /* t >= brake onset                       */
 } sim_sample;
 

@@ -99,6 +99,29 @@ void vehicle_body_rates_frozen(const model_params *p, const vehicle_input *in,
                                const double *omega, const double Fz_N[NWHEELS],
                                double f[3]);
 
+/* The same with the slip ratios given (slip != NULL) instead of computed
+ * from the wheel speeds: the analytic wheel variant (MODEL.md 14.2) holds
+ * the slips over a macro step.  x->omega_radps is then ignored. */
+void vehicle_eval_slip(const model_params *p, const vehicle_input *in,
+                       const vehicle_motion *x, const double slip[NWHEELS],
+                       double ax_mps2, double ay_mps2, vehicle_eval_out *out);
+int vehicle_eval_slip_consistent(const model_params *p, const vehicle_input *in,
+                                 const vehicle_motion *x, const double slip[NWHEELS],
+                                 double ax0_mps2, double ay0_mps2,
+                                 vehicle_eval_out *out);
+
+/* Speed of wheel k's contact point along its heading (3.2). */
+double vehicle_heading_speed(const vehicle_params *p, int k, double vx,
+                             double vy, double r, double delta_rad);
+
+/* Linearised closed-form slip update over dt_s (MODEL.md 2.2, (2.4)-(2.6)):
+ * from slip s0 with load Fz_N, slip angle alpha_rad, brake and drive torque,
+ * heading speed V_mps and its rate dVdt (pass 0 to hold V constant).
+ * Returns the new slip, clamped to [-1, 1]. */
+double vehicle_slip_update(const model_params *p, double s0, double Fz_N,
+                           double alpha_rad, double Tb_Nm, double Td_Nm,
+                           double V_mps, double dVdt, double dt_s);
+
 /* Kinetic energy: translation, yaw and wheel spin (J). */
 double vehicle_kinetic_energy(const vehicle_params *p, const vehicle_motion *x);
 

@@ -1,0 +1,54 @@
+/*
+ * dae.h - the SUNDIALS IDA adapter (the only module that includes IDA).
+ *
+ * A semi-explicit index-1 DAE F(t, y, y') = 0 of dimension n, with
+ * differential (id 1) and algebraic (id 0) components, dense direct linear
+ * solver, scalar rtol and per-component atol, and optional root functions.
+ *
+ * Call order: dae_new, dae_restart (at t0 and after every discontinuity),
+ * dae_solve repeatedly, dae_free.  dae_restart may change the id vector.
+ * Contract of dae_solve: it integrates toward tstop, which it never passes;
+ * it returns DAE_TSTOP at tstop, DAE_ROOT at a root (roots[] says which),
+ * or DAE_FAIL; t, y and yp hold the point reached (the last good point on
+ * failure) and dae_error() the IDA flag name and the time.
+ */
+#ifndef ABSIM_DAE_H
+#define ABSIM_DAE_H
+
+#include <stddef.h>
+
+typedef struct dae dae;
+
+/* Residual: return 0, > 0 for a recoverable failure (IDA retries with a
+ * smaller step), < 0 to stop. */
+typedef int (*dae_res_fn)(double t, const double *y, const double *yp, double *res,
+                          void *user);
+/* Root functions g[0..nroots-1]; same return convention. */
+typedef int (*dae_root_fn)(double t, const double *y, const double *yp, double *g,
+                           void *user);
+
+enum { DAE_TSTOP = 0, DAE_ROOT = 1, DAE_FAIL = -1 };
+
+typedef struct {
+	long steps, residual_evals, jacobian_evals, restarts, ic_calls;
+} dae_stats;
+
+/* rootdir[i]: -1 only decreasing crossings, +1 increasing, 0 both. */
+dae *dae_new(int n, dae_res_fn res, void *user, int nroots, dae_root_fn root,
+             const int *rootdir, double rtol, const double *atol, double max_step,
+             char *err, size_t errlen);
+void dae_free(dae *d);
+
+/* (Re)start at t0 from y0, yp0 with the given id vector.  If calc_ic, the
+ * algebraic components and the derivatives of the differential ones are made
+ * consistent by IDACalcIC (IDA_YA_YDP_INIT) with t_next as the direction;
+ * y0/yp0 are updated.  Returns 0 or -1 (see dae_error). */
+int dae_restart(dae *d, double t0, double *y0, double *yp0, const double *id,
+                int calc_ic, double t_next);
+
+int dae_solve(dae *d, double tstop, double *t, double *y, double *yp, int *roots);
+
+const char *dae_error(const dae *d);
+void dae_get_stats(const dae *d, dae_stats *out);
+
+#endif

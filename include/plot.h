@@ -1,0 +1,127 @@
+/*
+ * plot.h - the thesis pictures drawn by gnuplot through a pipe.
+ *
+ * plot.c is the only file that starts gnuplot (popen).  A plot is described
+ * by a plot_request: a kind, one or more sources (a run as a runtable, or
+ * the parameters of a preset for the tire and brake curves), where the
+ * picture goes, and its size.  The module writes a self-contained gnuplot
+ * script with the data inline ($D1 << EOD ... EOD) and sends it to gnuplot.
+ *
+ * Kinds and what each source must provide:
+ *   PLOT_PHASE      table: r_radps, rdot_radps2; pedal_N marks brake onset
+ *   PLOT_ROOTLOCUS  table: t_s, eig1_re .. eig3_im (vx_mps, vy_mps optional)
+ *   PLOT_TIME       table: t_s, vx_mps, vy_mps, r_radps, ax_mps2, ay_mps2,
+ *                   omega_*_radps, slip_*, p_*_Pa; params for rw (NULL:
+ *                   MODEL.md default 0.288 m)
+ *   PLOT_SLIP       table: t_s, slip_*, phase_*, slip_thr_front, slip_thr_rear
+ *   PLOT_PATH       table: X_m, Y_m, vx_mps, vy_mps, r_radps, psi_rad, pedal_N
+ *   PLOT_TIRE       params (tire set); the load and road friction of the request
+ *   PLOT_BRAKE      params (brake set)
+ * The brake onset of a table is its first row with pedal_N > 0.
+ *
+ * Where the picture goes (resolved in this order):
+ *   term set        that gnuplot terminal ("sixelgd", "pngcairo font ',9'");
+ *                   into out_path if set, else on standard output (a window
+ *                   terminal opens a window).  A bare name of a known
+ *                   terminal gets the size appended; with options it is used
+ *                   verbatim.
+ *   out_path set    by extension: .png pngcairo, .svg svg, .txt dumb.  The
+ *                   file is written under a temporary name in its directory
+ *                   and renamed when gnuplot succeeded.
+ *   script_only     no gnuplot at all: only script_path is written, without
+ *                   terminal or output lines (gnuplot's default terminal).
+ *   otherwise       a window (gnuplot -persist) when DISPLAY is set and
+ *                   gnuplot has a window terminal (qt, wxt or x11), else the
+ *                   dumb terminal on standard output.
+ * Sizes: pixels for png, svg and windows (default 1000x700), characters for
+ * dumb (default 100x35).
+ *
+ * Call contract of plot_render (the dashboard: plot the run so far without
+ * stopping the simulation):
+ *   - It blocks until gnuplot has exited (a window stays open after that,
+ *     -persist).  Run it in a forked child: after fork() the child's copy of
+ *     the table is private, so the parent may keep stepping and appending:
+ *       pid_t pid = fork();
+ *       if (pid == 0) { int rc = plot_render(&rq, err, sizeof err);
+ *                       (send err to the parent, e.g. through a pipe);
+ *                       _exit(rc); }
+ *     and reap it with waitpid(pid, &st, WNOHANG) in the event loop.
+ *   - With quiet = 1 it writes nothing to stdout or stderr itself: gnuplot's
+ *     messages are captured and the last one is returned in err.  gnuplot's
+ *     own standard output is inherited, so under curses give out_path (.png
+ *     or .txt) unless plot_window_available() says a window will open.
+ *   - The request and everything it points to are only read, and must not
+ *     change during the call.  SIGPIPE is ignored and LC_NUMERIC is "C"
+ *     during the call; both are restored before it returns.  No other
+ *     global state is touched; the call is reentrant across processes (the
+ *     temporary files have unique names).
+ *   - Returns 0 on success, 2 for a bad request (a missing column, a table
+ *     without rows, an unknown extension, a bad size), 3 for an input/output
+ *     failure (gnuplot not found on PATH, the pipe, a gnuplot error or
+ *     nonzero exit, a file that cannot be written); err gets one line
+ *     without the "absim: " prefix.  These are EXIT_USAGE and EXIT_IO of
+ *     cli.h.
+ */
+#ifndef ABSIM_PLOT_H
+#define ABSIM_PLOT_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "params.h"
+#include "runtable.h"
+
+typedef enum {
+	PLOT_PHASE = 0, PLOT_ROOTLOCUS, PLOT_TIME, PLOT_SLIP, PLOT_PATH,
+	PLOT_TIRE, PLOT_BRAKE, PLOT_KIND_COUNT
+} plot_kind;
+
+typedef struct {
+	const runtable *table;       /* the run; NULL for PLOT_TIRE, PLOT_BRAKE  */
+	const absim_params *params;  /* tire, brake (required); time (rw, may be NULL) */
+	const char *label;           /* legend text, not NULL                    */
+} plot_source;
+
+typedef struct {
+	plot_kind kind;
+	const plot_source *src;
+	int nsrc;                    /* 1 or more: several are overlaid          */
+	const char *out_path;        /* NULL: window or dumb on stdout           */
+	const char *term;            /* NULL: from out_path's extension          */
+	int width, height;           /* 0: the default of the terminal           */
+	const char *script_path;     /* NULL, or save the script there ("-": stdout) */
+	int script_only;             /* 1: write script_path, start no gnuplot   */
+	int quiet;                   /* 1: do not copy gnuplot's stderr to ours  */
+	double xmin, xmax;           /* NaN: the kind's own x range              */
+	double ymin, ymax;           /* NaN: the kind's own y range (phase,
+	                                rootlocus, path only)                    */
+	double tire_Fz_N;            /* PLOT_TIRE load, NaN: 3825 N (MODEL.md S0) */
+	double tire_mu;              /* PLOT_TIRE road friction, NaN: 0.85 (S0)  */
+} plot_request;
+
+/* Defaults: PLOT_PHASE, no sources, NULL paths, sizes 0, NaN ranges. */
+void plot_request_init(plot_request *rq);
+
+/* "phase", "rootlocus", "time", "slip", "path", "tire", "brake". */
+const char *plot_kind_name(plot_kind k);
+/* 0 and *out, or -1 for an unknown name. */
+int plot_kind_parse(const char *name, plot_kind *out);
+/* 1 if the kind draws a run (needs tables), 0 for tire and brake. */
+int plot_kind_needs_run(plot_kind k);
+
+/* Absolute path of an executable gnuplot on PATH: 0, or -1 if none. */
+int plot_find_gnuplot(char *path, size_t len);
+
+/* 1 when a window can be opened: DISPLAY is set and gnuplot lists a qt, wxt
+ * or x11 terminal (name copied to term, may be NULL); 0 otherwise. */
+int plot_window_available(char *term, size_t len);
+
+/* Write the script for rq to f, with the terminal and output lines that
+ * plot_render would send when rq->term or rq->out_path is set, none when
+ * neither is.  Returns 0, 2 (bad request) or 3 (write error) with err. */
+int plot_write_script(const plot_request *rq, FILE *f, char *err, size_t errlen);
+
+/* Draw the plot (see the call contract above). */
+int plot_render(const plot_request *rq, char *err, size_t errlen);
+
+#endif

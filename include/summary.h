@@ -1,0 +1,52 @@
+/*
+ * summary.h - the run metrics of MODEL.md 13.2 and INTERFACE.md's JSON
+ * summary, computed from the stream of samples.
+ *
+ * Call order: summary_new, summary_add for every sample in time order
+ * (the t = 0 sample included), summary_finish once with the final status,
+ * then summary_values / summary_write_json / summary_write_text.
+ */
+#ifndef ABSIM_SUMMARY_H
+#define ABSIM_SUMMARY_H
+
+#include <stdio.h>
+#include "sim.h"
+
+typedef struct {
+	int stopped;
+	double t_b;                       /* brake onset, s                     */
+	double stop_time_s;               /* t_stop - t_b (NaN if not stopped)  */
+	double stopping_distance_m;       /* path length t_b .. t_stop (or end) */
+	double mean_decel_mps2, mfdd_mps2, ideal_decel_mps2, decel_ratio;
+	double lock_time_s[4];            /* from t_b; NaN = none while active  */
+	int lock_after_passive[4];
+	int abs_cycles[4];
+	double abs_cycle_rate_hz[4];      /* cycles over the active ABS time    */
+	double yaw_rate_at_brake_radps, ay_at_brake_mps2, V_at_brake_mps;
+	double yaw_rate_0p5s_radps, yaw_rate_ratio_1s;
+	double yaw_rate_diff_1s_radps, lat_accel_ratio_1s, lat_accel_diff_1s_mps2;
+	double heading_deviation_1s_rad, mean_decel_1s_mps2;
+	double path_deviation_1s_m, path_deviation_m;
+	double min_zeta_pair, max_eig_re, mean_zeta_pair_3s;
+	double unstable_time_s, unstable_time_pair_s;
+	double max_slip_after_onset[4];
+} summary_values;
+
+typedef struct summary summary;
+
+summary *summary_new(void);
+void summary_free(summary *m);
+int summary_add(summary *m, const sim_sample *s);   /* 0, -1 out of memory */
+/* params: as running (sim_params()); preset: its name for the JSON. */
+void summary_finish(summary *m, const absim_params *params, const char *preset,
+                    sim_status final_status, const sim_stats *stats,
+                    const absim_params *given);
+const summary_values *summary_get(const summary *m);
+void summary_write_json(const summary *m, FILE *f);
+void summary_write_text(const summary *m, FILE *f);
+
+/* Straight-line deceleration with every wheel at the peak of its braking
+ * force at the loads this deceleration produces (INTERFACE.md), m/s^2. */
+double summary_ideal_decel(const absim_params *p);
+
+#endif

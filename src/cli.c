@@ -1,0 +1,338 @@
+/*
+ * cli.c - the headless front end: absim run, show, presets, and the
+ * parameter loading shared by every command.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "outfile.h"
+#include "preset.h"
+#include "record.h"
+#include "sim.h"
+#include "summary.h"
+
+void cli_error(const char *fmt, ...)
+{
+	va_list ap;
+
+	fputs("absim: ", stderr);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+}
+
+static void preset_name_of(const char *path, char *out, size_t len)
+{
+	const char *b = strrchr(path, '/');
+	b = b ? b + 1 : path;
+	snprintf(out, len, "%s", b);
+	size_t n = strlen(out);
+	if (n > 4 && strcmp(out + n - 4, ".ini") == 0)
+		out[n - 4] = 0;
+}
+
+int cli_load_params(const char *preset, const char *const *sets, int nsets,
+                    absim_params *p, char *name_out, size_t namelen)
+{
+	char path[4096], err[1024];
+
+	if (preset_resolve(preset, path, sizeof path, err, sizeof err) != 0) {
+		cli_error("%s", err);
+		return EXIT_USAGE;
+	}
+	if (preset_load(path, p, err, sizeof err) != 0) {
+		cli_error("%s", err);
+		return EXIT_USAGE;
+	}
+	for (int i = 0; i < nsets; i++)
+		if (preset_apply_set(p, sets[i], err, sizeof err) != 0) {
+			cli_error("%s", err);
+			return EXIT_USAGE;
+		}
+	if (preset_validate(p, err, sizeof err) != 0) {
+		cli_error("%s: %s", path, err);
+		return EXIT_USAGE;
+	}
+	if (name_out)
+		preset_name_of(path, name_out, namelen);
+	return 0;
+}
+
+/* Collects PRESET and repeated --set; returns the index of an unknown
+ * argument for the caller, or -1. */
+typedef struct {
+	const char *preset;
+	const char **sets;
+	int nsets;
+} common_args;
+
+static int take_set(common_args *c, int argc, char **argv, int *i)
+{
+	const char *a = argv[*i];
+
+	if (strncmp(a, "--set=", 6) == 0) {
+		c->sets[c->nsets++] = a + 6;
+		return 1;
+	}
+	if (strcmp(a, "--set") == 0) {
+		if (*i + 1 >= argc) {
+			cli_error("--set needs SECTION.KEY=VALUE");
+			return -1;
+		}
+		c->sets[c->nsets++] = argv[++*i];
+		return 1;
+	}
+	return 0;
+}
+
+static const char run_usage[] =
+	"usage: absim run PRESET [--set SECTION.KEY=VALUE]... [--csv FILE|-] "
+	"[--json FILE|-] [--dt-out SECONDS] [--quiet]";
+
+typedef struct {
+	outfile *csv;
+	summary *sum;
+	char *row;
+	size_t rowlen;
+	int io_error;
+} run_ctx;
+
+static void run_sample(run_ctx *c, const sim_sample *s)
+{
+	if (summary_add(c->sum, s) != 0)
+		c->io_error = 1;
+	if (c->csv) {
+		if (record_csv_row(s, c->row, c->rowlen) < 0)
+			c->io_error = 1;
+		else
+			fprintf(outfile_stream(c->csv), "%s\r\n", c->row);
+	}
+}
+
+int cmd_run(int argc, char **argv)
+{
+	common_args ca = { NULL, NULL, 0 };
+	const char *csv = NULL, *json = NULL, *dtout = NULL;
+	int quiet = 0, rc = 0;
+	char err[1024], name[256], dtset[96];
+
+	ca.sets = calloc((size_t)argc + 2, sizeof *ca.sets);
+	if (!ca.sets)
+		return EXIT_SIM;
+	for (int i = 1; i < argc; i++) {
+		const char *a = argv[i];
+		int t = take_set(&ca, argc, argv, &i);
+		if (t < 0) {
+			rc = EXIT_USAGE;
+			goto out;
+		}
+		if (t)
+			continue;
+		if ((strcmp(a, "--csv") == 0 || strcmp(a, "--json") == 0 ||
+		     strcmp(a, "--dt-out") == 0) && i + 1 >= argc) {
+			cli_error("%s needs an argument\n%s", a, run_usage);
+			rc = EXIT_USAGE;
+			goto out;
+		}
+		if (strcmp(a, "--csv") == 0)
+			csv = argv[++i];
+		else if (strcmp(a, "--json") == 0)
+			json = argv[++i];
+		else if (strcmp(a, "--dt-out") == 0)
+			dtout = argv[++i];
+		else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0)
+			quiet = 1;
+		else if (a[0] == '-' && a[1] != 0) {
+			cli_error("run: unknown option '%s'\n%s", a, run_usage);
+			rc = EXIT_USAGE;
+			goto out;
+		} else if (!ca.preset)
+			ca.preset = a;
+		else {
+			cli_error("run: more than one preset ('%s' and '%s')\n%s", ca.preset, a,
+			          run_usage);
+			rc = EXIT_USAGE;
+			goto out;
+		}
+	}
+	if (!ca.preset) {
+		cli_error("run: no preset given\n%s", run_usage);
+		rc = EXIT_USAGE;
+		goto out;
+	}
+	if (csv && json && strcmp(csv, "-") == 0 && strcmp(json, "-") == 0) {
+		cli_error("run: --csv - and --json - cannot both write to standard output");
+		rc = EXIT_USAGE;
+		goto out;
+	}
+	if (dtout) {
+		char *end;
+		double v = strtod(dtout, &end);
+		if (end == dtout || *end || !(v > 0) || !isfinite(v)) {
+			cli_error("--dt-out %s: not a positive number of seconds", dtout);
+			rc = EXIT_USAGE;
+			goto out;
+		}
+		snprintf(dtset, sizeof dtset, "solver.dt_out_s=%s", dtout);
+		ca.sets[ca.nsets++] = dtset;
+	}
+
+	absim_params p;
+	rc = cli_load_params(ca.preset, ca.sets, ca.nsets, &p, name, sizeof name);
+	if (rc)
+		goto out;
+
+	int to_stdout = (csv && strcmp(csv, "-") == 0) || (json && strcmp(json, "-") == 0);
+	FILE *human = to_stdout ? stderr : stdout;
+	run_ctx c = { NULL, summary_new(), NULL, 8192, 0 };
+	outfile *jf = NULL;
+	c.row = malloc(c.rowlen);
+	if (!c.sum || !c.row) {
+		cli_error("out of memory");
+		rc = EXIT_SIM;
+		goto run_out;
+	}
+	sim *s = sim_new(&p, err, sizeof err);
+	if (!s) {
+		cli_error("%s: simulation failed: %s", name, err);
+		rc = EXIT_SIM;
+		goto run_out;
+	}
+	if (csv) {
+		c.csv = outfile_open(csv, err, sizeof err);
+		if (!c.csv) {
+			cli_error("%s", err);
+			rc = EXIT_IO;
+			goto sim_out;
+		}
+		fprintf(outfile_stream(c.csv), "%s\r\n", record_csv_header());
+	}
+	if (json) {
+		jf = outfile_open(json, err, sizeof err);
+		if (!jf) {
+			cli_error("%s", err);
+			rc = EXIT_IO;
+			goto sim_out;
+		}
+	}
+
+	sim_sample smp;
+	sim_current_sample(s, &smp);
+	run_sample(&c, &smp);
+	sim_status st;
+	do {
+		st = sim_step(s, &smp);
+		if (st >= 0)
+			run_sample(&c, &smp);
+	} while (st == SIM_RUNNING && !c.io_error);
+	if (c.io_error) {
+		cli_error("%s: cannot record the run (out of memory)", name);
+		rc = EXIT_IO;
+		goto sim_out;
+	}
+	if (st < 0) {
+		cli_error("%s: simulation failed: %s: %s", name, sim_strstatus(st), sim_error(s));
+		rc = EXIT_SIM;
+		goto sim_out;
+	}
+	absim_params given = p;
+	sim_stats stats;
+	sim_get_stats(s, &stats);
+	summary_finish(c.sum, sim_params(s), name, st, &stats, &given);
+	if (jf)
+		summary_write_json(c.sum, outfile_stream(jf));
+	if (c.csv) {
+		outfile *o = c.csv;
+		c.csv = NULL;
+		if (outfile_commit(o, err, sizeof err) != 0) {
+			cli_error("%s", err);
+			rc = EXIT_IO;
+			goto sim_out;
+		}
+	}
+	if (jf) {
+		outfile *o = jf;
+		jf = NULL;
+		if (outfile_commit(o, err, sizeof err) != 0) {
+			cli_error("%s", err);
+			rc = EXIT_IO;
+			goto sim_out;
+		}
+	}
+	if (!quiet)
+		summary_write_text(c.sum, human);
+sim_out:
+	sim_free(s);
+run_out:
+	outfile_abort(c.csv);
+	outfile_abort(jf);
+	summary_free(c.sum);
+	free(c.row);
+out:
+	free(ca.sets);
+	return rc;
+}
+
+int cmd_show(int argc, char **argv)
+{
+	common_args ca = { NULL, NULL, 0 };
+	int rc = 0;
+
+	ca.sets = calloc((size_t)argc + 1, sizeof *ca.sets);
+	if (!ca.sets)
+		return EXIT_SIM;
+	for (int i = 1; i < argc; i++) {
+		int t = take_set(&ca, argc, argv, &i);
+		if (t < 0) {
+			rc = EXIT_USAGE;
+			goto out;
+		}
+		if (t)
+			continue;
+		if (argv[i][0] == '-' || ca.preset) {
+			cli_error("usage: absim show PRESET [--set SECTION.KEY=VALUE]...");
+			rc = EXIT_USAGE;
+			goto out;
+		}
+		ca.preset = argv[i];
+	}
+	if (!ca.preset) {
+		cli_error("usage: absim show PRESET [--set SECTION.KEY=VALUE]...");
+		rc = EXIT_USAGE;
+		goto out;
+	}
+	absim_params p;
+	rc = cli_load_params(ca.preset, ca.sets, ca.nsets, &p, NULL, 0);
+	if (rc == 0) {
+		preset_show(stdout, &p);
+		if (fflush(stdout) != 0 || ferror(stdout)) {
+			cli_error("standard output: %s", strerror(errno));
+			rc = EXIT_IO;
+		}
+	}
+out:
+	free(ca.sets);
+	return rc;
+}
+
+int cmd_presets(int argc, char **argv)
+{
+	char err[1024];
+
+	(void)argv;
+	if (argc > 1) {
+		cli_error("usage: absim presets");
+		return EXIT_USAGE;
+	}
+	if (preset_list(stdout, err, sizeof err) != 0) {
+		cli_error("%s", err);
+		return EXIT_IO;
+	}
+	return 0;
+}

@@ -1,0 +1,258 @@
+/*
+ * dae.c - SUNDIALS IDA 6.4 adapter (see dae.h).  Version differences from
+ * SUNDIALS 7 stay here: SUNContext_Create(NULL, ...), realtype,
+ * IDASetErrHandlerFn.  Every IDA call is checked; objects are freed in
+ * reverse order of creation.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <ida/ida.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "dae.h"
+
+struct dae {
+	int n, nroots;
+	SUNContext ctx;
+	void *mem;
+	N_Vector y, yp, id, atol;
+	SUNMatrix A;
+	SUNLinearSolver LS;
+	dae_res_fn res;
+	dae_root_fn root;
+	void *user;
+	int initialised;
+	long restarts, ic_calls;
+	/* Counters of earlier IDA lives are kept across IDAReInit, which resets
+	 * IDA's own. */
+	long base_steps, base_res, base_jac;
+	char ida_msg[256];
+	char err[320];
+};
+
+static int res_tramp(realtype t, N_Vector y, N_Vector yp, N_Vector r, void *user)
+{
+	dae *d = user;
+
+	return d->res(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp),
+	              N_VGetArrayPointer(r), d->user);
+}
+
+static int root_tramp(realtype t, N_Vector y, N_Vector yp, realtype *g, void *user)
+{
+	dae *d = user;
+
+	return d->root(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), g, d->user);
+}
+
+static void err_handler(int code, const char *module, const char *function,
+                        char *msg, void *user)
+{
+	dae *d = user;
+
+	(void)code;
+	snprintf(d->ida_msg, sizeof d->ida_msg, "%s/%s: %s", module, function, msg);
+}
+
+static void set_err(dae *d, const char *fmt, ...)
+{
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(d->err, sizeof d->err, fmt, ap);
+	va_end(ap);
+}
+
+static int check(dae *d, int flag, const char *call)
+{
+	if (flag >= 0)
+		return 0;
+	set_err(d, "%s failed: %s%s%s", call, IDAGetReturnFlagName(flag),
+	        d->ida_msg[0] ? " - " : "", d->ida_msg);
+	return -1;
+}
+
+dae *dae_new(int n, dae_res_fn res, void *user, int nroots, dae_root_fn root,
+             const int *rootdir, double rtol, const double *atol, double max_step,
+             char *err, size_t errlen)
+{
+	dae *d = calloc(1, sizeof *d);
+	int ok = 1;
+
+	if (!d) {
+		snprintf(err, errlen, "out of memory");
+		return NULL;
+	}
+	d->n = n;
+	d->nroots = nroots;
+	d->res = res;
+	d->root = root;
+	d->user = user;
+	if (SUNContext_Create(NULL, &d->ctx) != 0) {
+		snprintf(err, errlen, "SUNContext_Create failed");
+		free(d);
+		return NULL;
+	}
+	d->y = N_VNew_Serial(n, d->ctx);
+	d->yp = N_VNew_Serial(n, d->ctx);
+	d->id = N_VNew_Serial(n, d->ctx);
+	d->atol = N_VNew_Serial(n, d->ctx);
+	d->mem = IDACreate(d->ctx);
+	if (!d->y || !d->yp || !d->id || !d->atol || !d->mem) {
+		snprintf(err, errlen, "cannot create the IDA solver");
+		dae_free(d);
+		return NULL;
+	}
+	N_VConst(0.0, d->y);
+	N_VConst(0.0, d->yp);
+	N_VConst(1.0, d->id);
+	memcpy(N_VGetArrayPointer(d->atol), atol, (size_t)n * sizeof(double));
+	ok = ok && !check(d, IDASetErrHandlerFn(d->mem, err_handler, d), "IDASetErrHandlerFn");
+	ok = ok && !check(d, IDAInit(d->mem, res_tramp, 0.0, d->y, d->yp), "IDAInit");
+	ok = ok && !check(d, IDASetUserData(d->mem, d), "IDASetUserData");
+	ok = ok && !check(d, IDASVtolerances(d->mem, rtol, d->atol), "IDASVtolerances");
+	if (ok) {
+		d->A = SUNDenseMatrix(n, n, d->ctx);
+		d->LS = d->A ? SUNLinSol_Dense(d->y, d->A, d->ctx) : NULL;
+		if (!d->A || !d->LS) {
+			set_err(d, "cannot create the dense linear solver");
+			ok = 0;
+		}
+	}
+	ok = ok && !check(d, IDASetLinearSolver(d->mem, d->LS, d->A), "IDASetLinearSolver");
+	ok = ok && !check(d, IDASetMaxNumSteps(d->mem, 20000), "IDASetMaxNumSteps");
+	if (ok && max_step > 0)
+		ok = !check(d, IDASetMaxStep(d->mem, max_step), "IDASetMaxStep");
+	if (ok && nroots > 0) {
+		ok = !check(d, IDARootInit(d->mem, nroots, root_tramp), "IDARootInit");
+		if (ok && rootdir) {
+			int dir[16];
+			for (int i = 0; i < nroots && i < 16; i++)
+				dir[i] = rootdir[i];
+			ok = !check(d, IDASetRootDirection(d->mem, dir), "IDASetRootDirection");
+		}
+	}
+	if (!ok) {
+		snprintf(err, errlen, "%s", d->err);
+		dae_free(d);
+		return NULL;
+	}
+	return d;
+}
+
+void dae_free(dae *d)
+{
+	if (!d)
+		return;
+	if (d->mem)
+		IDAFree(&d->mem);
+	if (d->LS)
+		SUNLinSolFree(d->LS);
+	if (d->A)
+		SUNMatDestroy(d->A);
+	if (d->atol)
+		N_VDestroy(d->atol);
+	if (d->id)
+		N_VDestroy(d->id);
+	if (d->yp)
+		N_VDestroy(d->yp);
+	if (d->y)
+		N_VDestroy(d->y);
+	if (d->ctx)
+		SUNContext_Free(&d->ctx);
+	free(d);
+}
+
+static void fold_counters(dae *d)
+{
+	long v;
+
+	if (IDAGetNumSteps(d->mem, &v) == IDA_SUCCESS)
+		d->base_steps += v;
+	if (IDAGetNumResEvals(d->mem, &v) == IDA_SUCCESS)
+		d->base_res += v;
+	if (IDAGetNumJacEvals(d->mem, &v) == IDA_SUCCESS)
+		d->base_jac += v;
+}
+
+int dae_restart(dae *d, double t0, double *y0, double *yp0, const double *id,
+                int calc_ic, double t_next)
+{
+	size_t bytes = (size_t)d->n * sizeof(double);
+
+	d->ida_msg[0] = 0;
+	memcpy(N_VGetArrayPointer(d->y), y0, bytes);
+	memcpy(N_VGetArrayPointer(d->yp), yp0, bytes);
+	memcpy(N_VGetArrayPointer(d->id), id, bytes);
+	fold_counters(d);
+	if (check(d, IDAReInit(d->mem, t0, d->y, d->yp), "IDAReInit"))
+		return -1;
+	if (check(d, IDASetId(d->mem, d->id), "IDASetId"))
+		return -1;
+	d->restarts++;
+	if (calc_ic) {
+		d->ic_calls++;
+		if (check(d, IDACalcIC(d->mem, IDA_YA_YDP_INIT, t_next), "IDACalcIC"))
+			return -1;
+		if (check(d, IDAGetConsistentIC(d->mem, d->y, d->yp), "IDAGetConsistentIC"))
+			return -1;
+		memcpy(y0, N_VGetArrayPointer(d->y), bytes);
+		memcpy(yp0, N_VGetArrayPointer(d->yp), bytes);
+	}
+	d->initialised = 1;
+	return 0;
+}
+
+int dae_solve(dae *d, double tstop, double *t, double *y, double *yp, int *roots)
+{
+	realtype tret = *t;
+	size_t bytes = (size_t)d->n * sizeof(double);
+
+	d->ida_msg[0] = 0;
+	/* SUNDIALS 6.4 has no IDAClearStopTime: set it before every solve. */
+	if (check(d, IDASetStopTime(d->mem, tstop), "IDASetStopTime"))
+		return DAE_FAIL;
+	int flag = IDASolve(d->mem, tstop, &tret, d->y, d->yp, IDA_NORMAL);
+	*t = tret;
+	memcpy(y, N_VGetArrayPointer(d->y), bytes);
+	memcpy(yp, N_VGetArrayPointer(d->yp), bytes);
+	if (flag == IDA_ROOT_RETURN) {
+		if (roots && check(d, IDAGetRootInfo(d->mem, roots), "IDAGetRootInfo"))
+			return DAE_FAIL;
+		return DAE_ROOT;
+	}
+	if (flag == IDA_SUCCESS || flag == IDA_TSTOP_RETURN)
+		return DAE_TSTOP;
+	set_err(d, "IDASolve failed at t = %.6f s: %s%s%s", (double)tret,
+	        IDAGetReturnFlagName(flag), d->ida_msg[0] ? " - " : "", d->ida_msg);
+	return DAE_FAIL;
+}
+
+const char *dae_error(const dae *d)
+{
+	return d->err;
+}
+
+void dae_get_stats(const dae *d, dae_stats *out)
+{
+	long v;
+
+	out->steps = d->base_steps;
+	out->residual_evals = d->base_res;
+	out->jacobian_evals = d->base_jac;
+	if (IDAGetNumSteps(d->mem, &v) == IDA_SUCCESS)
+		out->steps += v;
+	if (IDAGetNumResEvals(d->mem, &v) == IDA_SUCCESS)
+		out->residual_evals += v;
+	if (IDAGetNumJacEvals(d->mem, &v) == IDA_SUCCESS)
+		out->jacobian_evals += v;
+	out->restarts = d->restarts;
+	out->ic_calls = d->ic_calls;
+}

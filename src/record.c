@@ -1,0 +1,87 @@
+/*
+ * record.c - the CSV time history of INTERFACE.md: header and rows.
+ * RFC 4180, no spaces, SI units, NaN as an empty field.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "record.h"
+
+static const char header[] =
+	"t_s,vx_mps,vy_mps,r_radps,rdot_radps2,ax_mps2,ay_mps2,"
+	"X_m,Y_m,psi_rad,delta_rad,pedal_N,"
+	"omega_fl_radps,slip_fl,alpha_fl_rad,Fx_fl_N,Fy_fl_N,Fz_fl_N,p_fl_Pa,Tb_fl_Nm,phase_fl,"
+	"omega_fr_radps,slip_fr,alpha_fr_rad,Fx_fr_N,Fy_fr_N,Fz_fr_N,p_fr_Pa,Tb_fr_Nm,phase_fr,"
+	"omega_rl_radps,slip_rl,alpha_rl_rad,Fx_rl_N,Fy_rl_N,Fz_rl_N,p_rl_Pa,Tb_rl_Nm,phase_rl,"
+	"omega_rr_radps,slip_rr,alpha_rr_rad,Fx_rr_N,Fy_rr_N,Fz_rr_N,p_rr_Pa,Tb_rr_Nm,phase_rr,"
+	"eig1_re,eig1_im,eig2_re,eig2_im,eig3_re,eig3_im,zeta_min,zeta_pair,"
+	"slip_thr_front,slip_thr_rear";
+
+const char *record_csv_header(void)
+{
+	return header;
+}
+
+int record_csv_columns(void)
+{
+	int n = 1;
+
+	for (const char *c = header; *c; c++)
+		n += *c == ',';
+	return n;
+}
+
+typedef struct {
+	char *buf;
+	size_t len, pos;
+	int overflow;
+} row;
+
+static void put_num(row *r, double v, int first)
+{
+	if (r->overflow)
+		return;
+	size_t room = r->len - r->pos;
+	int n;
+
+	if (isfinite(v))
+		n = snprintf(r->buf + r->pos, room, first ? "%.9g" : ",%.9g", v);
+	else
+		n = snprintf(r->buf + r->pos, room, first ? "" : ",");
+	if (n < 0 || (size_t)n >= room)
+		r->overflow = 1;
+	else
+		r->pos += (size_t)n;
+}
+
+int record_csv_row(const sim_sample *s, char *buf, size_t len)
+{
+	row r = { buf, len, 0, 0 };
+	const stability_result *e = &s->stab;
+
+	if (len == 0)
+		return -1;
+	buf[0] = 0;
+	put_num(&r, s->t_s, 1);
+	double body[] = { s->vx_mps, s->vy_mps, s->r_radps, s->rdot_radps2, s->ax_mps2,
+	                  s->ay_mps2, s->X_m, s->Y_m, s->psi_rad, s->delta_rad, s->pedal_N };
+	for (size_t i = 0; i < sizeof body / sizeof body[0]; i++)
+		put_num(&r, body[i], 0);
+	for (int k = 0; k < 4; k++) {
+		const sim_wheel_sample *w = &s->w[k];
+		double wv[] = { w->omega_radps, w->slip, w->alpha_rad, w->Fx_N, w->Fy_N,
+		                w->Fz_N, w->p_Pa, w->Tb_Nm, (double)w->phase };
+		for (size_t i = 0; i < sizeof wv / sizeof wv[0]; i++)
+			put_num(&r, wv[i], 0);
+	}
+	for (int i = 0; i < 3; i++) {
+		put_num(&r, e->re[i], 0);
+		put_num(&r, e->im[i], 0);
+	}
+	put_num(&r, e->zeta_min, 0);
+	put_num(&r, e->zeta_pair, 0);
+	put_num(&r, s->slip_thr_front, 0);
+	put_num(&r, s->slip_thr_rear, 0);
+	return r.overflow ? -1 : (int)r.pos;
+}

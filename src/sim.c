@@ -1,0 +1,987 @@
+/*
+ * sim.c - owns one run: state, inputs, integrator, ABS controller,
+ * stability analysis, events.  The stepping API is in sim.h.
+ *
+ * State vector (MODEL.md 0.5), the same for both integrators:
+ *   0 vx  1 vy  2 r  3 X  4 Y  5 psi  6..9 omega_FL..RR  10 z
+ *   11..14 Pw_FL..RR  15 ax  [16 ay, with lateral load transfer]
+ * Pw is differential while the ABS is fitted (modulator law (7.3)) and
+ * algebraic (Pw = line pressure, MODEL.md 6.4) while it is off; ax (and ay)
+ * are the algebraic variables of the load-transfer loop (4.2).
+ *
+ * Time is organised on the controller grid t_j = j Ts (Ts = abs.period_s):
+ * at every tick the ABS runs (if fitted); the stability analysis and the
+ * variable rear threshold run every stab_dt; a sample is produced every
+ * dt_out (MODEL.md 14.1 order of work).  Between ticks the IDA variant
+ * integrates with a stop time at the next tick and restarts only at input
+ * corners (steer ramp end, brake onset, booster jump-in), at ABS valve
+ * changes, at recorded wheel locks and after live changes (MODEL.md 14.4).
+ * The inputs that switch there are held in mode flags that change only at
+ * those restarts, so no residual evaluation straddles a corner.  The
+ * analytic variant (MODEL.md 14.2) advances the body with RK4 over 1 ms
+ * macro steps with the slips held, then updates each slip in closed form.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "dae.h"
+#include "sim.h"
+
+enum {
+	IX_VX = 0, IX_VY, IX_R, IX_X, IX_Y, IX_PSI, IX_W0, IX_Z = IX_W0 + 4,
+	IX_PW0, IX_AX = IX_PW0 + 4, IX_AY, NX_MAX
+};
+
+#define NROOTS 5  /* V - V_stop, omega_k - omega_lock */
+
+/* Input modes: change only at restarts (IDA) or are derived from time
+ * (analytic variant). */
+typedef struct {
+	int ramp_on;      /* steer still ramping                            */
+	int drive_on;     /* speed controller active (before brake onset)   */
+	int braking;      /* pedal input started                            */
+	int booster_on;   /* booster input above its drag force             */
+} input_modes;
+
+struct sim {
+	absim_params p;          /* as running, including live changes        */
+	model_params mp;
+	int n;                   /* state dimension                           */
+	double y[NX_MAX], yp[NX_MAX], id[NX_MAX], atol[NX_MAX];
+	double t;
+	long tick;               /* index of the last processed tick          */
+	int n_out, n_stab, n_sub;/* ticks per output, per analysis; RK4 steps per tick */
+	double Ts;
+
+	double V0;               /* target speed of the speed hold            */
+	double delta_max_rad;    /* trimmed or given steer angle              */
+	double steer_trim_deg;
+	int steer_live;          /* a live steer change replaced the ramp      */
+	double steer_live_rad;
+	double t_b;              /* brake onset (live changes may move it)    */
+	pedal_profile pedal;
+	input_modes mode;
+
+	abs_state abs;
+	stability_result stab;
+	double t_stab;
+	int no_stability;        /* trim runs skip the analysis               */
+
+	double t_lock[4];
+	int lock_passive[4];
+	double slip[4];          /* analytic variant: the slip states         */
+
+	dae *dae;
+	int need_restart;
+	int done;                /* 0 running, else the final sim_status      */
+	sim_stats stats;
+	long rk4_evals;
+	char err[512];
+};
+
+static double now_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void set_err(sim *s, const char *fmt, ...)
+{
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(s->err, sizeof s->err, fmt, ap);
+	va_end(ap);
+}
+
+static int abs_fitted(const sim *s)
+{
+	return s->p.abs.mode != ABS_OFF;
+}
+
+/* ---- inputs ---------------------------------------------------------- */
+
+static double steer_at(const sim *s, const input_modes *m, double t)
+{
+	if (s->steer_live)
+		return s->steer_live_rad;
+	if (m->ramp_on)
+		return s->delta_max_rad * t / s->p.maneuver.steer_ramp_s;
+	return s->delta_max_rad;
+}
+
+static double pedal_at(const sim *s, const input_modes *m, double t)
+{
+	return m->braking ? fmax(pedal_force(&s->pedal, t), 0.0) : 0.0;
+}
+
+/* Line pressures with the booster jump-in held to its mode flag. */
+static void line_at(const sim *s, const input_modes *m, double Fp, brake_line *bl)
+{
+	const brake_params *b = &s->p.brake;
+	double jump = brake_pedal_jump_in_N(b);
+
+	if (!m->booster_on)
+		Fp = fmin(Fp, jump);
+	else if (Fp <= jump)
+		Fp = jump * (1.0 + 1e-12) + 1e-12;
+	brake_chain(b, Fp, bl);
+}
+
+static double circuit_line(const brake_line *bl, int k)
+{
+	return k < 2 ? bl->Plf_Pa : bl->Plr_Pa;
+}
+
+typedef struct {
+	vehicle_input in;
+	brake_line line;
+	double Fp_N;
+	double Pw[4];
+} inputs;
+
+static void inputs_at(const sim *s, const input_modes *m, double t, const double *y,
+                      inputs *io)
+{
+	io->in.delta_rad = steer_at(s, m, t);
+	io->Fp_N = pedal_at(s, m, t);
+	line_at(s, m, io->Fp_N, &io->line);
+	double Td = 0.0;
+	if (m->drive_on)
+		Td = fmax(0.0, s->p.maneuver.speed_kp * (s->V0 - y[IX_VX])
+		               + s->p.maneuver.speed_ki * y[IX_Z]);
+	for (int k = 0; k < 4; k++) {
+		io->Pw[k] = abs_fitted(s) ? y[IX_PW0 + k] : circuit_line(&io->line, k);
+		io->in.Tb_Nm[k] = brake_torque(&s->p.brake, k < 2, io->Pw[k]);
+		io->in.Td_Nm[k] = k < 2 ? 0.5 * Td : 0.0;
+	}
+}
+
+/* Modes implied by time alone: used by the analytic variant at every stage
+ * and by the IDA variant just after a restart. */
+static void modes_at(const sim *s, double t, input_modes *m)
+{
+	m->ramp_on = !s->steer_live && s->p.maneuver.steer_ramp_s > 0 &&
+	             t < s->p.maneuver.steer_ramp_s - 1e-12;
+	m->braking = t >= s->t_b - 1e-12;
+	m->drive_on = !m->braking;
+	double jump = brake_pedal_jump_in_N(&s->p.brake);
+	/* Look just past t: the mode holds over the interval that starts at t. */
+	m->booster_on = m->braking && pedal_force(&s->pedal, t + 1e-9) > jump;
+}
+
+static void motion_of(const double *y, vehicle_motion *x)
+{
+	x->vx_mps = y[IX_VX];
+	x->vy_mps = y[IX_VY];
+	x->r_radps = y[IX_R];
+	for (int k = 0; k < 4; k++)
+		x->omega_radps[k] = y[IX_W0 + k];
+}
+
+/* ---- the DAE ---------------------------------------------------------- */
+
+/* Residual r = y' - f(t, y) for differential components, the algebraic
+ * equations for the others.  Also usable with yp = 0 to get -f. */
+static int residual(double t, const double *y, const double *yp, double *r, void *user)
+{
+	sim *s = user;
+	inputs io;
+	vehicle_motion x;
+	vehicle_eval_out o;
+	double dX, dY, dpsi;
+
+	inputs_at(s, &s->mode, t, y, &io);
+	motion_of(y, &x);
+	vehicle_eval(&s->mp, &io.in, &x, y[IX_AX],
+	             s->p.vehicle.lat_load_transfer ? y[IX_AY] : 0.0, &o);
+	vehicle_position_rates(y[IX_VX], y[IX_VY], y[IX_R], y[IX_PSI], &dX, &dY, &dpsi);
+	r[IX_VX] = yp[IX_VX] - o.dvx;
+	r[IX_VY] = yp[IX_VY] - o.dvy;
+	r[IX_R] = yp[IX_R] - o.dr;
+	r[IX_X] = yp[IX_X] - dX;
+	r[IX_Y] = yp[IX_Y] - dY;
+	r[IX_PSI] = yp[IX_PSI] - dpsi;
+	for (int k = 0; k < 4; k++)
+		r[IX_W0 + k] = yp[IX_W0 + k] - o.domega[k];
+	r[IX_Z] = yp[IX_Z] - (s->mode.drive_on ? s->V0 - y[IX_VX] : 0.0);
+	for (int k = 0; k < 4; k++) {
+		double Pl = circuit_line(&io.line, k);
+		if (abs_fitted(s))
+			r[IX_PW0 + k] = yp[IX_PW0 + k] -
+			    abs_modulator_rate(&s->p.abs, s->abs.valve[k], y[IX_PW0 + k], Pl);
+		else
+			r[IX_PW0 + k] = (y[IX_PW0 + k] - Pl) * 1e-6;  /* scaled to MPa */
+	}
+	r[IX_AX] = y[IX_AX] - o.ax_mps2;
+	if (s->n > IX_AY)
+		r[IX_AY] = y[IX_AY] - o.ay_mps2;
+	for (int i = 0; i < s->n; i++)
+		if (!isfinite(r[i]))
+			return 1;  /* recoverable: IDA retries with a smaller step */
+	return 0;
+}
+
+static int roots(double t, const double *y, const double *yp, double *g, void *user)
+{
+	sim *s = user;
+	(void)t;
+	(void)yp;
+	double V = hypot(y[IX_VX], y[IX_VY]);
+
+	g[0] = s->mode.braking ? V - s->p.maneuver.V_stop_mps : 1.0;
+	for (int k = 0; k < 4; k++)
+		g[1 + k] = (s->mode.braking && isnan(s->t_lock[k]))
+		           ? y[IX_W0 + k] - s->p.solver.omega_lock_radps : 1.0;
+	for (int i = 0; i < NROOTS; i++)
+		if (!isfinite(g[i]))
+			g[i] = 1.0;
+	return 0;
+}
+
+/* Make the state consistent at s->t under the current modes: algebraic
+ * components from their equations, y' = f. */
+static void make_consistent(sim *s)
+{
+	inputs io;
+	vehicle_motion x;
+	vehicle_eval_out o;
+	double zero[NX_MAX] = { 0 }, r[NX_MAX];
+
+	inputs_at(s, &s->mode, s->t, s->y, &io);
+	if (!abs_fitted(s))
+		for (int k = 0; k < 4; k++)
+			s->y[IX_PW0 + k] = circuit_line(&io.line, k);
+	inputs_at(s, &s->mode, s->t, s->y, &io);
+	motion_of(s->y, &x);
+	vehicle_eval_consistent(&s->mp, &io.in, &x, s->y[IX_AX],
+	                        s->n > IX_AY ? s->y[IX_AY] : 0.0, &o);
+	s->y[IX_AX] = o.ax_mps2;
+	if (s->n > IX_AY)
+		s->y[IX_AY] = o.ay_mps2;
+	residual(s->t, s->y, zero, r, s);
+	for (int i = 0; i < s->n; i++)
+		s->yp[i] = s->id[i] != 0.0 ? -r[i] : 0.0;
+}
+
+static void set_ids(sim *s)
+{
+	for (int i = 0; i < s->n; i++)
+		s->id[i] = 1.0;
+	for (int k = 0; k < 4; k++)
+		s->id[IX_PW0 + k] = abs_fitted(s) ? 1.0 : 0.0;
+	s->id[IX_AX] = 0.0;
+	if (s->n > IX_AY)
+		s->id[IX_AY] = 0.0;
+}
+
+static int restart(sim *s, int calc_ic)
+{
+	set_ids(s);
+	modes_at(s, s->t, &s->mode);
+	make_consistent(s);
+	s->need_restart = 0;
+	if (s->p.solver.wheel != WHEEL_IDA)
+		return 0;
+	if (dae_restart(s->dae, s->t, s->y, s->yp, s->id, calc_ic, s->t + s->Ts) != 0) {
+		set_err(s, "%s", dae_error(s->dae));
+		return -1;
+	}
+	return 0;
+}
+
+/* The next input corner after t (IDA variant). */
+static double next_corner(const sim *s, double t)
+{
+	double tc = INFINITY;
+	const double eps = 1e-10;
+
+	if (s->mode.ramp_on && s->p.maneuver.steer_ramp_s > t + eps)
+		tc = fmin(tc, s->p.maneuver.steer_ramp_s);
+	if (!s->mode.braking && s->t_b > t + eps)
+		tc = fmin(tc, s->t_b);
+	if (s->mode.braking) {
+		double tj = pedal_crossing_time(&s->pedal, t + eps,
+		                                brake_pedal_jump_in_N(&s->p.brake));
+		if (tj > t + eps)
+			tc = fmin(tc, tj);
+	}
+	return tc;
+}
+
+/* ---- events ------------------------------------------------------------ */
+
+static double reference_speed(const sim *s, int k)
+{
+	if (s->p.abs.reference == ABS_REF_ESTIMATED)
+		return s->abs.V_ref_est_mps;
+	return vehicle_heading_speed(&s->p.vehicle, k, s->y[IX_VX], s->y[IX_VY],
+	                             s->y[IX_R], steer_at(s, &s->mode, s->t));
+}
+
+static void record_lock(sim *s, int k, double t)
+{
+	if (!isnan(s->t_lock[k]))
+		return;
+	s->t_lock[k] = t;
+	s->lock_passive[k] = abs_fitted(s) &&
+	                     reference_speed(s, k) < s->p.abs.V_min_mps;
+}
+
+/* ---- the analytic variant (MODEL.md 14.2) ------------------------------ */
+
+/* Body derivatives with the slips held; fills details of the stage. */
+static void rk4_deriv(sim *s, double t, const double *y, double *dy, double *ax_guess,
+                      vehicle_eval_out *o)
+{
+	input_modes m;
+	inputs io;
+	vehicle_motion x;
+	double dX, dY, dpsi;
+
+	modes_at(s, t, &m);
+	inputs_at(s, &m, t, y, &io);
+	motion_of(y, &x);
+	vehicle_eval_slip_consistent(&s->mp, &io.in, &x, s->slip, ax_guess[0],
+	                             ax_guess[1], o);
+	s->rk4_evals++;
+	ax_guess[0] = o->ax_mps2;
+	ax_guess[1] = o->ay_mps2;
+	memset(dy, 0, sizeof(double) * NX_MAX);
+	vehicle_position_rates(y[IX_VX], y[IX_VY], y[IX_R], y[IX_PSI], &dX, &dY, &dpsi);
+	dy[IX_VX] = o->dvx;
+	dy[IX_VY] = o->dvy;
+	dy[IX_R] = o->dr;
+	dy[IX_X] = dX;
+	dy[IX_Y] = dY;
+	dy[IX_PSI] = dpsi;
+	dy[IX_Z] = m.drive_on ? s->V0 - y[IX_VX] : 0.0;
+	for (int k = 0; k < 4; k++)
+		dy[IX_PW0 + k] = abs_fitted(s)
+		    ? abs_modulator_rate(&s->p.abs, s->abs.valve[k], y[IX_PW0 + k],
+		                         circuit_line(&io.line, k))
+		    : 0.0;
+}
+
+/* One macro step of h; returns 1 if the car stopped in it. */
+static int analytic_step(sim *s, double h)
+{
+	double t0 = s->t, y0[NX_MAX], k1[NX_MAX], k2[NX_MAX], k3[NX_MAX], k4[NX_MAX];
+	double yt[NX_MAX], ax[2] = { s->y[IX_AX], s->n > IX_AY ? s->y[IX_AY] : 0.0 };
+	vehicle_eval_out o1, o;
+	input_modes m0, m1;
+	inputs io0;
+	const int nb = IX_AX;  /* integrated components (omega is overwritten) */
+
+	memcpy(y0, s->y, sizeof y0);
+	modes_at(s, t0, &m0);
+	inputs_at(s, &m0, t0, y0, &io0);
+	rk4_deriv(s, t0, y0, k1, ax, &o1);
+	double ax1[2] = { ax[0], ax[1] };
+	for (int i = 0; i < nb; i++)
+		yt[i] = y0[i] + 0.5 * h * k1[i];
+	rk4_deriv(s, t0 + 0.5 * h, yt, k2, ax, &o);
+	for (int i = 0; i < nb; i++)
+		yt[i] = y0[i] + 0.5 * h * k2[i];
+	rk4_deriv(s, t0 + 0.5 * h, yt, k3, ax, &o);
+	for (int i = 0; i < nb; i++)
+		yt[i] = y0[i] + h * k3[i];
+	rk4_deriv(s, t0 + h, yt, k4, ax, &o);
+	for (int i = 0; i < nb; i++)
+		s->y[i] = y0[i] + (h / 6.0) * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+	s->t = t0 + h;
+	s->y[IX_AX] = ax1[0];  /* the fixed point restarts from k1's ax (14.1 step 6) */
+	if (s->n > IX_AY)
+		s->y[IX_AY] = ax1[1];
+
+	modes_at(s, s->t, &m1);
+	double d1 = steer_at(s, &m1, s->t);
+	for (int k = 0; k < 4; k++) {
+		double V1 = vehicle_heading_speed(&s->p.vehicle, k, s->y[IX_VX], s->y[IX_VY],
+		                                  s->y[IX_R], d1);
+		double dVdt = s->p.solver.wheel_dvdt ? (V1 - o1.V_mps[k]) / h : 0.0;
+		double omega_prev = y0[IX_W0 + k];
+		s->slip[k] = vehicle_slip_update(&s->mp, s->slip[k], o1.Fz_N[k],
+		                                 o1.alpha_rad[k], io0.in.Tb_Nm[k],
+		                                 io0.in.Td_Nm[k], o1.V_mps[k], dVdt, h);
+		s->y[IX_W0 + k] = fmax(V1 * (1.0 - s->slip[k]) / s->p.vehicle.rw_m, 0.0);
+		double wl = s->p.solver.omega_lock_radps;
+		if (m1.braking && isnan(s->t_lock[k]) && s->y[IX_W0 + k] <= wl) {
+			double f = omega_prev > wl
+			           ? (omega_prev - wl) / (omega_prev - s->y[IX_W0 + k]) : 1.0;
+			record_lock(s, k, t0 + f * h);
+		}
+	}
+	if (!abs_fitted(s)) {
+		/* No unit fitted: Pw is the line pressure (MODEL.md 6.4). */
+		inputs io1;
+		inputs_at(s, &m1, s->t, s->y, &io1);
+		for (int k = 0; k < 4; k++)
+			s->y[IX_PW0 + k] = io1.Pw[k];
+	}
+	s->stats.steps++;
+	double V = hypot(s->y[IX_VX], s->y[IX_VY]);
+	return m1.braking && s->t > s->t_b + 1e-12 && V < s->p.maneuver.V_stop_mps;
+}
+
+/* ---- stepping ---------------------------------------------------------- */
+
+static int finite_state(const sim *s)
+{
+	for (int i = 0; i < s->n; i++)
+		if (!isfinite(s->y[i]))
+			return 0;
+	return 1;
+}
+
+/* Integrate from s->t to t1 (IDA).  Returns 0, 1 if the car stopped, or a
+ * negative sim_status. */
+static int ida_advance(sim *s, double t1)
+{
+	while (s->t < t1 - 1e-12) {
+		if (s->need_restart && restart(s, 0) != 0)
+			return SIM_ERR_SOLVER;
+		double tc = next_corner(s, s->t);
+		double tstop = fmin(t1, tc);
+		int rf[NROOTS] = { 0 };
+		double t = s->t;
+		int rc = dae_solve(s->dae, tstop, &t, s->y, s->yp, rf);
+		s->t = t;
+		if (rc == DAE_FAIL) {
+			set_err(s, "%s", dae_error(s->dae));
+			return SIM_ERR_SOLVER;
+		}
+		if (rc == DAE_ROOT) {
+			int locked = 0;
+			for (int k = 0; k < 4; k++)
+				if (rf[1 + k] && isnan(s->t_lock[k])) {
+					record_lock(s, k, s->t);
+					locked = 1;
+				}
+			if (rf[0] && s->mode.braking)
+				return 1;
+			if (locked)
+				s->need_restart = 1;  /* a fresh start forgets the root */
+			continue;
+		}
+		if (fabs(s->t - tc) < 1e-12)
+			s->need_restart = 1;  /* an input corner: switch modes */
+	}
+	s->t = t1;
+	return 0;
+}
+
+static void sense(const sim *s, abs_sense *in)
+{
+	input_modes m = s->mode;
+	brake_line bl;
+
+	in->t_s = s->t;
+	line_at(s, &m, pedal_at(s, &m, s->t), &bl);
+	double d = steer_at(s, &m, s->t);
+	for (int k = 0; k < 4; k++) {
+		in->omega_radps[k] = s->y[IX_W0 + k];
+		in->V_true_mps[k] = vehicle_heading_speed(&s->p.vehicle, k, s->y[IX_VX],
+		                                          s->y[IX_VY], s->y[IX_R], d);
+		in->P_line_Pa[k] = circuit_line(&bl, k);
+		in->Pw_Pa[k] = s->y[IX_PW0 + k];
+	}
+	in->rw_m = s->p.vehicle.rw_m;
+	in->mu_road = s->mp.mu_road;
+}
+
+static void analyse(sim *s)
+{
+	inputs io;
+	vehicle_motion x;
+	vehicle_eval_out o;
+
+	if (s->p.solver.wheel != WHEEL_IDA)
+		modes_at(s, s->t, &s->mode);
+	inputs_at(s, &s->mode, s->t, s->y, &io);
+	motion_of(s->y, &x);
+	vehicle_eval_consistent(&s->mp, &io.in, &x, s->y[IX_AX],
+	                        s->n > IX_AY ? s->y[IX_AY] : 0.0, &o);
+	stability_analyze(&s->mp, &io.in, &x, o.Fz_N, o.slip, s->p.solver.jac,
+	                  s->p.abs.sigma_spin, &s->stab);
+	s->t_stab = s->t;
+	if (s->p.abs.mode == ABS_VARIABLE && s->t >= s->t_b - 1e-12)
+		abs_update_threshold(&s->p.abs, &s->abs, s->stab.zeta_pair, s->stab.spin,
+		                     s->p.solver.stab_dt_s);
+}
+
+/* Work at tick j (MODEL.md 14.1 steps 1 and 3). */
+static void do_tick(sim *s)
+{
+	if (s->p.solver.wheel != WHEEL_IDA)
+		modes_at(s, s->t, &s->mode);
+	abs_sense in;
+	sense(s, &in);
+	unsigned changed = abs_tick(&s->p.abs, &s->abs, &in);
+	if (changed && abs_fitted(s)) {
+		s->stats.valve_restarts++;
+		if (s->p.solver.wheel == WHEEL_IDA)
+			s->need_restart = 1;
+	}
+	if (!s->no_stability && s->tick % s->n_stab == 0)
+		analyse(s);
+}
+
+static sim_status finish(sim *s, sim_status st)
+{
+	s->done = st;
+	return st;
+}
+
+/* Advance one tick.  Returns SIM_RUNNING, SIM_STOPPED, SIM_END or an error. */
+static sim_status advance_tick(sim *s)
+{
+	double t1 = (double)(s->tick + 1) * s->Ts;
+	int stopped = 0, ended = 0;
+
+	if (t1 >= s->p.maneuver.t_end_s - 1e-9) {
+		t1 = s->p.maneuver.t_end_s;
+		ended = 1;
+	}
+	if (s->p.solver.wheel == WHEEL_IDA) {
+		int rc = ida_advance(s, t1);
+		if (rc < 0)
+			return finish(s, (sim_status)rc);
+		stopped = rc == 1;
+	} else {
+		double h = s->Ts / s->n_sub;
+		if (s->need_restart)
+			restart(s, 0);  /* live change: re-derive the algebraic values */
+		for (int i = 0; i < s->n_sub && !stopped; i++) {
+			stopped = analytic_step(s, h);
+			if (!finite_state(s))
+				break;
+		}
+		if (!stopped)
+			s->t = t1;
+	}
+	if (!finite_state(s)) {
+		set_err(s, "the state became non-finite at t = %.6f s", s->t);
+		return finish(s, SIM_ERR_NONFINITE);
+	}
+	if (stopped) {
+		if (s->p.solver.wheel == WHEEL_IDA)
+			make_consistent(s);
+		if (!s->no_stability)
+			analyse(s);
+		return finish(s, SIM_STOPPED);
+	}
+	if (s->y[IX_VX] <= 0.0) {
+		set_err(s, "vx fell to %.4g m/s at t = %.6f s before the stop criterion",
+		        s->y[IX_VX], s->t);
+		return finish(s, SIM_ERR_REVERSE);
+	}
+	s->tick++;
+	if (ended) {
+		if (!s->no_stability)
+			analyse(s);
+		return finish(s, SIM_END);
+	}
+	do_tick(s);
+	return SIM_RUNNING;
+}
+
+void sim_current_sample(const sim *s, sim_sample *out)
+{
+	inputs io;
+	vehicle_motion x;
+	vehicle_eval_out o;
+	input_modes m;
+	const double *y = s->y;
+
+	if (s->p.solver.wheel == WHEEL_IDA)
+		m = s->mode;
+	else
+		modes_at(s, s->t, &m);
+	memset(out, 0, sizeof *out);
+	inputs_at(s, &m, s->t, y, &io);
+	motion_of(y, &x);
+	vehicle_eval_consistent(&s->mp, &io.in, &x, y[IX_AX],
+	                        s->n > IX_AY ? y[IX_AY] : 0.0, &o);
+	out->t_s = s->t;
+	out->vx_mps = y[IX_VX];
+	out->vy_mps = y[IX_VY];
+	out->r_radps = y[IX_R];
+	out->rdot_radps2 = o.dr;
+	out->ax_mps2 = o.ax_mps2;
+	out->ay_mps2 = o.ay_mps2;
+	out->X_m = y[IX_X];
+	out->Y_m = y[IX_Y];
+	out->psi_rad = y[IX_PSI];
+	out->delta_rad = io.in.delta_rad;
+	out->pedal_N = io.Fp_N;
+	out->V_mps = hypot(y[IX_VX], y[IX_VY]);
+	out->FX_N = o.FX_N;
+	out->FY_N = o.FY_N;
+	out->MZ_Nm = o.MZ_Nm;
+	for (int k = 0; k < 4; k++) {
+		sim_wheel_sample *w = &out->w[k];
+		w->omega_radps = y[IX_W0 + k];
+		w->slip = o.slip[k];
+		w->alpha_rad = o.alpha_rad[k];
+		w->Fx_N = o.Fx_N[k];
+		w->Fy_N = o.Fy_N[k];
+		w->Fz_N = o.Fz_N[k];
+		w->FB_N = o.FB_N[k];
+		w->FL_N = o.FL_N[k];
+		w->V_mps = o.V_mps[k];
+		w->p_Pa = io.Pw[k];
+		w->p_line_Pa = circuit_line(&io.line, k);
+		w->Tb_Nm = s->p.solver.wheel == WHEEL_IDA ? o.Tb_eff_Nm[k] : io.in.Tb_Nm[k];
+		w->Td_Nm = io.in.Td_Nm[k];
+		w->phase = abs_fitted(s) ? (int)s->abs.phase[k] : 0;
+		w->valve = (int)s->abs.valve[k];
+		w->abs_cycles = s->abs.cycles[k];
+		w->lam_ctrl = s->abs.lam[k];
+		w->t_lock_s = s->t_lock[k];
+		w->lock_passive = s->lock_passive[k];
+	}
+	out->stab = s->stab;
+	out->t_stab_s = s->t_stab;
+	out->abs_mode = (int)s->p.abs.mode;
+	out->slip_thr_front = abs_fitted(s) ? abs_threshold(&s->p.abs, &s->abs, W_FL) : NAN;
+	out->slip_thr_rear = abs_fitted(s) ? abs_threshold(&s->p.abs, &s->abs, W_RL) : NAN;
+	out->mu_road = s->mp.mu_road;
+	out->kinetic_energy_J = vehicle_kinetic_energy(&s->p.vehicle, &x);
+	out->braking = m.braking;
+}
+
+sim_status sim_step(sim *s, sim_sample *out)
+{
+	if (s->done) {
+		sim_current_sample(s, out);
+		return (sim_status)s->done;
+	}
+	double w0 = now_s();
+	sim_status st;
+	do {
+		st = advance_tick(s);
+	} while (st == SIM_RUNNING && s->tick % s->n_out != 0);
+	sim_current_sample(s, out);
+	s->stats.wall_s += now_s() - w0;
+	return st;
+}
+
+sim_status sim_advance(sim *s, double t_target_s, sim_sink_fn sink, void *ctx)
+{
+	sim_sample smp;
+	sim_status st = s->done ? (sim_status)s->done : SIM_RUNNING;
+
+	while (!s->done && s->t < t_target_s - 1e-12) {
+		st = sim_step(s, &smp);
+		if (st < 0)
+			return st;
+		if (sink)
+			sink(ctx, &smp);
+	}
+	return st;
+}
+
+/* ---- construction ------------------------------------------------------ */
+
+static int check_grid(double dt, double Ts, int *ratio)
+{
+	double q = dt / Ts;
+	long n = lround(q);
+
+	*ratio = (int)n;
+	return n >= 1 && fabs(q - (double)n) < 1e-6 * q;
+}
+
+static sim *sim_create(const absim_params *p, double delta_rad, int no_stability,
+                       char *err, size_t errlen)
+{
+	sim *s = calloc(1, sizeof *s);
+
+	if (!s) {
+		snprintf(err, errlen, "out of memory");
+		return NULL;
+	}
+	s->p = *p;
+	s->no_stability = no_stability;
+	s->Ts = p->abs.period_s;
+	if (!check_grid(p->solver.dt_out_s, s->Ts, &s->n_out) ||
+	    !check_grid(p->solver.stab_dt_s, s->Ts, &s->n_stab)) {
+		snprintf(err, errlen, "solver.dt_out_s and solver.stab_dt_s must be positive "
+		         "multiples of abs.period_s (%g s)", s->Ts);
+		free(s);
+		return NULL;
+	}
+	if (p->solver.wheel == WHEEL_ANALYTIC && !check_grid(s->Ts, p->solver.h_analytic_s, &s->n_sub)) {
+		snprintf(err, errlen, "abs.period_s must be a multiple of solver.h_analytic_s");
+		free(s);
+		return NULL;
+	}
+	if (p->solver.wheel == WHEEL_IDA)
+		s->n_sub = 1;
+	s->mp.veh = p->vehicle;
+	s->mp.tire = p->tire;
+	s->mp.mu_road = p->mu;
+	s->mp.V_eps_mps = p->solver.V_eps_mps;
+	s->mp.omega_eps_radps = p->solver.wheel == WHEEL_IDA ? p->solver.omega_eps_radps : 0.0;
+	s->n = p->vehicle.lat_load_transfer ? IX_AY + 1 : IX_AX + 1;
+	s->V0 = p->maneuver.speed_kph / 3.6;
+	s->delta_max_rad = delta_rad;
+	s->t_b = p->maneuver.brake_start_s;
+	s->pedal.t_change_s = s->t_b;
+	s->pedal.F_start_N = 0.0;
+	s->pedal.F_target_N = p->maneuver.pedal_kgf * ABSIM_G;
+	s->pedal.tau_s = p->maneuver.pedal_tau_s;
+	for (int k = 0; k < 4; k++) {
+		s->t_lock[k] = NAN;
+		s->slip[k] = 0.0;
+	}
+	s->y[IX_VX] = s->V0;
+	for (int k = 0; k < 4; k++)
+		s->y[IX_W0 + k] = s->V0 / p->vehicle.rw_m;
+	abs_init(&p->abs, &s->abs, s->y + IX_W0, s->V0);
+
+	/* Absolute tolerances: atol on SI states; pressures in MPa. */
+	for (int i = 0; i < s->n; i++)
+		s->atol[i] = p->solver.atol;
+	for (int k = 0; k < 4; k++)
+		s->atol[IX_PW0 + k] = p->solver.atol * 1e6;
+	s->t = 0.0;
+	set_ids(s);
+	modes_at(s, 0.0, &s->mode);
+	make_consistent(s);
+	if (p->solver.wheel == WHEEL_IDA) {
+		int dir[NROOTS] = { -1, -1, -1, -1, -1 };
+		s->dae = dae_new(s->n, residual, s, NROOTS, roots, dir, p->solver.rtol,
+		                 s->atol, p->solver.max_step_s, err, errlen);
+		if (!s->dae) {
+			free(s);
+			return NULL;
+		}
+		if (restart(s, 1) != 0) {
+			snprintf(err, errlen, "%s", s->err);
+			sim_free(s);
+			return NULL;
+		}
+	}
+	/* Tick 0 (MODEL.md 14.1: ABS tick and analysis on the state at t = 0). */
+	s->tick = 0;
+	do_tick(s);
+	if (s->need_restart && restart(s, 0) != 0) {
+		snprintf(err, errlen, "%s", s->err);
+		sim_free(s);
+		return NULL;
+	}
+	return s;
+}
+
+/* Yaw rate at t_trim with the steer angle delta (no braking). */
+static int trim_probe(const absim_params *p, double delta, double *r_out, long *work,
+                      char *err, size_t errlen)
+{
+	absim_params q = *p;
+	sim_sample smp;
+
+	q.maneuver.brake_start_s = 1e9;
+	q.maneuver.t_end_s = p->maneuver.trim_time_s;
+	q.abs.mode = ABS_OFF;
+	sim *s = sim_create(&q, delta, 1, err, errlen);
+	if (!s)
+		return -1;
+	sim_status st;
+	do
+		st = sim_step(s, &smp);
+	while (st == SIM_RUNNING);
+	if (st < 0) {
+		snprintf(err, errlen, "steer trim: %s", s->err);
+		sim_free(s);
+		return -1;
+	}
+	*r_out = smp.r_radps;
+	*work += s->stats.steps;
+	sim_free(s);
+	return 0;
+}
+
+/* Secant on the steer angle to the target radius (MODEL.md 12.2). */
+static int trim_steer(const absim_params *p, double *delta_out, long *iters,
+                      char *err, size_t errlen)
+{
+	double L = p->vehicle.a_m + p->vehicle.b_m;
+	double R0 = p->maneuver.radius_m;
+	double rstar = p->maneuver.speed_kph / 3.6 / R0;
+	double d0 = L / R0, d1 = 1.2 * L / R0, r0, r1;
+	long work = 0;
+
+	if (trim_probe(p, d0, &r0, &work, err, errlen) ||
+	    trim_probe(p, d1, &r1, &work, err, errlen))
+		return -1;
+	*iters = 2;
+	for (int i = 0; i < 8 && fabs(r1 - rstar) >= 1e-4; i++) {
+		if (r1 == r0)
+			break;
+		double d2 = d1 + (rstar - r1) * (d1 - d0) / (r1 - r0);
+		d0 = d1;
+		r0 = r1;
+		d1 = d2;
+		if (trim_probe(p, d1, &r1, &work, err, errlen))
+			return -1;
+		(*iters)++;
+	}
+	if (fabs(r1 - rstar) >= 1e-4) {
+		snprintf(err, errlen, "steer trim did not reach radius %g m: yaw rate %.5f rad/s "
+		         "against %.5f rad/s after %ld runs (the road may not hold this turn)",
+		         R0, r1, rstar, *iters);
+		return -1;
+	}
+	*delta_out = d1;
+	return 0;
+}
+
+sim *sim_new(const absim_params *p, char *err, size_t errlen)
+{
+	double w0 = now_s();
+	double delta = 0.0;
+	long iters = 0;
+
+	if (!isnan(p->maneuver.steer_deg))
+		delta = p->maneuver.steer_deg * M_PI / 180.0;
+	else if (p->maneuver.radius_m > 0.0 && trim_steer(p, &delta, &iters, err, errlen))
+		return NULL;
+	sim *s = sim_create(p, delta, 0, err, errlen);
+	if (!s)
+		return NULL;
+	s->steer_trim_deg = delta * 180.0 / M_PI;
+	s->p.maneuver.steer_deg = s->steer_trim_deg;
+	s->stats.trim_iterations = iters;
+	s->stats.wall_s = now_s() - w0;
+	return s;
+}
+
+void sim_free(sim *s)
+{
+	if (!s)
+		return;
+	dae_free(s->dae);
+	free(s);
+}
+
+int sim_done(const sim *s)
+{
+	return s->done != 0;
+}
+
+double sim_time(const sim *s)
+{
+	return s->t;
+}
+
+const absim_params *sim_params(const sim *s)
+{
+	return &s->p;
+}
+
+double sim_steer_trimmed_deg(const sim *s)
+{
+	return s->steer_trim_deg;
+}
+
+void sim_get_stats(const sim *s, sim_stats *out)
+{
+	*out = s->stats;
+	if (s->dae) {
+		dae_stats d;
+		dae_get_stats(s->dae, &d);
+		out->steps = d.steps;
+		out->residual_evals = d.residual_evals;
+		out->jacobian_evals = d.jacobian_evals;
+		out->reinits = d.restarts;
+	} else {
+		out->residual_evals = s->rk4_evals;
+	}
+}
+
+const char *sim_error(const sim *s)
+{
+	return s->err;
+}
+
+const char *sim_strstatus(sim_status st)
+{
+	switch (st) {
+	case SIM_RUNNING: return "running";
+	case SIM_STOPPED: return "stopped";
+	case SIM_END: return "reached t_end";
+	case SIM_ERR_SOLVER: return "solver failure";
+	case SIM_ERR_NONFINITE: return "non-finite state";
+	case SIM_ERR_REVERSE: return "vehicle reversed before stopping";
+	}
+	return "unknown status";
+}
+
+/* ---- live changes ------------------------------------------------------ */
+
+void sim_set_pedal_kgf(sim *s, double kgf)
+{
+	if (s->done)
+		return;
+	double F = fmax(kgf, 0.0) * ABSIM_G;
+	s->p.maneuver.pedal_kgf = fmax(kgf, 0.0);
+	if (s->t < s->t_b - 1e-12) {
+		s->pedal.F_target_N = F;  /* takes effect at brake onset */
+		return;
+	}
+	s->pedal.F_start_N = pedal_at(s, &s->mode, s->t);
+	s->pedal.t_change_s = s->t;
+	s->pedal.F_target_N = F;
+	s->need_restart = 1;
+}
+
+void sim_set_steer_deg(sim *s, double deg)
+{
+	if (s->done)
+		return;
+	s->steer_live = 1;
+	s->steer_live_rad = deg * M_PI / 180.0;
+	s->p.maneuver.steer_deg = deg;
+	s->need_restart = 1;
+}
+
+void sim_set_mu(sim *s, double mu)
+{
+	if (s->done || !(mu > 0.0))
+		return;
+	s->mp.mu_road = mu;
+	s->p.mu = mu;
+	s->need_restart = 1;
+}
+
+void sim_set_abs_mode(sim *s, abs_mode m)
+{
+	if (s->done || m == s->p.abs.mode)
+		return;
+	int was_fitted = abs_fitted(s);
+	s->p.abs.mode = m;
+	if (!was_fitted) {
+		/* The unit is switched in: phases start over from the current
+		 * wheel speeds; Pw starts at the line pressure (already in y). */
+		int c[4];
+		for (int k = 0; k < 4; k++)
+			c[k] = s->abs.cycles[k];
+		abs_init(&s->p.abs, &s->abs, s->y + IX_W0, hypot(s->y[IX_VX], s->y[IX_VY]));
+		for (int k = 0; k < 4; k++)
+			s->abs.cycles[k] = c[k];
+	} else if (m == ABS_FIXED) {
+		s->abs.lam1_rear = s->p.abs.slip_threshold_rear;
+	} else if (m == ABS_VARIABLE) {
+		s->abs.lam1_rear = s->p.abs.slip_threshold_rear_min;
+		s->abs.zeta_init = 0;
+	}
+	s->need_restart = 1;
+}

@@ -1,0 +1,432 @@
+/*
+ * summary.c - braking-in-a-turn metrics (MODEL.md 13.2, after ISO 7975) and
+ * the JSON / text summaries of INTERFACE.md.
+ *
+ * Reference values at brake onset t0 = t_b: V0, r0, ay0; initial circle of
+ * radius R_b = V0/r0 (signed) through the onset point with course angle
+ * chi0 = psi + atan2(vy, vx), centre C = (X - R_b sin chi0, Y + R_b cos chi0);
+ * path deviation dev = |P - C| - |R_b| (> 0 outside: drift-out).
+ */
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "summary.h"
+
+typedef struct {
+	double t, V, vx, vy, r, ay, X, Y, psi, zeta_pair, max_re, pair_re, t_stab;
+} trace;
+
+struct summary {
+	trace *tr;
+	size_t n, cap;
+	summary_values v;
+	/* copies for the JSON */
+	char preset[128];
+	absim_params p;
+	double steer_given_deg;
+	sim_status status;
+	sim_stats stats;
+	double t_end_reached;
+	int finished;
+	int abs_active_ticks[4];
+	double last_t_lock[4];
+	int lock_passive[4];
+	int cycles[4];
+	double abs_active_time[4];
+	double max_slip[4];
+};
+
+summary *summary_new(void)
+{
+	summary *m = calloc(1, sizeof *m);
+
+	return m;
+}
+
+void summary_free(summary *m)
+{
+	if (!m)
+		return;
+	free(m->tr);
+	free(m);
+}
+
+int summary_add(summary *m, const sim_sample *s)
+{
+	if (m->n == m->cap) {
+		size_t cap = m->cap ? 2 * m->cap : 1024;
+		trace *t = realloc(m->tr, cap * sizeof *t);
+		if (!t)
+			return -1;
+		m->tr = t;
+		m->cap = cap;
+	}
+	trace *t = &m->tr[m->n];
+	double dt = m->n ? s->t_s - m->tr[m->n - 1].t : 0.0;
+	t->t = s->t_s;
+	t->V = s->V_mps;
+	t->vx = s->vx_mps;
+	t->vy = s->vy_mps;
+	t->r = s->r_radps;
+	t->ay = s->ay_mps2;
+	t->X = s->X_m;
+	t->Y = s->Y_m;
+	t->psi = s->psi_rad;
+	t->zeta_pair = s->stab.zeta_pair;
+	t->max_re = s->stab.max_re;
+	t->pair_re = s->stab.pair_re_max;
+	t->t_stab = s->t_stab_s;
+	m->n++;
+	for (int k = 0; k < 4; k++) {
+		m->last_t_lock[k] = s->w[k].t_lock_s;
+		m->lock_passive[k] = s->w[k].lock_passive;
+		m->cycles[k] = s->w[k].abs_cycles;
+		if (s->braking) {
+			if (s->w[k].phase > 1 && dt > 0)
+				m->abs_active_time[k] += dt;
+			if (s->w[k].slip > m->max_slip[k])
+				m->max_slip[k] = s->w[k].slip;
+		}
+	}
+	return 0;
+}
+
+/* Linear interpolation of field f at time t; NaN outside the trace. */
+static double at(const summary *m, double t, size_t off)
+{
+	if (m->n == 0 || t < m->tr[0].t - 1e-9 || t > m->tr[m->n - 1].t + 1e-9)
+		return NAN;
+	for (size_t i = 1; i < m->n; i++)
+		if (m->tr[i].t >= t - 1e-9) {
+			const double *a = (const double *)((const char *)&m->tr[i - 1] + off);
+			const double *b = (const double *)((const char *)&m->tr[i] + off);
+			double ta = m->tr[i - 1].t, tb = m->tr[i].t;
+			if (tb - ta < 1e-12)
+				return *b;
+			double f = (t - ta) / (tb - ta);
+			if (f < 0)
+				f = 0;
+			return *a + f * (*b - *a);
+		}
+	return *(const double *)((const char *)&m->tr[0] + off);
+}
+
+#define AT(m, t, field) at((m), (t), offsetof(trace, field))
+
+double summary_ideal_decel(const absim_params *p)
+{
+	double a = 0.5 * p->mu * ABSIM_G;
+
+	for (int it = 0; it < 60; it++) {
+		double Fz[4], F = 0.0;
+		vehicle_loads(&p->vehicle, -a, 0.0, Fz);
+		for (int k = 0; k < 4; k++)
+			F += tire_peak_brake_coeff(&p->tire, Fz[k], p->mu, NULL) * Fz[k];
+		double an = F / p->vehicle.mass_kg;
+		if (fabs(an - a) < 1e-9) {
+			a = an;
+			break;
+		}
+		a = an;
+	}
+	return a;
+}
+
+void summary_finish(summary *m, const absim_params *params, const char *preset,
+                    sim_status final_status, const sim_stats *stats,
+                    const absim_params *given)
+{
+	summary_values *v = &m->v;
+	double t0 = params->maneuver.brake_start_s;
+
+	m->p = *params;
+	m->steer_given_deg = given->maneuver.steer_deg;
+	snprintf(m->preset, sizeof m->preset, "%s", preset);
+	m->status = final_status;
+	m->stats = *stats;
+	m->finished = 1;
+	v->t_b = t0;
+	v->stopped = final_status == SIM_STOPPED;
+
+	double V0 = AT(m, t0, V), r0 = AT(m, t0, r), ay0 = AT(m, t0, ay);
+	double tl = m->n ? m->tr[m->n - 1].t : 0.0;
+	double Vl = m->n ? m->tr[m->n - 1].V : NAN;
+	v->V_at_brake_mps = V0;
+	v->yaw_rate_at_brake_radps = r0;
+	v->ay_at_brake_mps2 = ay0;
+	v->stop_time_s = v->stopped ? tl - t0 : NAN;
+
+	/* Path length from t0 (trapezoid), with the MFDD crossings. */
+	double sdist = 0.0, vb = 0.8 * V0, ve = 0.1 * V0, sb = NAN, se = NAN;
+	size_t i0 = 0;
+	while (i0 < m->n && m->tr[i0].t < t0 - 1e-9)
+		i0++;
+	for (size_t i = i0 + 1; i < m->n; i++) {
+		const trace *a = &m->tr[i - 1], *b = &m->tr[i];
+		double ds = 0.5 * (a->V + b->V) * (b->t - a->t);
+		if (isnan(sb) && a->V >= vb && b->V < vb)
+			sb = sdist + ds * (a->V - vb) / (a->V - b->V);
+		if (isnan(se) && a->V >= ve && b->V < ve)
+			se = sdist + ds * (a->V - ve) / (a->V - b->V);
+		sdist += ds;
+	}
+	v->stopping_distance_m = i0 < m->n ? sdist : NAN;
+	v->mean_decel_mps2 = tl > t0 ? (V0 - Vl) / (tl - t0) : NAN;
+	v->mfdd_mps2 = (!isnan(sb) && !isnan(se) && se > sb)
+	               ? (vb * vb - ve * ve) / (2.0 * (se - sb)) : NAN;
+	if (!v->stopped) {
+		v->stopping_distance_m = NAN;
+		v->mean_decel_mps2 = NAN;
+	}
+	v->ideal_decel_mps2 = summary_ideal_decel(params);
+	v->decel_ratio = v->mfdd_mps2 / v->ideal_decel_mps2;
+
+	for (int k = 0; k < 4; k++) {
+		int passive = m->lock_passive[k];
+		double tlk = m->last_t_lock[k];
+		v->lock_time_s[k] = (!isnan(tlk) && !passive) ? tlk - t0 : NAN;
+		v->lock_after_passive[k] = !isnan(tlk) && passive;
+		v->abs_cycles[k] = m->cycles[k];
+		v->abs_cycle_rate_hz[k] = m->abs_active_time[k] > 0
+		                          ? m->cycles[k] / m->abs_active_time[k] : NAN;
+		v->max_slip_after_onset[k] = m->max_slip[k];
+	}
+
+	/* Fixed-time metrics after t0. */
+	double t1 = t0 + 1.0;
+	double V1 = AT(m, t1, V), r1 = AT(m, t1, r), ay1 = AT(m, t1, ay);
+	v->yaw_rate_0p5s_radps = AT(m, t0 + 0.5, r);
+	v->yaw_rate_ratio_1s = r1 / r0;
+	v->yaw_rate_diff_1s_radps = r1 - r0 * V1 / V0;
+	v->lat_accel_ratio_1s = ay1 / ay0;
+	v->lat_accel_diff_1s_mps2 = ay1 - ay0 * (V1 / V0) * (V1 / V0);
+	v->mean_decel_1s_mps2 = (V0 - V1) / 1.0;
+	v->heading_deviation_1s_rad = NAN;
+	if (!isnan(V1)) {
+		double integ = 0.0;
+		for (size_t i = i0 + 1; i < m->n && m->tr[i].t <= t1 + 1e-9; i++)
+			integ += 0.5 * (m->tr[i - 1].V + m->tr[i].V) * (m->tr[i].t - m->tr[i - 1].t);
+		v->heading_deviation_1s_rad = AT(m, t1, psi) - AT(m, t0, psi) - r0 * integ / V0;
+	}
+
+	double Rb = V0 / r0;
+	v->path_deviation_1s_m = v->path_deviation_m = NAN;
+	if (isfinite(Rb) && fabs(r0) > 1e-6) {
+		double chi0 = AT(m, t0, psi) + atan2(AT(m, t0, vy), AT(m, t0, vx));
+		double cx = AT(m, t0, X) - Rb * sin(chi0), cy = AT(m, t0, Y) + Rb * cos(chi0);
+		if (!isnan(V1))
+			v->path_deviation_1s_m = hypot(AT(m, t1, X) - cx, AT(m, t1, Y) - cy) - fabs(Rb);
+		if (v->stopped)
+			v->path_deviation_m = hypot(m->tr[m->n - 1].X - cx, m->tr[m->n - 1].Y - cy)
+			                      - fabs(Rb);
+	}
+
+	/* Eigenvalue metrics after t0, on the analysis grid. */
+	double zmin = NAN, remax = NAN, zsum = 0.0, tu = 0.0, tup = 0.0, last = -1.0;
+	long zn = 0;
+	double dts = params->solver.stab_dt_s;
+	for (size_t i = i0; i < m->n; i++) {
+		const trace *a = &m->tr[i];
+		if (a->t <= t0 + 1e-9 || a->t_stab == last)
+			continue;
+		last = a->t_stab;
+		if (!isnan(a->zeta_pair) && (isnan(zmin) || a->zeta_pair < zmin))
+			zmin = a->zeta_pair;
+		if (!isnan(a->max_re) && (isnan(remax) || a->max_re > remax))
+			remax = a->max_re;
+		if (a->max_re > 1e-3)
+			tu += dts;
+		if (a->pair_re > 1e-3)
+			tup += dts;
+		if (a->t <= t0 + 3.0 + 1e-9 && !isnan(a->zeta_pair)) {
+			zsum += a->zeta_pair;
+			zn++;
+		}
+	}
+	v->min_zeta_pair = zmin;
+	v->max_eig_re = remax;
+	v->unstable_time_s = tu;
+	v->unstable_time_pair_s = tup;
+	v->mean_zeta_pair_3s = zn ? zsum / (double)zn : NAN;
+}
+
+const summary_values *summary_get(const summary *m)
+{
+	return &m->v;
+}
+
+static void jnum(FILE *f, double x)
+{
+	if (isfinite(x))
+		fprintf(f, "%.10g", x);
+	else
+		fputs("null", f);
+}
+
+static void jkey(FILE *f, const char *k, double x, int comma)
+{
+	fprintf(f, "  \"%s\": ", k);
+	jnum(f, x);
+	fputs(comma ? ",\n" : "\n", f);
+}
+
+static void jwheels_d(FILE *f, const char *k, const double w[4])
+{
+	static const char *nm[4] = { "fl", "fr", "rl", "rr" };
+
+	fprintf(f, "  \"%s\": {", k);
+	for (int i = 0; i < 4; i++) {
+		fprintf(f, "\"%s\": ", nm[i]);
+		jnum(f, w[i]);
+		fputs(i < 3 ? ", " : "},\n", f);
+	}
+}
+
+static void jwheels_i(FILE *f, const char *k, const int w[4], int boolean)
+{
+	static const char *nm[4] = { "fl", "fr", "rl", "rr" };
+
+	fprintf(f, "  \"%s\": {", k);
+	for (int i = 0; i < 4; i++) {
+		if (boolean)
+			fprintf(f, "\"%s\": %s", nm[i], w[i] ? "true" : "false");
+		else
+			fprintf(f, "\"%s\": %d", nm[i], w[i]);
+		fputs(i < 3 ? ", " : "},\n", f);
+	}
+}
+
+static void jstr(FILE *f, const char *k, const char *s)
+{
+	fprintf(f, "  \"%s\": \"", k);
+	for (; *s; s++) {
+		if (*s == '"' || *s == '\\')
+			fputc('\\', f);
+		if ((unsigned char)*s < 0x20)
+			fprintf(f, "\\u%04x", *s);
+		else
+			fputc(*s, f);
+	}
+	fputs("\",\n", f);
+}
+
+void summary_write_json(const summary *m, FILE *f)
+{
+	const summary_values *v = &m->v;
+	const absim_params *p = &m->p;
+
+	fputs("{\n", f);
+	jstr(f, "preset", m->preset);
+	jstr(f, "abs_mode", abs_mode_name(p->abs.mode));
+	jstr(f, "abs_reference", p->abs.reference == ABS_REF_ESTIMATED ? "estimated" : "true");
+	jstr(f, "wheel_integrator", p->solver.wheel == WHEEL_IDA ? "ida" : "analytic");
+	jstr(f, "status", sim_strstatus(m->status));
+	jkey(f, "mu", p->mu, 1);
+	jkey(f, "speed_kph", p->maneuver.speed_kph, 1);
+	jkey(f, "pedal_kgf", p->maneuver.pedal_kgf, 1);
+	jkey(f, "steer_deg", m->steer_given_deg, 1);
+	jkey(f, "brake_start_s", p->maneuver.brake_start_s, 1);
+	jkey(f, "t_end_s", p->maneuver.t_end_s, 1);
+	fprintf(f, "  \"stopped\": %s,\n", v->stopped ? "true" : "false");
+	jkey(f, "stop_time_s", v->stop_time_s, 1);
+	jkey(f, "stopping_distance_m", v->stopping_distance_m, 1);
+	jkey(f, "mean_decel_mps2", v->mean_decel_mps2, 1);
+	jkey(f, "mfdd_mps2", v->mfdd_mps2, 1);
+	jkey(f, "ideal_decel_mps2", v->ideal_decel_mps2, 1);
+	jkey(f, "decel_ratio", v->decel_ratio, 1);
+	jwheels_d(f, "lock_time_s", v->lock_time_s);
+	jwheels_i(f, "lock_after_passive", v->lock_after_passive, 1);
+	jwheels_i(f, "abs_cycles", v->abs_cycles, 0);
+	jwheels_d(f, "abs_cycle_rate_hz", v->abs_cycle_rate_hz);
+	jwheels_d(f, "max_slip", v->max_slip_after_onset);
+	jkey(f, "yaw_rate_at_brake_radps", v->yaw_rate_at_brake_radps, 1);
+	jkey(f, "yaw_rate_0p5s_radps", v->yaw_rate_0p5s_radps, 1);
+	jkey(f, "yaw_rate_ratio_1s", v->yaw_rate_ratio_1s, 1);
+	jkey(f, "yaw_rate_diff_1s_radps", v->yaw_rate_diff_1s_radps, 1);
+	jkey(f, "ay_at_brake_mps2", v->ay_at_brake_mps2, 1);
+	jkey(f, "lat_accel_ratio_1s", v->lat_accel_ratio_1s, 1);
+	jkey(f, "lat_accel_diff_1s_mps2", v->lat_accel_diff_1s_mps2, 1);
+	jkey(f, "heading_deviation_1s_rad", v->heading_deviation_1s_rad, 1);
+	jkey(f, "mean_decel_1s_mps2", v->mean_decel_1s_mps2, 1);
+	jkey(f, "min_zeta_pair", v->min_zeta_pair, 1);
+	jkey(f, "mean_zeta_pair_3s", v->mean_zeta_pair_3s, 1);
+	jkey(f, "max_eig_re", v->max_eig_re, 1);
+	jkey(f, "unstable_time_s", v->unstable_time_s, 1);
+	jkey(f, "unstable_time_pair_s", v->unstable_time_pair_s, 1);
+	jkey(f, "path_deviation_1s_m", v->path_deviation_1s_m, 1);
+	jkey(f, "path_deviation_m", v->path_deviation_m, 1);
+	jkey(f, "steer_deg_used", p->maneuver.steer_deg, 1);
+	fprintf(f, "  \"solver\": {\"steps\": %ld, \"residual_evals\": %ld, "
+	        "\"jacobian_evals\": %ld, \"reinits\": %ld, \"valve_restarts\": %ld, "
+	        "\"trim_iterations\": %ld, \"wall_s\": %.6f}\n",
+	        m->stats.steps, m->stats.residual_evals, m->stats.jacobian_evals,
+	        m->stats.reinits, m->stats.valve_restarts, m->stats.trim_iterations,
+	        m->stats.wall_s);
+	fputs("}\n", f);
+}
+
+/* x with the given number of decimals, or "-" when it does not exist. */
+static void tnum(FILE *f, int decimals, double x)
+{
+	if (isfinite(x))
+		fprintf(f, "%.*f", decimals, x);
+	else
+		fputs("-", f);
+}
+
+void summary_write_text(const summary *m, FILE *f)
+{
+	const summary_values *v = &m->v;
+	const absim_params *p = &m->p;
+	static const char *nm[4] = { "FL", "FR", "RL", "RR" };
+
+	fprintf(f, "%s: mu %.2f, %.0f km/h, pedal %.0f kgf, steer %.4f deg, ABS %s (%s)\n",
+	        m->preset, p->mu, p->maneuver.speed_kph, p->maneuver.pedal_kgf,
+	        p->maneuver.steer_deg, abs_mode_name(p->abs.mode),
+	        p->solver.wheel == WHEEL_IDA ? "IDA" : "analytic wheels");
+	if (v->stopped)
+		fprintf(f, "  stopped %.3f s after brake onset in %.2f m\n", v->stop_time_s,
+		        v->stopping_distance_m);
+	else
+		fprintf(f, "  %s at t = %.2f s (no stop)\n", sim_strstatus(m->status),
+		        m->n ? m->tr[m->n - 1].t : 0.0);
+	fputs("  mean decel ", f);
+	tnum(f, 3, v->mean_decel_mps2);
+	fputs(" m/s^2, MFDD ", f);
+	tnum(f, 3, v->mfdd_mps2);
+	fputs(" m/s^2, ideal ", f);
+	tnum(f, 3, v->ideal_decel_mps2);
+	fputs(" m/s^2, ratio ", f);
+	tnum(f, 3, v->decel_ratio);
+	fputs("\n  lock (s after onset):", f);
+	for (int k = 0; k < 4; k++) {
+		fprintf(f, " %s ", nm[k]);
+		if (!isnan(v->lock_time_s[k]))
+			fprintf(f, "%.3f", v->lock_time_s[k]);
+		else
+			fputs(v->lock_after_passive[k] ? "passive" : "none", f);
+	}
+	if (p->abs.mode != ABS_OFF) {
+		fputs("\n  ABS cycles:", f);
+		for (int k = 0; k < 4; k++)
+			fprintf(f, " %s %d", nm[k], v->abs_cycles[k]);
+	}
+	fputs("\n  yaw rate at onset ", f);
+	tnum(f, 4, v->yaw_rate_at_brake_radps);
+	fputs(" rad/s, ratio at 1 s ", f);
+	tnum(f, 3, v->yaw_rate_ratio_1s);
+	fputs("; path deviation at 1 s ", f);
+	tnum(f, 2, v->path_deviation_1s_m);
+	fputs(" m, at stop ", f);
+	tnum(f, 2, v->path_deviation_m);
+	fputs(" m\n  min zeta_pair ", f);
+	tnum(f, 3, v->min_zeta_pair);
+	fputs(", max Re(eig) ", f);
+	tnum(f, 4, v->max_eig_re);
+	fprintf(f, " 1/s, pair unstable %.2f s\n", v->unstable_time_pair_s);
+	fprintf(f, "  solver: %ld steps, %ld residual evaluations, %ld restarts, %.1f ms\n",
+	        m->stats.steps, m->stats.residual_evals, m->stats.reinits,
+	        1e3 * m->stats.wall_s);
+}
