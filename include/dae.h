@@ -7,8 +7,8 @@
  *
  * Call order: dae_new, dae_restart (at t0 and after every discontinuity),
  * dae_solve repeatedly, dae_free.  dae_restart may change the id vector.
- * Contract of dae_solve: it integrates toward tstop, which it never passes;
- * it returns DAE_TSTOP at tstop, DAE_ROOT at a root (roots[] says which),
+ * Contract of dae_solve: it integrates toward tout and never past tstop;
+ * it returns DAE_TSTOP at tout (or tstop), DAE_ROOT at a root (roots[] says which),
  * or DAE_FAIL; t, y and yp hold the point reached (the last good point on
  * failure) and dae_error() the IDA flag name and the time.
  */
@@ -27,6 +27,11 @@ typedef int (*dae_res_fn)(double t, const double *y, const double *yp, double *r
 typedef int (*dae_root_fn)(double t, const double *y, const double *yp, double *g,
                            void *user);
 
+/* Optional Jacobian J = dF/dy + cj dF/dy' into J (column-major, n x n,
+ * zeroed on entry); r is F(t, y, y').  Same return convention. */
+typedef int (*dae_jac_fn)(double t, double cj, const double *y, const double *yp,
+                          const double *r, double *J, void *user);
+
 enum { DAE_TSTOP = 0, DAE_ROOT = 1, DAE_FAIL = -1 };
 
 typedef struct {
@@ -38,6 +43,8 @@ dae *dae_new(int n, dae_res_fn res, void *user, int nroots, dae_root_fn root,
              const int *rootdir, double rtol, const double *atol, double max_step,
              char *err, size_t errlen);
 void dae_free(dae *d);
+/* Use jac instead of IDA's difference-quotient Jacobian.  Returns 0/-1. */
+int dae_set_jacobian(dae *d, dae_jac_fn jac);
 
 /* (Re)start at t0 from y0, yp0 with the given id vector.  If calc_ic, the
  * algebraic components and the derivatives of the differential ones are made
@@ -46,7 +53,11 @@ void dae_free(dae *d);
 int dae_restart(dae *d, double t0, double *y0, double *yp0, const double *id,
                 int calc_ic, double t_next);
 
-int dae_solve(dae *d, double tstop, double *t, double *y, double *yp, int *roots);
+/* Advance toward tout without passing tstop (>= tout).  With tstop > tout
+ * IDA may step past tout and y, yp are interpolated there (dense output);
+ * with tstop == tout it stops exactly at tout. */
+int dae_solve(dae *d, double tout, double tstop, double *t, double *y, double *yp,
+              int *roots);
 
 const char *dae_error(const dae *d);
 void dae_get_stats(const dae *d, dae_stats *out);

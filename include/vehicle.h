@@ -110,6 +110,14 @@ int vehicle_eval_slip_consistent(const model_params *p, const vehicle_input *in,
                                  double ax0_mps2, double ay0_mps2,
                                  vehicle_eval_out *out);
 
+/* Tire forces of wheel k alone at the kinematics and loads of an earlier
+ * evaluation (base), with its wheel speed replaced by omega_radps: body-axis
+ * Fx, Fy and the tire-model F_B.  Used for the solver Jacobian: a wheel
+ * speed enters the model only through its own slip. */
+void vehicle_wheel_forces_at(const model_params *p, double delta_rad,
+                             const vehicle_eval_out *base, int k, double omega_radps,
+                             double *Fx_N, double *Fy_N, double *FB_N);
+
 /* Speed of wheel k's contact point along its heading (3.2). */
 double vehicle_heading_speed(const vehicle_params *p, int k, double vx,
                              double vy, double r, double delta_rad);

@@ -18,6 +18,13 @@
 
 #include "dae.h"
 
+#ifndef HSTART_FRAC
+#define HSTART_FRAC 0.25
+#endif
+#ifndef DCJ
+#define DCJ 0.5
+#endif
+
 struct dae {
 	int n, nroots;
 	SUNContext ctx;
@@ -27,6 +34,7 @@ struct dae {
 	SUNLinearSolver LS;
 	dae_res_fn res;
 	dae_root_fn root;
+	dae_jac_fn jac;
 	void *user;
 	int initialised;
 	long restarts, ic_calls;
@@ -50,6 +58,28 @@ static int root_tramp(realtype t, N_Vector y, N_Vector yp, realtype *g, void *us
 	dae *d = user;
 
 	return d->root(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), g, d->user);
+}
+
+static int check(dae *d, int flag, const char *call);
+
+static int jac_tramp(realtype t, realtype cj, N_Vector y, N_Vector yp, N_Vector r,
+                     SUNMatrix J, void *user, N_Vector t1, N_Vector t2, N_Vector t3)
+{
+	dae *d = user;
+	(void)t1;
+	(void)t2;
+	(void)t3;
+	double *Jd = SUNDenseMatrix_Data(J);
+
+	memset(Jd, 0, (size_t)d->n * (size_t)d->n * sizeof(double));
+	return d->jac(t, cj, N_VGetArrayPointer(y), N_VGetArrayPointer(yp),
+	              N_VGetArrayPointer(r), Jd, d->user);
+}
+
+int dae_set_jacobian(dae *d, dae_jac_fn jac)
+{
+	d->jac = jac;
+	return check(d, IDASetJacFn(d->mem, jac ? jac_tramp : NULL), "IDASetJacFn");
 }
 
 static void err_handler(int code, const char *module, const char *function,
@@ -128,6 +158,7 @@ dae *dae_new(int n, dae_res_fn res, void *user, int nroots, dae_root_fn root,
 	}
 	ok = ok && !check(d, IDASetLinearSolver(d->mem, d->LS, d->A), "IDASetLinearSolver");
 	ok = ok && !check(d, IDASetMaxNumSteps(d->mem, 20000), "IDASetMaxNumSteps");
+	ok = ok && !check(d, IDASetDeltaCjLSetup(d->mem, DCJ), "IDASetDeltaCjLSetup");
 	if (ok && max_step > 0)
 		ok = !check(d, IDASetMaxStep(d->mem, max_step), "IDASetMaxStep");
 	if (ok && nroots > 0) {
@@ -191,8 +222,18 @@ int dae_restart(dae *d, double t0, double *y0, double *yp0, const double *id,
 	memcpy(N_VGetArrayPointer(d->y), y0, bytes);
 	memcpy(N_VGetArrayPointer(d->yp), yp0, bytes);
 	memcpy(N_VGetArrayPointer(d->id), id, bytes);
+	/* A restart begins at order 1; starting from a fraction of the last
+	 * accepted step (instead of IDA's 0.1% of the interval) saves the
+	 * doubling steps and Jacobians of a cold start.  IDA still shrinks it
+	 * if the error test fails. */
+	realtype hlast = 0.0;
+	if (d->initialised && IDAGetLastStep(d->mem, &hlast) != IDA_SUCCESS)
+		hlast = 0.0;
 	fold_counters(d);
 	if (check(d, IDAReInit(d->mem, t0, d->y, d->yp), "IDAReInit"))
+		return -1;
+	if (check(d, IDASetInitStep(d->mem, d->initialised ? HSTART_FRAC * hlast : 0.0),
+	          "IDASetInitStep"))
 		return -1;
 	if (check(d, IDASetId(d->mem, d->id), "IDASetId"))
 		return -1;
@@ -210,7 +251,8 @@ int dae_restart(dae *d, double t0, double *y0, double *yp0, const double *id,
 	return 0;
 }
 
-int dae_solve(dae *d, double tstop, double *t, double *y, double *yp, int *roots)
+int dae_solve(dae *d, double tout, double tstop, double *t, double *y, double *yp,
+              int *roots)
 {
 	realtype tret = *t;
 	size_t bytes = (size_t)d->n * sizeof(double);
@@ -219,7 +261,7 @@ int dae_solve(dae *d, double tstop, double *t, double *y, double *yp, int *roots
 	/* SUNDIALS 6.4 has no IDAClearStopTime: set it before every solve. */
 	if (check(d, IDASetStopTime(d->mem, tstop), "IDASetStopTime"))
 		return DAE_FAIL;
-	int flag = IDASolve(d->mem, tstop, &tret, d->y, d->yp, IDA_NORMAL);
+	int flag = IDASolve(d->mem, tout, &tret, d->y, d->yp, IDA_NORMAL);
 	*t = tret;
 	memcpy(y, N_VGetArrayPointer(d->y), bytes);
 	memcpy(yp, N_VGetArrayPointer(d->yp), bytes);

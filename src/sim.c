@@ -245,6 +245,104 @@ static int roots(double t, const double *y, const double *yp, double *g, void *u
 	return 0;
 }
 
+/*
+ * Solver Jacobian J = dF/dy + cj dF/dy'.  With F = y' - f for the
+ * differential rows, J = dF0/dy + cj diag(id), F0(y) = F(y, 0).  Columns:
+ * vx, vy, r, ax (ay) by forward differences of the whole residual; each
+ * wheel speed by a difference of its own tire only (omega_k enters through
+ * s_k alone); X, Y (absent from f), psi, z and Pw analytically or by
+ * scalar differences.  Eight model-sized evaluations instead of sixteen.
+ */
+static int jacobian(double t, double cj, const double *y, const double *yp,
+                    const double *r, double *J, void *user)
+{
+	sim *s = user;
+	const int n = s->n;
+	const vehicle_params *v = &s->p.vehicle;
+	double F0[NX_MAX], yy[NX_MAX], Fp[NX_MAX], zero[NX_MAX] = { 0 };
+	const double sq = 1.4901161193847656e-8;  /* sqrt(DBL_EPSILON) */
+#define JE(i, j) J[(size_t)(j) * (size_t)n + (size_t)(i)]
+
+	for (int i = 0; i < n; i++)
+		F0[i] = r[i] - s->id[i] * yp[i];
+	memcpy(yy, y, (size_t)n * sizeof(double));
+	const int full[] = { IX_VX, IX_VY, IX_R, IX_AX, IX_AY };
+	for (size_t c = 0; c < sizeof full / sizeof full[0]; c++) {
+		int j = full[c];
+		if (j >= n)
+			continue;
+		double h = sq * fmax(fabs(y[j]), 1.0);
+		yy[j] = y[j] + h;
+		if (residual(t, yy, zero, Fp, s) != 0)
+			return 1;
+		yy[j] = y[j];
+		for (int i = 0; i < n; i++)
+			JE(i, j) = (Fp[i] - F0[i]) / h;
+	}
+
+	inputs io;
+	vehicle_motion x;
+	vehicle_eval_out o;
+	inputs_at(s, &s->mode, t, y, &io);
+	motion_of(y, &x);
+	vehicle_eval(&s->mp, &io.in, &x, y[IX_AX], n > IX_AY ? y[IX_AY] : 0.0, &o);
+	for (int k = 0; k < 4; k++) {
+		int j = IX_W0 + k;
+		double xk, yk, Fx, Fy, FB;
+		double h = sq * fmax(fabs(y[j]), 1.0);
+		vehicle_wheel_position(v, k, &xk, &yk);
+		vehicle_wheel_forces_at(&s->mp, io.in.delta_rad, &o, k, y[j] + h, &Fx, &Fy, &FB);
+		double dFx = (Fx - o.Fx_N[k]) / h, dFy = (Fy - o.Fy_N[k]) / h;
+		double dFB = (FB - o.FB_N[k]) / h;
+		double dTb = 0.0;
+		if (s->mp.omega_eps_radps > 0.0) {
+			double e = s->mp.omega_eps_radps;
+			double g1 = fmax(-1.0, fmin(1.0, (y[j] + h) / e));
+			double g0 = fmax(-1.0, fmin(1.0, y[j] / e));
+			dTb = io.in.Tb_Nm[k] * (g1 - g0) / h;
+		}
+		JE(IX_VX, j) = -dFx / v->mass_kg;
+		JE(IX_VY, j) = -dFy / v->mass_kg;
+		JE(IX_R, j) = -(xk * dFy - yk * dFx) / v->Iz_kgm2;
+		JE(j, j) = -(v->rw_m * dFB - dTb) / v->Iw_kgm2;
+		JE(IX_AX, j) = -dFx / v->mass_kg;
+		if (n > IX_AY)
+			JE(IX_AY, j) = -dFy / v->mass_kg;
+	}
+	/* psi: only the position rates depend on it. */
+	double sp = sin(y[IX_PSI]), cp = cos(y[IX_PSI]);
+	JE(IX_X, IX_PSI) = y[IX_VX] * sp + y[IX_VY] * cp;
+	JE(IX_Y, IX_PSI) = -(y[IX_VX] * cp - y[IX_VY] * sp);
+	/* z: the integral term of the speed hold drives the front wheels. */
+	if (s->mode.drive_on &&
+	    s->p.maneuver.speed_kp * (s->V0 - y[IX_VX]) + s->p.maneuver.speed_ki * y[IX_Z] > 0.0) {
+		JE(IX_W0 + W_FL, IX_Z) = -0.5 * s->p.maneuver.speed_ki / v->Iw_kgm2;
+		JE(IX_W0 + W_FR, IX_Z) = -0.5 * s->p.maneuver.speed_ki / v->Iw_kgm2;
+	}
+	/* Pw: brake torque of its wheel and the modulator law. */
+	for (int k = 0; k < 4; k++) {
+		int j = IX_PW0 + k;
+		if (!abs_fitted(s)) {
+			JE(j, j) = 1e-6;
+			continue;
+		}
+		double P = y[j], h = sq * fmax(fabs(P), 1e3);
+		double Pl = circuit_line(&io.line, k);
+		double dT = (brake_torque(&s->p.brake, k < 2, P + h) -
+		             brake_torque(&s->p.brake, k < 2, P)) / h;
+		double reg = 1.0;
+		if (s->mp.omega_eps_radps > 0.0)
+			reg = fmax(-1.0, fmin(1.0, y[IX_W0 + k] / s->mp.omega_eps_radps));
+		JE(IX_W0 + k, j) = dT * reg / v->Iw_kgm2;
+		JE(j, j) = -(abs_modulator_rate(&s->p.abs, s->abs.valve[k], P + h, Pl) -
+		             abs_modulator_rate(&s->p.abs, s->abs.valve[k], P, Pl)) / h;
+	}
+	for (int i = 0; i < n; i++)
+		JE(i, i) += cj * s->id[i];
+#undef JE
+	return 0;
+}
+
 /* Make the state consistent at s->t under the current modes: algebraic
  * components from their equations, y' = f. */
 static void make_consistent(sim *s)
@@ -448,10 +546,14 @@ static int ida_advance(sim *s, double t1)
 		if (s->need_restart && restart(s, 0) != 0)
 			return SIM_ERR_SOLVER;
 		double tc = next_corner(s, s->t);
-		double tstop = fmin(t1, tc);
+		/* With the ABS fitted the valves may change at every tick, so IDA
+		 * stops there; otherwise it steps freely and the ticks are read
+		 * from its dense output, stopping only at input corners. */
+		double tstop = abs_fitted(s) ? fmin(t1, tc)
+		                             : fmin(tc, s->p.maneuver.t_end_s);
 		int rf[NROOTS] = { 0 };
 		double t = s->t;
-		int rc = dae_solve(s->dae, tstop, &t, s->y, s->yp, rf);
+		int rc = dae_solve(s->dae, fmin(t1, tstop), tstop, &t, s->y, s->yp, rf);
 		s->t = t;
 		if (rc == DAE_FAIL) {
 			set_err(s, "%s", dae_error(s->dae));
@@ -762,6 +864,11 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 		                 s->atol, p->solver.max_step_s, err, errlen);
 		if (!s->dae) {
 			free(s);
+			return NULL;
+		}
+		if (dae_set_jacobian(s->dae, jacobian) != 0) {
+			snprintf(err, errlen, "%s", dae_error(s->dae));
+			sim_free(s);
 			return NULL;
 		}
 		if (restart(s, 1) != 0) {

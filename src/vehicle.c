@@ -123,6 +123,22 @@ static void forces(const model_params *p, double delta, double vx, double vy,
 		         + 0.5 * v->rho_air_kgm3 * v->CdA_m2 * vx * fabs(vx);
 }
 
+void vehicle_wheel_forces_at(const model_params *p, double delta_rad,
+                             const vehicle_eval_out *base, int k, double omega_radps,
+                             double *Fx_N, double *Fy_N, double *FB_N)
+{
+	double d = k < 2 ? delta_rad : 0.0;
+	double Vk = base->V_mps[k];
+	double s = clamp((Vk - p->veh.rw_m * omega_radps) / fmax(Vk, p->V_eps_mps), -1.0, 1.0);
+	tire_input ti = { base->Fz_N[k], base->alpha_rad[k], s, p->mu_road };
+	tire_output to;
+
+	tire_forces(&p->tire, &ti, &to);
+	*Fx_N = -to.FB_N * cos(d) - to.FL_N * sin(d);
+	*Fy_N = -to.FB_N * sin(d) + to.FL_N * cos(d);
+	*FB_N = to.FB_N;
+}
+
 static void eval_common(const model_params *p, const vehicle_input *in,
                         const vehicle_motion *x, const double *slip,
                         double ax, double ay, vehicle_eval_out *o)

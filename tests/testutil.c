@@ -10,3 +10,78 @@ void absim_assert_close(double got, double want, double tol, const char *expr,
 		_fail(file, line);
 	}
 }
+
+#include <string.h>
+#include "preset.h"
+
+void test_load(const char *preset, const char *const *sets, absim_params *p)
+{
+	char path[1024], err[1024];
+
+	if (strchr(preset, '/'))
+		snprintf(path, sizeof path, "%s", preset);
+	else
+		snprintf(path, sizeof path, "%s/%s.ini", TEST_PRESET_DIR, preset);
+	if (preset_load(path, p, err, sizeof err) != 0) {
+		print_error("%s\n", err);
+		fail();
+	}
+	for (int i = 0; sets && sets[i]; i++)
+		if (preset_apply_set(p, sets[i], err, sizeof err) != 0) {
+			print_error("%s\n", err);
+			fail();
+		}
+	if (preset_validate(p, err, sizeof err) != 0) {
+		print_error("%s\n", err);
+		fail();
+	}
+}
+
+sim_status test_run_params(const absim_params *p, summary_values *out,
+                           test_sample_fn fn, void *ctx)
+{
+	char err[1024];
+	sim *s = sim_new(p, err, sizeof err);
+
+	if (!s) {
+		print_error("sim_new: %s\n", err);
+		fail();
+	}
+	summary *m = summary_new();
+	assert_non_null(m);
+	sim_sample smp;
+	sim_current_sample(s, &smp);
+	summary_add(m, &smp);
+	if (fn)
+		fn(ctx, &smp, s);
+	sim_status st;
+	do {
+		st = sim_step(s, &smp);
+		if (st < 0) {
+			print_error("sim_step: %s: %s\n", sim_strstatus(st), sim_error(s));
+			sim_free(s);
+			summary_free(m);
+			fail();
+		}
+		summary_add(m, &smp);
+		if (fn)
+			fn(ctx, &smp, s);
+	} while (st == SIM_RUNNING);
+	sim_stats stats;
+	sim_get_stats(s, &stats);
+	summary_finish(m, sim_params(s), "test", st, &stats, p);
+	if (out)
+		*out = *summary_get(m);
+	summary_free(m);
+	sim_free(s);
+	return st;
+}
+
+sim_status test_run(const char *preset, const char *const *sets, summary_values *out,
+                    test_sample_fn fn, void *ctx)
+{
+	absim_params p;
+
+	test_load(preset, sets, &p);
+	return test_run_params(&p, out, fn, ctx);
+}

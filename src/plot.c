@@ -1,0 +1,1738 @@
+/*
+ * plot.c - gnuplot scripts with inline data, and the pipe to gnuplot
+ * (plot.h).  The only file of absim that starts gnuplot (popen).
+ *
+ * A script is built in memory: a header (terminal and output lines), the
+ * data blocks of every source ($S1_... << EOD), then the plot commands of
+ * the kind.  The same body is written to --script and to the pipe; only the
+ * output line differs (the pipe writes to a temporary file that is renamed
+ * over the target when gnuplot exits 0).
+ *
+ * Formulas drawn here, besides the columns of the run:
+ *   speed V = sqrt(vx^2 + vy^2); wheel equivalent speed rw omega_k;
+ *   initial circle (MODEL.md 13.2): at the brake onset row, R_b = V_0/r_0,
+ *   chi_0 = psi + atan2(vy, vx), centre C = (X - R_b sin chi_0,
+ *   Y + R_b cos chi_0), radius |R_b|;
+ *   damping ratio 0.5 lines of the root locus (MODEL.md 9.4):
+ *   Im = +/- tan(60 deg) |Re|, Re < 0;
+ *   tire curves (S0): F_B/(mu_0 Fz), F_L/(mu_0 Fz) with mu_0 from (5.6);
+ *   brake characteristic (S1): (6.2)-(6.7) with Pw = line pressure,
+ *   1 kgf m = 9.80665 N m.
+ */
+#include <errno.h>
+#include <fcntl.h>
+#include <locale.h>
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "brake.h"
+#include "outfile.h"
+#include "plot.h"
+#include "tire.h"
+#include "vehicle.h"
+
+#define PLOT_USAGE 2
+#define PLOT_IO 3
+
+#define DEFAULT_RW_M 0.288          /* MODEL.md 11 */
+#define S0_FZ_N 3825.0              /* MODEL.md 12.3, S0 */
+#define S0_MU 0.85
+#define DUMB_W 100
+#define DUMB_H 35
+#define PIX_W 1000
+#define PIX_H 700
+
+static const char *const kind_names[PLOT_KIND_COUNT] = {
+	"phase", "rootlocus", "time", "slip", "path", "tire", "brake"
+};
+
+static const char *const wheel_sfx[4] = { "fl", "fr", "rl", "rr" };
+static const char *const wheel_up[4] = { "FL", "FR", "RL", "RR" };
+
+/* Colours of sources (one per overlaid run) and of wheels. */
+static const char *const src_colour[] = {
+	"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf",
+	"#8c564b", "#e377c2"
+};
+#define NSRC_COLOUR ((int)(sizeof src_colour / sizeof src_colour[0]))
+static const char *const wheel_colour[4] = { "#d62728", "#ff7f0e", "#1f77b4", "#2ca02c" };
+static const int src_point[] = { 7, 5, 9, 11, 13, 15, 1, 2 };
+
+/* ------------------------------------------------------------------ */
+/* A growing string.                                                    */
+
+typedef struct {
+	char *s;
+	size_t len, cap;
+	int oom;
+} sbuf;
+
+static void sb_reserve(sbuf *b, size_t more)
+{
+	size_t ncap;
+	char *ns;
+	if (b->oom || b->len + more + 1 <= b->cap)
+		return;
+	ncap = b->cap ? b->cap : 4096;
+	while (ncap < b->len + more + 1)
+		ncap *= 2;
+	ns = realloc(b->s, ncap);
+	if (!ns) {
+		b->oom = 1;
+		return;
+	}
+	b->s = ns;
+	b->cap = ncap;
+}
+
+static void sb_printf(sbuf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void sb_printf(sbuf *b, const char *fmt, ...)
+{
+	va_list ap;
+	int n;
+	va_start(ap, fmt);
+	n = vsnprintf(NULL, 0, fmt, ap);
+	va_end(ap);
+	if (n < 0) {
+		b->oom = 1;
+		return;
+	}
+	sb_reserve(b, (size_t)n);
+	if (b->oom)
+		return;
+	va_start(ap, fmt);
+	vsnprintf(b->s + b->len, b->cap - b->len, fmt, ap);
+	va_end(ap);
+	b->len += (size_t)n;
+}
+
+static void sb_puts(sbuf *b, const char *s)
+{
+	size_t n = strlen(s);
+	sb_reserve(b, n);
+	if (b->oom)
+		return;
+	memcpy(b->s + b->len, s, n + 1);
+	b->len += n;
+}
+
+/* A gnuplot single-quoted string: ' doubles, no other escapes; control
+ * characters (a newline would end the command) become blanks. */
+static void sb_quote(sbuf *b, const char *s)
+{
+	sb_puts(b, "'");
+	for (; *s; s++) {
+		char c[3] = { *s, 0, 0 };
+		if (*s == '\'')
+			c[1] = '\'';
+		else if ((unsigned char)*s < 0x20 || *s == 0x7f)
+			c[0] = ' ';
+		sb_puts(b, c);
+	}
+	sb_puts(b, "'");
+}
+
+static void sb_num(sbuf *b, double v)
+{
+	if (isfinite(v))
+		sb_printf(b, " %.10g", v);
+	else
+		sb_puts(b, " NaN");
+}
+
+static void sb_free(sbuf *b)
+{
+	free(b->s);
+	b->s = NULL;
+	b->len = b->cap = 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* Kinds.                                                               */
+
+void plot_request_init(plot_request *rq)
+{
+	memset(rq, 0, sizeof *rq);
+	rq->kind = PLOT_PHASE;
+	rq->xmin = rq->xmax = rq->ymin = rq->ymax = NAN;
+	rq->tire_Fz_N = NAN;
+	rq->tire_mu = NAN;
+}
+
+const char *plot_kind_name(plot_kind k)
+{
+	if ((int)k < 0 || k >= PLOT_KIND_COUNT)
+		return "?";
+	return kind_names[k];
+}
+
+int plot_kind_parse(const char *name, plot_kind *out)
+{
+	int i;
+	for (i = 0; i < PLOT_KIND_COUNT; i++) {
+		if (strcmp(name, kind_names[i]) == 0) {
+			*out = (plot_kind)i;
+			return 0;
+		}
+	}
+	return -1;
+}
+
+int plot_kind_needs_run(plot_kind k)
+{
+	return k != PLOT_TIRE && k != PLOT_BRAKE;
+}
+
+/* ------------------------------------------------------------------ */
+/* Terminals.                                                           */
+
+typedef enum { TC_NONE, TC_DUMB, TC_PIXEL, TC_WINDOW, TC_OTHER } term_class;
+
+typedef struct {
+	term_class cls;
+	char spec[512];     /* what follows "set terminal"; empty for TC_NONE */
+	int w, h;           /* the size in use (defaults filled in)          */
+	int to_file;        /* 1: "set output" of out_path                   */
+} term_choice;
+
+static term_class class_of(const char *name)
+{
+	static const char *const pixel[] = {
+		"pngcairo", "png", "svg", "sixelgd", "gif", "jpeg", "canvas", NULL
+	};
+	static const char *const window[] = { "qt", "wxt", "x11", NULL };
+	int i;
+	if (strcmp(name, "dumb") == 0)
+		return TC_DUMB;
+	for (i = 0; pixel[i]; i++)
+		if (strcmp(name, pixel[i]) == 0)
+			return TC_PIXEL;
+	for (i = 0; window[i]; i++)
+		if (strcmp(name, window[i]) == 0)
+			return TC_WINDOW;
+	return TC_OTHER;
+}
+
+static const char *extension(const char *path)
+{
+	const char *slash = strrchr(path, '/');
+	const char *dot = strrchr(path, '.');
+	if (!dot || (slash && dot < slash) || dot == path || (slash && dot == slash + 1))
+		return "";
+	return dot;
+}
+
+static int check_size(term_choice *tc, const plot_request *rq, char *err, size_t errlen)
+{
+	int dumb = tc->cls == TC_DUMB;
+	int lo_w = dumb ? 30 : 100, lo_h = dumb ? 10 : 100;
+	int hi = dumb ? 2000 : 20000;
+	tc->w = rq->width > 0 ? rq->width : (dumb ? DUMB_W : PIX_W);
+	tc->h = rq->height > 0 ? rq->height : (dumb ? DUMB_H : PIX_H);
+	if (rq->width < 0 || rq->height < 0 || tc->w < lo_w || tc->h < lo_h ||
+	    tc->w > hi || tc->h > hi) {
+		snprintf(err, errlen, "--size %dx%d: out of range (%s: %dx%d to %dx%d)",
+		         tc->w, tc->h, dumb ? "characters" : "pixels", lo_w, lo_h, hi, hi);
+		return PLOT_USAGE;
+	}
+	return 0;
+}
+
+/* Decide the terminal.  probe: may ask gnuplot for window terminals. */
+static int choose_term(const plot_request *rq, int probe, term_choice *tc,
+                       char *err, size_t errlen)
+{
+	char name[64];
+	memset(tc, 0, sizeof *tc);
+	if (rq->term && rq->term[0]) {
+		size_t n = strcspn(rq->term, " \t");
+		if (n >= sizeof name || strlen(rq->term) >= sizeof tc->spec - 32 ||
+		    strpbrk(rq->term, "\n\r;")) {
+			snprintf(err, errlen, "--term '%.40s': not a terminal name", rq->term);
+			return PLOT_USAGE;
+		}
+		memcpy(name, rq->term, n);
+		name[n] = '\0';
+		tc->cls = class_of(name);
+		tc->to_file = rq->out_path != NULL;
+		if (tc->cls != TC_OTHER && check_size(tc, rq, err, errlen))
+			return PLOT_USAGE;
+		if (tc->cls != TC_OTHER && rq->term[n] == '\0')
+			snprintf(tc->spec, sizeof tc->spec, "%s size %d,%d", name, tc->w, tc->h);
+		else
+			snprintf(tc->spec, sizeof tc->spec, "%s", rq->term);
+		if (tc->cls == TC_OTHER) {
+			tc->w = rq->width > 0 ? rq->width : PIX_W;
+			tc->h = rq->height > 0 ? rq->height : PIX_H;
+		}
+		return 0;
+	}
+	if (rq->out_path) {
+		const char *ext = extension(rq->out_path);
+		if (strcmp(ext, ".png") == 0) {
+			tc->cls = TC_PIXEL;
+			strcpy(name, "pngcairo");
+		} else if (strcmp(ext, ".svg") == 0) {
+			tc->cls = TC_PIXEL;
+			strcpy(name, "svg");
+		} else if (strcmp(ext, ".txt") == 0) {
+			tc->cls = TC_DUMB;
+			strcpy(name, "dumb");
+		} else {
+			snprintf(err, errlen, "--out %s: unknown extension (use .png, .svg or .txt, "
+			         "or give --term)", rq->out_path);
+			return PLOT_USAGE;
+		}
+		tc->to_file = 1;
+		if (check_size(tc, rq, err, errlen))
+			return PLOT_USAGE;
+		snprintf(tc->spec, sizeof tc->spec, "%s size %d,%d", name, tc->w, tc->h);
+		return 0;
+	}
+	if (rq->script_only) {
+		tc->cls = TC_NONE;
+		tc->w = PIX_W;
+		tc->h = PIX_H;
+		return 0;
+	}
+	if (probe && plot_window_available(name, sizeof name)) {
+		tc->cls = TC_WINDOW;
+		if (check_size(tc, rq, err, errlen))
+			return PLOT_USAGE;
+		snprintf(tc->spec, sizeof tc->spec, "%s size %d,%d", name, tc->w, tc->h);
+		return 0;
+	}
+	tc->cls = TC_DUMB;
+	if (check_size(tc, rq, err, errlen))
+		return PLOT_USAGE;
+	snprintf(tc->spec, sizeof tc->spec, "dumb size %d,%d", tc->w, tc->h);
+	return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* Script pieces.                                                       */
+
+typedef struct {
+	const plot_request *rq;
+	const term_choice *tc;
+	sbuf *b;
+	char *err;
+	size_t errlen;
+} ctx;
+
+/* Axis label of the y (right = 0) or y2 (right = 1) axis.  The dumb
+ * terminal drops rotated text, so there the label is written horizontally
+ * above the corner of the graph. */
+static void ylabel(ctx *c, const char *text, int right)
+{
+	if (c->tc->cls == TC_DUMB) {
+		sb_printf(c->b, "set label %d ", right ? 102 : 101);
+		sb_quote(c->b, text);
+		sb_printf(c->b, " at graph %d, graph 1 %s offset 0,1 front\n",
+		          right, right ? "right" : "left");
+	} else {
+		sb_puts(c->b, right ? "set y2label " : "set ylabel ");
+		sb_quote(c->b, text);
+		sb_puts(c->b, "\n");
+	}
+}
+
+static void unset_ylabels(ctx *c)
+{
+	if (c->tc->cls == TC_DUMB)
+		sb_puts(c->b, "unset label 101\nunset label 102\n");
+	else
+		sb_puts(c->b, "unset ylabel\nunset y2label\n");
+}
+
+/* Title of a plot or panel.  In the dumb terminal it moves up a row, so
+ * that the y axis labels fit below it (see ylabel). */
+static void panel_title(ctx *c, const char *text)
+{
+	sb_puts(c->b, "set title ");
+	sb_quote(c->b, text);
+	sb_puts(c->b, c->tc->cls == TC_DUMB ? " offset 0,1\n" : "\n");
+}
+
+/* Title of one series: the source label alone when a kind draws one series
+ * per source, "label: what" when several sources are overlaid, "what" for
+ * a single source. */
+static void series_title(ctx *c, int k, const char *what)
+{
+	char t[512];
+	const char *label = c->rq->src[k].label;
+	if (!what)
+		snprintf(t, sizeof t, "%s", label);
+	else if (c->rq->nsrc > 1)
+		snprintf(t, sizeof t, "%s: %s", label, what);
+	else
+		snprintf(t, sizeof t, "%s", what);
+	sb_puts(c->b, " title ");
+	sb_quote(c->b, t);
+}
+
+static void main_title(ctx *c, const char *title, int multiplot, const char *layout)
+{
+	char t[512];
+	if (c->rq->nsrc == 1)
+		snprintf(t, sizeof t, "%s: %s", title, c->rq->src[0].label);
+	else
+		snprintf(t, sizeof t, "%s", title);
+	if (multiplot) {
+		sb_printf(c->b, "set multiplot layout %s title ", layout);
+		sb_quote(c->b, t);
+		sb_puts(c->b, "\n");
+	} else {
+		panel_title(c, t);
+	}
+}
+
+static void range_cmd(sbuf *b, const char *axis, double lo, double hi)
+{
+	sb_printf(b, "set %srange [", axis);
+	if (isfinite(lo))
+		sb_printf(b, "%.10g", lo);
+	else
+		sb_puts(b, "*");
+	sb_puts(b, ":");
+	if (isfinite(hi))
+		sb_printf(b, "%.10g", hi);
+	else
+		sb_puts(b, "*");
+	sb_puts(b, "]\n");
+}
+
+/* The user's --xrange / --yrange, after the kind's own. */
+static void user_xrange(ctx *c)
+{
+	if (isfinite(c->rq->xmin) || isfinite(c->rq->xmax))
+		range_cmd(c->b, "x", c->rq->xmin, c->rq->xmax);
+}
+
+static void user_yrange(ctx *c)
+{
+	if (isfinite(c->rq->ymin) || isfinite(c->rq->ymax))
+		range_cmd(c->b, "y", c->rq->ymin, c->rq->ymax);
+}
+
+/* Look up required columns of source k; PLOT_USAGE with a message. */
+static int need_cols(ctx *c, int k, const char *const *names, int n, int *idx)
+{
+	const runtable *t = c->rq->src[k].table;
+	int i;
+	if (!t) {
+		snprintf(c->err, c->errlen, "%s: --kind %s needs a run (a preset or --from)",
+		         c->rq->src[k].label, plot_kind_name(c->rq->kind));
+		return PLOT_USAGE;
+	}
+	for (i = 0; i < n; i++) {
+		idx[i] = runtable_col(t, names[i]);
+		if (idx[i] < 0) {
+			snprintf(c->err, c->errlen, "%s: no column '%s' (needed by --kind %s)",
+			         c->rq->src[k].label, names[i], plot_kind_name(c->rq->kind));
+			return PLOT_USAGE;
+		}
+	}
+	if (runtable_rows(t) == 0) {
+		snprintf(c->err, c->errlen, "%s: the run has no rows", c->rq->src[k].label);
+		return PLOT_USAGE;
+	}
+	return 0;
+}
+
+/* Row of the brake onset: the first with pedal_N > 0; -1 if none. */
+static long onset_row(const runtable *t)
+{
+	int cp = runtable_col(t, "pedal_N");
+	size_t i, n = runtable_rows(t);
+	if (cp < 0)
+		return -1;
+	for (i = 0; i < n; i++)
+		if (runtable_get(t, i, cp) > 0.0)
+			return (long)i;
+	return -1;
+}
+
+/* Number of rows where both columns are finite. */
+static size_t finite_pairs(const runtable *t, int cx, int cy)
+{
+	size_t i, n = runtable_rows(t), m = 0;
+	for (i = 0; i < n; i++)
+		if (isfinite(runtable_get(t, i, cx)) && isfinite(runtable_get(t, i, cy)))
+			m++;
+	return m;
+}
+
+/* Largest finite value of a column, -INFINITY if none. */
+static double max_of(const runtable *t, int col)
+{
+	size_t i, n = runtable_rows(t);
+	double m = -INFINITY;
+	for (i = 0; i < n; i++) {
+		double v = runtable_get(t, i, col);
+		if (isfinite(v) && v > m)
+			m = v;
+	}
+	return m;
+}
+
+static const char *colour_of(int k)
+{
+	return src_colour[k % NSRC_COLOUR];
+}
+
+static int dash_of(int k)
+{
+	return 1 + k % 5;
+}
+
+/* A plot command built from clauses: "plot A, \\\n  B, ...". */
+typedef struct {
+	sbuf *b;
+	int n;
+} plotcmd;
+
+static void pc_begin(plotcmd *pc, sbuf *b)
+{
+	pc->b = b;
+	pc->n = 0;
+}
+
+static void pc_next(plotcmd *pc)
+{
+	sb_puts(pc->b, pc->n == 0 ? "plot " : ", \\\n     ");
+	pc->n++;
+}
+
+static void pc_end(plotcmd *pc)
+{
+	/* A panel without any series still draws its axes. */
+	if (pc->n == 0)
+		sb_puts(pc->b, "plot [0:1] [0:1] NaN notitle");
+	sb_puts(pc->b, "\n");
+}
+
+/* ------------------------------------------------------------------ */
+/* phase: yaw acceleration against yaw rate (MODEL.md 9.4).             */
+
+static int kind_phase(ctx *c)
+{
+	static const char *const cols[] = { "r_radps", "rdot_radps2" };
+	plotcmd pc;
+	int k, idx[2], rc;
+
+	for (k = 0; k < c->rq->nsrc; k++) {
+		const runtable *t = c->rq->src[k].table;
+		size_t i, n;
+		long on;
+		if ((rc = need_cols(c, k, cols, 2, idx)))
+			return rc;
+		n = runtable_rows(t);
+		sb_printf(c->b, "$S%d_phase << EOD\n# r_radps rdot_radps2\n", k + 1);
+		for (i = 0; i < n; i++) {
+			sb_num(c->b, runtable_get(t, i, idx[0]));
+			sb_num(c->b, runtable_get(t, i, idx[1]));
+			sb_puts(c->b, "\n");
+		}
+		sb_puts(c->b, "EOD\n");
+		on = onset_row(t);
+		if (on >= 0) {
+			sb_printf(c->b, "$S%d_onset << EOD\n", k + 1);
+			sb_num(c->b, runtable_get(t, (size_t)on, idx[0]));
+			sb_num(c->b, runtable_get(t, (size_t)on, idx[1]));
+			sb_puts(c->b, "\nEOD\n");
+		}
+	}
+	main_title(c, "Phase plane: yaw acceleration against yaw rate", 0, NULL);
+	sb_puts(c->b, "set xlabel 'yaw rate r (rad/s)'\n");
+	ylabel(c, "yaw acceleration dr/dt (rad/s^2)", 0);
+	sb_puts(c->b, "set grid\nset xzeroaxis lt -1\nset key top right\n");
+	user_xrange(c);
+	user_yrange(c);
+	pc_begin(&pc, c->b);
+	for (k = 0; k < c->rq->nsrc; k++) {
+		const runtable *t = c->rq->src[k].table;
+		need_cols(c, k, cols, 2, idx);
+		if (finite_pairs(t, idx[0], idx[1]) == 0)
+			continue;
+		pc_next(&pc);
+		sb_printf(c->b, "$S%d_phase using 1:2 with lines lw 1.5 lc rgb '%s'",
+		          k + 1, colour_of(k));
+		series_title(c, k, NULL);
+		if (onset_row(t) >= 0 &&
+		    isfinite(runtable_get(t, (size_t)onset_row(t), idx[1]))) {
+			pc_next(&pc);
+			sb_printf(c->b, "$S%d_onset using 1:2 with points pt 7 ps 1.5 lc rgb '%s'",
+			          k + 1, colour_of(k));
+			series_title(c, k, "brake onset");
+		}
+	}
+	pc_end(&pc);
+	return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* rootlocus: eigenvalues in the complex plane, coloured by time.       */
+
+static int kind_rootlocus(ctx *c)
+{
+	static const char *const cols[] = {
+		"t_s", "eig1_re", "eig1_im", "eig2_re", "eig2_im", "eig3_re", "eig3_im"
+	};
+	plotcmd pc;
+	int k, j, idx[7], rc;
+	double tmin = INFINITY, tmax = -INFINITY;
+	double remin = INFINITY, remax = -INFINITY, immax = 0.0;
+	double xlo, xhi, yhi;
+	size_t npts_total = 0;
+
+	for (k = 0; k < c->rq->nsrc; k++) {
+		const runtable *t = c->rq->src[k].table;
+		int cvx, cvy;
+		size_t i, n;
+		if ((rc = need_cols(c, k, cols, 7, idx)))
+			return rc;
+		cvx = runtable_col(t, "vx_mps");
+		cvy = runtable_col(t, "vy_mps");
+		n = runtable_rows(t);
+		sb_printf(c->b, "$S%d_eig << EOD\n# t_s re im (eigenvalues 1..3 of each row)\n",
+		          k + 1);
+		for (i = 0; i < n; i++) {
+			double ts = runtable_get(t, i, idx[0]);
+			double V = NAN;
+			if (cvx >= 0 && cvy >= 0)
+				V = hypot(runtable_get(t, i, cvx), runtable_get(t, i, cvy));
+			for (j = 0; j < 3; j++) {
+				double re = runtable_get(t, i, idx[1 + 2 * j]);
+				double im = runtable_get(t, i, idx[2 + 2 * j]);
+				if (!isfinite(ts) || !isfinite(re) || !isfinite(im))
+					continue;
+				sb_num(c->b, ts);
+				sb_num(c->b, re);
+				sb_num(c->b, im);
+				sb_puts(c->b, "\n");
+				npts_total++;
+				if (ts < tmin)
+					tmin = ts;
+				if (ts > tmax)
+					tmax = ts;
+				/* The window follows the data while the car still
+				 * moves (V >= 2 m/s): below that the eigenvalues
+				 * grow like 1/V (MODEL.md 12.4). */
+				if (!(V < 2.0)) {
+					if (re < remin)
+						remin = re;
+					if (re > remax)
+						remax = re;
+					if (fabs(im) > immax)
+						immax = fabs(im);
+				}
+			}
+		}
+		sb_puts(c->b, "EOD\n");
+	}
+	/* Thesis Fig. 3-10: Re -45..5, Im -5..5, widened to the data. */
+	xlo = -45.0;
+	xhi = 5.0;
+	yhi = 5.0;
+	if (isfinite(remin) && remin < xlo)
+		xlo = 5.0 * floor(remin / 5.0);
+	if (isfinite(remax) && remax > xhi)
+		xhi = 5.0 * ceil(remax / 5.0);
+	if (immax > yhi)
+		yhi = ceil(immax);
+	if (isfinite(c->rq->xmin))
+		xlo = c->rq->xmin;
+	if (isfinite(c->rq->xmax))
+		xhi = c->rq->xmax;
+	/* zeta = 0.5: Im = +/- tan(60 deg) |Re| for Re < 0. */
+	{
+		double xe = xlo < 0.0 ? xlo : -1.0;
+		double ye = tan(60.0 * M_PI / 180.0) * fabs(xe);
+		sb_printf(c->b, "$zeta << EOD\n0 0\n%.10g %.10g\n\n\n0 0\n%.10g %.10g\nEOD\n",
+		          xe, ye, xe, -ye);
+	}
+	main_title(c, "Root locus of the body Jacobian (eigenvalues over the run)", 0, NULL);
+	sb_puts(c->b, "set xlabel 'Re lambda (1/s)'\n");
+	ylabel(c, "Im lambda (1/s)", 0);
+	sb_puts(c->b, "set grid\nset xzeroaxis lt -1\nset yzeroaxis lt -1\n");
+	sb_puts(c->b, "set key top left opaque\n");
+	range_cmd(c->b, "x", xlo, xhi);
+	range_cmd(c->b, "y", -yhi, yhi);
+	user_yrange(c);
+	if (npts_total > 0) {
+		if (!(tmax > tmin))
+			tmax = tmin + 1.0;
+		sb_puts(c->b, "set palette rgbformulae 33,13,10\n");
+		range_cmd(c->b, "cb", tmin, tmax);
+		sb_puts(c->b, "set cblabel 'time t (s)'\n");
+	}
+	pc_begin(&pc, c->b);
+	pc_next(&pc);
+	sb_puts(c->b, "$zeta using 1:2 with lines dt 2 lw 1.5 lc rgb '#555555' "
+	        "title 'damping ratio 0.5'");
+	for (k = 0; k < c->rq->nsrc; k++) {
+		const runtable *t = c->rq->src[k].table;
+		size_t n1 = 0;
+		need_cols(c, k, cols, 7, idx);
+		for (j = 0; j < 3; j++)
+			n1 += finite_pairs(t, idx[1 + 2 * j], idx[2 + 2 * j]);
+		if (n1 == 0)
+			continue;
+		pc_next(&pc);
+		sb_printf(c->b, "$S%d_eig using 2:3:1 with points pt %d ps 0.7 lc palette",
+		          k + 1, src_point[k % 8]);
+		series_title(c, k, NULL);
+	}
+	pc_end(&pc);
+	return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* time: stacked time histories.                                        */
+
+/* A round tic step (1, 2 or 5 times a power of ten) giving about n
+ * intervals over range; 0 when range is not positive. */
+static double nice_step(double range, int n)
+{
+	double raw, mag, f;
+	if (!(range > 0.0) || !isfinite(range))
+		return 0.0;
+	raw = range / n;
+	mag = pow(10.0, floor(log10(raw)));
+	f = raw / mag;
+	return (f <= 1.0 ? 1.0 : f <= 2.0 ? 2.0 : f <= 5.0 ? 5.0 : 10.0) * mag;
+}
+
+static void widen(double *lo, double *hi, double v)
+{
+	if (isfinite(v)) {
+		if (v < *lo)
+			*lo = v;
+		if (v > *hi)
+			*hi = v;
+	}
+}
+
+static double rw_of(const plot_source *s)
+{
+	return s->params ? s->params->vehicle.rw_m : DEFAULT_RW_M;
+}
+
+static int kind_time(ctx *c)
+{
+	/* Columns: t vx vy r ax ay omega*4 slip*4 p*4 */
+	const char *cols[18];
+	char names[12][24];
+	plotcmd pc;
+	int k, w, idx[18], rc, panel;
+	double lo[5], hi[5];
+	static const char *const what_axy[2] = { "ax", "ay" };
+
+	for (panel = 0; panel < 5; panel++) {
+		lo[panel] = INFINITY;
+		hi[panel] = -INFINITY;
+	}
+
+	cols[0] = "t_s";
+	cols[1] = "vx_mps";
+	cols[2] = "vy_mps";
+	cols[3] = "r_radps";
+	cols[4] = "ax_mps2";
+	cols[5] = "ay_mps2";
+	for (w = 0; w < 4; w++) {
+		snprintf(names[w], sizeof names[w], "omega_%s_radps", wheel_sfx[w]);
+		snprintf(names[4 + w], sizeof names[4 + w], "slip_%s", wheel_sfx[w]);
+		snprintf(names[8 + w], sizeof names[8 + w], "p_%s_Pa", wheel_sfx[w]);
+		cols[6 + w] = names[w];
+		cols[10 + w] = names[4 + w];
+		cols[14 + w] = names[8 + w];
+	}
+	for (k = 0; k < c->rq->nsrc; k++) {
+		const runtable *t = c->rq->src[k].table;
+		double rw = rw_of(&c->rq->src[k]);
+		size_t i, n;
+		if ((rc = need_cols(c, k, cols, 18, idx)))
+			return rc;
+		n = runtable_rows(t);
+		sb_printf(c->b, "$S%d_time << EOD\n# t_s V_mps rw*omega_fl..rr_mps slip_fl..rr "
+		          "r_radps ax_mps2 ay_mps2 p_fl..rr_MPa (rw = %.6g m)\n", k + 1, rw);
+		for (i = 0; i < n; i++) {
+			double v[17];
+			int j;
+			v[0] = runtable_get(t, i, idx[0]);
+			v[1] = hypot(runtable_get(t, i, idx[1]), runtable_get(t, i, idx[2]));
+			for (w = 0; w < 4; w++) {
+				v[2 + w] = rw * runtable_get(t, i, idx[6 + w]);
+				v[6 + w] = runtable_get(t, i, idx[10 + w]);
+				v[13 + w] = runtable_get(t, i, idx[14 + w]) / 1e6;
+			}
+			v[10] = runtable_get(t, i, idx[3]);
+			v[11] = runtable_get(t, i, idx[4]);
+			v[12] = runtable_get(t, i, idx[5]);
+			for (j = 0; j < 17; j++) {
+				static const int panel_of[17] = {
+					-1, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 3, 3, 4, 4, 4, 4
+				};
+				sb_num(c->b, v[j]);
+				if (panel_of[j] >= 0)
+					widen(&lo[panel_of[j]], &hi[panel_of[j]], v[j]);
+			}
+			sb_puts(c->b, "\n");
+		}
+		sb_puts(c->b, "EOD\n");
+	}
+	/* Shared time axis: tic labels on the bottom panel only; the keys sit
+	 * in the right fifth of the page. */
+	main_title(c, "Time histories", 1,
+	           c->tc->cls == TC_DUMB ? "5,1 margins 0.1,0.78,0.08,0.93 spacing 0,0.06"
+	                                 : "5,1 margins 0.1,0.78,0.08,0.93 spacing 0,0.025");
+	sb_puts(c->b, "set grid\nset key outside right top vertical samplen 2\n");
+	user_xrange(c);
+	/* Data columns: 1 t, 2 V, 3-6 wheel speeds, 7-10 slips, 11 r, 12 ax,
+	 * 13 ay, 14-17 pressures. */
+	for (panel = 0; panel < 5; panel++) {
+		double step = nice_step(hi[panel] - lo[panel], 4);
+		unset_ylabels(c);
+		if (panel == 4)
+			sb_puts(c->b, "set xlabel 'time t (s)'\nset format x '%g'\n");
+		else
+			sb_puts(c->b, "unset xlabel\nset format x ''\n");
+		if (step > 0.0)
+			sb_printf(c->b, "set ytics %.10g\n", step);
+		else
+			sb_puts(c->b, "set ytics autofreq\n");
+		switch (panel) {
+		case 0: ylabel(c, "speed (m/s)", 0); break;
+		case 1: ylabel(c, "slip (-)", 0); break;
+		case 2: ylabel(c, "yaw rate (rad/s)", 0); break;
+		case 3: ylabel(c, "accel. (m/s^2)", 0); break;
+		default: ylabel(c, "pressure (MPa)", 0); break;
+		}
+		pc_begin(&pc, c->b);
+		for (k = 0; k < c->rq->nsrc; k++) {
+			char what[64];
+			int q;
+			switch (panel) {
+			case 0:
+				pc_next(&pc);
+				sb_printf(c->b, "$S%d_time using 1:2 with lines lw 2 dt %d lc rgb '#000000'",
+				          k + 1, dash_of(k));
+				series_title(c, k, "V (car)");
+				for (w = 0; w < 4; w++) {
+					pc_next(&pc);
+					sb_printf(c->b, "$S%d_time using 1:%d with lines dt %d lc rgb '%s'",
+					          k + 1, 3 + w, dash_of(k), wheel_colour[w]);
+					snprintf(what, sizeof what, "rw omega %s", wheel_up[w]);
+					series_title(c, k, what);
+				}
+				break;
+			case 1:
+				for (w = 0; w < 4; w++) {
+					pc_next(&pc);
+					sb_printf(c->b, "$S%d_time using 1:%d with lines dt %d lc rgb '%s'",
+					          k + 1, 7 + w, dash_of(k), wheel_colour[w]);
+					snprintf(what, sizeof what, "slip %s", wheel_up[w]);
+					series_title(c, k, what);
+				}
+				break;
+			case 2:
+				pc_next(&pc);
+				sb_printf(c->b, "$S%d_time using 1:11 with lines lw 1.5 dt %d lc rgb '%s'",
+				          k + 1, dash_of(k), colour_of(k));
+				series_title(c, k, "r");
+				break;
+			case 3:
+				for (q = 0; q < 2; q++) {
+					pc_next(&pc);
+					sb_printf(c->b, "$S%d_time using 1:%d with lines dt %d lc rgb '%s'",
+					          k + 1, 12 + q, dash_of(k), q ? "#1f77b4" : "#d62728");
+					series_title(c, k, what_axy[q]);
+				}
+				break;
+			default:
+				for (w = 0; w < 4; w++) {
+					pc_next(&pc);
+					sb_printf(c->b, "$S%d_time using 1:%d with lines dt %d lc rgb '%s'",
+					          k + 1, 14 + w, dash_of(k), wheel_colour[w]);
+					snprintf(what, sizeof what, "p %s", wheel_up[w]);
+					series_title(c, k, what);
+				}
+				break;
+			}
+		}
+		pc_end(&pc);
+	}
+	sb_puts(c->b, "unset multiplot\n");
+	return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* slip: per-wheel slip, ABS phase and threshold.                       */
+
+static int kind_slip(ctx *c)
+{
+	const char *cols[11];
+	char names[8][24];
+	plotcmd pc;
+	int k, w, idx[11], rc;
+
+	cols[0] = "t_s";
+	for (w = 0; w < 4; w++) {
+		snprintf(names[w], sizeof names[w], "slip_%s", wheel_sfx[w]);
+		snprintf(names[4 + w], sizeof names[4 + w], "phase_%s", wheel_sfx[w]);
+		cols[1 + w] = names[w];
+		cols[5 + w] = names[4 + w];
+	}
+	cols[9] = "slip_thr_front";
+	cols[10] = "slip_thr_rear";
+	for (k = 0; k < c->rq->nsrc; k++) {
+		const runtable *t = c->rq->src[k].table;
+		size_t i, n;
+		if ((rc = need_cols(c, k, cols, 11, idx)))
+			return rc;
+		n = runtable_rows(t);
+		sb_printf(c->b, "$S%d_slip << EOD\n# t_s slip_fl..rr phase_fl..rr "
+		          "slip_thr_front slip_thr_rear\n", k + 1);
+		for (i = 0; i < n; i++) {
+			int j;
+			for (j = 0; j < 11; j++)
+				sb_num(c->b, runtable_get(t, i, idx[j]));
+			sb_puts(c->b, "\n");
+		}
+		sb_puts(c->b, "EOD\n");
+	}
+	main_title(c, "Wheel slips, ABS phases and slip thresholds", 1, "2,2");
+	sb_puts(c->b, "set grid\nset key top right font ',8'\nset y2range [-0.5:10]\n"
+	        "set y2tics 0,1,5 nomirror\nset ytics nomirror\nset xlabel 'time t (s)'\n");
+	user_xrange(c);
+	for (w = 0; w < 4; w++) {
+		unset_ylabels(c);
+		panel_title(c, wheel_up[w]);
+		ylabel(c, "slip ratio (-)", 0);
+		ylabel(c, "ABS phase", 1);
+		pc_begin(&pc, c->b);
+		for (k = 0; k < c->rq->nsrc; k++) {
+			const runtable *t = c->rq->src[k].table;
+			int thr_col = w < 2 ? 9 : 10;
+			need_cols(c, k, cols, 11, idx);
+			if (finite_pairs(t, idx[0], idx[1 + w]) > 0) {
+				pc_next(&pc);
+				sb_printf(c->b, "$S%d_slip using 1:%d with lines lw 1.5 dt %d lc rgb '%s'",
+				          k + 1, 2 + w, dash_of(k), colour_of(k));
+				series_title(c, k, "slip");
+			}
+			if (finite_pairs(t, idx[0], idx[thr_col]) > 0) {
+				pc_next(&pc);
+				sb_printf(c->b, "$S%d_slip using 1:%d with lines dt 2 lc rgb '%s'",
+				          k + 1, thr_col + 1, colour_of(k));
+				series_title(c, k, "threshold");
+			}
+			/* Phase 0 everywhere (ABS off) is not drawn. */
+			if (max_of(t, idx[5 + w]) > 0.0) {
+				pc_next(&pc);
+				sb_printf(c->b, "$S%d_slip using 1:%d axes x1y2 with steps lw 1 "
+				          "lc rgb '%s'", k + 1, 6 + w, "#888888");
+				series_title(c, k, "phase");
+			}
+		}
+		pc_end(&pc);
+	}
+	sb_puts(c->b, "unset multiplot\n");
+	return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* path: trajectory and the initial circle (MODEL.md 13.2).             */
+
+/* State at the brake onset row: X, Y, V, r, chi.  0 if there is none. */
+static int path_onset(const runtable *t, const int idx[6], double o[5])
+{
+	long on = onset_row(t);
+	size_t r;
+	double vx, vy, psi;
+	if (on < 0)
+		return 0;
+	r = (size_t)on;
+	vx = runtable_get(t, r, idx[2]);
+	vy = runtable_get(t, r, idx[3]);
+	psi = runtable_get(t, r, idx[5]);
+	o[0] = runtable_get(t, r, idx[0]);
+	o[1] = runtable_get(t, r, idx[1]);
+	o[2] = hypot(vx, vy);
+	o[3] = runtable_get(t, r, idx[4]);
+	o[4] = psi + atan2(vy, vx);
+	return isfinite(o[0]) && isfinite(o[1]) && isfinite(o[2]) && isfinite(o[3]) &&
+	       isfinite(o[4]);
+}
+
+static int kind_path(ctx *c)
+{
+	static const char *const cols[] = {
+		"X_m", "Y_m", "vx_mps", "vy_mps", "r_radps", "psi_rad"
+	};
+	plotcmd pc;
+	int k, idx[6], rc;
+	double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+	double o[5];
+
+	for (k = 0; k < c->rq->nsrc; k++) {
+		const runtable *t = c->rq->src[k].table;
+		size_t i, n;
+		if ((rc = need_cols(c, k, cols, 6, idx)))
+			return rc;
+		n = runtable_rows(t);
+		sb_printf(c->b, "$S%d_path << EOD\n# X_m Y_m\n", k + 1);
+		for (i = 0; i < n; i++) {
+			double X = runtable_get(t, i, idx[0]), Y = runtable_get(t, i, idx[1]);
+			sb_num(c->b, X);
+			sb_num(c->b, Y);
+			sb_puts(c->b, "\n");
+			if (isfinite(X) && isfinite(Y)) {
+				xmin = fmin(xmin, X);
+				xmax = fmax(xmax, X);
+				ymin = fmin(ymin, Y);
+				ymax = fmax(ymax, Y);
+			}
+		}
+		sb_puts(c->b, "EOD\n");
+		if (path_onset(t, idx, o)) {
+			double X0 = o[0], Y0 = o[1], V0 = o[2], r0 = o[3], chi = o[4];
+			int j;
+			sb_printf(c->b, "$S%d_onset << EOD\n", k + 1);
+			sb_num(c->b, X0);
+			sb_num(c->b, Y0);
+			sb_puts(c->b, "\nEOD\n");
+			sb_printf(c->b, "$S%d_circle << EOD\n", k + 1);
+			if (V0 > 0.0 && fabs(r0) * 1e4 > V0) {
+				double Rb = V0 / r0;
+				double Cx = X0 - Rb * sin(chi), Cy = Y0 + Rb * cos(chi);
+				sb_printf(c->b, "# initial circle: centre (%.6f, %.6f) m, R_b %.6f m\n",
+				          Cx, Cy, Rb);
+				for (j = 0; j <= 720; j++) {
+					double th = 2.0 * M_PI * j / 720.0;
+					sb_num(c->b, Cx + fabs(Rb) * cos(th));
+					sb_num(c->b, Cy + fabs(Rb) * sin(th));
+					sb_puts(c->b, "\n");
+				}
+			} else {
+				/* Straight line (R_b beyond 10 km): the tangent through
+				 * the onset point. */
+				double L = 1e4;
+				sb_puts(c->b, "# straight line (r_0 = 0)\n");
+				sb_num(c->b, X0 - L * cos(chi));
+				sb_num(c->b, Y0 - L * sin(chi));
+				sb_puts(c->b, "\n");
+				sb_num(c->b, X0 + L * cos(chi));
+				sb_num(c->b, Y0 + L * sin(chi));
+				sb_puts(c->b, "\n");
+			}
+			sb_puts(c->b, "EOD\n");
+		}
+	}
+	main_title(c, "Trajectory and the initial circle at brake onset", 0, NULL);
+	sb_puts(c->b, "set xlabel 'X (m), along the initial heading'\n");
+	ylabel(c, "Y (m), to the right", 0);
+	sb_puts(c->b, "set grid\nset key bottom right opaque\nset size ratio -1\n");
+	if (isfinite(xmin)) {
+		double dx = xmax - xmin, dy = ymax - ymin, m = 0.05 * fmax(fmax(dx, dy), 10.0);
+		range_cmd(c->b, "x", xmin - m, xmax + m);
+		range_cmd(c->b, "y", ymin - m, ymax + m);
+	}
+	user_xrange(c);
+	user_yrange(c);
+	pc_begin(&pc, c->b);
+	for (k = 0; k < c->rq->nsrc; k++) {
+		const runtable *t = c->rq->src[k].table;
+		need_cols(c, k, cols, 6, idx);
+		if (finite_pairs(t, idx[0], idx[1]) == 0)
+			continue;
+		pc_next(&pc);
+		sb_printf(c->b, "$S%d_path using 1:2 with lines lw 2 lc rgb '%s'",
+		          k + 1, colour_of(k));
+		series_title(c, k, "path");
+		if (path_onset(t, idx, o)) {
+			pc_next(&pc);
+			sb_printf(c->b, "$S%d_circle using 1:2 with lines dt 2 lc rgb '%s'",
+			          k + 1, colour_of(k));
+			series_title(c, k, "initial circle");
+			pc_next(&pc);
+			sb_printf(c->b, "$S%d_onset using 1:2 with points pt 7 ps 1.2 lc rgb '%s'",
+			          k + 1, colour_of(k));
+			series_title(c, k, "brake onset");
+		}
+	}
+	pc_end(&pc);
+	return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* tire: S0 curves.                                                     */
+
+static int kind_tire(ctx *c)
+{
+	static const double alphas_deg[] = { 0, 2, 5, 10, 20 };
+	double Fz = isfinite(c->rq->tire_Fz_N) ? c->rq->tire_Fz_N : S0_FZ_N;
+	double mu = isfinite(c->rq->tire_mu) ? c->rq->tire_mu : S0_MU;
+	plotcmd pc;
+	int k, a, panel;
+	char title[256];
+
+	if (!(Fz > 0.0) || !(mu > 0.0)) {
+		snprintf(c->err, c->errlen, "tire curves need a load > 0 and a road friction > 0");
+		return PLOT_USAGE;
+	}
+	for (k = 0; k < c->rq->nsrc; k++) {
+		const absim_params *p = c->rq->src[k].params;
+		double mu0;
+		if (!p) {
+			snprintf(c->err, c->errlen, "%s: --kind tire needs a preset",
+			         c->rq->src[k].label);
+			return PLOT_USAGE;
+		}
+		mu0 = tire_mu0(&p->tire, Fz, mu);
+		for (a = 0; a < 5; a++) {
+			int i;
+			sb_printf(c->b, "$S%d_tire%d << EOD\n# tire %s, Fz %.6g N, mu_road %.6g, "
+			          "alpha %g deg, mu_0 %.6f: s F_B/(mu_0 Fz) F_L/(mu_0 Fz)\n",
+			          k + 1, a + 1, p->tire.name, Fz, mu, alphas_deg[a], mu0);
+			for (i = 0; i <= 400; i++) {
+				tire_input in;
+				tire_output out;
+				in.Fz_N = Fz;
+				in.alpha_rad = alphas_deg[a] * M_PI / 180.0;
+				in.slip = -1.0 + i / 200.0;
+				in.mu_road = mu;
+				tire_forces(&p->tire, &in, &out);
+				sb_num(c->b, in.slip);
+				sb_num(c->b, out.FB_N / (mu0 * Fz));
+				sb_num(c->b, out.FL_N / (mu0 * Fz));
+				sb_puts(c->b, "\n");
+			}
+			sb_puts(c->b, "EOD\n");
+		}
+	}
+	snprintf(title, sizeof title, "Tire curves, Fz %.0f N, mu_road %.2f%s%s", Fz, mu,
+	         c->rq->nsrc == 1 ? ", " : "", c->rq->nsrc == 1 ? c->rq->src[0].params->tire.name : "");
+	main_title(c, title, 1, "1,2");
+	sb_puts(c->b, "set grid\nset key font ',9'\nset xlabel 'longitudinal slip s (-)'\n"
+	        "set xrange [-1:1]\nset xzeroaxis lt -1\nset yzeroaxis lt -1\n");
+	user_xrange(c);
+	for (panel = 0; panel < 2; panel++) {
+		unset_ylabels(c);
+		if (panel == 0) {
+			panel_title(c, "(a) braking force");
+			sb_puts(c->b, "set key bottom right\n");
+			/* The band of MODEL.md S0 (thesis Fig. 2-9). */
+			sb_puts(c->b, "set object 1 rect from 0.08, graph 0 to 0.30, graph 1 "
+			        "fc rgb '#e8e8e8' fs solid 1.0 noborder behind\n");
+			ylabel(c, "F_B/(mu_0 Fz) (-)", 0);
+		} else {
+			sb_puts(c->b, "unset object 1\n");
+			panel_title(c, "(b) lateral force");
+			sb_puts(c->b, "set key top left\n");
+			ylabel(c, "F_L/(mu_0 Fz) (-)", 0);
+		}
+		pc_begin(&pc, c->b);
+		for (k = 0; k < c->rq->nsrc; k++) {
+			for (a = 0; a < 5; a++) {
+				char what[48];
+				pc_next(&pc);
+				sb_printf(c->b, "$S%d_tire%d using 1:%d with lines lw 1.5 dt %d lc rgb '%s'",
+				          k + 1, a + 1, 2 + panel, dash_of(k), src_colour[a]);
+				snprintf(what, sizeof what, "alpha %g deg", alphas_deg[a]);
+				series_title(c, k, what);
+			}
+		}
+		pc_end(&pc);
+	}
+	sb_puts(c->b, "unset multiplot\n");
+	return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* brake: S1 characteristic.                                            */
+
+static int kind_brake(ctx *c)
+{
+	plotcmd pc;
+	int k, panel;
+	double Tmax = 0.0;
+
+	for (k = 0; k < c->rq->nsrc; k++) {
+		const absim_params *p = c->rq->src[k].params;
+		int i;
+		double Fj;
+		if (!p) {
+			snprintf(c->err, c->errlen, "%s: --kind brake needs a preset",
+			         c->rq->src[k].label);
+			return PLOT_USAGE;
+		}
+		Fj = brake_pedal_jump_in_N(&p->brake) / ABSIM_G;
+		sb_printf(c->b, "$S%d_brake << EOD\n# pedal_kgf front_Nm rear_Nm "
+		          "(jump-in at %.6g kgf)\n", k + 1, Fj);
+		for (i = 0; i <= 1000; i++) {
+			double kgf = i * 0.1;
+			int pass;
+			/* The jump-in is drawn as a vertical step: the point just
+			 * before it, then the point at it. */
+			for (pass = 0; pass < 2; pass++) {
+				double f = kgf;
+				brake_line bl;
+				if (pass == 0) {
+					if (!(Fj > kgf - 0.1 && Fj <= kgf && i > 0))
+						continue;
+					f = Fj;
+				}
+				double Tf, Tr;
+				brake_chain(&p->brake, f * ABSIM_G, &bl);
+				Tf = brake_torque(&p->brake, 1, bl.Plf_Pa);
+				Tr = brake_torque(&p->brake, 0, bl.Plr_Pa);
+				sb_num(c->b, f);
+				sb_num(c->b, Tf);
+				sb_num(c->b, Tr);
+				sb_puts(c->b, "\n");
+				if (isfinite(Tf) && Tf > Tmax)
+					Tmax = Tf;
+				if (isfinite(Tr) && Tr > Tmax)
+					Tmax = Tr;
+			}
+		}
+		sb_puts(c->b, "EOD\n");
+	}
+	main_title(c, "Brake characteristic: pedal force to brake torque", 1, "1,2");
+	sb_puts(c->b, "set grid\nset key top left\n");
+	for (panel = 0; panel < 2; panel++) {
+		unset_ylabels(c);
+		if (panel == 0) {
+			panel_title(c, "(a) torque against pedal force");
+			sb_puts(c->b, "set xlabel 'pedal force (kgf)'\nset xrange [0:100]\n");
+			user_xrange(c);
+			ylabel(c, "brake torque (N m)", 0);
+			ylabel(c, "brake torque (kgf m)", 1);
+			/* The same scale in N m (left) and kgf m (right). */
+			if (!(Tmax > 0.0))
+				Tmax = 1.0;
+			sb_printf(c->b, "set ytics nomirror\nset y2tics\nset yrange [0:%.10g]\n"
+			          "set y2range [0:%.10g]\n", 1.05 * Tmax, 1.05 * Tmax / ABSIM_G);
+		} else {
+			panel_title(c, "(b) rear against front torque");
+			sb_puts(c->b, "set xlabel 'front brake torque (N m)'\nset autoscale x\n"
+			        "unset link y2\nunset y2tics\nset ytics mirror\n");
+			ylabel(c, "rear brake torque (N m)", 0);
+		}
+		pc_begin(&pc, c->b);
+		for (k = 0; k < c->rq->nsrc; k++) {
+			if (panel == 0) {
+				pc_next(&pc);
+				sb_printf(c->b, "$S%d_brake using 1:2 with lines lw 2 dt %d lc rgb '#d62728'",
+				          k + 1, dash_of(k));
+				series_title(c, k, "front");
+				pc_next(&pc);
+				sb_printf(c->b, "$S%d_brake using 1:3 with lines lw 2 dt %d lc rgb '#1f77b4'",
+				          k + 1, dash_of(k));
+				series_title(c, k, "rear");
+			} else {
+				pc_next(&pc);
+				sb_printf(c->b, "$S%d_brake using 2:3 with lines lw 2 dt %d lc rgb '%s'",
+				          k + 1, dash_of(k), colour_of(k));
+				series_title(c, k, "rear vs front");
+			}
+		}
+		pc_end(&pc);
+	}
+	sb_puts(c->b, "unset multiplot\n");
+	return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* The whole script.                                                    */
+
+static int check_request(const plot_request *rq, char *err, size_t errlen)
+{
+	int k;
+	if ((int)rq->kind < 0 || rq->kind >= PLOT_KIND_COUNT) {
+		snprintf(err, errlen, "unknown plot kind");
+		return PLOT_USAGE;
+	}
+	if (rq->nsrc < 1 || !rq->src) {
+		snprintf(err, errlen, "nothing to plot: give a preset or --from RUN.csv");
+		return PLOT_USAGE;
+	}
+	for (k = 0; k < rq->nsrc; k++) {
+		if (!rq->src[k].label) {
+			snprintf(err, errlen, "source %d has no label", k + 1);
+			return PLOT_USAGE;
+		}
+	}
+	if ((isfinite(rq->ymin) || isfinite(rq->ymax)) &&
+	    rq->kind != PLOT_PHASE && rq->kind != PLOT_ROOTLOCUS && rq->kind != PLOT_PATH) {
+		snprintf(err, errlen, "--yrange applies to --kind phase, rootlocus and path only");
+		return PLOT_USAGE;
+	}
+	if (isfinite(rq->xmin) && isfinite(rq->xmax) && !(rq->xmin < rq->xmax)) {
+		snprintf(err, errlen, "--xrange: the low end must be below the high end");
+		return PLOT_USAGE;
+	}
+	if (isfinite(rq->ymin) && isfinite(rq->ymax) && !(rq->ymin < rq->ymax)) {
+		snprintf(err, errlen, "--yrange: the low end must be below the high end");
+		return PLOT_USAGE;
+	}
+	return 0;
+}
+
+/* The body: data blocks and plot commands (no terminal or output line). */
+static int build_body(const plot_request *rq, const term_choice *tc, sbuf *b,
+                      char *err, size_t errlen)
+{
+	ctx c;
+	int rc;
+	c.rq = rq;
+	c.tc = tc;
+	c.b = b;
+	c.err = err;
+	c.errlen = errlen;
+
+	sb_puts(b, "set termoption noenhanced\nset encoding utf8\n");
+	if (tc->cls == TC_DUMB)
+		sb_puts(b, "set tmargin 4\n");
+	switch (rq->kind) {
+	case PLOT_PHASE: rc = kind_phase(&c); break;
+	case PLOT_ROOTLOCUS: rc = kind_rootlocus(&c); break;
+	case PLOT_TIME: rc = kind_time(&c); break;
+	case PLOT_SLIP: rc = kind_slip(&c); break;
+	case PLOT_PATH: rc = kind_path(&c); break;
+	case PLOT_TIRE: rc = kind_tire(&c); break;
+	default: rc = kind_brake(&c); break;
+	}
+	if (rc == 0 && b->oom) {
+		snprintf(err, errlen, "out of memory while building the plot");
+		rc = PLOT_IO;
+	}
+	return rc;
+}
+
+/* Header: a comment naming the plot, the terminal and output lines. */
+static void build_head(const plot_request *rq, const term_choice *tc,
+                       const char *output, sbuf *b)
+{
+	int k;
+	sb_printf(b, "# absim plot --kind %s:", plot_kind_name(rq->kind));
+	for (k = 0; k < rq->nsrc; k++) {
+		sb_puts(b, k ? ", " : " ");
+		sb_quote(b, rq->src[k].label);
+	}
+	sb_puts(b, "\n# gnuplot script with its data inline; run it with gnuplot\n");
+	if (tc->cls != TC_NONE) {
+		sb_printf(b, "set terminal %s\n", tc->spec);
+		if (output) {
+			sb_puts(b, "set output ");
+			sb_quote(b, output);
+			sb_puts(b, "\n");
+		}
+	}
+}
+
+/* LC_NUMERIC "C" for printf of numbers; restored after. */
+typedef struct {
+	char saved[64];
+	int changed;
+} numeric_locale;
+
+static void locale_c_enter(numeric_locale *nl)
+{
+	const char *cur = setlocale(LC_NUMERIC, NULL);
+	nl->changed = 0;
+	if (cur && strcmp(cur, "C") != 0 && strcmp(cur, "POSIX") != 0 &&
+	    strlen(cur) < sizeof nl->saved) {
+		strcpy(nl->saved, cur);
+		if (setlocale(LC_NUMERIC, "C"))
+			nl->changed = 1;
+	}
+}
+
+static void locale_c_leave(const numeric_locale *nl)
+{
+	if (nl->changed)
+		setlocale(LC_NUMERIC, nl->saved);
+}
+
+static int write_all(FILE *f, const char *s, size_t n)
+{
+	return fwrite(s, 1, n, f) == n ? 0 : -1;
+}
+
+/* Save head + body to path (atomically, outfile.h). */
+static int save_script(const char *path, const sbuf *head, const sbuf *body,
+                       char *err, size_t errlen)
+{
+	outfile *o = outfile_open(path, err, errlen);
+	FILE *f;
+	if (!o)
+		return PLOT_IO;
+	f = outfile_stream(o);
+	if (write_all(f, head->s, head->len) || write_all(f, body->s, body->len)) {
+		snprintf(err, errlen, "%s: %s", path, strerror(errno ? errno : EIO));
+		outfile_abort(o);
+		return PLOT_IO;
+	}
+	if (outfile_commit(o, err, errlen) != 0)
+		return PLOT_IO;
+	return 0;
+}
+
+int plot_write_script(const plot_request *rq, FILE *f, char *err, size_t errlen)
+{
+	term_choice tc;
+	sbuf head = { 0 }, body = { 0 };
+	numeric_locale nl;
+	int rc;
+
+	if ((rc = check_request(rq, err, errlen)))
+		return rc;
+	if (rq->term || rq->out_path) {
+		if ((rc = choose_term(rq, 0, &tc, err, errlen)))
+			return rc;
+	} else {
+		memset(&tc, 0, sizeof tc);
+		tc.cls = TC_NONE;
+	}
+	locale_c_enter(&nl);
+	build_head(rq, &tc, tc.to_file ? rq->out_path : NULL, &head);
+	rc = build_body(rq, &tc, &body, err, errlen);
+	locale_c_leave(&nl);
+	if (rc == 0 && head.oom) {
+		snprintf(err, errlen, "out of memory while building the plot");
+		rc = PLOT_IO;
+	}
+	if (rc == 0 && (write_all(f, head.s, head.len) || write_all(f, body.s, body.len) ||
+	                fflush(f) != 0)) {
+		snprintf(err, errlen, "writing the script: %s", strerror(errno ? errno : EIO));
+		rc = PLOT_IO;
+	}
+	sb_free(&head);
+	sb_free(&body);
+	return rc;
+}
+
+/* ------------------------------------------------------------------ */
+/* gnuplot.                                                             */
+
+int plot_find_gnuplot(char *path, size_t len)
+{
+	const char *p = getenv("PATH");
+	if (!p || !*p)
+		return -1;
+	while (*p) {
+		const char *e = strchr(p, ':');
+		size_t n = e ? (size_t)(e - p) : strlen(p);
+		char cand[4096];
+		struct stat st;
+		/* An empty PATH entry means the current directory. */
+		if (n == 0)
+			snprintf(cand, sizeof cand, "./gnuplot");
+		else if (n < sizeof cand - 9)
+			snprintf(cand, sizeof cand, "%.*s/gnuplot", (int)n, p);
+		else
+			cand[0] = '\0';
+		if (cand[0] && stat(cand, &st) == 0 && S_ISREG(st.st_mode) &&
+		    access(cand, X_OK) == 0) {
+			if (strlen(cand) + 1 > len)
+				return -1;
+			strcpy(path, cand);
+			return 0;
+		}
+		if (!e)
+			break;
+		p = e + 1;
+	}
+	return -1;
+}
+
+/* A shell word: '...' with ' as '\''. */
+static void sb_shell_quote(sbuf *b, const char *s)
+{
+	sb_puts(b, "'");
+	for (; *s; s++) {
+		if (*s == '\'')
+			sb_puts(b, "'\\''");
+		else {
+			char c[2] = { *s, 0 };
+			sb_puts(b, c);
+		}
+	}
+	sb_puts(b, "'");
+}
+
+int plot_window_available(char *term, size_t len)
+{
+	static const char *const pref[] = { "qt", "wxt", "x11" };
+	char gp[4096], line[512];
+	int found[3] = { 0, 0, 0 }, i;
+	const char *disp = getenv("DISPLAY");
+	sbuf cmd = { 0 };
+	FILE *f;
+
+	if (!disp || !*disp)
+		return 0;
+	if (plot_find_gnuplot(gp, sizeof gp) != 0)
+		return 0;
+	sb_shell_quote(&cmd, gp);
+	sb_puts(&cmd, " -e 'set terminal' </dev/null 2>&1");
+	if (cmd.oom) {
+		sb_free(&cmd);
+		return 0;
+	}
+	fflush(NULL);
+	f = popen(cmd.s, "r");
+	sb_free(&cmd);
+	if (!f)
+		return 0;
+	while (fgets(line, sizeof line, f)) {
+		char name[32];
+		/* Lines look like "            qt  Qt cross-platform interactive terminal";
+		 * a page break may prefix one with "Press return for more:". */
+		char *s = line, *more = strstr(line, "Press return for more:");
+		if (more)
+			s = more + strlen("Press return for more:");
+		if (sscanf(s, "%31s", name) != 1)
+			continue;
+		for (i = 0; i < 3; i++)
+			if (strcmp(name, pref[i]) == 0)
+				found[i] = 1;
+	}
+	pclose(f);
+	for (i = 0; i < 3; i++) {
+		if (found[i]) {
+			if (term && len > strlen(pref[i]))
+				strcpy(term, pref[i]);
+			return 1;
+		}
+	}
+	return 0;
+}
+
+/* Read the captured stderr of gnuplot; copy it to ours unless quiet; put
+ * the last non-empty line into msg. */
+static void drain_stderr(int fd, int quiet, char *msg, size_t msglen)
+{
+	char buf[4096], last[512] = "", cur[512];
+	size_t curlen = 0;
+	ssize_t n;
+	if (msglen)
+		msg[0] = '\0';
+	if (fd < 0)
+		return;
+	lseek(fd, 0, SEEK_SET);
+	while ((n = read(fd, buf, sizeof buf)) > 0) {
+		ssize_t i;
+		if (!quiet)
+			fwrite(buf, 1, (size_t)n, stderr);
+		for (i = 0; i < n; i++) {
+			if (buf[i] == '\n') {
+				size_t a = 0;
+				cur[curlen] = '\0';
+				while (cur[a] == ' ' || cur[a] == '\t')
+					a++;
+				if (cur[a] && cur[a] != '^')
+					snprintf(last, sizeof last, "%s", cur + a);
+				curlen = 0;
+			} else if (curlen < sizeof cur - 1) {
+				cur[curlen++] = buf[i];
+			}
+		}
+	}
+	if (curlen) {
+		size_t a = 0;
+		cur[curlen] = '\0';
+		while (cur[a] == ' ' || cur[a] == '\t')
+			a++;
+		if (cur[a] && cur[a] != '^')
+			snprintf(last, sizeof last, "%s", cur + a);
+	}
+	if (!quiet)
+		fflush(stderr);
+	snprintf(msg, msglen, "%s", last);
+}
+
+/* A temporary name next to path: DIR/.BASE.XXXXXX (created, closed). */
+static int temp_beside(const char *path, char *out, size_t len)
+{
+	const char *slash = strrchr(path, '/');
+	int fd;
+	if (slash)
+		snprintf(out, len, "%.*s/.%s.XXXXXX", (int)(slash - path), path, slash + 1);
+	else
+		snprintf(out, len, ".%s.XXXXXX", path);
+	if (strlen(out) + 1 >= len)
+		return -1;
+	fd = mkstemp(out);
+	if (fd < 0)
+		return -1;
+	close(fd);
+	return 0;
+}
+
+int plot_render(const plot_request *rq, char *err, size_t errlen)
+{
+	term_choice tc;
+	sbuf head_save = { 0 }, head_pipe = { 0 }, body = { 0 }, cmd = { 0 };
+	numeric_locale nl;
+	char gp[4096], tmp_out[4096] = "", errpath[4096] = "", gperr[512];
+	const char *tmpdir;
+	int rc, errfd = -1, status;
+	FILE *pipe = NULL;
+	struct sigaction ign, old_pipe;
+	int sig_saved = 0;
+
+	if (errlen)
+		err[0] = '\0';
+	if ((rc = check_request(rq, err, errlen)))
+		return rc;
+	if (rq->script_only && !rq->term && !rq->out_path) {
+		if (!rq->script_path) {
+			snprintf(err, errlen, "script_only without a script path");
+			return PLOT_USAGE;
+		}
+		memset(&tc, 0, sizeof tc);
+		tc.cls = TC_NONE;
+	} else {
+		/* gnuplot is looked for before anything else is written. */
+		if (plot_find_gnuplot(gp, sizeof gp) != 0) {
+			snprintf(err, errlen,
+			         "gnuplot not found on PATH; install gnuplot (Debian: gnuplot-nox)");
+			return PLOT_IO;
+		}
+		if ((rc = choose_term(rq, 1, &tc, err, errlen)))
+			return rc;
+	}
+
+	locale_c_enter(&nl);
+	rc = build_body(rq, &tc, &body, err, errlen);
+	if (rc == 0) {
+		build_head(rq, &tc, tc.to_file ? rq->out_path : NULL, &head_save);
+		if (head_save.oom) {
+			snprintf(err, errlen, "out of memory while building the plot");
+			rc = PLOT_IO;
+		}
+	}
+	locale_c_leave(&nl);
+	if (rc)
+		goto out;
+	if (rq->script_path) {
+		if ((rc = save_script(rq->script_path, &head_save, &body, err, errlen)))
+			goto out;
+	}
+	if (tc.cls == TC_NONE)
+		goto out;
+
+	if (tc.to_file) {
+		if (temp_beside(rq->out_path, tmp_out, sizeof tmp_out) != 0) {
+			snprintf(err, errlen, "%s: %s", rq->out_path, strerror(errno));
+			tmp_out[0] = '\0';
+			rc = PLOT_IO;
+			goto out;
+		}
+	}
+	locale_c_enter(&nl);
+	build_head(rq, &tc, tc.to_file ? tmp_out : NULL, &head_pipe);
+	locale_c_leave(&nl);
+
+	tmpdir = getenv("TMPDIR");
+	if (!tmpdir || !*tmpdir)
+		tmpdir = "/tmp";
+	snprintf(errpath, sizeof errpath, "%s/absim-gnuplot-XXXXXX", tmpdir);
+	errfd = mkstemp(errpath);
+	if (errfd < 0) {
+		snprintf(err, errlen, "%s: %s", errpath, strerror(errno));
+		errpath[0] = '\0';
+		rc = PLOT_IO;
+		goto out;
+	}
+	sb_puts(&cmd, "exec ");
+	sb_shell_quote(&cmd, gp);
+	if (tc.cls == TC_WINDOW)
+		sb_puts(&cmd, " -persist");
+	sb_puts(&cmd, " 2>");
+	sb_shell_quote(&cmd, errpath);
+	if (cmd.oom || head_pipe.oom) {
+		snprintf(err, errlen, "out of memory while starting gnuplot");
+		rc = PLOT_IO;
+		goto out;
+	}
+
+	memset(&ign, 0, sizeof ign);
+	ign.sa_handler = SIG_IGN;
+	sigemptyset(&ign.sa_mask);
+	if (sigaction(SIGPIPE, &ign, &old_pipe) == 0)
+		sig_saved = 1;
+	fflush(NULL);
+	pipe = popen(cmd.s, "w");
+	if (!pipe) {
+		snprintf(err, errlen, "cannot start gnuplot: %s", strerror(errno));
+		rc = PLOT_IO;
+		goto out;
+	}
+	{
+		int werr = write_all(pipe, head_pipe.s, head_pipe.len) ||
+		           write_all(pipe, body.s, body.len) || fflush(pipe) != 0;
+		int saved_errno = errno;
+		status = pclose(pipe);
+		pipe = NULL;
+		drain_stderr(errfd, rq->quiet, gperr, sizeof gperr);
+		if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+			if (gperr[0])
+				snprintf(err, errlen, "gnuplot: %s", gperr);
+			else if (status != -1 && WIFSIGNALED(status))
+				snprintf(err, errlen, "gnuplot was killed by signal %d",
+				         WTERMSIG(status));
+			else
+				snprintf(err, errlen, "gnuplot failed (exit status %d)",
+				         status == -1 ? -1 : WEXITSTATUS(status));
+			rc = PLOT_IO;
+			goto out;
+		}
+		if (werr) {
+			snprintf(err, errlen, "writing to gnuplot: %s", strerror(saved_errno));
+			rc = PLOT_IO;
+			goto out;
+		}
+	}
+	if (tc.to_file) {
+		/* gnuplot creates the output with the temporary name; give it the
+		 * usual permissions (mkstemp made it 0600). */
+		mode_t um = umask(0);
+		umask(um);
+		chmod(tmp_out, 0666 & ~um);
+		if (rename(tmp_out, rq->out_path) != 0) {
+			snprintf(err, errlen, "%s: %s", rq->out_path, strerror(errno));
+			rc = PLOT_IO;
+			goto out;
+		}
+		tmp_out[0] = '\0';
+	}
+out:
+	if (pipe)
+		pclose(pipe);
+	if (sig_saved)
+		sigaction(SIGPIPE, &old_pipe, NULL);
+	if (errfd >= 0)
+		close(errfd);
+	if (errpath[0])
+		unlink(errpath);
+	if (tmp_out[0])
+		unlink(tmp_out);
+	sb_free(&head_save);
+	sb_free(&head_pipe);
+	sb_free(&body);
+	sb_free(&cmd);
+	return rc;
+}

@@ -1,0 +1,1224 @@
+/*
+ * preset.c - preset files and --set overrides over one strict key table.
+ *
+ * The table below is the only list of keys: section, key, type, unit, where
+ * the value lives in absim_params, the valid range and a one-line doc.  The
+ * loader, --set, `absim show`, the man-page test and the man page itself
+ * (man/absim-preset.5) all follow it.
+ *
+ * Files are parsed by libinih (the only file that includes <ini.h>) through
+ * our own line reader.  The reader counts lines, so the handler knows the
+ * line it is called for (Debian's libinih is built without
+ * INI_HANDLER_LINENO), and it screens every line with libinih's own rules to
+ * catch what libinih would accept silently or report without a reason:
+ *   - an indented line after a key is a continuation in libinih
+ *     (INI_ALLOW_MULTILINE); it would silently replace the value, so it is
+ *     an error here;
+ *   - over-long lines (libinih would split them), NUL bytes;
+ *   - unknown sections, reported at their header line;
+ *   - syntax errors (no ']' / no '='), with a message instead of a bare
+ *     line number.
+ * libinih goes on after an error; only the first error is kept.  A line
+ * number returned by libinih for which no message was recorded is reported
+ * as a plain syntax error.
+ *
+ * Values: numbers by strtod, the whole value consumed, finite, in range;
+ * booleans on|off (also true|false, yes|no, 1|0); enumerations by their
+ * exact names.  An empty value means "not given": in a file it leaves the
+ * default in place, with --set it restores the default.  Keys are case
+ * sensitive.  A key given twice in one file is an error.
+ *
+ * Pressures are given in MPa (rates in MPa/s) and stored in Pa; no other key
+ * is converted (km/h, deg, kgf and g fields keep their preset units).
+ */
+#include <ctype.h>
+#include <dirent.h>
+#include <errno.h>
+#include <ini.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+
+#include "preset.h"
+
+#ifndef ABSIM_PRESET_DIR
+#define ABSIM_PRESET_DIR "/usr/local/share/absim/presets"
+#endif
+
+#define MPA 1.0e6
+#define DESC_MAX 160            /* longest description, characters        */
+#define SHOW_COMMENT_COL 34     /* column of the "; unit - doc" comments   */
+
+typedef enum { K_DOUBLE, K_BOOL, K_ENUM, K_STRING, K_TIRE } key_type;
+
+/* Bound kinds: lower GE/GT, upper LE/LT, or none. */
+enum { NO = 0, GE = 1, GT = 2, LE = 1, LT = 2 };
+
+typedef struct {
+	const char *section;
+	const char *key;
+	key_type type;
+	const char *unit;           /* "" for dimensionless and enumerations  */
+	size_t off;                 /* offset of the field in absim_params    */
+	size_t size;                /* string: buffer size                    */
+	size_t maxlen;              /* string: longest accepted value         */
+	double scale;               /* stored value = given value * scale     */
+	double lo, hi;              /* range, in the key's unit               */
+	unsigned char lo_b, hi_b;
+	const char *const *names;   /* enum/bool: names, index = stored value */
+	const char *doc;
+} key_def;
+
+/* Offsets with a compile-time check of the field's type. */
+#define FIELD_DBL(f) (offsetof(absim_params, f) + \
+	0 * sizeof(char[_Generic(((absim_params *)0)->f, double: 1, default: -1)]))
+#define FIELD_INT(f) (offsetof(absim_params, f) + \
+	0 * sizeof(char[sizeof(((absim_params *)0)->f) == sizeof(int) ? 1 : -1]))
+
+#define NUM(sec, k, u, f, sc, lb, l, hb, h, d) \
+	{ .section = sec, .key = k, .type = K_DOUBLE, .unit = u, .off = FIELD_DBL(f), \
+	  .scale = sc, .lo = l, .lo_b = lb, .hi = h, .hi_b = hb, .doc = d }
+#define ENUMK(sec, k, f, nm, d) \
+	{ .section = sec, .key = k, .type = K_ENUM, .unit = "", .off = FIELD_INT(f), \
+	  .scale = 1, .names = nm, .doc = d }
+#define BOOLK(sec, k, f, d) \
+	{ .section = sec, .key = k, .type = K_BOOL, .unit = "", .off = FIELD_INT(f), \
+	  .scale = 1, .names = bool_names, .doc = d }
+
+static const char *const bool_names[] = { "off", "on", NULL };
+static const char *const bool_false[] = { "off", "false", "no", "0", NULL };
+static const char *const bool_true[] = { "on", "true", "yes", "1", NULL };
+static const char *const peak_mode_names[] = { "load", "constant", NULL };
+static const char *const abs_mode_names[] = { "off", "fixed", "variable", NULL };
+static const char *const abs_ref_names[] = { "true", "estimated", NULL };
+static const char *const phase4_names[] = { "dump", "hold", NULL };
+static const char *const wheel_names[] = { "ida", "analytic", NULL };
+static const char *const jac_names[] = { "slip", "omega", NULL };
+
+static const char *const section_names[] = {
+	"preset", "vehicle", "tire", "road", "maneuver", "brake", "abs", "solver"
+};
+#define NSECTIONS ((int)(sizeof section_names / sizeof section_names[0]))
+
+static const key_def key_table[] = {
+	/* [preset] */
+	{ .section = "preset", .key = "description", .type = K_STRING, .unit = "",
+	  .off = offsetof(absim_params, description),
+	  .size = sizeof(((absim_params *)0)->description), .maxlen = DESC_MAX, .scale = 1,
+	  .doc = "one line: what the preset reproduces (shown by absim presets)" },
+
+	/* [vehicle]: MODEL.md 11, 4, 1 */
+	NUM("vehicle", "mass_kg", "kg", vehicle.mass_kg, 1, GT, 0, NO, 0,
+	    "vehicle mass m, whole car (MODEL.md 11)"),
+	NUM("vehicle", "cg_height_m", "m", vehicle.cg_height_m, 1, GE, 0, NO, 0,
+	    "CG height h, longitudinal load transfer (MODEL.md 4)"),
+	NUM("vehicle", "yaw_inertia_kgm2", "kg m^2", vehicle.Iz_kgm2, 1, GT, 0, NO, 0,
+	    "yaw moment of inertia Iz about the CG (MODEL.md 11)"),
+	NUM("vehicle", "a_m", "m", vehicle.a_m, 1, GT, 0, NO, 0,
+	    "CG to front axle a (MODEL.md 11)"),
+	NUM("vehicle", "b_m", "m", vehicle.b_m, 1, GT, 0, NO, 0,
+	    "CG to rear axle b (MODEL.md 11)"),
+	NUM("vehicle", "track_front_m", "m", vehicle.track_front_m, 1, GT, 0, NO, 0,
+	    "front track Tf (MODEL.md 11; 1.43 is realistic)"),
+	NUM("vehicle", "track_rear_m", "m", vehicle.track_rear_m, 1, GT, 0, NO, 0,
+	    "rear track Tr (MODEL.md 11)"),
+	NUM("vehicle", "wheel_inertia_kgm2", "kg m^2", vehicle.Iw_kgm2, 1, GT, 0, NO, 0,
+	    "spin inertia Iw of one wheel (MODEL.md 11)"),
+	NUM("vehicle", "rolling_radius_m", "m", vehicle.rw_m, 1, GT, 0, NO, 0,
+	    "tire rolling radius rw (MODEL.md 11)"),
+	NUM("vehicle", "fz_min_N", "N", vehicle.Fz_min_N, 1, GE, 0, NO, 0,
+	    "floor of each normal load (MODEL.md 4)"),
+	BOOLK("vehicle", "lat_load_transfer", vehicle.lat_load_transfer,
+	      "lateral load transfer (4.3), extension; off = thesis model"),
+	NUM("vehicle", "roll_share_front", "", vehicle.roll_share_front, 1, GE, 0, LE, 1,
+	    "front roll stiffness share chi_f of (4.3)"),
+	NUM("vehicle", "c_rr", "", vehicle.c_rr, 1, GE, 0, LT, 1,
+	    "rolling resistance coefficient, extension (MODEL.md 1)"),
+	NUM("vehicle", "cda_m2", "m^2", vehicle.CdA_m2, 1, GE, 0, NO, 0,
+	    "drag area Cd A, extension (MODEL.md 1)"),
+	NUM("vehicle", "rho_air_kgm3", "kg/m^3", vehicle.rho_air_kgm3, 1, GE, 0, NO, 0,
+	    "air density for the drag force (MODEL.md 1)"),
+
+	/* [tire]: MODEL.md 5.5, 5.6; coefficients in the model's US units */
+	{ .section = "tire", .key = "type", .type = K_TIRE, .unit = "", .scale = 1,
+	  .off = offsetof(absim_params, tire_type),
+	  .size = sizeof(((absim_params *)0)->tire_type),
+	  .doc = "tire set of MODEL.md 5.5 on all wheels; loads its coefficients" },
+	ENUMK("tire", "peak_mode", tire.peak_mode, peak_mode_names,
+	      "peak friction: load = mu_p(Fz) mu/mu_nom (5.6), constant = mu"),
+	NUM("tire", "width_in", "in", tire.Tw_in, 1, GT, 0, NO, 0,
+	    "tire width Tw (MODEL.md 5.5)"),
+	NUM("tire", "pressure_psi", "psi", tire.Tp_psi, 1, GE, 0, NO, 0,
+	    "inflation pressure Tp (MODEL.md 5.5)"),
+	NUM("tire", "design_load_lbf", "lbf", tire.FzT_lbf, 1, GT, 0, NO, 0,
+	    "design load FzT (MODEL.md 5.5)"),
+	NUM("tire", "a0_lbf_per_rad", "lbf/rad", tire.A0, 1, GE, 0, NO, 0,
+	    "cornering stiffness coefficient A0 (5.4)"),
+	NUM("tire", "a1_per_rad", "1/rad", tire.A1, 1, NO, 0, NO, 0,
+	    "cornering stiffness coefficient A1 (5.4)"),
+	NUM("tire", "a2_lbf", "lbf", tire.A2, 1, GT, 0, NO, 0,
+	    "cornering stiffness coefficient A2 (5.4)"),
+	NUM("tire", "ka", "", tire.Ka, 1, GE, 0, LT, 1,
+	    "patch-length reduction under braking Ka (5.3)"),
+	NUM("tire", "k_mu", "", tire.K_mu, 1, GE, 0, LT, 1,
+	    "friction reduction with slip magnitude K_mu (5.8)"),
+	NUM("tire", "b1_per_lbf", "1/lbf", tire.B1, 1, NO, 0, NO, 0,
+	    "peak friction vs load B1 (5.6)"),
+	NUM("tire", "b3", "", tire.B3, 1, GT, 0, NO, 0,
+	    "peak friction constant B3 (5.6)"),
+	NUM("tire", "b4_per_lbf2", "1/lbf^2", tire.B4, 1, NO, 0, NO, 0,
+	    "peak friction vs load squared B4 (5.6)"),
+	NUM("tire", "cs_fz", "", tire.CS_FZ, 1, GT, 0, NO, 0,
+	    "longitudinal stiffness per unit load CS/FZ (5.5)"),
+	NUM("tire", "mu_nom", "", tire.mu_nom, 1, GT, 0, NO, 0,
+	    "friction of the test surface SN_T/100 (5.6)"),
+
+	/* [road] */
+	NUM("road", "mu", "", mu, 1, GT, 0, LE, 2,
+	    "road friction level mu_road (MODEL.md 5.6)"),
+
+	/* [maneuver]: MODEL.md 12.1, 12.2, 14.3, 14.5 */
+	NUM("maneuver", "speed_kph", "km/h", maneuver.speed_kph, 1, GT, 0, LE, 300,
+	    "initial speed V_0, straight line, steady (MODEL.md 12.1)"),
+	NUM("maneuver", "radius_m", "m", maneuver.radius_m, 1, GE, 0, NO, 0,
+	    "target steady-turn radius for the steer trim; 0 = straight (12.2)"),
+	NUM("maneuver", "steer_deg", "deg", maneuver.steer_deg, 1, GE, -45, LE, 45,
+	    "road-wheel angle delta_max; empty = trimmed to radius_m (12.2)"),
+	NUM("maneuver", "steer_ramp_s", "s", maneuver.steer_ramp_s, 1, GE, 0, NO, 0,
+	    "steer ramp time t_str from t = 0 (MODEL.md 12.1)"),
+	NUM("maneuver", "brake_start_s", "s", maneuver.brake_start_s, 1, GE, 0, NO, 0,
+	    "brake onset t_b (MODEL.md 12.1)"),
+	NUM("maneuver", "pedal_kgf", "kgf", maneuver.pedal_kgf, 1, GE, 0, LE, 200,
+	    "driver pedal force Fp_max, 1 kgf = 9.80665 N (MODEL.md 6.1)"),
+	NUM("maneuver", "pedal_tau_s", "s", maneuver.pedal_tau_s, 1, GE, 0, NO, 0,
+	    "time constant Tc of the pedal force rise; 0 = step (6.1)"),
+	NUM("maneuver", "t_end_s", "s", maneuver.t_end_s, 1, GT, 0, NO, 0,
+	    "end of the run if the car has not stopped (MODEL.md 14.5)"),
+	NUM("maneuver", "trim_time_s", "s", maneuver.trim_time_s, 1, GT, 0, NO, 0,
+	    "t_trim: the steer trim compares the yaw rate here (12.2)"),
+	NUM("maneuver", "speed_kp", "N m s/m", maneuver.speed_kp, 1, GE, 0, NO, 0,
+	    "Kp of the speed-holding PI controller (14.1)"),
+	NUM("maneuver", "speed_ki", "N m/m", maneuver.speed_ki, 1, GE, 0, NO, 0,
+	    "Ki of the speed-holding PI controller (14.1)"),
+	NUM("maneuver", "v_stop_mps", "m/s", maneuver.V_stop_mps, 1, GT, 0, NO, 0,
+	    "stop criterion V < V_stop after brake onset (MODEL.md 3)"),
+
+	/* [brake]: MODEL.md 6.2, 6.3 */
+	NUM("brake", "lp", "", brake.lp, 1, GT, 0, NO, 0,
+	    "pedal lever ratio lp (6.2)"),
+	NUM("brake", "eta_p", "", brake.eta_p, 1, GT, 0, LE, 1,
+	    "pedal linkage efficiency eta_p (6.2)"),
+	NUM("brake", "booster_drag_N", "N", brake.Fbd_N, 1, GE, 0, NO, 0,
+	    "booster drag (pre-load) input force Fbd (6.3)"),
+	NUM("brake", "booster_jump_in_N", "N", brake.Fbj_N, 1, GE, 0, NO, 0,
+	    "booster jump-in output force Fbj (6.3)"),
+	NUM("brake", "boost_ratio", "", brake.alpha_b, 1, GT, 0, NO, 0,
+	    "booster boost ratio alpha_b (6.3)"),
+	NUM("brake", "booster_runout_N", "N", brake.Fbr_N, 1, GT, 0, NO, 0,
+	    "booster input force at run-out Fbr (6.3)"),
+	NUM("brake", "mc_area_m2", "m^2", brake.Amc_m2, 1, GT, 0, NO, 0,
+	    "master-cylinder bore area Amc (6.5)"),
+	NUM("brake", "eta_m", "", brake.eta_m, 1, GT, 0, LE, 1,
+	    "master-cylinder efficiency eta_m (6.5)"),
+	NUM("brake", "knee_MPa", "MPa", brake.Pk_Pa, MPA, GE, 0, NO, 0,
+	    "proportioning valve knee pressure Pk (6.6)"),
+	NUM("brake", "prop_ratio", "", brake.alpha_p, 1, GE, 0, LE, 1,
+	    "proportioning ratio alpha_p above the knee (6.6)"),
+	NUM("brake", "front_piston_area_m2", "m^2", brake.Awf_m2, 1, GT, 0, NO, 0,
+	    "front caliper piston area Awf (6.7)"),
+	NUM("brake", "front_brake_factor", "", brake.BFf, 1, GE, 0, NO, 0,
+	    "front brake factor BFf (6.7)"),
+	NUM("brake", "front_disc_radius_m", "m", brake.rdf_m, 1, GT, 0, NO, 0,
+	    "front effective disc radius rdf (6.7)"),
+	NUM("brake", "front_push_out_MPa", "MPa", brake.Pof_Pa, MPA, GE, 0, NO, 0,
+	    "front push-out pressure Pof (6.7)"),
+	NUM("brake", "rear_cylinder_area_m2", "m^2", brake.Awr_m2, 1, GT, 0, NO, 0,
+	    "rear wheel-cylinder area Awr (6.7)"),
+	NUM("brake", "rear_brake_factor", "", brake.BFr, 1, GE, 0, NO, 0,
+	    "rear brake factor BFr (6.7)"),
+	NUM("brake", "rear_drum_radius_m", "m", brake.rdr_m, 1, GT, 0, NO, 0,
+	    "rear drum radius rdr (6.7)"),
+	NUM("brake", "rear_push_out_MPa", "MPa", brake.Por_Pa, MPA, GE, 0, NO, 0,
+	    "rear push-out pressure Por (6.7)"),
+
+	/* [abs]: MODEL.md 7.2, 7.3, 7.5, 8.2, 9.3 */
+	ENUMK("abs", "mode", abs.mode, abs_mode_names,
+	      "off = conventional brakes, fixed thresholds (7), variable rear (8)"),
+	ENUMK("abs", "reference", abs.reference, abs_ref_names,
+	      "reference speed: true contact-point speed, or estimated (7.2)"),
+	NUM("abs", "slip_threshold_front", "", abs.slip_threshold_front, 1, GT, 0, LE, 1,
+	    "lam1_f, front slip threshold (MODEL.md 7.3)"),
+	NUM("abs", "slip_threshold_rear", "", abs.slip_threshold_rear, 1, GT, 0, LE, 1,
+	    "lam1_r, rear slip threshold in fixed mode (7.3)"),
+	NUM("abs", "slip_threshold_rear_min", "", abs.slip_threshold_rear_min, 1, GT, 0, LE, 1,
+	    "lam_r,min, variable rear threshold lower bound (8.2)"),
+	NUM("abs", "slip_threshold_rear_max", "", abs.slip_threshold_rear_max, 1, GT, 0, LE, 1,
+	    "lam_r,max, variable rear threshold upper bound (8.2)"),
+	NUM("abs", "period_s", "s", abs.period_s, 1, GT, 0, LE, 1,
+	    "controller sample period Ts (MODEL.md 7.2)"),
+	NUM("abs", "decel_threshold_g", "g", abs.a_dec_g, 1, GT, 0, NO, 0,
+	    "wheel deceleration threshold -a (MODEL.md 7.3)"),
+	NUM("abs", "accel_threshold_g", "g", abs.a_acc_g, 1, GT, 0, NO, 0,
+	    "wheel acceleration threshold +a (MODEL.md 7.3)"),
+	NUM("abs", "dlam_s", "", abs.dlam_s, 1, GE, 0, LE, 1,
+	    "margin of the slip-only dump trigger above lam1 (7.3)"),
+	NUM("abs", "lam_hi", "", abs.lam_hi, 1, GT, 0, LE, 1,
+	    "absolute slip limit (MODEL.md 7.3)"),
+	NUM("abs", "kappa5", "", abs.kappa5, 1, GE, 0, LE, 1,
+	    "fast re-apply target, fraction of P_dump (7.3, 7.4)"),
+	NUM("abs", "rec_frac", "", abs.rec_frac, 1, GE, 0, LE, 1,
+	    "RECOVERED when lam < rec_frac lam1 (7.3, 7.4)"),
+	NUM("abs", "v_min_mps", "m/s", abs.V_min_mps, 1, GE, 0, NO, 0,
+	    "ABS passive below this reference speed V_abs_min (7.3)"),
+	NUM("abs", "p_arm_MPa", "MPa", abs.P_arm_Pa, MPA, GE, 0, NO, 0,
+	    "ABS passive below this line pressure P_arm (7.3)"),
+	ENUMK("abs", "phase4", abs.phase4_hold, phase4_names,
+	      "valve of phase 4: dump (thesis) or hold (MODEL.md 7.3)"),
+	NUM("abs", "tau_h_s", "s", abs.tau_h_s, 1, GT, 0, NO, 0,
+	    "modulator lag tau_h (7.5)"),
+	NUM("abs", "r_fast_MPaps", "MPa/s", abs.R_fast_Paps, MPA, GT, 0, NO, 0,
+	    "fast (and apply) pressure build rate R_fast (7.5)"),
+	NUM("abs", "r_slow_MPaps", "MPa/s", abs.R_slow_Paps, MPA, GT, 0, NO, 0,
+	    "slow pressure build rate R_slow (7.5)"),
+	NUM("abs", "r_dump_MPaps", "MPa/s", abs.R_dump_Paps, MPA, GT, 0, NO, 0,
+	    "pressure dump rate R_dump (7.5)"),
+	NUM("abs", "zeta_lo", "", abs.zeta_lo, 1, GE, 0, LE, 1,
+	    "damping at which the rear threshold is largest (8.2)"),
+	NUM("abs", "zeta_hi", "", abs.zeta_hi, 1, GE, 0, LE, 1,
+	    "damping at which the rear threshold is smallest (8.2)"),
+	NUM("abs", "sigma_spin", "1/s", abs.sigma_spin, 1, GE, 0, NO, 0,
+	    "spin margin: spin when the pair's Re > -sigma_spin (9.3)"),
+	NUM("abs", "tau_zeta_s", "s", abs.tau_zeta_s, 1, GE, 0, NO, 0,
+	    "damping-ratio filter time constant tau_zeta (8.1)"),
+	NUM("abs", "ref_decel_g", "g", abs.ref_decel_g, 1, GE, 0, LE, 5,
+	    "estimated reference: a_ref; 0 = 0.5 g if mu < 0.5, else 1 g (7.2)"),
+
+	/* [solver]: MODEL.md 2.1, 2.2, 9.1, 14 */
+	ENUMK("solver", "wheel", solver.wheel, wheel_names,
+	      "ida: fully coupled DAE; analytic: thesis slip update (14.2)"),
+	NUM("solver", "rtol", "", solver.rtol, 1, GT, 0, LT, 1,
+	    "relative tolerance of the integrator"),
+	NUM("solver", "atol", "", solver.atol, 1, GT, 0, NO, 0,
+	    "absolute tolerance of the integrator"),
+	NUM("solver", "dt_out_s", "s", solver.dt_out_s, 1, GT, 0, NO, 0,
+	    "output interval, a positive multiple of abs.period_s"),
+	NUM("solver", "stab_dt_s", "s", solver.stab_dt_s, 1, GT, 0, NO, 0,
+	    "grid of the stability analysis and variable threshold (8.2, 9.1)"),
+	NUM("solver", "h_analytic_s", "s", solver.h_analytic_s, 1, GT, 0, NO, 0,
+	    "macro step h_a of the analytic wheel variant (14.2)"),
+	BOOLK("solver", "wheel_dvdt", solver.wheel_dvdt,
+	      "analytic variant keeps the dV/dt terms (MODEL.md 2.2)"),
+	NUM("solver", "v_eps_mps", "m/s", solver.V_eps_mps, 1, GT, 0, NO, 0,
+	    "low-speed regularisation V_eps (MODEL.md 3)"),
+	NUM("solver", "omega_eps_radps", "rad/s", solver.omega_eps_radps, 1, GE, 0, NO, 0,
+	    "lock regularisation of the brake torque, 0 = none (2.1)"),
+	NUM("solver", "omega_lock_radps", "rad/s", solver.omega_lock_radps, 1, GT, 0, NO, 0,
+	    "a wheel counts as locked at or below this speed (2.1)"),
+	NUM("solver", "max_step_s", "s", solver.max_step_s, 1, GE, 0, NO, 0,
+	    "largest integrator step; 0 = no limit"),
+	ENUMK("solver", "jac_freeze", solver.jac, jac_names,
+	      "what the stability Jacobian holds frozen (MODEL.md 9.1)"),
+};
+
+#define NKEYS ((int)(sizeof key_table / sizeof key_table[0]))
+
+/* ---- small helpers ---------------------------------------------------- */
+
+static int section_index(const char *s)
+{
+	for (int i = 0; i < NSECTIONS; i++)
+		if (strcmp(section_names[i], s) == 0)
+			return i;
+	return -1;
+}
+
+static int key_find(const char *section, const char *key)
+{
+	for (int i = 0; i < NKEYS; i++)
+		if (strcmp(key_table[i].section, section) == 0 &&
+		    strcmp(key_table[i].key, key) == 0)
+			return i;
+	return -1;
+}
+
+static size_t field_size(const key_def *d)
+{
+	switch (d->type) {
+	case K_DOUBLE: return sizeof(double);
+	case K_BOOL:
+	case K_ENUM: return sizeof(int);
+	case K_STRING:
+	case K_TIRE: return d->size;
+	}
+	return 0;
+}
+
+static char *skip_blank(const char *s)
+{
+	while (*s && isspace((unsigned char)*s))
+		s++;
+	return (char *)s;
+}
+
+static void strip_trailing(char *s)
+{
+	size_t n = strlen(s);
+	while (n > 0 && isspace((unsigned char)s[n - 1]))
+		s[--n] = '\0';
+}
+
+/* libinih's scan: the first of chars, or an inline comment (';' after a
+ * blank), or the end of the string. */
+static char *ini_scan(char *s, const char *chars)
+{
+	int was_space = 0;
+	while (*s && (!chars || !strchr(chars, *s)) && !(was_space && *s == ';')) {
+		was_space = isspace((unsigned char)*s);
+		s++;
+	}
+	return s;
+}
+
+static void join_names(const char *const *names, char *buf, size_t len)
+{
+	size_t used = 0;
+	buf[0] = '\0';
+	for (int i = 0; names[i]; i++) {
+		int n = snprintf(buf + used, len - used, "%s%s", i ? ", " : "", names[i]);
+		if (n < 0 || (size_t)n >= len - used)
+			return;
+		used += (size_t)n;
+	}
+}
+
+static void tire_type_names(char *buf, size_t len)
+{
+	size_t used = 0;
+	buf[0] = '\0';
+	for (int i = 0; i < tire_type_count(); i++) {
+		const tire_params *t = tire_type_at(i);
+		int n = snprintf(buf + used, len - used, "%s%s", i ? ", " : "",
+		                 t ? t->name : "?");
+		if (n < 0 || (size_t)n >= len - used)
+			return;
+		used += (size_t)n;
+	}
+}
+
+/* The shortest %.Ng (N >= 10) that reads back to exactly v. */
+static void format_double(char *buf, size_t len, double v)
+{
+	for (int prec = 10; prec <= 17; prec++) {
+		snprintf(buf, len, "%.*g", prec, v);
+		if (strtod(buf, NULL) == v)
+			return;
+	}
+}
+
+/* A value stored as x * scale is shown as v / scale.  For v = x * 1e6 (the
+ * only way a scaled field gets a value) (v / 1e6) * 1e6 == v: no failure in
+ * 1e7 random x in [0, 200]; the show round-trip test covers it. */
+static void format_scaled(char *buf, size_t len, double v, double scale)
+{
+	format_double(buf, len, scale == 1.0 ? v : v / scale);
+}
+
+static void range_text(const key_def *d, char *buf, size_t len)
+{
+	char lo[32], hi[32];
+	snprintf(lo, sizeof lo, "%s %g", d->lo_b == GT ? ">" : ">=", d->lo);
+	snprintf(hi, sizeof hi, "%s %g", d->hi_b == LT ? "<" : "<=", d->hi);
+	if (d->lo_b && d->hi_b)
+		snprintf(buf, len, "%s and %s", lo, hi);
+	else if (d->lo_b)
+		snprintf(buf, len, "%s", lo);
+	else if (d->hi_b)
+		snprintf(buf, len, "%s", hi);
+	else
+		snprintf(buf, len, "any finite number");
+}
+
+static int in_range(const key_def *d, double x)
+{
+	if (d->lo_b == GE && !(x >= d->lo)) return 0;
+	if (d->lo_b == GT && !(x > d->lo)) return 0;
+	if (d->hi_b == LE && !(x <= d->hi)) return 0;
+	if (d->hi_b == LT && !(x < d->hi)) return 0;
+	return 1;
+}
+
+static int parse_double(const char *s, double *out, char *msg, size_t len)
+{
+	char *end;
+	double x;
+	errno = 0;
+	x = strtod(s, &end);
+	if (end == s || *skip_blank(end) != '\0') {
+		snprintf(msg, len, "'%s' is not a number", s);
+		return -1;
+	}
+	if (!isfinite(x)) {
+		snprintf(msg, len, "'%s' is not a finite number", s);
+		return -1;
+	}
+	*out = x;
+	return 0;
+}
+
+static int name_index(const char *const *names, const char *s)
+{
+	for (int i = 0; names[i]; i++)
+		if (strcmp(names[i], s) == 0)
+			return i;
+	return -1;
+}
+
+/* A string that a preset file can hold and `absim show` can write back. */
+static int string_ok(const key_def *d, const char *s, char *msg, size_t len)
+{
+	size_t n = strlen(s);
+	size_t maxlen = d->maxlen ? d->maxlen : d->size - 1;
+	if (n > maxlen) {
+		snprintf(msg, len, "longer than %zu characters", maxlen);
+		return -1;
+	}
+	for (size_t i = 0; i < n; i++) {
+		unsigned char ch = (unsigned char)s[i];
+		if (ch < 0x20 && ch != '\t') {
+			snprintf(msg, len, "control character in '%s'", s);
+			return -1;
+		}
+		if (ch == ';' && (i == 0 || isspace((unsigned char)s[i - 1]))) {
+			snprintf(msg, len, "'%s' cannot be written in a preset file "
+			         "(';' after a blank starts a comment)", s);
+			return -1;
+		}
+	}
+	return 0;
+}
+
+/* ---- setting values --------------------------------------------------- */
+
+/* Load the tire set `name` into p, keeping peak_mode and, when given is not
+ * NULL, the [tire] coefficients already set by the same file (so that the
+ * order of the keys in a file does not matter). */
+static int tire_set_type(absim_params *p, const char *name, const int *given,
+                         char *msg, size_t len)
+{
+	tire_params t;
+	memset(&t, 0, sizeof t);
+	if (tire_params_by_name(name, &t) != 0) {
+		char names[160];
+		tire_type_names(names, sizeof names);
+		snprintf(msg, len, "unknown tire type '%s' (valid: %s)", name, names);
+		return -1;
+	}
+	t.peak_mode = p->tire.peak_mode;
+	if (given) {
+		for (int j = 0; j < NKEYS; j++) {
+			const key_def *d = &key_table[j];
+			if (given[j] && d->type == K_DOUBLE && strcmp(d->section, "tire") == 0) {
+				size_t o = d->off - offsetof(absim_params, tire);
+				memcpy((char *)&t + o, (const char *)&p->tire + o, sizeof(double));
+			}
+		}
+	}
+	p->tire = t;
+	memset(p->tire_type, 0, sizeof p->tire_type);
+	snprintf(p->tire_type, sizeof p->tire_type, "%s", t.name[0] ? t.name : name);
+	return 0;
+}
+
+/* Restore the default of key k (an empty --set value). */
+static void key_reset(absim_params *p, int k)
+{
+	const key_def *d = &key_table[k];
+	absim_params def;
+	char msg[256];
+	params_default(&def);
+	if (d->type == K_TIRE) {
+		tire_set_type(p, def.tire_type, NULL, msg, sizeof msg);
+		return;
+	}
+	if (d->type == K_DOUBLE && strcmp(d->section, "tire") == 0) {
+		/* the coefficient of the tire type in force */
+		tire_params cur;
+		memset(&cur, 0, sizeof cur);
+		if (tire_params_by_name(p->tire_type, &cur) == 0) {
+			size_t o = d->off - offsetof(absim_params, tire);
+			memcpy((char *)&p->tire + o, (const char *)&cur + o, sizeof(double));
+			return;
+		}
+	}
+	memcpy((char *)p + d->off, (const char *)&def + d->off, field_size(d));
+}
+
+/* Set key k from its text value.  Returns 0, or -1 with the reason in msg. */
+static int key_apply(absim_params *p, int k, const char *value, int reset_empty,
+                     const int *given, char *msg, size_t len)
+{
+	const key_def *d = &key_table[k];
+	char *field = (char *)p + d->off;
+	char names[160];
+	int i;
+
+	if (*value == '\0') {
+		if (reset_empty)
+			key_reset(p, k);
+		return 0;
+	}
+	switch (d->type) {
+	case K_DOUBLE: {
+		double x;
+		if (parse_double(value, &x, msg, len) != 0)
+			return -1;
+		if (!in_range(d, x)) {
+			char r[80];
+			range_text(d, r, sizeof r);
+			snprintf(msg, len, "%s is out of range (must be %s)", value, r);
+			return -1;
+		}
+		x *= d->scale;
+		memcpy(field, &x, sizeof x);
+		return 0;
+	}
+	case K_BOOL:
+		if (name_index(bool_false, value) >= 0)
+			i = 0;
+		else if (name_index(bool_true, value) >= 0)
+			i = 1;
+		else {
+			snprintf(msg, len, "'%s' is not one of on, off (or true, false, "
+			         "yes, no, 1, 0)", value);
+			return -1;
+		}
+		memcpy(field, &i, sizeof i);
+		return 0;
+	case K_ENUM:
+		i = name_index(d->names, value);
+		if (i < 0) {
+			join_names(d->names, names, sizeof names);
+			snprintf(msg, len, "'%s' is not one of %s", value, names);
+			return -1;
+		}
+		memcpy(field, &i, sizeof i);
+		return 0;
+	case K_STRING:
+		if (string_ok(d, value, msg, len) != 0)
+			return -1;
+		memset(field, 0, d->size);
+		memcpy(field, value, strlen(value));
+		return 0;
+	case K_TIRE:
+		return tire_set_type(p, value, given, msg, len);
+	}
+	return -1;
+}
+
+/* The value of key k as preset text (empty for a NaN steer angle). */
+static void key_format(const absim_params *p, int k, char *buf, size_t len)
+{
+	const key_def *d = &key_table[k];
+	const char *field = (const char *)p + d->off;
+	double x;
+	int i;
+
+	switch (d->type) {
+	case K_DOUBLE:
+		memcpy(&x, field, sizeof x);
+		if (isnan(x))
+			buf[0] = '\0';
+		else
+			format_scaled(buf, len, x, d->scale);
+		return;
+	case K_BOOL:
+	case K_ENUM:
+		memcpy(&i, field, sizeof i);
+		for (int j = 0; d->names[j]; j++) {
+			if (j == i) {
+				snprintf(buf, len, "%s", d->names[j]);
+				return;
+			}
+		}
+		snprintf(buf, len, "%d", i);
+		return;
+	case K_STRING:
+	case K_TIRE:
+		snprintf(buf, len, "%.*s", (int)d->size, field);
+		return;
+	}
+	buf[0] = '\0';
+}
+
+/* "unit - doc", or "a|b|c - doc" for a choice. */
+static void key_comment(const key_def *d, char *buf, size_t len)
+{
+	char unit[160];
+	unit[0] = '\0';
+	if (d->type == K_ENUM || d->type == K_BOOL) {
+		size_t used = 0;
+		for (int j = 0; d->names[j]; j++) {
+			int n = snprintf(unit + used, sizeof unit - used, "%s%s", j ? "|" : "",
+			                 d->names[j]);
+			if (n < 0 || (size_t)n >= sizeof unit - used)
+				break;
+			used += (size_t)n;
+		}
+	} else if (d->type == K_TIRE) {
+		size_t used = 0;
+		for (int j = 0; j < tire_type_count(); j++) {
+			const tire_params *t = tire_type_at(j);
+			int n = snprintf(unit + used, sizeof unit - used, "%s%s", j ? "|" : "",
+			                 t ? t->name : "?");
+			if (n < 0 || (size_t)n >= sizeof unit - used)
+				break;
+			used += (size_t)n;
+		}
+	} else {
+		snprintf(unit, sizeof unit, "%s", d->unit);
+	}
+	if (unit[0])
+		snprintf(buf, len, "%s - %s", unit, d->doc);
+	else
+		snprintf(buf, len, "%s", d->doc);
+}
+
+/* ---- loading a file --------------------------------------------------- */
+
+typedef struct {
+	absim_params *p;
+	const char *path;
+	FILE *f;
+	char *buf;
+	size_t cap;
+	int lineno;
+	int err_line;               /* line of the first error; 0 = none     */
+	int read_errno;             /* a read error (not a content error)    */
+	char *err;
+	size_t errlen;
+	int have_prev;              /* a key line since the last [section]   */
+	char prev_name[INI_MAX_LINE];
+	int given_line[sizeof key_table / sizeof key_table[0]];
+} load_ctx;
+
+static void fail(load_ctx *c, int line, const char *fmt, ...)
+	__attribute__((format(printf, 3, 4)));
+
+static void fail(load_ctx *c, int line, const char *fmt, ...)
+{
+	char msg[512];
+	va_list ap;
+	if (c->err_line)
+		return;
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof msg, fmt, ap);
+	va_end(ap);
+	c->err_line = line;
+	snprintf(c->err, c->errlen, "%s:%d: %s", c->path, line, msg);
+}
+
+/* Screen one line (newline-terminated, as libinih will see it) by libinih's
+ * rules.  Returns 1 if libinih must not see it (replaced by a blank line). */
+static int screen_line(load_ctx *c, const char *line)
+{
+	char tmp[INI_MAX_LINE];
+	char *start, *end;
+
+	snprintf(tmp, sizeof tmp, "%s", line);
+	start = tmp;
+	if (c->lineno == 1 && (unsigned char)start[0] == 0xEF &&
+	    (unsigned char)start[1] == 0xBB && (unsigned char)start[2] == 0xBF)
+		start += 3;
+	start = skip_blank(start);
+	strip_trailing(start);
+
+	if (*start == ';' || *start == '#' || *start == '\0')
+		return 0;
+	if (c->have_prev && start > tmp) {
+		fail(c, c->lineno, "indented line continues the value of '%s' "
+		     "(continuation lines are not supported; remove the indentation)",
+		     c->prev_name);
+		return 1;
+	}
+	if (*start == '[') {
+		end = ini_scan(start + 1, "]");
+		if (*end != ']') {
+			fail(c, c->lineno, "syntax error: no ']' after the section name");
+			return 0;
+		}
+		*end = '\0';
+		c->have_prev = 0;
+		if (section_index(start + 1) < 0)
+			fail(c, c->lineno, "unknown section [%s]", start + 1);
+		return 0;
+	}
+	end = ini_scan(start, "=:");
+	if (*end != '=' && *end != ':') {
+		fail(c, c->lineno, "syntax error: expected 'key = value', "
+		     "'[section]' or a comment");
+		return 0;
+	}
+	*end = '\0';
+	strip_trailing(start);
+	c->have_prev = *start != '\0';
+	snprintf(c->prev_name, sizeof c->prev_name, "%s", start);
+	return 0;
+}
+
+/* fgets-like reader for ini_parse_stream: one physical line per call. */
+static char *ctx_reader(char *str, int num, void *stream)
+{
+	load_ctx *c = stream;
+	ssize_t n;
+	size_t len;
+
+	if (num < 2)
+		return NULL;
+	errno = 0;
+	n = getline(&c->buf, &c->cap, c->f);
+	if (n < 0) {
+		if (ferror(c->f))
+			c->read_errno = errno ? errno : EIO;
+		return NULL;
+	}
+	c->lineno++;
+	len = (size_t)n;
+	if (len > 0 && c->buf[len - 1] == '\n')
+		len--;
+	if (strlen(c->buf) < (size_t)n) {
+		fail(c, c->lineno, "NUL character in line");
+		strcpy(str, "\n");
+		return str;
+	}
+	if (len + 2 > (size_t)num) {
+		fail(c, c->lineno, "line longer than %d characters", num - 2);
+		strcpy(str, "\n");
+		return str;
+	}
+	memcpy(str, c->buf, len);
+	str[len] = '\n';
+	str[len + 1] = '\0';
+	if (screen_line(c, str))
+		strcpy(str, "\n");
+	return str;
+}
+
+static int ctx_handler(void *user, const char *section, const char *name,
+                       const char *value)
+{
+	load_ctx *c = user;
+	int line = c->lineno;
+	char msg[400];
+	int k;
+
+	if (c->err_line)
+		return 1;               /* only the first error counts */
+	if (!*section) {
+		fail(c, line, "key '%s' outside any [section]", name);
+		return 0;
+	}
+	if (section_index(section) < 0) {
+		fail(c, line, "unknown section [%s]", section);
+		return 0;
+	}
+	k = key_find(section, name);
+	if (k < 0) {
+		fail(c, line, "unknown key '%s' in section [%s]", name, section);
+		return 0;
+	}
+	if (c->given_line[k]) {
+		fail(c, line, "%s.%s given twice (first on line %d)", section, name,
+		     c->given_line[k]);
+		return 0;
+	}
+	c->given_line[k] = line;
+	if (key_apply(c->p, k, value, 0, c->given_line, msg, sizeof msg) != 0) {
+		fail(c, line, "%s.%s: %s", section, name, msg);
+		return 0;
+	}
+	return 1;
+}
+
+int preset_load(const char *path, absim_params *p, char *err, size_t errlen)
+{
+	load_ctx *c;
+	FILE *f;
+	int rc;
+
+	params_default(p);
+	f = fopen(path, "r");
+	if (!f) {
+		snprintf(err, errlen, "%s: %s", path, strerror(errno));
+		return -1;
+	}
+	c = calloc(1, sizeof *c);
+	if (!c) {
+		fclose(f);
+		snprintf(err, errlen, "%s: %s", path, strerror(ENOMEM));
+		return -1;
+	}
+	c->p = p;
+	c->path = path;
+	c->f = f;
+	c->err = err;
+	c->errlen = errlen;
+	rc = ini_parse_stream(ctx_reader, c, ctx_handler, c);
+	free(c->buf);
+	fclose(f);
+	if (c->read_errno) {
+		snprintf(err, errlen, "%s: %s", path, strerror(c->read_errno));
+		free(c);
+		return -1;
+	}
+	if (rc < 0) {
+		snprintf(err, errlen, "%s: %s", path, strerror(ENOMEM));
+		free(c);
+		return -1;
+	}
+	if (rc > 0 && (c->err_line == 0 || rc < c->err_line)) {
+		/* an error libinih saw and the screen did not: keep its line */
+		c->err_line = 0;
+		fail(c, rc, "syntax error");
+	}
+	rc = c->err_line ? -2 : 0;
+	free(c);
+	return rc;
+}
+
+/* ---- --set ------------------------------------------------------------ */
+
+int preset_apply_set(absim_params *p, const char *assignment, char *err, size_t errlen)
+{
+	const char *eq = strchr(assignment, '=');
+	char lhs[128], msg[400];
+	char *sec, *key, *dot, *value;
+	size_t n;
+	int k;
+
+	if (!eq)
+		goto syntax;
+	n = (size_t)(eq - assignment);
+	if (n >= sizeof lhs)
+		goto syntax;
+	memcpy(lhs, assignment, n);
+	lhs[n] = '\0';
+	strip_trailing(lhs);
+	sec = skip_blank(lhs);
+	dot = strchr(sec, '.');
+	if (!dot || dot == sec || dot[1] == '\0')
+		goto syntax;
+	*dot = '\0';
+	key = dot + 1;
+	if (section_index(sec) < 0) {
+		snprintf(err, errlen, "--set %s: unknown section [%s]", assignment, sec);
+		return -2;
+	}
+	k = key_find(sec, key);
+	if (k < 0) {
+		snprintf(err, errlen, "--set %s: unknown key '%s' in section [%s]",
+		         assignment, key, sec);
+		return -2;
+	}
+	value = strdup(skip_blank(eq + 1));
+	if (!value) {
+		snprintf(err, errlen, "--set %s: %s", assignment, strerror(ENOMEM));
+		return -2;
+	}
+	strip_trailing(value);
+	if (key_apply(p, k, value, 1, NULL, msg, sizeof msg) != 0) {
+		snprintf(err, errlen, "--set %s: %s", assignment, msg);
+		free(value);
+		return -2;
+	}
+	free(value);
+	return 0;
+syntax:
+	snprintf(err, errlen, "--set %s: expected SECTION.KEY=VALUE", assignment);
+	return -2;
+}
+
+/* ---- cross-field checks ----------------------------------------------- */
+
+/* x is a whole multiple n >= 1 of base, to 1e-9 relative. */
+static int is_multiple(double x, double base)
+{
+	double n = floor(x / base + 0.5);
+	return n >= 1.0 && fabs(x - n * base) <= 1e-9 * x;
+}
+
+int preset_validate(const absim_params *p, char *err, size_t errlen)
+{
+	const solver_params *s = &p->solver;
+	const abs_params *a = &p->abs;
+	const maneuver_params *m = &p->maneuver;
+	double v0 = m->speed_kph / 3.6;
+
+	if (!is_multiple(s->dt_out_s, a->period_s)) {
+		snprintf(err, errlen, "solver.dt_out_s = %g is not a positive multiple of "
+		         "abs.period_s = %g", s->dt_out_s, a->period_s);
+		return -2;
+	}
+	if (!is_multiple(s->stab_dt_s, a->period_s)) {
+		snprintf(err, errlen, "solver.stab_dt_s = %g is not a positive multiple of "
+		         "abs.period_s = %g", s->stab_dt_s, a->period_s);
+		return -2;
+	}
+	if (s->wheel == WHEEL_ANALYTIC && !is_multiple(a->period_s, s->h_analytic_s)) {
+		snprintf(err, errlen, "abs.period_s = %g is not a multiple of "
+		         "solver.h_analytic_s = %g (solver.wheel = analytic)",
+		         a->period_s, s->h_analytic_s);
+		return -2;
+	}
+	if (a->slip_threshold_rear_min > a->slip_threshold_rear_max) {
+		snprintf(err, errlen, "abs.slip_threshold_rear_min = %g exceeds "
+		         "abs.slip_threshold_rear_max = %g",
+		         a->slip_threshold_rear_min, a->slip_threshold_rear_max);
+		return -2;
+	}
+	if (!(a->zeta_lo < a->zeta_hi)) {
+		snprintf(err, errlen, "abs.zeta_lo = %g must be below abs.zeta_hi = %g",
+		         a->zeta_lo, a->zeta_hi);
+		return -2;
+	}
+	if (!(m->t_end_s > m->brake_start_s)) {
+		snprintf(err, errlen, "maneuver.t_end_s = %g must be later than "
+		         "maneuver.brake_start_s = %g", m->t_end_s, m->brake_start_s);
+		return -2;
+	}
+	if (!(m->V_stop_mps < v0)) {
+		snprintf(err, errlen, "maneuver.v_stop_mps = %g must be below the initial "
+		         "speed (maneuver.speed_kph = %g, %g m/s)", m->V_stop_mps,
+		         m->speed_kph, v0);
+		return -2;
+	}
+	if (!(p->brake.Fbr_N > p->brake.Fbd_N)) {
+		snprintf(err, errlen, "brake.booster_runout_N = %g must exceed "
+		         "brake.booster_drag_N = %g", p->brake.Fbr_N, p->brake.Fbd_N);
+		return -2;
+	}
+	if (s->wheel == WHEEL_IDA && s->omega_eps_radps > s->omega_lock_radps) {
+		snprintf(err, errlen, "solver.omega_eps_radps = %g exceeds "
+		         "solver.omega_lock_radps = %g: a locked wheel would creep above "
+		         "the lock threshold (MODEL.md 2.1)", s->omega_eps_radps,
+		         s->omega_lock_radps);
+		return -2;
+	}
+	return 0;
+}
+
+/* ---- show ------------------------------------------------------------- */
+
+void preset_show(FILE *f, const absim_params *p)
+{
+	char value[400], comment[400], line[900];
+
+	fputs("; absim parameters after the preset and the --set overrides.\n"
+	      "; Every key of absim-preset(5); this output is itself a preset file.\n", f);
+	for (int s = 0; s < NSECTIONS; s++) {
+		fprintf(f, "\n[%s]\n", section_names[s]);
+		for (int k = 0; k < NKEYS; k++) {
+			const key_def *d = &key_table[k];
+			int n;
+			size_t w;
+			if (strcmp(d->section, section_names[s]) != 0)
+				continue;
+			key_format(p, k, value, sizeof value);
+			key_comment(d, comment, sizeof comment);
+			n = snprintf(line, sizeof line, "%s = %s", d->key, value);
+			if (n < 0)
+				continue;
+			w = (size_t)n > SHOW_COMMENT_COL - 1 ? (size_t)n : SHOW_COMMENT_COL - 1;
+			if (w + 3 + strlen(comment) > INI_MAX_LINE - 2) {
+				/* too long for one line: the comment goes above */
+				fprintf(f, "; %s\n%s\n", comment, line);
+			} else {
+				fprintf(f, "%-*s ; %s\n", SHOW_COMMENT_COL - 1, line, comment);
+			}
+		}
+	}
+}
+
+/* ---- resolve and list ------------------------------------------------- */
+
+static int is_regular(const char *path)
+{
+	struct stat st;
+	return stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+static int ends_with_ini(const char *s)
+{
+	size_t n = strlen(s);
+	return n > 4 && strcmp(s + n - 4, ".ini") == 0;
+}
+
+int preset_resolve(const char *arg, char *out, size_t outlen, char *err, size_t errlen)
+{
+	const char *dirs[2] = { "presets", ABSIM_PRESET_DIR };
+	struct stat st;
+	char name[256], path[4096];
+	size_t n = strlen(arg);
+
+	if (n == 0) {
+		snprintf(err, errlen, "empty preset name");
+		return -1;
+	}
+	if (strchr(arg, '/') || ends_with_ini(arg)) {
+		if (stat(arg, &st) == 0) {
+			if (S_ISDIR(st.st_mode)) {
+				snprintf(err, errlen, "%s: %s", arg, strerror(EISDIR));
+				return -1;
+			}
+			if ((size_t)snprintf(out, outlen, "%s", arg) >= outlen) {
+				snprintf(err, errlen, "%s: %s", arg, strerror(ENAMETOOLONG));
+				return -1;
+			}
+			return 0;
+		}
+		if (strchr(arg, '/')) {
+			snprintf(err, errlen, "%s: %s", arg, strerror(errno));
+			return -1;
+		}
+	}
+	if (ends_with_ini(arg))
+		n -= 4;
+	if (n >= sizeof name) {
+		snprintf(err, errlen, "%s: %s", arg, strerror(ENAMETOOLONG));
+		return -1;
+	}
+	memcpy(name, arg, n);
+	name[n] = '\0';
+	for (int i = 0; i < 2; i++) {
+		snprintf(path, sizeof path, "%s/%s.ini", dirs[i], name);
+		if (is_regular(path)) {
+			if ((size_t)snprintf(out, outlen, "%s", path) >= outlen) {
+				snprintf(err, errlen, "%s: %s", path, strerror(ENAMETOOLONG));
+				return -1;
+			}
+			return 0;
+		}
+	}
+	snprintf(err, errlen, "%s: no such preset file, and no %s.ini in ./presets or %s "
+	         "('absim presets' lists them)", arg, name, ABSIM_PRESET_DIR);
+	return -1;
+}
+
+typedef struct {
+	char *name;
+	char *path;
+} preset_entry;
+
+static int entry_cmp(const void *x, const void *y)
+{
+	const preset_entry *a = x, *b = y;
+	return strcmp(a->name, b->name);
+}
+
+/* Add the *.ini of dir not already listed (earlier directories shadow). */
+static int scan_dir(const char *dir, preset_entry **list, size_t *n, size_t *cap)
+{
+	DIR *d = opendir(dir);
+	struct dirent *e;
+	if (!d)
+		return 0;
+	while ((e = readdir(d)) != NULL) {
+		size_t len = strlen(e->d_name);
+		char *path;
+		int dup = 0;
+		if (e->d_name[0] == '.' || !ends_with_ini(e->d_name))
+			continue;
+		for (size_t i = 0; i < *n; i++)
+			if (strlen((*list)[i].name) == len - 4 &&
+			    strncmp((*list)[i].name, e->d_name, len - 4) == 0)
+				dup = 1;
+		if (dup)
+			continue;
+		path = malloc(strlen(dir) + len + 2);
+		if (!path)
+			break;
+		sprintf(path, "%s/%s", dir, e->d_name);
+		if (!is_regular(path)) {
+			free(path);
+			continue;
+		}
+		if (*n == *cap) {
+			size_t nc = *cap ? 2 * *cap : 16;
+			preset_entry *nl = realloc(*list, nc * sizeof *nl);
+			if (!nl) {
+				free(path);
+				break;
+			}
+			*list = nl;
+			*cap = nc;
+		}
+		(*list)[*n].path = path;
+		(*list)[*n].name = strndup(e->d_name, len - 4);
+		if (!(*list)[*n].name) {
+			free(path);
+			break;
+		}
+		(*n)++;
+	}
+	closedir(d);
+	return 1;
+}
+
+int preset_list(FILE *f, char *err, size_t errlen)
+{
+	preset_entry *list = NULL;
+	size_t n = 0, cap = 0;
+	int width = 0;
+	absim_params *p;
+	char msg[512];
+
+	scan_dir("presets", &list, &n, &cap);
+	scan_dir(ABSIM_PRESET_DIR, &list, &n, &cap);
+	if (n == 0) {
+		free(list);
+		snprintf(err, errlen, "no presets found in ./presets or %s", ABSIM_PRESET_DIR);
+		return -1;
+	}
+	qsort(list, n, sizeof *list, entry_cmp);
+	for (size_t i = 0; i < n; i++)
+		if ((int)strlen(list[i].name) > width)
+			width = (int)strlen(list[i].name);
+	p = malloc(sizeof *p);
+	for (size_t i = 0; i < n; i++) {
+		if (!p)
+			fprintf(f, "%-*s  %s\n", width, list[i].name, list[i].path);
+		else if (preset_load(list[i].path, p, msg, sizeof msg) != 0)
+			fprintf(f, "%-*s  (invalid: %s)\n", width, list[i].name, msg);
+		else
+			fprintf(f, "%-*s  %s\n", width, list[i].name,
+			        p->description[0] ? p->description : "(no description)");
+		free(list[i].name);
+		free(list[i].path);
+	}
+	free(p);
+	free(list);
+	return 0;
+}
+
+/* ---- key table access ------------------------------------------------- */
+
+int preset_key_count(void)
+{
+	return NKEYS;
+}
+
+const char *preset_key_name(int i, const char **section)
+{
+	if (i < 0 || i >= NKEYS) {
+		if (section)
+			*section = NULL;
+		return NULL;
+	}
+	if (section)
+		*section = key_table[i].section;
+	return key_table[i].key;
+}

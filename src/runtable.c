@@ -1,0 +1,453 @@
+/*
+ * runtable.c - the CSV time history of a run as a table of doubles
+ * (runtable.h).  Numbers are read in the "C" locale whatever LC_NUMERIC the
+ * caller has set (the dashboard may have called setlocale).
+ */
+#include <errno.h>
+#include <locale.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "runtable.h"
+
+struct runtable {
+	int ncols;
+	char **names;
+	size_t nrows, cap;      /* rows held, rows allocated */
+	double *v;              /* row-major, nrows x ncols  */
+};
+
+/* Switch LC_NUMERIC to "C" for the duration of a parse; restore after. */
+typedef struct {
+	char saved[64];
+	int changed;
+} numeric_locale;
+
+static void locale_c_enter(numeric_locale *nl)
+{
+	const char *cur = setlocale(LC_NUMERIC, NULL);
+	nl->changed = 0;
+	if (cur && strcmp(cur, "C") != 0 && strcmp(cur, "POSIX") != 0 &&
+	    strlen(cur) < sizeof nl->saved) {
+		strcpy(nl->saved, cur);
+		if (setlocale(LC_NUMERIC, "C"))
+			nl->changed = 1;
+	}
+}
+
+static void locale_c_leave(const numeric_locale *nl)
+{
+	if (nl->changed)
+		setlocale(LC_NUMERIC, nl->saved);
+}
+
+/*
+ * Split one CSV line (without its line end) into fields, in place: the
+ * returned pointers point into buf, which is modified.  Quoted fields lose
+ * their quotes ("" inside stands for one "). Returns the number of fields,
+ * or -1 for an unterminated quote, -2 when more than maxf fields.
+ */
+static int split_fields(char *buf, char **fields, int maxf)
+{
+	int n = 0;
+	char *p = buf;
+	for (;;) {
+		char *start;
+		if (n >= maxf)
+			return -2;
+		if (*p == '"') {
+			char *w = ++p;
+			start = w;
+			for (;;) {
+				if (*p == '\0')
+					return -1;
+				if (*p == '"') {
+					if (p[1] == '"') {
+						*w++ = '"';
+						p += 2;
+						continue;
+					}
+					p++;
+					break;
+				}
+				*w++ = *p++;
+			}
+			/* Anything between the closing quote and the comma is an error. */
+			if (*p != ',' && *p != '\0')
+				return -1;
+			*w = '\0';
+		} else {
+			start = p;
+			while (*p != ',' && *p != '\0')
+				p++;
+		}
+		fields[n++] = start;
+		if (*p == '\0')
+			break;
+		*p++ = '\0';
+	}
+	return n;
+}
+
+static void strip_eol(char *s)
+{
+	size_t n = strlen(s);
+	while (n > 0 && (s[n - 1] == '\n' || s[n - 1] == '\r'))
+		s[--n] = '\0';
+}
+
+/* Count commas outside quotes + 1: an upper bound of the field count. */
+static int count_fields(const char *s)
+{
+	int n = 1, q = 0;
+	for (; *s; s++) {
+		if (*s == '"')
+			q = !q;
+		else if (*s == ',' && !q)
+			n++;
+	}
+	return n;
+}
+
+static char *dup_str(const char *s)
+{
+	size_t n = strlen(s) + 1;
+	char *d = malloc(n);
+	if (d)
+		memcpy(d, s, n);
+	return d;
+}
+
+/* Trim blanks around a header name (tolerated there, not in numbers). */
+static char *trim(char *s)
+{
+	char *e;
+	while (*s == ' ' || *s == '\t')
+		s++;
+	e = s + strlen(s);
+	while (e > s && (e[-1] == ' ' || e[-1] == '\t'))
+		*--e = '\0';
+	return s;
+}
+
+runtable *runtable_new(const char *header, char *err, size_t errlen)
+{
+	runtable *t;
+	char *buf, **fields;
+	int n, i, j, maxf;
+
+	buf = dup_str(header ? header : "");
+	if (!buf) {
+		snprintf(err, errlen, "out of memory");
+		return NULL;
+	}
+	strip_eol(buf);
+	if (buf[0] == '\0') {
+		snprintf(err, errlen, "empty header row");
+		free(buf);
+		return NULL;
+	}
+	maxf = count_fields(buf);
+	fields = malloc((size_t)maxf * sizeof *fields);
+	t = calloc(1, sizeof *t);
+	if (!fields || !t) {
+		snprintf(err, errlen, "out of memory");
+		goto fail;
+	}
+	n = split_fields(buf, fields, maxf);
+	if (n < 0) {
+		snprintf(err, errlen, "malformed header row (unterminated quote)");
+		goto fail;
+	}
+	t->names = calloc((size_t)n, sizeof *t->names);
+	if (!t->names) {
+		snprintf(err, errlen, "out of memory");
+		goto fail;
+	}
+	t->ncols = n;
+	for (i = 0; i < n; i++) {
+		char *name = trim(fields[i]);
+		if (name[0] == '\0') {
+			snprintf(err, errlen, "header: column %d has no name", i + 1);
+			goto fail;
+		}
+		for (j = 0; j < i; j++) {
+			if (strcmp(t->names[j], name) == 0) {
+				snprintf(err, errlen, "header: duplicate column '%s'", name);
+				goto fail;
+			}
+		}
+		t->names[i] = dup_str(name);
+		if (!t->names[i]) {
+			snprintf(err, errlen, "out of memory");
+			goto fail;
+		}
+	}
+	free(fields);
+	free(buf);
+	return t;
+fail:
+	free(fields);
+	free(buf);
+	runtable_free(t);
+	return NULL;
+}
+
+/* Parse one field as a number: NaN when empty, -1 when not a number. */
+static int parse_number(const char *s, double *out)
+{
+	char *end;
+	if (s[0] == '\0') {
+		*out = NAN;
+		return 0;
+	}
+	errno = 0;
+	*out = strtod(s, &end);
+	if (end == s || *end != '\0')
+		return -1;
+	/* Underflow to a subnormal or zero is fine; overflow is not a value a
+	 * run writes. */
+	if (errno == ERANGE && fabs(*out) > 1.0)
+		return -1;
+	return 0;
+}
+
+static int append_locked(runtable *t, const char *line, char *err, size_t errlen)
+{
+	char *buf, **fields = NULL;
+	int n, i, maxf, rc = -1;
+	double *row;
+
+	buf = dup_str(line);
+	if (!buf) {
+		snprintf(err, errlen, "out of memory");
+		return -1;
+	}
+	strip_eol(buf);
+	maxf = count_fields(buf);
+	if (maxf != t->ncols) {
+		snprintf(err, errlen, "%d fields, the header has %d", maxf, t->ncols);
+		goto out;
+	}
+	fields = malloc((size_t)maxf * sizeof *fields);
+	if (!fields) {
+		snprintf(err, errlen, "out of memory");
+		goto out;
+	}
+	n = split_fields(buf, fields, maxf);
+	if (n < 0) {
+		snprintf(err, errlen, "malformed quoted field");
+		goto out;
+	}
+	if (n != t->ncols) {
+		snprintf(err, errlen, "%d fields, the header has %d", n, t->ncols);
+		goto out;
+	}
+	if (t->nrows == t->cap) {
+		size_t ncap = t->cap ? 2 * t->cap : 256;
+		double *nv = realloc(t->v, ncap * (size_t)t->ncols * sizeof *nv);
+		if (!nv) {
+			snprintf(err, errlen, "out of memory");
+			goto out;
+		}
+		t->v = nv;
+		t->cap = ncap;
+	}
+	row = t->v + t->nrows * (size_t)t->ncols;
+	for (i = 0; i < n; i++) {
+		if (parse_number(fields[i], &row[i]) != 0) {
+			snprintf(err, errlen, "column %s: not a number: '%.40s'",
+			         t->names[i], fields[i]);
+			goto out;
+		}
+	}
+	t->nrows++;
+	rc = 0;
+out:
+	free(fields);
+	free(buf);
+	return rc;
+}
+
+int runtable_append(runtable *t, const char *line, char *err, size_t errlen)
+{
+	numeric_locale nl;
+	int rc;
+	locale_c_enter(&nl);
+	rc = append_locked(t, line, err, errlen);
+	locale_c_leave(&nl);
+	return rc;
+}
+
+runtable *runtable_parse(const char *text, size_t len, const char *source,
+                         char *err, size_t errlen)
+{
+	runtable *t = NULL;
+	char *line = NULL, msg[256];
+	size_t pos = 0, cap = 0;
+	long lineno = 0;
+	numeric_locale nl;
+
+	if (!source)
+		source = "<csv>";
+	locale_c_enter(&nl);
+	while (pos < len) {
+		size_t e = pos, n;
+		while (e < len && text[e] != '\n')
+			e++;
+		n = e - pos;
+		lineno++;
+		if (n + 1 > cap) {
+			char *nl2 = realloc(line, n + 1);
+			if (!nl2) {
+				snprintf(err, errlen, "%s: out of memory", source);
+				goto fail;
+			}
+			line = nl2;
+			cap = n + 1;
+		}
+		memcpy(line, text + pos, n);
+		line[n] = '\0';
+		pos = e < len ? e + 1 : e;
+		if (memchr(line, '\0', n)) {
+			snprintf(err, errlen, "%s:%ld: NUL byte in the text", source, lineno);
+			goto fail;
+		}
+		strip_eol(line);
+		if (!t) {
+			/* A UTF-8 byte-order mark (spreadsheets write one) is skipped. */
+			if (lineno == 1 && strncmp(line, "\xEF\xBB\xBF", 3) == 0)
+				memmove(line, line + 3, strlen(line + 3) + 1);
+			t = runtable_new(line, msg, sizeof msg);
+			if (!t) {
+				snprintf(err, errlen, "%s:%ld: %s", source, lineno, msg);
+				goto fail;
+			}
+			continue;
+		}
+		if (line[0] == '\0') {
+			/* Only a final empty line (the file's last newline) or blank
+			 * lines at the end are tolerated. */
+			size_t k = pos;
+			while (k < len && (text[k] == '\n' || text[k] == '\r'))
+				k++;
+			if (k == len)
+				break;
+			snprintf(err, errlen, "%s:%ld: empty line", source, lineno);
+			goto fail;
+		}
+		if (append_locked(t, line, msg, sizeof msg) != 0) {
+			snprintf(err, errlen, "%s:%ld: %s", source, lineno, msg);
+			goto fail;
+		}
+	}
+	if (!t) {
+		snprintf(err, errlen, "%s: empty file (no header row)", source);
+		goto fail;
+	}
+	free(line);
+	locale_c_leave(&nl);
+	return t;
+fail:
+	free(line);
+	runtable_free(t);
+	locale_c_leave(&nl);
+	return NULL;
+}
+
+runtable *runtable_load(const char *path, int *io_error, char *err, size_t errlen)
+{
+	FILE *f;
+	char *text = NULL;
+	size_t len = 0, cap = 0;
+	runtable *t;
+
+	if (io_error)
+		*io_error = 1;
+	f = fopen(path, "rb");
+	if (!f) {
+		snprintf(err, errlen, "%s: %s", path, strerror(errno));
+		return NULL;
+	}
+	for (;;) {
+		size_t got;
+		if (cap - len < 65536) {
+			size_t ncap = cap ? 2 * cap : 262144;
+			char *nt = realloc(text, ncap);
+			if (!nt) {
+				snprintf(err, errlen, "%s: out of memory", path);
+				free(text);
+				fclose(f);
+				return NULL;
+			}
+			text = nt;
+			cap = ncap;
+		}
+		got = fread(text + len, 1, cap - len, f);
+		len += got;
+		if (got == 0)
+			break;
+	}
+	if (ferror(f)) {
+		snprintf(err, errlen, "%s: %s", path, strerror(errno ? errno : EIO));
+		free(text);
+		fclose(f);
+		return NULL;
+	}
+	fclose(f);
+	if (io_error)
+		*io_error = 0;
+	t = runtable_parse(text, len, path, err, errlen);
+	free(text);
+	return t;
+}
+
+void runtable_free(runtable *t)
+{
+	int i;
+	if (!t)
+		return;
+	if (t->names)
+		for (i = 0; i < t->ncols; i++)
+			free(t->names[i]);
+	free(t->names);
+	free(t->v);
+	free(t);
+}
+
+size_t runtable_rows(const runtable *t)
+{
+	return t ? t->nrows : 0;
+}
+
+int runtable_cols(const runtable *t)
+{
+	return t ? t->ncols : 0;
+}
+
+const char *runtable_col_name(const runtable *t, int col)
+{
+	if (!t || col < 0 || col >= t->ncols)
+		return NULL;
+	return t->names[col];
+}
+
+int runtable_col(const runtable *t, const char *name)
+{
+	int i;
+	if (!t || !name)
+		return -1;
+	for (i = 0; i < t->ncols; i++)
+		if (strcmp(t->names[i], name) == 0)
+			return i;
+	return -1;
+}
+
+double runtable_get(const runtable *t, size_t row, int col)
+{
+	if (!t || row >= t->nrows || col < 0 || col >= t->ncols)
+		return NAN;
+	return t->v[row * (size_t)t->ncols + (size_t)col];
+}
