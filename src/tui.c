@@ -221,7 +221,7 @@ typedef struct {
 	int eig_history;        /* 0 root locus, 1 Re(eig) against time     */
 	int dirty;
 	tui_grid *g_eig, *g_strip[2];
-	double *xs, *ys[3];     /* plot scratch, ring capacity each         */
+	double *xs, *ys[3];     /* plot scratch, 3 x ring capacity + 1 each */
 	char msg[256];
 	int msg_pair;
 	double msg_until;
@@ -439,6 +439,16 @@ static void putf(int y, int x, int n, attr_t attr, const char *fmt, ...)
 	put(y, x, n, attr, buf);
 }
 
+/* v with about 3 significant digits, no padding (axis labels). */
+static const char *num3(char *buf, size_t len, double v)
+{
+	const char *p = tui_fmt_sig(buf, len, v, 10, 3);
+
+	while (*p == ' ')
+		p++;
+	return p;
+}
+
 static void draw_grid(const tui_app *a, const tui_grid *g, int y0, int x0)
 {
 	int x, y;
@@ -492,7 +502,7 @@ static void draw_status(const tui_app *a)
 	st.abs_mode = abs_mode_name(p->abs.mode);
 	tui_status_line(line, sizeof line, a->L.cols, &st);
 	attrset(at);
-	mvhline(0, 0, ' ', a->L.cols);
+	mvhline(0, 0, ' ' | at, a->L.cols);
 	mvaddnstr(0, 0, line, a->L.cols);
 	attrset(A_NORMAL);
 }
@@ -518,61 +528,67 @@ static void draw_wheel(const tui_app *a, int k)
 	const sim_wheel_sample *w = &c->w[k];
 	const absim_params *p = sim_params(a->s);
 	tui_rect r = a->L.wheel[k];
-	int bw = a->L.bar_w, x = r.x + (k % 2 ? 1 : 0);
+	int bw = a->L.bar_w, x = r.x + (k % 2 ? 1 : 0), iw = r.w - 1;
 	double thr = k < 2 ? c->slip_thr_front : c->slip_thr_rear;
 	char ph[32], num[32];
 	int n;
 
-	putf(r.y, x, r.w - 1, A_BOLD, "%s", names[k]);
-	putf(r.y, x + 3, r.w - 4, A_NORMAL, "%5.1f km/h (car %5.1f)",
+	putf(r.y, x, 2, A_BOLD, "%s", names[k]);
+	putf(r.y, x + 3, 23, A_NORMAL, "%5.1f km/h (car %5.1f)",
 	     w->omega_radps * p->vehicle.rw_m * 3.6, c->V_mps * 3.6);
 	if (w->phase == 0)
 		snprintf(ph, sizeof ph, "no ABS");
 	else
 		snprintf(ph, sizeof ph, "%d %s", w->phase, abs_phase_name((abs_phase)w->phase));
 	n = (int)strlen(ph);
-	if (x + r.w - 1 - n > x + 28)
-		put(r.y, x + r.w - 1 - n, n, phase_attr(a, w->phase), ph);
+	put(r.y, x + iw - n, n, phase_attr(a, w->phase), ph);
+	if (iw >= 46 && w->phase != 0)
+		putf(r.y, x + 27, 10, A_NORMAL, "cycles %d", w->abs_cycles);
 
 	put(r.y + 1, x, 5, A_NORMAL, "slip");
 	draw_bar(a, r.y + 1, x + 5, bw, w->slip, thr, isnan(thr) ? NAN : p->abs.lam_hi, thr);
-	put(r.y + 1, x + bw + 8, 8, A_NORMAL, tui_fmt(num, sizeof num, 100.0 * w->slip, 6, 1));
+	put(r.y + 1, x + bw + 8, 6, A_NORMAL, tui_fmt(num, sizeof num, 100.0 * w->slip, 6, 1));
 	put(r.y + 1, x + bw + 14, 1, A_NORMAL, "%");
 
 	put(r.y + 2, x, 5, A_NORMAL, "pres");
 	draw_bar(a, r.y + 2, x + 5, bw, w->p_Pa / a->p_scale_Pa, NAN, NAN,
 	         w->p_line_Pa / a->p_scale_Pa);
-	putf(r.y + 2, x + bw + 8, 8, A_NORMAL, "%s MPa", tui_fmt(num, sizeof num, w->p_Pa / 1e6, 5, 2));
+	putf(r.y + 2, x + bw + 8, 9, A_NORMAL, "%s MPa", tui_fmt(num, sizeof num, w->p_Pa / 1e6, 5, 2));
 
-	putf(r.y + 3, x, r.w - 1, A_NORMAL, "Fz %5.0f  Fx %+6.0f  Fy %+6.0f N", w->Fz_N,
-	     w->Fx_N, w->Fy_N);
-	if (r.w - 1 >= 44)
-		putf(r.y + 3, x + 33, r.w - 34, A_NORMAL, "alpha %+5.2f deg  cycles %d",
-		     w->alpha_rad * 180.0 / M_PI, w->abs_cycles);
+	putf(r.y + 3, x, iw, A_NORMAL, "Fz %5.0f Fx %+6.0f Fy %+6.0f N", w->Fz_N, w->Fx_N,
+	     w->Fy_N);
+	if (iw >= 46)
+		putf(r.y + 3, x + 30, iw - 30, A_NORMAL, " alpha %+5.1f deg",
+		     w->alpha_rad * 180.0 / M_PI);
 }
 
+/* The body seen from above between the wheels, axles at the wheel rows:
+ *   ^
+ * =.--.=
+ *  |  |
+ * ...
+ *  '--'        */
 static void draw_car(const tui_app *a)
 {
 	tui_rect r = a->L.car;
-	int y, inner = r.w - 4, x = r.x + 1;
+	int y, bl = r.x + 1, br = r.x + r.w - 2, y_top = r.y + 1, y_bot = r.y + r.h - 1;
+	int y_rear_axle = r.y + TUI_WHEEL_ROWS + 2;
 
-	putf(r.y, x + inner / 2, 2, A_BOLD, "^");
-	mvaddch(r.y + 1, x, '=');
-	mvaddch(r.y + 1, x + 1, '.');
-	mvhline(r.y + 1, x + 2, '-', inner - 2);
-	mvaddch(r.y + 1, x + inner, '.');
-	mvaddch(r.y + 1, x + inner + 1, '=');
-	for (y = r.y + 2; y < r.y + r.h - 1; y++) {
-		int axle = y == r.y + TUI_WHEEL_ROWS + 2;
-
-		mvaddch(y, x, axle ? '=' : ' ');
-		mvaddch(y, x + 1, '|');
-		mvaddch(y, x + inner, '|');
-		mvaddch(y, x + inner + 1, axle ? '=' : ' ');
+	mvaddch(r.y, r.x + r.w / 2, '^' | A_BOLD);
+	mvaddch(y_top, bl, '.');
+	mvhline(y_top, bl + 1, '-', br - bl - 1);
+	mvaddch(y_top, br, '.');
+	for (y = y_top + 1; y < y_bot; y++) {
+		mvaddch(y, bl, '|');
+		mvaddch(y, br, '|');
 	}
-	mvaddch(r.y + r.h - 1, x + 1, '\'');
-	mvhline(r.y + r.h - 1, x + 2, '-', inner - 2);
-	mvaddch(r.y + r.h - 1, x + inner, '\'');
+	mvaddch(y_bot, bl, '\'');
+	mvhline(y_bot, bl + 1, '-', br - bl - 1);
+	mvaddch(y_bot, br, '\'');
+	mvaddch(y_top, r.x, '=');
+	mvaddch(y_top, r.x + r.w - 1, '=');
+	mvaddch(y_rear_axle, r.x, '=');
+	mvaddch(y_rear_axle, r.x + r.w - 1, '=');
 }
 
 static void draw_eig(const tui_app *a)
@@ -637,7 +653,7 @@ static void draw_eigplot(tui_app *a)
 	tui_grid *g = a->g_eig;
 	size_t n = ring_count(a->rg), i, m = 0;
 	double x0, x1, y0, y1;
-	char l0[32], l1[32];
+	char l0[32], l1[32], l2[32];
 	int j;
 
 	if (!g || r.h < 2)
@@ -658,11 +674,7 @@ static void draw_eigplot(tui_app *a)
 				if (isfinite(s->stab.im[j]) && fabs(s->stab.im[j]) > ymax)
 					ymax = fabs(s->stab.im[j]);
 				m++;
-				if (m >= ring_capacity(a->rg))
-					break;
 			}
-			if (m >= ring_capacity(a->rg))
-				break;
 		}
 		a->xs[m] = 0.0;   /* keep the imaginary axis in view */
 		tui_nice_range(a->xs, m + 1, 2.0, &lo, &hi);
@@ -680,8 +692,7 @@ static void draw_eigplot(tui_app *a)
 			                TUI_CELL_CURRENT);
 		putf(r.y, r.x, r.w, A_BOLD, "root locus");
 		putf(r.y, r.x + 11, r.w - 11, A_NORMAL, "Re %s..%s Im +/-%s  (v: history)",
-		     tui_fmt_sig(l0, sizeof l0, x0, 1, 3), tui_fmt_sig(l1, sizeof l1, x1, 1, 3),
-		     tui_fmt_sig(l1 + 16, sizeof l1 - 16, y1, 1, 3));
+		     num3(l0, sizeof l0, x0), num3(l1, sizeof l1, x1), num3(l2, sizeof l2, y1));
 	} else {
 		/* Re of the three eigenvalues against time, the whole kept run */
 		double lo, hi, t_end = a->cur.t_s;
@@ -715,7 +726,7 @@ static void draw_eigplot(tui_app *a)
 		tui_plot_line(g, a->xs, a->ys[0], m, x0, x1, y0, y1, '1', TUI_CELL_SERIES1);
 		putf(r.y, r.x, r.w, A_BOLD, "Re(eig) history");
 		putf(r.y, r.x + 16, r.w - 16, A_NORMAL, "%s..%s 1/s (v: root locus)",
-		     tui_fmt_sig(l0, sizeof l0, y0, 1, 3), tui_fmt_sig(l1, sizeof l1, y1, 1, 3));
+		     num3(l0, sizeof l0, y0), num3(l1, sizeof l1, y1));
 	}
 	draw_grid(a, g, r.y + 1, r.x);
 }
@@ -1010,6 +1021,10 @@ static void plot_child_main(tui_app *a, plot_kind kind, const char *path, int wf
 	signal(SIGTERM, SIG_DFL);
 	signal(SIGHUP, SIG_DFL);
 	setpgid(0, 0);              /* out of the terminal's foreground group */
+	if (saved_stderr >= 0)
+		close(saved_stderr);
+	if (err_fd >= 0)
+		close(err_fd);
 	devnull = open("/dev/null", O_RDWR);
 	if (devnull >= 0) {
 		dup2(devnull, STDIN_FILENO);
@@ -1042,7 +1057,7 @@ static void plot_child_main(tui_app *a, plot_kind kind, const char *path, int wf
 		rc = plot_render(&rq, err, sizeof err);
 	}
 	if (rc == 0)
-		snprintf(res, sizeof res, window ? "window" : "wrote %s", path);
+		snprintf(res, sizeof res, "%s%s", window ? "window " : "wrote ", window ? term : path);
 	else
 		snprintf(res, sizeof res, "failed: %s", err);
 	if (write(wfd, res, strlen(res)) < 0)
@@ -1389,9 +1404,14 @@ int cmd_tui(int argc, char **argv)
 		return rc;
 	}
 	a->rg = ring_new(ring_size_for(&a->params0));
-	a->xs = malloc((ring_capacity(a->rg) + 1) * sizeof *a->xs);
-	for (k = 0; k < 3; k++)
-		a->ys[k] = malloc((ring_capacity(a->rg) + 1) * sizeof *a->ys[k]);
+	if (a->rg) {
+		/* the root locus takes three points a sample */
+		size_t nscr = 3 * ring_capacity(a->rg) + 1;
+
+		a->xs = malloc(nscr * sizeof *a->xs);
+		for (k = 0; k < 3; k++)
+			a->ys[k] = malloc(nscr * sizeof *a->ys[k]);
+	}
 	if (!a->rg || !a->xs || !a->ys[0] || !a->ys[1] || !a->ys[2]) {
 		cli_error("out of memory");
 		rc = EXIT_SIM;

@@ -36,7 +36,7 @@ int tui_layout_compute(int rows, int cols, tui_layout *L)
 	if (rows < TUI_MIN_ROWS || cols < TUI_MIN_COLS)
 		return -1;
 
-	car_w = cols >= 100 ? 8 : 6;
+	car_w = cols >= 110 ? 8 : 6;
 	wheel_w = (cols - car_w) / 2;
 	right_x = wheel_w + car_w;
 	y_front = 4;
@@ -51,8 +51,9 @@ int tui_layout_compute(int rows, int cols, tui_layout *L)
 	L->wheel[2] = rect(y_rear, 0, TUI_WHEEL_ROWS, wheel_w);
 	L->wheel[3] = rect(y_rear, right_x, TUI_WHEEL_ROWS, cols - right_x);
 	L->car = rect(y_front, wheel_w, 2 * TUI_WHEEL_ROWS + 1, car_w);
-	/* "slip [" bar "] " value(8) and one free column */
-	L->bar_w = wheel_w - 17;
+	/* "slip [" bar "] " value (9: "12.34 MPa") and one free column on the
+	 * car's side (the right wheels start one column after the car) */
+	L->bar_w = wheel_w - 18;
 
 	half = cols / 2;
 	L->eig = rect(y_bot, 0, TUI_EIG_TEXT_ROWS, half);

@@ -59,10 +59,11 @@ static void check_layout(int rows, int cols)
 	assert_int_equal(L.wheel[1].x, L.wheel[3].x);
 	assert_true(L.wheel[2].y >= L.wheel[0].y + L.wheel[0].h);
 	assert_int_equal(L.wheel[0].h, TUI_WHEEL_ROWS);
-	/* a wheel's bar line "slip [" bar "] " value(8) fits each wheel block */
+	/* a wheel's bar line "slip [" bar "] " value(9), one free column,
+	 * fits each wheel block */
 	assert_true(L.bar_w >= 10);
 	for (i = 0; i < 4; i++)
-		assert_true(6 + L.bar_w + 2 + 8 <= L.wheel[i].w);
+		assert_true(6 + L.bar_w + 2 + 9 + 1 <= L.wheel[i].w);
 	/* one-row lines span the screen, the help line is the last row */
 	assert_int_equal(L.status.w, cols);
 	assert_int_equal(L.help.y, rows - 1);
