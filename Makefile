@@ -1,5 +1,6 @@
 # absim - braking in a turn with and without ABS.
 # make            build ./absim
+# make run        the default preset: dashboard on a terminal, else headless
 # make check      every test (unit, behaviour, CLI, dashboard under tmux)
 # make check-sanitize   the unit and behaviour tests under ASan + UBSan
 # make bench      speed of the thesis presets (not a test)
@@ -37,7 +38,7 @@ TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: all check check-unit check-sanitize bench install uninstall clean
+.PHONY: all run check check-unit check-sanitize bench install uninstall clean
 
 all: absim
 
@@ -63,6 +64,11 @@ $(BUILD)/test_%: tests/test_%.c $(TEST_COMMON) $(BUILD)/libabsim.a
 
 $(BUILD):
 	mkdir -p $(BUILD)
+
+# The main job on the default preset: the live dashboard when there is a
+# terminal, else the headless run.
+run: absim
+	@if [ -t 0 ] && [ -t 1 ]; then ./absim tui default; else ./absim run default; fi
 
 # The whole suite: unit and behaviour tests, then the CLI and dashboard
 # tests that drive ./absim.  tests/run prints one closing summary line.

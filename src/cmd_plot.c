@@ -332,7 +332,7 @@ int cmd_plot(int argc, char **argv)
 		}
 	}
 
-	ps = calloc((size_t)nsrc, sizeof *ps);
+	ps = calloc(nsrc > 0 ? (size_t)nsrc : 1, sizeof *ps);
 	if (!ps) {
 		cli_error("out of memory");
 		rc = EXIT_IO;

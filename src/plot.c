@@ -1182,18 +1182,21 @@ static int kind_brake(ctx *c)
 		for (i = 0; i <= 1000; i++) {
 			double kgf = i * 0.1;
 			int pass;
-			/* The jump-in is drawn as a vertical step: the point just
-			 * before it, then the point at it. */
-			for (pass = 0; pass < 2; pass++) {
-				double f = kgf;
+			/* The jump-in is drawn as a vertical step: two points at the
+			 * jump-in force, just before and just after it. */
+			for (pass = 0; pass < 3; pass++) {
+				double f = kgf, fN;
 				brake_line bl;
-				if (pass == 0) {
-					if (!(Fj > kgf - 0.1 && Fj <= kgf && i > 0))
+				double Tf, Tr;
+				if (pass < 2) {
+					if (!(i > 0 && Fj > kgf - 0.1 && Fj <= kgf))
 						continue;
 					f = Fj;
+					fN = brake_pedal_jump_in_N(&p->brake) * (pass ? 1.0 + 1e-9 : 1.0);
+				} else {
+					fN = f * ABSIM_G;
 				}
-				double Tf, Tr;
-				brake_chain(&p->brake, f * ABSIM_G, &bl);
+				brake_chain(&p->brake, fN, &bl);
 				Tf = brake_torque(&p->brake, 1, bl.Plf_Pa);
 				Tr = brake_torque(&p->brake, 0, bl.Plr_Pa);
 				sb_num(c->b, f);

@@ -203,6 +203,9 @@ static int parse_number(const char *s, double *out)
 		*out = NAN;
 		return 0;
 	}
+	/* strtod would skip leading blanks; a field is the number alone. */
+	if (s[0] == ' ' || s[0] == '\t')
+		return -1;
 	errno = 0;
 	*out = strtod(s, &end);
 	if (end == s || *end != '\0')

@@ -439,10 +439,10 @@ static void putf(int y, int x, int n, attr_t attr, const char *fmt, ...)
 	put(y, x, n, attr, buf);
 }
 
-/* v with about 3 significant digits, no padding (axis labels). */
-static const char *num3(char *buf, size_t len, double v)
+/* v with about 2 significant digits, no padding (axis labels). */
+static const char *num2(char *buf, size_t len, double v)
 {
-	const char *p = tui_fmt_sig(buf, len, v, 10, 3);
+	const char *p = tui_fmt_sig(buf, len, v, 10, 2);
 
 	while (*p == ' ')
 		p++;
@@ -691,8 +691,8 @@ static void draw_eigplot(tui_app *a)
 			tui_plot_points(g, a->cur.stab.re, a->cur.stab.im, 3, x0, x1, y0, y1, '@',
 			                TUI_CELL_CURRENT);
 		putf(r.y, r.x, r.w, A_BOLD, "root locus");
-		putf(r.y, r.x + 11, r.w - 11, A_NORMAL, "Re %s..%s Im +/-%s  (v: history)",
-		     num3(l0, sizeof l0, x0), num3(l1, sizeof l1, x1), num3(l2, sizeof l2, y1));
+		putf(r.y, r.x + 11, r.w - 11, A_NORMAL, "Re %s..%s Im +/-%s (v)",
+		     num2(l0, sizeof l0, x0), num2(l1, sizeof l1, x1), num2(l2, sizeof l2, y1));
 	} else {
 		/* Re of the three eigenvalues against time, the whole kept run */
 		double lo, hi, t_end = a->cur.t_s;
@@ -725,8 +725,8 @@ static void draw_eigplot(tui_app *a)
 		tui_plot_line(g, a->xs, a->ys[1], m, x0, x1, y0, y1, '2', TUI_CELL_SERIES2);
 		tui_plot_line(g, a->xs, a->ys[0], m, x0, x1, y0, y1, '1', TUI_CELL_SERIES1);
 		putf(r.y, r.x, r.w, A_BOLD, "Re(eig) history");
-		putf(r.y, r.x + 16, r.w - 16, A_NORMAL, "%s..%s 1/s (v: root locus)",
-		     num3(l0, sizeof l0, y0), num3(l1, sizeof l1, y1));
+		putf(r.y, r.x + 16, r.w - 16, A_NORMAL, "%s..%s 1/s (v)",
+		     num2(l0, sizeof l0, y0), num2(l1, sizeof l1, y1));
 	}
 	draw_grid(a, g, r.y + 1, r.x);
 }

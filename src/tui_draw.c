@@ -5,13 +5,14 @@
  * Screen plan (rows from the top; R rows, C columns, R >= 24, C >= 80):
  *   0            status line
  *   1-2          vehicle: speeds, rates, accelerations; position, heading
- *   4-7          FL wheel | car | FR wheel      (TUI_WHEEL_ROWS each)
- *   9-12         RL wheel | car | RR wheel
- *   14..R-3      eigenvalue text and plot (left half) | strip chart (right)
+ *   3-6          FL wheel | car | FR wheel      (TUI_WHEEL_ROWS each)
+ *   8-11         RL wheel | car | RR wheel
+ *   12..R-3      eigenvalue text and plot (left half) | strip chart (right)
  *   R-2          messages
  *   R-1          key help
- * Extra rows go to the plots at the bottom, extra columns to the wheel bars
- * and the plots.
+ * From 28 rows on, a blank row goes above the front wheels and one below
+ * the rear wheels; other extra rows go to the plots at the bottom, extra
+ * columns to the wheel bars and the plots.
  */
 #include <math.h>
 #include <stdio.h>
@@ -29,7 +30,7 @@ static tui_rect rect(int y, int x, int h, int w)
 
 int tui_layout_compute(int rows, int cols, tui_layout *L)
 {
-	int car_w, wheel_w, right_x, y_front, y_rear, y_bot, bot_h, half, sx, sh;
+	int car_w, wheel_w, right_x, y_front, y_rear, y_bot, bot_h, half, sx, sh, gap;
 
 	L->rows = rows;
 	L->cols = cols;
@@ -39,9 +40,10 @@ int tui_layout_compute(int rows, int cols, tui_layout *L)
 	car_w = cols >= 110 ? 8 : 6;
 	wheel_w = (cols - car_w) / 2;
 	right_x = wheel_w + car_w;
-	y_front = 4;
+	gap = rows >= 28;       /* blank rows around the wheels when there is room */
+	y_front = 3 + gap;
 	y_rear = y_front + TUI_WHEEL_ROWS + 1;
-	y_bot = y_rear + TUI_WHEEL_ROWS + 1;
+	y_bot = y_rear + TUI_WHEEL_ROWS + gap;
 	bot_h = rows - 2 - y_bot;
 
 	L->status = rect(0, 0, 1, cols);

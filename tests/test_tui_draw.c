@@ -104,9 +104,15 @@ static void test_layout_uses_room(void **state)
 	(void)state;
 	assert_int_equal(tui_layout_compute(24, 80, &a), 0);
 	assert_int_equal(tui_layout_compute(30, 100, &b), 0);
-	/* six more rows go to the plots at the bottom */
-	assert_int_equal(b.eigplot.h - a.eigplot.h, 6);
-	assert_int_equal(b.strip[0].h + b.strip[1].h - a.strip[0].h - a.strip[1].h, 6);
+	/* of six more rows, two space the wheels, four go to the plots */
+	assert_int_equal(b.eigplot.h - a.eigplot.h, 4);
+	assert_int_equal(b.strip[0].h + b.strip[1].h - a.strip[0].h - a.strip[1].h, 4);
+	assert_int_equal(b.wheel[0].y - a.wheel[0].y, 1);
+	assert_int_equal(b.eig.y - (b.wheel[2].y + b.wheel[2].h), 1);
+	assert_int_equal(a.eig.y, a.wheel[2].y + a.wheel[2].h);
+	/* at the minimum size the plots still get room */
+	assert_true(a.eigplot.h >= 6);
+	assert_true(a.strip[0].h >= 5 && a.strip[1].h >= 5);
 	/* twenty more columns widen the wheel bars and the plots */
 	assert_true(b.bar_w > a.bar_w);
 	assert_true(b.strip[0].w > a.strip[0].w);
