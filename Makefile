@@ -31,6 +31,7 @@ VERSION  = 1.0.0
 LIBS     = $(SUNDIALS_LIBS) $(LAPACKE_LIBS) $(INIH_LIBS) $(CURSES_LIBS) -lm
 
 BUILD   ?= build
+BENCH_REPS ?= 10
 SRC      = $(wildcard src/*.c)
 CORE_SRC = $(filter-out src/main.c,$(SRC))
 CORE_OBJ = $(CORE_SRC:src/%.c=$(BUILD)/%.o)
@@ -84,8 +85,11 @@ check-sanitize:
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  sh tests/run build-san build-san/absim
 
-bench: absim
-	@sh bench/bench.sh ./absim
+$(BUILD)/bench: bench/bench.c $(BUILD)/libabsim.a
+	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -o $@ $< $(BUILD)/libabsim.a $(LDFLAGS) $(LIBS)
+
+bench: $(BUILD)/bench
+	@$(BUILD)/bench $(BENCH_REPS)
 
 install: absim
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(DATADIR)/presets $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5

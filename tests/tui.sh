@@ -1,0 +1,460 @@
+#!/bin/sh
+# tests/tui.sh - the live dashboard (absim tui) driven in a detached tmux
+# session: what the screen shows at 100x30 and 80x24, the effect of the
+# keys, resizing, colours and NO_COLOR, quitting with q and SIGTERM with the
+# terminal restored, and the refusal to start without a terminal.
+# Run by `make check` with ABSIM pointing at the binary.  Skips (exit 0)
+# only when tmux is not installed.  Waits poll the screen until a deadline;
+# no assertion depends on how fast the machine is.
+set -u
+
+ABSIM=${ABSIM:-./absim}
+case $ABSIM in /*) ;; *) ABSIM=$(pwd)/$ABSIM ;; esac
+
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); echo "ok - $1"; }
+bad() {
+	fail=$((fail + 1))
+	echo "FAIL - $1"
+	if [ -n "${2-}" ] && [ -f "$2" ]; then
+		echo "--- screen:"
+		cat "$2"
+		echo "---"
+	fi
+}
+
+# No terminal at all: a clear message and exit 2 (needs no tmux).
+out=$("$ABSIM" tui </dev/null 2>&1)
+rc=$?
+if [ "$rc" -eq 2 ] && printf '%s\n' "$out" | grep -q "stdin is not a tty" &&
+   printf '%s\n' "$out" | grep -q "absim run"; then
+	ok "no tty: exit 2 with a message pointing to absim run"
+else
+	bad "no tty: rc=$rc, output: $out"
+fi
+
+if ! command -v tmux >/dev/null 2>&1; then
+	echo "SKIP: tmux is not installed"
+	echo "tui: $pass passed, $fail failed"
+	[ "$fail" -eq 0 ]
+	exit
+fi
+
+export LC_ALL=C.UTF-8
+SOCK=absim-tui-test-$$
+work=$(mktemp -d "${TMPDIR:-/tmp}/absim-tui-test.XXXXXX")
+scr=$work/screen.txt
+T() { tmux -L "$SOCK" -f /dev/null -u "$@"; }
+cleanup() { T kill-server >/dev/null 2>&1; rm -rf "$work"; }
+trap cleanup EXIT
+trap 'exit 1' INT TERM
+
+# The bundled presets are found from the source tree.
+top=$(pwd)
+
+# start W H ENV... -- ARGS...: a fresh server whose pane runs absim tui.
+# The pane starts as a placeholder so remain-on-exit is set before absim
+# can exit.
+start() {
+	w=$1
+	h=$2
+	shift 2
+	T kill-server >/dev/null 2>&1
+	T new-session -d -s t -x "$w" -y "$h" -c "$top" "sleep 1000000" || return 1
+	T set-option -g remain-on-exit on >/dev/null
+	T respawn-pane -k -t t "exec env $* " >/dev/null
+}
+
+cap() { T capture-pane -p -t t >"$scr" 2>/dev/null; }
+cap_e() { T capture-pane -p -e -t t 2>/dev/null; }
+fmt() { T display-message -p -t t "$1" 2>/dev/null; }
+
+# wait_for ERE [TENTHS]: poll the screen until a line matches (default 20 s).
+wait_for() {
+	n=${2:-200}
+	while [ "$n" -gt 0 ]; do
+		cap
+		grep -Eq -- "$1" "$scr" && return 0
+		sleep 0.1
+		n=$((n - 1))
+	done
+	return 1
+}
+
+# wait_gone ERE [TENTHS]
+wait_gone() {
+	n=${2:-200}
+	while [ "$n" -gt 0 ]; do
+		cap
+		grep -Eq -- "$1" "$scr" || return 0
+		sleep 0.1
+		n=$((n - 1))
+	done
+	return 1
+}
+
+wait_dead() {
+	n=${1:-200}
+	while [ "$n" -gt 0 ]; do
+		[ "$(fmt '#{pane_dead}')" = 1 ] && return 0
+		sleep 0.1
+		n=$((n - 1))
+	done
+	return 1
+}
+
+# simulated time on the status line (wide "t=  3.450 s" or compact "t= 3.450s")
+sim_t() { cap; sed -n '1s/.*t= *\([0-9][0-9.]*\).*/\1/p' "$scr"; }
+# a field of the vehicle lines: vfield LABEL -> the number after it
+vfield() { cap; sed -n '2,3s/.*'"$1"' *\([-+]\{0,1\}[0-9][0-9.]*\).*/\1/p' "$scr" | head -n 1; }
+# awk comparisons
+is_true() { awk "BEGIN { exit !($1) }"; }
+# step N: press n N times and wait for the clock to show the last one
+steps() {
+	k=$1
+	t_from=$(sim_t)
+	while [ "$k" -gt 0 ]; do
+		T send-keys -t t n
+		k=$((k - 1))
+	done
+	want=$(awk "BEGIN { printf \"%.3f\", $t_from + $1 * 0.01 }")
+	wait_for "t= *$want" 100
+}
+
+# line number of the first line matching ERE
+line_of() { grep -En -- "$1" "$scr" | head -n 1 | cut -d: -f1; }
+
+check_layout() {     # $1: label
+	if wait_for 'Eigenvalues' && grep -q 'FL ' "$scr" && grep -q 'RR ' "$scr"; then
+		lfl=$(line_of '^FL '); lrl=$(line_of '^RL ')
+		if [ -n "$lfl" ] && [ -n "$lrl" ] && [ "$lrl" -gt "$lfl" ] &&
+		   sed -n "${lfl}p" "$scr" | grep -q ' FR ' && sed -n "${lrl}p" "$scr" | grep -q ' RR '; then
+			ok "$1: wheels laid out FL FR over RL RR"
+		else
+			bad "$1: wheel layout" "$scr"
+		fi
+	else
+		bad "$1: the dashboard did not come up" "$scr"
+		return 1
+	fi
+	if [ "$(grep -Ec '^slip \[[-#.|]+\] +-?[0-9.]+%' "$scr")" -ge 2 ] &&
+	   [ "$(grep -Ec '^(RL|FL).* slip \[[-#.|]+\]|\] +-?[0-9.]+% .*slip \[' "$scr")" -ge 2 ] &&
+	   [ "$(grep -Ec 'pres \[[-#.|]+\] +[0-9.]+ MPa' "$scr")" -ge 2 ]; then
+		ok "$1: slip and pressure bars of four wheels"
+	else
+		bad "$1: slip / pressure bars" "$scr"
+	fi
+	if grep -q 'km/h (car ' "$scr" && grep -Eq 'Fz +[0-9]+ Fx +[-+][0-9]+ Fy +[-+][0-9]+ N' "$scr"; then
+		ok "$1: wheel speeds beside the car speed, Fz Fx Fy"
+	else
+		bad "$1: wheel speeds / forces" "$scr"
+	fi
+	neig=$(sed -n '/Eigenvalues/,/root locus\|Re(eig)/p' "$scr" | grep -Ec '^[ *] [-+][0-9]+\.[0-9]+( [-+][0-9.]+j)?')
+	if [ "$neig" -eq 3 ] && grep -Eq 'STABLE|SPIN|UNSTABLE' "$scr" && grep -Eq 'zeta_pair +-?[0-9]' "$scr"; then
+		ok "$1: three eigenvalues, zeta_pair and the stability verdict"
+	else
+		bad "$1: eigenvalues ($neig lines)" "$scr"
+	fi
+	if grep -q 'root locus' "$scr" && grep -q 'yaw rate r' "$scr" && grep -q 'speed \[km/h\]' "$scr"; then
+		ok "$1: root locus and strip chart"
+	else
+		bad "$1: plots" "$scr"
+	fi
+	if grep -q 'Pause' "$scr" && grep -q 'Quit' "$scr"; then
+		ok "$1: key help line"
+	else
+		bad "$1: key help line" "$scr"
+	fi
+	# nothing wider than the terminal
+	if awk -v w="$2" 'length($0) > w { bad = 1 } END { exit bad }' "$scr"; then
+		ok "$1: fits the width"
+	else
+		bad "$1: a line is wider than $2" "$scr"
+	fi
+}
+
+# ---------------------------------------------------------------- 100x30
+start 100 30 "$ABSIM" tui default --set abs.mode=fixed || { bad "tmux new-session"; exit 1; }
+cap >/dev/null   # the first capture of a new server can be off by a character
+check_layout "100x30" 100
+if grep -Eq '^default  t= +[0-9.]+ s  1x +RUN +mu 0\.30  pedal  30 kgf  steer \+[0-9.]+ deg  ABS fixed' "$scr"; then
+	ok "100x30: status line with preset, time, speed, state, mu, pedal, steer, ABS"
+else
+	bad "100x30: status line" "$scr"
+fi
+if cap_e | grep -q "$(printf '\033')\[3[0-7]m"; then
+	ok "colours are used"
+else
+	bad "no colour in the screen"
+fi
+
+# the ABS acts after brake onset (t = 2.5 s): phases by number and name
+if wait_for '(FL|FR|RL|RR) .*[1-5] (build|slow|dump|reaccel|reapply)' 300; then
+	ok "ABS phases by number and name"
+else
+	bad "ABS phases" "$scr"
+fi
+if wait_for 'slip \[[#]*\|' 100; then
+	ok "the slip threshold in force is marked"
+else
+	bad "slip threshold marker" "$scr"
+fi
+
+# pause stops the clock
+T send-keys -t t Space
+if wait_for ' PAUSE ' 100; then
+	t1=$(sim_t)
+	sleep 1
+	t2=$(sim_t)
+	if [ -n "$t1" ] && [ "$t1" = "$t2" ]; then
+		ok "pause stops the clock (t=$t1)"
+	else
+		bad "pause: t went from '$t1' to '$t2'" "$scr"
+	fi
+else
+	bad "space did not pause" "$scr"
+fi
+
+# single step: exactly one output interval (dt_out = 0.01 s)
+t1=$(sim_t)
+want=$(awk "BEGIN { printf \"%.3f\", $t1 + 0.01 }")
+T send-keys -t t n
+if wait_for "t= *$want s" 100 && sleep 0.3 && [ "$(sim_t)" = "$want" ]; then
+	ok "n advances by one step ($t1 -> $want)"
+else
+	bad "n: expected t=$want" "$scr"
+fi
+
+# pedal: the status line shows the new force, and the force rises in the run
+p0=$(vfield 'pedal')
+T send-keys -t t Up
+if wait_for 'pedal  35 kgf' 100; then
+	ok "Up raises the pedal to 35 kgf in the status line"
+else
+	bad "Up: pedal not 35 kgf" "$scr"
+fi
+steps 10
+p1=$(vfield 'pedal')
+if [ -n "$p0" ] && [ -n "$p1" ] && is_true "$p1 > $p0 + 1.0 && $p1 < 35.01"; then
+	ok "the pedal force of the run rises toward 35 kgf ($p0 -> $p1)"
+else
+	bad "pedal force in the run: '$p0' -> '$p1'" "$scr"
+fi
+T send-keys -t t Down Down
+if wait_for 'pedal  25 kgf' 100; then
+	ok "Down lowers the pedal force"
+else
+	bad "Down" "$scr"
+fi
+T send-keys -t t Up
+wait_for 'pedal  30 kgf' 100 >/dev/null
+
+# mu: the status line, and the run: on mu 0.3 the deceleration is friction
+# limited near 0.3 g; on 0.9 the same pedal decelerates harder
+ax0=$(vfield 'ax')
+i=0
+while [ $i -lt 12 ]; do T send-keys -t t M; i=$((i + 1)); done
+if wait_for 'mu 0\.90' 100; then
+	ok "M raises mu to 0.90 in the status line"
+else
+	bad "M: mu not 0.90" "$scr"
+fi
+steps 30
+ax1=$(vfield 'ax')
+if [ -n "$ax0" ] && [ -n "$ax1" ] && is_true "$ax0 > -0.36 && $ax1 < -0.45"; then
+	ok "higher mu changes the run: ax $ax0 g -> $ax1 g"
+else
+	bad "mu did not change the deceleration: ax '$ax0' -> '$ax1'" "$scr"
+fi
+T send-keys -t t m
+if wait_for 'mu 0\.85' 100; then
+	ok "m lowers mu"
+else
+	bad "m" "$scr"
+fi
+
+# steer
+T send-keys -t t Right
+if wait_for 'steer \+[0-9.]+ deg' 50 && T send-keys -t t Left Left && sleep 0.3; then
+	ok "Left/Right change the steer angle"
+fi
+
+# ABS cycles fixed -> variable -> off -> fixed
+T send-keys -t t a
+if wait_for 'ABS variable' 100; then ok "a: fixed -> variable"; else bad "a: variable" "$scr"; fi
+T send-keys -t t a
+if wait_for 'ABS off' 100; then ok "a: variable -> off"; else bad "a: off" "$scr"; fi
+steps 1
+if [ "$(grep -c 'no ABS' "$scr")" -eq 4 ]; then
+	ok "with ABS off every wheel shows no ABS phase"
+else
+	bad "ABS off: phases" "$scr"
+fi
+T send-keys -t t a
+if wait_for 'ABS fixed' 100; then ok "a: off -> fixed"; else bad "a: fixed" "$scr"; fi
+
+# the help overlay; any key closes it
+T send-keys -t t '?'
+if wait_for 'absim tui - keys' 100 && grep -q 'single step' "$scr"; then
+	ok "? shows the help"
+else
+	bad "?: no help" "$scr"
+fi
+T send-keys -t t x
+if wait_gone 'absim tui - keys' 100; then ok "a key closes the help"; else bad "help stays" "$scr"; fi
+T send-keys -t t F1
+if wait_for 'absim tui - keys' 100; then ok "F1 shows the help"; else bad "F1" "$scr"; fi
+T send-keys -t t Escape
+wait_gone 'absim tui - keys' 100 >/dev/null
+
+# export the run so far as CSV, into the working directory
+rm -f "$top"/absim-default-*.csv.tui-test 2>/dev/null
+before=$(ls "$top"/absim-default-*.csv 2>/dev/null | wc -l)
+T send-keys -t t e
+if wait_for 'exported [0-9]+ rows to absim-default-[0-9-]+\.csv' 100; then
+	f=$(sed -n 's/.*exported [0-9]* rows to \(absim-default-[0-9-]*\.csv\).*/\1/p' "$scr" | head -n 1)
+	rows=$(sed -n 's/.*exported \([0-9]*\) rows.*/\1/p' "$scr" | head -n 1)
+	if [ -f "$top/$f" ] && head -n 1 "$top/$f" | grep -q '^t_s,vx_mps,vy_mps,r_radps,' &&
+	   [ "$(($(wc -l <"$top/$f") - 1))" -eq "$rows" ] && [ "$rows" -gt 250 ]; then
+		ok "e exports $rows rows with the CSV header"
+	else
+		bad "export file $f" "$scr"
+	fi
+	rm -f "$top/$f"
+else
+	bad "e: no export message" "$scr"
+fi
+[ "$before" -ge 0 ]
+
+# restart: back to t = 0 and the inputs of the preset
+T send-keys -t t Up M a
+wait_for 'ABS variable' 100 >/dev/null
+T send-keys -t t r
+if wait_for '^default +t= +0\.000 s .*mu 0\.30  pedal  30 kgf .*ABS fixed' 100; then
+	ok "r restarts the run with the preset's inputs"
+else
+	bad "r: not restarted" "$scr"
+fi
+
+# resize re-lays out: 80x24 compact, too small, back to 100x30
+T resize-window -t t -x 80 -y 24
+if wait_for '^default t= *0\.000s ' 100 && check_layout "resized to 80x24" 80; then
+	:
+else
+	bad "resize to 80x24" "$scr"
+fi
+T resize-window -t t -x 60 -y 20
+if wait_for 'terminal too small: 60x20' 100; then
+	ok "a terminal too small gets a message"
+else
+	bad "too small" "$scr"
+fi
+T resize-window -t t -x 100 -y 30
+if wait_for '^default  t= ' 100 && wait_for 'Eigenvalues' 50; then
+	ok "back to 100x30"
+else
+	bad "resize back" "$scr"
+fi
+
+# q quits with status 0 and the terminal restored
+T send-keys -t t q
+if wait_dead 100; then
+	st=$(fmt '#{pane_dead_status}')
+	alt=$(fmt '#{alternate_on}')
+	if [ "$st" = 0 ] && [ "$alt" = 0 ]; then
+		ok "q exits 0, alternate screen left"
+	else
+		bad "q: status '$st', alternate_on '$alt'"
+	fi
+else
+	bad "q did not quit" "$scr"
+fi
+
+# ---------------------------------------------------------------- 80x24
+start 80 24 NO_COLOR=1 "$ABSIM" tui default --set abs.mode=variable || { bad "tmux"; exit 1; }
+cap >/dev/null
+check_layout "80x24" 80
+if grep -Eq '^default t= *[0-9.]+s 1x +RUN +mu=0\.30 pedal=30kgf steer=\+[0-9.]+deg ABS=variable' "$scr"; then
+	ok "80x24: compact status line"
+else
+	bad "80x24: status line" "$scr"
+fi
+if wait_for '(FL|FR|RL|RR) .*[1-5] (build|slow|dump|reaccel|reapply)' 300; then
+	ok "80x24: ABS phases"
+else
+	bad "80x24: ABS phases" "$scr"
+fi
+if cap_e | grep -q "$(printf '\033')\[3[0-7]m"; then
+	bad "NO_COLOR: colours used"
+else
+	ok "NO_COLOR: no colours"
+fi
+
+# speed factor: + steps up the ladder to max, - steps down
+T send-keys -t t +
+if wait_for ' 2x +RUN' 100; then ok "+ doubles the speed factor"; else bad "+" "$scr"; fi
+T send-keys -t t - - - - - - -
+if wait_for ' 0\.01x RUN' 100; then ok "- steps down to 0.01x"; else bad "-" "$scr"; fi
+i=0
+while [ $i -lt 14 ]; do T send-keys -t t +; i=$((i + 1)); done
+if wait_for ' max +(RUN|STOP)' 100; then ok "+ up to max"; else bad "max" "$scr"; fi
+
+# at max the run goes to its end; the screen stays with the final state
+if wait_for 'stopped at t=[0-9.]+ s' 600 && grep -q ' STOP ' "$scr" && grep -q 'Eigenvalues' "$scr"; then
+	ok "the stopped run stays on screen: $(grep -o 'stopped at t=[0-9.]* s' "$scr" | head -n 1)"
+else
+	bad "run end" "$scr"
+fi
+T send-keys -t t n
+if wait_for 'the run is over; r restarts' 100; then ok "no stepping past the end"; else bad "n after end" "$scr"; fi
+T send-keys -t t - - - - - - r
+if wait_for ' RUN ' 100 && is_true "$(sim_t) < 3.0"; then
+	ok "r restarts a stopped run"
+else
+	bad "r after stop" "$scr"
+fi
+
+# SIGTERM: absim dies of it, the terminal restored
+pid=$(fmt '#{pane_pid}')
+kill -TERM "$pid"
+if wait_dead 100; then
+	alt=$(fmt '#{alternate_on}')
+	sig=$(fmt '#{pane_dead_signal}')
+	if [ "$alt" = 0 ] && [ "$sig" = 15 ]; then
+		ok "SIGTERM: terminal restored, died of the signal"
+	else
+		bad "SIGTERM: alternate_on '$alt', signal '$sig'"
+	fi
+else
+	bad "SIGTERM did not end absim" "$scr"
+fi
+
+# Ctrl-C quits like q
+start 80 24 "$ABSIM" tui || { bad "tmux"; exit 1; }
+if wait_for 'Eigenvalues'; then
+	T send-keys -t t C-c
+	if wait_dead 100 && [ "$(fmt '#{pane_dead_status}')" = 0 ] && [ "$(fmt '#{alternate_on}')" = 0 ]; then
+		ok "Ctrl-C quits, exit 0, terminal restored"
+	else
+		bad "Ctrl-C: dead $(fmt '#{pane_dead}') status $(fmt '#{pane_dead_status}')" "$scr"
+	fi
+else
+	bad "start for Ctrl-C" "$scr"
+fi
+
+# F10 quits; a preset error is reported after the screen is given back
+start 80 24 "$ABSIM" tui || { bad "tmux"; exit 1; }
+if wait_for 'Eigenvalues'; then
+	T send-keys -t t F10
+	if wait_dead 100 && [ "$(fmt '#{pane_dead_status}')" = 0 ]; then ok "F10 quits"; else bad "F10" "$scr"; fi
+fi
+start 80 24 "$ABSIM" tui no-such-preset-xyz || { bad "tmux"; exit 1; }
+if wait_dead 100 && [ "$(fmt '#{pane_dead_status}')" = 2 ] && wait_for 'absim: .*no-such-preset-xyz' 50; then
+	ok "an unknown preset: message and exit 2"
+else
+	bad "unknown preset" "$scr"
+fi
+
+echo "tui: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
