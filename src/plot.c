@@ -523,11 +523,21 @@ static void pc_end(plotcmd *pc)
 /* ------------------------------------------------------------------ */
 /* phase: yaw acceleration against yaw rate (MODEL.md 9.4).             */
 
+/* Title of the onset marker of source k: named for one source; with
+ * several the plot title says what the dots are. */
+static void onset_title(ctx *c, int k)
+{
+	if (c->rq->nsrc == 1)
+		series_title(c, k, "brake onset");
+	else
+		sb_puts(c->b, " notitle");
+}
+
 static int kind_phase(ctx *c)
 {
 	static const char *const cols[] = { "r_radps", "rdot_radps2" };
 	plotcmd pc;
-	int k, idx[2], rc;
+	int k, idx[2], rc, grey_titled = 0;
 
 	for (k = 0; k < c->rq->nsrc; k++) {
 		const runtable *t = c->rq->src[k].table;
@@ -536,14 +546,21 @@ static int kind_phase(ctx *c)
 		if ((rc = need_cols(c, k, cols, 2, idx)))
 			return rc;
 		n = runtable_rows(t);
-		sb_printf(c->b, "$S%d_phase << EOD\n# r_radps rdot_radps2\n", k + 1);
+		on = onset_row(t);
+		/* Column 2 holds dr/dt up to the onset, column 3 from it on (the
+		 * whole run when the brakes were not applied yet). */
+		sb_printf(c->b, "$S%d_phase << EOD\n# r_radps rdot_radps2(before onset) "
+		          "rdot_radps2(from onset)\n", k + 1);
 		for (i = 0; i < n; i++) {
+			double rd = runtable_get(t, i, idx[1]);
+			int pre = on >= 0 && (long)i <= on;
+			int brk = on < 0 || (long)i >= on;
 			sb_num(c->b, runtable_get(t, i, idx[0]));
-			sb_num(c->b, runtable_get(t, i, idx[1]));
+			sb_num(c->b, pre ? rd : NAN);
+			sb_num(c->b, brk ? rd : NAN);
 			sb_puts(c->b, "\n");
 		}
 		sb_puts(c->b, "EOD\n");
-		on = onset_row(t);
 		if (on >= 0) {
 			sb_printf(c->b, "$S%d_onset << EOD\n", k + 1);
 			sb_num(c->b, runtable_get(t, (size_t)on, idx[0]));
@@ -551,7 +568,9 @@ static int kind_phase(ctx *c)
 			sb_puts(c->b, "\nEOD\n");
 		}
 	}
-	main_title(c, "Phase plane: yaw acceleration against yaw rate", 0, NULL);
+	main_title(c, c->rq->nsrc > 1
+	           ? "Phase plane: yaw acceleration against yaw rate (dots: brake onset)"
+	           : "Phase plane: yaw acceleration against yaw rate", 0, NULL);
 	sb_puts(c->b, "set xlabel 'yaw rate r (rad/s)'\n");
 	ylabel(c, "yaw acceleration dr/dt (rad/s^2)", 0);
 	sb_puts(c->b, "set grid\nset xzeroaxis lt -1\nset key top right\n");
@@ -560,19 +579,29 @@ static int kind_phase(ctx *c)
 	pc_begin(&pc, c->b);
 	for (k = 0; k < c->rq->nsrc; k++) {
 		const runtable *t = c->rq->src[k].table;
+		long on;
 		need_cols(c, k, cols, 2, idx);
 		if (finite_pairs(t, idx[0], idx[1]) == 0)
 			continue;
+		on = onset_row(t);
+		if (on >= 0) {
+			pc_next(&pc);
+			sb_printf(c->b, "$S%d_phase using 1:2 with lines lw 1 lc rgb '#aaaaaa'", k + 1);
+			if (!grey_titled)
+				sb_puts(c->b, " title 'before brake onset'");
+			else
+				sb_puts(c->b, " notitle");
+			grey_titled = 1;
+		}
 		pc_next(&pc);
-		sb_printf(c->b, "$S%d_phase using 1:2 with lines lw 1.5 lc rgb '%s'",
+		sb_printf(c->b, "$S%d_phase using 1:3 with lines lw 1.5 lc rgb '%s'",
 		          k + 1, colour_of(k));
 		series_title(c, k, NULL);
-		if (onset_row(t) >= 0 &&
-		    isfinite(runtable_get(t, (size_t)onset_row(t), idx[1]))) {
+		if (on >= 0 && isfinite(runtable_get(t, (size_t)on, idx[1]))) {
 			pc_next(&pc);
 			sb_printf(c->b, "$S%d_onset using 1:2 with points pt 7 ps 1.5 lc rgb '%s'",
 			          k + 1, colour_of(k));
-			series_title(c, k, "brake onset");
+			onset_title(c, k);
 		}
 	}
 	pc_end(&pc);
@@ -1038,10 +1067,12 @@ static int kind_path(ctx *c)
 			sb_puts(c->b, "EOD\n");
 		}
 	}
-	main_title(c, "Trajectory and the initial circle at brake onset", 0, NULL);
+	main_title(c, c->rq->nsrc > 1
+	           ? "Trajectory and the initial circle at brake onset (dots: brake onset)"
+	           : "Trajectory and the initial circle at brake onset", 0, NULL);
 	sb_puts(c->b, "set xlabel 'X (m), along the initial heading'\n");
 	ylabel(c, "Y (m), to the right", 0);
-	sb_puts(c->b, "set grid\nset key bottom right opaque\nset size ratio -1\n");
+	sb_puts(c->b, "set grid\nset key outside right top\nset size ratio -1\n");
 	if (isfinite(xmin)) {
 		double dx = xmax - xmin, dy = ymax - ymin, m = 0.05 * fmax(fmax(dx, dy), 10.0);
 		range_cmd(c->b, "x", xmin - m, xmax + m);
@@ -1060,14 +1091,29 @@ static int kind_path(ctx *c)
 		          k + 1, colour_of(k));
 		series_title(c, k, "path");
 		if (path_onset(t, idx, o)) {
-			pc_next(&pc);
-			sb_printf(c->b, "$S%d_circle using 1:2 with lines dt 2 lc rgb '%s'",
-			          k + 1, colour_of(k));
-			series_title(c, k, "initial circle");
+			/* Runs that brake from the same state share one circle:
+			 * it is drawn once, for the first of them. */
+			int j, dup = 0;
+			double oj[5];
+			for (j = 0; j < k && !dup; j++) {
+				int ij[6];
+				need_cols(c, j, cols, 6, ij);
+				if (path_onset(c->rq->src[j].table, ij, oj) &&
+				    fabs(oj[0] - o[0]) < 0.01 && fabs(oj[1] - o[1]) < 0.01 &&
+				    fabs(oj[2] - o[2]) < 0.01 && fabs(oj[3] - o[3]) < 1e-4 &&
+				    fabs(oj[4] - o[4]) < 1e-4)
+					dup = 1;
+			}
+			if (!dup) {
+				pc_next(&pc);
+				sb_printf(c->b, "$S%d_circle using 1:2 with lines dt 2 lc rgb '%s'",
+				          k + 1, colour_of(k));
+				series_title(c, k, "initial circle");
+			}
 			pc_next(&pc);
 			sb_printf(c->b, "$S%d_onset using 1:2 with points pt 7 ps 1.2 lc rgb '%s'",
 			          k + 1, colour_of(k));
-			series_title(c, k, "brake onset");
+			onset_title(c, k);
 		}
 	}
 	pc_end(&pc);

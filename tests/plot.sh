@@ -117,9 +117,13 @@ done
 for k in $all_kinds; do
 	if "$ABSIM" plot "$T/s5.ini" "$T/s5abs.ini" --label "no ABS" --label "with ABS" --kind $k \
 		--out "$T/ov_$k.txt" --script "$T/ov_$k.gp" 2>"$T/err"; then
-		# Every plot clause names one of the two sources (the damping-ratio
-		# line of the root locus is not a series of a source).
+		# Every plot clause names one of the two sources.  Not series of a
+		# source: the damping-ratio line of the root locus, the grey
+		# pre-braking part of the phase plane, the onset dots (explained
+		# in the title when there are several sources).
 		bad=$(grep -E "^(plot |     )\\$" "$T/ov_$k.gp" | grep -v "damping ratio 0.5" |
+			grep -v -e "_onset using 1:2 with points .* notitle" |
+			grep -v -e "_phase using 1:2 with lines lw 1 lc rgb '#aaaaaa' \(title 'before brake onset'\|notitle\)" |
 			grep -v -e "title 'no ABS" -e "title 'with ABS" | head -n 1)
 		n1=$(grep -c "title 'no ABS" "$T/ov_$k.gp")
 		n2=$(grep -c "title 'with ABS" "$T/ov_$k.gp")
@@ -150,7 +154,7 @@ if "$ABSIM" run "$T/s5abs.ini" --quiet --csv "$T/run.csv" 2>"$T/err"; then
 	done
 	# Default labels: the preset name and the CSV file name.
 	"$ABSIM" plot "$T/s5abs.ini" --from "$T/run.csv" --kind phase --script "$T/lab.gp" --out "$T/lab.txt" 2>"$T/err"
-	if grep -q "title 's5abs: brake onset'" "$T/lab.gp" && grep -q "title 'run.csv'" "$T/lab.gp"; then pass; else
+	if grep -q "title 's5abs'" "$T/lab.gp" && grep -q "title 'run.csv'" "$T/lab.gp"; then pass; else
 		fail "default labels: not the preset name and the CSV file name"
 	fi
 else

@@ -320,15 +320,26 @@ static void test_phase_data(void **state)
 	s = script_of(&rq);
 	n = read_block(s, "$S1_phase", v, 2000);
 	assert_int_equal(n, (int)runtable_rows(t));
+	/* Columns: r, dr/dt up to the onset row, dr/dt from it on. */
+	assert_true(on > 0);
 	for (i = 0; i < runtable_rows(t); i++) {
 		assert_rel(v[i][0], runtable_get(t, i, cr), 1e-9);
-		assert_rel(v[i][1], runtable_get(t, i, cd), 1e-9);
+		if ((long)i <= on)
+			assert_rel(v[i][1], runtable_get(t, i, cd), 1e-9);
+		else
+			assert_true(isnan(v[i][1]));
+		if ((long)i >= on)
+			assert_rel(v[i][2], runtable_get(t, i, cd), 1e-9);
+		else
+			assert_true(isnan(v[i][2]));
 	}
 	n = read_block(s, "$S1_onset", v, 2000);
 	assert_int_equal(n, 1);
 	assert_rel(v[0][0], runtable_get(t, (size_t)on, cr), 1e-9);
 	/* r is on x (MODEL.md 9.4). */
 	assert_non_null(strstr(s, "set xlabel 'yaw rate r (rad/s)'"));
+	assert_non_null(strstr(s, "$S1_phase using 1:3 with lines lw 1.5 lc rgb '#1f77b4' title 'S5'"));
+	assert_non_null(strstr(s, "title 'before brake onset'"));
 	free(s);
 }
 

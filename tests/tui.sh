@@ -50,8 +50,9 @@ cleanup() { T kill-server >/dev/null 2>&1; rm -rf "$work"; }
 trap cleanup EXIT
 trap 'exit 1' INT TERM
 
-# The bundled presets are found from the source tree.
-top=$(pwd)
+# absim runs in the scratch directory (exports land there) and is given
+# the bundled preset by path; its name stays "default".
+PRESET=$(pwd)/presets/default.ini
 
 # start W H ENV... -- ARGS...: a fresh server whose pane runs absim tui.
 # The pane starts as a placeholder so remain-on-exit is set before absim
@@ -61,7 +62,7 @@ start() {
 	h=$2
 	shift 2
 	T kill-server >/dev/null 2>&1
-	T new-session -d -s t -x "$w" -y "$h" -c "$top" "sleep 1000000" || return 1
+	T new-session -d -s t -x "$w" -y "$h" -c "$work" "sleep 1000000" || return 1
 	T set-option -g remain-on-exit on >/dev/null
 	T respawn-pane -k -t t "exec env $* " >/dev/null
 }
@@ -138,9 +139,8 @@ check_layout() {     # $1: label
 		bad "$1: the dashboard did not come up" "$scr"
 		return 1
 	fi
-	if [ "$(grep -Ec '^slip \[[-#.|]+\] +-?[0-9.]+%' "$scr")" -ge 2 ] &&
-	   [ "$(grep -Ec '^(RL|FL).* slip \[[-#.|]+\]|\] +-?[0-9.]+% .*slip \[' "$scr")" -ge 2 ] &&
-	   [ "$(grep -Ec 'pres \[[-#.|]+\] +[0-9.]+ MPa' "$scr")" -ge 2 ]; then
+	if [ "$(grep -Eo 'slip \[[-#.|]+\] +-?[0-9.]+%' "$scr" | wc -l)" -eq 4 ] &&
+	   [ "$(grep -Eo 'pres \[[-#.|]+\] +[0-9.]+ MPa' "$scr" | wc -l)" -eq 4 ]; then
 		ok "$1: slip and pressure bars of four wheels"
 	else
 		bad "$1: slip / pressure bars" "$scr"
@@ -175,7 +175,7 @@ check_layout() {     # $1: label
 }
 
 # ---------------------------------------------------------------- 100x30
-start 100 30 "$ABSIM" tui default --set abs.mode=fixed || { bad "tmux new-session"; exit 1; }
+start 100 30 "$ABSIM" tui "$PRESET" --set abs.mode=fixed || { bad "tmux new-session"; exit 1; }
 cap >/dev/null   # the first capture of a new server can be off by a character
 check_layout "100x30" 100
 if grep -Eq '^default  t= +[0-9.]+ s  1x +RUN +mu 0\.30  pedal  30 kgf  steer \+[0-9.]+ deg  ABS fixed' "$scr"; then
@@ -275,10 +275,18 @@ else
 fi
 
 # steer
+cap
+s0=$(sed -n '1s/.*steer \([-+][0-9.]*\) deg.*/\1/p' "$scr")
+s1=$(awk "BEGIN { printf \"%+.2f\", $s0 + 0.1 }")
 T send-keys -t t Right
-if wait_for 'steer \+[0-9.]+ deg' 50 && T send-keys -t t Left Left && sleep 0.3; then
-	ok "Left/Right change the steer angle"
+if [ -n "$s0" ] && wait_for "steer \\$s1 deg" 100; then
+	ok "Right steers 0.1 deg more ($s0 -> $s1)"
+else
+	bad "Right: steer '$s0' -> expected '$s1'" "$scr"
 fi
+s2=$(awk "BEGIN { printf \"%+.2f\", $s0 - 0.1 }")
+T send-keys -t t Left Left
+if wait_for "steer \\$s2 deg" 100; then ok "Left steers back"; else bad "Left: expected $s2" "$scr"; fi
 
 # ABS cycles fixed -> variable -> off -> fixed
 T send-keys -t t a
@@ -309,23 +317,19 @@ T send-keys -t t Escape
 wait_gone 'absim tui - keys' 100 >/dev/null
 
 # export the run so far as CSV, into the working directory
-rm -f "$top"/absim-default-*.csv.tui-test 2>/dev/null
-before=$(ls "$top"/absim-default-*.csv 2>/dev/null | wc -l)
 T send-keys -t t e
 if wait_for 'exported [0-9]+ rows to absim-default-[0-9-]+\.csv' 100; then
 	f=$(sed -n 's/.*exported [0-9]* rows to \(absim-default-[0-9-]*\.csv\).*/\1/p' "$scr" | head -n 1)
 	rows=$(sed -n 's/.*exported \([0-9]*\) rows.*/\1/p' "$scr" | head -n 1)
-	if [ -f "$top/$f" ] && head -n 1 "$top/$f" | grep -q '^t_s,vx_mps,vy_mps,r_radps,' &&
-	   [ "$(($(wc -l <"$top/$f") - 1))" -eq "$rows" ] && [ "$rows" -gt 250 ]; then
+	if [ -f "$work/$f" ] && head -n 1 "$work/$f" | grep -q '^t_s,vx_mps,vy_mps,r_radps,' &&
+	   [ "$(($(wc -l <"$work/$f") - 1))" -eq "$rows" ] && [ "$rows" -gt 250 ]; then
 		ok "e exports $rows rows with the CSV header"
 	else
 		bad "export file $f" "$scr"
 	fi
-	rm -f "$top/$f"
 else
 	bad "e: no export message" "$scr"
 fi
-[ "$before" -ge 0 ]
 
 # restart: back to t = 0 and the inputs of the preset
 T send-keys -t t Up M a
@@ -372,7 +376,7 @@ else
 fi
 
 # ---------------------------------------------------------------- 80x24
-start 80 24 NO_COLOR=1 "$ABSIM" tui default --set abs.mode=variable || { bad "tmux"; exit 1; }
+start 80 24 NO_COLOR=1 "$ABSIM" tui "$PRESET" --set abs.mode=variable || { bad "tmux"; exit 1; }
 cap >/dev/null
 check_layout "80x24" 80
 if grep -Eq '^default t= *[0-9.]+s 1x +RUN +mu=0\.30 pedal=30kgf steer=\+[0-9.]+deg ABS=variable' "$scr"; then
@@ -431,7 +435,7 @@ else
 fi
 
 # Ctrl-C quits like q
-start 80 24 "$ABSIM" tui || { bad "tmux"; exit 1; }
+start 80 24 "$ABSIM" tui "$PRESET" || { bad "tmux"; exit 1; }
 if wait_for 'Eigenvalues'; then
 	T send-keys -t t C-c
 	if wait_dead 100 && [ "$(fmt '#{pane_dead_status}')" = 0 ] && [ "$(fmt '#{alternate_on}')" = 0 ]; then
@@ -444,7 +448,7 @@ else
 fi
 
 # F10 quits; a preset error is reported after the screen is given back
-start 80 24 "$ABSIM" tui || { bad "tmux"; exit 1; }
+start 80 24 "$ABSIM" tui "$PRESET" || { bad "tmux"; exit 1; }
 if wait_for 'Eigenvalues'; then
 	T send-keys -t t F10
 	if wait_dead 100 && [ "$(fmt '#{pane_dead_status}')" = 0 ]; then ok "F10 quits"; else bad "F10" "$scr"; fi
