@@ -100,12 +100,23 @@ static void set_err(dae *d, const char *fmt, ...)
 	va_end(ap);
 }
 
+/* IDAGetReturnFlagName returns a string the caller must free. */
+static void flag_name(int flag, char *buf, size_t len)
+{
+	char *n = IDAGetReturnFlagName(flag);
+
+	snprintf(buf, len, "%s", n ? n : "IDA_UNKNOWN_FLAG");
+	free(n);
+}
+
 static int check(dae *d, int flag, const char *call)
 {
+	char name[64];
+
 	if (flag >= 0)
 		return 0;
-	set_err(d, "%s failed: %s%s%s", call, IDAGetReturnFlagName(flag),
-	        d->ida_msg[0] ? " - " : "", d->ida_msg);
+	flag_name(flag, name, sizeof name);
+	set_err(d, "%s failed: %s%s%s", call, name, d->ida_msg[0] ? " - " : "", d->ida_msg);
 	return -1;
 }
 
@@ -272,8 +283,10 @@ int dae_solve(dae *d, double tout, double tstop, double *t, double *y, double *y
 	}
 	if (flag == IDA_SUCCESS || flag == IDA_TSTOP_RETURN)
 		return DAE_TSTOP;
-	set_err(d, "IDASolve failed at t = %.6f s: %s%s%s", (double)tret,
-	        IDAGetReturnFlagName(flag), d->ida_msg[0] ? " - " : "", d->ida_msg);
+	char name[64];
+	flag_name(flag, name, sizeof name);
+	set_err(d, "IDASolve failed at t = %.6f s: %s%s%s", (double)tret, name,
+	        d->ida_msg[0] ? " - " : "", d->ida_msg);
 	return DAE_FAIL;
 }
 

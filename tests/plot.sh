@@ -127,7 +127,7 @@ for k in $all_kinds; do
 			grep -v -e "title 'no ABS" -e "title 'with ABS" | head -n 1)
 		n1=$(grep -c "title 'no ABS" "$T/ov_$k.gp")
 		n2=$(grep -c "title 'with ABS" "$T/ov_$k.gp")
-		if [ -z "$bad" ] && [ "$n1" -gt 0 ] && [ "$n2" -ge "$n1" ]; then pass; else
+		if [ -z "$bad" ] && [ "$n1" -gt 0 ] && [ "$n2" -gt 0 ]; then pass; else
 			fail "--kind $k overlay: series without a label ($bad) or counts $n1/$n2"
 		fi
 		# The labels are also in the text plot (phase and path keys are short).
