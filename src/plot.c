@@ -353,6 +353,13 @@ static void unset_ylabels(ctx *c)
 		sb_puts(c->b, "unset ylabel\nunset y2label\n");
 }
 
+/* Key placement inside the graph.  The dumb terminal draws curves over the
+ * key text, so there the key is opaque. */
+static void key_inside(ctx *c, const char *where)
+{
+	sb_printf(c->b, "set key %s%s\n", where, c->tc->cls == TC_DUMB ? " opaque" : "");
+}
+
 /* Title of a plot or panel.  In the dumb terminal it moves up a row, so
  * that the y axis labels fit below it (see ylabel). */
 static void panel_title(ctx *c, const char *text)
@@ -573,7 +580,8 @@ static int kind_phase(ctx *c)
 	           : "Phase plane: yaw acceleration against yaw rate", 0, NULL);
 	sb_puts(c->b, "set xlabel 'yaw rate r (rad/s)'\n");
 	ylabel(c, "yaw acceleration dr/dt (rad/s^2)", 0);
-	sb_puts(c->b, "set grid\nset xzeroaxis lt -1\nset key top right\n");
+	sb_puts(c->b, "set grid\nset xzeroaxis lt -1\n");
+	key_inside(c, "top right");
 	user_xrange(c);
 	user_yrange(c);
 	pc_begin(&pc, c->b);
@@ -940,7 +948,8 @@ static int kind_slip(ctx *c)
 		sb_puts(c->b, "EOD\n");
 	}
 	main_title(c, "Wheel slips, ABS phases and slip thresholds", 1, "2,2");
-	sb_puts(c->b, "set grid\nset key top right font ',8'\nset y2range [-0.5:10]\n"
+	key_inside(c, "top right font ',8'");
+	sb_puts(c->b, "set grid\nset y2range [-0.5:10]\n"
 	        "set y2tics 0,1,5 nomirror\nset ytics nomirror\nset xlabel 'time t (s)'\n");
 	user_xrange(c);
 	for (w = 0; w < 4; w++) {
@@ -1176,7 +1185,7 @@ static int kind_tire(ctx *c)
 		unset_ylabels(c);
 		if (panel == 0) {
 			panel_title(c, "(a) braking force");
-			sb_puts(c->b, "set key bottom right\n");
+			key_inside(c, "bottom right");
 			/* The band of MODEL.md S0 (thesis Fig. 2-9). */
 			sb_puts(c->b, "set object 1 rect from 0.08, graph 0 to 0.30, graph 1 "
 			        "fc rgb '#e8e8e8' fs solid 1.0 noborder behind\n");
@@ -1184,7 +1193,7 @@ static int kind_tire(ctx *c)
 		} else {
 			sb_puts(c->b, "unset object 1\n");
 			panel_title(c, "(b) lateral force");
-			sb_puts(c->b, "set key top left\n");
+			key_inside(c, "top left");
 			ylabel(c, "F_L/(mu_0 Fz) (-)", 0);
 		}
 		pc_begin(&pc, c->b);
@@ -1258,7 +1267,8 @@ static int kind_brake(ctx *c)
 		sb_puts(c->b, "EOD\n");
 	}
 	main_title(c, "Brake characteristic: pedal force to brake torque", 1, "1,2");
-	sb_puts(c->b, "set grid\nset key top left\n");
+	sb_puts(c->b, "set grid\n");
+	key_inside(c, "top left");
 	for (panel = 0; panel < 2; panel++) {
 		unset_ylabels(c);
 		if (panel == 0) {

@@ -816,10 +816,11 @@ static void draw_msg(const tui_app *a)
 
 static void draw_help_line(const tui_app *a)
 {
+	/* the most needed first: what does not fit is left off the end */
 	static const char *const items[][2] = {
-		{ "Spc", "Pause" }, { "n", "Step" }, { "+-", "Speed" }, { "Up/Dn", "Pedal" },
-		{ "Lt/Rt", "Steer" }, { "a", "ABS" }, { "m/M", "Mu" }, { "r", "Restart" },
-		{ "e", "CSV" }, { "p/l/t/j", "Plot" }, { "?", "Help" }, { "q", "Quit" },
+		{ "?", "Help" }, { "q", "Quit" }, { "Spc", "Pause" }, { "n", "Step" },
+		{ "+-", "Speed" }, { "Up/Dn", "Pedal" }, { "Lt/Rt", "Steer" }, { "a", "ABS" },
+		{ "m/M", "Mu" }, { "r", "Restart" }, { "e", "CSV" }, { "p/l/t/j", "Plot" },
 	};
 	tui_rect r = a->L.help;
 	int x = r.x, i, n = (int)(sizeof items / sizeof items[0]);

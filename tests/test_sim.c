@@ -179,6 +179,48 @@ static void test_invariants_dry(void **st)
 	check_invariants("fig3-9", NULL);
 }
 
+/* ---- wheel lock: no negative wheel speed, no chattering ---------------- */
+
+typedef struct {
+	double min_omega;
+	double max_after_lock[4];
+	int unlocked_after_lock;
+} lock_ctx;
+
+static void lock_watch(void *ctx, const sim_sample *s, const sim *sm)
+{
+	lock_ctx *c = ctx;
+	(void)sm;
+	for (int k = 0; k < 4; k++) {
+		double w = s->w[k].omega_radps;
+		c->min_omega = fmin(c->min_omega, w);
+		if (!isnan(s->w[k].t_lock_s) && s->t_s > s->w[k].t_lock_s + 1e-9) {
+			c->max_after_lock[k] = fmax(c->max_after_lock[k], w);
+			if (w > 0.1)
+				c->unlocked_after_lock = 1;
+		}
+	}
+}
+
+/* A locked wheel stays locked while the brake holds it (the friction-like
+ * regularisation of MODEL.md 2.1 lets it creep below omega_eps), never
+ * turns backward, and never chatters across the lock threshold. */
+static void test_locked_wheels_stay_locked(void **st)
+{
+	(void)st;
+	const char *presets[] = { "fig3-4", "fig3-6-50kgf" };
+	const char *an[] = { "solver.wheel=analytic", NULL };
+	for (int i = 0; i < 2; i++)
+		for (int v = 0; v < 2; v++) {
+			lock_ctx c = { 1e9, { 0, 0, 0, 0 }, 0 };
+			test_run(presets[i], v ? an : NULL, NULL, lock_watch, &c);
+			assert_true(c.min_omega >= -1e-9);
+			assert_false(c.unlocked_after_lock);
+			/* Fronts locked: they creep below omega_eps = 0.05 rad/s. */
+			assert_true(c.max_after_lock[W_FL] < 0.05 && c.max_after_lock[W_FR] < 0.05);
+		}
+}
+
 /* ---- the thesis scenarios without ABS (MODEL.md 12.4) ------------------ */
 
 typedef struct {
@@ -589,6 +631,7 @@ int main(void)
 		cmocka_unit_test(test_steady_turn),
 		cmocka_unit_test(test_invariants_slippery),
 		cmocka_unit_test(test_invariants_dry),
+		cmocka_unit_test(test_locked_wheels_stay_locked),
 		cmocka_unit_test(test_S2_fronts_lock_rears_roll),
 		cmocka_unit_test(test_S3_50kgf_fronts_then_rears),
 		cmocka_unit_test(test_S5_30kgf),

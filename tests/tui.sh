@@ -190,7 +190,8 @@ else
 fi
 
 # the ABS acts after brake onset (t = 2.5 s): phases by number and name
-if wait_for '(FL|FR|RL|RR) .*[1-5] (build|slow|dump|reaccel|reapply)' 300; then
+# (phase 1, build, holds from the start)
+if wait_for '(FL|FR|RL|RR) .*1 build' 100 && wait_for '(FL|FR|RL|RR) .*[2-5] (slow|dump|reaccel|reapply)' 300; then
 	ok "ABS phases by number and name"
 else
 	bad "ABS phases" "$scr"
@@ -201,7 +202,8 @@ else
 	bad "slip threshold marker" "$scr"
 fi
 
-# pause stops the clock
+# pause stops the clock (once the pedal force has settled, t > 3.3 s)
+wait_for 't= +(3\.[3-9]|[4-9]\.)' 300 >/dev/null
 T send-keys -t t Space
 if wait_for ' PAUSE ' 100; then
 	t1=$(sim_t)
@@ -236,7 +238,7 @@ else
 fi
 steps 10
 p1=$(vfield 'pedal')
-if [ -n "$p0" ] && [ -n "$p1" ] && is_true "$p1 > $p0 + 1.0 && $p1 < 35.01"; then
+if [ -n "$p0" ] && [ -n "$p1" ] && is_true "$p0 > 29.5 && $p0 < 30.01 && $p1 > 31.5 && $p1 < 35.01"; then
 	ok "the pedal force of the run rises toward 35 kgf ($p0 -> $p1)"
 else
 	bad "pedal force in the run: '$p0' -> '$p1'" "$scr"
@@ -294,7 +296,7 @@ if wait_for 'ABS variable' 100; then ok "a: fixed -> variable"; else bad "a: var
 T send-keys -t t a
 if wait_for 'ABS off' 100; then ok "a: variable -> off"; else bad "a: off" "$scr"; fi
 steps 1
-if [ "$(grep -c 'no ABS' "$scr")" -eq 4 ]; then
+if [ "$(grep -o 'no ABS' "$scr" | wc -l)" -eq 4 ]; then
 	ok "with ABS off every wheel shows no ABS phase"
 else
 	bad "ABS off: phases" "$scr"
@@ -384,7 +386,7 @@ if grep -Eq '^default t= *[0-9.]+s 1x +RUN +mu=0\.30 pedal=30kgf steer=\+[0-9.]+
 else
 	bad "80x24: status line" "$scr"
 fi
-if wait_for '(FL|FR|RL|RR) .*[1-5] (build|slow|dump|reaccel|reapply)' 300; then
+if wait_for '(FL|FR|RL|RR) .*[2-5] (slow|dump|reaccel|reapply)' 300; then
 	ok "80x24: ABS phases"
 else
 	bad "80x24: ABS phases" "$scr"
@@ -428,7 +430,7 @@ if wait_dead 100; then
 	if [ "$alt" = 0 ] && [ "$sig" = 15 ]; then
 		ok "SIGTERM: terminal restored, died of the signal"
 	else
-		bad "SIGTERM: alternate_on '$alt', signal '$sig'"
+		bad "SIGTERM: alternate_on '$alt', signal '$sig', status '$(fmt '#{pane_dead_status}')'" "$scr"
 	fi
 else
 	bad "SIGTERM did not end absim" "$scr"
@@ -454,10 +456,11 @@ if wait_for 'Eigenvalues'; then
 	if wait_dead 100 && [ "$(fmt '#{pane_dead_status}')" = 0 ]; then ok "F10 quits"; else bad "F10" "$scr"; fi
 fi
 start 80 24 "$ABSIM" tui no-such-preset-xyz || { bad "tmux"; exit 1; }
-if wait_dead 100 && [ "$(fmt '#{pane_dead_status}')" = 2 ] && wait_for 'absim: .*no-such-preset-xyz' 50; then
+if wait_dead 100 && [ "$(fmt '#{pane_dead_status}')" = 2 ] &&
+   T capture-pane -p -J -S -100 -t t | grep -q 'absim: no-such-preset-xyz'; then
 	ok "an unknown preset: message and exit 2"
 else
-	bad "unknown preset" "$scr"
+	bad "unknown preset: dead '$(fmt '#{pane_dead}')' status '$(fmt '#{pane_dead_status}')'" "$scr"
 fi
 
 echo "tui: $pass passed, $fail failed"
