@@ -1579,11 +1579,32 @@ int plot_window_available(char *term, size_t len)
 	return 0;
 }
 
+/* One line of gnuplot's stderr: remember the first error line ("line N:
+ * message", gnuplot's format) and the last non-empty line. */
+static void note_line(char *cur, char *first_err, char *last, size_t len)
+{
+	size_t a = 0;
+	const char *l;
+	while (cur[a] == ' ' || cur[a] == '\t')
+		a++;
+	if (!cur[a] || cur[a] == '^')
+		return;
+	snprintf(last, len, "%s", cur + a);
+	l = strstr(cur + a, "line ");
+	if (!first_err[0] && l) {
+		const char *d = l + 5;
+		while (*d >= '0' && *d <= '9')
+			d++;
+		if (d > l + 5 && *d == ':')
+			snprintf(first_err, len, "%s", l);
+	}
+}
+
 /* Read the captured stderr of gnuplot; copy it to ours unless quiet; put
- * the last non-empty line into msg. */
+ * its first error line, or else its last non-empty line, into msg. */
 static void drain_stderr(int fd, int quiet, char *msg, size_t msglen)
 {
-	char buf[4096], last[512] = "", cur[512];
+	char buf[4096], last[512] = "", first_err[512] = "", cur[512];
 	size_t curlen = 0;
 	ssize_t n;
 	if (msglen)
@@ -1597,12 +1618,8 @@ static void drain_stderr(int fd, int quiet, char *msg, size_t msglen)
 			fwrite(buf, 1, (size_t)n, stderr);
 		for (i = 0; i < n; i++) {
 			if (buf[i] == '\n') {
-				size_t a = 0;
 				cur[curlen] = '\0';
-				while (cur[a] == ' ' || cur[a] == '\t')
-					a++;
-				if (cur[a] && cur[a] != '^')
-					snprintf(last, sizeof last, "%s", cur + a);
+				note_line(cur, first_err, last, sizeof last);
 				curlen = 0;
 			} else if (curlen < sizeof cur - 1) {
 				cur[curlen++] = buf[i];
@@ -1610,16 +1627,12 @@ static void drain_stderr(int fd, int quiet, char *msg, size_t msglen)
 		}
 	}
 	if (curlen) {
-		size_t a = 0;
 		cur[curlen] = '\0';
-		while (cur[a] == ' ' || cur[a] == '\t')
-			a++;
-		if (cur[a] && cur[a] != '^')
-			snprintf(last, sizeof last, "%s", cur + a);
+		note_line(cur, first_err, last, sizeof last);
 	}
 	if (!quiet)
 		fflush(stderr);
-	snprintf(msg, msglen, "%s", last);
+	snprintf(msg, msglen, "%s", first_err[0] ? first_err : last);
 }
 
 /* A temporary name next to path: DIR/.BASE.XXXXXX (created, closed). */

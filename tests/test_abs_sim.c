@@ -26,7 +26,7 @@
 
 typedef struct {
 	/* configuration */
-	double tb, dt_out, lam_hi, V_min, P_arm;
+	double tb, dt_out, lam_hi, V_min, P_arm, omega_lock;
 	/* slip band (MODEL.md 12.4: t >= t_b + 0.3 s, V >= 3 m/s) */
 	double band_lo[4], band_hi[4];
 	/* slip above lam_hi after the wheel's first cycle, ABS active */
@@ -37,6 +37,10 @@ typedef struct {
 	int n_above[4];            /* samples above lam_hi, same condition    */
 	/* lock while the ABS is active, seen from the samples */
 	int locked_active[4];
+	double V_lock[4];          /* car speed at the first lock after t_b    */
+	double max_slip_first[4];  /* largest slip while active, any time      */
+	double max_re_early;       /* max Re over (t_b, t_b + 0.15 s]          */
+	sim_sample before;         /* the sample 10 ms before t_b              */
 	/* eigenvalues */
 	int seen_real;             /* the pair has been real after t_b        */
 	double V_first_real;       /* V at the first real-pair sample          */
@@ -54,12 +58,15 @@ static void obs_init(obs *o, const absim_params *p)
 	o->lam_hi = p->abs.lam_hi;
 	o->V_min = p->abs.V_min_mps;
 	o->P_arm = p->abs.P_arm_Pa;
+	o->omega_lock = p->solver.omega_lock_radps;
 	o->V_first_real = o->V_last_complex = NAN;
 	for (int k = 0; k < 4; k++) {
 		o->band_lo[k] = INFINITY;
 		o->band_hi[k] = -INFINITY;
 		o->t_max_run[k] = NAN;
+		o->V_lock[k] = NAN;
 	}
+	o->max_re_early = -INFINITY;
 }
 
 /* The ABS of wheel k acts (MODEL.md 7.4): line pressure at least P_arm and
@@ -73,8 +80,12 @@ static int abs_active(const obs *o, const sim_sample *s, int k)
 static void obs_sample(obs *o, const sim_sample *s)
 {
 	o->last = *s;
+	if (fabs(s->t_s - (o->tb - 0.01)) < 1e-9)
+		o->before = *s;
 	if (!s->braking || s->t_s <= o->tb + 1e-9)
 		return;
+	if (s->t_s <= o->tb + 0.15 + 1e-9)
+		o->max_re_early = fmax(o->max_re_early, s->stab.max_re);
 	for (int k = 0; k < 4; k++) {
 		const sim_wheel_sample *w = &s->w[k];
 		if (s->t_s >= o->tb + 0.3 - 1e-9 && s->V_mps >= 3.0) {
@@ -82,8 +93,12 @@ static void obs_sample(obs *o, const sim_sample *s)
 			o->band_hi[k] = fmax(o->band_hi[k], w->slip);
 		}
 		int act = abs_active(o, s, k);
-		if (act && w->omega_radps <= 0.1)
+		if (act && w->omega_radps <= o->omega_lock)
 			o->locked_active[k] = 1;
+		if (isnan(o->V_lock[k]) && w->omega_radps <= o->omega_lock)
+			o->V_lock[k] = s->V_mps;
+		if (act)
+			o->max_slip_first[k] = fmax(o->max_slip_first[k], w->slip);
 		if (act && w->abs_cycles >= 1) {
 			o->max_slip_active[k] = fmax(o->max_slip_active[k], w->slip);
 			if (w->slip > o->lam_hi) {
@@ -175,10 +190,11 @@ static void print_informative(const char *what, const summary_values *v, const o
 	              v->decel_ratio, v->yaw_rate_ratio_1s, v->yaw_rate_0p5s_radps,
 	              v->path_deviation_1s_m, v->path_deviation_m, v->mean_zeta_pair_3s);
 	for (int k = 0; k < 4; k++)
-		print_message("%-10s %s: max slip after 1st cycle (active) %.3f, %d samples"
-		              " > lam_hi, longest %d (%.0f ms at t_b + %.2f s)\n", what,
-		              wname[k], o->max_slip_active[k], o->n_above[k], o->max_run[k],
-		              1e3 * o->max_run[k] * o->dt_out, o->t_max_run[k]);
+		print_message("%-10s %s: max slip while active %.3f, after the 1st cycle %.3f;"
+		              " %d samples > lam_hi, longest run %d (%.0f ms); locks at V = %.2f m/s\n",
+		              what, wname[k], o->max_slip_first[k], o->max_slip_active[k],
+		              o->n_above[k], o->max_run[k], 1e3 * o->max_run[k] * o->dt_out,
+		              o->V_lock[k]);
 }
 
 /* ---- the guidance rows of MODEL.md 12.4 with ABS ------------------------- */
@@ -205,10 +221,31 @@ static void check_no_lock_active(const char *what, const summary_values *v, cons
 	}
 }
 
+/* After each wheel's first cycle, with the ABS active, the slip exceeds
+ * lam_hi only briefly: DUMP_TRIGGER fires at the next tick (<= Ts = 5 ms)
+ * and the pressure falls at up to R_dump with the lag tau_h = 10 ms, so a
+ * wheel that overshoots turns back within a few ticks.  Bound: 30 ms on the
+ * output grid (3 samples at 10 ms, 6 at 5 ms); and never far above lam_hi. */
+#define MAX_EXCURSION_S 0.030
+
+static void check_slip_limit(const char *what, const obs *o)
+{
+	for (int k = 0; k < 4; k++) {
+		double dur = o->max_run[k] * o->dt_out;
+		if (dur > MAX_EXCURSION_S + 1e-9 || o->max_slip_active[k] > o->lam_hi + 0.2) {
+			print_error("%s: %s slip above lam_hi for %.0f ms (max %.3f) after its"
+			            " first cycle\n", what, wname[k], 1e3 * dur,
+			            o->max_slip_active[k]);
+			fail();
+		}
+	}
+}
+
 static void check_guidance(const char *what, const summary_values *v, const obs *o,
                            const guidance *g)
 {
 	check_no_lock_active(what, v, o);
+	check_slip_limit(what, o);
 	assert_true(v->stopped);
 	assert_rel(v->stop_time_s, g->stop_time, 0.05);
 	assert_rel(v->stopping_distance_m, g->dist, 0.05);
@@ -313,12 +350,14 @@ static void test_S3_locks_and_slip_limit(void **st)
 	run_obs("fig3-4-abs", fine, &on, &o, NULL, NULL);
 	print_informative("S3 ABS 5ms", &on, &o);
 	check_no_lock_active("S3 ABS", &on, &o);
+	check_slip_limit("S3 ABS", &o);
 	for (int k = 0; k < 4; k++) {
 		assert_true(on.abs_cycles[k] >= 1);
-		/* longest excursion above lam_hi: at most 30 ms */
-		assert_true(o.max_run[k] * o.dt_out <= 0.030 + 1e-9);
-		/* and never far above it */
-		assert_true(o.max_slip_active[k] < 0.5);
+		/* the wheels lock only once the ABS is passive, near the stop */
+		if (!isnan(o.V_lock[k])) {
+			assert_true(on.lock_after_passive[k]);
+			assert_true(o.V_lock[k] < o.V_min);
+		}
 	}
 }
 
@@ -335,42 +374,67 @@ static void straight_watch(void *ctx, const sim_sample *s)
 	c->max_abs_Y = fmax(c->max_abs_Y, fabs(s->Y_m));
 }
 
+/* MODEL.md 12.4 guidance for straight-line ABS stops at 30 and 50 kgf (the
+ * ranges span the two pedal forces): mu 0.3 MFDD 3.06-3.07, mean 2.98-2.99,
+ * 32.0-32.2 m; mu 0.9 MFDD 6.93-7.08, mean 6.6-6.9, 14.2-14.9 m.  Each run
+ * within 5 % of the range. */
+typedef struct {
+	const char *preset, *pedal;
+	double mfdd_lo, mfdd_hi, mean_lo, mean_hi, dist_lo, dist_hi;
+} straight_case;
+
+static void assert_in_band(const char *what, double x, double lo, double hi)
+{
+	if (!(x >= lo * 0.95 && x <= hi * 1.05)) {
+		print_error("%s = %.4f outside %.3f .. %.3f (+/- 5 %%)\n", what, x, lo, hi);
+		fail();
+	}
+}
+
 static void test_straight_line_stops(void **st)
 {
 	(void)st;
-	summary_values v3, v9;
-	obs o3, o9;
-	straight_ctx c3 = { 0, 0 }, c9 = { 0, 0 };
-	run_obs("straight-mu03-abs", NULL, &v3, &o3, straight_watch, &c3);
-	run_obs("straight-mu09-abs", NULL, &v9, &o9, straight_watch, &c9);
-	print_informative("mu0.3 str", &v3, &o3);
-	print_informative("mu0.9 str", &v9, &o9);
-	print_message("straight mu 0.3: ideal %.3f, MFDD %.3f, ratio %.3f; mu 0.9: ideal %.3f,"
-	              " MFDD %.3f, ratio %.3f\n", v3.ideal_decel_mps2, v3.mfdd_mps2,
-	              v3.decel_ratio, v9.ideal_decel_mps2, v9.mfdd_mps2, v9.decel_ratio);
-	/* A symmetric car on a straight line: no yaw, no drift. */
-	assert_true(c3.max_abs_r < 1e-9 && c3.max_abs_Y < 1e-9);
-	assert_true(c9.max_abs_r < 1e-9 && c9.max_abs_Y < 1e-9);
-	check_no_lock_active("straight mu 0.3", &v3, &o3);
-	check_no_lock_active("straight mu 0.9", &v9, &o9);
-	/* Ideal decelerations: 3.14 and 9.03 m/s^2. */
-	assert_close(v3.ideal_decel_mps2, 3.14, 0.01);
-	assert_close(v9.ideal_decel_mps2, 9.03, 0.01);
+	const straight_case cases[] = {
+		{ "straight-mu03-abs", "maneuver.pedal_kgf=50", 3.06, 3.07, 2.98, 2.99, 32.0, 32.2 },
+		{ "straight-mu03-abs", "maneuver.pedal_kgf=30", 3.06, 3.07, 2.98, 2.99, 32.0, 32.2 },
+		{ "straight-mu09-abs", "maneuver.pedal_kgf=50", 6.93, 7.08, 6.6, 6.9, 14.2, 14.9 },
+		{ "straight-mu09-abs", "maneuver.pedal_kgf=30", 6.93, 7.08, 6.6, 6.9, 14.2, 14.9 },
+	};
+	double ratio[4];
+	for (int i = 0; i < 4; i++) {
+		const straight_case *c = &cases[i];
+		const char *sets[] = { c->pedal, NULL };
+		summary_values v;
+		obs o;
+		straight_ctx sc = { 0, 0 };
+		char what[64];
+		snprintf(what, sizeof what, "%s %s", c->preset, c->pedal + 9);
+		run_obs(c->preset, sets, &v, &o, straight_watch, &sc);
+		print_informative(i < 2 ? "mu0.3 str" : "mu0.9 str", &v, &o);
+		print_message("%s: ideal %.3f, MFDD %.3f, mean %.3f m/s^2, %.2f m,"
+		              " decel_ratio %.3f\n", what, v.ideal_decel_mps2, v.mfdd_mps2,
+		              v.mean_decel_mps2, v.stopping_distance_m, v.decel_ratio);
+		/* A symmetric car on a straight line: no yaw, no drift. */
+		assert_true(sc.max_abs_r < 1e-9 && sc.max_abs_Y < 1e-9);
+		check_no_lock_active(what, &v, &o);
+		check_slip_limit(what, &o);
+		assert_true(v.stopped);
+		assert_in_band("MFDD", v.mfdd_mps2, c->mfdd_lo, c->mfdd_hi);
+		assert_in_band("mean decel", v.mean_decel_mps2, c->mean_lo, c->mean_hi);
+		assert_in_band("distance", v.stopping_distance_m, c->dist_lo, c->dist_hi);
+		/* Ideal decelerations 3.14 and 9.03 m/s^2. */
+		assert_close(v.ideal_decel_mps2, i < 2 ? 3.14 : 9.03, 0.01);
+		assert_close(v.decel_ratio, v.mfdd_mps2 / v.ideal_decel_mps2, 1e-12);
+		ratio[i] = v.decel_ratio;
+	}
 	/* mu 0.3: the ABS turns at least 85 % of the grip into deceleration
-	 * (guidance 0.98: MFDD 3.06-3.07, mean 2.98-2.99, 32.0-32.2 m). */
-	assert_true(v3.decel_ratio >= 0.85);
-	assert_rel(v3.mfdd_mps2, 3.065, 0.05);
-	assert_rel(v3.mean_decel_mps2, 2.985, 0.05);
-	assert_rel(v3.stopping_distance_m, 32.1, 0.05);
-	/* mu 0.9: guidance MFDD 6.93-7.08 (0.77-0.78), mean 6.6-6.9,
-	 * 14.2-14.9 m; the band mid-points with 5 %. */
-	assert_rel(v9.mfdd_mps2, 7.005, 0.05);
-	assert_rel(v9.mean_decel_mps2, 6.75, 0.05);
-	assert_rel(v9.stopping_distance_m, 14.55, 0.05);
-	assert_close(v9.decel_ratio, 0.775, 0.04);
-	/* The slippery road is used better than the dry one (the thresholds
-	 * lie below the dry-road peak slip, the rear brakes are too weak). */
-	assert_true(v3.decel_ratio > v9.decel_ratio);
+	 * (guidance 0.98).  mu 0.9: guidance 0.77-0.78 (the thresholds lie below
+	 * the dry-road peak slip and the rear brakes cannot reach the rear
+	 * limit), so the slippery road is used better than the dry one. */
+	assert_true(ratio[0] >= 0.85 && ratio[1] >= 0.85);
+	assert_in_band("decel_ratio mu 0.9", ratio[2], 0.77, 0.78);
+	assert_in_band("decel_ratio mu 0.9", ratio[3], 0.77, 0.78);
+	assert_true(ratio[0] > ratio[2] && ratio[1] > ratio[3]);
 }
 
 /* ---- improved ABS: the cases of thesis Fig. 3-11 ------------------------- */
@@ -409,29 +473,78 @@ static void test_improved_abs_case_c_best(void **st)
 
 /* ---- estimated reference speed (MODEL.md 7.2 [X]) ------------------------ */
 
+typedef struct {
+	const char *preset;
+	double margin;      /* allowed |relative change| of the stopping distance */
+} est_case;
+
+static double first_lock_speed(const obs *o)
+{
+	double v = NAN;
+	for (int k = 0; k < 4; k++)
+		if (!isnan(o->V_lock[k]) && (isnan(v) || o->V_lock[k] > v))
+			v = o->V_lock[k];
+	return v;
+}
+
+static void check_estimated(const char *preset, const char *const *sets, double margin,
+                            double V_lock_max)
+{
+	summary_values t, e;
+	obs ot, oe;
+	run_obs(preset, NULL, &t, &ot, NULL, NULL);
+	run_obs(preset, sets, &e, &oe, NULL, NULL);
+	double rel = e.stopping_distance_m / t.stopping_distance_m - 1.0;
+	print_message("%-18s %-20s %.2f m against %.2f m (%+.2f %%), MFDD %.3f / %.3f,"
+	              " cycles %d %d %d %d, first lock at V = %.2f m/s (true ref %.2f)\n",
+	              preset, sets[1] ? sets[1] + 4 : "a_ref auto", e.stopping_distance_m,
+	              t.stopping_distance_m, 100 * rel, e.mfdd_mps2, t.mfdd_mps2,
+	              e.abs_cycles[0], e.abs_cycles[1], e.abs_cycles[2], e.abs_cycles[3],
+	              first_lock_speed(&oe), first_lock_speed(&ot));
+	assert_true(e.stopped);
+	/* no lock while active (MODEL.md 13.2: V_ref >= V_abs_min) */
+	for (int k = 0; k < 4; k++)
+		assert_true(isnan(e.lock_time_s[k]));
+	assert_true(fabs(rel) <= margin);
+	double vl = first_lock_speed(&oe);
+	if (!isnan(vl) && vl > V_lock_max) {
+		print_error("%s: a wheel locked at a true speed of %.2f m/s\n", preset, vl);
+		fail();
+	}
+}
+
+/* With a_ref matched to the road (0.3 g on mu 0.3: no more than the car can
+ * decelerate; the automatic 1 g on the dry road, where the weak rear brakes
+ * keep the rears near the true speed) the estimate follows the car: the
+ * stopping distance stays within 3 % of the true-reference run (measured
+ * +0.8 .. +2.1 %, the largest for case (c)) and the ABS stays active down to the true speed at which it
+ * goes passive with the true reference (the wheels lock below 1.5 m/s).
+ *
+ * With the automatic a_ref of MODEL.md 7.2 (0.5 g when mu < 0.5) the
+ * estimate falls faster than the car (0.31 g) whenever all four wheels
+ * slip, as they do at 50 kgf on mu 0.3: the true slips drift far above
+ * what the controller sees, and the ABS goes passive (V_ref < 1.5 m/s) at
+ * a true speed of about 5.8 m/s, after which all wheels lock.  The summary
+ * still reports no lock "while active", and the distance grows by 7-8.5 %
+ * (measured +7.0 % S3, +8.3 % straight mu 0.3); margin 10 %. */
 static void test_estimated_reference(void **st)
 {
 	(void)st;
-	const char *est[] = { "abs.reference=estimated", NULL };
-	const char *presets[] = { "fig3-4-abs", "fig3-7-abs", "fig3-6-50kgf-abs",
-	                          "straight-mu03-abs", "straight-mu09-abs" };
-	for (size_t i = 0; i < sizeof presets / sizeof presets[0]; i++) {
-		summary_values t, e;
-		obs ot, oe;
-		run_obs(presets[i], NULL, &t, &ot, NULL, NULL);
-		run_obs(presets[i], est, &e, &oe, NULL, NULL);
-		double rel = e.stopping_distance_m / t.stopping_distance_m - 1.0;
-		print_message("%-18s estimated reference: %.2f m against %.2f m (%+.2f %%),"
-		              " cycles %d %d %d %d, locks after passive %d %d %d %d\n",
-		              presets[i], e.stopping_distance_m, t.stopping_distance_m,
-		              100 * rel, e.abs_cycles[0], e.abs_cycles[1], e.abs_cycles[2],
-		              e.abs_cycles[3], e.lock_after_passive[0], e.lock_after_passive[1],
-		              e.lock_after_passive[2], e.lock_after_passive[3]);
-		assert_true(e.stopped);
-		for (int k = 0; k < 4; k++)
-			assert_true(isnan(e.lock_time_s[k]));
-		assert_true(fabs(rel) <= 0.05);
+	const char *aut[] = { "abs.reference=estimated", NULL, NULL };
+	const char *m03[] = { "abs.reference=estimated", "abs.ref_decel_g=0.3", NULL };
+	const est_case slippery[] = {
+		{ "fig3-4-abs", 0.10 }, { "fig3-7-abs", 0.10 }, { "fig3-11c", 0.10 },
+		{ "straight-mu03-abs", 0.10 },
+	};
+	const est_case dry[] = {
+		{ "fig3-6-50kgf-abs", 0.05 }, { "fig3-9-abs", 0.05 }, { "straight-mu09-abs", 0.05 },
+	};
+	for (size_t i = 0; i < sizeof slippery / sizeof slippery[0]; i++) {
+		check_estimated(slippery[i].preset, aut, slippery[i].margin, INFINITY);
+		check_estimated(slippery[i].preset, m03, 0.03, 2.0);
 	}
+	for (size_t i = 0; i < sizeof dry / sizeof dry[0]; i++)
+		check_estimated(dry[i].preset, aut, dry[i].margin, 2.0);
 }
 
 /* ---- thresholds and phases in the samples and the CSV --------------------- */
@@ -614,11 +727,128 @@ static void test_eigenvalues_with_abs(void **st)
 	              s6.mean_zeta_pair_3s, s6off.mean_zeta_pair_3s, o6.V_first_real,
 	              o6off.V_first_real, s6.max_eig_re, s6off.max_eig_re);
 	check_no_lock_active("S6 ABS", &s6, &o6);
+	check_slip_limit("S6 ABS", &o6);
+	/* Before braking the ABS does nothing: the steady-turn eigenvalues are
+	 * those without ABS (guidance mu 0.9: -0.076 and -6.132 +/- 2.742 j). */
+	for (int i = 0; i < 3; i++) {
+		assert_close(o6.before.stab.re[i], o6off.before.stab.re[i], 1e-6);
+		assert_close(o6.before.stab.im[i], o6off.before.stab.im[i], 1e-6);
+	}
+	assert_true(o6.before.stab.complex_pair);
+	assert_close(o6.before.stab.re[0], -0.076, 0.05);
+	assert_close(o6.before.stab.re[1], -6.132, 0.05);
+	assert_close(o6.before.stab.im[1], 2.742, 0.05);
+	/* As soon as braking starts an eigenvalue has a positive real part
+	 * (guidance for every braked run: within 0.15 s, +0.04 .. +0.10). */
+	print_message("max Re within 0.15 s of onset: S6 ABS %.3f, S6 %.3f, S5 ABS %.3f\n",
+	              o6.max_re_early, o6off.max_re_early, o.max_re_early);
+	assert_true(o6.max_re_early > 0.02 && o6.max_re_early < 0.12);
+	assert_true(o.max_re_early > 0.02 && o.max_re_early < 0.12);
+}
+
+/* ---- the ABS presets ------------------------------------------------------ */
+
+typedef struct {
+	const char *name, *names;     /* preset, what its description names */
+	double mu, radius_m, steer_deg, pedal_kgf;
+	abs_mode mode;
+	double front, rear, rmin, rmax;
+} abs_preset;
+
+/* The keys INTERFACE.md requires in a preset, as section.key. */
+static const char *const iface_keys[] = {
+	"preset.description", "vehicle.mass_kg", "vehicle.cg_height_m", "tire.type",
+	"road.mu", "maneuver.speed_kph", "maneuver.radius_m", "maneuver.steer_deg",
+	"maneuver.steer_ramp_s", "maneuver.brake_start_s", "maneuver.pedal_kgf",
+	"maneuver.pedal_tau_s", "maneuver.t_end_s", "abs.mode", "abs.reference",
+	"abs.slip_threshold_front", "abs.slip_threshold_rear", "abs.slip_threshold_rear_min",
+	"abs.slip_threshold_rear_max", "solver.wheel", "solver.rtol", "solver.atol",
+	"solver.dt_out_s",
+};
+
+/* 1 if the file has "key =" (or "key=") inside [section]. */
+static int file_has_key(const char *path, const char *seckey)
+{
+	char sec[64], line[512], cur[64] = "";
+	const char *dot = strchr(seckey, '.');
+	size_t ns = (size_t)(dot - seckey), nk = strlen(dot + 1);
+	memcpy(sec, seckey, ns);
+	sec[ns] = '\0';
+	FILE *f = fopen(path, "r");
+	assert_non_null(f);
+	int found = 0;
+	while (!found && fgets(line, sizeof line, f)) {
+		if (line[0] == '[') {
+			char *e = strchr(line, ']');
+			if (e && (size_t)(e - line - 1) < sizeof cur) {
+				memcpy(cur, line + 1, (size_t)(e - line - 1));
+				cur[e - line - 1] = '\0';
+			}
+			continue;
+		}
+		if (strcmp(cur, sec) == 0 && strncmp(line, dot + 1, nk) == 0 &&
+		    (line[nk] == ' ' || line[nk] == '='))
+			found = 1;
+	}
+	fclose(f);
+	return found;
+}
+
+static void test_abs_presets(void **st)
+{
+	(void)st;
+	const abs_preset ps[] = {
+		{ "fig3-4-abs", "Fig. 3-4", 0.3, 100, NAN, 50, ABS_FIXED, 0.08, 0.08, 0.02, 0.05 },
+		{ "fig3-6-50kgf-abs", "Figs. 3-6, 3-8", 0.8, 40, NAN, 50, ABS_FIXED,
+		  0.08, 0.08, 0.02, 0.05 },
+		{ "fig3-7-abs", "Figs. 3-7, 3-10", 0.3, 100, NAN, 30, ABS_FIXED,
+		  0.08, 0.08, 0.02, 0.05 },
+		{ "fig3-9-abs", "Fig. 3-9", 0.9, 40, NAN, 50, ABS_FIXED, 0.08, 0.08, 0.02, 0.05 },
+		{ "fig3-11a", "S7 (a)", 0.3, 100, NAN, 30, ABS_FIXED, 0.08, 0.08, 0.02, 0.05 },
+		{ "fig3-11b", "S7 (b)", 0.3, 100, NAN, 30, ABS_VARIABLE, 0.08, 0.08, 0.02, 0.05 },
+		{ "fig3-11c", "S7 (c)", 0.3, 100, NAN, 30, ABS_VARIABLE, 0.05, 0.08, 0.02, 0.03 },
+		{ "straight-mu03-abs", "Straight-line", 0.3, 0, 0, 50, ABS_FIXED,
+		  0.08, 0.08, 0.02, 0.05 },
+		{ "straight-mu09-abs", "Straight-line", 0.9, 0, 0, 50, ABS_FIXED,
+		  0.08, 0.08, 0.02, 0.05 },
+	};
+	for (size_t i = 0; i < sizeof ps / sizeof ps[0]; i++) {
+		const abs_preset *x = &ps[i];
+		absim_params p;
+		char path[256];
+		snprintf(path, sizeof path, "%s/%s.ini", TEST_PRESET_DIR, x->name);
+		test_load(x->name, NULL, &p);
+		if (!strstr(p.description, x->names))
+			fail_msg("%s: description '%s' does not name %s", x->name, p.description,
+			         x->names);
+		for (size_t k = 0; k < sizeof iface_keys / sizeof iface_keys[0]; k++)
+			if (!file_has_key(path, iface_keys[k]))
+				fail_msg("%s does not list %s", path, iface_keys[k]);
+		assert_close(p.mu, x->mu, 0);
+		assert_close(p.maneuver.radius_m, x->radius_m, 0);
+		if (isnan(x->steer_deg))
+			assert_true(isnan(p.maneuver.steer_deg));
+		else
+			assert_close(p.maneuver.steer_deg, x->steer_deg, 0);
+		assert_close(p.maneuver.pedal_kgf, x->pedal_kgf, 0);
+		assert_close(p.maneuver.speed_kph, 50, 0);
+		assert_close(p.maneuver.brake_start_s, 2.5, 0);
+		assert_close(p.maneuver.pedal_tau_s, 0.13, 0);
+		assert_int_equal(p.abs.mode, x->mode);
+		assert_int_equal(p.abs.reference, ABS_REF_TRUE);
+		assert_close(p.abs.slip_threshold_front, x->front, 0);
+		assert_close(p.abs.slip_threshold_rear, x->rear, 0);
+		assert_close(p.abs.slip_threshold_rear_min, x->rmin, 0);
+		assert_close(p.abs.slip_threshold_rear_max, x->rmax, 0);
+		assert_string_equal(p.tire_type, "P185/70R13");
+		assert_int_equal(p.solver.wheel, WHEEL_IDA);
+	}
 }
 
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_abs_presets),
 		cmocka_unit_test(test_S3_abs_guidance),
 		cmocka_unit_test(test_S5_abs_guidance),
 		cmocka_unit_test(test_S4_50kgf_abs_guidance),

@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "testutil.h"
@@ -654,6 +655,55 @@ static void test_render_without_gnuplot(void **state)
 	assert_int_equal(access(rq.out_path, F_OK), -1);
 }
 
+/* A stand-in gnuplot (a shell script first on PATH) that exits at once:
+ * the pipe breaks while the data is written.  SIGPIPE must not kill us:
+ * exit 3 with the write error; and a nonzero exit with a message gives
+ * that message. */
+static void write_fake(const char *path, const char *body)
+{
+	FILE *f = fopen(path, "w");
+	assert_non_null(f);
+	fprintf(f, "#!/bin/sh\n%s\n", body);
+	assert_int_equal(fclose(f), 0);
+	assert_int_equal(chmod(path, 0755), 0);
+}
+
+static void test_render_broken_pipe(void **state)
+{
+	const fixture *fx = *state;
+	plot_request rq;
+	plot_source src;
+	char err[512] = "", dir[] = "/tmp/absim-test-plot-XXXXXX", gp[128], out[128];
+	char *old = getenv("PATH"), *saved = old ? strdup(old) : NULL;
+	int rc1, rc2;
+	char err2[512] = "";
+
+	assert_non_null(mkdtemp(dir));
+	snprintf(gp, sizeof gp, "%s/gnuplot", dir);
+	snprintf(out, sizeof out, "%s/x.png", dir);
+	request(&rq, &src, PLOT_TIME, fx, "S5");   /* the largest script */
+	rq.out_path = out;
+	rq.quiet = 1;
+	setenv("PATH", dir, 1);
+
+	write_fake(gp, "exec 0<&-; exit 0");
+	rc1 = plot_render(&rq, err, sizeof err);
+	write_fake(gp, "cat >/dev/null; echo '         line 7: no such thing' >&2; exit 1");
+	rc2 = plot_render(&rq, err2, sizeof err2);
+
+	if (saved) {
+		setenv("PATH", saved, 1);
+		free(saved);
+	}
+	assert_int_equal(rc1, 3);
+	assert_string_equal(err, "writing to gnuplot: Broken pipe");
+	assert_int_equal(rc2, 3);
+	assert_string_equal(err2, "gnuplot: line 7: no such thing");
+	assert_int_equal(access(out, F_OK), -1);
+	unlink(gp);
+	assert_int_equal(rmdir(dir), 0);    /* no temporary file left */
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -670,6 +720,7 @@ int main(void)
 		cmocka_unit_test_setup_teardown(test_request_errors, setup_run, teardown_run),
 		cmocka_unit_test_setup_teardown(test_render_png_and_txt, setup_run, teardown_run),
 		cmocka_unit_test_setup_teardown(test_render_without_gnuplot, setup_run, teardown_run),
+		cmocka_unit_test_setup_teardown(test_render_broken_pipe, setup_run, teardown_run),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -43,9 +43,10 @@ fi
 
 export LC_ALL=C.UTF-8
 SOCK=absim-tui-test-$$
+nserv=0
 work=$(mktemp -d "${TMPDIR:-/tmp}/absim-tui-test.XXXXXX")
 scr=$work/screen.txt
-T() { tmux -L "$SOCK" -f /dev/null -u "$@"; }
+T() { tmux -L "$SOCK-$nserv" -f /dev/null -u "$@"; }
 cleanup() { T kill-server >/dev/null 2>&1; rm -rf "$work"; }
 trap cleanup EXIT
 trap 'exit 1' INT TERM
@@ -54,14 +55,16 @@ trap 'exit 1' INT TERM
 # the bundled preset by path; its name stays "default".
 PRESET=$(pwd)/presets/default.ini
 
-# start W H ENV... -- ARGS...: a fresh server whose pane runs absim tui.
-# The pane starts as a placeholder so remain-on-exit is set before absim
-# can exit.
+# start W H [ENV=VALUE...] ABSIM ARGS...: a new tmux server (its own
+# socket, so it never races with the end of the last one) whose pane runs
+# absim.  The pane starts as a placeholder so that remain-on-exit is set
+# before absim can exit.
 start() {
 	w=$1
 	h=$2
 	shift 2
 	T kill-server >/dev/null 2>&1
+	nserv=$((nserv + 1))
 	T new-session -d -s t -x "$w" -y "$h" -c "$work" "sleep 1000000" || return 1
 	T set-option -g remain-on-exit on >/dev/null
 	T respawn-pane -k -t t "exec env $* " >/dev/null
@@ -95,10 +98,13 @@ wait_gone() {
 	return 1
 }
 
+# wait_dead [TENTHS]: until the pane's process has exited and tmux has its
+# exit status or signal (the pane can read as dead a moment before that)
 wait_dead() {
 	n=${1:-200}
 	while [ "$n" -gt 0 ]; do
-		[ "$(fmt '#{pane_dead}')" = 1 ] && return 0
+		[ "$(fmt '#{pane_dead}')" = 1 ] &&
+			[ -n "$(fmt '#{pane_dead_status}#{pane_dead_signal}')" ] && return 0
 		sleep 0.1
 		n=$((n - 1))
 	done
