@@ -21,7 +21,6 @@
  */
 #include <errno.h>
 #include <fcntl.h>
-#include <locale.h>
 #include <math.h>
 #include <signal.h>
 #include <stdarg.h>
@@ -1400,30 +1399,6 @@ static void build_head(const plot_request *rq, const term_choice *tc,
 	}
 }
 
-/* LC_NUMERIC "C" for printf of numbers; restored after. */
-typedef struct {
-	char saved[64];
-	int changed;
-} numeric_locale;
-
-static void locale_c_enter(numeric_locale *nl)
-{
-	const char *cur = setlocale(LC_NUMERIC, NULL);
-	nl->changed = 0;
-	if (cur && strcmp(cur, "C") != 0 && strcmp(cur, "POSIX") != 0 &&
-	    strlen(cur) < sizeof nl->saved) {
-		strcpy(nl->saved, cur);
-		if (setlocale(LC_NUMERIC, "C"))
-			nl->changed = 1;
-	}
-}
-
-static void locale_c_leave(const numeric_locale *nl)
-{
-	if (nl->changed)
-		setlocale(LC_NUMERIC, nl->saved);
-}
-
 static int write_all(FILE *f, const char *s, size_t n)
 {
 	return fwrite(s, 1, n, f) == n ? 0 : -1;
@@ -1452,7 +1427,6 @@ int plot_write_script(const plot_request *rq, FILE *f, char *err, size_t errlen)
 {
 	term_choice tc;
 	sbuf head = { 0 }, body = { 0 };
-	numeric_locale nl;
 	int rc;
 
 	if ((rc = check_request(rq, err, errlen)))
@@ -1464,10 +1438,8 @@ int plot_write_script(const plot_request *rq, FILE *f, char *err, size_t errlen)
 		memset(&tc, 0, sizeof tc);
 		tc.cls = TC_NONE;
 	}
-	locale_c_enter(&nl);
 	build_head(rq, &tc, tc.to_file ? rq->out_path : NULL, &head);
 	rc = build_body(rq, &tc, &body, err, errlen);
-	locale_c_leave(&nl);
 	if (rc == 0 && head.oom) {
 		snprintf(err, errlen, "out of memory while building the plot");
 		rc = PLOT_IO;
@@ -1657,7 +1629,6 @@ int plot_render(const plot_request *rq, char *err, size_t errlen)
 {
 	term_choice tc;
 	sbuf head_save = { 0 }, head_pipe = { 0 }, body = { 0 }, cmd = { 0 };
-	numeric_locale nl;
 	char gp[4096], tmp_out[4096] = "", errpath[4096] = "", gperr[512];
 	const char *tmpdir;
 	int rc, errfd = -1, status;
@@ -1687,7 +1658,6 @@ int plot_render(const plot_request *rq, char *err, size_t errlen)
 			return rc;
 	}
 
-	locale_c_enter(&nl);
 	rc = build_body(rq, &tc, &body, err, errlen);
 	if (rc == 0) {
 		build_head(rq, &tc, tc.to_file ? rq->out_path : NULL, &head_save);
@@ -1696,7 +1666,6 @@ int plot_render(const plot_request *rq, char *err, size_t errlen)
 			rc = PLOT_IO;
 		}
 	}
-	locale_c_leave(&nl);
 	if (rc)
 		goto out;
 	if (rq->script_path) {
@@ -1714,9 +1683,7 @@ int plot_render(const plot_request *rq, char *err, size_t errlen)
 			goto out;
 		}
 	}
-	locale_c_enter(&nl);
 	build_head(rq, &tc, tc.to_file ? tmp_out : NULL, &head_pipe);
-	locale_c_leave(&nl);
 
 	tmpdir = getenv("TMPDIR");
 	if (!tmpdir || !*tmpdir)

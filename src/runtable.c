@@ -1,10 +1,9 @@
 /*
  * runtable.c - the CSV time history of a run as a table of doubles
- * (runtable.h).  Numbers are read in the "C" locale whatever LC_NUMERIC the
- * caller has set (the dashboard may have called setlocale).
+ * (runtable.h).  Numbers are read with strtod in the "C" numeric locale:
+ * absim never changes LC_NUMERIC (the dashboard sets LC_CTYPE only).
  */
 #include <errno.h>
-#include <locale.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,30 +17,6 @@ struct runtable {
 	size_t nrows, cap;      /* rows held, rows allocated */
 	double *v;              /* row-major, nrows x ncols  */
 };
-
-/* Switch LC_NUMERIC to "C" for the duration of a parse; restore after. */
-typedef struct {
-	char saved[64];
-	int changed;
-} numeric_locale;
-
-static void locale_c_enter(numeric_locale *nl)
-{
-	const char *cur = setlocale(LC_NUMERIC, NULL);
-	nl->changed = 0;
-	if (cur && strcmp(cur, "C") != 0 && strcmp(cur, "POSIX") != 0 &&
-	    strlen(cur) < sizeof nl->saved) {
-		strcpy(nl->saved, cur);
-		if (setlocale(LC_NUMERIC, "C"))
-			nl->changed = 1;
-	}
-}
-
-static void locale_c_leave(const numeric_locale *nl)
-{
-	if (nl->changed)
-		setlocale(LC_NUMERIC, nl->saved);
-}
 
 /*
  * Split one CSV line (without its line end) into fields, in place: the
@@ -276,11 +251,8 @@ out:
 
 int runtable_append(runtable *t, const char *line, char *err, size_t errlen)
 {
-	numeric_locale nl;
 	int rc;
-	locale_c_enter(&nl);
 	rc = append_locked(t, line, err, errlen);
-	locale_c_leave(&nl);
 	return rc;
 }
 
@@ -291,11 +263,9 @@ runtable *runtable_parse(const char *text, size_t len, const char *source,
 	char *line = NULL, msg[256];
 	size_t pos = 0, cap = 0;
 	long lineno = 0;
-	numeric_locale nl;
 
 	if (!source)
 		source = "<csv>";
-	locale_c_enter(&nl);
 	while (pos < len) {
 		size_t e = pos, n;
 		while (e < len && text[e] != '\n')
@@ -351,12 +321,10 @@ runtable *runtable_parse(const char *text, size_t len, const char *source,
 		goto fail;
 	}
 	free(line);
-	locale_c_leave(&nl);
 	return t;
 fail:
 	free(line);
 	runtable_free(t);
-	locale_c_leave(&nl);
 	return NULL;
 }
 

@@ -551,6 +551,7 @@ static void test_estimated_reference(void **st)
 
 typedef struct {
 	int mode;
+	double tb;                            /* brake onset                  */
 	double front, rear, rmin, rmax;       /* expected thresholds          */
 	double seen_rmin, seen_rmax;          /* rear threshold seen          */
 	int bad_front, bad_rear, bad_phase, bad_csv;
@@ -637,7 +638,7 @@ static void thr_watch(void *ctx, const sim_sample *s)
 		if (!(s->slip_thr_rear >= c->rmin - 1e-12 && s->slip_thr_rear <= c->rmax + 1e-12))
 			c->bad_rear++;
 		/* before the first update at or after t_b: lam_r,min */
-		if (s->t_s < 2.5 - 1e-9 && s->slip_thr_rear != c->rmin)
+		if (s->t_s < c->tb - 1e-9 && s->slip_thr_rear != c->rmin)
 			c->bad_rear++;
 	}
 	c->seen_rmin = fmin(c->seen_rmin, s->slip_thr_rear);
@@ -655,6 +656,7 @@ static void run_thr(const char *preset, int mode, double front, double rear, dou
 	c->rear = rear;
 	c->rmin = rmin;
 	c->rmax = rmax;
+	c->tb = 2.5;                          /* every bundled preset */
 	c->seen_rmin = INFINITY;
 	c->seen_rmax = -INFINITY;
 	c->col_thr_f = csv_column("slip_thr_front");
