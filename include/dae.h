@@ -49,9 +49,10 @@ int dae_set_jacobian(dae *d, dae_jac_fn jac);
 /* (Re)start at t0 from y0, yp0 with the given id vector.  If calc_ic, the
  * algebraic components and the derivatives of the differential ones are made
  * consistent by IDACalcIC (IDA_YA_YDP_INIT) with t_next as the direction;
- * y0/yp0 are updated.  Returns 0 or -1 (see dae_error). */
+ * y0/yp0 are updated.  warm: start from a fraction of the last step (for
+ * restarts where the dynamics keep their time scale).  Returns 0 or -1. */
 int dae_restart(dae *d, double t0, double *y0, double *yp0, const double *id,
-                int calc_ic, double t_next);
+                int calc_ic, int warm, double t_next);
 
 /* Advance toward tout without passing tstop (>= tout).  With tstop > tout
  * IDA may step past tout and y, yp are interpolated there (dense output);

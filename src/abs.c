@@ -7,7 +7,7 @@
  *   V_ref,k = V_k(t_j)                                     reference = true
  *   V_ref = max(max_k rw omega_k, V_ref,prev - a_ref Ts)   reference = estimated,
  *           starts at V_0, same for all wheels; a_ref = ref_decel_g g, or when
- *           ref_decel_g <= 0: 0.5 g if mu_road < 0.5, else 1.0 g
+ *           ref_decel_g <= 0: mu_road g (see ref_decel below)
  *   lam_k = clamp((V_ref,k - rw omega_k) / max(V_ref,k, V_eps), -1, 1)   (7.2)
  *
  *   DUMP_TRIGGER = (aw <= -a_dec AND lam >= lam1) OR lam >= lam1 + dlam_s
@@ -91,12 +91,21 @@ static abs_valve phase_valve(const abs_params *p, abs_phase ph)
 	}
 }
 
-/* a_ref of the estimated reference speed (7.2), m/s^2. */
+/*
+ * a_ref of the estimated reference speed (7.2), m/s^2.  The automatic value
+ * is mu_road g, the most the car can decelerate on that road.  MODEL.md 7.2
+ * suggests 0.5 g below mu 0.5 and 1 g above; on mu 0.3 that is more than the
+ * car achieves (about 0.31 g), so once all four wheels slip the estimate
+ * falls below the true speed, the controller sees too little slip and the
+ * wheels lock at about 6 m/s.  Its rule stays available through
+ * abs.ref_decel_g.  Like MODEL.md's rule, this one assumes the road's
+ * friction level is known (a real ECU would adapt a_ref).
+ */
 static double ref_decel(const abs_params *p, double mu_road)
 {
 	if (p->ref_decel_g > 0.0)
 		return p->ref_decel_g * ABS_G_MPS2;
-	return (mu_road < 0.5 ? 0.5 : 1.0) * ABS_G_MPS2;
+	return mu_road * ABS_G_MPS2;
 }
 
 void abs_init(const abs_params *p, abs_state *s, const double omega0[ABS_NWHEELS],

@@ -18,9 +18,8 @@
 
 #include "dae.h"
 
-#ifndef HSTART_FRAC
+/* A warm restart starts from this fraction of the last accepted step. */
 #define HSTART_FRAC 0.25
-#endif
 #ifndef DCJ
 #define DCJ 0.5
 #endif
@@ -225,7 +224,7 @@ static void fold_counters(dae *d)
 }
 
 int dae_restart(dae *d, double t0, double *y0, double *yp0, const double *id,
-                int calc_ic, double t_next)
+                int calc_ic, int warm, double t_next)
 {
 	size_t bytes = (size_t)d->n * sizeof(double);
 
@@ -233,17 +232,19 @@ int dae_restart(dae *d, double t0, double *y0, double *yp0, const double *id,
 	memcpy(N_VGetArrayPointer(d->y), y0, bytes);
 	memcpy(N_VGetArrayPointer(d->yp), yp0, bytes);
 	memcpy(N_VGetArrayPointer(d->id), id, bytes);
-	/* A restart begins at order 1; starting from a fraction of the last
-	 * accepted step (instead of IDA's 0.1% of the interval) saves the
-	 * doubling steps and Jacobians of a cold start.  IDA still shrinks it
-	 * if the error test fails. */
+	/* A restart begins at order 1.  A warm restart starts from a fraction
+	 * of the last accepted step (instead of IDA's own estimate), which saves
+	 * the doubling steps and Jacobians of a cold start when the dynamics do
+	 * not change character, as at an ABS valve change.  At an input corner
+	 * (brake onset, steer ramp end) the step before may be far too long:
+	 * there IDA picks the first step itself. */
 	realtype hlast = 0.0;
 	if (d->initialised && IDAGetLastStep(d->mem, &hlast) != IDA_SUCCESS)
 		hlast = 0.0;
 	fold_counters(d);
 	if (check(d, IDAReInit(d->mem, t0, d->y, d->yp), "IDAReInit"))
 		return -1;
-	if (check(d, IDASetInitStep(d->mem, d->initialised ? HSTART_FRAC * hlast : 0.0),
+	if (check(d, IDASetInitStep(d->mem, warm && d->initialised ? HSTART_FRAC * hlast : 0.0),
 	          "IDASetInitStep"))
 		return -1;
 	if (check(d, IDASetId(d->mem, d->id), "IDASetId"))

@@ -296,7 +296,7 @@ static const key_def key_table[] = {
 	NUM("abs", "tau_zeta_s", "s", abs.tau_zeta_s, 1, GE, 0, NO, 0,
 	    "damping-ratio filter time constant tau_zeta (8.1)"),
 	NUM("abs", "ref_decel_g", "g", abs.ref_decel_g, 1, GE, 0, LE, 5,
-	    "estimated reference: a_ref; 0 = 0.5 g if mu < 0.5, else 1 g (7.2)"),
+	    "estimated reference: a_ref; 0 = mu_road g (7.2)"),
 
 	/* [solver]: MODEL.md 2.1, 2.2, 9.1, 14 */
 	ENUMK("solver", "wheel", solver.wheel, wheel_names,

@@ -36,6 +36,8 @@ enum {
 	IX_PW0, IX_AX = IX_PW0 + 4, IX_AY, NX_MAX
 };
 
+enum { RESTART_WARM = 1, RESTART_COLD = 2 };
+
 #define NROOTS 5  /* V - V_stop, omega_k - omega_lock */
 
 /* Input modes: change only at restarts (IDA) or are derived from time
@@ -76,7 +78,7 @@ struct sim {
 	double slip[4];          /* analytic variant: the slip states         */
 
 	dae *dae;
-	int need_restart;
+	int need_restart;        /* 0 none, RESTART_WARM, RESTART_COLD        */
 	int done;                /* 0 running, else the final sim_status      */
 	sim_stats stats;
 	long rk4_evals;
@@ -379,15 +381,24 @@ static void set_ids(sim *s)
 		s->id[IX_AY] = 0.0;
 }
 
+/* Ask for a restart before the next integration; a cold one wins. */
+static void want_restart(sim *s, int kind)
+{
+	if (kind > s->need_restart)
+		s->need_restart = kind;
+}
+
 static int restart(sim *s, int calc_ic)
 {
+	int warm = s->need_restart == RESTART_WARM;
+
 	set_ids(s);
 	modes_at(s, s->t, &s->mode);
 	make_consistent(s);
 	s->need_restart = 0;
 	if (s->p.solver.wheel != WHEEL_IDA)
 		return 0;
-	if (dae_restart(s->dae, s->t, s->y, s->yp, s->id, calc_ic, s->t + s->Ts) != 0) {
+	if (dae_restart(s->dae, s->t, s->y, s->yp, s->id, calc_ic, warm, s->t + s->Ts) != 0) {
 		set_err(s, "%s", dae_error(s->dae));
 		return -1;
 	}
@@ -569,11 +580,11 @@ static int ida_advance(sim *s, double t1)
 			if (rf[0] && s->mode.braking)
 				return 1;
 			if (locked)
-				s->need_restart = 1;  /* a fresh start forgets the root */
+				want_restart(s, RESTART_WARM);  /* a fresh start forgets the root */
 			continue;
 		}
 		if (fabs(s->t - tc) < 1e-12)
-			s->need_restart = 1;  /* an input corner: switch modes */
+			want_restart(s, RESTART_COLD);  /* an input corner: switch modes */
 	}
 	s->t = t1;
 	return 0;
@@ -629,7 +640,7 @@ static void do_tick(sim *s)
 	if (changed && abs_fitted(s)) {
 		s->stats.valve_restarts++;
 		if (s->p.solver.wheel == WHEEL_IDA)
-			s->need_restart = 1;
+			want_restart(s, RESTART_WARM);
 	}
 	if (!s->no_stability && s->tick % s->n_stab == 0)
 		analyse(s);
@@ -1047,7 +1058,7 @@ void sim_set_pedal_kgf(sim *s, double kgf)
 	s->pedal.F_start_N = pedal_at(s, &s->mode, s->t);
 	s->pedal.t_change_s = s->t;
 	s->pedal.F_target_N = F;
-	s->need_restart = 1;
+	want_restart(s, RESTART_COLD);
 }
 
 void sim_set_steer_deg(sim *s, double deg)
@@ -1057,7 +1068,7 @@ void sim_set_steer_deg(sim *s, double deg)
 	s->steer_live = 1;
 	s->steer_live_rad = deg * M_PI / 180.0;
 	s->p.maneuver.steer_deg = deg;
-	s->need_restart = 1;
+	want_restart(s, RESTART_COLD);
 }
 
 void sim_set_mu(sim *s, double mu)
@@ -1066,7 +1077,7 @@ void sim_set_mu(sim *s, double mu)
 		return;
 	s->mp.mu_road = mu;
 	s->p.mu = mu;
-	s->need_restart = 1;
+	want_restart(s, RESTART_COLD);
 }
 
 void sim_set_abs_mode(sim *s, abs_mode m)
@@ -1090,5 +1101,5 @@ void sim_set_abs_mode(sim *s, abs_mode m)
 		s->abs.lam1_rear = s->p.abs.slip_threshold_rear_min;
 		s->abs.zeta_init = 0;
 	}
-	s->need_restart = 1;
+	want_restart(s, RESTART_COLD);
 }

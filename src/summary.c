@@ -198,9 +198,10 @@ void summary_finish(summary *m, const absim_params *params, const char *preset,
 	double t1 = t0 + 1.0;
 	double V1 = AT(m, t1, V), r1 = AT(m, t1, r), ay1 = AT(m, t1, ay);
 	v->yaw_rate_0p5s_radps = AT(m, t0 + 0.5, r);
-	v->yaw_rate_ratio_1s = r1 / r0;
+	/* Ratios to the onset values exist only in a turn. */
+	v->yaw_rate_ratio_1s = fabs(r0) > 1e-6 ? r1 / r0 : NAN;
 	v->yaw_rate_diff_1s_radps = r1 - r0 * V1 / V0;
-	v->lat_accel_ratio_1s = ay1 / ay0;
+	v->lat_accel_ratio_1s = fabs(ay0) > 1e-6 ? ay1 / ay0 : NAN;
 	v->lat_accel_diff_1s_mps2 = ay1 - ay0 * (V1 / V0) * (V1 / V0);
 	v->mean_decel_1s_mps2 = (V0 - V1) / 1.0;
 	v->heading_deviation_1s_rad = NAN;

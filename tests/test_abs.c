@@ -759,7 +759,7 @@ static void test_abs_off(void **state)
 static void test_reference_estimated_locked(void **state)
 {
 	static const struct { double mu, ref_g, a_g; } cases[] = {
-		{ 0.3, 0.0, 0.5 }, { 0.49, 0.0, 0.5 }, { 0.5, 0.0, 1.0 }, { 0.8, 0.0, 1.0 },
+		{ 0.3, 0.0, 0.3 }, { 0.49, 0.0, 0.49 }, { 0.5, 0.0, 0.5 }, { 0.8, 0.0, 0.8 },
 		{ 0.3, 0.7, 0.7 }, { 0.8, 0.2, 0.2 }
 	};
 	double locked[ABS_NWHEELS] = { 0.0, 0.0, 0.0, 0.0 };
@@ -801,7 +801,7 @@ static void test_reference_estimated_follow(void **state)
 	r.p.reference = ABS_REF_ESTIMATED;
 	rig_start(&r, 10.0);
 	for (i = 0; i < 200; i++) {
-		double top = 10.0 - 0.3 * G * TS * i;   /* 0.3 g < a_ref = 0.5 g */
+		double top = 10.0 - 0.2 * G * TS * i;   /* 0.2 g < a_ref = mu g = 0.3 g */
 
 		for (k = 0; k < ABS_NWHEELS; k++)
 			u[k] = top - off[k];
@@ -820,7 +820,7 @@ static void test_reference_estimated_follow(void **state)
 	rig_start(&r, 2.0);
 	for (k = 0; k < ABS_NWHEELS; k++)
 		u[k] = 0.0;
-	for (i = 1; i <= 30; i++) {
+	for (i = 1; i <= 40; i++) {
 		rig_tick(&r, u);
 		for (k = 0; k < ABS_NWHEELS; k++) {
 			int want = r.s.V_ref_est_mps < 1.5;
@@ -829,7 +829,7 @@ static void test_reference_estimated_follow(void **state)
 			assert_int_equal(r.s.phase[k], want ? ABS_PHASE_BUILD : ABS_PHASE_DUMP);
 		}
 	}
-	assert_true(r.s.V_ref_est_mps < 1.5);    /* 2 - 30 * 0.0245 = 1.26 */
+	assert_true(r.s.V_ref_est_mps < 1.5);    /* 2 - 40 * 0.0147 = 1.41 (a_ref 0.3 g) */
 }
 
 /* Modulator law (7.3) for every valve, clamped and unclamped. */

@@ -38,7 +38,7 @@ typedef struct {
 	/* lock while the ABS is active, seen from the samples */
 	int locked_active[4];
 	double V_lock[4];          /* car speed at the first lock after t_b    */
-	double max_slip_first[4];  /* largest slip while active, any time      */
+	double max_slip_any[4];    /* largest slip while active, any time      */
 	double max_re_early;       /* max Re over (t_b, t_b + 0.15 s]          */
 	sim_sample before;         /* the sample 10 ms before t_b              */
 	/* eigenvalues */
@@ -98,7 +98,7 @@ static void obs_sample(obs *o, const sim_sample *s)
 		if (isnan(o->V_lock[k]) && w->omega_radps <= o->omega_lock)
 			o->V_lock[k] = s->V_mps;
 		if (act)
-			o->max_slip_first[k] = fmax(o->max_slip_first[k], w->slip);
+			o->max_slip_any[k] = fmax(o->max_slip_any[k], w->slip);
 		if (act && w->abs_cycles >= 1) {
 			o->max_slip_active[k] = fmax(o->max_slip_active[k], w->slip);
 			if (w->slip > o->lam_hi) {
@@ -191,10 +191,11 @@ static void print_informative(const char *what, const summary_values *v, const o
 	              v->path_deviation_1s_m, v->path_deviation_m, v->mean_zeta_pair_3s);
 	for (int k = 0; k < 4; k++)
 		print_message("%-10s %s: max slip while active %.3f, after the 1st cycle %.3f;"
-		              " %d samples > lam_hi, longest run %d (%.0f ms); locks at V = %.2f m/s\n",
-		              what, wname[k], o->max_slip_first[k], o->max_slip_active[k],
+		              " %d samples > lam_hi, longest run %d (%.0f ms from t_b + %.2f s);"
+		              " locks at V = %.2f m/s\n",
+		              what, wname[k], o->max_slip_any[k], o->max_slip_active[k],
 		              o->n_above[k], o->max_run[k], 1e3 * o->max_run[k] * o->dt_out,
-		              o->V_lock[k]);
+		              o->t_max_run[k], o->V_lock[k]);
 }
 
 /* ---- the guidance rows of MODEL.md 12.4 with ABS ------------------------- */
@@ -222,10 +223,17 @@ static void check_no_lock_active(const char *what, const summary_values *v, cons
 }
 
 /* After each wheel's first cycle, with the ABS active, the slip exceeds
- * lam_hi only briefly: DUMP_TRIGGER fires at the next tick (<= Ts = 5 ms)
- * and the pressure falls at up to R_dump with the lag tau_h = 10 ms, so a
- * wheel that overshoots turns back within a few ticks.  Bound: 30 ms on the
- * output grid (3 samples at 10 ms, 6 at 5 ms); and never far above lam_hi. */
+ * lam_hi only briefly.  Above lam_hi DUMP_TRIGGER holds in every phase, so
+ * the valve dumps from the next tick on (<= Ts = 5 ms); how long the slip
+ * then stays high is set by the wheel's recovery under the falling
+ * pressure (R_dump, tau_h = 10 ms, and the heavy wheel, Iw = 4.07 kg m^2).
+ * Bound: 30 ms on the output grid (3 samples at 10 ms, 6 at 5 ms), under
+ * half the shortest cycle period (front wheels, about 14 cycles/s on
+ * mu 0.3), and never more than 0.2 above lam_hi.  Measured with the
+ * defaults: no sample above lam_hi at all; the largest slip while active is
+ * the overshoot of the first dump, 0.18 (S3, 50 kgf).  The bound can
+ * fail: with lam_hi lowered to 0.15 the S3 fronts stay above it for
+ * 50-60 ms. */
 #define MAX_EXCURSION_S 0.030
 
 static void check_slip_limit(const char *what, const obs *o)
@@ -513,38 +521,39 @@ static void check_estimated(const char *preset, const char *const *sets, double 
 	}
 }
 
-/* With a_ref matched to the road (0.3 g on mu 0.3: no more than the car can
- * decelerate; the automatic 1 g on the dry road, where the weak rear brakes
- * keep the rears near the true speed) the estimate follows the car: the
- * stopping distance stays within 3 % of the true-reference run (measured
- * +0.8 .. +2.1 %, the largest for case (c)) and the ABS stays active down to the true speed at which it
- * goes passive with the true reference (the wheels lock below 1.5 m/s).
+/* With the automatic a_ref (mu_road g: no more than the car can decelerate
+ * on that road) the estimate follows the car: the stopping distance stays
+ * within 3 % of the true-reference run (measured +0.7 .. +2.1 %, the largest
+ * for case (c); -3.0 % on the dry straight, where the estimate runs above
+ * the true speed and the fronts brake a little harder) and the ABS stays
+ * active down to about the true speed at which it goes passive with the
+ * true reference: no wheel locks above 2 m/s.
  *
- * With the automatic a_ref of MODEL.md 7.2 (0.5 g when mu < 0.5) the
+ * With MODEL.md 7.2's rule (0.5 g when mu < 0.5, abs.ref_decel_g = 0.5) the
  * estimate falls faster than the car (0.31 g) whenever all four wheels
  * slip, as they do at 50 kgf on mu 0.3: the true slips drift far above
- * what the controller sees, and the ABS goes passive (V_ref < 1.5 m/s) at
- * a true speed of about 5.8 m/s, after which all wheels lock.  The summary
- * still reports no lock "while active", and the distance grows by 7-8.5 %
- * (measured +7.0 % S3, +8.3 % straight mu 0.3); margin 10 %. */
+ * what the controller sees and the ABS goes passive (V_ref < 1.5 m/s) at a
+ * true speed of about 5.8 m/s, after which all wheels lock.  That rule is
+ * kept as an option and checked for what it is: a longer stop (measured
+ * +7.0 % S3, +8.3 % straight mu 0.3; margin 10 %) with early locks. */
 static void test_estimated_reference(void **st)
 {
 	(void)st;
 	const char *aut[] = { "abs.reference=estimated", NULL, NULL };
-	const char *m03[] = { "abs.reference=estimated", "abs.ref_decel_g=0.3", NULL };
+	const char *m05[] = { "abs.reference=estimated", "abs.ref_decel_g=0.5", NULL };
 	const est_case slippery[] = {
-		{ "fig3-4-abs", 0.10 }, { "fig3-7-abs", 0.10 }, { "fig3-11c", 0.10 },
-		{ "straight-mu03-abs", 0.10 },
+		{ "fig3-4-abs", 0.03 }, { "fig3-7-abs", 0.03 }, { "fig3-11c", 0.03 },
+		{ "straight-mu03-abs", 0.03 },
 	};
 	const est_case dry[] = {
-		{ "fig3-6-50kgf-abs", 0.05 }, { "fig3-9-abs", 0.05 }, { "straight-mu09-abs", 0.05 },
+		{ "fig3-6-50kgf-abs", 0.03 }, { "fig3-9-abs", 0.03 }, { "straight-mu09-abs", 0.035 },
 	};
-	for (size_t i = 0; i < sizeof slippery / sizeof slippery[0]; i++) {
-		check_estimated(slippery[i].preset, aut, slippery[i].margin, INFINITY);
-		check_estimated(slippery[i].preset, m03, 0.03, 2.0);
-	}
+	for (size_t i = 0; i < sizeof slippery / sizeof slippery[0]; i++)
+		check_estimated(slippery[i].preset, aut, slippery[i].margin, 2.0);
 	for (size_t i = 0; i < sizeof dry / sizeof dry[0]; i++)
 		check_estimated(dry[i].preset, aut, dry[i].margin, 2.0);
+	check_estimated("fig3-4-abs", m05, 0.10, INFINITY);
+	check_estimated("straight-mu03-abs", m05, 0.10, INFINITY);
 }
 
 /* ---- thresholds and phases in the samples and the CSV --------------------- */

@@ -539,6 +539,20 @@ static void test_tolerance_convergence(void **st)
 		test_run(presets[i], half, &b, NULL, NULL);
 		assert_rel(b.stopping_distance_m, a.stopping_distance_m, 0.001);
 	}
+	/* Much tighter tolerances still solve through the input corners (a
+	 * restart after brake onset once failed there with a warm first step)
+	 * and agree with the default ones. */
+	const char *tight[] = { "solver.rtol=1e-8", "solver.atol=1e-10", NULL };
+	const char *tight_abs[] = { "solver.rtol=1e-8", "solver.atol=1e-10", "abs.mode=fixed",
+	                            NULL };
+	summary_values a, b;
+	test_run("fig3-7", NULL, &a, NULL, NULL);
+	test_run("fig3-7", tight, &b, NULL, NULL);
+	assert_rel(b.stopping_distance_m, a.stopping_distance_m, 0.001);
+	const char *fixed[] = { "abs.mode=fixed", NULL };
+	test_run("fig3-7", fixed, &a, NULL, NULL);
+	test_run("fig3-7", tight_abs, &b, NULL, NULL);
+	assert_rel(b.stopping_distance_m, a.stopping_distance_m, 0.002);
 }
 
 typedef struct {

@@ -55,6 +55,17 @@ trap 'exit 1' INT TERM
 # the bundled preset by path; its name stays "default".
 PRESET=$(pwd)/presets/default.ini
 
+# The pane runs absim through this wrapper, which records absim's pid and,
+# when it has ended, its exit status (128 + N for signal N): tmux's own
+# #{pane_dead_status} is not always filled in by tmux 3.3.  The wrapper
+# shell catches SIGINT so that it survives a Ctrl-C meant for absim.
+cat >"$work/run.sh" <<'EOF'
+trap : INT
+rm -f "$W/status" "$W/pid"
+sh -c 'echo $$ >"$0.tmp" && mv "$0.tmp" "$0" && exec "$@"' "$W/pid" "$@"
+echo $? >"$W/status.tmp" && mv "$W/status.tmp" "$W/status"
+EOF
+
 # start W H [ENV=VALUE...] ABSIM ARGS...: a new tmux server (its own
 # socket, so it never races with the end of the last one) whose pane runs
 # absim.  The pane starts as a placeholder so that remain-on-exit is set
@@ -65,9 +76,10 @@ start() {
 	shift 2
 	T kill-server >/dev/null 2>&1
 	nserv=$((nserv + 1))
+	rm -f "$work/status" "$work/pid"
 	T new-session -d -s t -x "$w" -y "$h" -c "$work" "sleep 1000000" || return 1
 	T set-option -g remain-on-exit on >/dev/null
-	T respawn-pane -k -t t "exec env $* " >/dev/null
+	T respawn-pane -k -t t "W='$work' exec sh '$work/run.sh' env $* " >/dev/null
 }
 
 cap() { T capture-pane -p -t t >"$scr" 2>/dev/null; }
@@ -98,13 +110,16 @@ wait_gone() {
 	return 1
 }
 
-# wait_dead [TENTHS]: until the pane's process has exited and tmux has its
-# exit status or signal (the pane can read as dead a moment before that)
+# wait_dead [TENTHS]: until absim has exited and the pane is dead;
+# then $estatus is absim's exit status
 wait_dead() {
 	n=${1:-200}
+	estatus=
 	while [ "$n" -gt 0 ]; do
-		[ "$(fmt '#{pane_dead}')" = 1 ] &&
-			[ -n "$(fmt '#{pane_dead_status}#{pane_dead_signal}')" ] && return 0
+		if [ -f "$work/status" ] && [ "$(fmt '#{pane_dead}')" = 1 ]; then
+			estatus=$(cat "$work/status")
+			return 0
+		fi
 		sleep 0.1
 		n=$((n - 1))
 	done
@@ -339,6 +354,34 @@ else
 	bad "e: no export message" "$scr"
 fi
 
+# v switches the eigenvalue plot between root locus and history
+T send-keys -t t v
+if wait_for 'Re\(eig\) history' 100; then ok "v shows the eigenvalue history"; else bad "v" "$scr"; fi
+T send-keys -t t v
+wait_for 'root locus' 100 >/dev/null
+
+# a plot of the run so far, drawn by a child process: the dashboard goes on
+T send-keys -t t p
+if wait_for 'plot phase: drawing the run so far' 100; then
+	ok "p starts a phase-plane plot in the background"
+else
+	bad "p: no plot message" "$scr"
+fi
+if command -v gnuplot >/dev/null 2>&1; then
+	if wait_for 'plot phase: wrote absim-default-phase-[0-9-]+\.png' 300; then
+		f=$(sed -n 's/.*plot phase: wrote \(absim-default-phase-[0-9-]*\.png\).*/\1/p' "$scr" | head -n 1)
+		if [ -s "$work/$f" ] && [ "$(head -c 4 "$work/$f" | tail -c 3)" = PNG ]; then
+			ok "the plot is written as a PNG ($f)"
+		else
+			bad "plot file '$f'" "$scr"
+		fi
+	else
+		bad "p: no plot written" "$scr"
+	fi
+else
+	if wait_for 'plot phase: failed' 300; then ok "p without gnuplot: reported"; else bad "p without gnuplot" "$scr"; fi
+fi
+
 # restart: back to t = 0 and the inputs of the preset
 T send-keys -t t Up M a
 wait_for 'ABS variable' 100 >/dev/null
@@ -372,7 +415,7 @@ fi
 # q quits with status 0 and the terminal restored
 T send-keys -t t q
 if wait_dead 100; then
-	st=$(fmt '#{pane_dead_status}')
+	st=$estatus
 	alt=$(fmt '#{alternate_on}')
 	if [ "$st" = 0 ] && [ "$alt" = 0 ]; then
 		ok "q exits 0, alternate screen left"
@@ -428,15 +471,14 @@ else
 fi
 
 # SIGTERM: absim dies of it, the terminal restored
-pid=$(fmt '#{pane_pid}')
+pid=$(cat "$work/pid")
 kill -TERM "$pid"
 if wait_dead 100; then
 	alt=$(fmt '#{alternate_on}')
-	sig=$(fmt '#{pane_dead_signal}')
-	if [ "$alt" = 0 ] && [ "$sig" = 15 ]; then
+	if [ "$alt" = 0 ] && [ "$estatus" = 143 ]; then
 		ok "SIGTERM: terminal restored, died of the signal"
 	else
-		bad "SIGTERM: alternate_on '$alt', signal '$sig', status '$(fmt '#{pane_dead_status}')'" "$scr"
+		bad "SIGTERM: alternate_on '$alt', status '$estatus'" "$scr"
 	fi
 else
 	bad "SIGTERM did not end absim" "$scr"
@@ -446,10 +488,10 @@ fi
 start 80 24 "$ABSIM" tui "$PRESET" || { bad "tmux"; exit 1; }
 if wait_for 'Eigenvalues'; then
 	T send-keys -t t C-c
-	if wait_dead 100 && [ "$(fmt '#{pane_dead_status}')" = 0 ] && [ "$(fmt '#{alternate_on}')" = 0 ]; then
+	if wait_dead 100 && [ "$estatus" = 0 ] && [ "$(fmt '#{alternate_on}')" = 0 ]; then
 		ok "Ctrl-C quits, exit 0, terminal restored"
 	else
-		bad "Ctrl-C: dead $(fmt '#{pane_dead}') status $(fmt '#{pane_dead_status}')" "$scr"
+		bad "Ctrl-C: status '$estatus'" "$scr"
 	fi
 else
 	bad "start for Ctrl-C" "$scr"
@@ -459,14 +501,14 @@ fi
 start 80 24 "$ABSIM" tui "$PRESET" || { bad "tmux"; exit 1; }
 if wait_for 'Eigenvalues'; then
 	T send-keys -t t F10
-	if wait_dead 100 && [ "$(fmt '#{pane_dead_status}')" = 0 ]; then ok "F10 quits"; else bad "F10" "$scr"; fi
+	if wait_dead 100 && [ "$estatus" = 0 ]; then ok "F10 quits"; else bad "F10: status '$estatus'" "$scr"; fi
 fi
 start 80 24 "$ABSIM" tui no-such-preset-xyz || { bad "tmux"; exit 1; }
-if wait_dead 100 && [ "$(fmt '#{pane_dead_status}')" = 2 ] &&
+if wait_dead 100 && [ "$estatus" = 2 ] &&
    T capture-pane -p -J -S -100 -t t | grep -q 'absim: no-such-preset-xyz'; then
 	ok "an unknown preset: message and exit 2"
 else
-	bad "unknown preset: dead '$(fmt '#{pane_dead}')' status '$(fmt '#{pane_dead_status}')'" "$scr"
+	bad "unknown preset: status '$estatus'" "$scr"
 fi
 
 echo "tui: $pass passed, $fail failed"
