@@ -990,6 +990,16 @@ int preset_validate(const absim_params *p, char *err, size_t errlen)
 		         "maneuver.brake_start_s = %g", m->t_end_s, m->brake_start_s);
 		return -2;
 	}
+	/* A steady turn needs ay = V0^2/R0; the tires give at most about mu g
+	 * (their peak lateral coefficient is within 10 % of mu, MODEL.md 5.6). */
+	if (m->radius_m > 0.0 && isnan(m->steer_deg) &&
+	    v0 * v0 / m->radius_m > 1.1 * p->mu * ABSIM_G) {
+		snprintf(err, errlen, "maneuver.radius_m = %g at %g km/h needs a lateral "
+		         "acceleration of %.3g m/s^2; road.mu = %g allows about %.3g m/s^2",
+		         m->radius_m, m->speed_kph, v0 * v0 / m->radius_m, p->mu,
+		         p->mu * ABSIM_G);
+		return -2;
+	}
 	if (!(m->V_stop_mps < v0)) {
 		snprintf(err, errlen, "maneuver.v_stop_mps = %g must be below the initial "
 		         "speed (maneuver.speed_kph = %g, %g m/s)", m->V_stop_mps,

@@ -927,6 +927,8 @@ static int trim_probe(const absim_params *p, double delta, double *r_out, long *
 	return 0;
 }
 
+#define TRIM_MAX_STEER_RAD 0.7  /* 40 deg */
+
 /* Secant on the steer angle to the target radius (MODEL.md 12.2). */
 static int trim_steer(const absim_params *p, double *delta_out, long *iters,
                       char *err, size_t errlen)
@@ -945,6 +947,8 @@ static int trim_steer(const absim_params *p, double *delta_out, long *iters,
 		if (r1 == r0)
 			break;
 		double d2 = d1 + (rstar - r1) * (d1 - d0) / (r1 - r0);
+		/* Keep the search among road-wheel angles a car has. */
+		d2 = fmax(-TRIM_MAX_STEER_RAD, fmin(TRIM_MAX_STEER_RAD, d2));
 		d0 = d1;
 		r0 = r1;
 		d1 = d2;

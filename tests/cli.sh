@@ -93,6 +93,8 @@ check "solver failure: IDA flag and time" 'grep -q "IDA_TOO_MUCH_WORK" "$T/err" 
 check "solver failure: no output left" '[ ! -e "$T/f.csv" ] && [ ! -e "$T/f.json" ]'
 "$ABSIM" run fig3-2 --csv "$T/nodir/a.csv" 2> "$T/err"
 check "unwritable output: exit 3" '[ $? -eq 3 ] && grep -q "^absim: .*nodir" "$T/err"'
+"$ABSIM" run fig3-7 --set maneuver.radius_m=5 2> "$T/err"
+check "impossible turn: exit 2 naming the key" '[ $? -eq 2 ] && grep -q "maneuver.radius_m = 5 at 50 km/h" "$T/err"'
 "$ABSIM" run 2> "$T/err"
 check "run without preset: exit 2" '[ $? -eq 2 ]'
 
