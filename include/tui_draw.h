@@ -177,6 +177,13 @@ int tui_scale(double v, double lo, double hi, int n);
 void tui_nice_range(const double *v, size_t n, double min_span,
                     double *lo, double *hi);
 
+/* A window for eigenvalue real parts from mn to mx (NaN: none): it always
+ * holds [-1, 0]; the lower bound is rounded outward to a 1-2-5 step, the
+ * upper one is max(mx, 0) plus a tenth of the span, so that a root near
+ * zero is never on the edge (and a tiny positive one does not double the
+ * window). */
+void tui_real_window(double mn, double mx, double *lo, double *hi);
+
 /* The points (x[i], y[i]) on the window [x0, x1] x [y0, y1] (y up),
  * consecutive points joined so the trace has no gaps; NaN breaks the line;
  * points outside the window are dropped (with the segments to them). */

@@ -638,13 +638,22 @@ static size_t collect(const tui_app *a, double t_min, int nser,
 	return n;
 }
 
+/* Below this speed the eigenvalues grow like 1/V and would swamp the
+ * eigenvalue plots; such instants are left out (as absim plot does). */
+#define EIG_PLOT_V_MIN_MPS 2.0
+
+static int eig_shown(const sim_sample *s)
+{
+	return !isnan(s->t_stab_s) && s->V_mps >= EIG_PLOT_V_MIN_MPS;
+}
+
 static void get_eig_re(const sim_sample *s, double *x, double y[3])
 {
 	int j;
 
 	*x = s->t_s;
 	for (j = 0; j < 3; j++)
-		y[j] = isnan(s->t_stab_s) ? NAN : s->stab.re[j];
+		y[j] = eig_shown(s) ? s->stab.re[j] : NAN;
 }
 
 static void draw_eigplot(tui_app *a)
@@ -666,7 +675,7 @@ static void draw_eigplot(tui_app *a)
 		for (i = 0; i < n; i++) {
 			const sim_sample *s = ring_at(a->rg, i);
 
-			if (isnan(s->t_stab_s))
+			if (!eig_shown(s))
 				continue;
 			for (j = 0; j < 3; j++) {
 				a->xs[m] = s->stab.re[j];
@@ -676,10 +685,17 @@ static void draw_eigplot(tui_app *a)
 				m++;
 			}
 		}
-		a->xs[m] = 0.0;   /* keep the imaginary axis in view */
-		tui_nice_range(a->xs, m + 1, 2.0, &lo, &hi);
-		x0 = lo;
-		x1 = hi;
+		{
+			double mn = NAN, mx = NAN;
+
+			for (i = 0; i < m; i++) {
+				if (!isfinite(a->xs[i]))
+					continue;
+				mn = isnan(mn) ? a->xs[i] : fmin(mn, a->xs[i]);
+				mx = isnan(mx) ? a->xs[i] : fmax(mx, a->xs[i]);
+			}
+			tui_real_window(mn, mx, &x0, &x1);
+		}
 		tui_nice_range(&ymax, 1, 0.0, &lo, &hi);
 		y1 = hi > ymax ? hi : ymax * 1.1;
 		y0 = -y1;
@@ -695,7 +711,7 @@ static void draw_eigplot(tui_app *a)
 		     num2(l0, sizeof l0, x0), num2(l1, sizeof l1, x1), num2(l2, sizeof l2, y1));
 	} else {
 		/* Re of the three eigenvalues against time, the whole kept run */
-		double lo, hi, t_end = a->cur.t_s;
+		double t_end = a->cur.t_s;
 
 		m = collect(a, -INFINITY, 3, get_eig_re);
 		x0 = ring_count(a->rg) ? ring_at(a->rg, 0)->t_s : 0.0;
@@ -703,7 +719,7 @@ static void draw_eigplot(tui_app *a)
 		{
 			/* range over all three series */
 			double *all = a->ys[0];
-			double mn = INFINITY, mx = -INFINITY, v2[2];
+			double mn = INFINITY, mx = -INFINITY;
 
 			for (j = 0; j < 3; j++)
 				for (i = 0; i < m; i++) {
@@ -714,12 +730,8 @@ static void draw_eigplot(tui_app *a)
 						mx = fmax(mx, v);
 					}
 				}
-			v2[0] = isfinite(mn) ? fmin(mn, 0.0) : 0.0;
-			v2[1] = isfinite(mx) ? fmax(mx, 0.0) : 0.0;
-			tui_nice_range(v2, 2, 1.0, &lo, &hi);
+			tui_real_window(isfinite(mn) ? mn : NAN, isfinite(mx) ? mx : NAN, &y0, &y1);
 		}
-		y0 = lo;
-		y1 = hi;
 		tui_plot_hline(g, 0.0, y0, y1, '-', TUI_CELL_GUIDE);
 		tui_plot_line(g, a->xs, a->ys[2], m, x0, x1, y0, y1, '3', TUI_CELL_SERIES3);
 		tui_plot_line(g, a->xs, a->ys[1], m, x0, x1, y0, y1, '2', TUI_CELL_SERIES2);
@@ -868,7 +880,7 @@ static void draw_help_overlay(const tui_app *a)
 		h = a->L.rows - 2;
 	y0 = (a->L.rows - h) / 2;
 	x0 = (a->L.cols - w) / 2;
-	snprintf(stats, sizeof stats, "frame %.2f ms (sim %.2f, draw %.2f; max %.1f), rate %.2fx",
+	snprintf(stats, sizeof stats, "frame %.2f ms (sim %.2f draw %.2f, max %.1f) rate %.1fx",
 	         a->frame_ms, a->sim_ms, a->draw_ms, a->frame_ms_max, a->rate);
 	snprintf(rows, sizeof rows, "%zu samples kept, %zu dropped; dt_out %.3f s",
 	         ring_count(a->rg), ring_dropped(a->rg), sim_params(a->s)->solver.dt_out_s);
@@ -1008,7 +1020,11 @@ static void export_csv(tui_app *a)
 		set_msg(a, CP_GREEN, "exported %zu rows to %s", n, path);
 }
 
-/* In the child: the run so far as a table, drawn by plot_render. */
+/* In the child: the run so far as a table, drawn by plot_render; reports
+ * one line through wfd and ends with _exit (no atexit handler, no stdio
+ * flush: the terminal stays the parent's). */
+static void plot_child_main(tui_app *a, plot_kind kind, const char *path, int wfd)
+	__attribute__((noreturn));
 static void plot_child_main(tui_app *a, plot_kind kind, const char *path, int wfd)
 {
 	char err[1024], row[16384], res[1200], term[64];

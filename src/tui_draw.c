@@ -476,6 +476,18 @@ void tui_nice_range(const double *v, size_t n, double min_span,
 		*hi = *lo + step;
 }
 
+void tui_real_window(double mn, double mx, double *lo, double *hi)
+{
+	double v[2], l, h, b;
+
+	v[0] = isnan(mn) ? -1.0 : fmin(mn, -1.0);
+	v[1] = 0.0;
+	tui_nice_range(v, 2, 0.0, &l, &h);
+	b = isnan(mx) ? 0.0 : fmax(mx, 0.0);
+	*lo = l;
+	*hi = b + 0.1 * (b - l);
+}
+
 static int grid_row(const tui_grid *g, double y, double y0, double y1)
 {
 	int k = tui_scale(y, y0, y1, g->h);

@@ -418,6 +418,29 @@ static void test_scale_and_range(void **state)
 	assert_true(lo < -3.0 && hi > -3.0);
 }
 
+static void test_real_window(void **state)
+{
+	double lo, hi;
+
+	(void)state;
+	/* dry road near the stop: the pair far left, the speed mode at +3e-5 */
+	tui_real_window(-55.0, 3e-5, &lo, &hi);
+	assert_close(lo, -60.0, 1e-12);
+	assert_close(hi, 3e-5 + 0.1 * (3e-5 + 60.0), 1e-12);
+	tui_real_window(-5.5, 0.2, &lo, &hi);
+	assert_close(lo, -6.0, 1e-12);
+	assert_close(hi, 0.2 + 0.62, 1e-12);
+	tui_real_window(-3.0, 2.0, &lo, &hi);
+	assert_close(lo, -3.0, 1e-12);
+	assert_close(hi, 2.5, 1e-12);
+	/* nothing yet, or all near zero: at least [-1, 0] and a margin */
+	tui_real_window(NAN, NAN, &lo, &hi);
+	assert_close(lo, -1.0, 1e-12);
+	assert_close(hi, 0.1, 1e-12);
+	tui_real_window(-0.01, -0.001, &lo, &hi);
+	assert_true(lo <= -1.0 && hi > 0.0);
+}
+
 /* rows of column x that are set, as [*lo, *hi]; 0 if none */
 static int col_rows(const tui_grid *g, int x, int *lo, int *hi)
 {
@@ -629,6 +652,7 @@ int main(void)
 		cmocka_unit_test(test_status_line),
 		cmocka_unit_test(test_stability_glance),
 		cmocka_unit_test(test_scale_and_range),
+		cmocka_unit_test(test_real_window),
 		cmocka_unit_test(test_plot_line_connected),
 		cmocka_unit_test(test_plot_line_steep_and_breaks),
 		cmocka_unit_test(test_plot_axes_and_points),

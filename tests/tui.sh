@@ -42,11 +42,12 @@ if ! command -v tmux >/dev/null 2>&1; then
 fi
 
 export LC_ALL=C.UTF-8
-SOCK=absim-tui-test-$$
+unset TMUX
 nserv=0
 work=$(mktemp -d "${TMPDIR:-/tmp}/absim-tui-test.XXXXXX")
 scr=$work/screen.txt
-T() { tmux -L "$SOCK-$nserv" -f /dev/null -u "$@"; }
+# each server's socket lives in the scratch directory, removed at the end
+T() { tmux -S "$work/sock-$nserv" -f /dev/null -u "$@"; }
 cleanup() { T kill-server >/dev/null 2>&1; rm -rf "$work"; }
 trap cleanup EXIT
 trap 'exit 1' INT TERM
