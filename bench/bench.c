@@ -62,10 +62,11 @@ static int bench_one(const char *name, const char *extra, int reps)
 		best_run = fmin(best_run, t2 - t1);
 		sum_total += t2 - t0;
 	}
-	printf("%-22s %6.2f %8.2f %8.2f %8.3f %8.0f %8ld %7ld %6ld %6ld\n",
+	printf("%-22s %6.2f %8.2f %8.2f %8.3f %8.0f %8ld %7ld %6ld %6ld %6ld %5ld %5ld\n",
 	       extra ? extra + strlen("abs.mode=") : name, tsim, 1e3 * best_total,
 	       1e3 * sum_total / reps, 1e3 * best_run / tsim, tsim / best_run,
-	       st.steps, st.residual_evals, st.reinits, st.valve_restarts);
+	       st.steps, st.residual_evals, st.reinits, st.valve_restarts, st.newton_iters,
+	       st.err_test_fails, st.conv_fails);
 	return 0;
 }
 
@@ -79,8 +80,9 @@ int main(int argc, char **argv)
 	int rc = 0;
 
 	printf("absim bench: %d runs per preset, best-of and mean wall time\n", reps);
-	printf("%-22s %6s %8s %8s %8s %8s %8s %7s %6s %6s\n", "preset", "t_sim", "best_ms",
-	       "mean_ms", "ms/s_sim", "x_real", "steps", "resid", "reinit", "valve");
+	printf("%-22s %6s %8s %8s %8s %8s %8s %7s %6s %6s %6s %5s %5s\n", "preset", "t_sim",
+	       "best_ms", "mean_ms", "ms/s_sim", "x_real", "steps", "resid", "reinit", "valve",
+	       "newton", "etf", "ncf");
 	printf("%-22s %6s %8s %8s %8s %8s\n", "", "s", "(+trim)", "(+trim)", "(no trim)",
 	       "(no trim)");
 	for (size_t i = 0; i < sizeof presets / sizeof presets[0]; i++)

@@ -36,6 +36,7 @@ enum { DAE_TSTOP = 0, DAE_ROOT = 1, DAE_FAIL = -1 };
 
 typedef struct {
 	long steps, residual_evals, jacobian_evals, restarts, ic_calls;
+	long newton_iters, err_test_fails, conv_fails;
 } dae_stats;
 
 /* rootdir[i]: -1 only decreasing crossings, +1 increasing, 0 both. */

@@ -70,6 +70,9 @@ typedef struct {
 	long steps;              /* integrator steps                          */
 	long residual_evals;     /* model evaluations by the integrator       */
 	long jacobian_evals;     /* solver Jacobian evaluations               */
+	long newton_iters;       /* IDA nonlinear (Newton) iterations         */
+	long err_test_fails;     /* IDA local error test failures             */
+	long conv_fails;         /* IDA nonlinear convergence failures        */
 	long reinits;            /* solver restarts (discontinuities, valves) */
 	long valve_restarts;     /* of which for an ABS valve change          */
 	long trim_iterations;    /* secant iterations of the steer trim       */

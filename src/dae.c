@@ -39,7 +39,7 @@ struct dae {
 	long restarts, ic_calls;
 	/* Counters of earlier IDA lives are kept across IDAReInit, which resets
 	 * IDA's own. */
-	long base_steps, base_res, base_jac;
+	long base_steps, base_res, base_jac, base_nni, base_netf, base_ncfn;
 	char ida_msg[256];
 	char err[320];
 };
@@ -211,16 +211,38 @@ void dae_free(dae *d)
 	free(d);
 }
 
-static void fold_counters(dae *d)
+/* IDA's counters of its current life (since the last IDAReInit). */
+static void life_counters(const dae *d, long c[6])
 {
 	long v;
 
+	for (int i = 0; i < 6; i++)
+		c[i] = 0;
 	if (IDAGetNumSteps(d->mem, &v) == IDA_SUCCESS)
-		d->base_steps += v;
+		c[0] = v;
 	if (IDAGetNumResEvals(d->mem, &v) == IDA_SUCCESS)
-		d->base_res += v;
+		c[1] = v;
 	if (IDAGetNumJacEvals(d->mem, &v) == IDA_SUCCESS)
-		d->base_jac += v;
+		c[2] = v;
+	if (IDAGetNumNonlinSolvIters(d->mem, &v) == IDA_SUCCESS)
+		c[3] = v;
+	if (IDAGetNumErrTestFails(d->mem, &v) == IDA_SUCCESS)
+		c[4] = v;
+	if (IDAGetNumNonlinSolvConvFails(d->mem, &v) == IDA_SUCCESS)
+		c[5] = v;
+}
+
+static void fold_counters(dae *d)
+{
+	long c[6];
+
+	life_counters(d, c);
+	d->base_steps += c[0];
+	d->base_res += c[1];
+	d->base_jac += c[2];
+	d->base_nni += c[3];
+	d->base_netf += c[4];
+	d->base_ncfn += c[5];
 }
 
 int dae_restart(dae *d, double t0, double *y0, double *yp0, const double *id,
@@ -298,17 +320,15 @@ const char *dae_error(const dae *d)
 
 void dae_get_stats(const dae *d, dae_stats *out)
 {
-	long v;
+	long c[6];
 
-	out->steps = d->base_steps;
-	out->residual_evals = d->base_res;
-	out->jacobian_evals = d->base_jac;
-	if (IDAGetNumSteps(d->mem, &v) == IDA_SUCCESS)
-		out->steps += v;
-	if (IDAGetNumResEvals(d->mem, &v) == IDA_SUCCESS)
-		out->residual_evals += v;
-	if (IDAGetNumJacEvals(d->mem, &v) == IDA_SUCCESS)
-		out->jacobian_evals += v;
+	life_counters(d, c);
+	out->steps = d->base_steps + c[0];
+	out->residual_evals = d->base_res + c[1];
+	out->jacobian_evals = d->base_jac + c[2];
+	out->newton_iters = d->base_nni + c[3];
+	out->err_test_fails = d->base_netf + c[4];
+	out->conv_fails = d->base_ncfn + c[5];
 	out->restarts = d->restarts;
 	out->ic_calls = d->ic_calls;
 }

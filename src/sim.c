@@ -1023,6 +1023,9 @@ void sim_get_stats(const sim *s, sim_stats *out)
 		out->steps = d.steps;
 		out->residual_evals = d.residual_evals;
 		out->jacobian_evals = d.jacobian_evals;
+		out->newton_iters = d.newton_iters;
+		out->err_test_fails = d.err_test_fails;
+		out->conv_fails = d.conv_fails;
 		out->reinits = d.restarts;
 	} else {
 		out->residual_evals = s->rk4_evals;

@@ -188,7 +188,7 @@ void tire_forces(const tire_params *p, const tire_input *in, tire_output *out)
 	double mu0 = tire_mu0_lb(p, Fz_lb, in->mu_road);
 	if (mu0 <= 0.0)
 		return;
-	double sa = sin(alpha), ca = cos(alpha), ta = tan(alpha);
+	double sa = sin(alpha), ca = cos(alpha), ta = sa / ca;  /* |alpha| <= 1.4 */
 	double lam = sqrt(sa * sa + s * s * ca * ca);
 	double mu = mu0 * (1.0 - p->K_mu * lam);
 	double Kcp = Kc + (Ks - Kc) * lam;

@@ -86,11 +86,13 @@ static void forces(const model_params *p, double delta, double vx, double vy,
 	const vehicle_params *v = &p->veh;
 	double Veps = p->V_eps_mps;
 
+	double cdf = cos(delta), sdf = sin(delta);  /* fronts; the rears are not steered */
+
 	o->FX_N = o->FY_N = o->MZ_Nm = 0.0;
 	for (int k = 0; k < NWHEELS; k++) {
 		double xk, yk;
 		double d = k < 2 ? delta : 0.0;
-		double cd = cos(d), sd = sin(d);
+		double cd = k < 2 ? cdf : 1.0, sd = k < 2 ? sdf : 0.0;
 
 		vehicle_wheel_position(v, k, &xk, &yk);
 		o->u_mps[k] = vx - r * yk;
