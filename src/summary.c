@@ -361,9 +361,11 @@ void summary_write_json(const summary *m, FILE *f)
 	jkey(f, "steer_deg_used", p->maneuver.steer_deg, 1);
 	fprintf(f, "  \"solver\": {\"steps\": %ld, \"residual_evals\": %ld, "
 	        "\"jacobian_evals\": %ld, \"reinits\": %ld, \"valve_restarts\": %ld, "
+	        "\"newton_iters\": %ld, \"err_test_fails\": %ld, \"conv_fails\": %ld, "
 	        "\"trim_iterations\": %ld, \"wall_s\": %.6f}\n",
 	        m->stats.steps, m->stats.residual_evals, m->stats.jacobian_evals,
-	        m->stats.reinits, m->stats.valve_restarts, m->stats.trim_iterations,
+	        m->stats.reinits, m->stats.valve_restarts, m->stats.newton_iters,
+	        m->stats.err_test_fails, m->stats.conv_fails, m->stats.trim_iterations,
 	        m->stats.wall_s);
 	fputs("}\n", f);
 }
