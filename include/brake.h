@@ -25,6 +25,8 @@ typedef struct {
 	double BFr;         /* rear brake factor, -                          */
 	double rdr_m;       /* rear drum radius, m                           */
 	double Por_Pa;      /* rear push-out pressure, Pa                    */
+	double tau_line_s;  /* [X] lag of the wheel pressure behind the line
+	                       pressure without ABS (6.4), s; 0 = none      */
 } brake_params;
 
 typedef struct {

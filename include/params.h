@@ -19,6 +19,7 @@ typedef struct {
 	double speed_kph;       /* initial speed V_0                           */
 	double radius_m;        /* target steady-turn radius; 0 = straight     */
 	double steer_deg;       /* road-wheel angle; NAN = trim to radius_m    */
+	double lat_accel_mps2;  /* [X] trim target ay_0 instead of radius_m; NAN = not given */
 	double steer_ramp_s;    /* t_str                                       */
 	double brake_start_s;   /* t_b                                         */
 	double pedal_kgf;       /* Fp_max in kgf                               */

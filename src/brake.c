@@ -48,6 +48,7 @@ void brake_params_default(brake_params *p)
 	p->BFr = 2.0;
 	p->rdr_m = 0.100;
 	p->Por_Pa = 0.10 * MPA;
+	p->tau_line_s = 0.0;            /* [X] 6.4: off */
 }
 
 double brake_booster_runout_output(const brake_params *p)

@@ -39,6 +39,7 @@ static void maneuver_default(maneuver_params *m)
 	m->speed_kph = 50.0;            /* 12.1, 14.5 */
 	m->radius_m = 100.0;            /* 12.2, mu = 0.3 */
 	m->steer_deg = NAN;             /* not given: trim to radius_m */
+	m->lat_accel_mps2 = NAN;        /* not given: the radius sets the trim */
 	m->steer_ramp_s = 0.5;          /* 12.1 t_str */
 	m->brake_start_s = 2.5;         /* 12.1 t_b */
 	m->pedal_kgf = 30.0;            /* 12.3 S5 */

@@ -189,6 +189,8 @@ static const key_def key_table[] = {
 	    "target steady-turn radius for the steer trim; 0 = straight (12.2)"),
 	NUM("maneuver", "steer_deg", "deg", maneuver.steer_deg, 1, GE, -45, LE, 45,
 	    "road-wheel angle delta_max; empty = trimmed to radius_m (12.2)"),
+	NUM("maneuver", "lat_accel_mps2", "m/s^2", maneuver.lat_accel_mps2, 1, GT, 0, NO, 0,
+	    "trim target ay_0 (radius V_0^2/ay_0) instead of radius_m; empty = radius_m (12.2)"),
 	NUM("maneuver", "steer_ramp_s", "s", maneuver.steer_ramp_s, 1, GE, 0, NO, 0,
 	    "steer ramp time t_str from t = 0 (MODEL.md 12.1)"),
 	NUM("maneuver", "brake_start_s", "s", maneuver.brake_start_s, 1, GE, 0, NO, 0,
@@ -245,6 +247,8 @@ static const key_def key_table[] = {
 	    "rear drum radius rdr (6.7)"),
 	NUM("brake", "rear_push_out_MPa", "MPa", brake.Por_Pa, MPA, GE, 0, NO, 0,
 	    "rear push-out pressure Por (6.7)"),
+	NUM("brake", "line_lag_s", "s", brake.tau_line_s, 1, GE, 0, NO, 0,
+	    "without ABS: first-order lag of the wheel pressure; 0 = none (6.4)"),
 
 	/* [abs]: MODEL.md 7.2, 7.3, 7.5, 8.2, 9.3 */
 	ENUMK("abs", "mode", abs.mode, abs_mode_names,
@@ -992,7 +996,13 @@ int preset_validate(const absim_params *p, char *err, size_t errlen)
 	}
 	/* A steady turn needs ay = V0^2/R0; the tires give at most about mu g
 	 * (their peak lateral coefficient is within 10 % of mu, MODEL.md 5.6). */
-	if (m->radius_m > 0.0 && isnan(m->steer_deg) &&
+	if (isnan(m->steer_deg) && !isnan(m->lat_accel_mps2) &&
+	    m->lat_accel_mps2 > 1.1 * p->mu * ABSIM_G) {
+		snprintf(err, errlen, "maneuver.lat_accel_mps2 = %g is more than road.mu = %g "
+		         "allows (about %.3g m/s^2)", m->lat_accel_mps2, p->mu, p->mu * ABSIM_G);
+		return -2;
+	}
+	if (m->radius_m > 0.0 && isnan(m->steer_deg) && isnan(m->lat_accel_mps2) &&
 	    v0 * v0 / m->radius_m > 1.1 * p->mu * ABSIM_G) {
 		snprintf(err, errlen, "maneuver.radius_m = %g at %g km/h needs a lateral "
 		         "acceleration of %.3g m/s^2; road.mu = %g allows about %.3g m/s^2",

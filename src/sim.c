@@ -107,6 +107,21 @@ static int abs_fitted(const sim *s)
 	return s->p.abs.mode != ABS_OFF;
 }
 
+/* Pw is a state of its own with the ABS fitted (modulator) or with the
+ * optional line-pressure lag (MODEL.md 6.4 [X]); else it is the line pressure. */
+static int pw_dynamic(const sim *s)
+{
+	return abs_fitted(s) || s->p.brake.tau_line_s > 0.0;
+}
+
+/* dPw/dt of wheel k at line pressure Pl (only where pw_dynamic). */
+static double pw_rate(const sim *s, int k, double Pw, double Pl)
+{
+	if (abs_fitted(s))
+		return abs_modulator_rate(&s->p.abs, s->abs.valve[k], Pw, Pl);
+	return (Pl - Pw) / s->p.brake.tau_line_s;
+}
+
 /* ---- inputs ---------------------------------------------------------- */
 
 static double steer_at(const sim *s, const input_modes *m, double t)
@@ -159,7 +174,7 @@ static void inputs_at(const sim *s, const input_modes *m, double t, const double
 		Td = fmax(0.0, s->p.maneuver.speed_kp * (s->V0 - y[IX_VX])
 		               + s->p.maneuver.speed_ki * y[IX_Z]);
 	for (int k = 0; k < 4; k++) {
-		io->Pw[k] = abs_fitted(s) ? y[IX_PW0 + k] : circuit_line(&io->line, k);
+		io->Pw[k] = pw_dynamic(s) ? y[IX_PW0 + k] : circuit_line(&io->line, k);
 		io->in.Tb_Nm[k] = brake_torque(&s->p.brake, k < 2, io->Pw[k]);
 		io->in.Td_Nm[k] = k < 2 ? 0.5 * Td : 0.0;
 	}
@@ -215,9 +230,8 @@ static int residual(double t, const double *y, const double *yp, double *r, void
 	r[IX_Z] = yp[IX_Z] - (s->mode.drive_on ? s->V0 - y[IX_VX] : 0.0);
 	for (int k = 0; k < 4; k++) {
 		double Pl = circuit_line(&io.line, k);
-		if (abs_fitted(s))
-			r[IX_PW0 + k] = yp[IX_PW0 + k] -
-			    abs_modulator_rate(&s->p.abs, s->abs.valve[k], y[IX_PW0 + k], Pl);
+		if (pw_dynamic(s))
+			r[IX_PW0 + k] = yp[IX_PW0 + k] - pw_rate(s, k, y[IX_PW0 + k], Pl);
 		else
 			r[IX_PW0 + k] = (y[IX_PW0 + k] - Pl) * 1e-6;  /* scaled to MPa */
 	}
@@ -324,7 +338,7 @@ static int jacobian(double t, double cj, const double *y, const double *yp,
 	/* Pw: brake torque of its wheel and the modulator law. */
 	for (int k = 0; k < 4; k++) {
 		int j = IX_PW0 + k;
-		if (!abs_fitted(s)) {
+		if (!pw_dynamic(s)) {
 			JE(j, j) = 1e-6;
 			continue;
 		}
@@ -336,8 +350,7 @@ static int jacobian(double t, double cj, const double *y, const double *yp,
 		if (s->mp.omega_eps_radps > 0.0)
 			reg = fmax(-1.0, fmin(1.0, y[IX_W0 + k] / s->mp.omega_eps_radps));
 		JE(IX_W0 + k, j) = dT * reg / v->Iw_kgm2;
-		JE(j, j) = -(abs_modulator_rate(&s->p.abs, s->abs.valve[k], P + h, Pl) -
-		             abs_modulator_rate(&s->p.abs, s->abs.valve[k], P, Pl)) / h;
+		JE(j, j) = -(pw_rate(s, k, P + h, Pl) - pw_rate(s, k, P, Pl)) / h;
 	}
 	for (int i = 0; i < n; i++)
 		JE(i, i) += cj * s->id[i];
@@ -355,7 +368,7 @@ static void make_consistent(sim *s)
 	double zero[NX_MAX] = { 0 }, r[NX_MAX];
 
 	inputs_at(s, &s->mode, s->t, s->y, &io);
-	if (!abs_fitted(s))
+	if (!pw_dynamic(s))
 		for (int k = 0; k < 4; k++)
 			s->y[IX_PW0 + k] = circuit_line(&io.line, k);
 	inputs_at(s, &s->mode, s->t, s->y, &io);
@@ -375,7 +388,7 @@ static void set_ids(sim *s)
 	for (int i = 0; i < s->n; i++)
 		s->id[i] = 1.0;
 	for (int k = 0; k < 4; k++)
-		s->id[IX_PW0 + k] = abs_fitted(s) ? 1.0 : 0.0;
+		s->id[IX_PW0 + k] = pw_dynamic(s) ? 1.0 : 0.0;
 	s->id[IX_AX] = 0.0;
 	if (s->n > IX_AY)
 		s->id[IX_AY] = 0.0;
@@ -472,10 +485,8 @@ static void rk4_deriv(sim *s, double t, const double *y, double *dy, double *ax_
 	dy[IX_PSI] = dpsi;
 	dy[IX_Z] = m.drive_on ? s->V0 - y[IX_VX] : 0.0;
 	for (int k = 0; k < 4; k++)
-		dy[IX_PW0 + k] = abs_fitted(s)
-		    ? abs_modulator_rate(&s->p.abs, s->abs.valve[k], y[IX_PW0 + k],
-		                         circuit_line(&io.line, k))
-		    : 0.0;
+		dy[IX_PW0 + k] = pw_dynamic(s)
+		    ? pw_rate(s, k, y[IX_PW0 + k], circuit_line(&io.line, k)) : 0.0;
 }
 
 /* One macro step of h; returns 1 if the car stopped in it. */
@@ -527,7 +538,7 @@ static int analytic_step(sim *s, double h)
 			record_lock(s, k, t0 + f * h);
 		}
 	}
-	if (!abs_fitted(s)) {
+	if (!pw_dynamic(s)) {
 		/* No unit fitted: Pw is the line pressure (MODEL.md 6.4). */
 		inputs io1;
 		inputs_at(s, &m1, s->t, s->y, &io1);
@@ -934,8 +945,11 @@ static int trim_steer(const absim_params *p, double *delta_out, long *iters,
                       char *err, size_t errlen)
 {
 	double L = p->vehicle.a_m + p->vehicle.b_m;
-	double R0 = p->maneuver.radius_m;
-	double rstar = p->maneuver.speed_kph / 3.6 / R0;
+	double V0 = p->maneuver.speed_kph / 3.6;
+	/* The target radius, or the one of the target lateral acceleration. */
+	double R0 = isnan(p->maneuver.lat_accel_mps2) ? p->maneuver.radius_m
+	                                               : V0 * V0 / p->maneuver.lat_accel_mps2;
+	double rstar = V0 / R0;
 	double d0 = L / R0, d1 = 1.2 * L / R0, r0, r1;
 	long work = 0;
 
@@ -974,7 +988,8 @@ sim *sim_new(const absim_params *p, char *err, size_t errlen)
 
 	if (!isnan(p->maneuver.steer_deg))
 		delta = p->maneuver.steer_deg * M_PI / 180.0;
-	else if (p->maneuver.radius_m > 0.0 && trim_steer(p, &delta, &iters, err, errlen))
+	else if ((p->maneuver.radius_m > 0.0 || !isnan(p->maneuver.lat_accel_mps2)) &&
+	         trim_steer(p, &delta, &iters, err, errlen))
 		return NULL;
 	sim *s = sim_create(p, delta, 0, err, errlen);
 	if (!s)

@@ -502,6 +502,77 @@ static void test_trimmed_steer_angles(void **st)
 	assert_rel(trimmed("fig3-9"), 4.2300, 0.005);
 }
 
+/* A target lateral acceleration (MODEL.md 12.2 alternative) trims to the
+ * radius V_0^2/ay_0: the same angle as giving that radius. */
+static void test_trim_to_lateral_acceleration(void **st)
+{
+	(void)st;
+	absim_params p;
+	char err[512], set[64];
+	double V0 = 50.0 / 3.6;
+	snprintf(set, sizeof set, "maneuver.lat_accel_mps2=%.17g", V0 * V0 / 100.0);
+	const char *sets[] = { set, "maneuver.radius_m=0", NULL };
+	test_load("fig3-7", sets, &p);
+	sim *s = sim_new(&p, err, sizeof err);
+	assert_non_null(s);
+	assert_rel(sim_steer_trimmed_deg(s), trimmed("fig3-7"), 1e-12);
+	sim_free(s);
+}
+
+/* ---- line-pressure lag (MODEL.md 6.4 [X]) --------------------------------- */
+
+typedef struct {
+	double tau, tb, Pw_pred, worst;
+	double t_prev;
+	int n;
+} lag_ctx;
+
+/* Integrate dPw/dt = (Pline - Pw)/tau along the samples (trapezoid, the
+ * line pressure taken from the samples) and compare with the simulated Pw. */
+static void lag_watch(void *ctx, const sim_sample *s, const sim *sm)
+{
+	lag_ctx *c = ctx;
+	(void)sm;
+	const sim_wheel_sample *w = &s->w[W_FL];
+	if (s->t_s < c->tb + 0.05 - 1e-9) {
+		c->Pw_pred = w->p_Pa;      /* start after the booster jump-in */
+		c->t_prev = s->t_s;
+		return;
+	}
+	double dt = s->t_s - c->t_prev;
+	/* exact for a line pressure linear over the step */
+	double a = exp(-dt / c->tau);
+	c->Pw_pred = c->Pw_pred * a + w->p_line_Pa * (1.0 - a);
+	c->t_prev = s->t_s;
+	if (s->t_s < c->tb + 0.6)
+		c->worst = fmax(c->worst, fabs(w->p_Pa - c->Pw_pred));
+	c->n++;
+}
+
+static void test_line_pressure_lag(void **st)
+{
+	(void)st;
+	summary_values a, b;
+	const char *lag[] = { "brake.line_lag_s=0.05", NULL };
+	lag_ctx c = { 0.05, 2.5, 0, 0, 0, 0 };
+	test_run("fig3-2", NULL, &a, NULL, NULL);
+	test_run("fig3-2", lag, &b, lag_watch, &c);
+	/* The wheel pressure follows the first-order lag of the line pressure
+	 * (to 0.1 MPa, 1 % of the scale: the line pressure is not linear within
+	 * an output step), and the fronts lock later, by about the lag. */
+	assert_true(c.n > 50);
+	print_message("line lag: worst |Pw - first-order prediction| %.4g Pa over %d samples\n",
+	              c.worst, c.n);
+	assert_true(c.worst < 0.1e6);
+	assert_true(b.lock_time_s[W_FR] > a.lock_time_s[W_FR] + 0.02);
+	assert_true(b.lock_time_s[W_FR] < a.lock_time_s[W_FR] + 0.10);
+	/* A tiny lag is the instantaneous chain. */
+	const char *tiny[] = { "brake.line_lag_s=1e-4", NULL };
+	test_run("fig3-2", tiny, &b, NULL, NULL);
+	assert_close(b.lock_time_s[W_FR], a.lock_time_s[W_FR], 0.002);
+	assert_rel(b.stopping_distance_m, a.stopping_distance_m, 0.001);
+}
+
 /* ---- numerics ------------------------------------------------------------ */
 
 /* The analytic wheel variant (MODEL.md 14.2) and IDA agree: lock times
@@ -656,6 +727,8 @@ int main(void)
 		cmocka_unit_test(test_eigenvalues_steady_turn),
 		cmocka_unit_test(test_jacobian_freeze_omega),
 		cmocka_unit_test(test_trimmed_steer_angles),
+		cmocka_unit_test(test_trim_to_lateral_acceleration),
+		cmocka_unit_test(test_line_pressure_lag),
 		cmocka_unit_test(test_integrators_agree),
 		cmocka_unit_test(test_tolerance_convergence),
 		cmocka_unit_test(test_final_sample_at_stop),
