@@ -113,6 +113,8 @@ static void test_defaults(void **state)
 	assert_close(p.maneuver.speed_kph, 50, 0);
 	assert_close(p.maneuver.radius_m, 100, 0);
 	assert_true(isnan(p.maneuver.steer_deg));
+	assert_true(isnan(p.maneuver.lat_accel_mps2));
+	assert_close(p.brake.tau_line_s, 0.0, 0);
 	assert_close(p.maneuver.steer_ramp_s, 0.5, 0);
 	assert_close(p.maneuver.brake_start_s, 2.5, 0);
 	assert_close(p.maneuver.pedal_kgf, 30, 0);
@@ -207,8 +209,8 @@ static void test_key_table(void **state)
 	int n = preset_key_count();
 	const char *sec;
 	(void)state;
-	/* every field of absim_params has a key: 1 + 15 + 15 + 1 + 12 + 18 + 25 + 12 */
-	assert_int_equal(n, 99);
+	/* every field of absim_params has a key: 1 + 15 + 15 + 1 + 13 + 19 + 25 + 12 */
+	assert_int_equal(n, 101);
 	for (int i = 0; i < n; i++) {
 		const char *key = preset_key_name(i, &sec);
 		assert_non_null(key);
