@@ -33,6 +33,13 @@ int stability_analyze(const model_params *p, const vehicle_input *in,
                       const double slip[4], jac_freeze freeze, double sigma_spin,
                       stability_result *out);
 
+/* The Jacobian by the central differences of MODEL.md (9.1), row-major.
+ * stability_analyze uses it with jac_freeze = omega; with slips frozen it
+ * uses the chain-rule form of vehicle.h, checked against this one. */
+void stability_jacobian_cd(const model_params *p, const vehicle_input *in,
+                           const vehicle_motion *x, const double Fz_N[4],
+                           const double slip[4], jac_freeze freeze, double J[9]);
+
 /* Eigenvalues and pair analysis of a given 3x3 row-major matrix. */
 int stability_eigen(const double J[9], double sigma_spin, stability_result *out);
 

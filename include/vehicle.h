@@ -99,6 +99,16 @@ void vehicle_body_rates_frozen(const model_params *p, const vehicle_input *in,
                                const double *omega, const double Fz_N[NWHEELS],
                                double f[3]);
 
+/* Jacobian of vehicle_body_rates_frozen with the slips and loads frozen,
+ * row-major J[3 i + j] = d f_i / d x_j, x = (vx, vy, r): the kinematic chain
+ * x -> alpha_k (3.1)-(3.4) analytically, the tire's dF/dalpha by a central
+ * difference in alpha alone (step 1e-6 rad), so that each tire is evaluated
+ * twice instead of six times.  MODEL.md 9.1 accepts it when it agrees with
+ * (9.1) to 1e-4 of max|J| (tested). */
+void vehicle_body_jacobian_slip_frozen(const model_params *p, const vehicle_input *in,
+                                       const double xb[3], const double slip[NWHEELS],
+                                       const double Fz_N[NWHEELS], double J[9]);
+
 /* The same with the slip ratios given (slip != NULL) instead of computed
  * from the wheel speeds: the analytic wheel variant (MODEL.md 14.2) holds
  * the slips over a macro step.  x->omega_radps is then ignored. */

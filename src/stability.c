@@ -3,7 +3,10 @@
  *
  *   (9.1)  J[:, j] = (f(x_b + h_j e_j) - f(x_b - h_j e_j)) / (2 h_j),
  *          x_b = (vx, vy, r), h = (1e-4 m/s, 1e-4 m/s, 1e-5 rad/s), with the
- *          slips (or wheel speeds), steer, torques and loads frozen;
+ *          slips (or wheel speeds), steer, torques and loads frozen; with
+ *          the slips frozen the same matrix is formed by the chain rule
+ *          through the slip angles (vehicle_body_jacobian_slip_frozen),
+ *          which 9.1 allows when it agrees to 1e-4 of max|J|;
  *   (9.2)  zeta_k = -Re(lambda_k)/|lambda_k|;
  *   (9.3)  the lateral-yaw pair: the complex pair, or else the two real
  *          roots left after dropping the one whose right eigenvector has the
@@ -53,8 +56,12 @@ int stability_eigen(const double J[9], double sigma_spin, stability_result *o)
 			set_nan(o);
 			return -100;
 		}
-	lapack_int info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'V', 3, A, 3, wr, wi,
-	                                NULL, 1, vr, 3);
+	/* The _work form with a fixed workspace: LAPACKE_dgeev would query the
+	 * size and allocate it at every call.  dgeev needs LWORK >= 4 N for
+	 * JOBVR = 'V'; 64 covers its blocked optimum for N = 3. */
+	double work[64];
+	lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', 3, A, 3, wr, wi,
+	                                     NULL, 1, vr, 3, work, 64);
 	if (info != 0) {
 		set_nan(o);
 		return (int)info;
@@ -137,13 +144,11 @@ int stability_eigen(const double J[9], double sigma_spin, stability_result *o)
 	return 0;
 }
 
-int stability_analyze(const model_params *p, const vehicle_input *in,
-                      const vehicle_motion *x, const double Fz_N[4],
-                      const double slip[4], jac_freeze freeze, double sigma_spin,
-                      stability_result *out)
+void stability_jacobian_cd(const model_params *p, const vehicle_input *in,
+                           const vehicle_motion *x, const double Fz_N[4],
+                           const double slip[4], jac_freeze freeze, double J[9])
 {
 	double xb[3] = { x->vx_mps, x->vy_mps, x->r_radps };
-	double J[9];
 	const double *s = freeze == JAC_FREEZE_SLIP ? slip : NULL;
 
 	for (int j = 0; j < 3; j++) {
@@ -156,6 +161,23 @@ int stability_analyze(const model_params *p, const vehicle_input *in,
 		vehicle_body_rates_frozen(p, in, xm, s, x->omega_radps, Fz_N, fm);
 		for (int i = 0; i < 3; i++)
 			J[i * 3 + j] = (fp[i] - fm[i]) / (2.0 * jac_step[j]);
+	}
+}
+
+int stability_analyze(const model_params *p, const vehicle_input *in,
+                      const vehicle_motion *x, const double Fz_N[4],
+                      const double slip[4], jac_freeze freeze, double sigma_spin,
+                      stability_result *out)
+{
+	double J[9];
+
+	if (freeze == JAC_FREEZE_SLIP) {
+		/* The chain-rule form: a third of the tire evaluations of (9.1),
+		 * and the same matrix to 1e-4 of max|J| (tests/test_stability.c). */
+		double xb[3] = { x->vx_mps, x->vy_mps, x->r_radps };
+		vehicle_body_jacobian_slip_frozen(p, in, xb, slip, Fz_N, J);
+	} else {
+		stability_jacobian_cd(p, in, x, Fz_N, slip, freeze, J);
 	}
 	return stability_eigen(J, sigma_spin, out);
 }

@@ -229,6 +229,59 @@ void vehicle_body_rates_frozen(const model_params *p, const vehicle_input *in,
 	f[2] = o.MZ_Nm / v->Iz_kgm2;
 }
 
+void vehicle_body_jacobian_slip_frozen(const model_params *p, const vehicle_input *in,
+                                       const double xb[3], const double slip[NWHEELS],
+                                       const double Fz_N[NWHEELS], double J[9])
+{
+	const vehicle_params *v = &p->veh;
+	const double ha = 1e-6;
+	double vx = xb[0], vy = xb[1], r = xb[2];
+	double cdf = cos(in->delta_rad), sdf = sin(in->delta_rad);
+	double dFX[3] = { 0, 0, 0 }, dFY[3] = { 0, 0, 0 }, dMZ[3] = { 0, 0, 0 };
+
+	for (int k = 0; k < NWHEELS; k++) {
+		double xk, yk;
+		double cd = k < 2 ? cdf : 1.0, sd = k < 2 ? sdf : 0.0;
+		double d = k < 2 ? in->delta_rad : 0.0;
+
+		vehicle_wheel_position(v, k, &xk, &yk);
+		double u = vx - r * yk, w = vy + r * xk;
+		double ue = fmax(u, p->V_eps_mps);
+		double q = ue * ue + w * w;
+		/* alpha = d - atan2(w, ue): partials in (u, w), then (vx, vy, r). */
+		double da_du = u > p->V_eps_mps ? w / q : 0.0;
+		double da_dw = -ue / q;
+		double da[3] = { da_du, da_dw, -yk * da_du + xk * da_dw };
+		double alpha = d - atan2(w, ue);
+		tire_input tp = { Fz_N[k], alpha + ha, slip[k], p->mu_road };
+		tire_input tm = { Fz_N[k], alpha - ha, slip[k], p->mu_road };
+		tire_output op, om;
+		tire_forces(&p->tire, &tp, &op);
+		tire_forces(&p->tire, &tm, &om);
+		/* Fx = -F_B cos d - F_L sin d, Fy = -F_B sin d + F_L cos d (1.4, 1.5, 5.1) */
+		double dFB = (op.FB_N - om.FB_N) / (2 * ha), dFL = (op.FL_N - om.FL_N) / (2 * ha);
+		double dFx = -dFB * cd - dFL * sd, dFy = -dFB * sd + dFL * cd;
+		for (int j = 0; j < 3; j++) {
+			dFX[j] += dFx * da[j];
+			dFY[j] += dFy * da[j];
+			dMZ[j] += (xk * dFy - yk * dFx) * da[j];
+		}
+	}
+	if (v->CdA_m2 != 0.0)
+		dFX[0] -= v->rho_air_kgm3 * v->CdA_m2 * fabs(vx);
+	double m = v->mass_kg, Iz = v->Iz_kgm2;
+	/* f = (FX/m + vy r, FY/m - vx r, MZ/Iz) */
+	J[0] = dFX[0] / m;
+	J[1] = dFX[1] / m + r;
+	J[2] = dFX[2] / m + vy;
+	J[3] = dFY[0] / m - r;
+	J[4] = dFY[1] / m;
+	J[5] = dFY[2] / m - vx;
+	J[6] = dMZ[0] / Iz;
+	J[7] = dMZ[1] / Iz;
+	J[8] = dMZ[2] / Iz;
+}
+
 /* mu_x(s) = F_B(s)/Fz at the given slip angle and load (2.4). */
 static double mu_x(const model_params *p, double s, double Fz, double alpha)
 {
