@@ -663,10 +663,26 @@ static sim_status finish(sim *s, sim_status st)
 	return st;
 }
 
-/* Advance one tick.  Returns SIM_RUNNING, SIM_STOPPED, SIM_END or an error. */
+/* The next tick with work to do: every tick with the ABS fitted (or for the
+ * analytic variant, whose macro steps run tick by tick); else the next
+ * output or analysis tick, so that IDA is asked for half as many points. */
+static long next_tick(const sim *s)
+{
+	long j = s->tick + 1;
+
+	if (abs_fitted(s) || s->p.solver.wheel != WHEEL_IDA)
+		return j;
+	while (j % s->n_out != 0 && (s->no_stability || j % s->n_stab != 0))
+		j++;
+	return j;
+}
+
+/* Advance to the next tick with work (next_tick).  Returns SIM_RUNNING,
+ * SIM_STOPPED, SIM_END or an error. */
 static sim_status advance_tick(sim *s)
 {
-	double t1 = (double)(s->tick + 1) * s->Ts;
+	long jn = next_tick(s);
+	double t1 = (double)jn * s->Ts;
 	int stopped = 0, ended = 0;
 
 	if (t1 >= s->p.maneuver.t_end_s - 1e-9) {
@@ -706,7 +722,7 @@ static sim_status advance_tick(sim *s)
 		        s->y[IX_VX], s->t);
 		return finish(s, SIM_ERR_REVERSE);
 	}
-	s->tick++;
+	s->tick = jn;
 	if (ended) {
 		if (!s->no_stability)
 			analyse(s);
@@ -915,7 +931,6 @@ static int trim_probe(const absim_params *p, double delta, double *r_out, long *
                       char *err, size_t errlen)
 {
 	absim_params q = *p;
-	sim_sample smp;
 
 	q.maneuver.brake_start_s = 1e9;
 	q.maneuver.t_end_s = p->maneuver.trim_time_s;
@@ -923,16 +938,17 @@ static int trim_probe(const absim_params *p, double delta, double *r_out, long *
 	sim *s = sim_create(&q, delta, 1, err, errlen);
 	if (!s)
 		return -1;
+	/* Tick by tick, without building samples: only r(t_trim) is wanted. */
 	sim_status st;
 	do
-		st = sim_step(s, &smp);
+		st = advance_tick(s);
 	while (st == SIM_RUNNING);
 	if (st < 0) {
 		snprintf(err, errlen, "steer trim: %s", s->err);
 		sim_free(s);
 		return -1;
 	}
-	*r_out = smp.r_radps;
+	*r_out = s->y[IX_R];
 	*work += s->stats.steps;
 	sim_free(s);
 	return 0;
