@@ -83,6 +83,10 @@ struct sim {
 	sim_stats stats;
 	long rk4_evals;
 	char err[512];
+	/* The model evaluation of the last analysis, reused by the sample taken
+	 * at the same instant; invalid once the state or an input changes. */
+	vehicle_eval_out eval;
+	int eval_cached;
 };
 
 static double now_s(void)
@@ -362,6 +366,7 @@ static int jacobian(double t, double cj, const double *y, const double *yp,
  * components from their equations, y' = f. */
 static void make_consistent(sim *s)
 {
+	s->eval_cached = 0;
 	inputs io;
 	vehicle_motion x;
 	vehicle_eval_out o;
@@ -632,6 +637,8 @@ static void analyse(sim *s)
 	motion_of(s->y, &x);
 	vehicle_eval_consistent(&s->mp, &io.in, &x, s->y[IX_AX],
 	                        s->n > IX_AY ? s->y[IX_AY] : 0.0, &o);
+	s->eval = o;
+	s->eval_cached = 1;
 	stability_analyze(&s->mp, &io.in, &x, o.Fz_N, o.slip, s->p.solver.jac,
 	                  s->p.abs.sigma_spin, &s->stab);
 	s->t_stab = s->t;
@@ -681,6 +688,7 @@ static long next_tick(const sim *s)
  * SIM_STOPPED, SIM_END or an error. */
 static sim_status advance_tick(sim *s)
 {
+	s->eval_cached = 0;
 	long jn = next_tick(s);
 	double t1 = (double)jn * s->Ts;
 	int stopped = 0, ended = 0;
@@ -747,8 +755,11 @@ void sim_current_sample(const sim *s, sim_sample *out)
 	memset(out, 0, sizeof *out);
 	inputs_at(s, &m, s->t, y, &io);
 	motion_of(y, &x);
-	vehicle_eval_consistent(&s->mp, &io.in, &x, y[IX_AX],
-	                        s->n > IX_AY ? y[IX_AY] : 0.0, &o);
+	if (s->eval_cached)
+		o = s->eval;
+	else
+		vehicle_eval_consistent(&s->mp, &io.in, &x, y[IX_AX],
+		                        s->n > IX_AY ? y[IX_AY] : 0.0, &o);
 	out->t_s = s->t;
 	out->vx_mps = y[IX_VX];
 	out->vy_mps = y[IX_VY];
@@ -1085,6 +1096,7 @@ const char *sim_strstatus(sim_status st)
 
 void sim_set_pedal_kgf(sim *s, double kgf)
 {
+	s->eval_cached = 0;
 	if (s->done)
 		return;
 	double F = fmax(kgf, 0.0) * ABSIM_G;
@@ -1101,6 +1113,7 @@ void sim_set_pedal_kgf(sim *s, double kgf)
 
 void sim_set_steer_deg(sim *s, double deg)
 {
+	s->eval_cached = 0;
 	if (s->done)
 		return;
 	s->steer_live = 1;
@@ -1111,6 +1124,7 @@ void sim_set_steer_deg(sim *s, double deg)
 
 void sim_set_mu(sim *s, double mu)
 {
+	s->eval_cached = 0;
 	if (s->done || !(mu > 0.0))
 		return;
 	s->mp.mu_road = mu;
@@ -1120,6 +1134,7 @@ void sim_set_mu(sim *s, double mu)
 
 void sim_set_abs_mode(sim *s, abs_mode m)
 {
+	s->eval_cached = 0;
 	if (s->done || m == s->p.abs.mode)
 		return;
 	int was_fitted = abs_fitted(s);
