@@ -44,6 +44,10 @@ dae *dae_new(int n, dae_res_fn res, void *user, int nroots, dae_root_fn root,
              const int *rootdir, double rtol, const double *atol, double max_step,
              char *err, size_t errlen);
 void dae_free(dae *d);
+/* How far the step coefficient cj may drift before the Jacobian is formed
+ * again (IDASetDeltaCjLSetup; IDA's default 0.25).  Returns 0/-1. */
+int dae_set_jacobian_reuse(dae *d, double dcj);
+
 /* Use jac instead of IDA's difference-quotient Jacobian.  Returns 0/-1. */
 int dae_set_jacobian(dae *d, dae_jac_fn jac);
 

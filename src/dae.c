@@ -20,9 +20,6 @@
 
 /* A warm restart starts from this fraction of the last accepted step. */
 #define HSTART_FRAC 0.25
-#ifndef DCJ
-#define DCJ 0.5
-#endif
 
 struct dae {
 	int n, nroots;
@@ -168,7 +165,6 @@ dae *dae_new(int n, dae_res_fn res, void *user, int nroots, dae_root_fn root,
 	}
 	ok = ok && !check(d, IDASetLinearSolver(d->mem, d->LS, d->A), "IDASetLinearSolver");
 	ok = ok && !check(d, IDASetMaxNumSteps(d->mem, 20000), "IDASetMaxNumSteps");
-	ok = ok && !check(d, IDASetDeltaCjLSetup(d->mem, DCJ), "IDASetDeltaCjLSetup");
 	if (ok && max_step > 0)
 		ok = !check(d, IDASetMaxStep(d->mem, max_step), "IDASetMaxStep");
 	if (ok && nroots > 0) {
@@ -311,6 +307,11 @@ int dae_solve(dae *d, double tout, double tstop, double *t, double *y, double *y
 	set_err(d, "IDASolve failed at t = %.6f s: %s%s%s", (double)tret, name,
 	        d->ida_msg[0] ? " - " : "", d->ida_msg);
 	return DAE_FAIL;
+}
+
+int dae_set_jacobian_reuse(dae *d, double dcj)
+{
+	return check(d, IDASetDeltaCjLSetup(d->mem, dcj), "IDASetDeltaCjLSetup");
 }
 
 const char *dae_error(const dae *d)
