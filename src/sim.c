@@ -210,35 +210,45 @@ static void motion_of(const double *y, vehicle_motion *x)
 
 /* Residual r = y' - f(t, y) for differential components, the algebraic
  * equations for the others.  Also usable with yp = 0 to get -f. */
+/* Rates of the differential states (MODEL.md 1, 2.1, 7.5, 10, 14.3) from a
+ * model evaluation o at state y under modes m; Pw only where it is a state.
+ * Shared by the DAE residual and the analytic variant's RK4. */
+static void state_rates(const sim *s, const input_modes *m, const double *y,
+                        const inputs *io, const vehicle_eval_out *o, double *dy)
+{
+	vehicle_position_rates(y[IX_VX], y[IX_VY], y[IX_R], y[IX_PSI], &dy[IX_X],
+	                       &dy[IX_Y], &dy[IX_PSI]);
+	dy[IX_VX] = o->dvx;
+	dy[IX_VY] = o->dvy;
+	dy[IX_R] = o->dr;
+	for (int k = 0; k < 4; k++)
+		dy[IX_W0 + k] = o->domega[k];
+	dy[IX_Z] = m->drive_on ? s->V0 - y[IX_VX] : 0.0;
+	for (int k = 0; k < 4; k++)
+		dy[IX_PW0 + k] = pw_dynamic(s)
+		    ? pw_rate(s, k, y[IX_PW0 + k], circuit_line(&io->line, k)) : 0.0;
+}
+
+/* Residual r = y' - f(t, y) for differential components, the algebraic
+ * equations for the others.  Also usable with yp = 0 to get -f. */
 static int residual(double t, const double *y, const double *yp, double *r, void *user)
 {
 	sim *s = user;
 	inputs io;
 	vehicle_motion x;
 	vehicle_eval_out o;
-	double dX, dY, dpsi;
+	double dy[NX_MAX];
 
 	inputs_at(s, &s->mode, t, y, &io);
 	motion_of(y, &x);
 	vehicle_eval(&s->mp, &io.in, &x, y[IX_AX],
 	             s->p.vehicle.lat_load_transfer ? y[IX_AY] : 0.0, &o);
-	vehicle_position_rates(y[IX_VX], y[IX_VY], y[IX_R], y[IX_PSI], &dX, &dY, &dpsi);
-	r[IX_VX] = yp[IX_VX] - o.dvx;
-	r[IX_VY] = yp[IX_VY] - o.dvy;
-	r[IX_R] = yp[IX_R] - o.dr;
-	r[IX_X] = yp[IX_X] - dX;
-	r[IX_Y] = yp[IX_Y] - dY;
-	r[IX_PSI] = yp[IX_PSI] - dpsi;
-	for (int k = 0; k < 4; k++)
-		r[IX_W0 + k] = yp[IX_W0 + k] - o.domega[k];
-	r[IX_Z] = yp[IX_Z] - (s->mode.drive_on ? s->V0 - y[IX_VX] : 0.0);
-	for (int k = 0; k < 4; k++) {
-		double Pl = circuit_line(&io.line, k);
-		if (pw_dynamic(s))
-			r[IX_PW0 + k] = yp[IX_PW0 + k] - pw_rate(s, k, y[IX_PW0 + k], Pl);
-		else
-			r[IX_PW0 + k] = (y[IX_PW0 + k] - Pl) * 1e-6;  /* scaled to MPa */
-	}
+	state_rates(s, &s->mode, y, &io, &o, dy);
+	for (int i = 0; i < IX_AX; i++)
+		r[i] = yp[i] - dy[i];
+	if (!pw_dynamic(s))
+		for (int k = 0; k < 4; k++)  /* Pw = line pressure, scaled to MPa */
+			r[IX_PW0 + k] = (y[IX_PW0 + k] - circuit_line(&io.line, k)) * 1e-6;
 	r[IX_AX] = y[IX_AX] - o.ax_mps2;
 	if (s->n > IX_AY)
 		r[IX_AY] = y[IX_AY] - o.ay_mps2;
@@ -475,7 +485,6 @@ static void rk4_deriv(sim *s, double t, const double *y, double *dy, double *ax_
 	input_modes m;
 	inputs io;
 	vehicle_motion x;
-	double dX, dY, dpsi;
 
 	modes_at(s, t, &m);
 	inputs_at(s, &m, t, y, &io);
@@ -486,17 +495,9 @@ static void rk4_deriv(sim *s, double t, const double *y, double *dy, double *ax_
 	ax_guess[0] = o->ax_mps2;
 	ax_guess[1] = o->ay_mps2;
 	memset(dy, 0, sizeof(double) * NX_MAX);
-	vehicle_position_rates(y[IX_VX], y[IX_VY], y[IX_R], y[IX_PSI], &dX, &dY, &dpsi);
-	dy[IX_VX] = o->dvx;
-	dy[IX_VY] = o->dvy;
-	dy[IX_R] = o->dr;
-	dy[IX_X] = dX;
-	dy[IX_Y] = dY;
-	dy[IX_PSI] = dpsi;
-	dy[IX_Z] = m.drive_on ? s->V0 - y[IX_VX] : 0.0;
+	state_rates(s, &m, y, &io, o, dy);
 	for (int k = 0; k < 4; k++)
-		dy[IX_PW0 + k] = pw_dynamic(s)
-		    ? pw_rate(s, k, y[IX_PW0 + k], circuit_line(&io.line, k)) : 0.0;
+		dy[IX_W0 + k] = 0.0;  /* the slips are held; omega follows them after the step */
 }
 
 /* One macro step of h; returns 1 if the car stopped in it. */

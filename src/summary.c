@@ -28,9 +28,6 @@ struct summary {
 	double steer_given_deg;
 	sim_status status;
 	sim_stats stats;
-	double t_end_reached;
-	int finished;
-	int abs_active_ticks[4];
 	double last_t_lock[4];
 	int lock_passive[4];
 	int cycles[4];
@@ -146,7 +143,6 @@ void summary_finish(summary *m, const absim_params *params, const char *preset,
 	snprintf(m->preset, sizeof m->preset, "%s", preset);
 	m->status = final_status;
 	m->stats = *stats;
-	m->finished = 1;
 	v->t_b = t0;
 	v->stopped = final_status == SIM_STOPPED;
 
