@@ -22,6 +22,11 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 int cli_load_params(const char *preset, const char *const *sets, int nsets,
                     absim_params *p, char *name_out, size_t namelen);
 
+/* argv[*i] is "--set=A" or "--set A": store A, advance *i past it and
+ * return 1; 0 if argv[*i] is something else; -1 (message printed) when
+ * the assignment is missing. */
+int cli_take_set(int argc, char **argv, int *i, const char **assignment);
+
 int cmd_run(int argc, char **argv);
 int cmd_show(int argc, char **argv);
 int cmd_presets(int argc, char **argv);

@@ -64,20 +64,19 @@ int cli_load_params(const char *preset, const char *const *sets, int nsets,
 	return 0;
 }
 
-/* Collects PRESET and repeated --set; returns the index of an unknown
- * argument for the caller, or -1. */
+/* PRESET and the repeated --set of a command line. */
 typedef struct {
 	const char *preset;
 	const char **sets;
 	int nsets;
 } common_args;
 
-static int take_set(common_args *c, int argc, char **argv, int *i)
+int cli_take_set(int argc, char **argv, int *i, const char **assignment)
 {
 	const char *a = argv[*i];
 
 	if (strncmp(a, "--set=", 6) == 0) {
-		c->sets[c->nsets++] = a + 6;
+		*assignment = a + 6;
 		return 1;
 	}
 	if (strcmp(a, "--set") == 0) {
@@ -85,10 +84,19 @@ static int take_set(common_args *c, int argc, char **argv, int *i)
 			cli_error("--set needs SECTION.KEY=VALUE");
 			return -1;
 		}
-		c->sets[c->nsets++] = argv[++*i];
+		*assignment = argv[++*i];
 		return 1;
 	}
 	return 0;
+}
+
+static int take_set(common_args *c, int argc, char **argv, int *i)
+{
+	int t = cli_take_set(argc, argv, i, &c->sets[c->nsets]);
+
+	if (t == 1)
+		c->nsets++;
+	return t;
 }
 
 static const char run_usage[] =

@@ -1367,7 +1367,7 @@ int cmd_tui(int argc, char **argv)
 {
 	const char *preset = NULL;
 	const char **sets;
-	int nsets = 0, i, rc, k;
+	int nsets = 0, i, rc, k, taken;
 	char err[1024];
 	tui_app *a;
 
@@ -1383,15 +1383,12 @@ int cmd_tui(int argc, char **argv)
 			puts(tui_usage);
 			free(sets);
 			return 0;
-		} else if (strncmp(s, "--set=", 6) == 0) {
-			sets[nsets++] = s + 6;
-		} else if (strcmp(s, "--set") == 0) {
-			if (i + 1 >= argc) {
-				cli_error("--set needs SECTION.KEY=VALUE");
+		} else if ((taken = cli_take_set(argc, argv, &i, &sets[nsets])) != 0) {
+			if (taken < 0) {
 				free(sets);
 				return EXIT_USAGE;
 			}
-			sets[nsets++] = argv[++i];
+			nsets++;
 		} else if (s[0] == '-' || preset) {
 			cli_error("%s", tui_usage);
 			free(sets);
