@@ -109,12 +109,10 @@ void vehicle_body_jacobian_slip_frozen(const model_params *p, const vehicle_inpu
                                        const double xb[3], const double slip[NWHEELS],
                                        const double Fz_N[NWHEELS], double J[9]);
 
-/* The same with the slip ratios given (slip != NULL) instead of computed
+/* vehicle_eval_consistent with the slip ratios given instead of computed
  * from the wheel speeds: the analytic wheel variant (MODEL.md 14.2) holds
- * the slips over a macro step.  x->omega_radps is then ignored. */
-void vehicle_eval_slip(const model_params *p, const vehicle_input *in,
-                       const vehicle_motion *x, const double slip[NWHEELS],
-                       double ax_mps2, double ay_mps2, vehicle_eval_out *out);
+ * the slips over a macro step.  x->omega_radps then only enters the lock
+ * regularisation (unused there: omega_eps = 0). */
 int vehicle_eval_slip_consistent(const model_params *p, const vehicle_input *in,
                                  const vehicle_motion *x, const double slip[NWHEELS],
                                  double ax0_mps2, double ay0_mps2,

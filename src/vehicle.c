@@ -172,13 +172,6 @@ void vehicle_eval(const model_params *p, const vehicle_input *in,
 	eval_common(p, in, x, NULL, ax_mps2, ay_mps2, out);
 }
 
-void vehicle_eval_slip(const model_params *p, const vehicle_input *in,
-                       const vehicle_motion *x, const double slip[NWHEELS],
-                       double ax_mps2, double ay_mps2, vehicle_eval_out *out)
-{
-	eval_common(p, in, x, slip, ax_mps2, ay_mps2, out);
-}
-
 /* Fixed point of (4.2): ax <- FX(Fz(ax))/m (and ay with lateral transfer). */
 static int consistent(const model_params *p, const vehicle_input *in,
                       const vehicle_motion *x, const double *slip, double ax,
