@@ -8,7 +8,9 @@
 #ifndef ABSIM_ABS_H
 #define ABSIM_ABS_H
 
-#define ABS_NWHEELS 4
+#include "absim.h"
+
+#define ABS_NWHEELS ABSIM_NWHEELS
 
 typedef enum { ABS_OFF = 0, ABS_FIXED = 1, ABS_VARIABLE = 2 } abs_mode;
 typedef enum { ABS_REF_TRUE = 0, ABS_REF_ESTIMATED = 1 } abs_reference;
@@ -49,6 +51,8 @@ typedef struct {
 	double zeta_lo, zeta_hi;    /* damping mapping bounds (8.2)             */
 	double sigma_spin;          /* spin margin, 1/s (9.3)                   */
 	double tau_zeta_s;          /* damping filter time constant (8.1)       */
+	double V_eps_mps;           /* V_eps of (7.2): floor of the slip's
+	                               denominator; sim copies solver.v_eps_mps */
 	double ref_decel_g;         /* estimated reference: a_ref in g; <= 0 = auto
 	                               (0.5 g when mu < 0.5, 1.0 g otherwise)  */
 } abs_params;

@@ -9,7 +9,7 @@
 #include <stddef.h>
 #include "params.h"
 
-enum { EXIT_SIM = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
+#include "absim.h"      /* EXIT_SIM, EXIT_USAGE, EXIT_IO */
 
 /* Print "absim: " + message to stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));

@@ -8,11 +8,12 @@
 #ifndef ABSIM_VEHICLE_H
 #define ABSIM_VEHICLE_H
 
+#include "absim.h"
 #include "tire.h"
 
-enum { W_FL = 0, W_FR = 1, W_RL = 2, W_RR = 3, NWHEELS = 4 };
+enum { W_FL = 0, W_FR = 1, W_RL = 2, W_RR = 3, NWHEELS = ABSIM_NWHEELS };
 
-#define ABSIM_G 9.80665          /* m/s^2, also 1 kgf = 9.80665 N */
+#define ABSIM_G ABSIM_G_MPS2     /* m/s^2, also 1 kgf = 9.80665 N */
 
 typedef struct {
 	double mass_kg;          /* m, whole car                              */

@@ -61,8 +61,7 @@
 
 #include "abs.h"
 
-#define ABS_G_MPS2 9.80665     /* g of MODEL.md 0.2, also for the G thresholds */
-#define ABS_V_EPS_MPS 0.1      /* V_eps of MODEL.md 0.6, (7.2)                 */
+#define ABS_G_MPS2 ABSIM_G_MPS2  /* g of MODEL.md 0.2, also for the G thresholds */
 
 static double clampd(double x, double lo, double hi)
 {
@@ -213,7 +212,7 @@ unsigned abs_tick(const abs_params *p, abs_state *s, const abs_sense *in)
 		abs_valve v;
 
 		/* 2. controller slip */
-		s->lam[k] = clampd((V - u[k]) / fmax(V, ABS_V_EPS_MPS), -1.0, 1.0);
+		s->lam[k] = clampd((V - u[k]) / fmax(V, p->V_eps_mps), -1.0, 1.0);
 
 		if (p->mode == ABS_OFF) {
 			s->passive[k] = 0;

@@ -16,6 +16,11 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+/* Steps IDA may take within one dae_solve call before IDA_TOO_MUCH_WORK;
+ * sim calls dae_solve at least every output or ABS tick, so this bounds
+ * the work between two ticks, not the run. */
+#define DAE_MAX_STEPS 20000
+
 #include "dae.h"
 
 /* A warm restart starts from this fraction of the last accepted step. */
@@ -164,16 +169,22 @@ dae *dae_new(int n, dae_res_fn res, void *user, int nroots, dae_root_fn root,
 		}
 	}
 	ok = ok && !check(d, IDASetLinearSolver(d->mem, d->LS, d->A), "IDASetLinearSolver");
-	ok = ok && !check(d, IDASetMaxNumSteps(d->mem, 20000), "IDASetMaxNumSteps");
+	ok = ok && !check(d, IDASetMaxNumSteps(d->mem, DAE_MAX_STEPS), "IDASetMaxNumSteps");
 	if (ok && max_step > 0)
 		ok = !check(d, IDASetMaxStep(d->mem, max_step), "IDASetMaxStep");
 	if (ok && nroots > 0) {
 		ok = !check(d, IDARootInit(d->mem, nroots, root_tramp), "IDARootInit");
 		if (ok && rootdir) {
-			int dir[16];
-			for (int i = 0; i < nroots && i < 16; i++)
-				dir[i] = rootdir[i];
-			ok = !check(d, IDASetRootDirection(d->mem, dir), "IDASetRootDirection");
+			/* IDA wants a non-const array of every root's direction. */
+			int *dir = malloc((size_t)nroots * sizeof *dir);
+			if (!dir) {
+				set_err(d, "out of memory");
+				ok = 0;
+			} else {
+				memcpy(dir, rootdir, (size_t)nroots * sizeof *dir);
+				ok = !check(d, IDASetRootDirection(d->mem, dir), "IDASetRootDirection");
+				free(dir);
+			}
 		}
 	}
 	if (!ok) {

@@ -78,6 +78,7 @@ static void abs_default(abs_params *a)
 	a->sigma_spin = 0.5;            /* 9.3 */
 	a->tau_zeta_s = 0.05;           /* 8.1 */
 	a->ref_decel_g = 0.0;           /* 7.2: 0 = automatic from mu_road */
+	a->V_eps_mps = 0.1;             /* 0.6, 7.2; sim_new sets solver.v_eps_mps */
 }
 
 static void solver_default(solver_params *s)

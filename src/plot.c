@@ -32,14 +32,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "absim.h"
 #include "brake.h"
 #include "outfile.h"
 #include "plot.h"
 #include "tire.h"
 #include "vehicle.h"
 
-#define PLOT_USAGE 2
-#define PLOT_IO 3
+#define PLOT_USAGE EXIT_USAGE
+#define PLOT_IO EXIT_IO
 
 #define DEFAULT_RW_M 0.288          /* MODEL.md 11 */
 #define S0_FZ_N 3825.0              /* MODEL.md 12.3, S0 */

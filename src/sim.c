@@ -886,6 +886,7 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 	s->mp.tire = p->tire;
 	s->mp.mu_road = p->mu;
 	s->mp.V_eps_mps = p->solver.V_eps_mps;
+	s->p.abs.V_eps_mps = p->solver.V_eps_mps;   /* one V_eps for model and ABS */
 	s->mp.omega_eps_radps = p->solver.wheel == WHEEL_IDA ? p->solver.omega_eps_radps : 0.0;
 	s->n = p->vehicle.lat_load_transfer ? IX_AY + 1 : IX_AX + 1;
 	s->V0 = p->maneuver.speed_kph / 3.6;

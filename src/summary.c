@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "absim.h"
 #include "summary.h"
 
 typedef struct {
@@ -233,9 +234,9 @@ void summary_finish(summary *m, const absim_params *params, const char *preset,
 			zmin = a->zeta_pair;
 		if (!isnan(a->max_re) && (isnan(remax) || a->max_re > remax))
 			remax = a->max_re;
-		if (a->max_re > 1e-3)
+		if (a->max_re > ABSIM_UNSTABLE_RE_PER_S)
 			tu += dts;
-		if (a->pair_re > 1e-3)
+		if (a->pair_re > ABSIM_UNSTABLE_RE_PER_S)
 			tup += dts;
 		if (a->t <= t0 + 3.0 + 1e-9 && !isnan(a->zeta_pair)) {
 			zsum += a->zeta_pair;

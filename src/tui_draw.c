@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "absim.h"
 #include "tui_draw.h"
 
 /* ---- layout ------------------------------------------------------------ */
@@ -336,7 +337,7 @@ tui_stab tui_stability(const stability_result *st)
 {
 	if (isnan(st->pair_re_max))
 		return TUI_STAB_UNKNOWN;
-	if (st->pair_re_max > 1e-3)
+	if (st->pair_re_max > ABSIM_UNSTABLE_RE_PER_S)
 		return TUI_STAB_UNSTABLE;
 	if (st->spin)
 		return TUI_STAB_SPIN;

@@ -39,6 +39,7 @@ static void params_model(abs_params *p)
 	p->slip_threshold_rear_min = 0.02;
 	p->slip_threshold_rear_max = 0.05;
 	p->dlam_s = 0.03;
+	p->V_eps_mps = 0.1;
 	p->lam_hi = 0.30;
 	p->kappa5 = 0.8;
 	p->rec_frac = 0.5;
