@@ -45,8 +45,5 @@ const summary_values *summary_get(const summary *m);
 void summary_write_json(const summary *m, FILE *f);
 void summary_write_text(const summary *m, FILE *f);
 
-/* Straight-line deceleration with every wheel at the peak of its braking
- * force at the loads this deceleration produces (INTERFACE.md), m/s^2. */
-double summary_ideal_decel(const absim_params *p);
 
 #endif

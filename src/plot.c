@@ -33,16 +33,15 @@
 #include <unistd.h>
 
 #include "absim.h"
-#include "brake.h"
+#include "charts.h"
 #include "outfile.h"
 #include "plot.h"
-#include "tire.h"
-#include "vehicle.h"
 
 #define PLOT_USAGE EXIT_USAGE
 #define PLOT_IO EXIT_IO
 
 #define DEFAULT_RW_M 0.288          /* MODEL.md 11 */
+#define TIRE_CURVE_POINTS 401        /* slip -1 .. 1 by 0.005 */
 #define S0_FZ_N 3825.0              /* MODEL.md 12.3, S0 */
 #define S0_MU 0.85
 #define DUMB_W 100
@@ -53,9 +52,6 @@
 static const char *const kind_names[PLOT_KIND_COUNT] = {
 	"phase", "rootlocus", "time", "slip", "path", "tire", "brake"
 };
-
-static const char *const wheel_sfx[4] = { "fl", "fr", "rl", "rr" };
-static const char *const wheel_up[4] = { "FL", "FR", "RL", "RR" };
 
 /* Colours of sources (one per overlaid run) and of wheels. */
 static const char *const src_colour[] = {
@@ -786,9 +782,9 @@ static int kind_time(ctx *c)
 	cols[4] = "ax_mps2";
 	cols[5] = "ay_mps2";
 	for (w = 0; w < 4; w++) {
-		snprintf(names[w], sizeof names[w], "omega_%s_radps", wheel_sfx[w]);
-		snprintf(names[4 + w], sizeof names[4 + w], "slip_%s", wheel_sfx[w]);
-		snprintf(names[8 + w], sizeof names[8 + w], "p_%s_Pa", wheel_sfx[w]);
+		snprintf(names[w], sizeof names[w], "omega_%s_radps", absim_wheel_lc(w));
+		snprintf(names[4 + w], sizeof names[4 + w], "slip_%s", absim_wheel_lc(w));
+		snprintf(names[8 + w], sizeof names[8 + w], "p_%s_Pa", absim_wheel_lc(w));
 		cols[6 + w] = names[w];
 		cols[10 + w] = names[4 + w];
 		cols[14 + w] = names[8 + w];
@@ -868,7 +864,7 @@ static int kind_time(ctx *c)
 					pc_next(&pc);
 					sb_printf(c->b, "$S%d_time using 1:%d with lines dt %d lc rgb '%s'",
 					          k + 1, 3 + w, dash_of(k), wheel_colour[w]);
-					snprintf(what, sizeof what, "rw omega %s", wheel_up[w]);
+					snprintf(what, sizeof what, "rw omega %s", absim_wheel_uc(w));
 					series_title(c, k, what);
 				}
 				break;
@@ -877,7 +873,7 @@ static int kind_time(ctx *c)
 					pc_next(&pc);
 					sb_printf(c->b, "$S%d_time using 1:%d with lines dt %d lc rgb '%s'",
 					          k + 1, 7 + w, dash_of(k), wheel_colour[w]);
-					snprintf(what, sizeof what, "slip %s", wheel_up[w]);
+					snprintf(what, sizeof what, "slip %s", absim_wheel_uc(w));
 					series_title(c, k, what);
 				}
 				break;
@@ -900,7 +896,7 @@ static int kind_time(ctx *c)
 					pc_next(&pc);
 					sb_printf(c->b, "$S%d_time using 1:%d with lines dt %d lc rgb '%s'",
 					          k + 1, 14 + w, dash_of(k), wheel_colour[w]);
-					snprintf(what, sizeof what, "p %s", wheel_up[w]);
+					snprintf(what, sizeof what, "p %s", absim_wheel_uc(w));
 					series_title(c, k, what);
 				}
 				break;
@@ -924,8 +920,8 @@ static int kind_slip(ctx *c)
 
 	cols[0] = "t_s";
 	for (w = 0; w < 4; w++) {
-		snprintf(names[w], sizeof names[w], "slip_%s", wheel_sfx[w]);
-		snprintf(names[4 + w], sizeof names[4 + w], "phase_%s", wheel_sfx[w]);
+		snprintf(names[w], sizeof names[w], "slip_%s", absim_wheel_lc(w));
+		snprintf(names[4 + w], sizeof names[4 + w], "phase_%s", absim_wheel_lc(w));
 		cols[1 + w] = names[w];
 		cols[5 + w] = names[4 + w];
 	}
@@ -954,7 +950,7 @@ static int kind_slip(ctx *c)
 	user_xrange(c);
 	for (w = 0; w < 4; w++) {
 		unset_ylabels(c);
-		panel_title(c, wheel_up[w]);
+		panel_title(c, absim_wheel_uc(w));
 		ylabel(c, "slip ratio (-)", 0);
 		ylabel(c, "ABS phase", 1);
 		pc_begin(&pc, c->b);
@@ -1153,23 +1149,18 @@ static int kind_tire(ctx *c)
 			         c->rq->src[k].label);
 			return PLOT_USAGE;
 		}
-		mu0 = tire_mu0(&p->tire, Fz, mu);
+		mu0 = charts_tire_mu0(&p->tire, Fz, mu);
 		for (a = 0; a < 5; a++) {
-			int i;
+			charts_tire_point pt[TIRE_CURVE_POINTS];
 			sb_printf(c->b, "$S%d_tire%d << EOD\n# tire %s, Fz %.6g N, mu_road %.6g, "
 			          "alpha %g deg, mu_0 %.6f: s F_B/(mu_0 Fz) F_L/(mu_0 Fz)\n",
 			          k + 1, a + 1, p->tire.name, Fz, mu, alphas_deg[a], mu0);
-			for (i = 0; i <= 400; i++) {
-				tire_input in;
-				tire_output out;
-				in.Fz_N = Fz;
-				in.alpha_rad = alphas_deg[a] * M_PI / 180.0;
-				in.slip = -1.0 + i / 200.0;
-				in.mu_road = mu;
-				tire_forces(&p->tire, &in, &out);
-				sb_num(c->b, in.slip);
-				sb_num(c->b, out.FB_N / (mu0 * Fz));
-				sb_num(c->b, out.FL_N / (mu0 * Fz));
+			charts_tire_curve(&p->tire, Fz, mu, alphas_deg[a] * M_PI / 180.0,
+			                  TIRE_CURVE_POINTS, pt);
+			for (int i = 0; i < TIRE_CURVE_POINTS; i++) {
+				sb_num(c->b, pt[i].slip);
+				sb_num(c->b, pt[i].FB_norm);
+				sb_num(c->b, pt[i].FL_norm);
 				sb_puts(c->b, "\n");
 			}
 			sb_puts(c->b, "EOD\n");
@@ -1231,7 +1222,7 @@ static int kind_brake(ctx *c)
 			         c->rq->src[k].label);
 			return PLOT_USAGE;
 		}
-		Fj = brake_pedal_jump_in_N(&p->brake) / ABSIM_G;
+		Fj = charts_brake_jump_in_N(&p->brake) / ABSIM_G_MPS2;
 		sb_printf(c->b, "$S%d_brake << EOD\n# pedal_kgf front_Nm rear_Nm "
 		          "(jump-in at %.6g kgf)\n", k + 1, Fj);
 		for (i = 0; i <= 1000; i++) {
@@ -1241,19 +1232,19 @@ static int kind_brake(ctx *c)
 			 * jump-in force, just before and just after it. */
 			for (pass = 0; pass < 3; pass++) {
 				double f = kgf, fN;
-				brake_line bl;
+				charts_brake_point bp;
 				double Tf, Tr;
 				if (pass < 2) {
 					if (!(i > 0 && Fj > kgf - 0.1 && Fj <= kgf))
 						continue;
 					f = Fj;
-					fN = brake_pedal_jump_in_N(&p->brake) * (pass ? 1.0 + 1e-9 : 1.0);
+					fN = charts_brake_jump_in_N(&p->brake) * (pass ? 1.0 + 1e-9 : 1.0);
 				} else {
-					fN = f * ABSIM_G;
+					fN = f * ABSIM_G_MPS2;
 				}
-				brake_chain(&p->brake, fN, &bl);
-				Tf = brake_torque(&p->brake, 1, bl.Plf_Pa);
-				Tr = brake_torque(&p->brake, 0, bl.Plr_Pa);
+				charts_brake_point_at(&p->brake, fN, &bp);
+				Tf = bp.Tf_Nm;
+				Tr = bp.Tr_Nm;
 				sb_num(c->b, f);
 				sb_num(c->b, Tf);
 				sb_num(c->b, Tr);
@@ -1281,7 +1272,7 @@ static int kind_brake(ctx *c)
 			if (!(Tmax > 0.0))
 				Tmax = 1.0;
 			sb_printf(c->b, "set ytics nomirror\nset y2tics\nset yrange [0:%.10g]\n"
-			          "set y2range [0:%.10g]\n", 1.05 * Tmax, 1.05 * Tmax / ABSIM_G);
+			          "set y2range [0:%.10g]\n", 1.05 * Tmax, 1.05 * Tmax / ABSIM_G_MPS2);
 		} else {
 			panel_title(c, "(b) rear against front torque");
 			sb_puts(c->b, "set xlabel 'front brake torque (N m)'\nset autoscale x\n"

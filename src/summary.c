@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "absim.h"
+#include "charts.h"
 #include "summary.h"
 
 typedef struct {
@@ -113,25 +114,6 @@ static double at(const summary *m, double t, size_t off)
 
 #define AT(m, t, field) at((m), (t), offsetof(trace, field))
 
-double summary_ideal_decel(const absim_params *p)
-{
-	double a = 0.5 * p->mu * ABSIM_G;
-
-	for (int it = 0; it < 60; it++) {
-		double Fz[4], F = 0.0;
-		vehicle_loads(&p->vehicle, -a, 0.0, Fz);
-		for (int k = 0; k < 4; k++)
-			F += tire_peak_brake_coeff(&p->tire, Fz[k], p->mu, NULL) * Fz[k];
-		double an = F / p->vehicle.mass_kg;
-		if (fabs(an - a) < 1e-9) {
-			a = an;
-			break;
-		}
-		a = an;
-	}
-	return a;
-}
-
 void summary_finish(summary *m, const absim_params *params, const char *preset,
                     sim_status final_status, const sim_stats *stats,
                     const absim_params *given)
@@ -177,7 +159,7 @@ void summary_finish(summary *m, const absim_params *params, const char *preset,
 		v->stopping_distance_m = NAN;
 		v->mean_decel_mps2 = NAN;
 	}
-	v->ideal_decel_mps2 = summary_ideal_decel(params);
+	v->ideal_decel_mps2 = charts_ideal_decel(params);
 	v->decel_ratio = v->mfdd_mps2 / v->ideal_decel_mps2;
 
 	for (int k = 0; k < 4; k++) {
@@ -272,11 +254,10 @@ static void jkey(FILE *f, const char *k, double x, int comma)
 
 static void jwheels_d(FILE *f, const char *k, const double w[4])
 {
-	static const char *nm[4] = { "fl", "fr", "rl", "rr" };
 
 	fprintf(f, "  \"%s\": {", k);
 	for (int i = 0; i < 4; i++) {
-		fprintf(f, "\"%s\": ", nm[i]);
+		fprintf(f, "\"%s\": ", absim_wheel_lc(i));
 		jnum(f, w[i]);
 		fputs(i < 3 ? ", " : "},\n", f);
 	}
@@ -284,14 +265,13 @@ static void jwheels_d(FILE *f, const char *k, const double w[4])
 
 static void jwheels_i(FILE *f, const char *k, const int w[4], int boolean)
 {
-	static const char *nm[4] = { "fl", "fr", "rl", "rr" };
 
 	fprintf(f, "  \"%s\": {", k);
 	for (int i = 0; i < 4; i++) {
 		if (boolean)
-			fprintf(f, "\"%s\": %s", nm[i], w[i] ? "true" : "false");
+			fprintf(f, "\"%s\": %s", absim_wheel_lc(i), w[i] ? "true" : "false");
 		else
-			fprintf(f, "\"%s\": %d", nm[i], w[i]);
+			fprintf(f, "\"%s\": %d", absim_wheel_lc(i), w[i]);
 		fputs(i < 3 ? ", " : "},\n", f);
 	}
 }
@@ -380,7 +360,6 @@ void summary_write_text(const summary *m, FILE *f)
 {
 	const summary_values *v = &m->v;
 	const absim_params *p = &m->p;
-	static const char *nm[4] = { "FL", "FR", "RL", "RR" };
 
 	fprintf(f, "%s: mu %.2f, %.0f km/h, pedal %.0f kgf, steer %.4f deg, ABS %s (%s)\n",
 	        m->preset, p->mu, p->maneuver.speed_kph, p->maneuver.pedal_kgf,
@@ -402,7 +381,7 @@ void summary_write_text(const summary *m, FILE *f)
 	tnum(f, 3, v->decel_ratio);
 	fputs("\n  lock (s after onset):", f);
 	for (int k = 0; k < 4; k++) {
-		fprintf(f, " %s ", nm[k]);
+		fprintf(f, " %s ", absim_wheel_uc(k));
 		if (!isnan(v->lock_time_s[k]))
 			fprintf(f, "%.3f", v->lock_time_s[k]);
 		else
@@ -411,7 +390,7 @@ void summary_write_text(const summary *m, FILE *f)
 	if (p->abs.mode != ABS_OFF) {
 		fputs("\n  ABS cycles:", f);
 		for (int k = 0; k < 4; k++)
-			fprintf(f, " %s %d", nm[k], v->abs_cycles[k]);
+			fprintf(f, " %s %d", absim_wheel_uc(k), v->abs_cycles[k]);
 	}
 	fputs("\n  yaw rate at onset ", f);
 	tnum(f, 4, v->yaw_rate_at_brake_radps);

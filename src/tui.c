@@ -523,7 +523,6 @@ static void draw_vehicle(const tui_app *a)
 
 static void draw_wheel(const tui_app *a, int k)
 {
-	static const char *const names[4] = { "FL", "FR", "RL", "RR" };
 	const sim_sample *c = &a->cur;
 	const sim_wheel_sample *w = &c->w[k];
 	const absim_params *p = sim_params(a->s);
@@ -533,7 +532,7 @@ static void draw_wheel(const tui_app *a, int k)
 	char ph[32], num[32];
 	int n;
 
-	putf(r.y, x, 2, A_BOLD, "%s", names[k]);
+	putf(r.y, x, 2, A_BOLD, "%s", absim_wheel_uc(k));
 	putf(r.y, x + 3, 23, A_NORMAL, "%5.1f km/h (car %5.1f)",
 	     w->omega_radps * p->vehicle.rw_m * 3.6, c->V_mps * 3.6);
 	if (w->phase == 0)

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "charts.h"
 #include "summary.h"
 
 #define R0 100.0     /* m      */
@@ -198,11 +199,11 @@ static void test_ideal_deceleration(void **state)
 	(void)state;
 	params_default(&p);
 	p.mu = 0.3;
-	assert_close(summary_ideal_decel(&p), 3.14, 0.005);
+	assert_close(charts_ideal_decel(&p), 3.14, 0.005);
 	p.mu = 0.9;
-	assert_close(summary_ideal_decel(&p), 9.03, 0.005);
+	assert_close(charts_ideal_decel(&p), 9.03, 0.005);
 	/* It is a fixed point: the loads at that deceleration give it back. */
-	double a = summary_ideal_decel(&p), Fz[4], F = 0.0;
+	double a = charts_ideal_decel(&p), Fz[4], F = 0.0;
 	vehicle_loads(&p.vehicle, -a, 0.0, Fz);
 	for (int k = 0; k < 4; k++)
 		F += tire_peak_brake_coeff(&p.tire, Fz[k], p.mu, NULL) * Fz[k];

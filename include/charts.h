@@ -1,0 +1,43 @@
+/*
+ * charts.h - the characteristic curves and reference figures that the front
+ * ends draw or report, computed from the physics modules (tire, brake,
+ * vehicle) so that no front end calls the physics directly.  Pure functions
+ * over the parameter structs; SI units unless a name says otherwise.
+ */
+#ifndef ABSIM_CHARTS_H
+#define ABSIM_CHARTS_H
+
+#include "params.h"
+
+/* One point of a tire curve at load Fz, road friction mu and slip angle
+ * alpha: the braking and lateral forces normalised by mu_0 Fz. */
+typedef struct {
+	double slip;            /* longitudinal slip s, -1 .. 1 */
+	double FB_norm;         /* F_B / (mu_0 Fz)              */
+	double FL_norm;         /* F_L / (mu_0 Fz)              */
+} charts_tire_point;
+
+/* mu_0 of (5.x) at Fz and mu_road: the normalisation of the curves. */
+double charts_tire_mu0(const tire_params *t, double Fz_N, double mu_road);
+
+/* n >= 2 points at slips evenly spaced from -1 to 1 inclusive. */
+void charts_tire_curve(const tire_params *t, double Fz_N, double mu_road, double alpha_rad,
+                       int n, charts_tire_point *out);
+
+/* The brake characteristic (MODEL.md 6): front and rear brake torque of
+ * one wheel at a steady pedal force. */
+typedef struct {
+	double pedal_N;
+	double Tf_Nm, Tr_Nm;
+} charts_brake_point;
+
+void charts_brake_point_at(const brake_params *b, double pedal_N, charts_brake_point *out);
+/* The booster's jump-in pedal force, N (the step of the characteristic). */
+double charts_brake_jump_in_N(const brake_params *b);
+
+/* Straight-line deceleration with every wheel at the peak of its braking
+ * force at the loads this deceleration produces (INTERFACE.md's
+ * ideal_decel_mps2), m/s^2, on the uniform road p->mu. */
+double charts_ideal_decel(const absim_params *p);
+
+#endif

@@ -1,0 +1,74 @@
+/*
+ * charts.c - see charts.h.
+ *
+ * Ideal deceleration: the fixed point of
+ *   a = sum_k mu_peak,k(Fz_k(a)) Fz_k(a) / m,   Fz_k(a) = vehicle_loads(-a)
+ * (longitudinal load transfer, straight line), by direct iteration from
+ * 0.5 mu g; it converges in a few steps because dF/da is small against m.
+ */
+#include <math.h>
+#include <stddef.h>
+
+#include "absim.h"
+#include "brake.h"
+#include "charts.h"
+#include "tire.h"
+#include "vehicle.h"
+
+double charts_tire_mu0(const tire_params *t, double Fz_N, double mu_road)
+{
+	return tire_mu0(t, Fz_N, mu_road);
+}
+
+void charts_tire_curve(const tire_params *t, double Fz_N, double mu_road, double alpha_rad,
+                       int n, charts_tire_point *out)
+{
+	double mu0 = tire_mu0(t, Fz_N, mu_road);
+
+	for (int i = 0; i < n; i++) {
+		tire_input in;
+		tire_output o;
+		in.Fz_N = Fz_N;
+		in.alpha_rad = alpha_rad;
+		in.slip = -1.0 + i / (0.5 * (n - 1));
+		in.mu_road = mu_road;
+		tire_forces(t, &in, &o);
+		out[i].slip = in.slip;
+		out[i].FB_norm = o.FB_N / (mu0 * Fz_N);
+		out[i].FL_norm = o.FL_N / (mu0 * Fz_N);
+	}
+}
+
+void charts_brake_point_at(const brake_params *b, double pedal_N, charts_brake_point *out)
+{
+	brake_line bl;
+
+	brake_chain(b, pedal_N, &bl);
+	out->pedal_N = pedal_N;
+	out->Tf_Nm = brake_torque(b, 1, bl.Plf_Pa);
+	out->Tr_Nm = brake_torque(b, 0, bl.Plr_Pa);
+}
+
+double charts_brake_jump_in_N(const brake_params *b)
+{
+	return brake_pedal_jump_in_N(b);
+}
+
+double charts_ideal_decel(const absim_params *p)
+{
+	double a = 0.5 * p->mu * ABSIM_G_MPS2;
+
+	for (int it = 0; it < 60; it++) {
+		double Fz[ABSIM_NWHEELS], F = 0.0;
+		vehicle_loads(&p->vehicle, -a, 0.0, Fz);
+		for (int k = 0; k < ABSIM_NWHEELS; k++)
+			F += tire_peak_brake_coeff(&p->tire, Fz[k], p->mu, NULL) * Fz[k];
+		double an = F / p->vehicle.mass_kg;
+		if (fabs(an - a) < 1e-9) {
+			a = an;
+			break;
+		}
+		a = an;
+	}
+	return a;
+}
