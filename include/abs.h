@@ -53,8 +53,8 @@ typedef struct {
 	double tau_zeta_s;          /* damping filter time constant (8.1)       */
 	double V_eps_mps;           /* V_eps of (7.2): floor of the slip's
 	                               denominator; sim copies solver.v_eps_mps */
-	double ref_decel_g;         /* estimated reference: a_ref in g; <= 0 = auto
-	                               (0.5 g when mu < 0.5, 1.0 g otherwise)  */
+	double ref_decel_g;         /* estimated reference: a_ref in g; <= 0 = auto:
+	                               mu_road g (abs.c reference_decel)       */
 } abs_params;
 
 /* Signals sampled at a tick. */

@@ -51,8 +51,9 @@
  *     own standard output is inherited, so under curses give out_path (.png
  *     or .txt) unless plot_window_available() says a window will open.
  *   - The request and everything it points to are only read, and must not
- *     change during the call.  SIGPIPE is ignored and LC_NUMERIC is "C"
- *     during the call; both are restored before it returns.  No other
+ *     change during the call.  SIGPIPE is ignored during the call and
+ *     restored before it returns.  Numbers are written in the C locale
+ *     (absim never sets LC_NUMERIC).  No other
  *     global state is touched; the call is reentrant across processes (the
  *     temporary files have unique names).
  *   - Returns 0 on success, 2 for a bad request (a missing column, a table

@@ -26,8 +26,9 @@ typedef struct {
 
 /* Analyse the body at motion x with inputs in, loads Fz and slips frozen
  * (freeze = JAC_FREEZE_SLIP: slip[] used; JAC_FREEZE_OMEGA: x->omega used).
- * sigma_spin is the spin margin (1/s).  Returns 0, or the LAPACKE info
- * (nonzero) when dgeev failed; then *out holds NaN eigenvalues. */
+ * sigma_spin is the spin margin (1/s).  Returns 0; the LAPACKE info
+ * (nonzero) when dgeev failed; or -100 when the Jacobian is not finite
+ * (dgeev is then not called).  On failure *out holds NaN eigenvalues. */
 int stability_analyze(const model_params *p, const vehicle_input *in,
                       const vehicle_motion *x, const double Fz_N[4],
                       const double slip[4], jac_freeze freeze, double sigma_spin,

@@ -163,7 +163,7 @@ int cmd_plot(int argc, char **argv)
 	plot_source *ps = NULL;
 	const char **sets = NULL, **labels = NULL;
 	int nsrc = 0, nsets = 0, nlabels = 0, rc = 0, i, have_kind = 0;
-	const char *kind_arg = NULL;
+	char win[32];            /* the window terminal; rq.term may point here */
 	plot_request rq;
 	absim_params defaults;
 	int have_defaults = 0;
@@ -228,7 +228,6 @@ int cmd_plot(int argc, char **argv)
 			src[nsrc].is_csv = 1;
 			nsrc++;
 		} else if (strcmp(opt, "--kind") == 0) {
-			kind_arg = val;
 			if (plot_kind_parse(val, &rq.kind) != 0) {
 				cli_error("--kind %s: unknown (phase, rootlocus, time, slip, path, "
 				          "tire or brake)", val);
@@ -261,7 +260,6 @@ int cmd_plot(int argc, char **argv)
 			}
 		}
 	}
-	(void)kind_arg;
 	if (!have_kind) {
 		cli_error("plot: --kind is required\n%s", plot_usage);
 		rc = EXIT_USAGE;
@@ -353,7 +351,6 @@ int cmd_plot(int argc, char **argv)
 			/* --script alone: write the script, draw nothing. */
 			rq.script_only = 1;
 		} else {
-			static char win[32];
 			if (plot_window_available(win, sizeof win)) {
 				rq.term = win;
 			} else {

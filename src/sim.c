@@ -208,8 +208,6 @@ static void motion_of(const double *y, vehicle_motion *x)
 
 /* ---- the DAE ---------------------------------------------------------- */
 
-/* Residual r = y' - f(t, y) for differential components, the algebraic
- * equations for the others.  Also usable with yp = 0 to get -f. */
 /* Rates of the differential states (MODEL.md 1, 2.1, 7.5, 10, 14.3) from a
  * model evaluation o at state y under modes m; Pw only where it is a state.
  * Shared by the DAE residual and the analytic variant's RK4. */
