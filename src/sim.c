@@ -56,7 +56,9 @@ struct sim {
 	double y[NX_MAX], yp[NX_MAX], id[NX_MAX], atol[NX_MAX];
 	double t;
 	long tick;               /* index of the last processed tick          */
-	int n_out, n_stab, n_sub;/* ticks per output, per analysis; RK4 steps per tick */
+	long n_out, n_stab;      /* ticks per output, per analysis (clamped to n_run) */
+	long n_run;              /* ticks to t_end                             */
+	int n_sub;               /* analytic macro steps per tick              */
 	double Ts;
 
 	double V0;               /* target speed of the speed hold            */
@@ -685,9 +687,17 @@ static long next_tick(const sim *s)
 
 	if (abs_fitted(s) || s->p.solver.wheel != WHEEL_IDA)
 		return j;
-	while (j % s->n_out != 0 && (s->no_stability || j % s->n_stab != 0))
-		j++;
-	return j;
+	/* The next multiple of n_out or (with the analysis) of n_stab, but not
+	 * past the end of the run: computed, not searched tick by tick. */
+	long jn = (s->tick / s->n_out + 1) * s->n_out;
+	if (!s->no_stability) {
+		long js = (s->tick / s->n_stab + 1) * s->n_stab;
+		if (js < jn)
+			jn = js;
+	}
+	if (jn > s->n_run)
+		jn = s->n_run;
+	return jn > j ? jn : j;
 }
 
 /* Advance to the next tick with work (next_tick).  Returns SIM_RUNNING,
@@ -847,13 +857,27 @@ sim_status sim_advance(sim *s, double t_target_s, sim_sink_fn sink, void *ctx)
 
 /* ---- construction ------------------------------------------------------ */
 
-static int check_grid(double dt, double Ts, int *ratio)
+/* The largest tick count a run may have: t_end_s / period_s within the
+ * preset ranges (3600 s / 1e-4 s), with room; keeps every tick product below
+ * LONG_MAX on any platform with a 32-bit long. */
+#define SIM_MAX_TICKS 100000000L
+
+/* dt = ratio * Ts for a whole ratio >= 1, to 1e-6 relative.  The ratio is
+ * checked before any conversion to an integer (an out-of-range double to
+ * long conversion is undefined behaviour). */
+static int check_grid(double dt, double Ts, long *ratio)
 {
 	double q = dt / Ts;
-	long n = lround(q);
 
-	*ratio = (int)n;
-	return n >= 1 && fabs(q - (double)n) < 1e-6 * q;
+	if (!isfinite(q) || !(q >= 0.5) || q > 1e15)
+		return 0;
+	double n = floor(q + 0.5);
+	if (!(fabs(q - n) < 1e-6 * q))
+		return 0;
+	/* Intervals longer than the run are equivalent to one of the run's
+	 * length (no tick past the end is reached): clamp, never wrap. */
+	*ratio = n > (double)SIM_MAX_TICKS ? SIM_MAX_TICKS : (long)n;
+	return 1;
 }
 
 static sim *sim_create(const absim_params *p, double delta_rad, int no_stability,
@@ -868,6 +892,16 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 	s->p = *p;
 	s->no_stability = no_stability;
 	s->Ts = p->abs.period_s;
+	double run_ticks = p->maneuver.t_end_s / s->Ts;
+	if (!(s->Ts > 0) || !(run_ticks >= 0) || run_ticks > (double)SIM_MAX_TICKS) {
+		snprintf(err, errlen, "maneuver.t_end_s / abs.period_s = %g ticks; at most %ld "
+		         "are allowed", run_ticks, SIM_MAX_TICKS);
+		free(s);
+		return NULL;
+	}
+	s->n_run = (long)ceil(run_ticks - 1e-9);
+	if (s->n_run < 1)
+		s->n_run = 1;
 	if (!check_grid(p->solver.dt_out_s, s->Ts, &s->n_out) ||
 	    !check_grid(p->solver.stab_dt_s, s->Ts, &s->n_stab)) {
 		snprintf(err, errlen, "solver.dt_out_s and solver.stab_dt_s must be positive "
@@ -875,13 +909,21 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 		free(s);
 		return NULL;
 	}
-	if (p->solver.wheel == WHEEL_ANALYTIC && !check_grid(s->Ts, p->solver.h_analytic_s, &s->n_sub)) {
-		snprintf(err, errlen, "abs.period_s must be a multiple of solver.h_analytic_s");
+	long nsub = 1;
+	if (p->solver.wheel == WHEEL_ANALYTIC &&
+	    (!check_grid(s->Ts, p->solver.h_analytic_s, &nsub) || nsub > 100000)) {
+		snprintf(err, errlen, "abs.period_s must be a multiple of solver.h_analytic_s "
+		         "(at most 100000 macro steps per period)");
 		free(s);
 		return NULL;
 	}
+	s->n_sub = (int)nsub;
 	if (p->solver.wheel == WHEEL_IDA)
 		s->n_sub = 1;
+	if (s->n_out > s->n_run)
+		s->n_out = s->n_run;
+	if (s->n_stab > s->n_run)
+		s->n_stab = s->n_run;
 	s->mp.veh = p->vehicle;
 	s->mp.tire = p->tire;
 	s->mp.mu_road = p->mu;

@@ -708,6 +708,54 @@ static void test_live_pedal_change(void **st)
 	sim_free(s);
 }
 
+/* ---- issue 8 finding 2: tick ratios out of int range ------------------ */
+
+/* Output and analysis intervals far longer than the run (2^31 ABS ticks and
+ * more) used to be converted to int out of range and divided by: SIGFPE.
+ * They are clamped to the run's length: the run ends at t_end with the
+ * t = 0 and final samples only, and the integrator is not driven tick by
+ * tick (a few hundred steps, not 2 000 000). */
+static void count_sample(void *ctx, const sim_sample *s, const sim *sm)
+{
+	(void)s;
+	(void)sm;
+	(*(int *)ctx)++;
+}
+
+static void test_finding2_tick_ratio_overflow(void **state)
+{
+	(void)state;
+	const char *const cases[][3] = {
+		{ "solver.dt_out_s=21474836.48", "maneuver.pedal_kgf=0", NULL },
+		{ "solver.dt_out_s=10000000", "maneuver.pedal_kgf=0", NULL },
+	};
+	for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+		absim_params p;
+		char err[256];
+		int n = 0;
+		test_load("default", cases[i], &p);
+		sim *s = sim_new(&p, err, sizeof err);
+		assert_non_null(s);
+		sim_free(s);
+		sim_status st = test_run_params(&p, NULL, count_sample, &n);
+		assert_int_equal(st, SIM_END);
+		assert_int_equal(n, 2);
+	}
+	/* dt_out 1e7 s without a steer trim: no tick-by-tick search either. */
+	absim_params p;
+	char err[256];
+	const char *const sets[] = { "solver.dt_out_s=10000000", "maneuver.steer_deg=1", NULL };
+	test_load("default", sets, &p);
+	sim *s = sim_new(&p, err, sizeof err);
+	assert_non_null(s);
+	sim_sample smp;
+	assert_int_equal(sim_step(s, &smp), SIM_STOPPED);
+	sim_stats st;
+	sim_get_stats(s, &st);
+	assert_true(st.steps < 100000);
+	sim_free(s);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -734,6 +782,7 @@ int main(void)
 		cmocka_unit_test(test_final_sample_at_stop),
 		cmocka_unit_test(test_solver_failure_reported),
 		cmocka_unit_test(test_live_pedal_change),
+		cmocka_unit_test(test_finding2_tick_ratio_overflow),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
