@@ -98,6 +98,14 @@ sim_status sim_step(sim *s, sim_sample *out);
 typedef void (*sim_sink_fn)(void *ctx, const sim_sample *smp);
 sim_status sim_advance(sim *s, double t_target_s, sim_sink_fn sink, void *ctx);
 
+/* The run's recording grid (MODEL.md 13.2's "output grid"): from now on
+ * fn(ctx, sample) is called for the sample at every solver.stab_dt_s (the
+ * analysis grid, whatever dt_out is) and for the final sample (stop or
+ * t_end); not for the current sample.  Metrics computed from these samples
+ * do not depend on dt_out, which only thins what sim_step returns.  fn NULL
+ * turns it off. */
+void sim_set_recorder(sim *s, sim_sink_fn fn, void *ctx);
+
 int sim_done(const sim *s);             /* stopped, ended or failed */
 double sim_time(const sim *s);
 const absim_params *sim_params(const sim *s);  /* as running (after trims, live changes) */

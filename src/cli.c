@@ -111,10 +111,18 @@ typedef struct {
 	int io_error;
 } run_ctx;
 
-static void run_sample(run_ctx *c, const sim_sample *s)
+/* The metrics come from the run's recording grid (sim_set_recorder), not
+ * from the rows --dt-out prints (issue 8 finding 6). */
+static void run_record(void *ctx, const sim_sample *s)
 {
+	run_ctx *c = ctx;
+
 	if (summary_add(c->sum, s) != 0)
 		c->io_error = 1;
+}
+
+static void run_sample(run_ctx *c, const sim_sample *s)
+{
 	if (c->csv) {
 		if (record_csv_row(s, c->row, c->rowlen) < 0)
 			c->io_error = 1;
@@ -232,7 +240,9 @@ int cmd_run(int argc, char **argv)
 
 	sim_sample smp;
 	sim_current_sample(s, &smp);
+	run_record(&c, &smp);
 	run_sample(&c, &smp);
+	sim_set_recorder(s, run_record, &c);
 	sim_status st;
 	do {
 		st = sim_step(s, &smp);

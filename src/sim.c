@@ -89,6 +89,16 @@ struct sim {
 	 * at the same instant; invalid once the state or an input changes. */
 	vehicle_eval_out eval;
 	int eval_cached;
+	/* The rear slip threshold the ABS used at t_thr, before the analysis at
+	 * that instant updated it (reported as the one in force there). */
+	double thr_rear_used, t_thr;
+	/* The recording grid (sim_set_recorder): every n_stab-th tick and the
+	 * final sample; rec holds the last sample given to the recorder while
+	 * the state has not moved (rec_valid), for sim_step to reuse. */
+	sim_sink_fn rec_fn;
+	void *rec_ctx;
+	sim_sample rec;
+	int rec_valid;
 };
 
 static double now_s(void)
@@ -650,6 +660,8 @@ static void analyse(sim *s)
 	stability_analyze(&s->mp, &io.in, &x, o.Fz_N, o.slip, s->p.solver.jac,
 	                  s->p.abs.sigma_spin, &s->stab);
 	s->t_stab = s->t;
+	s->thr_rear_used = abs_threshold(&s->p.abs, &s->abs, W_RL);
+	s->t_thr = s->t;
 	if (s->p.abs.mode == ABS_VARIABLE && s->t >= s->t_b - 1e-12)
 		abs_update_threshold(&s->p.abs, &s->abs, s->stab.zeta_pair, s->stab.spin,
 		                     s->p.solver.stab_dt_s);
@@ -702,9 +714,19 @@ static long next_tick(const sim *s)
 
 /* Advance to the next tick with work (next_tick).  Returns SIM_RUNNING,
  * SIM_STOPPED, SIM_END or an error. */
+static void record(sim *s)
+{
+	if (!s->rec_fn)
+		return;
+	sim_current_sample(s, &s->rec);
+	s->rec_valid = 1;
+	s->rec_fn(s->rec_ctx, &s->rec);
+}
+
 static sim_status advance_tick(sim *s)
 {
 	s->eval_cached = 0;
+	s->rec_valid = 0;
 	long jn = next_tick(s);
 	double t1 = (double)jn * s->Ts;
 	int stopped = 0, ended = 0;
@@ -739,6 +761,7 @@ static sim_status advance_tick(sim *s)
 			make_consistent(s);
 		if (!s->no_stability)
 			analyse(s);
+		record(s);
 		return finish(s, SIM_STOPPED);
 	}
 	if (s->y[IX_VX] <= 0.0) {
@@ -750,9 +773,12 @@ static sim_status advance_tick(sim *s)
 	if (ended) {
 		if (!s->no_stability)
 			analyse(s);
+		record(s);
 		return finish(s, SIM_END);
 	}
 	do_tick(s);
+	if (s->tick % s->n_stab == 0)
+		record(s);
 	return SIM_RUNNING;
 }
 
@@ -818,7 +844,11 @@ void sim_current_sample(const sim *s, sim_sample *out)
 	out->t_stab_s = s->t_stab;
 	out->abs_mode = (int)s->p.abs.mode;
 	out->slip_thr_front = abs_fitted(s) ? abs_threshold(&s->p.abs, &s->abs, W_FL) : NAN;
-	out->slip_thr_rear = abs_fitted(s) ? abs_threshold(&s->p.abs, &s->abs, W_RL) : NAN;
+	/* In force at this instant: at an analysis instant the one the ABS used
+	 * there, not the update that acts from the next tick on (MODEL.md 14.1). */
+	out->slip_thr_rear = !abs_fitted(s) ? NAN
+	                     : s->t_thr == s->t ? s->thr_rear_used
+	                     : abs_threshold(&s->p.abs, &s->abs, W_RL);
 	out->mu_road = s->mp.mu_road;
 	out->kinetic_energy_J = vehicle_kinetic_energy(&s->p.vehicle, &x);
 	out->braking = m.braking;
@@ -835,7 +865,10 @@ sim_status sim_step(sim *s, sim_sample *out)
 	do {
 		st = advance_tick(s);
 	} while (st == SIM_RUNNING && s->tick % s->n_out != 0);
-	sim_current_sample(s, out);
+	if (s->rec_valid)
+		*out = s->rec;  /* the same instant, already built for the recorder */
+	else
+		sim_current_sample(s, out);
 	s->stats.wall_s += now_s() - w0;
 	return st;
 }
@@ -941,6 +974,7 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 		s->t_lock[k] = NAN;
 		s->slip[k] = 0.0;
 	}
+	s->t_thr = NAN;
 	s->y[IX_VX] = s->V0;
 	for (int k = 0; k < 4; k++)
 		s->y[IX_W0 + k] = s->V0 / p->vehicle.rw_m;
@@ -1082,6 +1116,13 @@ void sim_free(sim *s)
 		return;
 	dae_free(s->dae);
 	free(s);
+}
+
+void sim_set_recorder(sim *s, sim_sink_fn fn, void *ctx)
+{
+	s->rec_fn = fn;
+	s->rec_ctx = ctx;
+	s->rec_valid = 0;
 }
 
 int sim_done(const sim *s)

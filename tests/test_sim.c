@@ -756,6 +756,71 @@ static void test_finding2_tick_ratio_overflow(void **state)
 	sim_free(s);
 }
 
+/* ---- issue 8 finding 6: metrics independent of dt_out ------------------ */
+
+static void test_finding6_metrics_independent_of_dt_out(void **state)
+{
+	(void)state;
+	const char *const presets[] = { "default", "fig3-11b", "fig3-4-abs" };
+	const char *const dts[] = { "0.005", "0.1", "1", "20" };
+	for (size_t i = 0; i < 3; i++) {
+		summary_values ref, v;
+		test_run(presets[i], NULL, &ref, NULL, NULL);
+		assert_true(ref.stopping_distance_m > 10.0);
+		for (size_t j = 0; j < 4; j++) {
+			char set[64];
+			snprintf(set, sizeof set, "solver.dt_out_s=%s", dts[j]);
+			const char *sets[] = { set, NULL };
+			test_run(presets[i], sets, &v, NULL, NULL);
+			/* bit for bit: the same samples feed the same arithmetic */
+			assert_true(ref.stopping_distance_m == v.stopping_distance_m);
+			assert_true(ref.mfdd_mps2 == v.mfdd_mps2);
+			assert_true(ref.yaw_rate_at_brake_radps == v.yaw_rate_at_brake_radps);
+			assert_true(ref.stop_time_s == v.stop_time_s);
+			assert_true(ref.mean_decel_mps2 == v.mean_decel_mps2);
+			assert_true(ref.path_deviation_m == v.path_deviation_m ||
+			            (isnan(ref.path_deviation_m) && isnan(v.path_deviation_m)));
+			assert_true(ref.min_zeta_pair == v.min_zeta_pair);
+			assert_true(ref.unstable_time_s == v.unstable_time_s);
+			for (int k = 0; k < 4; k++)
+				assert_int_equal(ref.abs_cycles[k], v.abs_cycles[k]);
+		}
+	}
+}
+
+/* ---- issue 8 finding 13: slip_thr_rear is the threshold in force -------- */
+
+typedef struct {
+	double t_b;
+	double before, at, after;
+} thr_ctx;
+
+static void thr_probe(void *ctx, const sim_sample *s, const sim *sm)
+{
+	thr_ctx *c = ctx;
+	(void)sm;
+	if (fabs(s->t_s - (c->t_b - 0.01)) < 1e-9)
+		c->before = s->slip_thr_rear;
+	if (fabs(s->t_s - c->t_b) < 1e-9)
+		c->at = s->slip_thr_rear;
+	if (fabs(s->t_s - (c->t_b + 0.01)) < 1e-9)
+		c->after = s->slip_thr_rear;
+}
+
+/* Variable ABS: the first update of the rear threshold is made by the
+ * analysis at brake onset and acts from the next tick; the sample at t_b
+ * shows the threshold the ABS used there (the one of t_b - 10 ms), the
+ * update appears from t_b + 10 ms on. */
+static void test_finding13_slip_thr_rear_in_force(void **state)
+{
+	(void)state;
+	thr_ctx c = { .t_b = 2.5, .before = NAN, .at = NAN, .after = NAN };
+	test_run("fig3-11b", NULL, NULL, thr_probe, &c);
+	assert_false(isnan(c.before));
+	assert_true(c.at == c.before);
+	assert_true(c.after != c.at);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -783,6 +848,8 @@ int main(void)
 		cmocka_unit_test(test_solver_failure_reported),
 		cmocka_unit_test(test_live_pedal_change),
 		cmocka_unit_test(test_finding2_tick_ratio_overflow),
+		cmocka_unit_test(test_finding6_metrics_independent_of_dt_out),
+		cmocka_unit_test(test_finding13_slip_thr_rear_in_force),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

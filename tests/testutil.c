@@ -37,6 +37,12 @@ void test_load(const char *preset, const char *const *sets, absim_params *p)
 	}
 }
 
+/* The metrics come from the recording grid, as in `absim run`. */
+static void add_to_summary(void *ctx, const sim_sample *smp)
+{
+	summary_add(ctx, smp);
+}
+
 sim_status test_run_params(const absim_params *p, summary_values *out,
                            test_sample_fn fn, void *ctx)
 {
@@ -52,6 +58,7 @@ sim_status test_run_params(const absim_params *p, summary_values *out,
 	sim_sample smp;
 	sim_current_sample(s, &smp);
 	summary_add(m, &smp);
+	sim_set_recorder(s, add_to_summary, m);
 	if (fn)
 		fn(ctx, &smp, s);
 	sim_status st;
@@ -63,7 +70,6 @@ sim_status test_run_params(const absim_params *p, summary_values *out,
 			summary_free(m);
 			fail();
 		}
-		summary_add(m, &smp);
 		if (fn)
 			fn(ctx, &smp, s);
 	} while (st == SIM_RUNNING);
