@@ -56,7 +56,9 @@ struct sim {
 	double y[NX_MAX], yp[NX_MAX], id[NX_MAX], atol[NX_MAX];
 	double t;
 	long tick;               /* index of the last processed tick          */
-	int n_out, n_stab, n_sub;/* ticks per output, per analysis; RK4 steps per tick */
+	long n_out, n_stab;      /* ticks per output, per analysis (clamped to n_run) */
+	long n_run;              /* ticks to t_end                             */
+	int n_sub;               /* analytic macro steps per tick              */
 	double Ts;
 
 	double V0;               /* target speed of the speed hold            */
@@ -87,6 +89,16 @@ struct sim {
 	 * at the same instant; invalid once the state or an input changes. */
 	vehicle_eval_out eval;
 	int eval_cached;
+	/* The rear slip threshold the ABS used at t_thr, before the analysis at
+	 * that instant updated it (reported as the one in force there). */
+	double thr_rear_used, t_thr;
+	/* The recording grid (sim_set_recorder): every n_stab-th tick and the
+	 * final sample; rec holds the last sample given to the recorder while
+	 * the state has not moved (rec_valid), for sim_step to reuse. */
+	sim_sink_fn rec_fn;
+	void *rec_ctx;
+	sim_sample rec;
+	int rec_valid;
 };
 
 static double now_s(void)
@@ -646,6 +658,8 @@ static void analyse(sim *s)
 	stability_analyze(&s->mp, &io.in, &x, o.Fz_N, o.slip, s->p.solver.jac,
 	                  s->p.abs.sigma_spin, &s->stab);
 	s->t_stab = s->t;
+	s->thr_rear_used = abs_threshold(&s->p.abs, &s->abs, W_RL);
+	s->t_thr = s->t;
 	if (s->p.abs.mode == ABS_VARIABLE && s->t >= s->t_b - 1e-12)
 		abs_update_threshold(&s->p.abs, &s->abs, s->stab.zeta_pair, s->stab.spin,
 		                     s->p.solver.stab_dt_s);
@@ -683,16 +697,34 @@ static long next_tick(const sim *s)
 
 	if (abs_fitted(s) || s->p.solver.wheel != WHEEL_IDA)
 		return j;
-	while (j % s->n_out != 0 && (s->no_stability || j % s->n_stab != 0))
-		j++;
-	return j;
+	/* The next multiple of n_out or (with the analysis) of n_stab, but not
+	 * past the end of the run: computed, not searched tick by tick. */
+	long jn = (s->tick / s->n_out + 1) * s->n_out;
+	if (!s->no_stability) {
+		long js = (s->tick / s->n_stab + 1) * s->n_stab;
+		if (js < jn)
+			jn = js;
+	}
+	if (jn > s->n_run)
+		jn = s->n_run;
+	return jn > j ? jn : j;
 }
 
 /* Advance to the next tick with work (next_tick).  Returns SIM_RUNNING,
  * SIM_STOPPED, SIM_END or an error. */
+static void record(sim *s)
+{
+	if (!s->rec_fn)
+		return;
+	sim_current_sample(s, &s->rec);
+	s->rec_valid = 1;
+	s->rec_fn(s->rec_ctx, &s->rec);
+}
+
 static sim_status advance_tick(sim *s)
 {
 	s->eval_cached = 0;
+	s->rec_valid = 0;
 	long jn = next_tick(s);
 	double t1 = (double)jn * s->Ts;
 	int stopped = 0, ended = 0;
@@ -727,6 +759,7 @@ static sim_status advance_tick(sim *s)
 			make_consistent(s);
 		if (!s->no_stability)
 			analyse(s);
+		record(s);
 		return finish(s, SIM_STOPPED);
 	}
 	if (s->y[IX_VX] <= 0.0) {
@@ -738,9 +771,12 @@ static sim_status advance_tick(sim *s)
 	if (ended) {
 		if (!s->no_stability)
 			analyse(s);
+		record(s);
 		return finish(s, SIM_END);
 	}
 	do_tick(s);
+	if (s->tick % s->n_stab == 0)
+		record(s);
 	return SIM_RUNNING;
 }
 
@@ -806,7 +842,11 @@ void sim_current_sample(const sim *s, sim_sample *out)
 	out->t_stab_s = s->t_stab;
 	out->abs_mode = (int)s->p.abs.mode;
 	out->slip_thr_front = abs_fitted(s) ? abs_threshold(&s->p.abs, &s->abs, W_FL) : NAN;
-	out->slip_thr_rear = abs_fitted(s) ? abs_threshold(&s->p.abs, &s->abs, W_RL) : NAN;
+	/* In force at this instant: at an analysis instant the one the ABS used
+	 * there, not the update that acts from the next tick on (MODEL.md 14.1). */
+	out->slip_thr_rear = !abs_fitted(s) ? NAN
+	                     : s->t_thr == s->t ? s->thr_rear_used
+	                     : abs_threshold(&s->p.abs, &s->abs, W_RL);
 	out->mu_road = s->mp.mu_road;
 	out->kinetic_energy_J = vehicle_kinetic_energy(&s->p.vehicle, &x);
 	out->braking = m.braking;
@@ -823,7 +863,10 @@ sim_status sim_step(sim *s, sim_sample *out)
 	do {
 		st = advance_tick(s);
 	} while (st == SIM_RUNNING && s->tick % s->n_out != 0);
-	sim_current_sample(s, out);
+	if (s->rec_valid)
+		*out = s->rec;  /* the same instant, already built for the recorder */
+	else
+		sim_current_sample(s, out);
 	s->stats.wall_s += now_s() - w0;
 	return st;
 }
@@ -845,13 +888,27 @@ sim_status sim_advance(sim *s, double t_target_s, sim_sink_fn sink, void *ctx)
 
 /* ---- construction ------------------------------------------------------ */
 
-static int check_grid(double dt, double Ts, int *ratio)
+/* The largest tick count a run may have: t_end_s / period_s within the
+ * preset ranges (3600 s / 1e-4 s), with room; keeps every tick product below
+ * LONG_MAX on any platform with a 32-bit long. */
+#define SIM_MAX_TICKS 100000000L
+
+/* dt = ratio * Ts for a whole ratio >= 1, to 1e-6 relative.  The ratio is
+ * checked before any conversion to an integer (an out-of-range double to
+ * long conversion is undefined behaviour). */
+static int check_grid(double dt, double Ts, long *ratio)
 {
 	double q = dt / Ts;
-	long n = lround(q);
 
-	*ratio = (int)n;
-	return n >= 1 && fabs(q - (double)n) < 1e-6 * q;
+	if (!isfinite(q) || !(q >= 0.5) || q > 1e15)
+		return 0;
+	double n = floor(q + 0.5);
+	if (!(fabs(q - n) < 1e-6 * q))
+		return 0;
+	/* Intervals longer than the run are equivalent to one of the run's
+	 * length (no tick past the end is reached): clamp, never wrap. */
+	*ratio = n > (double)SIM_MAX_TICKS ? SIM_MAX_TICKS : (long)n;
+	return 1;
 }
 
 static sim *sim_create(const absim_params *p, double delta_rad, int no_stability,
@@ -866,6 +923,16 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 	s->p = *p;
 	s->no_stability = no_stability;
 	s->Ts = p->abs.period_s;
+	double run_ticks = p->maneuver.t_end_s / s->Ts;
+	if (!(s->Ts > 0) || !(run_ticks >= 0) || run_ticks > (double)SIM_MAX_TICKS) {
+		snprintf(err, errlen, "maneuver.t_end_s / abs.period_s = %g ticks; at most %ld "
+		         "are allowed", run_ticks, SIM_MAX_TICKS);
+		free(s);
+		return NULL;
+	}
+	s->n_run = (long)ceil(run_ticks - 1e-9);
+	if (s->n_run < 1)
+		s->n_run = 1;
 	if (!check_grid(p->solver.dt_out_s, s->Ts, &s->n_out) ||
 	    !check_grid(p->solver.stab_dt_s, s->Ts, &s->n_stab)) {
 		snprintf(err, errlen, "solver.dt_out_s and solver.stab_dt_s must be positive "
@@ -873,13 +940,21 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 		free(s);
 		return NULL;
 	}
-	if (p->solver.wheel == WHEEL_ANALYTIC && !check_grid(s->Ts, p->solver.h_analytic_s, &s->n_sub)) {
-		snprintf(err, errlen, "abs.period_s must be a multiple of solver.h_analytic_s");
+	long nsub = 1;
+	if (p->solver.wheel == WHEEL_ANALYTIC &&
+	    (!check_grid(s->Ts, p->solver.h_analytic_s, &nsub) || nsub > 100000)) {
+		snprintf(err, errlen, "abs.period_s must be a multiple of solver.h_analytic_s "
+		         "(at most 100000 macro steps per period)");
 		free(s);
 		return NULL;
 	}
+	s->n_sub = (int)nsub;
 	if (p->solver.wheel == WHEEL_IDA)
 		s->n_sub = 1;
+	if (s->n_out > s->n_run)
+		s->n_out = s->n_run;
+	if (s->n_stab > s->n_run)
+		s->n_stab = s->n_run;
 	s->mp.veh = p->vehicle;
 	s->mp.tire = p->tire;
 	s->mp.mu_road = p->mu;
@@ -898,6 +973,7 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 		s->t_lock[k] = NAN;
 		s->slip[k] = 0.0;
 	}
+	s->t_thr = NAN;
 	s->y[IX_VX] = s->V0;
 	for (int k = 0; k < 4; k++)
 		s->y[IX_W0 + k] = s->V0 / p->vehicle.rw_m;
@@ -1039,6 +1115,13 @@ void sim_free(sim *s)
 		return;
 	dae_free(s->dae);
 	free(s);
+}
+
+void sim_set_recorder(sim *s, sim_sink_fn fn, void *ctx)
+{
+	s->rec_fn = fn;
+	s->rec_ctx = ctx;
+	s->rec_valid = 0;
 }
 
 int sim_done(const sim *s)
