@@ -34,6 +34,7 @@
 #include <ctype.h>
 #include <dirent.h>
 #include <errno.h>
+#include <float.h>
 #include <ini.h>
 #include <math.h>
 #include <stdarg.h>
@@ -51,6 +52,13 @@
 #endif
 
 #define MPA 1.0e6
+/* The tightest tolerances IDA meets on every bundled preset (measured:
+ * rtol 1e-9 with atol down to 1e-13 runs all 17; rtol 1e-10 with atol
+ * <= 1e-10 fails on 8 to 12 of them with IDA_TOO_MUCH_WORK or
+ * IDA_CONV_FAIL). */
+#define RTOL_MIN 1e-9
+#define ATOL_MIN 1e-13
+#define PRESET_MAX_BYTES (1 << 20)  /* longest preset file read: 1 MiB */
 #define DESC_MAX 160            /* longest description, characters        */
 #define SHOW_COMMENT_COL 34     /* column of the "; unit - doc" comments   */
 
@@ -113,35 +121,35 @@ static const key_def key_table[] = {
 	  .doc = "one line: what the preset reproduces (shown by absim presets)" },
 
 	/* [vehicle]: MODEL.md 11, 4, 1 */
-	NUM("vehicle", "mass_kg", "kg", vehicle.mass_kg, 1, GT, 0, NO, 0,
+	NUM("vehicle", "mass_kg", "kg", vehicle.mass_kg, 1, GE, 50, LE, 50000,
 	    "vehicle mass m, whole car (MODEL.md 11)"),
-	NUM("vehicle", "cg_height_m", "m", vehicle.cg_height_m, 1, GE, 0, NO, 0,
+	NUM("vehicle", "cg_height_m", "m", vehicle.cg_height_m, 1, GE, 0, LE, 5,
 	    "CG height h, longitudinal load transfer (MODEL.md 4)"),
-	NUM("vehicle", "yaw_inertia_kgm2", "kg m^2", vehicle.Iz_kgm2, 1, GT, 0, NO, 0,
+	NUM("vehicle", "yaw_inertia_kgm2", "kg m^2", vehicle.Iz_kgm2, 1, GE, 1, LE, 1e6,
 	    "yaw moment of inertia Iz about the CG (MODEL.md 11)"),
-	NUM("vehicle", "a_m", "m", vehicle.a_m, 1, GT, 0, NO, 0,
+	NUM("vehicle", "a_m", "m", vehicle.a_m, 1, GE, 0.05, LE, 10,
 	    "CG to front axle a (MODEL.md 11)"),
-	NUM("vehicle", "b_m", "m", vehicle.b_m, 1, GT, 0, NO, 0,
+	NUM("vehicle", "b_m", "m", vehicle.b_m, 1, GE, 0.05, LE, 10,
 	    "CG to rear axle b (MODEL.md 11)"),
-	NUM("vehicle", "track_front_m", "m", vehicle.track_front_m, 1, GT, 0, NO, 0,
+	NUM("vehicle", "track_front_m", "m", vehicle.track_front_m, 1, GE, 0.1, LE, 5,
 	    "front track Tf (MODEL.md 11; 1.43 is realistic)"),
-	NUM("vehicle", "track_rear_m", "m", vehicle.track_rear_m, 1, GT, 0, NO, 0,
+	NUM("vehicle", "track_rear_m", "m", vehicle.track_rear_m, 1, GE, 0.1, LE, 5,
 	    "rear track Tr (MODEL.md 11)"),
-	NUM("vehicle", "wheel_inertia_kgm2", "kg m^2", vehicle.Iw_kgm2, 1, GT, 0, NO, 0,
+	NUM("vehicle", "wheel_inertia_kgm2", "kg m^2", vehicle.Iw_kgm2, 1, GE, 0.01, LE, 100,
 	    "spin inertia Iw of one wheel (MODEL.md 11)"),
-	NUM("vehicle", "rolling_radius_m", "m", vehicle.rw_m, 1, GT, 0, NO, 0,
+	NUM("vehicle", "rolling_radius_m", "m", vehicle.rw_m, 1, GE, 0.05, LE, 2,
 	    "tire rolling radius rw (MODEL.md 11)"),
-	NUM("vehicle", "fz_min_N", "N", vehicle.Fz_min_N, 1, GE, 0, NO, 0,
+	NUM("vehicle", "fz_min_N", "N", vehicle.Fz_min_N, 1, GE, 0, LE, 10000,
 	    "floor of each normal load (MODEL.md 4)"),
 	BOOLK("vehicle", "lat_load_transfer", vehicle.lat_load_transfer,
 	      "lateral load transfer (4.3), extension; off = thesis model"),
 	NUM("vehicle", "roll_share_front", "", vehicle.roll_share_front, 1, GE, 0, LE, 1,
 	    "front roll stiffness share chi_f of (4.3)"),
-	NUM("vehicle", "c_rr", "", vehicle.c_rr, 1, GE, 0, LT, 1,
+	NUM("vehicle", "c_rr", "", vehicle.c_rr, 1, GE, 0, LE, 0.5,
 	    "rolling resistance coefficient, extension (MODEL.md 1)"),
-	NUM("vehicle", "cda_m2", "m^2", vehicle.CdA_m2, 1, GE, 0, NO, 0,
+	NUM("vehicle", "cda_m2", "m^2", vehicle.CdA_m2, 1, GE, 0, LE, 20,
 	    "drag area Cd A, extension (MODEL.md 1)"),
-	NUM("vehicle", "rho_air_kgm3", "kg/m^3", vehicle.rho_air_kgm3, 1, GE, 0, NO, 0,
+	NUM("vehicle", "rho_air_kgm3", "kg/m^3", vehicle.rho_air_kgm3, 1, GE, 0, LE, 10,
 	    "air density for the drag force (MODEL.md 1)"),
 
 	/* [tire]: MODEL.md 5.5, 5.6; coefficients in the model's US units */
@@ -151,103 +159,103 @@ static const key_def key_table[] = {
 	  .doc = "tire set of MODEL.md 5.5 on all wheels; loads its coefficients" },
 	ENUMK("tire", "peak_mode", tire.peak_mode, peak_mode_names,
 	      "peak friction: load = mu_p(Fz) mu/mu_nom (5.6), constant = mu"),
-	NUM("tire", "width_in", "in", tire.Tw_in, 1, GT, 0, NO, 0,
+	NUM("tire", "width_in", "in", tire.Tw_in, 1, GE, 1, LE, 50,
 	    "tire width Tw (MODEL.md 5.5)"),
-	NUM("tire", "pressure_psi", "psi", tire.Tp_psi, 1, GE, 0, NO, 0,
+	NUM("tire", "pressure_psi", "psi", tire.Tp_psi, 1, GE, 0, LE, 200,
 	    "inflation pressure Tp (MODEL.md 5.5)"),
-	NUM("tire", "design_load_lbf", "lbf", tire.FzT_lbf, 1, GT, 0, NO, 0,
+	NUM("tire", "design_load_lbf", "lbf", tire.FzT_lbf, 1, GE, 10, LE, 100000,
 	    "design load FzT (MODEL.md 5.5)"),
-	NUM("tire", "a0_lbf_per_rad", "lbf/rad", tire.A0, 1, GE, 0, NO, 0,
+	NUM("tire", "a0_lbf_per_rad", "lbf/rad", tire.A0, 1, GE, 0, LE, 1e6,
 	    "cornering stiffness coefficient A0 (5.4)"),
-	NUM("tire", "a1_per_rad", "1/rad", tire.A1, 1, NO, 0, NO, 0,
+	NUM("tire", "a1_per_rad", "1/rad", tire.A1, 1, GE, -1e4, LE, 1e4,
 	    "cornering stiffness coefficient A1 (5.4)"),
-	NUM("tire", "a2_lbf", "lbf", tire.A2, 1, GT, 0, NO, 0,
+	NUM("tire", "a2_lbf", "lbf", tire.A2, 1, GE, 1, LE, 1e7,
 	    "cornering stiffness coefficient A2 (5.4)"),
 	NUM("tire", "ka", "", tire.Ka, 1, GE, 0, LT, 1,
 	    "patch-length reduction under braking Ka (5.3)"),
 	NUM("tire", "k_mu", "", tire.K_mu, 1, GE, 0, LT, 1,
 	    "friction reduction with slip magnitude K_mu (5.8)"),
-	NUM("tire", "b1_per_lbf", "1/lbf", tire.B1, 1, NO, 0, NO, 0,
+	NUM("tire", "b1_per_lbf", "1/lbf", tire.B1, 1, GE, -1, LE, 1,
 	    "peak friction vs load B1 (5.6)"),
-	NUM("tire", "b3", "", tire.B3, 1, GT, 0, NO, 0,
+	NUM("tire", "b3", "", tire.B3, 1, GT, 0, LE, 10,
 	    "peak friction constant B3 (5.6)"),
-	NUM("tire", "b4_per_lbf2", "1/lbf^2", tire.B4, 1, NO, 0, NO, 0,
+	NUM("tire", "b4_per_lbf2", "1/lbf^2", tire.B4, 1, GE, -1, LE, 1,
 	    "peak friction vs load squared B4 (5.6)"),
-	NUM("tire", "cs_fz", "", tire.CS_FZ, 1, GT, 0, NO, 0,
+	NUM("tire", "cs_fz", "", tire.CS_FZ, 1, GE, 0.1, LE, 1000,
 	    "longitudinal stiffness per unit load CS/FZ (5.5)"),
-	NUM("tire", "mu_nom", "", tire.mu_nom, 1, GT, 0, NO, 0,
+	NUM("tire", "mu_nom", "", tire.mu_nom, 1, GE, 0.05, LE, 2,
 	    "friction of the test surface SN_T/100 (5.6)"),
 
 	/* [road] */
-	NUM("road", "mu", "", mu, 1, GT, 0, LE, 2,
+	NUM("road", "mu", "", mu, 1, GE, 0.01, LE, 2,
 	    "road friction level mu_road (MODEL.md 5.6)"),
 
 	/* [maneuver]: MODEL.md 12.1, 12.2, 14.3, 14.5 */
-	NUM("maneuver", "speed_kph", "km/h", maneuver.speed_kph, 1, GT, 0, LE, 300,
+	NUM("maneuver", "speed_kph", "km/h", maneuver.speed_kph, 1, GE, 1, LE, 300,
 	    "initial speed V_0, straight line, steady (MODEL.md 12.1)"),
-	NUM("maneuver", "radius_m", "m", maneuver.radius_m, 1, GE, 0, NO, 0,
+	NUM("maneuver", "radius_m", "m", maneuver.radius_m, 1, GE, 0, LE, 100000,
 	    "target steady-turn radius for the steer trim; 0 = straight (12.2)"),
 	NUM("maneuver", "steer_deg", "deg", maneuver.steer_deg, 1, GE, -45, LE, 45,
 	    "road-wheel angle delta_max; empty = trimmed to radius_m (12.2)"),
-	NUM("maneuver", "lat_accel_mps2", "m/s^2", maneuver.lat_accel_mps2, 1, GT, 0, NO, 0,
+	NUM("maneuver", "lat_accel_mps2", "m/s^2", maneuver.lat_accel_mps2, 1, GT, 0, LE, 30,
 	    "trim target ay_0 (radius V_0^2/ay_0) instead of radius_m; empty = radius_m (12.2)"),
-	NUM("maneuver", "steer_ramp_s", "s", maneuver.steer_ramp_s, 1, GE, 0, NO, 0,
+	NUM("maneuver", "steer_ramp_s", "s", maneuver.steer_ramp_s, 1, GE, 0, LE, 3600,
 	    "steer ramp time t_str from t = 0 (MODEL.md 12.1)"),
-	NUM("maneuver", "brake_start_s", "s", maneuver.brake_start_s, 1, GE, 0, NO, 0,
+	NUM("maneuver", "brake_start_s", "s", maneuver.brake_start_s, 1, GE, 0, LT, 3600,
 	    "brake onset t_b (MODEL.md 12.1)"),
 	NUM("maneuver", "pedal_kgf", "kgf", maneuver.pedal_kgf, 1, GE, 0, LE, 200,
 	    "driver pedal force Fp_max, 1 kgf = 9.80665 N (MODEL.md 6.1)"),
-	NUM("maneuver", "pedal_tau_s", "s", maneuver.pedal_tau_s, 1, GE, 0, NO, 0,
+	NUM("maneuver", "pedal_tau_s", "s", maneuver.pedal_tau_s, 1, GE, 0, LE, 60,
 	    "time constant Tc of the pedal force rise; 0 = step (6.1)"),
-	NUM("maneuver", "t_end_s", "s", maneuver.t_end_s, 1, GT, 0, NO, 0,
+	NUM("maneuver", "t_end_s", "s", maneuver.t_end_s, 1, GT, 0, LE, 3600,
 	    "end of the run if the car has not stopped (MODEL.md 14.5)"),
-	NUM("maneuver", "trim_time_s", "s", maneuver.trim_time_s, 1, GT, 0, NO, 0,
+	NUM("maneuver", "trim_time_s", "s", maneuver.trim_time_s, 1, GE, 0.1, LE, 60,
 	    "t_trim: the steer trim compares the yaw rate here (12.2)"),
-	NUM("maneuver", "speed_kp", "N m s/m", maneuver.speed_kp, 1, GE, 0, NO, 0,
+	NUM("maneuver", "speed_kp", "N m s/m", maneuver.speed_kp, 1, GE, 0, LE, 1e6,
 	    "Kp of the speed-holding PI controller (14.1)"),
-	NUM("maneuver", "speed_ki", "N m/m", maneuver.speed_ki, 1, GE, 0, NO, 0,
+	NUM("maneuver", "speed_ki", "N m/m", maneuver.speed_ki, 1, GE, 0, LE, 1e6,
 	    "Ki of the speed-holding PI controller (14.1)"),
-	NUM("maneuver", "v_stop_mps", "m/s", maneuver.V_stop_mps, 1, GT, 0, NO, 0,
+	NUM("maneuver", "v_stop_mps", "m/s", maneuver.V_stop_mps, 1, GE, 0.01, LE, 10,
 	    "stop criterion V < V_stop after brake onset (MODEL.md 3)"),
 
 	/* [brake]: MODEL.md 6.2, 6.3 */
-	NUM("brake", "lp", "", brake.lp, 1, GT, 0, NO, 0,
+	NUM("brake", "lp", "", brake.lp, 1, GT, 0, LE, 100,
 	    "pedal lever ratio lp (6.2)"),
 	NUM("brake", "eta_p", "", brake.eta_p, 1, GT, 0, LE, 1,
 	    "pedal linkage efficiency eta_p (6.2)"),
-	NUM("brake", "booster_drag_N", "N", brake.Fbd_N, 1, GE, 0, NO, 0,
+	NUM("brake", "booster_drag_N", "N", brake.Fbd_N, 1, GE, 0, LE, 1e5,
 	    "booster drag (pre-load) input force Fbd (6.3)"),
-	NUM("brake", "booster_jump_in_N", "N", brake.Fbj_N, 1, GE, 0, NO, 0,
+	NUM("brake", "booster_jump_in_N", "N", brake.Fbj_N, 1, GE, 0, LE, 1e5,
 	    "booster jump-in output force Fbj (6.3)"),
-	NUM("brake", "boost_ratio", "", brake.alpha_b, 1, GT, 0, NO, 0,
+	NUM("brake", "boost_ratio", "", brake.alpha_b, 1, GT, 0, LE, 100,
 	    "booster boost ratio alpha_b (6.3)"),
-	NUM("brake", "booster_runout_N", "N", brake.Fbr_N, 1, GT, 0, NO, 0,
+	NUM("brake", "booster_runout_N", "N", brake.Fbr_N, 1, GT, 0, LE, 1e5,
 	    "booster input force at run-out Fbr (6.3)"),
-	NUM("brake", "mc_area_m2", "m^2", brake.Amc_m2, 1, GT, 0, NO, 0,
+	NUM("brake", "mc_area_m2", "m^2", brake.Amc_m2, 1, GE, 1e-6, LE, 0.1,
 	    "master-cylinder bore area Amc (6.5)"),
 	NUM("brake", "eta_m", "", brake.eta_m, 1, GT, 0, LE, 1,
 	    "master-cylinder efficiency eta_m (6.5)"),
-	NUM("brake", "knee_MPa", "MPa", brake.Pk_Pa, MPA, GE, 0, NO, 0,
+	NUM("brake", "knee_MPa", "MPa", brake.Pk_Pa, MPA, GE, 0, LE, 100,
 	    "proportioning valve knee pressure Pk (6.6)"),
 	NUM("brake", "prop_ratio", "", brake.alpha_p, 1, GE, 0, LE, 1,
 	    "proportioning ratio alpha_p above the knee (6.6)"),
-	NUM("brake", "front_piston_area_m2", "m^2", brake.Awf_m2, 1, GT, 0, NO, 0,
+	NUM("brake", "front_piston_area_m2", "m^2", brake.Awf_m2, 1, GE, 1e-6, LE, 0.1,
 	    "front caliper piston area Awf (6.7)"),
-	NUM("brake", "front_brake_factor", "", brake.BFf, 1, GE, 0, NO, 0,
+	NUM("brake", "front_brake_factor", "", brake.BFf, 1, GE, 0, LE, 20,
 	    "front brake factor BFf (6.7)"),
-	NUM("brake", "front_disc_radius_m", "m", brake.rdf_m, 1, GT, 0, NO, 0,
+	NUM("brake", "front_disc_radius_m", "m", brake.rdf_m, 1, GE, 0.01, LE, 1,
 	    "front effective disc radius rdf (6.7)"),
-	NUM("brake", "front_push_out_MPa", "MPa", brake.Pof_Pa, MPA, GE, 0, NO, 0,
+	NUM("brake", "front_push_out_MPa", "MPa", brake.Pof_Pa, MPA, GE, 0, LE, 10,
 	    "front push-out pressure Pof (6.7)"),
-	NUM("brake", "rear_cylinder_area_m2", "m^2", brake.Awr_m2, 1, GT, 0, NO, 0,
+	NUM("brake", "rear_cylinder_area_m2", "m^2", brake.Awr_m2, 1, GE, 1e-6, LE, 0.1,
 	    "rear wheel-cylinder area Awr (6.7)"),
-	NUM("brake", "rear_brake_factor", "", brake.BFr, 1, GE, 0, NO, 0,
+	NUM("brake", "rear_brake_factor", "", brake.BFr, 1, GE, 0, LE, 20,
 	    "rear brake factor BFr (6.7)"),
-	NUM("brake", "rear_drum_radius_m", "m", brake.rdr_m, 1, GT, 0, NO, 0,
+	NUM("brake", "rear_drum_radius_m", "m", brake.rdr_m, 1, GE, 0.01, LE, 1,
 	    "rear drum radius rdr (6.7)"),
-	NUM("brake", "rear_push_out_MPa", "MPa", brake.Por_Pa, MPA, GE, 0, NO, 0,
+	NUM("brake", "rear_push_out_MPa", "MPa", brake.Por_Pa, MPA, GE, 0, LE, 10,
 	    "rear push-out pressure Por (6.7)"),
-	NUM("brake", "line_lag_s", "s", brake.tau_line_s, 1, GE, 0, NO, 0,
+	NUM("brake", "line_lag_s", "s", brake.tau_line_s, 1, GE, 0, LE, 10,
 	    "without ABS: first-order lag of the wheel pressure; 0 = none (6.4)"),
 
 	/* [abs]: MODEL.md 7.2, 7.3, 7.5, 8.2, 9.3 */
@@ -263,11 +271,11 @@ static const key_def key_table[] = {
 	    "lam_r,min, variable rear threshold lower bound (8.2)"),
 	NUM("abs", "slip_threshold_rear_max", "", abs.slip_threshold_rear_max, 1, GT, 0, LE, 1,
 	    "lam_r,max, variable rear threshold upper bound (8.2)"),
-	NUM("abs", "period_s", "s", abs.period_s, 1, GT, 0, LE, 1,
+	NUM("abs", "period_s", "s", abs.period_s, 1, GE, 0.0001, LE, 0.1,
 	    "controller sample period Ts (MODEL.md 7.2)"),
-	NUM("abs", "decel_threshold_g", "g", abs.a_dec_g, 1, GT, 0, NO, 0,
+	NUM("abs", "decel_threshold_g", "g", abs.a_dec_g, 1, GT, 0, LE, 100,
 	    "wheel deceleration threshold -a (MODEL.md 7.3)"),
-	NUM("abs", "accel_threshold_g", "g", abs.a_acc_g, 1, GT, 0, NO, 0,
+	NUM("abs", "accel_threshold_g", "g", abs.a_acc_g, 1, GT, 0, LE, 100,
 	    "wheel acceleration threshold +a (MODEL.md 7.3)"),
 	NUM("abs", "dlam_s", "", abs.dlam_s, 1, GE, 0, LE, 1,
 	    "margin of the slip-only dump trigger above lam1 (7.3)"),
@@ -277,27 +285,27 @@ static const key_def key_table[] = {
 	    "fast re-apply target, fraction of P_dump (7.3, 7.4)"),
 	NUM("abs", "rec_frac", "", abs.rec_frac, 1, GE, 0, LE, 1,
 	    "RECOVERED when lam < rec_frac lam1 (7.3, 7.4)"),
-	NUM("abs", "v_min_mps", "m/s", abs.V_min_mps, 1, GE, 0, NO, 0,
+	NUM("abs", "v_min_mps", "m/s", abs.V_min_mps, 1, GE, 0, LE, 100,
 	    "ABS passive below this reference speed V_abs_min (7.3)"),
-	NUM("abs", "p_arm_MPa", "MPa", abs.P_arm_Pa, MPA, GE, 0, NO, 0,
+	NUM("abs", "p_arm_MPa", "MPa", abs.P_arm_Pa, MPA, GE, 0, LE, 100,
 	    "ABS passive below this line pressure P_arm (7.3)"),
 	ENUMK("abs", "phase4", abs.phase4_hold, phase4_names,
 	      "valve of phase 4: dump (thesis) or hold (MODEL.md 7.3)"),
-	NUM("abs", "tau_h_s", "s", abs.tau_h_s, 1, GT, 0, NO, 0,
+	NUM("abs", "tau_h_s", "s", abs.tau_h_s, 1, GE, 0.0001, LE, 10,
 	    "modulator lag tau_h (7.5)"),
-	NUM("abs", "r_fast_MPaps", "MPa/s", abs.R_fast_Paps, MPA, GT, 0, NO, 0,
+	NUM("abs", "r_fast_MPaps", "MPa/s", abs.R_fast_Paps, MPA, GE, 0.01, LE, 1e5,
 	    "fast (and apply) pressure build rate R_fast (7.5)"),
-	NUM("abs", "r_slow_MPaps", "MPa/s", abs.R_slow_Paps, MPA, GT, 0, NO, 0,
+	NUM("abs", "r_slow_MPaps", "MPa/s", abs.R_slow_Paps, MPA, GE, 0.01, LE, 1e5,
 	    "slow pressure build rate R_slow (7.5)"),
-	NUM("abs", "r_dump_MPaps", "MPa/s", abs.R_dump_Paps, MPA, GT, 0, NO, 0,
+	NUM("abs", "r_dump_MPaps", "MPa/s", abs.R_dump_Paps, MPA, GE, 0.01, LE, 1e5,
 	    "pressure dump rate R_dump (7.5)"),
 	NUM("abs", "zeta_lo", "", abs.zeta_lo, 1, GE, 0, LE, 1,
 	    "damping at which the rear threshold is largest (8.2)"),
 	NUM("abs", "zeta_hi", "", abs.zeta_hi, 1, GE, 0, LE, 1,
 	    "damping at which the rear threshold is smallest (8.2)"),
-	NUM("abs", "sigma_spin", "1/s", abs.sigma_spin, 1, GE, 0, NO, 0,
+	NUM("abs", "sigma_spin", "1/s", abs.sigma_spin, 1, GE, 0, LE, 100,
 	    "spin margin: spin when the pair's Re > -sigma_spin (9.3)"),
-	NUM("abs", "tau_zeta_s", "s", abs.tau_zeta_s, 1, GE, 0, NO, 0,
+	NUM("abs", "tau_zeta_s", "s", abs.tau_zeta_s, 1, GE, 0, LE, 100,
 	    "damping-ratio filter time constant tau_zeta (8.1)"),
 	NUM("abs", "ref_decel_g", "g", abs.ref_decel_g, 1, GE, 0, LE, 5,
 	    "estimated reference: a_ref; 0 = mu_road g (7.2)"),
@@ -305,25 +313,25 @@ static const key_def key_table[] = {
 	/* [solver]: MODEL.md 2.1, 2.2, 9.1, 14 */
 	ENUMK("solver", "wheel", solver.wheel, wheel_names,
 	      "ida: fully coupled DAE; analytic: thesis slip update (14.2)"),
-	NUM("solver", "rtol", "", solver.rtol, 1, GT, 0, LT, 1,
+	NUM("solver", "rtol", "", solver.rtol, 1, GE, RTOL_MIN, LE, 0.01,
 	    "relative tolerance of the integrator"),
-	NUM("solver", "atol", "", solver.atol, 1, GT, 0, NO, 0,
+	NUM("solver", "atol", "", solver.atol, 1, GE, ATOL_MIN, LE, 1,
 	    "absolute tolerance of the integrator"),
-	NUM("solver", "dt_out_s", "s", solver.dt_out_s, 1, GT, 0, NO, 0,
+	NUM("solver", "dt_out_s", "s", solver.dt_out_s, 1, GE, 0.0001, LE, 3600,
 	    "output interval, a positive multiple of abs.period_s"),
-	NUM("solver", "stab_dt_s", "s", solver.stab_dt_s, 1, GT, 0, NO, 0,
+	NUM("solver", "stab_dt_s", "s", solver.stab_dt_s, 1, GE, 0.0001, LE, 0.1,
 	    "grid of the stability analysis and variable threshold (8.2, 9.1)"),
-	NUM("solver", "h_analytic_s", "s", solver.h_analytic_s, 1, GT, 0, NO, 0,
+	NUM("solver", "h_analytic_s", "s", solver.h_analytic_s, 1, GE, 1e-05, LE, 0.01,
 	    "macro step h_a of the analytic wheel variant (14.2)"),
 	BOOLK("solver", "wheel_dvdt", solver.wheel_dvdt,
 	      "analytic variant keeps the dV/dt terms (MODEL.md 2.2)"),
-	NUM("solver", "v_eps_mps", "m/s", solver.V_eps_mps, 1, GT, 0, NO, 0,
+	NUM("solver", "v_eps_mps", "m/s", solver.V_eps_mps, 1, GE, 0.0001, LE, 10,
 	    "low-speed regularisation V_eps (MODEL.md 3)"),
-	NUM("solver", "omega_eps_radps", "rad/s", solver.omega_eps_radps, 1, GE, 0, NO, 0,
+	NUM("solver", "omega_eps_radps", "rad/s", solver.omega_eps_radps, 1, GE, 0, LE, 10,
 	    "lock regularisation of the brake torque, 0 = none (2.1)"),
-	NUM("solver", "omega_lock_radps", "rad/s", solver.omega_lock_radps, 1, GT, 0, NO, 0,
+	NUM("solver", "omega_lock_radps", "rad/s", solver.omega_lock_radps, 1, GE, 0.0001, LE, 100,
 	    "a wheel counts as locked at or below this speed (2.1)"),
-	NUM("solver", "max_step_s", "s", solver.max_step_s, 1, GE, 0, NO, 0,
+	NUM("solver", "max_step_s", "s", solver.max_step_s, 1, GE, 0, LE, 3600,
 	    "largest integrator step; 0 = no limit"),
 	ENUMK("solver", "jac_freeze", solver.jac, jac_names,
 	      "what the stability Jacobian holds frozen (MODEL.md 9.1)"),
@@ -456,18 +464,64 @@ static int in_range(const key_def *d, double x)
 	return 1;
 }
 
+/* A decimal number: [+-] digits [. digits] [(e|E) [+-] digits], at least one
+ * mantissa digit; nothing else (no hex, inf, nan, no blanks inside). */
+static int is_decimal(const char *s)
+{
+	int digits = 0;
+
+	if (*s == '+' || *s == '-')
+		s++;
+	while (isdigit((unsigned char)*s)) {
+		s++;
+		digits++;
+	}
+	if (*s == '.') {
+		s++;
+		while (isdigit((unsigned char)*s)) {
+			s++;
+			digits++;
+		}
+	}
+	if (!digits)
+		return 0;
+	if (*s == 'e' || *s == 'E') {
+		s++;
+		if (*s == '+' || *s == '-')
+			s++;
+		if (!isdigit((unsigned char)*s))
+			return 0;
+		while (isdigit((unsigned char)*s))
+			s++;
+	}
+	return *s == '\0';
+}
+
 static int parse_double(const char *s, double *out, char *msg, size_t len)
 {
 	char *end;
 	double x;
+
 	errno = 0;
 	x = strtod(s, &end);
-	if (end == s || *skip_blank(end) != '\0') {
-		snprintf(msg, len, "'%s' is not a number", s);
+	if (!is_decimal(s)) {
+		const char *t = *s == '+' || *s == '-' ? s + 1 : s;
+		if (end != s && *end == '\0' && !isfinite(x))
+			snprintf(msg, len, "'%.64s' is not a finite number", s);
+		else if (end != s && *end == '\0' && t[0] == '0' && (t[1] == 'x' || t[1] == 'X'))
+			snprintf(msg, len, "'%.64s' is not a decimal number (no hexadecimal)", s);
+		else
+			snprintf(msg, len, "'%.64s' is not a number", s);
 		return -1;
 	}
 	if (!isfinite(x)) {
-		snprintf(msg, len, "'%s' is not a finite number", s);
+		snprintf(msg, len, "'%.64s' is not a finite number", s);
+		return -1;
+	}
+	/* Underflow: a denormal (subnormal) result, or a non-zero decimal that
+	 * became zero. */
+	if (fpclassify(x) == FP_SUBNORMAL || (errno == ERANGE && x == 0.0)) {
+		snprintf(msg, len, "'%.64s' is too small (below %g in magnitude)", s, DBL_MIN);
 		return -1;
 	}
 	*out = x;
@@ -698,8 +752,7 @@ typedef struct {
 	absim_params *p;
 	const char *path;
 	FILE *f;
-	char *buf;
-	size_t cap;
+	long bytes;                 /* read so far                           */
 	int lineno;
 	int err_line;               /* line of the first error; 0 = none     */
 	int read_errno;             /* a read error (not a content error)    */
@@ -774,42 +827,57 @@ static int screen_line(load_ctx *c, const char *line)
 	return 0;
 }
 
-/* fgets-like reader for ini_parse_stream: one physical line per call. */
+/* fgets-like reader for ini_parse_stream: one physical line per call, read
+ * with a bound on its length and on the whole file (PRESET_MAX_BYTES), so
+ * that no input (/dev/zero, /dev/urandom, an endless FIFO) makes it grow
+ * or run on.  After the first error it reports the end of the input:
+ * libinih goes on after an error, this reader does not. */
 static char *ctx_reader(char *str, int num, void *stream)
 {
 	load_ctx *c = stream;
-	ssize_t n;
-	size_t len;
+	size_t len = 0, max;
+	int ch = EOF, nul = 0;
 
-	if (num < 2)
+	if (num < 2 || c->err_line || c->read_errno)
 		return NULL;
+	max = (size_t)num - 2;  /* room for the newline and the NUL */
 	errno = 0;
-	n = getline(&c->buf, &c->cap, c->f);
-	if (n < 0) {
-		if (ferror(c->f))
-			c->read_errno = errno ? errno : EIO;
+	while ((ch = getc(c->f)) != EOF && ch != '\n') {
+		if (++c->bytes > PRESET_MAX_BYTES)
+			break;
+		if (ch == '\0')
+			nul = 1;
+		if (len >= max || nul)
+			break;
+		str[len++] = (char)ch;
+	}
+	if (ch == EOF && ferror(c->f)) {
+		c->read_errno = errno ? errno : EIO;
 		return NULL;
 	}
+	if (ch == EOF && len == 0)
+		return NULL;
 	c->lineno++;
-	len = (size_t)n;
-	if (len > 0 && c->buf[len - 1] == '\n')
-		len--;
-	if (strlen(c->buf) < (size_t)n) {
+	if (c->bytes > PRESET_MAX_BYTES) {
+		fail(c, c->lineno, "file longer than %d bytes", PRESET_MAX_BYTES);
+		return NULL;
+	}
+	if (nul) {
 		fail(c, c->lineno, "NUL character in line");
-		strcpy(str, "\n");
-		return str;
+		return NULL;
 	}
-	if (len + 2 > (size_t)num) {
+	if (ch != '\n' && ch != EOF) {
+		/* the loop stopped on a character past the limit */
 		fail(c, c->lineno, "line longer than %d characters", num - 2);
-		strcpy(str, "\n");
-		return str;
+		return NULL;
 	}
-	memcpy(str, c->buf, len);
+	if (ch == '\n')
+		c->bytes++;
 	str[len] = '\n';
 	str[len + 1] = '\0';
 	if (screen_line(c, str))
 		strcpy(str, "\n");
-	return str;
+	return c->err_line ? NULL : str;
 }
 
 static int ctx_handler(void *user, const char *section, const char *name,
@@ -872,7 +940,6 @@ int preset_load(const char *path, absim_params *p, char *err, size_t errlen)
 	c->err = err;
 	c->errlen = errlen;
 	rc = ini_parse_stream(ctx_reader, c, ctx_handler, c);
-	free(c->buf);
 	fclose(f);
 	if (c->read_errno) {
 		snprintf(err, errlen, "%s: %s", path, strerror(c->read_errno));

@@ -902,14 +902,19 @@ static int check_grid(double dt, double Ts, long *ratio)
 {
 	double q = dt / Ts;
 
-	if (!isfinite(q) || !(q >= 0.5) || q > 1e15)
+	if (!isfinite(q) || !(q >= 0.5))
 		return 0;
+	if (q > (double)SIM_MAX_TICKS) {
+		/* longer than any run: the multiple test is moot */
+		*ratio = SIM_MAX_TICKS;
+		return 1;
+	}
 	double n = floor(q + 0.5);
 	if (!(fabs(q - n) < 1e-6 * q))
 		return 0;
 	/* Intervals longer than the run are equivalent to one of the run's
 	 * length (no tick past the end is reached): clamp, never wrap. */
-	*ratio = n > (double)SIM_MAX_TICKS ? SIM_MAX_TICKS : (long)n;
+	*ratio = (long)n;
 	return 1;
 }
 

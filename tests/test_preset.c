@@ -352,13 +352,13 @@ static const error_case error_cases[] = {
 	{ "[road]\nmu = inf\n", "2: road.mu: 'inf' is not a finite number" },
 	{ "[road]\nmu = nan\n", "2: road.mu: 'nan' is not a finite number" },
 	{ "[road]\nmu = 1e999\n", "2: road.mu: '1e999' is not a finite number" },
-	{ "[vehicle]\nmass_kg = 0\n", "2: vehicle.mass_kg: 0 is out of range (must be > 0)" },
-	{ "[vehicle]\nmass_kg = -5\n", "2: vehicle.mass_kg: -5 is out of range (must be > 0)" },
-	{ "[road]\nmu = 2.5\n", "2: road.mu: 2.5 is out of range (must be > 0 and <= 2)" },
-	{ "[maneuver]\nt_end_s = 0\n", "2: maneuver.t_end_s: 0 is out of range (must be > 0)" },
+	{ "[vehicle]\nmass_kg = 0\n", "2: vehicle.mass_kg: 0 is out of range (must be >= 50 and <= 50000)" },
+	{ "[vehicle]\nmass_kg = -5\n", "2: vehicle.mass_kg: -5 is out of range (must be >= 50 and <= 50000)" },
+	{ "[road]\nmu = 2.5\n", "2: road.mu: 2.5 is out of range (must be >= 0.01 and <= 2)" },
+	{ "[maneuver]\nt_end_s = 0\n", "2: maneuver.t_end_s: 0 is out of range (must be > 0 and <= 3600)" },
 	{ "[maneuver]\nbrake_start_s = -1\n",
-	  "2: maneuver.brake_start_s: -1 is out of range (must be >= 0)" },
-	{ "[solver]\nrtol = 1\n", "2: solver.rtol: 1 is out of range (must be > 0 and < 1)" },
+	  "2: maneuver.brake_start_s: -1 is out of range (must be >= 0 and < 3600)" },
+	{ "[solver]\nrtol = 1\n", "2: solver.rtol: 1 is out of range (must be >= 1e-09 and <= 0.01)" },
 	/* after a value only ';' (after a blank) starts a comment */
 	{ "[road]\nmu = 0.3 # wet\n", "2: road.mu: '0.3 # wet' is not a number" },
 	{ "[road]\nmu = 0.3;wet\n", "2: road.mu: '0.3;wet' is not a number" },
@@ -555,7 +555,7 @@ static void test_set(void **state)
 	expect_set_error(&p, "road.mu_peek=1",
 	                 "--set road.mu_peek=1: unknown key 'mu_peek' in section [road]");
 	expect_set_error(&p, "vehicle.mass_kg=0",
-	                 "--set vehicle.mass_kg=0: 0 is out of range (must be > 0)");
+	                 "--set vehicle.mass_kg=0: 0 is out of range (must be >= 50 and <= 50000)");
 	expect_set_error(&p, "abs.mode=auto",
 	                 "--set abs.mode=auto: 'auto' is not one of off, fixed, variable");
 	expect_set_error(&p, "preset.description=x ;y",
@@ -611,9 +611,9 @@ static void test_validate(void **state)
 	               "maneuver.t_end_s = 12 must be later than maneuver.brake_start_s = 12");
 	expect_valid("maneuver.brake_start_s=0");
 	expect_valid("maneuver.brake_start_s=4");
-	expect_invalid("maneuver.v_stop_mps=20",
-	               "maneuver.v_stop_mps = 20 must be below the initial speed "
-	               "(maneuver.speed_kph = 50, 13.8889 m/s)");
+	expect_invalid("maneuver.speed_kph=1",
+	               "maneuver.v_stop_mps = 0.5 must be below the initial speed "
+	               "(maneuver.speed_kph = 1, 0.277778 m/s)");
 	expect_invalid("brake.booster_drag_N=1000",
 	               "brake.booster_runout_N = 1000 must exceed brake.booster_drag_N = 1000");
 	expect_invalid("solver.omega_eps_radps=0.2",
@@ -679,7 +679,7 @@ static void test_show_roundtrip(void **state)
 		"solver.wheel=analytic",
 		"solver.wheel_dvdt=off",
 		"solver.jac_freeze=omega",
-		"solver.atol=1e-300",
+		"solver.atol=1e-13",
 	};
 	char path[512], err[1024];
 	absim_params p;

@@ -725,27 +725,34 @@ static void count_sample(void *ctx, const sim_sample *s, const sim *sm)
 static void test_finding2_tick_ratio_overflow(void **state)
 {
 	(void)state;
-	const char *const cases[][3] = {
-		{ "solver.dt_out_s=21474836.48", "maneuver.pedal_kgf=0", NULL },
-		{ "solver.dt_out_s=10000000", "maneuver.pedal_kgf=0", NULL },
-	};
-	for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+	/* Past the preset ranges (which refuse them), straight into the sim. */
+	const double dts[] = { 21474836.48, 1e7, 1e300 };
+	const char *const sets[] = { "maneuver.pedal_kgf=0", NULL };
+	for (size_t i = 0; i < sizeof dts / sizeof dts[0]; i++) {
 		absim_params p;
-		char err[256];
 		int n = 0;
-		test_load("default", cases[i], &p);
-		sim *s = sim_new(&p, err, sizeof err);
-		assert_non_null(s);
-		sim_free(s);
+		test_load("default", sets, &p);
+		p.solver.dt_out_s = dts[i];
 		sim_status st = test_run_params(&p, NULL, count_sample, &n);
 		assert_int_equal(st, SIM_END);
 		assert_int_equal(n, 2);
+		p.solver.dt_out_s = 0.01;
+		p.solver.stab_dt_s = dts[i];
+		n = 0;
+		assert_int_equal(test_run_params(&p, NULL, count_sample, &n), SIM_END);
+		assert_true(n > 1000);
 	}
-	/* dt_out 1e7 s without a steer trim: no tick-by-tick search either. */
+	/* A tick count past the limit is refused, not wrapped. */
 	absim_params p;
 	char err[256];
-	const char *const sets[] = { "solver.dt_out_s=10000000", "maneuver.steer_deg=1", NULL };
-	test_load("default", sets, &p);
+	test_load("default", NULL, &p);
+	p.abs.period_s = 2.3283064365386963e-12;
+	p.solver.dt_out_s = p.solver.stab_dt_s = p.abs.period_s;
+	assert_null(sim_new(&p, err, sizeof err));
+	/* dt_out 1e7 s without a steer trim: no tick-by-tick search either. */
+	const char *const sets2[] = { "maneuver.steer_deg=1", NULL };
+	test_load("default", sets2, &p);
+	p.solver.dt_out_s = 1e7;
 	sim *s = sim_new(&p, err, sizeof err);
 	assert_non_null(s);
 	sim_sample smp;
