@@ -21,6 +21,13 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
  * NULL) gets the preset's name (file name without .ini). */
 int cli_load_params(const char *preset, const char *const *sets, int nsets,
                     absim_params *p, char *name_out, size_t namelen);
+/* The same, then the overrides of named options (opt_sets[i], an assignment
+ * "section.key=value" given as option opt_names[i], e.g. --dt-out), whose
+ * errors name the option.  Every error names FILE:LINE of the key it
+ * blames, or the --set / option that set it. */
+int cli_load_params_opts(const char *preset, const char *const *sets, int nsets,
+                         const char *const *opt_sets, const char *const *opt_names,
+                         int nopts, absim_params *p, char *name_out, size_t namelen);
 
 /* argv[*i] is "--set=A" or "--set A": store A, advance *i past it and
  * return 1; 0 if argv[*i] is something else; -1 (message printed) when

@@ -37,31 +37,44 @@ static void preset_name_of(const char *path, char *out, size_t len)
 		out[n - 4] = 0;
 }
 
+int cli_load_params_opts(const char *preset, const char *const *sets, int nsets,
+                         const char *const *opt_sets, const char *const *opt_names,
+                         int nopts, absim_params *p, char *name_out, size_t namelen)
+{
+	char path[4096], err[1024];
+	preset_origin *o = malloc(sizeof *o);
+	int rc = EXIT_USAGE;
+
+	if (!o) {
+		cli_error("out of memory");
+		return EXIT_SIM;
+	}
+	if (preset_resolve(preset, path, sizeof path, err, sizeof err) != 0)
+		goto fail;
+	if (preset_load_origin(path, p, o, err, sizeof err) != 0)
+		goto fail;
+	for (int i = 0; i < nsets; i++)
+		if (preset_apply_override(p, sets[i], NULL, o, err, sizeof err) != 0)
+			goto fail;
+	for (int i = 0; i < nopts; i++)
+		if (preset_apply_override(p, opt_sets[i], opt_names[i], o, err, sizeof err) != 0)
+			goto fail;
+	if (preset_validate_origin(p, o, err, sizeof err) != 0)
+		goto fail;
+	if (name_out)
+		preset_name_of(path, name_out, namelen);
+	free(o);
+	return 0;
+fail:
+	cli_error("%s", err);
+	free(o);
+	return rc;
+}
+
 int cli_load_params(const char *preset, const char *const *sets, int nsets,
                     absim_params *p, char *name_out, size_t namelen)
 {
-	char path[4096], err[1024];
-
-	if (preset_resolve(preset, path, sizeof path, err, sizeof err) != 0) {
-		cli_error("%s", err);
-		return EXIT_USAGE;
-	}
-	if (preset_load(path, p, err, sizeof err) != 0) {
-		cli_error("%s", err);
-		return EXIT_USAGE;
-	}
-	for (int i = 0; i < nsets; i++)
-		if (preset_apply_set(p, sets[i], err, sizeof err) != 0) {
-			cli_error("%s", err);
-			return EXIT_USAGE;
-		}
-	if (preset_validate(p, err, sizeof err) != 0) {
-		cli_error("%s: %s", path, err);
-		return EXIT_USAGE;
-	}
-	if (name_out)
-		preset_name_of(path, name_out, namelen);
-	return 0;
+	return cli_load_params_opts(preset, sets, nsets, NULL, NULL, 0, p, name_out, namelen);
 }
 
 /* PRESET and the repeated --set of a command line. */
@@ -196,11 +209,12 @@ int cmd_run(int argc, char **argv)
 			goto out;
 		}
 		snprintf(dtset, sizeof dtset, "solver.dt_out_s=%s", dtout);
-		ca.sets[ca.nsets++] = dtset;
 	}
 
 	absim_params p;
-	rc = cli_load_params(ca.preset, ca.sets, ca.nsets, &p, name, sizeof name);
+	const char *opt_sets[] = { dtset }, *opt_names[] = { "--dt-out" };
+	rc = cli_load_params_opts(ca.preset, ca.sets, ca.nsets, opt_sets, opt_names,
+	                          dtout ? 1 : 0, &p, name, sizeof name);
 	if (rc)
 		goto out;
 

@@ -59,7 +59,12 @@
 #define RTOL_MIN 1e-9
 #define ATOL_MIN 1e-13
 #define PRESET_MAX_BYTES (1 << 20)  /* longest preset file read: 1 MiB */
-#define DESC_MAX 160            /* longest description, characters        */
+#define DESC_MAX 160
+/* Work bounds of one run (preset_validate): at the default abs.period_s
+ * (5 ms) and solver.stab_dt_s (10 ms) every t_end_s up to 3600 s passes. */
+#define PRESET_MAX_TICKS 4e6
+#define PRESET_MAX_RECORDS 4e5
+#define PRESET_MAX_MACRO_STEPS 4e7            /* longest description, characters        */
 #define SHOW_COMMENT_COL 34     /* column of the "; unit - doc" comments   */
 
 typedef enum { K_DOUBLE, K_BOOL, K_ENUM, K_STRING, K_TIRE } key_type;
@@ -338,6 +343,8 @@ static const key_def key_table[] = {
 };
 
 #define NKEYS ((int)(sizeof key_table / sizeof key_table[0]))
+_Static_assert(sizeof key_table / sizeof key_table[0] <= PRESET_MAX_KEYS,
+               "preset_origin is too small for the key table");
 
 /* ---- small helpers ---------------------------------------------------- */
 
@@ -775,6 +782,10 @@ static void fail(load_ctx *c, int line, const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(msg, sizeof msg, fmt, ap);
 	va_end(ap);
+	/* the line may be binary: no control characters on the terminal */
+	for (char *q = msg; *q; q++)
+		if ((unsigned char)*q < 0x20 || *q == 0x7f)
+			*q = '?';
 	c->err_line = line;
 	snprintf(c->err, c->errlen, "%s:%d: %s", c->path, line, msg);
 }
@@ -916,13 +927,16 @@ static int ctx_handler(void *user, const char *section, const char *name,
 	return 1;
 }
 
-int preset_load(const char *path, absim_params *p, char *err, size_t errlen)
+int preset_load_origin(const char *path, absim_params *p, preset_origin *o, char *err,
+                       size_t errlen)
 {
 	load_ctx *c;
 	FILE *f;
 	int rc;
 
 	params_default(p);
+	if (o)
+		preset_origin_init(o, path);
 	f = fopen(path, "r");
 	if (!f) {
 		snprintf(err, errlen, "%s: %s", path, strerror(errno));
@@ -957,20 +971,47 @@ int preset_load(const char *path, absim_params *p, char *err, size_t errlen)
 		fail(c, rc, "syntax error");
 	}
 	rc = c->err_line ? -2 : 0;
+	if (o)
+		for (int k = 0; k < NKEYS; k++)
+			o->line[k] = c->given_line[k];
 	free(c);
 	return rc;
 }
 
+int preset_load(const char *path, absim_params *p, char *err, size_t errlen)
+{
+	return preset_load_origin(path, p, NULL, err, errlen);
+}
+
+void preset_origin_init(preset_origin *o, const char *path)
+{
+	memset(o, 0, sizeof *o);
+	o->path = path;
+}
+
 /* ---- --set ------------------------------------------------------------ */
 
-int preset_apply_set(absim_params *p, const char *assignment, char *err, size_t errlen)
+/* The name of an override in messages: "--set a.b=v" or "--dt-out v". */
+static void override_name(const char *assignment, const char *option, char *buf, size_t len)
 {
 	const char *eq = strchr(assignment, '=');
-	char lhs[128], msg[400];
+
+	if (option)
+		snprintf(buf, len, "%s %s", option, eq ? eq + 1 : assignment);
+	else
+		snprintf(buf, len, "--set %s", assignment);
+}
+
+int preset_apply_override(absim_params *p, const char *assignment, const char *option,
+                          preset_origin *o, char *err, size_t errlen)
+{
+	const char *eq = strchr(assignment, '=');
+	char lhs[128], msg[400], who[600];
 	char *sec, *key, *dot, *value;
 	size_t n;
 	int k;
 
+	override_name(assignment, option, who, sizeof who);
 	if (!eq)
 		goto syntax;
 	n = (size_t)(eq - assignment);
@@ -986,31 +1027,39 @@ int preset_apply_set(absim_params *p, const char *assignment, char *err, size_t 
 	*dot = '\0';
 	key = dot + 1;
 	if (section_index(sec) < 0) {
-		snprintf(err, errlen, "--set %s: unknown section [%s]", assignment, sec);
+		snprintf(err, errlen, "%s: unknown section [%s]", who, sec);
 		return -2;
 	}
 	k = key_find(sec, key);
 	if (k < 0) {
-		snprintf(err, errlen, "--set %s: unknown key '%s' in section [%s]",
-		         assignment, key, sec);
+		snprintf(err, errlen, "%s: unknown key '%s' in section [%s]", who, key, sec);
 		return -2;
 	}
 	value = strdup(skip_blank(eq + 1));
 	if (!value) {
-		snprintf(err, errlen, "--set %s: %s", assignment, strerror(ENOMEM));
+		snprintf(err, errlen, "%s: %s", who, strerror(ENOMEM));
 		return -2;
 	}
 	strip_trailing(value);
 	if (key_apply(p, k, value, 1, NULL, msg, sizeof msg) != 0) {
-		snprintf(err, errlen, "--set %s: %s", assignment, msg);
+		snprintf(err, errlen, "%s: %s", who, msg);
 		free(value);
 		return -2;
 	}
 	free(value);
+	if (o) {
+		o->set[k] = assignment;
+		o->option[k] = option;
+	}
 	return 0;
 syntax:
-	snprintf(err, errlen, "--set %s: expected SECTION.KEY=VALUE", assignment);
+	snprintf(err, errlen, "%s: expected SECTION.KEY=VALUE", who);
 	return -2;
+}
+
+int preset_apply_set(absim_params *p, const char *assignment, char *err, size_t errlen)
+{
+	return preset_apply_override(p, assignment, NULL, NULL, err, errlen);
 }
 
 /* ---- cross-field checks ----------------------------------------------- */
@@ -1022,7 +1071,58 @@ static int is_multiple(double x, double base)
 	return n >= 1.0 && fabs(x - n * base) <= 1e-9 * x;
 }
 
-int preset_validate(const absim_params *p, char *err, size_t errlen)
+/* Where key k was given: 2 by an override, 1 in the file, 0 default. */
+static int origin_rank(const preset_origin *o, int k)
+{
+	if (k < 0 || !o)
+		return 0;
+	if (o->set[k])
+		return 2;
+	return o->line[k] ? 1 : 0;
+}
+
+/* A cross-field error, prefixed with where the blamed key was given: the
+ * first of keys set by an override, else the one given last in the file,
+ * else (all defaults) the file itself.  Returns -2. */
+static int vfail(const preset_origin *o, char *err, size_t errlen,
+                 const char *const *keys, const char *fmt, ...)
+	__attribute__((format(printf, 5, 6)));
+
+static int vfail(const preset_origin *o, char *err, size_t errlen,
+                 const char *const *keys, const char *fmt, ...)
+{
+	char msg[600], who[600], sec[32];
+	int best = -1, rank = 0;
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof msg, fmt, ap);
+	va_end(ap);
+	for (int i = 0; keys[i] && o; i++) {
+		const char *dot = strchr(keys[i], '.');
+		snprintf(sec, sizeof sec, "%.*s", (int)(dot - keys[i]), keys[i]);
+		int k = key_find(sec, dot + 1);
+		int r = origin_rank(o, k);
+		if (r > rank || (r == 1 && rank == 1 && o->line[k] > o->line[best])) {
+			best = k;
+			rank = r;
+		}
+	}
+	if (o && rank == 2) {
+		override_name(o->set[best], o->option[best], who, sizeof who);
+		snprintf(err, errlen, "%s: %s", who, msg);
+	} else if (o && rank == 1) {
+		snprintf(err, errlen, "%s:%d: %s", o->path, o->line[best], msg);
+	} else if (o && o->path) {
+		snprintf(err, errlen, "%s: %s", o->path, msg);
+	} else {
+		snprintf(err, errlen, "%s", msg);
+	}
+	return -2;
+}
+
+int preset_validate_origin(const absim_params *p, const preset_origin *o, char *err,
+                           size_t errlen)
 {
 	const solver_params *s = &p->solver;
 	const abs_params *a = &p->abs;
@@ -1030,72 +1130,94 @@ int preset_validate(const absim_params *p, char *err, size_t errlen)
 	double v0 = m->speed_kph / 3.6;
 
 	if (!is_multiple(s->dt_out_s, a->period_s)) {
-		snprintf(err, errlen, "solver.dt_out_s = %g is not a positive multiple of "
+		return vfail(o, err, errlen, (const char *const[]){ "solver.dt_out_s", "abs.period_s", NULL },
+		             "solver.dt_out_s = %g is not a positive multiple of "
 		         "abs.period_s = %g", s->dt_out_s, a->period_s);
-		return -2;
 	}
 	if (!is_multiple(s->stab_dt_s, a->period_s)) {
-		snprintf(err, errlen, "solver.stab_dt_s = %g is not a positive multiple of "
+		return vfail(o, err, errlen, (const char *const[]){ "solver.stab_dt_s", "abs.period_s", NULL },
+		             "solver.stab_dt_s = %g is not a positive multiple of "
 		         "abs.period_s = %g", s->stab_dt_s, a->period_s);
-		return -2;
 	}
 	if (s->wheel == WHEEL_ANALYTIC && !is_multiple(a->period_s, s->h_analytic_s)) {
-		snprintf(err, errlen, "abs.period_s = %g is not a multiple of "
+		return vfail(o, err, errlen, (const char *const[]){ "solver.h_analytic_s", "abs.period_s", "solver.wheel", NULL },
+		             "abs.period_s = %g is not a multiple of "
 		         "solver.h_analytic_s = %g (solver.wheel = analytic)",
 		         a->period_s, s->h_analytic_s);
-		return -2;
 	}
 	if (a->slip_threshold_rear_min > a->slip_threshold_rear_max) {
-		snprintf(err, errlen, "abs.slip_threshold_rear_min = %g exceeds "
+		return vfail(o, err, errlen, (const char *const[]){ "abs.slip_threshold_rear_min", "abs.slip_threshold_rear_max", NULL },
+		             "abs.slip_threshold_rear_min = %g exceeds "
 		         "abs.slip_threshold_rear_max = %g",
 		         a->slip_threshold_rear_min, a->slip_threshold_rear_max);
-		return -2;
 	}
 	if (!(a->zeta_lo < a->zeta_hi)) {
-		snprintf(err, errlen, "abs.zeta_lo = %g must be below abs.zeta_hi = %g",
+		return vfail(o, err, errlen, (const char *const[]){ "abs.zeta_lo", "abs.zeta_hi", NULL },
+		             "abs.zeta_lo = %g must be below abs.zeta_hi = %g",
 		         a->zeta_lo, a->zeta_hi);
-		return -2;
 	}
 	if (!(m->t_end_s > m->brake_start_s)) {
-		snprintf(err, errlen, "maneuver.t_end_s = %g must be later than "
+		return vfail(o, err, errlen, (const char *const[]){ "maneuver.t_end_s", "maneuver.brake_start_s", NULL },
+		             "maneuver.t_end_s = %g must be later than "
 		         "maneuver.brake_start_s = %g", m->t_end_s, m->brake_start_s);
-		return -2;
 	}
 	/* A steady turn needs ay = V0^2/R0; the tires give at most about mu g
 	 * (their peak lateral coefficient is within 10 % of mu, MODEL.md 5.6). */
 	if (isnan(m->steer_deg) && !isnan(m->lat_accel_mps2) &&
 	    m->lat_accel_mps2 > 1.1 * p->mu * ABSIM_G) {
-		snprintf(err, errlen, "maneuver.lat_accel_mps2 = %g is more than road.mu = %g "
+		return vfail(o, err, errlen, (const char *const[]){ "maneuver.lat_accel_mps2", "road.mu", NULL },
+		             "maneuver.lat_accel_mps2 = %g is more than road.mu = %g "
 		         "allows (about %.3g m/s^2)", m->lat_accel_mps2, p->mu, p->mu * ABSIM_G);
-		return -2;
 	}
 	if (m->radius_m > 0.0 && isnan(m->steer_deg) && isnan(m->lat_accel_mps2) &&
 	    v0 * v0 / m->radius_m > 1.1 * p->mu * ABSIM_G) {
-		snprintf(err, errlen, "maneuver.radius_m = %g at %g km/h needs a lateral "
+		return vfail(o, err, errlen, (const char *const[]){ "maneuver.radius_m", "maneuver.speed_kph", "road.mu", NULL },
+		             "maneuver.radius_m = %g at %g km/h needs a lateral "
 		         "acceleration of %.3g m/s^2; road.mu = %g allows about %.3g m/s^2",
 		         m->radius_m, m->speed_kph, v0 * v0 / m->radius_m, p->mu,
 		         p->mu * ABSIM_G);
-		return -2;
 	}
 	if (!(m->V_stop_mps < v0)) {
-		snprintf(err, errlen, "maneuver.v_stop_mps = %g must be below the initial "
+		return vfail(o, err, errlen, (const char *const[]){ "maneuver.v_stop_mps", "maneuver.speed_kph", NULL },
+		             "maneuver.v_stop_mps = %g must be below the initial "
 		         "speed (maneuver.speed_kph = %g, %g m/s)", m->V_stop_mps,
 		         m->speed_kph, v0);
-		return -2;
 	}
 	if (!(p->brake.Fbr_N > p->brake.Fbd_N)) {
-		snprintf(err, errlen, "brake.booster_runout_N = %g must exceed "
+		return vfail(o, err, errlen, (const char *const[]){ "brake.booster_runout_N", "brake.booster_drag_N", NULL },
+		             "brake.booster_runout_N = %g must exceed "
 		         "brake.booster_drag_N = %g", p->brake.Fbr_N, p->brake.Fbd_N);
-		return -2;
 	}
 	if (s->wheel == WHEEL_IDA && s->omega_eps_radps > s->omega_lock_radps) {
-		snprintf(err, errlen, "solver.omega_eps_radps = %g exceeds "
+		return vfail(o, err, errlen, (const char *const[]){ "solver.omega_eps_radps", "solver.omega_lock_radps", NULL },
+		             "solver.omega_eps_radps = %g exceeds "
 		         "solver.omega_lock_radps = %g: a locked wheel would creep above "
 		         "the lock threshold (MODEL.md 2.1)", s->omega_eps_radps,
 		         s->omega_lock_radps);
-		return -2;
 	}
+	/* Bounded work: controller ticks, recorded samples (the metrics' trace
+	 * and the analysis), macro steps of the analytic variant. */
+	if (m->t_end_s / a->period_s > PRESET_MAX_TICKS)
+		return vfail(o, err, errlen,
+		             (const char *const[]){ "maneuver.t_end_s", "abs.period_s", NULL },
+		             "maneuver.t_end_s / abs.period_s = %.0f controller ticks; at most %.0f "
+		             "are allowed", m->t_end_s / a->period_s, PRESET_MAX_TICKS);
+	if (m->t_end_s / s->stab_dt_s > PRESET_MAX_RECORDS)
+		return vfail(o, err, errlen,
+		             (const char *const[]){ "maneuver.t_end_s", "solver.stab_dt_s", NULL },
+		             "maneuver.t_end_s / solver.stab_dt_s = %.0f analysis instants; at most "
+		             "%.0f are allowed", m->t_end_s / s->stab_dt_s, PRESET_MAX_RECORDS);
+	if (s->wheel == WHEEL_ANALYTIC && m->t_end_s / s->h_analytic_s > PRESET_MAX_MACRO_STEPS)
+		return vfail(o, err, errlen,
+		             (const char *const[]){ "maneuver.t_end_s", "solver.h_analytic_s", NULL },
+		             "maneuver.t_end_s / solver.h_analytic_s = %.0f macro steps; at most %.0f "
+		             "are allowed", m->t_end_s / s->h_analytic_s, PRESET_MAX_MACRO_STEPS);
 	return 0;
+}
+
+int preset_validate(const absim_params *p, char *err, size_t errlen)
+{
+	return preset_validate_origin(p, NULL, err, errlen);
 }
 
 /* ---- show ------------------------------------------------------------- */
@@ -1308,4 +1430,29 @@ const char *preset_key_name(int i, const char **section)
 	if (section)
 		*section = key_table[i].section;
 	return key_table[i].key;
+}
+
+int preset_key_describe(int i, preset_key_info *out)
+{
+	static const preset_key_type types[] = {
+		[K_DOUBLE] = PRESET_NUMBER, [K_BOOL] = PRESET_BOOL, [K_ENUM] = PRESET_ENUM,
+		[K_STRING] = PRESET_STRING, [K_TIRE] = PRESET_TIRE
+	};
+	const key_def *d;
+
+	if (i < 0 || i >= NKEYS)
+		return -1;
+	d = &key_table[i];
+	memset(out, 0, sizeof *out);
+	out->section = d->section;
+	out->key = d->key;
+	out->type = types[d->type];
+	out->unit = d->unit;
+	out->doc = d->doc;
+	out->min = d->lo_b ? d->lo : -HUGE_VAL;
+	out->max = d->hi_b ? d->hi : HUGE_VAL;
+	out->min_open = d->lo_b == GT;
+	out->max_open = d->hi_b == LT;
+	out->words = d->names;
+	return 0;
 }

@@ -940,6 +940,176 @@ static void test_outfile(void **state)
 	assert_int_equal(dir_entries(dir, names, 8), 1);
 }
 
+/* ---- issue 8 findings 4, 7, 11 ---------------------------------------- */
+
+/* Finding 11: a cross-field error names the line of the key it blames, or
+ * the override that set it; an option's error names the option. */
+static void test_finding11_cross_field_file_line(void **state)
+{
+	char path[512], err[1024], want[1200];
+	absim_params p;
+	preset_origin o;
+	(void)state;
+
+	write_temp("[maneuver]\nspeed_kph = 50\nradius_m = 10\n", path, sizeof path);
+	assert_int_equal(preset_load_origin(path, &p, &o, err, sizeof err), 0);
+	assert_int_equal(preset_validate_origin(&p, &o, err, sizeof err), -2);
+	snprintf(want, sizeof want, "%s:3: maneuver.radius_m = 10 at 50 km/h needs a lateral "
+	         "acceleration of 19.3 m/s^2; road.mu = 0.3 allows about 2.94 m/s^2", path);
+	assert_string_equal(err, want);
+
+	/* each of the cross-field checks carries a line */
+	static const char *const cases[][2] = {
+		{ "[solver]\ndt_out_s = 0.007\n", "2" },
+		{ "[solver]\n\nstab_dt_s = 0.012\n", "3" },
+		{ "[solver]\nwheel = analytic\nh_analytic_s = 0.002\n", "3" },
+		{ "[abs]\nslip_threshold_rear_min = 0.06\n", "2" },
+		{ "[abs]\nzeta_lo = 0.95\n", "2" },
+		{ "[maneuver]\nbrake_start_s = 20\n", "2" },
+		{ "[maneuver]\nsteer_deg =\nlat_accel_mps2 = 20\n", "3" },
+		{ "[maneuver]\nspeed_kph = 1\n", "2" },
+		{ "[brake]\nbooster_drag_N = 2000\n", "2" },
+		{ "[solver]\nomega_eps_radps = 0.5\n", "2" },
+		{ "[maneuver]\nt_end_s = 3600\n[abs]\nperiod_s = 0.0001\n", "4" },
+	};
+	for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+		write_temp(cases[i][0], path, sizeof path);
+		assert_int_equal(preset_load_origin(path, &p, &o, err, sizeof err), 0);
+		assert_int_equal(preset_validate_origin(&p, &o, err, sizeof err), -2);
+		snprintf(want, sizeof want, "%s:%s: ", path, cases[i][1]);
+		if (strncmp(err, want, strlen(want)) != 0)
+			fail_msg("case %zu: got '%s', want the prefix '%s'", i, err, want);
+	}
+
+	/* the override that made it inconsistent */
+	write_temp("[maneuver]\nspeed_kph = 50\n", path, sizeof path);
+	assert_int_equal(preset_load_origin(path, &p, &o, err, sizeof err), 0);
+	assert_int_equal(preset_apply_override(&p, "solver.dt_out_s=0.007", "--dt-out", &o,
+	                                       err, sizeof err), 0);
+	assert_int_equal(preset_validate_origin(&p, &o, err, sizeof err), -2);
+	assert_string_equal(err, "--dt-out 0.007: solver.dt_out_s = 0.007 is not a positive "
+	                    "multiple of abs.period_s = 0.005");
+	assert_int_equal(preset_apply_override(&p, "solver.dt_out_s=1e-9", "--dt-out", &o,
+	                                       err, sizeof err), -2);
+	assert_string_equal(err, "--dt-out 1e-9: 1e-9 is out of range "
+	                    "(must be >= 0.0001 and <= 3600)");
+	assert_int_equal(preset_load_origin(path, &p, &o, err, sizeof err), 0);
+	assert_int_equal(preset_apply_override(&p, "maneuver.radius_m=10", NULL, &o,
+	                                       err, sizeof err), 0);
+	assert_int_equal(preset_validate_origin(&p, &o, err, sizeof err), -2);
+	assert_true(strncmp(err, "--set maneuver.radius_m=10: ", 28) == 0);
+	/* every key with its default: the file, no line */
+	assert_int_equal(preset_load_origin(path, &p, &o, err, sizeof err), 0);
+	p.abs.zeta_lo = 0.95;
+	assert_int_equal(preset_validate_origin(&p, &o, err, sizeof err), -2);
+	snprintf(want, sizeof want, "%s: abs.zeta_lo", path);
+	assert_true(strncmp(err, want, strlen(want)) == 0);
+}
+
+/* Finding 11: decimal numbers only; finding 7: no denormals, and the
+ * tolerances IDA cannot meet are refused. */
+static void test_finding11_decimal_only(void **state)
+{
+	absim_params p;
+	(void)state;
+	params_default(&p);
+	expect_set_error(&p, "vehicle.mass_kg=0x514",
+	                 "--set vehicle.mass_kg=0x514: '0x514' is not a decimal number "
+	                 "(no hexadecimal)");
+	expect_set_error(&p, "vehicle.mass_kg=0X1P10",
+	                 "--set vehicle.mass_kg=0X1P10: '0X1P10' is not a decimal number "
+	                 "(no hexadecimal)");
+	expect_set_error(&p, "vehicle.mass_kg=4e-320",
+	                 "--set vehicle.mass_kg=4e-320: '4e-320' is too small "
+	                 "(below 2.22507e-308 in magnitude)");
+	expect_set_error(&p, "tire.b4_per_lbf2=1e-400",
+	                 "--set tire.b4_per_lbf2=1e-400: '1e-400' is too small "
+	                 "(below 2.22507e-308 in magnitude)");
+	expect_set_error(&p, "road.mu=infinity", "--set road.mu=infinity: 'infinity' is not a "
+	                 "finite number");
+	expect_set_error(&p, "road.mu=-nan", "--set road.mu=-nan: '-nan' is not a finite number");
+	expect_set_error(&p, "road.mu=1e", "--set road.mu=1e: '1e' is not a number");
+	expect_set_error(&p, "road.mu=.", "--set road.mu=.: '.' is not a number");
+	expect_set_error(&p, "road.mu=1 2", "--set road.mu=1 2: '1 2' is not a number");
+	expect_set_error(&p, "solver.rtol=1e-12",
+	                 "--set solver.rtol=1e-12: 1e-12 is out of range "
+	                 "(must be >= 1e-09 and <= 0.01)");
+	expect_set_error(&p, "solver.atol=1e-14",
+	                 "--set solver.atol=1e-14: 1e-14 is out of range "
+	                 "(must be >= 1e-13 and <= 1)");
+	expect_set_error(&p, "vehicle.mass_kg=2.394e-4",
+	                 "--set vehicle.mass_kg=2.394e-4: 2.394e-4 is out of range "
+	                 "(must be >= 50 and <= 50000)");
+	char err[256];
+	assert_int_equal(preset_apply_set(&p, "road.mu=.5", err, sizeof err), 0);
+	assert_close(p.mu, 0.5, 0);
+	assert_int_equal(preset_apply_set(&p, "road.mu=+5E-1", err, sizeof err), 0);
+	assert_int_equal(preset_apply_set(&p, "road.mu=1.", err, sizeof err), 0);
+	assert_close(p.mu, 1.0, 0);
+}
+
+/* Finding 7: the cases that ran without bound are refused by their ranges. */
+static void test_finding7_unbounded_work_refused(void **state)
+{
+	static const char *const sets[] = {
+		"maneuver.t_end_s=1e9", "maneuver.trim_time_s=1e9", "maneuver.brake_start_s=1e9",
+		"abs.period_s=1e-7", "solver.h_analytic_s=1e-9", "vehicle.mass_kg=2.394e-4",
+		"vehicle.mass_kg=4e-320", "solver.dt_out_s=21474836.48",
+		"solver.stab_dt_s=21474836.48", "abs.period_s=2.3283064365386963e-12",
+	};
+	absim_params p;
+	char err[512];
+	(void)state;
+	for (size_t i = 0; i < sizeof sets / sizeof sets[0]; i++) {
+		params_default(&p);
+		assert_int_equal(preset_apply_set(&p, sets[i], err, sizeof err), -2);
+	}
+	/* every key's range holds its default, and the range is finite */
+	for (int i = 0; i < preset_key_count(); i++) {
+		preset_key_info ki;
+		assert_int_equal(preset_key_describe(i, &ki), 0);
+		if (ki.type != PRESET_NUMBER)
+			continue;
+		if (!isfinite(ki.min) || !isfinite(ki.max))
+			fail_msg("%s.%s has no finite range", ki.section, ki.key);
+		assert_true(ki.min < ki.max);
+	}
+	assert_int_equal(preset_key_describe(preset_key_count(), NULL), -1);
+}
+
+/* Finding 4: endless and binary files end at once with FILE:LINE. */
+static void test_finding4_endless_input(void **state)
+{
+	absim_params p;
+	char err[1024];
+	(void)state;
+	assert_int_equal(preset_load("/dev/zero", &p, err, sizeof err), -2);
+	assert_string_equal(err, "/dev/zero:1: NUL character in line");
+	assert_int_equal(preset_load("/dev/urandom", &p, err, sizeof err), -2);
+	assert_true(strncmp(err, "/dev/urandom:", 13) == 0);
+	for (const char *q = err; *q; q++)
+		assert_true((unsigned char)*q >= 0x20);
+	/* a long file of comments stops at 1 MiB */
+	char path[512];
+	size_t n = (1u << 20) + 100;
+	char *big = malloc(n + 1);
+	assert_non_null(big);
+	for (size_t i = 0; i < n; i++)
+		big[i] = i % 50 == 49 ? '\n' : ';';
+	big[n] = '\0';
+	write_temp(big, path, sizeof path);
+	free(big);
+	assert_int_equal(preset_load(path, &p, err, sizeof err), -2);
+	assert_non_null(strstr(err, ": file longer than 1048576 bytes"));
+	/* a line without end past the limit */
+	write_temp("[road]\nmu = 0.3 ; xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx"
+	           "xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx"
+	           "xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx",
+	           path, sizeof path);
+	assert_int_equal(preset_load(path, &p, err, sizeof err), -2);
+	assert_non_null(strstr(err, ":2: line longer than 198 characters"));
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -956,6 +1126,10 @@ int main(void)
 		cmocka_unit_test(test_resolve),
 		cmocka_unit_test(test_list),
 		cmocka_unit_test(test_outfile),
+		cmocka_unit_test(test_finding11_cross_field_file_line),
+		cmocka_unit_test(test_finding11_decimal_only),
+		cmocka_unit_test(test_finding7_unbounded_work_refused),
+		cmocka_unit_test(test_finding4_endless_input),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
