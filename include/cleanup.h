@@ -28,5 +28,9 @@ int cleanup_add(const char *path);
 void cleanup_forget(int id);      /* -1 is a no-op */
 /* Unlink every registered file now (async-signal-safe). */
 void cleanup_remove_all(void);
+/* mkstemp(tmpl) and cleanup_add(tmpl) with the signals blocked in between,
+ * so no signal can leave the file behind: the descriptor, or -1 with errno
+ * (nothing created).  *id gets the registry id (-1 on failure). */
+int cleanup_mkstemp(char *tmpl, int *id);
 
 #endif

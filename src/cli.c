@@ -109,6 +109,7 @@ typedef struct {
 	char *row;
 	size_t rowlen;
 	int io_error;
+	int write_failed;       /* the CSV stream has an error: stop, commit says why */
 } run_ctx;
 
 static void run_sample(run_ctx *c, const sim_sample *s)
@@ -120,6 +121,8 @@ static void run_sample(run_ctx *c, const sim_sample *s)
 			c->io_error = 1;
 		else
 			fprintf(outfile_stream(c->csv), "%s\r\n", c->row);
+		if (ferror(outfile_stream(c->csv)))
+			c->write_failed = 1;
 	}
 }
 
@@ -174,8 +177,12 @@ int cmd_run(int argc, char **argv)
 		rc = EXIT_USAGE;
 		goto out;
 	}
-	if (csv && json && strcmp(csv, "-") == 0 && strcmp(json, "-") == 0) {
-		cli_error("run: --csv - and --json - cannot both write to standard output");
+	if (csv && json && outfile_same(csv, json)) {
+		if (outfile_is_stdout(csv) && outfile_is_stdout(json))
+			cli_error("run: --csv %s and --json %s cannot both write to standard output",
+			          csv, json);
+		else
+			cli_error("run: --csv %s and --json %s name the same file", csv, json);
 		rc = EXIT_USAGE;
 		goto out;
 	}
@@ -196,9 +203,9 @@ int cmd_run(int argc, char **argv)
 	if (rc)
 		goto out;
 
-	int to_stdout = (csv && strcmp(csv, "-") == 0) || (json && strcmp(json, "-") == 0);
+	int to_stdout = outfile_is_stdout(csv) || outfile_is_stdout(json);
 	FILE *human = to_stdout ? stderr : stdout;
-	run_ctx c = { NULL, summary_new(), NULL, 8192, 0 };
+	run_ctx c = { NULL, summary_new(), NULL, 8192, 0, 0 };
 	outfile *jf = NULL;
 	c.row = malloc(c.rowlen);
 	if (!c.sum || !c.row) {
@@ -238,7 +245,15 @@ int cmd_run(int argc, char **argv)
 		st = sim_step(s, &smp);
 		if (st >= 0)
 			run_sample(&c, &smp);
-	} while (st == SIM_RUNNING && !c.io_error);
+	} while (st == SIM_RUNNING && !c.io_error && !c.write_failed);
+	if (c.write_failed) {
+		outfile *o = c.csv;
+		c.csv = NULL;
+		if (outfile_commit(o, err, sizeof err) != 0)
+			cli_error("%s", err);
+		rc = EXIT_IO;
+		goto sim_out;
+	}
 	if (c.io_error) {
 		cli_error("%s: cannot record the run (out of memory)", name);
 		rc = EXIT_IO;

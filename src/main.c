@@ -4,7 +4,9 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cleanup.h"
 #include "cli.h"
+#include "outfile.h"
 
 #ifndef ABSIM_VERSION
 #define ABSIM_VERSION "dev"
@@ -22,7 +24,7 @@ static const char usage[] =
 	"       absim --help | --version\n"
 	"Braking in a turn with and without ABS.  See absim(1) and absim-preset(5).\n";
 
-int main(int argc, char **argv)
+static int absim_main(int argc, char **argv)
 {
 	if (argc < 2) {
 		fputs(usage, stderr);
@@ -49,4 +51,17 @@ int main(int argc, char **argv)
 		return cmd_presets(argc - 1, argv + 1);
 	fprintf(stderr, "absim: unknown command '%s'\n%s", cmd, usage);
 	return EXIT_USAGE;
+}
+
+/* The headless commands clean up their temporary files on a signal (the
+ * dashboard installs its own handlers); every command's output is checked
+ * at exit, so a summary lost to a full disk is status 3. */
+int main(int argc, char **argv)
+{
+	if (argc < 2 || strcmp(argv[1], "tui") != 0)
+		cleanup_install();
+	int rc = absim_main(argc, argv);
+	if (outfile_close_stdio() != 0 && rc == 0)
+		rc = EXIT_IO;
+	return rc;
 }
