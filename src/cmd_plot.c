@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "outfile.h"
 #include "params.h"
 #include "plot.h"
 #include "preset.h"
@@ -275,6 +276,12 @@ int cmd_plot(int argc, char **argv)
 	if (nlabels > nsrc) {
 		cli_error("plot: %d --label for %d source%s (one label per source, in order)",
 		          nlabels, nsrc, nsrc == 1 ? "" : "s");
+		rc = EXIT_USAGE;
+		goto out;
+	}
+	if (rq.out_path && rq.script_path && outfile_same(rq.out_path, rq.script_path)) {
+		cli_error("plot: --out %s and --script %s name the same file", rq.out_path,
+		          rq.script_path);
 		rc = EXIT_USAGE;
 		goto out;
 	}
