@@ -7,6 +7,7 @@
 #define ABSIM_CLI_H
 
 #include <stddef.h>
+#include "opts.h"
 #include "params.h"
 
 enum { EXIT_SIM = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
@@ -22,10 +23,10 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 int cli_load_params(const char *preset, const char *const *sets, int nsets,
                     absim_params *p, char *name_out, size_t namelen);
 
-/* argv[*i] is "--set=A" or "--set A": store A, advance *i past it and
- * return 1; 0 if argv[*i] is something else; -1 (message printed) when
- * the assignment is missing. */
-int cli_take_set(int argc, char **argv, int *i, const char **assignment);
+/* The option tables of the commands (opts.h), for their parsers and the
+ * top-level help. */
+extern const opts_command cli_run_command, cli_show_command, cli_presets_command,
+                          cli_plot_command, cli_tui_command;
 
 int cmd_run(int argc, char **argv);
 int cmd_show(int argc, char **argv);

@@ -45,4 +45,9 @@ int preset_list(FILE *f, char *err, size_t errlen);
 int preset_key_count(void);
 const char *preset_key_name(int i, const char **section);
 
+/* The names key i takes (an enumeration, a boolean's canonical on/off, the
+ * tire types), space separated into buf; returns how many, 0 for a key of
+ * numbers or free text. */
+int preset_key_words(int i, char *buf, size_t len);
+
 #endif

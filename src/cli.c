@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "opts.h"
 #include "outfile.h"
 #include "preset.h"
 #include "record.h"
@@ -64,6 +65,47 @@ int cli_load_params(const char *preset, const char *const *sets, int nsets,
 	return 0;
 }
 
+/* The option tables (opts.h).  The synopses are those of INTERFACE.md. */
+enum { OPT_SET = 1, OPT_CSV, OPT_JSON, OPT_DT_OUT, OPT_QUIET, OPT_KEYS };
+
+#define SET_OPTION { "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE", \
+	"override one preset key; repeatable, later ones win" }
+
+static const opts_spec run_opts[] = {
+	SET_OPTION,
+	{ "csv", 0, OPTS_VALUE, OPT_CSV, "FILE|-", "write the time history as CSV (- = stdout)" },
+	{ "json", 0, OPTS_VALUE, OPT_JSON, "FILE|-", "write the summary metrics as JSON (- = stdout)" },
+	{ "dt-out", 0, OPTS_VALUE, OPT_DT_OUT, "SECONDS",
+	  "output interval, overrides solver.dt_out_s (a multiple of 5 ms)" },
+	{ "quiet", 'q', OPTS_FLAG, OPT_QUIET, NULL, "print no human summary" },
+	OPTS_END_TABLE
+};
+
+const opts_command cli_run_command = {
+	"run", "PRESET [--set SECTION.KEY=VALUE]... [--csv FILE|-] [--json FILE|-]\n"
+	"[--dt-out SECONDS] [--quiet]",
+	"Run PRESET headless to its end and print a short summary.", run_opts
+};
+
+static const opts_spec show_opts[] = { SET_OPTION, OPTS_END_TABLE };
+
+const opts_command cli_show_command = {
+	"show", "PRESET [--set SECTION.KEY=VALUE]...",
+	"Print every parameter of PRESET after the overrides, with its unit, as a preset file.",
+	show_opts
+};
+
+static const opts_spec presets_opts[] = {
+	{ "keys", 0, OPTS_FLAG, OPT_KEYS, NULL,
+	  "list every preset key, SECTION.KEY and the names it takes" },
+	OPTS_END_TABLE
+};
+
+const opts_command cli_presets_command = {
+	"presets", "[--keys]",
+	"List the presets, one a line: name, description, and where it was found.", presets_opts
+};
+
 /* PRESET and the repeated --set of a command line. */
 typedef struct {
 	const char *preset;
@@ -71,37 +113,64 @@ typedef struct {
 	int nsets;
 } common_args;
 
-int cli_take_set(int argc, char **argv, int *i, const char **assignment)
+/* Walk a command line of PRESET and --set (and, for run, its own options
+ * through take): returns 0, OPTS_HELP or OPTS_ERROR.  ca->sets has room for
+ * argc entries. */
+static int parse_common(const opts_command *cmd, common_args *ca, int argc, char **argv,
+                        int (*take)(void *ctx, int id, const char *val), void *ctx)
 {
-	const char *a = argv[*i];
+	opts_parser op;
+	const char *val;
+	int c;
 
-	if (strncmp(a, "--set=", 6) == 0) {
-		*assignment = a + 6;
-		return 1;
-	}
-	if (strcmp(a, "--set") == 0) {
-		if (*i + 1 >= argc) {
-			cli_error("--set needs SECTION.KEY=VALUE");
-			return -1;
+	opts_init(&op, cmd, argc, argv);
+	while ((c = opts_next(&op, &val)) != OPTS_DONE) {
+		if (c == OPTS_HELP || c == OPTS_ERROR)
+			return c;
+		if (c == OPT_SET) {
+			ca->sets[ca->nsets++] = val;
+		} else if (c == OPTS_POSITIONAL) {
+			if (ca->preset) {
+				cli_error("%s: more than one preset ('%s' and '%s')", cmd->name,
+				          ca->preset, val);
+				return OPTS_ERROR;
+			}
+			ca->preset = val;
+		} else if (!take || take(ctx, c, val) != 0) {
+			return OPTS_ERROR;
 		}
-		*assignment = argv[++*i];
-		return 1;
+	}
+	if (!ca->preset) {
+		cli_error("%s: no preset given", cmd->name);
+		opts_usage(stderr, cmd);
+		return OPTS_ERROR;
 	}
 	return 0;
 }
 
-static int take_set(common_args *c, int argc, char **argv, int *i)
+/* The result of parse_common as an exit status, or -1 to go on. */
+static int parse_status(int r)
 {
-	int t = cli_take_set(argc, argv, i, &c->sets[c->nsets]);
-
-	if (t == 1)
-		c->nsets++;
-	return t;
+	return r == OPTS_HELP ? 0 : r == OPTS_ERROR ? EXIT_USAGE : -1;
 }
 
-static const char run_usage[] =
-	"usage: absim run PRESET [--set SECTION.KEY=VALUE]... [--csv FILE|-] "
-	"[--json FILE|-] [--dt-out SECONDS] [--quiet]";
+typedef struct {
+	const char *csv, *json, *dtout;
+	int quiet;
+} run_args;
+
+static int run_take(void *ctx, int id, const char *val)
+{
+	run_args *r = ctx;
+
+	switch (id) {
+	case OPT_CSV: r->csv = val; return 0;
+	case OPT_JSON: r->json = val; return 0;
+	case OPT_DT_OUT: r->dtout = val; return 0;
+	case OPT_QUIET: r->quiet = 1; return 0;
+	default: return -1;
+	}
+}
 
 typedef struct {
 	outfile *csv;
@@ -119,61 +188,26 @@ static void run_sample(run_ctx *c, const sim_sample *s)
 		if (record_csv_row(s, c->row, c->rowlen) < 0)
 			c->io_error = 1;
 		else
-			fprintf(outfile_stream(c->csv), "%s\r\n", c->row);
+			fprintf(outfile_stream(c->csv), "%s\n", c->row);
 	}
 }
 
 int cmd_run(int argc, char **argv)
 {
 	common_args ca = { NULL, NULL, 0 };
-	const char *csv = NULL, *json = NULL, *dtout = NULL;
-	int quiet = 0, rc = 0;
+	run_args ra = { NULL, NULL, NULL, 0 };
+	int rc = 0;
 	char err[1024], name[256], dtset[96];
 
 	ca.sets = calloc((size_t)argc + 2, sizeof *ca.sets);
 	if (!ca.sets)
 		return EXIT_SIM;
-	for (int i = 1; i < argc; i++) {
-		const char *a = argv[i];
-		int t = take_set(&ca, argc, argv, &i);
-		if (t < 0) {
-			rc = EXIT_USAGE;
-			goto out;
-		}
-		if (t)
-			continue;
-		if ((strcmp(a, "--csv") == 0 || strcmp(a, "--json") == 0 ||
-		     strcmp(a, "--dt-out") == 0) && i + 1 >= argc) {
-			cli_error("%s needs an argument\n%s", a, run_usage);
-			rc = EXIT_USAGE;
-			goto out;
-		}
-		if (strcmp(a, "--csv") == 0)
-			csv = argv[++i];
-		else if (strcmp(a, "--json") == 0)
-			json = argv[++i];
-		else if (strcmp(a, "--dt-out") == 0)
-			dtout = argv[++i];
-		else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0)
-			quiet = 1;
-		else if (a[0] == '-' && a[1] != 0) {
-			cli_error("run: unknown option '%s'\n%s", a, run_usage);
-			rc = EXIT_USAGE;
-			goto out;
-		} else if (!ca.preset)
-			ca.preset = a;
-		else {
-			cli_error("run: more than one preset ('%s' and '%s')\n%s", ca.preset, a,
-			          run_usage);
-			rc = EXIT_USAGE;
-			goto out;
-		}
-	}
-	if (!ca.preset) {
-		cli_error("run: no preset given\n%s", run_usage);
-		rc = EXIT_USAGE;
+	rc = parse_status(parse_common(&cli_run_command, &ca, argc, argv, run_take, &ra));
+	if (rc >= 0)
 		goto out;
-	}
+	rc = 0;
+	const char *csv = ra.csv, *json = ra.json, *dtout = ra.dtout;
+	int quiet = ra.quiet;
 	if (csv && json && strcmp(csv, "-") == 0 && strcmp(json, "-") == 0) {
 		cli_error("run: --csv - and --json - cannot both write to standard output");
 		rc = EXIT_USAGE;
@@ -219,7 +253,7 @@ int cmd_run(int argc, char **argv)
 			rc = EXIT_IO;
 			goto sim_out;
 		}
-		fprintf(outfile_stream(c.csv), "%s\r\n", record_csv_header());
+		fprintf(outfile_stream(c.csv), "%s\n", record_csv_header());
 	}
 	if (json) {
 		jf = outfile_open(json, err, sizeof err);
@@ -295,26 +329,9 @@ int cmd_show(int argc, char **argv)
 	ca.sets = calloc((size_t)argc + 1, sizeof *ca.sets);
 	if (!ca.sets)
 		return EXIT_SIM;
-	for (int i = 1; i < argc; i++) {
-		int t = take_set(&ca, argc, argv, &i);
-		if (t < 0) {
-			rc = EXIT_USAGE;
-			goto out;
-		}
-		if (t)
-			continue;
-		if (argv[i][0] == '-' || ca.preset) {
-			cli_error("usage: absim show PRESET [--set SECTION.KEY=VALUE]...");
-			rc = EXIT_USAGE;
-			goto out;
-		}
-		ca.preset = argv[i];
-	}
-	if (!ca.preset) {
-		cli_error("usage: absim show PRESET [--set SECTION.KEY=VALUE]...");
-		rc = EXIT_USAGE;
+	rc = parse_status(parse_common(&cli_show_command, &ca, argc, argv, NULL, NULL));
+	if (rc >= 0)
 		goto out;
-	}
 	absim_params p;
 	rc = cli_load_params(ca.preset, ca.sets, ca.nsets, &p, NULL, 0);
 	if (rc == 0) {
@@ -329,14 +346,46 @@ out:
 	return rc;
 }
 
+/* `absim presets --keys`: "section.key" and, for a key that takes names,
+ * the names, space separated (the shell completion reads this). */
+static void print_keys(FILE *f)
+{
+	char words[512];
+
+	for (int i = 0; i < preset_key_count(); i++) {
+		const char *section, *key = preset_key_name(i, &section);
+
+		if (preset_key_words(i, words, sizeof words) > 0)
+			fprintf(f, "%s.%s %s\n", section, key, words);
+		else
+			fprintf(f, "%s.%s\n", section, key);
+	}
+}
+
 int cmd_presets(int argc, char **argv)
 {
+	opts_parser op;
+	const char *val;
 	char err[1024];
+	int c, keys = 0;
 
-	(void)argv;
-	if (argc > 1) {
-		cli_error("usage: absim presets");
-		return EXIT_USAGE;
+	opts_init(&op, &cli_presets_command, argc, argv);
+	while ((c = opts_next(&op, &val)) != OPTS_DONE) {
+		if (c == OPTS_HELP)
+			return 0;
+		if (c == OPTS_ERROR)
+			return EXIT_USAGE;
+		if (c == OPTS_POSITIONAL) {
+			cli_error("presets: takes no argument ('%s')", val);
+			opts_usage(stderr, &cli_presets_command);
+			return EXIT_USAGE;
+		}
+		if (c == OPT_KEYS)
+			keys = 1;
+	}
+	if (keys) {
+		print_keys(stdout);
+		return 0;
 	}
 	if (preset_list(stdout, err, sizeof err) != 0) {
 		cli_error("%s", err);

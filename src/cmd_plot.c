@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "opts.h"
 #include "params.h"
 #include "plot.h"
 #include "preset.h"
@@ -23,12 +24,38 @@
 #include "runtable.h"
 #include "sim.h"
 
-static const char plot_usage[] =
-	"usage: absim plot (PRESET | --from RUN.csv)... "
-	"--kind phase|rootlocus|time|slip|path|tire|brake\n"
-	"                  [--label TEXT]... [--out FILE.png|FILE.svg|FILE.txt] [--size WxH]\n"
-	"                  [--term TERMINAL] [--script FILE.gp] [--set SECTION.KEY=VALUE]...\n"
-	"                  [--xrange LO:HI] [--yrange LO:HI]";
+enum {
+	OPT_FROM = 1, OPT_KIND, OPT_LABEL, OPT_OUT, OPT_SIZE, OPT_TERM, OPT_SCRIPT, OPT_SET,
+	OPT_XRANGE, OPT_YRANGE
+};
+
+static const opts_spec plot_opts[] = {
+	{ "from", 0, OPTS_VALUE, OPT_FROM, "RUN.csv",
+	  "a source: a CSV of absim run (repeatable; sources keep their order)" },
+	{ "kind", 0, OPTS_VALUE, OPT_KIND, "KIND",
+	  "phase, rootlocus, time, slip, path, tire or brake (required)" },
+	{ "label", 0, OPTS_VALUE, OPT_LABEL, "TEXT",
+	  "legend of a source: the n-th --label names the n-th source" },
+	{ "out", 0, OPTS_VALUE, OPT_OUT, "FILE",
+	  "write FILE.png, FILE.svg or FILE.txt (text) instead of a window" },
+	{ "size", 0, OPTS_VALUE, OPT_SIZE, "WxH", "image size in pixels, or characters for text" },
+	{ "term", 0, OPTS_VALUE, OPT_TERM, "TERMINAL", "gnuplot terminal, overriding the choice by --out" },
+	{ "script", 0, OPTS_VALUE, OPT_SCRIPT, "FILE.gp",
+	  "keep the gnuplot script (alone: write it, draw nothing)" },
+	{ "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE",
+	  "override one preset key of every source; repeatable" },
+	{ "xrange", 0, OPTS_VALUE, OPT_XRANGE, "LO:HI", "x axis range; either end may be empty" },
+	{ "yrange", 0, OPTS_VALUE, OPT_YRANGE, "LO:HI", "y axis range; either end may be empty" },
+	OPTS_END_TABLE
+};
+
+const opts_command cli_plot_command = {
+	"plot", "(PRESET | --from RUN.csv)... --kind phase|rootlocus|time|slip|path|tire|brake\n"
+	"[--label TEXT]... [--out FILE.png|FILE.svg|FILE.txt] [--size WxH]\n"
+	"[--term TERMINAL] [--script FILE.gp] [--set SECTION.KEY=VALUE]...\n"
+	"[--xrange LO:HI] [--yrange LO:HI]",
+	"Plot one or more presets (run here) or CSV runs with gnuplot.", plot_opts
+};
 
 typedef struct {
 	const char *arg;        /* preset name/path or CSV path          */
@@ -163,7 +190,6 @@ int cmd_plot(int argc, char **argv)
 	plot_source *ps = NULL;
 	const char **sets = NULL, **labels = NULL;
 	int nsrc = 0, nsets = 0, nlabels = 0, rc = 0, i, have_kind = 0;
-	const char *kind_arg = NULL;
 	plot_request rq;
 	absim_params defaults;
 	int have_defaults = 0;
@@ -179,56 +205,25 @@ int cmd_plot(int argc, char **argv)
 		goto out;
 	}
 
-	for (i = 1; i < argc; i++) {
-		const char *a = argv[i], *val = NULL;
-		const char *opt = a;
-		char optbuf[32];
-		const char *eq = NULL;
-		static const char *const with_arg[] = {
-			"--from", "--kind", "--label", "--out", "--size", "--term", "--script",
-			"--set", "--xrange", "--yrange", NULL
-		};
-		int j, takes = 0;
+	opts_parser op;
+	const char *val;
+	int c;
 
-		if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-			puts(plot_usage);
+	opts_init(&op, &cli_plot_command, argc, argv);
+	while ((c = opts_next(&op, &val)) != OPTS_DONE) {
+		switch (c) {
+		case OPTS_HELP:
 			goto out;
-		}
-		if (a[0] == '-' && a[1] == '-' && (eq = strchr(a, '=')) != NULL &&
-		    (size_t)(eq - a) < sizeof optbuf) {
-			memcpy(optbuf, a, (size_t)(eq - a));
-			optbuf[eq - a] = '\0';
-			opt = optbuf;
-		}
-		for (j = 0; with_arg[j]; j++)
-			if (strcmp(opt, with_arg[j]) == 0)
-				takes = 1;
-		if (takes) {
-			if (opt == optbuf) {
-				val = eq + 1;
-			} else if (i + 1 < argc) {
-				val = argv[++i];
-			} else {
-				cli_error("%s needs an argument\n%s", a, plot_usage);
-				rc = EXIT_USAGE;
-				goto out;
-			}
-		} else if (a[0] == '-' && a[1] != '\0') {
-			cli_error("plot: unknown option '%s'\n%s", a, plot_usage);
+		case OPTS_ERROR:
 			rc = EXIT_USAGE;
 			goto out;
-		}
-
-		if (!takes) {
-			src[nsrc].arg = a;
-			src[nsrc].is_csv = 0;
-			nsrc++;
-		} else if (strcmp(opt, "--from") == 0) {
+		case OPTS_POSITIONAL:
+		case OPT_FROM:
 			src[nsrc].arg = val;
-			src[nsrc].is_csv = 1;
+			src[nsrc].is_csv = c == OPT_FROM;
 			nsrc++;
-		} else if (strcmp(opt, "--kind") == 0) {
-			kind_arg = val;
+			break;
+		case OPT_KIND:
 			if (plot_kind_parse(val, &rq.kind) != 0) {
 				cli_error("--kind %s: unknown (phase, rootlocus, time, slip, path, "
 				          "tire or brake)", val);
@@ -236,39 +231,51 @@ int cmd_plot(int argc, char **argv)
 				goto out;
 			}
 			have_kind = 1;
-		} else if (strcmp(opt, "--label") == 0) {
+			break;
+		case OPT_LABEL:
 			labels[nlabels++] = val;
-		} else if (strcmp(opt, "--out") == 0) {
+			break;
+		case OPT_OUT:
 			rq.out_path = val;
-		} else if (strcmp(opt, "--size") == 0) {
+			break;
+		case OPT_SIZE:
 			if (parse_size(val, &rq.width, &rq.height) != 0) {
 				cli_error("--size %s: expected WxH, e.g. 1000x700", val);
 				rc = EXIT_USAGE;
 				goto out;
 			}
-		} else if (strcmp(opt, "--term") == 0) {
+			break;
+		case OPT_TERM:
 			rq.term = val;
-		} else if (strcmp(opt, "--script") == 0) {
+			break;
+		case OPT_SCRIPT:
 			rq.script_path = val;
-		} else if (strcmp(opt, "--set") == 0) {
+			break;
+		case OPT_SET:
 			sets[nsets++] = val;
-		} else if (strcmp(opt, "--xrange") == 0 || strcmp(opt, "--yrange") == 0) {
-			int x = opt[2] == 'x';
+			break;
+		case OPT_XRANGE:
+		case OPT_YRANGE: {
+			int x = c == OPT_XRANGE;
 			if (parse_range(val, x ? &rq.xmin : &rq.ymin, x ? &rq.xmax : &rq.ymax) != 0) {
-				cli_error("%s %s: expected LO:HI (either may be empty)", opt, val);
+				cli_error("--%s %s: expected LO:HI (either may be empty)",
+				          x ? "xrange" : "yrange", val);
 				rc = EXIT_USAGE;
 				goto out;
 			}
+			break;
+		}
 		}
 	}
-	(void)kind_arg;
 	if (!have_kind) {
-		cli_error("plot: --kind is required\n%s", plot_usage);
+		cli_error("plot: --kind is required");
+		opts_usage(stderr, &cli_plot_command);
 		rc = EXIT_USAGE;
 		goto out;
 	}
 	if (nsrc == 0) {
-		cli_error("plot: nothing to plot: give a PRESET or --from RUN.csv\n%s", plot_usage);
+		cli_error("plot: nothing to plot: give a PRESET or --from RUN.csv");
+		opts_usage(stderr, &cli_plot_command);
 		rc = EXIT_USAGE;
 		goto out;
 	}

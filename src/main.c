@@ -1,52 +1,87 @@
 /*
- * main.c - option parsing and dispatch to the commands of cli.h.
+ * main.c - dispatch to the commands of cli.h; the top-level help is built
+ * from the commands' option tables (opts.h), so it lists every option.
  */
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
+#include "opts.h"
 
 #ifndef ABSIM_VERSION
 #define ABSIM_VERSION "dev"
 #endif
 
-static const char usage[] =
-	"usage: absim run  PRESET [--set SECTION.KEY=VALUE]... [--csv FILE|-] [--json FILE|-]\n"
-	"                  [--dt-out SECONDS] [--quiet]\n"
-	"       absim tui  [PRESET] [--set SECTION.KEY=VALUE]...\n"
-	"       absim plot (PRESET | --from RUN.csv)... --kind phase|rootlocus|time|slip|path|tire|brake\n"
-	"                  [--label TEXT]... [--out FILE.png|FILE.svg|FILE.txt] [--size WxH]\n"
-	"                  [--term TERMINAL] [--script FILE.gp] [--set SECTION.KEY=VALUE]...\n"
-	"       absim show PRESET [--set ...]\n"
-	"       absim presets\n"
-	"       absim --help | --version\n"
-	"Braking in a turn with and without ABS.  See absim(1) and absim-preset(5).\n";
+static const struct {
+	const opts_command *cmd;
+	int (*run)(int argc, char **argv);
+} commands[] = {
+	{ &cli_run_command, cmd_run },
+	{ &cli_tui_command, cmd_tui },
+	{ &cli_plot_command, cmd_plot },
+	{ &cli_show_command, cmd_show },
+	{ &cli_presets_command, cmd_presets },
+};
+#define NCOMMANDS ((int)(sizeof commands / sizeof commands[0]))
+
+/* The synopses; with all = 1 also every command's options. */
+static void usage(FILE *f, int all)
+{
+	for (int i = 0; i < NCOMMANDS; i++) {
+		const opts_command *c = commands[i].cmd;
+		int indent = fprintf(f, "%s absim %-7s ", i ? "      " : "usage:", c->name);
+
+		for (const char *s = c->synopsis; *s; s++) {
+			fputc(*s, f);
+			if (*s == '\n')
+				fprintf(f, "%*s", indent, "");
+		}
+		fputc('\n', f);
+	}
+	fputs("       absim help [COMMAND] | --help | --version\n"
+	      "Braking in a turn with and without ABS.  See absim(1) and absim-preset(5).\n", f);
+	if (!all) {
+		fputs("'absim --help' lists every option; 'absim COMMAND --help' one command's.\n", f);
+		return;
+	}
+	for (int i = 0; i < NCOMMANDS; i++) {
+		fputc('\n', f);
+		opts_usage(f, commands[i].cmd);
+	}
+}
 
 int main(int argc, char **argv)
 {
 	if (argc < 2) {
-		fputs(usage, stderr);
+		usage(stderr, 0);
 		return EXIT_USAGE;
 	}
 	const char *cmd = argv[1];
 	if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
-		fputs(usage, stdout);
+		if (strcmp(cmd, "help") == 0 && argc > 2) {
+			for (int i = 0; i < NCOMMANDS; i++)
+				if (strcmp(argv[2], commands[i].cmd->name) == 0) {
+					opts_usage(stdout, commands[i].cmd);
+					return 0;
+				}
+			fprintf(stderr, "absim: help: unknown command '%s'\n", argv[2]);
+			usage(stderr, 0);
+			return EXIT_USAGE;
+		}
+		usage(stdout, 1);
 		return 0;
 	}
 	if (strcmp(cmd, "--version") == 0) {
 		printf("absim %s\n", ABSIM_VERSION);
 		return 0;
 	}
-	if (strcmp(cmd, "run") == 0)
-		return cmd_run(argc - 1, argv + 1);
-	if (strcmp(cmd, "tui") == 0)
-		return cmd_tui(argc - 1, argv + 1);
-	if (strcmp(cmd, "plot") == 0)
-		return cmd_plot(argc - 1, argv + 1);
-	if (strcmp(cmd, "show") == 0)
-		return cmd_show(argc - 1, argv + 1);
-	if (strcmp(cmd, "presets") == 0)
-		return cmd_presets(argc - 1, argv + 1);
-	fprintf(stderr, "absim: unknown command '%s'\n%s", cmd, usage);
+	for (int i = 0; i < NCOMMANDS; i++)
+		if (strcmp(cmd, commands[i].cmd->name) == 0)
+			return commands[i].run(argc - 1, argv + 1);
+	if (cmd[0] == '-')
+		fprintf(stderr, "absim: unknown option '%s' (give a command first)\n", cmd);
+	else
+		fprintf(stderr, "absim: unknown command '%s'\n", cmd);
+	usage(stderr, 0);
 	return EXIT_USAGE;
 }

@@ -1242,3 +1242,37 @@ const char *preset_key_name(int i, const char **section)
 		*section = key_table[i].section;
 	return key_table[i].key;
 }
+
+int preset_key_words(int i, char *buf, size_t len)
+{
+	size_t used = 0;
+	int n = 0, count;
+
+	if (len > 0)
+		buf[0] = '\0';
+	if (i < 0 || i >= NKEYS)
+		return 0;
+	count = key_table[i].type == K_TIRE ? tire_type_count() : 0;
+	if (key_table[i].type == K_ENUM || key_table[i].type == K_BOOL)
+		while (key_table[i].names[count])
+			count++;
+	for (int k = 0; k < count; k++) {
+		const char *w;
+		int m;
+
+		if (key_table[i].type == K_TIRE) {
+			const tire_params *t = tire_type_at(k);
+			w = t ? t->name : NULL;
+		} else {
+			w = key_table[i].names[k];
+		}
+		if (!w)
+			continue;
+		m = snprintf(buf + used, len - used, "%s%s", n ? " " : "", w);
+		if (m < 0 || (size_t)m >= len - used)
+			break;
+		used += (size_t)m;
+		n++;
+	}
+	return n;
+}

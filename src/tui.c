@@ -56,7 +56,15 @@
 #define MU_MAX 2.0               /* the preset's range of road.mu            */
 #define MAX_PLOTS 4
 
-static const char tui_usage[] = "usage: absim tui [PRESET] [--set SECTION.KEY=VALUE]...";
+static const opts_spec tui_opts[] = {
+	{ "set", 0, OPTS_VALUE, 1, "SECTION.KEY=VALUE", "override one preset key; repeatable" },
+	OPTS_END_TABLE
+};
+
+const opts_command cli_tui_command = {
+	"tui", "[PRESET] [--set SECTION.KEY=VALUE]...",
+	"The live dashboard of PRESET (default: default) on the terminal.", tui_opts
+};
 
 /* ---- process-wide state: signal flags and the terminal ---------------- */
 
@@ -1000,14 +1008,14 @@ static void export_csv(tui_app *a)
 		return;
 	}
 	f = outfile_stream(o);
-	fprintf(f, "%s\r\n", record_csv_header());
+	fprintf(f, "%s\n", record_csv_header());
 	for (i = 0; i < n; i++) {
 		if (record_csv_row(ring_at(a->rg, i), row, sizeof row) < 0) {
 			outfile_abort(o);
 			set_msg(a, CP_RED, "export: a row did not fit");
 			return;
 		}
-		fprintf(f, "%s\r\n", row);
+		fprintf(f, "%s\n", row);
 	}
 	if (outfile_commit(o, err, sizeof err) != 0) {
 		set_msg(a, CP_RED, "export: %s", err);
@@ -1366,9 +1374,10 @@ static size_t ring_size_for(const absim_params *p)
 int cmd_tui(int argc, char **argv)
 {
 	const char *preset = NULL;
-	const char **sets;
-	int nsets = 0, i, rc, k, taken;
+	const char **sets, *val;
+	int nsets = 0, i, rc, k, c;
 	char err[1024];
+	opts_parser op;
 	tui_app *a;
 
 	sets = calloc((size_t)argc + 1, sizeof *sets);
@@ -1376,26 +1385,21 @@ int cmd_tui(int argc, char **argv)
 		cli_error("out of memory");
 		return EXIT_SIM;
 	}
-	for (i = 1; i < argc; i++) {
-		const char *s = argv[i];
-
-		if (strcmp(s, "--help") == 0 || strcmp(s, "-h") == 0) {
-			puts(tui_usage);
+	opts_init(&op, &cli_tui_command, argc, argv);
+	while ((c = opts_next(&op, &val)) != OPTS_DONE) {
+		if (c == OPTS_HELP || c == OPTS_ERROR) {
 			free(sets);
-			return 0;
-		} else if ((taken = cli_take_set(argc, argv, &i, &sets[nsets])) != 0) {
-			if (taken < 0) {
-				free(sets);
-				return EXIT_USAGE;
-			}
-			nsets++;
-		} else if (s[0] == '-' || preset) {
-			cli_error("%s", tui_usage);
+			return c == OPTS_HELP ? 0 : EXIT_USAGE;
+		}
+		if (c == OPTS_POSITIONAL && preset) {
+			cli_error("tui: more than one preset ('%s' and '%s')", preset, val);
 			free(sets);
 			return EXIT_USAGE;
-		} else {
-			preset = s;
 		}
+		if (c == OPTS_POSITIONAL)
+			preset = val;
+		else
+			sets[nsets++] = val;
 	}
 	if (!preset)
 		preset = "default";

@@ -24,11 +24,13 @@ check "--help names run" 'grep -q "absim run" "$T/help"'
 "$ABSIM" run fig3-2 --csv "$T/a.csv" --json "$T/a.json" > "$T/out"
 check "run exit 0" '[ $? -eq 0 ]'
 check "summary printed" 'grep -q "stopped" "$T/out"'
-check "CSV header exact" '[ "$(head -n 1 "$T/a.csv" | tr -d "\r")" = "$HEADER" ]'
-check "CSV rows have 58 fields" '[ "$(tr -d "\r" < "$T/a.csv" | awk -F, "NF != 58" | wc -l)" -eq 0 ]'
+check "CSV header exact" '[ "$(head -n 1 "$T/a.csv")" = "$HEADER" ]'
+check "CSV rows have 58 fields" '[ "$(awk -F, "NF != 58" "$T/a.csv" | wc -l)" -eq 0 ]'
 check "CSV no spaces" '! grep -q " " "$T/a.csv"'
-check "CSV 0.01 s grid, final row at the stop" 'tr -d "\r" < "$T/a.csv" | awk -F, "NR==2 && \$1 != 0 {exit 1} NR==3 && \$1 != 0.01 {exit 1} END { v = sqrt(\$2*\$2 + \$3*\$3); if (v > 0.5001 || v < 0.4999) exit 1 }"'
-check "ABS off: empty thresholds, phase 0" 'tr -d "\r" < "$T/a.csv" | awk -F, "NR > 1 && (\$57 != \"\" || \$58 != \"\" || \$21 != 0) {exit 1}"'
+check "CSV LF line endings, no CR" '! grep -q "$(printf "\r")" "$T/a.csv"'
+check "CSV no -0" '! grep -Eq "(^|,)-0(,|$)" "$T/a.csv"'
+check "CSV 0.01 s grid, final row at the stop" 'awk -F, "NR==2 && \$1 != 0 {exit 1} NR==3 && \$1 != 0.01 {exit 1} END { v = sqrt(\$2*\$2 + \$3*\$3); if (v > 0.5001 || v < 0.4999) exit 1 }" "$T/a.csv"'
+check "ABS off: empty thresholds, phase 0" 'awk -F, "NR > 1 && (\$57 != \"\" || \$58 != \"\" || \$21 != 0) {exit 1}" "$T/a.csv"'
 if command -v python3 >/dev/null 2>&1; then
 	python3 - "$T/a.json" <<'PY'
 import json, sys
@@ -56,7 +58,7 @@ fi
 
 # streams
 "$ABSIM" run fig3-2 --csv - > "$T/s.csv" 2> "$T/s.err"
-check "--csv - to stdout" '[ "$(head -n 1 "$T/s.csv" | tr -d "\r")" = "$HEADER" ]'
+check "--csv - to stdout" '[ "$(head -n 1 "$T/s.csv")" = "$HEADER" ]'
 check "summary to stderr with --csv -" 'grep -q "stopped" "$T/s.err"'
 check "--csv - same as file" 'cmp -s "$T/s.csv" "$T/a.csv"'
 "$ABSIM" run fig3-2 --json - --quiet > "$T/j" 2> "$T/j.err"
@@ -65,7 +67,7 @@ check "--quiet" '[ ! -s "$T/j.err" ]'
 "$ABSIM" run fig3-2 --csv - --json - > /dev/null 2> "$T/err"
 check "--csv - --json - is a usage error" '[ $? -eq 2 ] && grep -q "^absim: " "$T/err"'
 "$ABSIM" run fig3-2 --dt-out 0.05 --csv "$T/d.csv" --quiet
-check "--dt-out 0.05" 'tr -d "\r" < "$T/d.csv" | awk -F, "NR==3 && \$1 != 0.05 {exit 1}"'
+check "--dt-out 0.05" 'awk -F, "NR==3 && \$1 != 0.05 {exit 1}" "$T/d.csv"'
 "$ABSIM" run fig3-2 --dt-out 0.003 --csv "$T/d3.csv" 2> "$T/err"
 check "--dt-out not a multiple of 5 ms: exit 2, nothing written" '[ $? -eq 2 ] && [ ! -e "$T/d3.csv" ]'
 
