@@ -123,6 +123,8 @@ static int parse_common(const opts_command *cmd, common_args *ca, int argc, char
 	const char *val;
 	int c;
 
+	const char *extra = NULL;
+
 	opts_init(&op, cmd, argc, argv);
 	while ((c = opts_next(&op, &val)) != OPTS_DONE) {
 		if (c == OPTS_HELP || c == OPTS_ERROR)
@@ -130,15 +132,17 @@ static int parse_common(const opts_command *cmd, common_args *ca, int argc, char
 		if (c == OPT_SET) {
 			ca->sets[ca->nsets++] = val;
 		} else if (c == OPTS_POSITIONAL) {
-			if (ca->preset) {
-				cli_error("%s: more than one preset ('%s' and '%s')", cmd->name,
-				          ca->preset, val);
-				return OPTS_ERROR;
-			}
-			ca->preset = val;
+			if (!ca->preset)
+				ca->preset = val;
+			else if (!extra)
+				extra = val;    /* reported after the scan: --help wins */
 		} else if (!take || take(ctx, c, val) != 0) {
 			return OPTS_ERROR;
 		}
+	}
+	if (extra) {
+		cli_error("%s: more than one preset ('%s' and '%s')", cmd->name, ca->preset, extra);
+		return OPTS_ERROR;
 	}
 	if (!ca->preset) {
 		cli_error("%s: no preset given", cmd->name);
@@ -367,6 +371,7 @@ int cmd_presets(int argc, char **argv)
 	opts_parser op;
 	const char *val;
 	char err[1024];
+	const char *extra = NULL;
 	int c, keys = 0;
 
 	opts_init(&op, &cli_presets_command, argc, argv);
@@ -375,13 +380,15 @@ int cmd_presets(int argc, char **argv)
 			return 0;
 		if (c == OPTS_ERROR)
 			return EXIT_USAGE;
-		if (c == OPTS_POSITIONAL) {
-			cli_error("presets: takes no argument ('%s')", val);
-			opts_usage(stderr, &cli_presets_command);
-			return EXIT_USAGE;
-		}
+		if (c == OPTS_POSITIONAL && !extra)
+			extra = val;
 		if (c == OPT_KEYS)
 			keys = 1;
+	}
+	if (extra) {
+		cli_error("presets: takes no argument ('%s')", extra);
+		opts_usage(stderr, &cli_presets_command);
+		return EXIT_USAGE;
 	}
 	if (keys) {
 		print_keys(stdout);

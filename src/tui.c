@@ -1374,7 +1374,7 @@ static size_t ring_size_for(const absim_params *p)
 int cmd_tui(int argc, char **argv)
 {
 	const char *preset = NULL;
-	const char **sets, *val;
+	const char **sets, *val, *extra = NULL;
 	int nsets = 0, i, rc, k, c;
 	char err[1024];
 	opts_parser op;
@@ -1391,15 +1391,17 @@ int cmd_tui(int argc, char **argv)
 			free(sets);
 			return c == OPTS_HELP ? 0 : EXIT_USAGE;
 		}
-		if (c == OPTS_POSITIONAL && preset) {
-			cli_error("tui: more than one preset ('%s' and '%s')", preset, val);
-			free(sets);
-			return EXIT_USAGE;
-		}
-		if (c == OPTS_POSITIONAL)
+		if (c == OPTS_POSITIONAL && preset && !extra)
+			extra = val;    /* reported after the scan: --help wins */
+		else if (c == OPTS_POSITIONAL)
 			preset = val;
 		else
 			sets[nsets++] = val;
+	}
+	if (extra) {
+		cli_error("tui: more than one preset ('%s' and '%s')", preset, extra);
+		free(sets);
+		return EXIT_USAGE;
 	}
 	if (!preset)
 		preset = "default";
