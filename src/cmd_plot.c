@@ -190,6 +190,7 @@ int cmd_plot(int argc, char **argv)
 	plot_source *ps = NULL;
 	const char **sets = NULL, **labels = NULL;
 	int nsrc = 0, nsets = 0, nlabels = 0, rc = 0, i, have_kind = 0;
+	char win[32];            /* the window terminal; rq.term may point here */
 	plot_request rq;
 	absim_params defaults;
 	int have_defaults = 0;
@@ -360,7 +361,6 @@ int cmd_plot(int argc, char **argv)
 			/* --script alone: write the script, draw nothing. */
 			rq.script_only = 1;
 		} else {
-			static char win[32];
 			if (plot_window_available(win, sizeof win)) {
 				rq.term = win;
 			} else {
