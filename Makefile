@@ -4,18 +4,31 @@
 # make check      every test (unit, behaviour, CLI, dashboard under tmux)
 # make check-sanitize   the unit and behaviour tests under ASan + UBSan
 # make bench      speed of the thesis presets (not a test)
-# make install    honours PREFIX and DESTDIR
+# make install    honours PREFIX, DESTDIR and the directories below
+# make uninstall  removes exactly the files install put there
+# make WERROR=1   warnings are errors (CI: .ci/run, or CI=true in the
+#                 environment); a user's plain make only warns
 
+# The GNU directory variables: DATADIR is the share root (/usr/share), the
+# presets go to $(DATADIR)/absim/presets.  The program looks there at run
+# time, then relative to itself (BINDIR/../share/absim/presets), so a
+# DESTDIR-staged tree finds its presets too.
 PREFIX   ?= /usr/local
 BINDIR   ?= $(PREFIX)/bin
-DATADIR  ?= $(PREFIX)/share/absim
-MANDIR   ?= $(PREFIX)/share/man
+DATADIR  ?= $(PREFIX)/share
+PRESETDIR ?= $(DATADIR)/absim/presets
+MANDIR   ?= $(DATADIR)/man
+BASHCOMPDIR ?= $(DATADIR)/bash-completion/completions
 PKG_CONFIG ?= pkg-config
+INSTALL  ?= install
 
 CC       ?= cc
 CFLAGS   ?= -O2 -g
-WARNINGS  = -Wall -Wextra -Werror -Wshadow -Wmissing-prototypes -Wstrict-prototypes \
-            -Wpointer-arith -Wformat=2 -Wundef
+ifneq ($(filter-out 0 false no,$(CI)),)
+WERROR   ?= 1
+endif
+WARNINGS  = -Wall -Wextra -Wshadow -Wmissing-prototypes -Wstrict-prototypes \
+            -Wpointer-arith -Wformat=2 -Wundef $(if $(filter 1,$(WERROR)),-Werror)
 CURSES_CFLAGS := $(shell $(PKG_CONFIG) --cflags ncursesw 2>/dev/null || echo -D_DEFAULT_SOURCE -D_XOPEN_SOURCE=600)
 CURSES_LIBS   := $(shell $(PKG_CONFIG) --libs ncursesw 2>/dev/null || echo -lncursesw -ltinfo)
 LAPACKE_LIBS  := $(shell $(PKG_CONFIG) --libs lapacke 2>/dev/null || echo -llapacke) -llapack
@@ -25,8 +38,8 @@ CMOCKA_LIBS   := $(shell $(PKG_CONFIG) --libs cmocka 2>/dev/null || echo -lcmock
 SUNDIALS_LIBS ?= -lsundials_ida -lsundials_nvecserial -lsundials_sunmatrixdense \
                  -lsundials_sunlinsoldense
 
-ABSIM_CPPFLAGS = -std=c11 -Iinclude $(CURSES_CFLAGS) -DABSIM_PRESET_DIR='"$(DATADIR)/presets"' \
-                 -DABSIM_VERSION='"$(VERSION)"'
+# POSIX.1-2008 for every file; curses' own flags only for the dashboard's.
+ABSIM_CPPFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -Iinclude
 VERSION  = 1.0.0
 LIBS     = $(SUNDIALS_LIBS) $(LAPACKE_LIBS) $(INIH_LIBS) $(CURSES_LIBS) -lm
 
@@ -39,7 +52,21 @@ TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: all run check check-unit check-sanitize bench install uninstall clean
+.PHONY: all run check check-unit check-sanitize bench install uninstall clean FORCE
+.DEFAULT_GOAL := all
+
+# Stamps: a file whose content is a set of settings, rewritten only when
+# they change, so that objects built with other flags or another install
+# directory are rebuilt, not reused.
+define stamp
+	@printf '%s\n' $(2) > $(1).tmp
+	@if cmp -s $(1).tmp $(1); then rm -f $(1).tmp; else mv $(1).tmp $(1); fi
+endef
+FORCE:
+$(BUILD)/flags.stamp: FORCE | $(BUILD)
+	$(call stamp,$@,'$(CC)' '$(CFLAGS)' '$(CPPFLAGS)' '$(WARNINGS)' '$(LDFLAGS)' '$(CURSES_CFLAGS)')
+$(BUILD)/paths.stamp: FORCE | $(BUILD)
+	$(call stamp,$@,'$(PRESETDIR)' '$(VERSION)')
 
 all: absim
 
@@ -53,13 +80,18 @@ $(BUILD)/libabsim.a: $(CORE_OBJ)
 	rm -f $@
 	$(AR) rcs $@ $^
 
-$(BUILD)/%.o: src/%.c | $(BUILD)
+$(BUILD)/%.o: src/%.c $(BUILD)/flags.stamp | $(BUILD)
+	$(CC) $(ABSIM_CPPFLAGS) $(OBJ_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -MMD -MP -c -o $@ $<
+
+$(BUILD)/tui.o: OBJ_CPPFLAGS = $(CURSES_CFLAGS)
+$(BUILD)/presetdir.o: OBJ_CPPFLAGS = -DABSIM_PRESET_DIR='"$(PRESETDIR)"'
+$(BUILD)/main.o: OBJ_CPPFLAGS = -DABSIM_VERSION='"$(VERSION)"'
+$(BUILD)/presetdir.o $(BUILD)/main.o: $(BUILD)/paths.stamp
+
+$(BUILD)/testutil.o: tests/testutil.c $(BUILD)/flags.stamp | $(BUILD)
 	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -MMD -MP -c -o $@ $<
 
-$(BUILD)/testutil.o: tests/testutil.c | $(BUILD)
-	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -MMD -MP -c -o $@ $<
-
-$(BUILD)/test_%: tests/test_%.c $(TEST_COMMON) $(BUILD)/libabsim.a
+$(BUILD)/test_%: tests/test_%.c $(TEST_COMMON) $(BUILD)/libabsim.a $(BUILD)/flags.stamp
 	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) -Wno-missing-prototypes $(CFLAGS) -MMD -MP \
 	  -o $@ $< $(TEST_COMMON) $(BUILD)/libabsim.a $(LDFLAGS) $(CMOCKA_LIBS) $(LIBS)
 
@@ -91,18 +123,27 @@ $(BUILD)/bench: bench/bench.c $(BUILD)/libabsim.a
 bench: $(BUILD)/bench
 	@$(BUILD)/bench $(BENCH_REPS)
 
-install: absim
-	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(DATADIR)/presets $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
-	install -m 755 absim $(DESTDIR)$(BINDIR)/absim
-	install -m 644 presets/*.ini $(DESTDIR)$(DATADIR)/presets/
-	install -m 644 man/absim.1 $(DESTDIR)$(MANDIR)/man1/absim.1
-	install -m 644 man/absim-preset.5 $(DESTDIR)$(MANDIR)/man5/absim-preset.5
+PRESET_FILES = $(notdir $(wildcard presets/*.ini))
 
+install: $(BUILD)/absim
+	$(INSTALL) -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(PRESETDIR) $(DESTDIR)$(MANDIR)/man1 \
+	  $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(BASHCOMPDIR)
+	$(INSTALL) -m 755 $(BUILD)/absim $(DESTDIR)$(BINDIR)/absim
+	$(INSTALL) -m 644 $(addprefix presets/,$(PRESET_FILES)) $(DESTDIR)$(PRESETDIR)/
+	$(INSTALL) -m 644 man/absim.1 $(DESTDIR)$(MANDIR)/man1/absim.1
+	$(INSTALL) -m 644 man/absim-preset.5 $(DESTDIR)$(MANDIR)/man5/absim-preset.5
+	$(INSTALL) -m 644 completions/absim.bash $(DESTDIR)$(BASHCOMPDIR)/absim
+
+# Only the files install wrote; the preset directory and absim's own
+# share directory go only when that leaves them empty.
 uninstall:
-	rm -f $(DESTDIR)$(BINDIR)/absim $(DESTDIR)$(MANDIR)/man1/absim.1 $(DESTDIR)$(MANDIR)/man5/absim-preset.5
-	rm -rf $(DESTDIR)$(DATADIR)
+	rm -f $(DESTDIR)$(BINDIR)/absim $(DESTDIR)$(MANDIR)/man1/absim.1 \
+	  $(DESTDIR)$(MANDIR)/man5/absim-preset.5 $(DESTDIR)$(BASHCOMPDIR)/absim
+	rm -f $(addprefix $(DESTDIR)$(PRESETDIR)/,$(PRESET_FILES))
+	rmdir $(DESTDIR)$(PRESETDIR) 2>/dev/null || true
+	rmdir $(DESTDIR)$(DATADIR)/absim 2>/dev/null || true
 
 clean:
-	rm -rf build build-san absim
+	rm -rf $(BUILD) build build-san absim
 
 -include $(wildcard $(BUILD)/*.d)

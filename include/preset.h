@@ -16,8 +16,8 @@
 #include "params.h"
 
 /* Resolve a preset argument: an existing path is used as is; otherwise a
- * bundled name is looked up as NAME.ini in ./presets/ and then in the
- * installed share directory (ABSIM_PRESET_DIR, compiled in).  Writes the
+ * bundled or user preset's name is looked up as NAME.ini in the
+ * directories of presetdir.h (./presets, the user's, the installed one).  Writes the
  * path into out; returns 0, or -1 (message in err) when not found. */
 int preset_resolve(const char *arg, char *out, size_t outlen, char *err, size_t errlen);
 
@@ -38,7 +38,9 @@ int preset_validate(const absim_params *p, char *err, size_t errlen);
  * form so the output is itself a valid preset. */
 void preset_show(FILE *f, const absim_params *p);
 
-/* `absim presets`: one line per bundled preset, "name  description". */
+/* `absim presets`: one line per preset found, "name  description  [origin]"
+ * with origin local, user or installed (presetdir.h); a name found in an
+ * earlier directory hides the later ones. */
 int preset_list(FILE *f, char *err, size_t errlen);
 
 /* Key table access, for the documentation test and the man page check. */

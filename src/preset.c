@@ -45,10 +45,8 @@
 #include <sys/types.h>
 
 #include "preset.h"
+#include "presetdir.h"
 
-#ifndef ABSIM_PRESET_DIR
-#define ABSIM_PRESET_DIR "/usr/local/share/absim/presets"
-#endif
 
 #define MPA 1.0e6
 #define DESC_MAX 160            /* longest description, characters        */
@@ -1079,7 +1077,8 @@ static int ends_with_ini(const char *s)
 
 int preset_resolve(const char *arg, char *out, size_t outlen, char *err, size_t errlen)
 {
-	const char *dirs[2] = { "presets", ABSIM_PRESET_DIR };
+	presetdir dirs[PRESETDIR_MAX];
+	int ndirs = presetdir_list(dirs);
 	struct stat st;
 	char name[256], path[4096];
 	size_t n = strlen(arg);
@@ -1113,8 +1112,10 @@ int preset_resolve(const char *arg, char *out, size_t outlen, char *err, size_t 
 	}
 	memcpy(name, arg, n);
 	name[n] = '\0';
-	for (int i = 0; i < 2; i++) {
-		snprintf(path, sizeof path, "%s/%s.ini", dirs[i], name);
+	for (int i = 0; i < ndirs; i++) {
+		if ((size_t)snprintf(path, sizeof path, "%s/%s.ini", dirs[i].path, name) >=
+		    sizeof path)
+			continue;
 		if (is_regular(path)) {
 			if ((size_t)snprintf(out, outlen, "%s", path) >= outlen) {
 				snprintf(err, errlen, "%s: %s", path, strerror(ENAMETOOLONG));
@@ -1123,14 +1124,16 @@ int preset_resolve(const char *arg, char *out, size_t outlen, char *err, size_t 
 			return 0;
 		}
 	}
-	snprintf(err, errlen, "%s: no such preset file, and no %s.ini in ./presets or %s "
-	         "('absim presets' lists them)", arg, name, ABSIM_PRESET_DIR);
+	presetdir_describe(path, sizeof path);
+	snprintf(err, errlen, "%s: no such preset file, and no %s.ini in %s "
+	         "('absim presets' lists them)", arg, name, path);
 	return -1;
 }
 
 typedef struct {
 	char *name;
 	char *path;
+	const char *origin;     /* presetdir.h: local, user, installed */
 } preset_entry;
 
 static int entry_cmp(const void *x, const void *y)
@@ -1140,7 +1143,8 @@ static int entry_cmp(const void *x, const void *y)
 }
 
 /* Add the *.ini of dir not already listed (earlier directories shadow). */
-static int scan_dir(const char *dir, preset_entry **list, size_t *n, size_t *cap)
+static int scan_dir(const char *dir, const char *origin, preset_entry **list, size_t *n,
+                    size_t *cap)
 {
 	DIR *d = opendir(dir);
 	struct dirent *e;
@@ -1177,6 +1181,7 @@ static int scan_dir(const char *dir, preset_entry **list, size_t *n, size_t *cap
 			*cap = nc;
 		}
 		(*list)[*n].path = path;
+		(*list)[*n].origin = origin;
 		(*list)[*n].name = strndup(e->d_name, len - 4);
 		if (!(*list)[*n].name) {
 			free(path);
@@ -1196,11 +1201,15 @@ int preset_list(FILE *f, char *err, size_t errlen)
 	absim_params *p;
 	char msg[512];
 
-	scan_dir("presets", &list, &n, &cap);
-	scan_dir(ABSIM_PRESET_DIR, &list, &n, &cap);
+	presetdir dirs[PRESETDIR_MAX];
+	int ndirs = presetdir_list(dirs);
+
+	for (int i = 0; i < ndirs; i++)
+		scan_dir(dirs[i].path, dirs[i].origin, &list, &n, &cap);
 	if (n == 0) {
 		free(list);
-		snprintf(err, errlen, "no presets found in ./presets or %s", ABSIM_PRESET_DIR);
+		presetdir_describe(msg, sizeof msg);
+		snprintf(err, errlen, "no presets found in %s", msg);
 		return -1;
 	}
 	qsort(list, n, sizeof *list, entry_cmp);
@@ -1209,13 +1218,18 @@ int preset_list(FILE *f, char *err, size_t errlen)
 			width = (int)strlen(list[i].name);
 	p = malloc(sizeof *p);
 	for (size_t i = 0; i < n; i++) {
+		/* "name  description  [origin]": the origin last, so that the
+		 * name stays the first field and the description follows it */
 		if (!p)
-			fprintf(f, "%-*s  %s\n", width, list[i].name, list[i].path);
+			fprintf(f, "%-*s  %s  [%s]\n", width, list[i].name, list[i].path,
+			        list[i].origin);
 		else if (preset_load(list[i].path, p, msg, sizeof msg) != 0)
-			fprintf(f, "%-*s  (invalid: %s)\n", width, list[i].name, msg);
+			fprintf(f, "%-*s  (invalid: %s)  [%s]\n", width, list[i].name, msg,
+			        list[i].origin);
 		else
-			fprintf(f, "%-*s  %s\n", width, list[i].name,
-			        p->description[0] ? p->description : "(no description)");
+			fprintf(f, "%-*s  %s  [%s]\n", width, list[i].name,
+			        p->description[0] ? p->description : "(no description)",
+			        list[i].origin);
 		free(list[i].name);
 		free(list[i].path);
 	}

@@ -1,0 +1,125 @@
+# bash completion for absim(1).  Installed by `make install` as
+# $(DATADIR)/bash-completion/completions/absim; or: source completions/absim.bash
+#
+# Everything it offers comes from the program at completion time, so it
+# cannot drift from it: the commands and their options from `absim --help`
+# and `absim COMMAND --help` (the option tables), the preset names from
+# `absim presets`, the --set keys and the names an enumerated key takes
+# from `absim presets --keys` (the preset key table).
+# Needs bash 4 (compopt); does not need the bash-completion package.
+
+# The absim being completed: the word typed, if it runs, else absim on PATH.
+_absim_prog()
+{
+	local p=${COMP_WORDS[0]}
+	p=${p/#\~/$HOME}
+	if [[ $p == */* && -x $p ]]; then
+		printf '%s\n' "$p"
+	else
+		printf 'absim\n'
+	fi
+}
+
+# The commands: the words after "absim" on the usage lines of absim --help.
+_absim_commands()
+{
+	"$1" --help 2>/dev/null |
+		sed -n 's/^\(usage:\)\{0,1\} *absim \([a-z][a-z]*\) .*/\2/p' | sort -u
+}
+
+# "--name" or "--name=" (takes a value) for every option of command $2.
+_absim_options()
+{
+	"$1" "$2" --help 2>/dev/null |
+		sed -n 's/^  \(-[a-zA-Z], \)\{0,1\}--\([a-z][a-z-]*\)\( [^ ]\{1,\}\)\{0,1\}  .*/--\2\3/p' |
+		sed 's/ .*/=/'
+}
+
+_absim()
+{
+	local prog line word prefix cmd prev i
+	local -a words cands
+	prog=$(_absim_prog)
+	COMPREPLY=()
+
+	# Our own split of the line up to the cursor: bash splits at '=' and
+	# ':' too (COMP_WORDBREAKS), which would cut "--set=abs.mode=fixed".
+	line=${COMP_LINE:0:COMP_POINT}
+	read -r -a words <<< "$line"
+	if [[ $line == *[[:space:]] || ${#words[@]} -eq 0 ]]; then
+		word=""
+	else
+		word=${words[${#words[@]}-1]}
+		unset 'words[${#words[@]}-1]'
+	fi
+	prev=""
+	[[ ${#words[@]} -gt 0 ]] && prev=${words[${#words[@]}-1]}
+	cmd=${words[1]:-}
+
+	if [[ ${#words[@]} -le 1 ]]; then
+		cands=($(compgen -W "$(_absim_commands "$prog") help --help --version" -- "$word"))
+	elif [[ $cmd == help ]]; then
+		[[ ${#words[@]} -eq 2 ]] && cands=($(compgen -W "$(_absim_commands "$prog")" -- "$word"))
+	else
+		local opt="" val=""
+		# the value of an option: "--opt=VAL" or "--opt VAL"
+		if [[ $word == --*=* ]]; then
+			opt=${word%%=*}
+			val=${word#*=}
+		elif [[ $prev == --* && $word != -* ]] &&
+		     _absim_options "$prog" "$cmd" | grep -qx -- "$prev="; then
+			opt=$prev
+			val=$word
+		fi
+		if [[ -n $opt ]]; then
+			local pre=""
+			[[ $word == --*=* ]] && pre="$opt="
+			case $opt in
+			--set)
+				local key=${val%%=*} keys
+				keys=$("$prog" presets --keys 2>/dev/null)
+				if [[ $val == *=* ]]; then
+					local names
+					names=$(awk -v k="$key" '$1 == k { $1 = ""; print }' <<< "$keys")
+					cands=($(compgen -P "$pre$key=" -W "$names" -- "${val#*=}"))
+				else
+					cands=($(compgen -P "$pre" -S = -W "$(awk '{ print $1 }' <<< "$keys")" -- "$val"))
+				fi
+				;;
+			--kind)
+				local kinds
+				kinds=$("$prog" plot --help 2>/dev/null |
+					sed -n 's/.*--kind \([a-z|]*\).*/\1/p' | head -n 1 | tr '|' ' ')
+				cands=($(compgen -P "$pre" -W "$kinds" -- "$val"))
+				;;
+			--csv|--json|--out|--script|--from)
+				cands=($(compgen -P "$pre" -f -- "$val"))
+				;;
+			esac
+		elif [[ $word == -* ]]; then
+			cands=($(compgen -W "$(_absim_options "$prog" "$cmd") -h --help" -- "$word"))
+		elif [[ $cmd != presets ]]; then
+			# a preset: a name found by absim presets, or an .ini file
+			cands=($(compgen -W "$("$prog" presets 2>/dev/null | awk '{ print $1 }')" -- "$word")
+			       $(compgen -f -X '!*.ini' -- "$word") $(compgen -d -S / -- "$word"))
+		fi
+	fi
+
+	# Strip what bash holds as other words: everything up to the last
+	# character of COMP_WORDBREAKS in the word (here '=' and ':').
+	prefix=""
+	if [[ $word == *[=:]* ]]; then
+		prefix=${word%[=:]*}
+		prefix="$prefix${word:${#prefix}:1}"
+	fi
+	for i in "${!cands[@]}"; do
+		COMPREPLY+=("${cands[$i]#"$prefix"}")
+	done
+	# a key, "--opt=" or a directory: the user goes on typing
+	if [[ ${#COMPREPLY[@]} -eq 1 && ${COMPREPLY[0]} == *[=/] ]]; then
+		compopt -o nospace 2>/dev/null
+	fi
+	return 0
+}
+
+complete -F _absim absim
