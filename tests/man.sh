@@ -1,0 +1,41 @@
+#!/bin/sh
+# The man pages: mandoc -Tlint finds nothing at warning level or above
+# (a date it can parse, no broken macros), absim.1 documents every option
+# that the commands' --help lists and the environment variables absim reads.
+# Needs $ABSIM; mandoc (Debian: mandoc, in scripts/install-deps).
+set -u
+ABSIM=${ABSIM:-./absim}
+case "$ABSIM" in /*) ;; *) ABSIM="$(pwd)/$ABSIM" ;; esac
+cd "$(dirname "$0")/.."
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+
+if command -v mandoc > /dev/null 2>&1; then
+	for m in man/absim.1 man/absim-preset.5; do
+		out=$(mandoc -Tlint -W warning "$m" 2>&1)
+		if [ -z "$out" ]; then ok; else bad "mandoc -Tlint $m:"; echo "$out" | head -10; fi
+	done
+	# absim.1 is clean at the style level too
+	out=$(mandoc -Tlint man/absim.1 2>&1)
+	if [ -z "$out" ]; then ok; else bad "mandoc -Tlint (style) man/absim.1:"; echo "$out" | head -10; fi
+else
+	echo "man: mandoc not installed (scripts/install-deps installs it): lint skipped"
+fi
+
+for c in run tui plot show presets; do
+	for o in $("$ABSIM" $c --help | sed -n 's/^  \(-[a-z], \)\{0,1\}--\([a-z][a-z-]*\).*/\2/p'); do
+		lit="\\-\\-$(echo "$o" | sed 's/-/\\-/g')"   # \-\-dt\-out
+		if grep -qF -- "$lit" man/absim.1; then ok; else bad "absim.1 does not document $c --$o"; fi
+	done
+	if grep -q "^Options of \\\\fBabsim $c\\\\fR:" man/absim.1; then ok; else bad "absim.1: no option list for absim $c"; fi
+done
+for v in TMPDIR PATH TERM NO_COLOR XDG_DATA_HOME HOME DISPLAY; do
+	if sed -n '/^\.SH ENVIRONMENT/,/^\.SH /p' man/absim.1 | grep -qx "\.B $v"; then ok; else bad "absim.1 ENVIRONMENT lacks $v"; fi
+done
+if grep -q "SAE J670" man/absim.1; then ok; else bad "absim.1 does not state the axis convention"; fi
+if grep -qi "CRLF" man/absim.1; then bad "absim.1 still says CRLF"; else ok; fi
+
+echo "man: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
