@@ -50,7 +50,8 @@ static void usage(FILE *f, int all)
 	}
 }
 
-int main(int argc, char **argv)
+/* The command's exit status. */
+static int dispatch(int argc, char **argv)
 {
 	if (argc < 2) {
 		usage(stderr, 0);
@@ -84,4 +85,11 @@ int main(int argc, char **argv)
 		fprintf(stderr, "absim: unknown command '%s'\n", cmd);
 	usage(stderr, 0);
 	return EXIT_USAGE;
+}
+
+int main(int argc, char **argv)
+{
+	int rc = dispatch(argc, argv);
+
+	return rc;
 }
