@@ -21,11 +21,36 @@ CURSES_LIBS   := $(shell $(PKG_CONFIG) --libs ncursesw 2>/dev/null || echo -lncu
 LAPACKE_LIBS  := $(shell $(PKG_CONFIG) --libs lapacke 2>/dev/null || echo -llapacke) -llapack
 INIH_LIBS     := $(shell $(PKG_CONFIG) --libs inih 2>/dev/null || echo -linih)
 CMOCKA_LIBS   := $(shell $(PKG_CONFIG) --libs cmocka 2>/dev/null || echo -lcmocka)
-# SUNDIALS 6.4 on Debian 12 installs no .pc file.
-SUNDIALS_LIBS ?= -lsundials_ida -lsundials_nvecserial -lsundials_sunmatrixdense \
-                 -lsundials_sunlinsoldense
+# SUNDIALS: Debian 12's libsundials is compiled at -O0 (README,
+# "Dependencies").  When scripts/install-deps has fetched Debian's source into
+# deps/sundials-src, make builds IDA, the serial N_Vector and the dense
+# matrix and linear solver from it once (-O2, static, PIC) into
+# deps/sundials, which make clean and the sanitizer build reuse and only
+# make distclean removes.  Without the source it links the system's
+# libraries (6.4 installs no .pc file) and says so.  Setting SUNDIALS_LIBS
+# on the command line links another installation.
+SUNDIALS_SRC    = deps/sundials-src
+SUNDIALS_BUILD  = deps/sundials-build
+SUNDIALS_PREFIX = deps/sundials
+SUNDIALS_NAMES  = sundials_ida sundials_nvecserial sundials_sunmatrixdense sundials_sunlinsoldense
+ifeq ($(origin SUNDIALS_LIBS),undefined)
+ifneq ($(wildcard $(SUNDIALS_SRC)/CMakeLists.txt),)
+SUNDIALS_STAMP    = $(SUNDIALS_PREFIX)/BUILD-INFO
+SUNDIALS_CPPFLAGS = -I$(SUNDIALS_PREFIX)/include
+SUNDIALS_LIBS     = $(SUNDIALS_NAMES:%=$(SUNDIALS_PREFIX)/lib/lib%.a)
+SUNDIALS_DESC     = $(shell cat $(SUNDIALS_STAMP) 2>/dev/null)
+else
+SUNDIALS_LIBS     = $(SUNDIALS_NAMES:%=-l%)
+SUNDIALS_DESC     = SUNDIALS system libraries (Debian 12 libsundials-dev, -O0)
+ifeq ($(MAKELEVEL),0)
+$(info absim: no SUNDIALS source in $(SUNDIALS_SRC) (run scripts/install-deps): linking the system's -O0 libsundials)
+endif
+endif
+else
+SUNDIALS_DESC     = SUNDIALS from SUNDIALS_LIBS=$(SUNDIALS_LIBS)
+endif
 
-ABSIM_CPPFLAGS = -std=c11 -Iinclude $(CURSES_CFLAGS) -DABSIM_PRESET_DIR='"$(DATADIR)/presets"' \
+ABSIM_CPPFLAGS = -std=c11 -Iinclude -I$(BUILD) $(SUNDIALS_CPPFLAGS) $(CURSES_CFLAGS) -DABSIM_PRESET_DIR='"$(DATADIR)/presets"' \
                  -DABSIM_VERSION='"$(VERSION)"'
 VERSION  = 1.0.0
 LIBS     = $(SUNDIALS_LIBS) $(LAPACKE_LIBS) $(INIH_LIBS) $(CURSES_LIBS) -lm
@@ -39,27 +64,43 @@ TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: all run check check-unit check-sanitize bench install uninstall clean
+.PHONY: all run check check-unit check-sanitize bench bench-callgrind install uninstall clean \
+        distclean FORCE
 
 all: absim
 
 absim: $(BUILD)/absim
 	cp $< $@
 
-$(BUILD)/absim: $(BUILD)/main.o $(BUILD)/libabsim.a
-	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS)
+$(BUILD)/absim: $(BUILD)/main.o $(BUILD)/libabsim.a $(SUNDIALS_STAMP)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(filter-out $(SUNDIALS_STAMP),$^) $(LIBS)
+
+# Built once; make clean keeps it (the sanitizer build links the same
+# libraries, as it links the system's).
+$(SUNDIALS_PREFIX)/BUILD-INFO: $(SUNDIALS_SRC)/CMakeLists.txt scripts/build-sundials
+	sh scripts/build-sundials $(SUNDIALS_SRC) $(SUNDIALS_BUILD) $(SUNDIALS_PREFIX)
+
+# Which SUNDIALS is linked, for absim --version and make bench; rewritten
+# only when it changes.
+$(BUILD)/sundials_build.h: FORCE $(SUNDIALS_STAMP) | $(BUILD)
+	@printf '#define ABSIM_SUNDIALS_BUILD "%s"\n' '$(subst ','\'',$(subst ",\",$(SUNDIALS_DESC)))' >$@.tmp
+	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+
+FORCE:
 
 $(BUILD)/libabsim.a: $(CORE_OBJ)
 	rm -f $@
 	$(AR) rcs $@ $^
 
-$(BUILD)/%.o: src/%.c | $(BUILD)
+$(BUILD)/%.o: src/%.c | $(BUILD) $(SUNDIALS_STAMP)
 	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -MMD -MP -c -o $@ $<
+
+$(BUILD)/main.o: $(BUILD)/sundials_build.h
 
 $(BUILD)/testutil.o: tests/testutil.c | $(BUILD)
 	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -MMD -MP -c -o $@ $<
 
-$(BUILD)/test_%: tests/test_%.c $(TEST_COMMON) $(BUILD)/libabsim.a
+$(BUILD)/test_%: tests/test_%.c $(TEST_COMMON) $(BUILD)/libabsim.a | $(SUNDIALS_STAMP)
 	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) -Wno-missing-prototypes $(CFLAGS) -MMD -MP \
 	  -o $@ $< $(TEST_COMMON) $(BUILD)/libabsim.a $(LDFLAGS) $(CMOCKA_LIBS) $(LIBS)
 
@@ -85,7 +126,7 @@ check-sanitize:
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  sh tests/run build-san build-san/absim
 
-$(BUILD)/bench: bench/bench.c $(BUILD)/libabsim.a
+$(BUILD)/bench: bench/bench.c $(BUILD)/libabsim.a $(BUILD)/sundials_build.h
 	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -o $@ $< $(BUILD)/libabsim.a $(LDFLAGS) $(LIBS)
 
 bench: $(BUILD)/bench
@@ -104,5 +145,10 @@ uninstall:
 
 clean:
 	rm -rf build build-san absim
+
+# Also the SUNDIALS build (the fetched source in deps/sundials-src stays:
+# rm -rf deps removes it too).
+distclean: clean
+	rm -rf $(SUNDIALS_BUILD) $(SUNDIALS_PREFIX)
 
 -include $(wildcard $(BUILD)/*.d)
