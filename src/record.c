@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "numfmt.h"
 #include "record.h"
 
 static const char header[] =
@@ -38,21 +39,33 @@ typedef struct {
 	int overflow;
 } row;
 
+/* numfmt_g: the bytes of "%.9g" (the C locale), "" for NaN and infinities. */
 static void put_num(row *r, double v, int first)
 {
 	if (r->overflow)
 		return;
 	size_t room = r->len - r->pos;
-	int n;
+	size_t need = NUMFMT_BUFSZ + 1;         /* ',' + number + NUL */
 
-	if (isfinite(v))
-		n = snprintf(r->buf + r->pos, room, first ? "%.9g" : ",%.9g", v);
-	else
-		n = snprintf(r->buf + r->pos, room, first ? "" : ",");
-	if (n < 0 || (size_t)n >= room)
-		r->overflow = 1;
-	else
-		r->pos += (size_t)n;
+	if (room < need) {                      /* the exact fit, through a scratch buffer */
+		char tmp[NUMFMT_BUFSZ + 1];
+		size_t n = 0;
+		if (!first)
+			tmp[n++] = ',';
+		n += (size_t)numfmt_g(tmp + n, v, NUMFMT_CSV_SIG);
+		if (n >= room) {
+			r->overflow = 1;
+			return;
+		}
+		memcpy(r->buf + r->pos, tmp, n + 1);
+		r->pos += n;
+		return;
+	}
+	char *p = r->buf + r->pos;
+	if (!first)
+		*p++ = ',';
+	p += numfmt_g(p, v, NUMFMT_CSV_SIG);
+	r->pos = (size_t)(p - r->buf);
 }
 
 int record_csv_row(const sim_sample *s, char *buf, size_t len)
