@@ -81,6 +81,8 @@ struct sim {
 
 	dae *dae;
 	int need_restart;        /* 0 none, RESTART_WARM, RESTART_COLD        */
+	long quiet_end;          /* ABS: first tick a valve may change (valid
+	                          * while > tick; 0 after any restart)         */
 	int done;                /* 0 running, else the final sim_status      */
 	sim_stats stats;
 	long rk4_evals;
@@ -424,6 +426,7 @@ static void want_restart(sim *s, int kind)
 {
 	if (kind > s->need_restart)
 		s->need_restart = kind;
+	s->quiet_end = 0;
 }
 
 static int restart(sim *s, int calc_ic)
@@ -581,6 +584,37 @@ static int finite_state(const sim *s)
 	return 1;
 }
 
+/* With the ABS fitted: the first tick after s->tick at which a valve may
+ * change.  A wheel whose line pressure is below P_arm at a tick is passive
+ * there and its valve APPLY (MODEL.md 7.4); so while every valve is APPLY
+ * and every line pressure stays below P_arm (before brake onset, after a
+ * release, a light pedal) no tick can change a valve, and IDA need not stop
+ * at those ticks: they are read from its dense output, as without the ABS.
+ * The line pressure is a function of time within the current input modes,
+ * so the scan ends at the next input corner tc; any restart (a corner, a
+ * live change, a valve change) forgets the result. */
+static long quiet_end_tick(sim *s, double tc)
+{
+	if (s->quiet_end > s->tick)
+		return s->quiet_end;
+	long j = s->tick + 1;
+	for (int k = 0; k < 4; k++)
+		if (s->abs.valve[k] != VALVE_APPLY)
+			return s->quiet_end = j;
+	for (; j < s->n_run && (double)j * s->Ts < tc - 1e-12; j++) {
+		double t = (double)j * s->Ts;
+		input_modes m = s->mode;
+		brake_line bl;
+		line_at(s, &m, pedal_at(s, &m, t), &bl);
+		int armed = 0;
+		for (int k = 0; k < 4; k++)
+			armed |= circuit_line(&bl, k) >= s->p.abs.P_arm_Pa;
+		if (armed)
+			break;
+	}
+	return s->quiet_end = j;
+}
+
 /* Integrate from s->t to t1 (IDA).  Returns 0, 1 if the car stopped, or a
  * negative sim_status. */
 static int ida_advance(sim *s, double t1)
@@ -590,10 +624,12 @@ static int ida_advance(sim *s, double t1)
 			return SIM_ERR_SOLVER;
 		double tc = next_corner(s, s->t);
 		/* With the ABS fitted the valves may change at every tick, so IDA
-		 * stops there; otherwise it steps freely and the ticks are read
-		 * from its dense output, stopping only at input corners. */
-		double tstop = abs_fitted(s) ? fmin(t1, tc)
-		                             : fmin(tc, s->p.maneuver.t_end_s);
+		 * stops there unless none can change (quiet_end_tick); otherwise
+		 * it steps freely and the ticks are read from its dense output,
+		 * stopping only at input corners. */
+		double tstop = fmin(tc, s->p.maneuver.t_end_s);
+		if (abs_fitted(s))
+			tstop = fmin(tstop, fmax(t1, (double)quiet_end_tick(s, tc) * s->Ts));
 		int rf[NROOTS] = { 0 };
 		double t = s->t;
 		int rc = dae_solve(s->dae, fmin(t1, tstop), tstop, &t, s->y, s->yp, rf);
