@@ -83,6 +83,7 @@ struct sim {
 	int need_restart;        /* 0 none, RESTART_WARM, RESTART_COLD        */
 	long quiet_end;          /* ABS: first tick a valve may change (valid
 	                          * while > tick; 0 after any restart)         */
+	int ida_fresh;           /* IDA restarted, no IDASolve since          */
 	int done;                /* 0 running, else the final sim_status      */
 	sim_stats stats;
 	long rk4_evals;
@@ -429,6 +430,9 @@ static void want_restart(sim *s, int kind)
 	s->quiet_end = 0;
 }
 
+static double next_corner(const sim *s, double t);
+static long quiet_end_tick(sim *s, double tc);
+
 static int restart(sim *s, int calc_ic)
 {
 	int warm = s->need_restart == RESTART_WARM;
@@ -442,8 +446,13 @@ static int restart(sim *s, int calc_ic)
 	/* Jacobian reuse, measured (callgrind, make bench): with valves that
 	 * switch every few ms a stale Jacobian costs less than forming it again
 	 * (0.5); without them the Newton iterations a fresh one saves win (0.1,
-	 * a quarter less work than 0.5). */
-	if (dae_set_jacobian_reuse(s->dae, abs_fitted(s) ? 0.5 : 0.1) != 0 ||
+	 * a quarter less work than 0.5).  An ABS-fitted run whose valves cannot
+	 * change at the next tick (quiet_end_tick: before brake onset) steps
+	 * as a run without ABS does. */
+	s->ida_fresh = 1;
+	int valves_may_switch = abs_fitted(s) &&
+	                        quiet_end_tick(s, next_corner(s, s->t)) <= s->tick + 1;
+	if (dae_set_jacobian_reuse(s->dae, valves_may_switch ? 0.5 : 0.1) != 0 ||
 	    dae_restart(s->dae, s->t, s->y, s->yp, s->id, calc_ic, warm, s->t + s->Ts) != 0) {
 		set_err(s, "%s", dae_error(s->dae));
 		return -1;
@@ -630,9 +639,17 @@ static int ida_advance(sim *s, double t1)
 		double tstop = fmin(tc, s->p.maneuver.t_end_s);
 		if (abs_fitted(s))
 			tstop = fmin(tstop, fmax(t1, (double)quiet_end_tick(s, tc) * s->Ts));
+		/* IDA's first step after a restart scales with the distance to
+		 * the first output time asked for; aiming at the next tick makes
+		 * the step sequence independent of dt_out and the same with and
+		 * without the ABS while no valve can switch. */
+		double tout = fmin(t1, tstop);
+		if (s->ida_fresh)
+			tout = fmin(tout, (floor(s->t / s->Ts + 1e-9) + 1.0) * s->Ts);
+		s->ida_fresh = 0;
 		int rf[NROOTS] = { 0 };
 		double t = s->t;
-		int rc = dae_solve(s->dae, fmin(t1, tstop), tstop, &t, s->y, s->yp, rf);
+		int rc = dae_solve(s->dae, tout, tstop, &t, s->y, s->yp, rf);
 		s->t = t;
 		if (rc == DAE_FAIL) {
 			set_err(s, "%s", dae_error(s->dae));
