@@ -159,8 +159,8 @@ static void test_defaults(void **state)
 
 	/* solver */
 	assert_int_equal(p.solver.wheel, WHEEL_IDA);
-	assert_close(p.solver.rtol, 1e-6, 0);
-	assert_close(p.solver.atol, 1e-8, 0);
+	assert_close(p.solver.rtol, 1e-5, 0);
+	assert_close(p.solver.atol, 1e-7, 0);
 	assert_close(p.solver.dt_out_s, 0.01, 0);
 	assert_close(p.solver.stab_dt_s, 0.01, 0);
 	assert_close(p.solver.h_analytic_s, 0.001, 0);
