@@ -4,6 +4,7 @@
 # make check      every test (unit, behaviour, CLI, dashboard under tmux)
 # make check-sanitize   the unit and behaviour tests under ASan + UBSan
 # make bench      speed of the thesis presets (not a test)
+# make bench-callgrind  instruction counts of whole runs (valgrind)
 # make install    honours PREFIX and DESTDIR
 
 PREFIX   ?= /usr/local
@@ -131,6 +132,10 @@ $(BUILD)/bench: bench/bench.c $(BUILD)/libabsim.a $(BUILD)/sundials_build.h
 
 bench: $(BUILD)/bench
 	@$(BUILD)/bench $(BENCH_REPS)
+
+# Instruction counts of whole runs (valgrind): the repeatable speed measure.
+bench-callgrind: absim
+	@sh bench/callgrind ./absim
 
 install: absim
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(DATADIR)/presets $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
