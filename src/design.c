@@ -1,0 +1,783 @@
+/*
+ * design.c - sweep designs: --vary specs, grid, Latin hypercube, --cases
+ * files.  See design.h for the rules and the case order.
+ *
+ * Every value is checked by applying it to a copy of the base parameters
+ * through preset_apply_set, the code path of `absim run --set`, so a value
+ * the sweep accepts is one `absim run` accepts, with the same message.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "design.h"
+#include "numfmt.h"
+#include "preset.h"
+
+#define HARD_CAP 1000000000L    /* even with force: ids stay well inside long */
+#define KEY_MAX 128
+
+typedef struct {
+	char key[KEY_MAX];          /* "section.key"                          */
+	char *arg;                  /* the --vary argument, for messages      */
+	int is_range;
+	double a, b;                /* range bounds                           */
+	long nvals;
+	char **vals;                /* the grid values, as text               */
+} vary;
+
+struct design {
+	absim_params base;
+	vary v[DESIGN_MAX_VARIES];
+	int nv;
+	int expanded;
+	design_kind kind;
+	long count;
+	long samples;
+	uint64_t seed;
+	/* lhs */
+	int nrange;
+	int range_of[DESIGN_MAX_VARIES];   /* vary -> column in lhs, or -1 */
+	long ncombo;
+	double *lhs;                       /* samples x nrange              */
+	/* cases file */
+	char *cases_text;
+	size_t cases_len;
+	int ncols;
+	char (*cols)[KEY_MAX];
+	long nrows;
+	char **cells;                      /* nrows x ncols                 */
+};
+
+static void set_err(char *err, size_t len, const char *fmt, ...)
+	__attribute__((format(printf, 3, 4)));
+
+static void set_err(char *err, size_t len, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(err, len, fmt, ap);
+	va_end(ap);
+}
+
+/* ---- generator: splitmix64 seeding xoshiro256** (Blackman, Vigna 2018) */
+
+static uint64_t splitmix64(uint64_t *x)
+{
+	uint64_t z = (*x += UINT64_C(0x9e3779b97f4a7c15));
+	z = (z ^ (z >> 30)) * UINT64_C(0xbf58476d1ce4e5b9);
+	z = (z ^ (z >> 27)) * UINT64_C(0x94d049bb133111eb);
+	return z ^ (z >> 31);
+}
+
+void design_rng_seed(design_rng *r, uint64_t seed)
+{
+	uint64_t x = seed;
+	for (int i = 0; i < 4; i++)
+		r->s[i] = splitmix64(&x);
+}
+
+static uint64_t rotl(uint64_t x, int k)
+{
+	return (x << k) | (x >> (64 - k));
+}
+
+uint64_t design_rng_next(design_rng *r)
+{
+	uint64_t *s = r->s;
+	uint64_t result = rotl(s[1] * 5, 7) * 9;
+	uint64_t t = s[1] << 17;
+	s[2] ^= s[0];
+	s[3] ^= s[1];
+	s[1] ^= s[2];
+	s[0] ^= s[3];
+	s[2] ^= t;
+	s[3] = rotl(s[3], 45);
+	return result;
+}
+
+double design_rng_unit(design_rng *r)
+{
+	return (double)(design_rng_next(r) >> 11) * 0x1.0p-53;
+}
+
+uint64_t design_rng_below(design_rng *r, uint64_t n)
+{
+	uint64_t threshold, x;
+	if (n <= 1)
+		return 0;
+	threshold = (0 - n) % n;        /* 2^64 mod n: reject below it */
+	do
+		x = design_rng_next(r);
+	while (x < threshold);
+	return x % n;
+}
+
+/* ---- hashing ---------------------------------------------------------- */
+
+uint64_t design_fnv1a(uint64_t h, const void *data, size_t len)
+{
+	const unsigned char *p = data;
+	for (size_t i = 0; i < len; i++) {
+		h ^= p[i];
+		h *= UINT64_C(0x100000001b3);
+	}
+	return h;
+}
+
+static uint64_t hash_str(uint64_t h, const char *s)
+{
+	return design_fnv1a(h, s, strlen(s) + 1);     /* the NUL separates */
+}
+
+uint64_t design_hash(const design *d, uint64_t h)
+{
+	char buf[64];
+	static const char *const kinds[] = { "grid", "lhs", "cases" };
+
+	h = hash_str(h, kinds[d->kind]);
+	for (int k = 0; k < d->nv; k++)
+		h = hash_str(h, d->v[k].arg);
+	if (d->kind == DESIGN_LHS) {
+		snprintf(buf, sizeof buf, "%ld %llu", d->samples, (unsigned long long)d->seed);
+		h = hash_str(h, buf);
+	}
+	if (d->cases_text)
+		h = design_fnv1a(h, d->cases_text, d->cases_len);
+	return h;
+}
+
+/* ---- life ------------------------------------------------------------- */
+
+design *design_new(const absim_params *base)
+{
+	design *d = calloc(1, sizeof *d);
+	if (d)
+		d->base = *base;
+	return d;
+}
+
+void design_free(design *d)
+{
+	if (!d)
+		return;
+	for (int k = 0; k < d->nv; k++) {
+		for (long i = 0; i < d->v[k].nvals; i++)
+			free(d->v[k].vals[i]);
+		free(d->v[k].vals);
+		free(d->v[k].arg);
+	}
+	if (d->cells)
+		for (long i = 0; i < d->nrows * d->ncols; i++)
+			free(d->cells[i]);
+	free(d->cells);
+	free(d->cols);
+	free(d->cases_text);
+	free(d->lhs);
+	free(d);
+}
+
+/* ---- checking values through the preset layer ------------------------ */
+
+/* Apply key=value to a copy of the base.  On failure msg gets the preset
+ * layer's reason without its "--set " prefix. */
+static int check_value(const design *d, const char *key, const char *value,
+                       char *msg, size_t len)
+{
+	absim_params p = d->base;
+	char as[KEY_MAX + 512], e[1024];
+	if ((size_t)snprintf(as, sizeof as, "%s=%s", key, value) >= sizeof as) {
+		set_err(msg, len, "%s=%s: value too long", key, value);
+		return -1;
+	}
+	if (preset_apply_set(&p, as, e, sizeof e) != 0) {
+		const char *m = strncmp(e, "--set ", 6) == 0 ? e + 6 : e;
+		size_t pl = strlen(as);
+		if (*value == '\0' && strncmp(m, as, pl) == 0 && strncmp(m + pl, ": ", 2) == 0)
+			m += pl + 2;        /* a key check: the reason alone */
+		set_err(msg, len, "%s", m);
+		return -1;
+	}
+	return 0;
+}
+
+static char *trim(char *s)
+{
+	size_t n;
+	while (*s == ' ' || *s == '\t')
+		s++;
+	n = strlen(s);
+	while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r'))
+		s[--n] = '\0';
+	return s;
+}
+
+static int parse_num(const char *s, double *x)
+{
+	char *end;
+	errno = 0;
+	*x = strtod(s, &end);
+	return end != s && *end == '\0' && isfinite(*x) ? 0 : -1;
+}
+
+static int parse_count(const char *s, long *n)
+{
+	char *end;
+	long v;
+	if (*s < '0' || *s > '9')
+		return -1;
+	errno = 0;
+	v = strtol(s, &end, 10);
+	if (*end || errno || v < 1 || v > HARD_CAP)
+		return -1;
+	*n = v;
+	return 0;
+}
+
+static int push_value(vary *v, long *cap, const char *text)
+{
+	if (v->nvals == *cap) {
+		long nc = *cap ? 2 * *cap : 8;
+		char **nv = realloc(v->vals, (size_t)nc * sizeof *nv);
+		if (!nv)
+			return -1;
+		v->vals = nv;
+		*cap = nc;
+	}
+	if (!(v->vals[v->nvals] = strdup(text)))
+		return -1;
+	v->nvals++;
+	return 0;
+}
+
+int design_add_vary(design *d, const char *arg, char *err, size_t errlen)
+{
+	char *copy = NULL, *key, *spec, *eq;
+	vary *v;
+	long cap = 0;
+	char msg[1024], num[NUMFMT_BUFSZ];
+
+	if (d->nv == DESIGN_MAX_VARIES) {
+		set_err(err, errlen, "--vary %s: more than %d varies", arg, DESIGN_MAX_VARIES);
+		return -2;
+	}
+	v = &d->v[d->nv];
+	memset(v, 0, sizeof *v);
+	if (!(copy = strdup(arg)) || !(v->arg = strdup(arg)))
+		goto nomem;
+	eq = strchr(copy, '=');
+	if (!eq) {
+		set_err(err, errlen, "--vary %s: expected SECTION.KEY=SPEC", arg);
+		goto fail;
+	}
+	*eq = '\0';
+	key = trim(copy);
+	spec = trim(eq + 1);
+	if (!strchr(key, '.') || strlen(key) >= KEY_MAX) {
+		set_err(err, errlen, "--vary %s: expected SECTION.KEY=SPEC", arg);
+		goto fail;
+	}
+	snprintf(v->key, sizeof v->key, "%s", key);
+	for (int k = 0; k < d->nv; k++)
+		if (strcmp(d->v[k].key, key) == 0) {
+			set_err(err, errlen, "--vary %s: %s is already varied (--vary %s)", arg,
+			        key, d->v[k].arg);
+			goto fail;
+		}
+	/* the key itself: an empty value restores the default, so it only
+	 * checks that the key exists */
+	if (check_value(d, key, "", msg, sizeof msg) != 0) {
+		set_err(err, errlen, "--vary %s: %s", arg, msg);
+		goto fail;
+	}
+	if (*spec == '\0') {
+		set_err(err, errlen, "--vary %s: empty SPEC (A:B:N, A:B:step=D or V1,V2,...)",
+		        arg);
+		goto fail;
+	}
+	if (strchr(spec, ':')) {
+		char *p1 = strchr(spec, ':'), *p2;
+		long n = 0;
+		double step = 0;
+		*p1 = '\0';
+		p2 = strchr(p1 + 1, ':');
+		if (!p2) {
+			set_err(err, errlen, "--vary %s: a range is A:B:N or A:B:step=D", arg);
+			goto fail;
+		}
+		*p2 = '\0';
+		if (parse_num(trim(spec), &v->a) || parse_num(trim(p1 + 1), &v->b)) {
+			set_err(err, errlen, "--vary %s: range bounds must be numbers", arg);
+			goto fail;
+		}
+		char *third = trim(p2 + 1);
+		if (strncmp(third, "step=", 5) == 0) {
+			if (parse_num(trim(third + 5), &step) || !(step > 0)) {
+				set_err(err, errlen, "--vary %s: step=D needs a number D > 0", arg);
+				goto fail;
+			}
+			if (v->b < v->a) {
+				set_err(err, errlen, "--vary %s: A:B:step=D needs B >= A", arg);
+				goto fail;
+			}
+			double q = (v->b - v->a) / step;
+			if (!(q < (double)HARD_CAP)) {
+				set_err(err, errlen, "--vary %s: more than %ld values", arg, HARD_CAP);
+				goto fail;
+			}
+			n = (long)floor(q + 1e-9) + 1;
+		} else if (parse_count(third, &n) != 0) {
+			set_err(err, errlen, "--vary %s: N in A:B:N must be a whole number "
+			        "from 1 to %ld", arg, HARD_CAP);
+			goto fail;
+		} else if (n == 1 && v->a != v->b) {
+			set_err(err, errlen, "--vary %s: one value (N = 1) needs A = B", arg);
+			goto fail;
+		}
+		if (n > DESIGN_CASE_CAP) {
+			set_err(err, errlen, "--vary %s: %ld values, more than the cap of %ld",
+			        arg, n, DESIGN_CASE_CAP);
+			goto fail;
+		}
+		v->is_range = 1;
+		for (long i = 0; i < n; i++) {
+			double x;
+			if (step > 0)
+				x = v->a + (double)i * step;
+			else
+				x = i == n - 1 ? v->b : v->a + (v->b - v->a) * (double)i / (double)(n - 1);
+			numfmt_g(num, x, NUMFMT_CSV_SIG);
+			if (push_value(v, &cap, num) != 0)
+				goto nomem;
+		}
+	} else {
+		char *save = NULL, *tok;
+		size_t sl = strlen(spec);
+		if (spec[0] == ',' || spec[sl - 1] == ',' || strstr(spec, ",,")) {
+			set_err(err, errlen, "--vary %s: empty value in the list", arg);
+			goto fail;
+		}
+		for (tok = strtok_r(spec, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+			tok = trim(tok);
+			if (*tok == '\0') {
+				set_err(err, errlen, "--vary %s: empty value in the list", arg);
+				goto fail;
+			}
+			for (long i = 0; i < v->nvals; i++)
+				if (strcmp(v->vals[i], tok) == 0) {
+					set_err(err, errlen, "--vary %s: '%s' listed twice", arg, tok);
+					goto fail;
+				}
+			if (push_value(v, &cap, tok) != 0)
+				goto nomem;
+		}
+	}
+	for (long i = 0; i < v->nvals; i++)
+		if (check_value(d, v->key, v->vals[i], msg, sizeof msg) != 0) {
+			set_err(err, errlen, "--vary %s: %s", arg, msg);
+			goto fail;
+		}
+	free(copy);
+	d->nv++;
+	return 0;
+nomem:
+	set_err(err, errlen, "--vary %s: %s", arg, strerror(ENOMEM));
+fail:
+	for (long i = 0; i < v->nvals; i++)
+		free(v->vals[i]);
+	free(v->vals);
+	free(v->arg);
+	memset(v, 0, sizeof *v);
+	free(copy);
+	return -2;
+}
+
+/* ---- --cases files ---------------------------------------------------- */
+
+/* Split one CSV line (RFC 4180 quoting, no embedded newlines) in place.
+ * Returns the number of fields, or -1 for a bad quote. */
+static int csv_split(char *line, char **f, int max)
+{
+	int n = 0;
+	char *r = line, *w;
+	for (;;) {
+		if (n == max)
+			return max + 1;
+		f[n] = w = r;
+		if (*r == '"') {
+			r++;
+			for (;;) {
+				if (*r == '\0')
+					return -1;
+				if (*r == '"') {
+					if (r[1] == '"') {
+						*w++ = '"';
+						r += 2;
+						continue;
+					}
+					r++;
+					break;
+				}
+				*w++ = *r++;
+			}
+			if (*r != ',' && *r != '\0')
+				return -1;
+		} else {
+			while (*r && *r != ',') {
+				if (*r == '"')
+					return -1;
+				*w++ = *r++;
+			}
+		}
+		n++;
+		if (*r == '\0') {
+			*w = '\0';
+			return n;
+		}
+		*w = '\0';
+		r++;
+	}
+}
+
+int design_load_cases(design *d, const char *path, char *err, size_t errlen)
+{
+	FILE *f = fopen(path, "r");
+	char *line = NULL, *fields[DESIGN_MAX_VARIES + 2], msg[1024];
+	size_t cap = 0, tcap = 0;
+	ssize_t n;
+	int lineno = 0, rc = -2;
+	long rowcap = 0;
+
+	if (!f) {
+		set_err(err, errlen, "%s: %s", path, strerror(errno));
+		return -1;
+	}
+	if (d->cases_text) {
+		set_err(err, errlen, "%s: only one --cases file", path);
+		fclose(f);
+		return -2;
+	}
+	while ((n = getline(&line, &cap, f)) >= 0) {
+		lineno++;
+		if ((size_t)n != strlen(line)) {
+			set_err(err, errlen, "%s:%d: NUL character in line", path, lineno);
+			goto out;
+		}
+		/* keep the bytes for the fingerprint */
+		if (d->cases_len + (size_t)n + 1 > tcap) {
+			size_t nc = 2 * (tcap + (size_t)n + 1);
+			char *t = realloc(d->cases_text, nc);
+			if (!t)
+				goto nomem;
+			d->cases_text = t;
+			tcap = nc;
+		}
+		memcpy(d->cases_text + d->cases_len, line, (size_t)n);
+		d->cases_len += (size_t)n;
+		if (n > 0 && line[n - 1] == '\n')
+			line[--n] = '\0';
+		if (n > 0 && line[n - 1] == '\r')
+			line[--n] = '\0';
+		char *s = trim(line);
+		if (*s == '\0' || *s == '#')
+			continue;
+		int nf = csv_split(s, fields, DESIGN_MAX_VARIES);
+		if (nf < 0) {
+			set_err(err, errlen, "%s:%d: bad quoting", path, lineno);
+			goto out;
+		}
+		if (!d->cols) {
+			if (nf > DESIGN_MAX_VARIES) {
+				set_err(err, errlen, "%s:%d: more than %d columns", path, lineno,
+				        DESIGN_MAX_VARIES);
+				goto out;
+			}
+			d->cols = calloc((size_t)nf, sizeof *d->cols);
+			if (!d->cols)
+				goto nomem;
+			for (int k = 0; k < nf; k++) {
+				char *name = trim(fields[k]);
+				if (!strchr(name, '.') || strlen(name) >= KEY_MAX) {
+					set_err(err, errlen, "%s:%d: column %d: '%s' is not a "
+					        "section.key name", path, lineno, k + 1, name);
+					goto out;
+				}
+				if (check_value(d, name, "", msg, sizeof msg) != 0) {
+					set_err(err, errlen, "%s:%d: column %d: %s", path, lineno, k + 1,
+					        msg);
+					goto out;
+				}
+				for (int j = 0; j < k; j++)
+					if (strcmp(d->cols[j], name) == 0) {
+						set_err(err, errlen, "%s:%d: column %d: %s repeats column %d",
+						        path, lineno, k + 1, name, j + 1);
+						goto out;
+					}
+				snprintf(d->cols[k], KEY_MAX, "%s", name);
+			}
+			d->ncols = nf;
+			continue;
+		}
+		if (nf != d->ncols) {
+			set_err(err, errlen, "%s:%d: %d fields, the header has %d", path, lineno,
+			        nf > d->ncols ? nf : nf, d->ncols);
+			goto out;
+		}
+		if (d->nrows >= HARD_CAP) {
+			set_err(err, errlen, "%s:%d: more than %ld cases", path, lineno, HARD_CAP);
+			goto out;
+		}
+		if (d->nrows == rowcap) {
+			long nc = rowcap ? 2 * rowcap : 64;
+			char **c = realloc(d->cells, (size_t)(nc * d->ncols) * sizeof *c);
+			if (!c)
+				goto nomem;
+			d->cells = c;
+			rowcap = nc;
+		}
+		for (int k = 0; k < nf; k++) {
+			char *val = trim(fields[k]);
+			if (check_value(d, d->cols[k], val, msg, sizeof msg) != 0) {
+				for (int j = 0; j < k; j++)
+					free(d->cells[d->nrows * d->ncols + j]);
+				set_err(err, errlen, "%s:%d: %s", path, lineno, msg);
+				goto out;
+			}
+			if (!(d->cells[d->nrows * d->ncols + k] = strdup(val))) {
+				for (int j = 0; j < k; j++)
+					free(d->cells[d->nrows * d->ncols + j]);
+				goto nomem;
+			}
+		}
+		d->nrows++;
+	}
+	if (ferror(f)) {
+		set_err(err, errlen, "%s: %s", path, strerror(errno ? errno : EIO));
+		rc = -1;
+		goto out;
+	}
+	if (!d->cols) {
+		set_err(err, errlen, "%s:%d: no header line (section.key names)", path,
+		        lineno ? lineno : 1);
+		goto out;
+	}
+	if (d->nrows == 0) {
+		set_err(err, errlen, "%s:%d: no cases after the header", path, lineno);
+		goto out;
+	}
+	rc = 0;
+	goto out;
+nomem:
+	set_err(err, errlen, "%s: %s", path, strerror(ENOMEM));
+	rc = -1;
+out:
+	if (rc != 0 && !d->cases_text)
+		d->cases_text = malloc(1);   /* remember that a file was given */
+	free(line);
+	fclose(f);
+	return rc;
+}
+
+/* ---- expansion -------------------------------------------------------- */
+
+static int product(long a, long b, long limit, long *out)
+{
+	if (a > 0 && b > limit / a)
+		return -1;
+	*out = a * b;
+	return 0;
+}
+
+int design_expand(design *d, design_kind kind, long samples, uint64_t seed, int force,
+                  char *err, size_t errlen)
+{
+	long count = 1;
+	long cap = force ? HARD_CAP : DESIGN_CASE_CAP;
+	const char *why = force ? "the hard limit" : "the cap (--force to go past it)";
+
+	d->kind = kind;
+	d->samples = samples;
+	d->seed = seed;
+	if (d->cases_text && d->nv > 0) {
+		set_err(err, errlen, "--cases and --vary cannot be combined (put the varied "
+		        "keys in the file's columns)");
+		return -2;
+	}
+	if (kind == DESIGN_CASES) {
+		if (!d->cols) {
+			set_err(err, errlen, "no --cases file");
+			return -2;
+		}
+		d->count = d->nrows;
+		if (d->count > cap) {
+			set_err(err, errlen, "%ld cases: more than %ld, %s", d->count, cap, why);
+			return -2;
+		}
+		d->expanded = 1;
+		return 0;
+	}
+	if (d->nv == 0) {
+		set_err(err, errlen, "nothing to vary: give --vary SECTION.KEY=SPEC or --cases FILE");
+		return -2;
+	}
+	if (kind == DESIGN_GRID) {
+		for (int k = 0; k < d->nv; k++)
+			if (product(count, d->v[k].nvals, cap, &count) != 0) {
+				set_err(err, errlen, "the grid has more than %ld cases, %s", cap, why);
+				return -2;
+			}
+		d->count = count;
+		d->expanded = 1;
+		return 0;
+	}
+	/* lhs */
+	if (samples < 1) {
+		set_err(err, errlen, "--design lhs needs --samples N (N >= 1)");
+		return -2;
+	}
+	d->nrange = 0;
+	d->ncombo = 1;
+	for (int k = 0; k < d->nv; k++) {
+		if (d->v[k].is_range) {
+			d->range_of[k] = d->nrange++;
+		} else {
+			d->range_of[k] = -1;
+			if (product(d->ncombo, d->v[k].nvals, cap, &d->ncombo) != 0)
+				goto too_many;
+		}
+	}
+	if (d->nrange == 0) {
+		set_err(err, errlen, "--design lhs needs at least one range vary (A:B:N)");
+		return -2;
+	}
+	if (product(d->ncombo, samples, cap, &count) != 0)
+		goto too_many;
+	if ((size_t)samples > SIZE_MAX / sizeof(double) / (size_t)d->nrange ||
+	    !(d->lhs = malloc((size_t)samples * (size_t)d->nrange * sizeof(double)))) {
+		set_err(err, errlen, "--samples %ld: %s", samples, strerror(ENOMEM));
+		return -2;
+	}
+	{
+		long *perm = malloc((size_t)samples * sizeof *perm);
+		design_rng r;
+		if (!perm) {
+			set_err(err, errlen, "--samples %ld: %s", samples, strerror(ENOMEM));
+			return -2;
+		}
+		design_rng_seed(&r, seed);
+		for (int k = 0; k < d->nv; k++) {
+			int c = d->range_of[k];
+			if (c < 0)
+				continue;
+			for (long i = 0; i < samples; i++)
+				perm[i] = i;
+			for (long i = samples - 1; i > 0; i--) {     /* Fisher-Yates */
+				long j = (long)design_rng_below(&r, (uint64_t)i + 1);
+				long t = perm[i];
+				perm[i] = perm[j];
+				perm[j] = t;
+			}
+			for (long s = 0; s < samples; s++) {
+				double u = ((double)perm[s] + design_rng_unit(&r)) / (double)samples;
+				d->lhs[s * d->nrange + c] = d->v[k].a + u * (d->v[k].b - d->v[k].a);
+			}
+		}
+		free(perm);
+	}
+	d->count = count;
+	d->expanded = 1;
+	return 0;
+too_many:
+	set_err(err, errlen, "the design has more than %ld cases, %s", cap, why);
+	return -2;
+}
+
+/* ---- access ----------------------------------------------------------- */
+
+long design_count(const design *d)
+{
+	return d->expanded ? d->count : 0;
+}
+
+long design_samples(const design *d)
+{
+	return d->kind == DESIGN_LHS ? d->samples : 0;
+}
+
+int design_nkeys(const design *d)
+{
+	return d->kind == DESIGN_CASES ? d->ncols : d->nv;
+}
+
+const char *design_key(const design *d, int k)
+{
+	if (k < 0 || k >= design_nkeys(d))
+		return NULL;
+	return d->kind == DESIGN_CASES ? d->cols[k] : d->v[k].key;
+}
+
+/* The value index of list/grid vary k in case id. */
+static long digit(const design *d, long id, int k)
+{
+	long rest = d->kind == DESIGN_LHS ? id / d->samples : id;
+	for (int j = d->nv - 1; j >= 0; j--) {
+		if (d->kind == DESIGN_LHS && d->range_of[j] >= 0)
+			continue;
+		long q = rest % d->v[j].nvals;
+		if (j == k)
+			return q;
+		rest /= d->v[j].nvals;
+	}
+	return 0;
+}
+
+double design_lhs_number(const design *d, long id, int k)
+{
+	if (d->kind != DESIGN_LHS || k < 0 || k >= d->nv || d->range_of[k] < 0 ||
+	    id < 0 || id >= d->count)
+		return NAN;
+	return d->lhs[(id % d->samples) * d->nrange + d->range_of[k]];
+}
+
+int design_range(const design *d, int k, double *a, double *b)
+{
+	if (d->kind == DESIGN_CASES || k < 0 || k >= d->nv || !d->v[k].is_range)
+		return 0;
+	*a = d->v[k].a;
+	*b = d->v[k].b;
+	return 1;
+}
+
+const char *design_value(const design *d, long id, int k, char *buf, size_t len)
+{
+	char num[NUMFMT_BUFSZ];
+	buf[0] = '\0';
+	if (id < 0 || id >= design_count(d) || k < 0 || k >= design_nkeys(d))
+		return buf;
+	if (d->kind == DESIGN_CASES) {
+		snprintf(buf, len, "%s", d->cells[id * d->ncols + k]);
+	} else if (d->kind == DESIGN_LHS && d->range_of[k] >= 0) {
+		numfmt_g(num, design_lhs_number(d, id, k), NUMFMT_CSV_SIG);
+		snprintf(buf, len, "%s", num);
+	} else {
+		snprintf(buf, len, "%s", d->v[k].vals[digit(d, id, k)]);
+	}
+	return buf;
+}
+
+int design_apply(const design *d, long id, absim_params *p, char *err, size_t errlen)
+{
+	char val[1024], as[KEY_MAX + 1100], e[1200];
+	for (int k = 0; k < design_nkeys(d); k++) {
+		snprintf(as, sizeof as, "%s=%s", design_key(d, k),
+		         design_value(d, id, k, val, sizeof val));
+		if (preset_apply_set(p, as, e, sizeof e) != 0) {
+			set_err(err, errlen, "%s", e);
+			return -2;
+		}
+	}
+	return 0;
+}
