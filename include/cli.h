@@ -32,5 +32,6 @@ int cmd_show(int argc, char **argv);
 int cmd_presets(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_tui(int argc, char **argv);
+int cmd_sweep(int argc, char **argv);   /* cmd_sweep.c */
 
 #endif

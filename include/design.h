@@ -92,6 +92,11 @@ uint64_t design_fnv1a(uint64_t h, const void *data, size_t len);
  * the cases file contents; continued from h. */
 uint64_t design_hash(const design *d, uint64_t h);
 
+/* Split one CSV line (RFC 4180 quoting, no embedded newline) in place
+ * into at most max fields.  Returns the field count, max + 1 when there
+ * are more, or -1 for bad quoting. */
+int design_csv_split(char *line, char **fields, int max);
+
 /* The generator, exposed for the tests. */
 typedef struct { uint64_t s[4]; } design_rng;
 void design_rng_seed(design_rng *r, uint64_t seed);   /* via splitmix64 */

@@ -397,9 +397,7 @@ fail:
 
 /* ---- --cases files ---------------------------------------------------- */
 
-/* Split one CSV line (RFC 4180 quoting, no embedded newlines) in place.
- * Returns the number of fields, or -1 for a bad quote. */
-static int csv_split(char *line, char **f, int max)
+int design_csv_split(char *line, char **f, int max)
 {
 	int n = 0;
 	char *r = line, *w;
@@ -484,7 +482,7 @@ int design_load_cases(design *d, const char *path, char *err, size_t errlen)
 		char *s = trim(line);
 		if (*s == '\0' || *s == '#')
 			continue;
-		int nf = csv_split(s, fields, DESIGN_MAX_VARIES);
+		int nf = design_csv_split(s, fields, DESIGN_MAX_VARIES);
 		if (nf < 0) {
 			set_err(err, errlen, "%s:%d: bad quoting", path, lineno);
 			goto out;

@@ -17,6 +17,8 @@ static const char usage[] =
 	"       absim plot (PRESET | --from RUN.csv)... --kind phase|rootlocus|time|slip|path|tire|brake\n"
 	"                  [--label TEXT]... [--out FILE.png|FILE.svg|FILE.txt] [--size WxH]\n"
 	"                  [--term TERMINAL] [--script FILE.gp] [--set SECTION.KEY=VALUE]...\n"
+	"       absim sweep PRESET [--vary SECTION.KEY=SPEC]... --out RESULTS.csv [-j N] ...\n"
+	"       absim sweep --merge RESULTS.csv SHARD.csv...\n"
 	"       absim show PRESET [--set ...]\n"
 	"       absim presets\n"
 	"       absim --help | --version\n"
@@ -45,6 +47,8 @@ int main(int argc, char **argv)
 		return cmd_plot(argc - 1, argv + 1);
 	if (strcmp(cmd, "show") == 0)
 		return cmd_show(argc - 1, argv + 1);
+	if (strcmp(cmd, "sweep") == 0)
+		return cmd_sweep(argc - 1, argv + 1);
 	if (strcmp(cmd, "presets") == 0)
 		return cmd_presets(argc - 1, argv + 1);
 	fprintf(stderr, "absim: unknown command '%s'\n%s", cmd, usage);

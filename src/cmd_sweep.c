@@ -1,0 +1,1686 @@
+/*
+ * cmd_sweep.c - absim sweep: many cases of one preset, in parallel worker
+ * processes, into one table of results.
+ *
+ *   absim sweep PRESET [--vary K=SPEC]... [--cases FILE] [--design grid|lhs]
+ *               [--samples N] [--seed S] [-j N] [--shard K/N] [--resume]
+ *               [--keep-runs DIR] [--case-timeout S] [--force] --out FILE
+ *               [--json-lines] [--dry-run] [--quiet] [--set K=V]...
+ *   absim sweep --merge RESULTS.csv SHARD.csv...
+ *
+ * A case is `absim run PRESET --set FIXED... --set VARIED...`: the worker
+ * applies the case's assignments to the preset parsed once (design_apply,
+ * through preset_apply_set), validates, and runs it through the sim stepping
+ * API and the summary module exactly as cmd_run does; the row's metrics are
+ * the run's JSON summary (summary_write_json) flattened, so they are the
+ * digits `absim run --json` prints.
+ *
+ * Rows: id, the varied keys, status (ok | failed | rejected), message
+ * (always quoted), the JSON's fields with dotted names (its "status" is
+ * called run_status, solver.wall_s is left out: timing), wall_s last.
+ * Output is written at the end, sorted by id, through outfile (atomic).
+ * Every finished row is appended to OUT.journal at once; --resume reads it
+ * and runs only the ids it lacks.  The journal is removed once the output
+ * is in place.
+ */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <fcntl.h>
+#include <getopt.h>
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "design.h"
+#include "numfmt.h"
+#include "outfile.h"
+#include "pool.h"
+#include "preset.h"
+#include "record.h"
+#include "sim.h"
+#include "summary.h"
+
+#ifndef ABSIM_VERSION
+#define ABSIM_VERSION "dev"
+#endif
+
+#define MAX_COLS 256
+#define DEFAULT_CASE_TIMEOUT_S 60.0
+#define DRY_RUN_SHOW 10
+
+static const char sweep_usage[] =
+	"usage: absim sweep PRESET [--vary SECTION.KEY=SPEC]... [--cases FILE.csv]\n"
+	"                   [--design grid|lhs] [--samples N] [--seed S] [-j N]\n"
+	"                   [--shard K/N] [--resume] [--keep-runs DIR] [--case-timeout S]\n"
+	"                   [--force] --out RESULTS.csv [--json-lines] [--dry-run] [--quiet]\n"
+	"                   [--set SECTION.KEY=VALUE]...\n"
+	"       absim sweep --merge RESULTS.csv SHARD.csv...";
+
+/* ---- CSV fields ------------------------------------------------------- */
+
+typedef struct {
+	char *s;
+	size_t len, cap;
+	int oom;
+} sbuf;
+
+static void sb_add(sbuf *b, const char *s, size_t n)
+{
+	if (b->oom)
+		return;
+	if (b->len + n + 1 > b->cap) {
+		size_t nc = 2 * (b->len + n + 1) + 64;
+		char *t = realloc(b->s, nc);
+		if (!t) {
+			b->oom = 1;
+			return;
+		}
+		b->s = t;
+		b->cap = nc;
+	}
+	memcpy(b->s + b->len, s, n);
+	b->len += n;
+	b->s[b->len] = '\0';
+}
+
+static void sb_str(sbuf *b, const char *s)
+{
+	sb_add(b, s, strlen(s));
+}
+
+/* One CSV field, quoted when it has to be (or always). */
+static void sb_field(sbuf *b, const char *s, int first, int always_quote)
+{
+	int q = always_quote || strpbrk(s, ",\"\r\n") != NULL ||
+	        (*s && (s[0] == ' ' || s[strlen(s) - 1] == ' '));
+	if (!first)
+		sb_add(b, ",", 1);
+	if (!q) {
+		sb_str(b, s);
+		return;
+	}
+	sb_add(b, "\"", 1);
+	for (; *s; s++) {
+		if (*s == '"')
+			sb_add(b, "\"\"", 2);
+		else if (*s == '\n' || *s == '\r')
+			sb_add(b, " ", 1);
+		else
+			sb_add(b, s, 1);
+	}
+	sb_add(b, "\"", 1);
+}
+
+/* ---- the JSON summary, flattened -------------------------------------- */
+
+typedef struct {
+	int n;
+	char name[MAX_COLS][96];
+	char *val[MAX_COLS];
+} flat;
+
+static void flat_clear(flat *f)
+{
+	for (int i = 0; i < f->n; i++)
+		free(f->val[i]);
+	f->n = 0;
+}
+
+static const char *skip_ws(const char *p)
+{
+	while (*p == ' ' || *p == '\n' || *p == '\t' || *p == '\r')
+		p++;
+	return p;
+}
+
+/* A JSON string at p (after its opening quote) into out; returns the
+ * character after the closing quote, NULL if malformed. */
+static const char *jstring(const char *p, sbuf *out)
+{
+	while (*p && *p != '"') {
+		if (*p == '\\') {
+			p++;
+			if (*p == 'u') {
+				unsigned v = 0;
+				for (int i = 1; i <= 4; i++) {
+					char c = p[i];
+					v = v * 16 + (unsigned)(c >= 'a' ? c - 'a' + 10 :
+					                        c >= 'A' ? c - 'A' + 10 : c - '0');
+				}
+				char ch = (char)(v < 0x80 ? v : '?');
+				sb_add(out, &ch, 1);
+				p += 5;
+				continue;
+			}
+			char ch = *p == 'n' ? '\n' : *p == 't' ? '\t' : *p;
+			if (!*p)
+				return NULL;
+			sb_add(out, &ch, 1);
+			p++;
+			continue;
+		}
+		sb_add(out, p, 1);
+		p++;
+	}
+	return *p == '"' ? p + 1 : NULL;
+}
+
+static int flat_push(flat *f, const char *prefix, const char *key, const char *val,
+                     size_t vlen)
+{
+	char name[96];
+	if (f->n == MAX_COLS)
+		return -1;
+	snprintf(name, sizeof name, "%s%s%s", prefix, *prefix ? "." : "", key);
+	if (strcmp(name, "status") == 0)
+		snprintf(name, sizeof name, "run_status");
+	if (strcmp(name, "solver.wall_s") == 0)
+		return 0;           /* timing, not a metric */
+	snprintf(f->name[f->n], sizeof f->name[0], "%s", name);
+	if (!(f->val[f->n] = strndup(val, vlen)))
+		return -1;
+	f->n++;
+	return 0;
+}
+
+/* Parse an object of scalars and objects of scalars (the summary's JSON). */
+static const char *jobject(const char *p, const char *prefix, flat *f)
+{
+	p = skip_ws(p);
+	if (*p != '{')
+		return NULL;
+	p = skip_ws(p + 1);
+	if (*p == '}')
+		return p + 1;
+	for (;;) {
+		sbuf key = { 0 };
+		if (*p != '"' || !(p = jstring(p + 1, &key)) || key.oom) {
+			free(key.s);
+			return NULL;
+		}
+		p = skip_ws(p);
+		if (*p != ':') {
+			free(key.s);
+			return NULL;
+		}
+		p = skip_ws(p + 1);
+		int rc = 0;
+		if (*p == '{') {
+			if (*prefix || !(p = jobject(p, key.s ? key.s : "", f)))
+				rc = -1;
+		} else if (*p == '"') {
+			sbuf v = { 0 };
+			if (!(p = jstring(p + 1, &v)) || v.oom)
+				rc = -1;
+			else
+				rc = flat_push(f, prefix, key.s ? key.s : "", v.s ? v.s : "", v.len);
+			free(v.s);
+		} else {
+			const char *e = p;
+			while (*e && *e != ',' && *e != '}' && *e != ' ' && *e != '\n')
+				e++;
+			if (e == p)
+				rc = -1;
+			else if (e - p == 4 && strncmp(p, "null", 4) == 0)
+				rc = flat_push(f, prefix, key.s ? key.s : "", "", 0);
+			else
+				rc = flat_push(f, prefix, key.s ? key.s : "", p, (size_t)(e - p));
+			p = e;
+		}
+		free(key.s);
+		if (rc != 0 || !p)
+			return NULL;
+		p = skip_ws(p);
+		if (*p == ',') {
+			p = skip_ws(p + 1);
+			continue;
+		}
+		if (*p == '}')
+			return p + 1;
+		return NULL;
+	}
+}
+
+static int flatten_summary(const summary *m, flat *f)
+{
+	char *text = NULL;
+	size_t len = 0;
+	FILE *mf = open_memstream(&text, &len);
+	if (!mf)
+		return -1;
+	summary_write_json(m, mf);
+	if (fclose(mf) != 0) {
+		free(text);
+		return -1;
+	}
+	const char *end = jobject(text, "", f);
+	free(text);
+	return end ? 0 : -1;
+}
+
+/* ---- the sweep -------------------------------------------------------- */
+
+typedef struct {
+	/* command line */
+	const char *preset_arg;
+	const char **sets;
+	int nsets;
+	const char **varies;
+	int nvaries;
+	const char *cases;
+	const char *design_name;
+	long samples;
+	uint64_t seed;
+	int have_samples, have_seed;
+	int jobs;
+	int shard_k, shard_n;
+	int resume, json_lines, dry_run, quiet, force;
+	const char *keep_runs;
+	const char *out;
+	double case_timeout_s;
+	/* set up */
+	char preset_path[4096];
+	char name[256];
+	absim_params base;
+	design *d;
+	design_kind kind;
+	uint64_t fingerprint;
+	char fp_text[17];
+	char *command;
+	int nmetrics;
+	char metric[MAX_COLS][96];
+	int ncols;                   /* of a row */
+	/* results */
+	long count;
+	char **rows;                 /* by id; NULL: not done */
+	long nmine, ndone, nfail, nreject;
+	int journal_fd;
+	int io_error;
+	char io_msg[1100];
+	struct timespec t0;
+	double last_tick;
+	long done_at_start;
+	int tty;
+} sweep;
+
+static volatile sig_atomic_t stop_signal;
+
+static void on_signal(int sig)
+{
+	stop_signal = sig;
+}
+
+static double now_s(void)
+{
+	struct timespec t;
+	clock_gettime(CLOCK_MONOTONIC, &t);
+	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void preset_name_of(const char *path, char *out, size_t len)
+{
+	const char *b = strrchr(path, '/');
+	b = b ? b + 1 : path;
+	size_t n = strlen(b);
+	if (n >= len)
+		n = len - 1;
+	memcpy(out, b, n);
+	out[n] = '\0';
+	if (n > 4 && strcmp(out + n - 4, ".ini") == 0)
+		out[n - 4] = 0;
+}
+
+static int mine(const sweep *w, long id)
+{
+	return w->shard_n == 0 || id % w->shard_n == w->shard_k;
+}
+
+/* The run of one case, as cmd_run does it. */
+typedef struct {
+	summary *sum;
+	int oom;
+	outfile *csv;
+	char *row;
+	size_t rowlen;
+} case_ctx;
+
+static void case_record(void *ctx, const sim_sample *s)
+{
+	case_ctx *c = ctx;
+	if (summary_add(c->sum, s) != 0)
+		c->oom = 1;
+}
+
+static void case_sample(case_ctx *c, const sim_sample *s)
+{
+	if (c->csv) {
+		if (record_csv_row(s, c->row, c->rowlen) < 0)
+			c->oom = 1;
+		else
+			fprintf(outfile_stream(c->csv), "%s\r\n", c->row);
+	}
+}
+
+/* Fill status, message and the metrics of case id. */
+static void run_case(const sweep *w, long id, const char **status, sbuf *msg, flat *f)
+{
+	absim_params p = w->base;
+	char err[1200], path[4200];
+	char num[NUMFMT_BUFSZ];
+	case_ctx c = { NULL, 0, NULL, NULL, 8192 };
+	outfile *jf = NULL;
+	sim *s = NULL;
+
+	*status = "rejected";
+	if (design_apply(w->d, id, &p, err, sizeof err) != 0 ||
+	    preset_validate(&p, err, sizeof err) != 0) {
+		sb_str(msg, err);
+		return;
+	}
+	*status = "failed";
+	c.sum = summary_new();
+	c.row = malloc(c.rowlen);
+	if (!c.sum || !c.row) {
+		sb_str(msg, "out of memory");
+		goto out;
+	}
+	s = sim_new(&p, err, sizeof err);
+	if (!s) {
+		sb_str(msg, err);
+		goto out;
+	}
+	if (w->keep_runs) {
+		snprintf(path, sizeof path, "%s/%ld.csv", w->keep_runs, id);
+		if (!(c.csv = outfile_open(path, err, sizeof err))) {
+			sb_str(msg, err);
+			goto out;
+		}
+		fprintf(outfile_stream(c.csv), "%s\r\n", record_csv_header());
+		snprintf(path, sizeof path, "%s/%ld.json", w->keep_runs, id);
+		if (!(jf = outfile_open(path, err, sizeof err))) {
+			sb_str(msg, err);
+			goto out;
+		}
+	}
+	double t_start = now_s();
+	sim_sample smp;
+	sim_current_sample(s, &smp);
+	case_record(&c, &smp);
+	case_sample(&c, &smp);
+	sim_set_recorder(s, case_record, &c);
+	sim_status st;
+	int timed_out = 0;
+	do {
+		st = sim_step(s, &smp);
+		if (st >= 0)
+			case_sample(&c, &smp);
+		if (st == SIM_RUNNING && now_s() - t_start > w->case_timeout_s) {
+			timed_out = 1;
+			break;
+		}
+	} while (st == SIM_RUNNING && !c.oom);
+	if (c.oom) {
+		sb_str(msg, "cannot record the run (out of memory)");
+		goto out;
+	}
+	if (timed_out) {
+		numfmt_g(num, w->case_timeout_s, 6);
+		sb_str(msg, "wall-time limit of ");
+		sb_str(msg, num);
+		sb_str(msg, " s per case reached at t = ");
+		numfmt_g(num, sim_time(s), 6);
+		sb_str(msg, num);
+		sb_str(msg, " s");
+		goto out;
+	}
+	if (st < 0) {
+		sb_str(msg, sim_strstatus(st));
+		sb_str(msg, ": ");
+		sb_str(msg, sim_error(s));
+		goto out;
+	}
+	absim_params given = p;
+	sim_stats stats;
+	sim_get_stats(s, &stats);
+	summary_finish(c.sum, sim_params(s), w->name, st, &stats, &given);
+	if (flatten_summary(c.sum, f) != 0 || f->n != w->nmetrics) {
+		flat_clear(f);
+		sb_str(msg, "internal error: the JSON summary did not flatten to the columns");
+		goto out;
+	}
+	for (int i = 0; i < f->n; i++)
+		if (strcmp(f->name[i], w->metric[i]) != 0) {
+			flat_clear(f);
+			sb_str(msg, "internal error: the JSON summary's keys changed");
+			goto out;
+		}
+	if (jf)
+		summary_write_json(c.sum, outfile_stream(jf));
+	if (c.csv) {
+		outfile *o = c.csv;
+		c.csv = NULL;
+		if (outfile_commit(o, err, sizeof err) != 0) {
+			flat_clear(f);
+			sb_str(msg, err);
+			goto out;
+		}
+	}
+	if (jf) {
+		outfile *o = jf;
+		jf = NULL;
+		if (outfile_commit(o, err, sizeof err) != 0) {
+			flat_clear(f);
+			sb_str(msg, err);
+			goto out;
+		}
+	}
+	*status = "ok";
+out:
+	outfile_abort(c.csv);
+	outfile_abort(jf);
+	sim_free(s);
+	summary_free(c.sum);
+	free(c.row);
+}
+
+/* The CSV row of a case (with its newline). */
+static char *make_row(const sweep *w, long id, const char *status, const char *msg,
+                      const flat *f, double wall_s)
+{
+	sbuf b = { 0 };
+	char num[NUMFMT_BUFSZ], val[1024];
+	snprintf(num, sizeof num, "%ld", id);
+	sb_field(&b, num, 1, 0);
+	for (int k = 0; k < design_nkeys(w->d); k++)
+		sb_field(&b, design_value(w->d, id, k, val, sizeof val), 0, 0);
+	sb_field(&b, status, 0, 0);
+	sb_field(&b, msg, 0, 1);
+	for (int i = 0; i < w->nmetrics; i++)
+		sb_field(&b, f && f->n == w->nmetrics ? f->val[i] : "", 0, 0);
+	numfmt_g(num, wall_s, 6);
+	sb_field(&b, isfinite(wall_s) ? num : "", 0, 0);
+	sb_add(&b, "\n", 1);
+	if (b.oom) {
+		free(b.s);
+		return NULL;
+	}
+	return b.s;
+}
+
+static int worker_case(void *ctx, long id, char **out, size_t *len)
+{
+	const sweep *w = ctx;
+	const char *status;
+	sbuf msg = { 0 };
+	flat *f = calloc(1, sizeof *f);
+	double t = now_s();
+	if (!f)
+		return -1;
+	run_case(w, id, &status, &msg, f);
+	*out = make_row(w, id, status, msg.s ? msg.s : "", f, now_s() - t);
+	flat_clear(f);
+	free(f);
+	free(msg.s);
+	if (!*out)
+		return -1;
+	*len = strlen(*out);
+	return 0;
+}
+
+/* Field i of a row (a copy of line is split). */
+static int split_row(const char *line, char **copy, char **fields, int max)
+{
+	size_t n = strlen(line);
+	*copy = malloc(n + 1);
+	if (!*copy)
+		return -1;
+	memcpy(*copy, line, n + 1);
+	if (n && (*copy)[n - 1] == '\n')
+		(*copy)[n - 1] = '\0';
+	return design_csv_split(*copy, fields, max);
+}
+
+static void count_status(sweep *w, const char *row)
+{
+	char *copy, *f[MAX_COLS + 8];
+	int n = split_row(row, &copy, f, MAX_COLS + 8);
+	int k = 1 + design_nkeys(w->d);
+	if (n > k) {
+		if (strcmp(f[k], "failed") == 0)
+			w->nfail++;
+		else if (strcmp(f[k], "rejected") == 0)
+			w->nreject++;
+	}
+	free(copy);
+}
+
+static void journal_append(sweep *w, const char *row)
+{
+	if (w->journal_fd < 0 || w->io_error)
+		return;
+	size_t len = strlen(row);
+	const char *p = row;
+	while (len > 0) {
+		ssize_t r = write(w->journal_fd, p, len);
+		if (r < 0 && errno == EINTR)
+			continue;
+		if (r < 0) {
+			snprintf(w->io_msg, sizeof w->io_msg, "%s.journal: %s", w->out,
+			         strerror(errno));
+			w->io_error = 1;
+			return;
+		}
+		p += r;
+		len -= (size_t)r;
+	}
+}
+
+static void progress(sweep *w, int final)
+{
+	double t = now_s(), el = t - ((double)w->t0.tv_sec + 1e-9 * (double)w->t0.tv_nsec);
+	char rate[NUMFMT_BUFSZ], eta[NUMFMT_BUFSZ];
+	long run = w->ndone - w->done_at_start;
+	double r = el > 0 ? (double)run / el : 0;
+	if (w->quiet)
+		return;
+	if (!final && t - w->last_tick < (w->tty ? 0.2 : 10.0))
+		return;
+	w->last_tick = t;
+	numfmt_g(rate, r, 3);
+	numfmt_g(eta, r > 0 ? (double)(w->nmine - w->ndone) / r : NAN, 2);
+	if (w->tty) {
+		int width = 30, fill = w->nmine ? (int)(width * w->ndone / w->nmine) : width;
+		char bar[64];
+		for (int i = 0; i < width; i++)
+			bar[i] = i < fill ? '#' : '.';
+		bar[width] = '\0';
+		fprintf(stderr, "\r[%s] %ld/%ld cases, %s/s, ETA %s s, %ld failed, %ld rejected ",
+		        bar, w->ndone, w->nmine, rate, *eta ? eta : "?", w->nfail, w->nreject);
+		if (final)
+			fputc('\n', stderr);
+	} else {
+		fprintf(stderr, "absim: sweep: %ld/%ld cases, %s cases/s, %ld failed, "
+		        "%ld rejected\n", w->ndone, w->nmine, rate, w->nfail, w->nreject);
+	}
+}
+
+static void on_tick(void *ctx)
+{
+	progress(ctx, 0);
+}
+
+static void on_done(void *ctx, long id, const char *data, size_t len, int died)
+{
+	sweep *w = ctx;
+	char *row;
+	if (id < 0 || id >= w->count || w->rows[id])
+		return;
+	if (data) {
+		row = strndup(data, len);
+	} else {
+		char msg[128];
+		if (WIFSIGNALED(died))
+			snprintf(msg, sizeof msg, "the worker died running this case: signal %d (%s)",
+			         WTERMSIG(died), strsignal(WTERMSIG(died)));
+		else
+			snprintf(msg, sizeof msg, "the worker died running this case: exit %d",
+			         WIFEXITED(died) ? WEXITSTATUS(died) : -1);
+		row = make_row(w, id, "failed", msg, NULL, NAN);
+	}
+	if (!row) {
+		w->io_error = 1;
+		snprintf(w->io_msg, sizeof w->io_msg, "out of memory");
+		return;
+	}
+	w->rows[id] = row;
+	w->ndone++;
+	count_status(w, row);
+	journal_append(w, row);
+	progress(w, 0);
+}
+
+/* ---- header lines ----------------------------------------------------- */
+
+static void shell_word(sbuf *b, const char *s)
+{
+	if (*s && !strpbrk(s, " \t\n'\"\\$`*?[]{}()<>|&;#~!")) {
+		sb_str(b, s);
+		return;
+	}
+	sb_add(b, "'", 1);
+	for (; *s; s++) {
+		if (*s == '\'')
+			sb_str(b, "'\\''");
+		else if (*s == '\n')
+			sb_add(b, " ", 1);
+		else
+			sb_add(b, s, 1);
+	}
+	sb_add(b, "'", 1);
+}
+
+/* The sweep's canonical command: what defines its cases, not how it ran
+ * (-j, --shard, --out, --resume, --quiet are left out), so that shards and
+ * an unsharded run write the same line. */
+static char *canonical_command(const sweep *w)
+{
+	sbuf b = { 0 };
+	char num[32];
+	sb_str(&b, "absim sweep ");
+	shell_word(&b, w->preset_arg);
+	for (int i = 0; i < w->nsets; i++) {
+		sb_str(&b, " --set ");
+		shell_word(&b, w->sets[i]);
+	}
+	for (int i = 0; i < w->nvaries; i++) {
+		sb_str(&b, " --vary ");
+		shell_word(&b, w->varies[i]);
+	}
+	if (w->cases) {
+		sb_str(&b, " --cases ");
+		shell_word(&b, w->cases);
+	} else {
+		sb_str(&b, w->kind == DESIGN_LHS ? " --design lhs" : " --design grid");
+	}
+	if (w->kind == DESIGN_LHS) {
+		snprintf(num, sizeof num, " --samples %ld", w->samples);
+		sb_str(&b, num);
+		snprintf(num, sizeof num, " --seed %llu", (unsigned long long)w->seed);
+		sb_str(&b, num);
+	}
+	return b.oom ? (free(b.s), NULL) : b.s;
+}
+
+static void header_row(const sweep *w, sbuf *b)
+{
+	sb_field(b, "id", 1, 0);
+	for (int k = 0; k < design_nkeys(w->d); k++)
+		sb_field(b, design_key(w->d, k), 0, 0);
+	sb_field(b, "status", 0, 0);
+	sb_field(b, "message", 0, 0);
+	for (int i = 0; i < w->nmetrics; i++)
+		sb_field(b, w->metric[i], 0, 0);
+	sb_field(b, "wall_s", 0, 0);
+	sb_add(b, "\n", 1);
+}
+
+static void comment_lines(const sweep *w, sbuf *b, int shard_line)
+{
+	char line[256];
+	snprintf(line, sizeof line, "# absim %s sweep\n# command: ", ABSIM_VERSION);
+	sb_str(b, line);
+	sb_str(b, w->command);
+	snprintf(line, sizeof line, "\n# fingerprint: %s\n# cases: %ld\n", w->fp_text, w->count);
+	sb_str(b, line);
+	if (shard_line && w->shard_n) {
+		snprintf(line, sizeof line, "# shard: %d/%d\n", w->shard_k, w->shard_n);
+		sb_str(b, line);
+	}
+}
+
+/* ---- JSON lines ------------------------------------------------------- */
+
+static int json_number(const char *s)
+{
+	const char *p = s;
+	if (*p == '-')
+		p++;
+	if (*p == '0')
+		p++;
+	else if (*p >= '1' && *p <= '9')
+		while (*p >= '0' && *p <= '9')
+			p++;
+	else
+		return 0;
+	if (*p == '.') {
+		p++;
+		if (!(*p >= '0' && *p <= '9'))
+			return 0;
+		while (*p >= '0' && *p <= '9')
+			p++;
+	}
+	if (*p == 'e' || *p == 'E') {
+		p++;
+		if (*p == '+' || *p == '-')
+			p++;
+		if (!(*p >= '0' && *p <= '9'))
+			return 0;
+		while (*p >= '0' && *p <= '9')
+			p++;
+	}
+	return *p == '\0';
+}
+
+static void json_str(sbuf *b, const char *s)
+{
+	char u[8];
+	sb_add(b, "\"", 1);
+	for (; *s; s++) {
+		if (*s == '"' || *s == '\\') {
+			sb_add(b, "\\", 1);
+			sb_add(b, s, 1);
+		} else if ((unsigned char)*s < 0x20) {
+			snprintf(u, sizeof u, "\\u%04x", (unsigned char)*s);
+			sb_str(b, u);
+		} else {
+			sb_add(b, s, 1);
+		}
+	}
+	sb_add(b, "\"", 1);
+}
+
+/* A row as one JSON object: numbers as numbers, empty fields null, true
+ * and false as booleans, the rest strings. */
+static void json_row(sbuf *b, char **names, int n, const char *row)
+{
+	char *copy, *f[MAX_COLS + 8];
+	int nf = split_row(row, &copy, f, MAX_COLS + 8);
+	sb_add(b, "{", 1);
+	for (int i = 0; i < n && i < nf; i++) {
+		if (i)
+			sb_add(b, ", ", 2);
+		json_str(b, names[i]);
+		sb_add(b, ": ", 2);
+		if (*f[i] == '\0')
+			sb_str(b, "null");
+		else if (json_number(f[i]) || strcmp(f[i], "true") == 0 ||
+		         strcmp(f[i], "false") == 0)
+			sb_str(b, f[i]);
+		else
+			json_str(b, f[i]);
+	}
+	sb_str(b, "}\n");
+	free(copy);
+}
+
+/* ---- output ----------------------------------------------------------- */
+
+/* Write the rows we own (all of them, or a shard's) to w->out. */
+static int write_output(sweep *w, char *err, size_t errlen)
+{
+	sbuf b = { 0 }, hdr = { 0 };
+	outfile *o = outfile_open(w->out, err, errlen);
+	if (!o)
+		return -1;
+	header_row(w, &hdr);
+	if (w->json_lines) {
+		char *names[MAX_COLS + 8];
+		int nn = 0;
+		char *hcopy;
+		hdr.s[hdr.len - 1] = '\0';
+		hcopy = strdup(hdr.s);
+		nn = hcopy ? design_csv_split(hcopy, names, MAX_COLS + 8) : -1;
+		sb_str(&b, "{\"absim\": ");
+		json_str(&b, ABSIM_VERSION);
+		sb_str(&b, ", \"command\": ");
+		json_str(&b, w->command);
+		sb_str(&b, ", \"fingerprint\": ");
+		json_str(&b, w->fp_text);
+		char num[32];
+		snprintf(num, sizeof num, "%ld", w->count);
+		sb_str(&b, ", \"cases\": ");
+		sb_str(&b, num);
+		sb_str(&b, "}\n");
+		fputs(b.s ? b.s : "", outfile_stream(o));
+		for (long id = 0; id < w->count && nn > 0; id++) {
+			if (!w->rows[id])
+				continue;
+			b.len = 0;
+			json_row(&b, names, nn, w->rows[id]);
+			fputs(b.s, outfile_stream(o));
+		}
+		free(hcopy);
+	} else {
+		comment_lines(w, &b, 1);
+		fputs(b.s, outfile_stream(o));
+		fputs(hdr.s, outfile_stream(o));
+		for (long id = 0; id < w->count; id++)
+			if (w->rows[id])
+				fputs(w->rows[id], outfile_stream(o));
+	}
+	int oom = b.oom || hdr.oom;
+	free(b.s);
+	free(hdr.s);
+	if (oom) {
+		outfile_abort(o);
+		snprintf(err, errlen, "%s: %s", w->out, strerror(ENOMEM));
+		return -1;
+	}
+	return outfile_commit(o, err, errlen);
+}
+
+/* ---- the journal ------------------------------------------------------ */
+
+static void journal_header(const sweep *w, char *buf, size_t len)
+{
+	snprintf(buf, len, "# absim sweep journal %s cases %ld shard %d/%d columns %d\n",
+	         w->fp_text, w->count, w->shard_k, w->shard_n, w->ncols);
+}
+
+/* Open OUT.journal: fresh, or (resume) keep its complete rows of this
+ * sweep.  Returns 0, 2 (not this sweep's journal), 3 (I/O). */
+static int journal_open(sweep *w)
+{
+	char path[4200], hdr[256];
+	snprintf(path, sizeof path, "%s.journal", w->out);
+	journal_header(w, hdr, sizeof hdr);
+	if (w->resume) {
+		FILE *f = fopen(path, "r");
+		if (!f && errno != ENOENT) {
+			cli_error("%s: %s", path, strerror(errno));
+			return EXIT_IO;
+		}
+		if (f) {
+			char *line = NULL;
+			size_t cap = 0;
+			ssize_t n;
+			off_t keep = 0;
+			int first = 1;
+			while ((n = getline(&line, &cap, f)) >= 0) {
+				if (first) {
+					first = 0;
+					if (strcmp(line, hdr) != 0) {
+						cli_error("%s: the journal of another sweep (its first line "
+						          "differs from '%.*s'); remove it or change --out",
+						          path, (int)strlen(hdr) - 1, hdr);
+						free(line);
+						fclose(f);
+						return EXIT_USAGE;
+					}
+					keep = n;
+					continue;
+				}
+				if (line[n - 1] != '\n')
+					break;                  /* torn last line */
+				char *copy, *fl[MAX_COLS + 8];
+				int nf = split_row(line, &copy, fl, MAX_COLS + 8);
+				char *end;
+				long id = nf == w->ncols ? strtol(fl[0], &end, 10) : -1;
+				if (nf != w->ncols || *end || id < 0 || id >= w->count || !mine(w, id)) {
+					free(copy);
+					break;                  /* not a row of ours: stop here */
+				}
+				free(copy);
+				if (!w->rows[id]) {
+					if (!(w->rows[id] = strdup(line))) {
+						free(line);
+						fclose(f);
+						cli_error("%s", strerror(ENOMEM));
+						return EXIT_IO;
+					}
+					w->ndone++;
+					count_status(w, line);
+				}
+				keep += n;
+			}
+			free(line);
+			fclose(f);
+			if (!first) {
+				w->journal_fd = open(path, O_WRONLY | O_APPEND);
+				if (w->journal_fd < 0 || ftruncate(w->journal_fd, keep) != 0) {
+					cli_error("%s: %s", path, strerror(errno));
+					return EXIT_IO;
+				}
+				return 0;
+			}
+		}
+	}
+	w->journal_fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+	if (w->journal_fd < 0) {
+		cli_error("%s: %s", path, strerror(errno));
+		return EXIT_IO;
+	}
+	journal_append(w, hdr);
+	if (w->io_error) {
+		cli_error("%s", w->io_msg);
+		return EXIT_IO;
+	}
+	return 0;
+}
+
+/* ---- merge ------------------------------------------------------------ */
+
+static int cmd_merge(const char *out, char **shards, int nshards, int json_lines)
+{
+	sweep w;
+	int rc = 0;
+	char *first_hdr = NULL, *first_comments = NULL;
+	char **owner = NULL;
+	int *shard_seen = NULL, shard_n = 0;
+	char err[1200];
+
+	memset(&w, 0, sizeof w);
+	w.out = out;
+	w.json_lines = json_lines;
+	if (nshards < 1) {
+		cli_error("sweep --merge %s: no shard files given\n%s", out, sweep_usage);
+		return EXIT_USAGE;
+	}
+	for (int s = 0; s < nshards; s++) {
+		FILE *f = fopen(shards[s], "r");
+		char *line = NULL;
+		size_t cap = 0;
+		ssize_t n;
+		int lineno = 0, k = -1, kn = 0, in_hdr = 1;
+		char fp[64] = "";
+		long count = -1;
+		sbuf comments = { 0 };
+		if (!f) {
+			cli_error("%s: %s", shards[s], strerror(errno));
+			rc = EXIT_IO;
+			goto out;
+		}
+		while ((n = getline(&line, &cap, f)) >= 0) {
+			lineno++;
+			if (n == 0 || line[n - 1] != '\n') {
+				cli_error("%s:%d: incomplete last line", shards[s], lineno);
+				rc = EXIT_USAGE;
+				break;
+			}
+			if (in_hdr && line[0] == '#') {
+				if (sscanf(line, "# shard: %d/%d", &k, &kn) == 2)
+					continue;             /* not part of the merged file */
+				sscanf(line, "# fingerprint: %63s", fp);
+				sscanf(line, "# cases: %ld", &count);
+				sb_str(&comments, line);
+				continue;
+			}
+			if (in_hdr) {
+				in_hdr = 0;
+				if (!*fp || count < 0 || k < 0 || kn < 1 || k >= kn) {
+					cli_error("%s:%d: not a shard file of absim sweep --shard "
+					          "(no '# fingerprint:', '# cases:' or '# shard: K/N' line)",
+					          shards[s], lineno);
+					rc = EXIT_USAGE;
+					break;
+				}
+				if (s == 0) {
+					first_hdr = strdup(line);
+					first_comments = comments.s;
+					comments.s = NULL;
+					snprintf(w.fp_text, sizeof w.fp_text, "%s", fp);
+					w.count = count;
+					shard_n = kn;
+					w.rows = calloc((size_t)(count ? count : 1), sizeof *w.rows);
+					owner = calloc((size_t)(count ? count : 1), sizeof *owner);
+					shard_seen = calloc((size_t)kn, sizeof *shard_seen);
+					if (!first_hdr || !w.rows || !owner || !shard_seen) {
+						cli_error("%s", strerror(ENOMEM));
+						rc = EXIT_IO;
+						break;
+					}
+					char *hc = strdup(line), *fl[MAX_COLS + 8];
+					int nf = hc ? design_csv_split(hc, fl, MAX_COLS + 8) : -1;
+					for (int i = 0; i < nf; i++)
+						if (strcmp(fl[i], "status") == 0 || strcmp(fl[i], "status\n") == 0)
+							w.ncols = i;      /* index of status */
+					free(hc);
+				} else {
+					if (strcmp(fp, w.fp_text) != 0) {
+						cli_error("%s: fingerprint %s differs from %s's %s: shards of "
+						          "different sweeps cannot be merged", shards[s], fp,
+						          shards[0], w.fp_text);
+						rc = EXIT_USAGE;
+						break;
+					}
+					if (kn != shard_n || count != w.count || strcmp(line, first_hdr) != 0) {
+						cli_error("%s: shard %d/%d of %ld cases does not match %s "
+						          "(shards of %d)", shards[s], k, kn, count, shards[0],
+						          shard_n);
+						rc = EXIT_USAGE;
+						break;
+					}
+				}
+				if (shard_seen[k]) {
+					cli_error("%s: shard %d/%d given twice (also %s)", shards[s], k, kn,
+					          shards[shard_seen[k] - 1]);
+					rc = EXIT_USAGE;
+					break;
+				}
+				shard_seen[k] = s + 1;
+				continue;
+			}
+			char *end;
+			long id = strtol(line, &end, 10);
+			if (end == line || *end != ',' || id < 0 || id >= w.count || id % kn != k) {
+				cli_error("%s:%d: not a row of shard %d/%d (id)", shards[s], lineno, k, kn);
+				rc = EXIT_USAGE;
+				break;
+			}
+			if (w.rows[id]) {
+				cli_error("%s:%d: case %ld is also in %s", shards[s], lineno, id,
+				          owner[id]);
+				rc = EXIT_USAGE;
+				break;
+			}
+			if (!(w.rows[id] = strdup(line))) {
+				cli_error("%s", strerror(ENOMEM));
+				rc = EXIT_IO;
+				break;
+			}
+			owner[id] = shards[s];
+			w.ndone++;
+		}
+		if (!rc && ferror(f)) {
+			cli_error("%s: %s", shards[s], strerror(errno));
+			rc = EXIT_IO;
+		}
+		if (!rc && in_hdr) {
+			cli_error("%s: no header row", shards[s]);
+			rc = EXIT_USAGE;
+		}
+		free(comments.s);
+		free(line);
+		fclose(f);
+		if (rc)
+			goto out;
+	}
+	for (int k = 0; k < shard_n; k++)
+		if (!shard_seen[k]) {
+			cli_error("sweep --merge: shard %d/%d is missing (cases %d, %d, ... of %ld)",
+			          k, shard_n, k, k + shard_n, w.count);
+			rc = EXIT_USAGE;
+			goto out;
+		}
+	for (long id = 0; id < w.count; id++)
+		if (!w.rows[id]) {
+			cli_error("sweep --merge: case %ld is in no shard file", id);
+			rc = EXIT_USAGE;
+			goto out;
+		}
+	/* the merged file: the shards' comments and header, every row */
+	{
+		outfile *o = outfile_open(out, err, sizeof err);
+		long bad = 0;
+		if (!o) {
+			cli_error("%s", err);
+			rc = EXIT_IO;
+			goto out;
+		}
+		if (json_lines) {
+			sbuf b = { 0 };
+			char *hc = strdup(first_hdr), *names[MAX_COLS + 8];
+			hc[strlen(hc) - 1] = '\0';
+			int nn = design_csv_split(hc, names, MAX_COLS + 8);
+			char *cmd = strstr(first_comments, "# command: ");
+			char *cmd_end = cmd ? strchr(cmd, '\n') : NULL;
+			sb_str(&b, "{\"absim\": ");
+			json_str(&b, ABSIM_VERSION);
+			sb_str(&b, ", \"command\": ");
+			if (cmd && cmd_end) {
+				*cmd_end = '\0';
+				json_str(&b, cmd + 11);
+				*cmd_end = '\n';
+			} else {
+				json_str(&b, "");
+			}
+			sb_str(&b, ", \"fingerprint\": ");
+			json_str(&b, w.fp_text);
+			char num[32];
+			snprintf(num, sizeof num, ", \"cases\": %ld}\n", w.count);
+			sb_str(&b, num);
+			fputs(b.s, outfile_stream(o));
+			for (long id = 0; id < w.count; id++) {
+				b.len = 0;
+				json_row(&b, names, nn, w.rows[id]);
+				fputs(b.s, outfile_stream(o));
+			}
+			free(b.s);
+			free(hc);
+		} else {
+			fputs(first_comments, outfile_stream(o));
+			fputs(first_hdr, outfile_stream(o));
+			for (long id = 0; id < w.count; id++)
+				fputs(w.rows[id], outfile_stream(o));
+		}
+		for (long id = 0; id < w.count; id++) {
+			char *copy, *fl[MAX_COLS + 8];
+			int nf = split_row(w.rows[id], &copy, fl, MAX_COLS + 8);
+			if (w.ncols > 0 && nf > w.ncols && strcmp(fl[w.ncols], "ok") != 0)
+				bad++;
+			free(copy);
+		}
+		if (outfile_commit(o, err, sizeof err) != 0) {
+			cli_error("%s", err);
+			rc = EXIT_IO;
+			goto out;
+		}
+		rc = bad ? 1 : 0;
+	}
+out:
+	if (w.rows)
+		for (long id = 0; id < w.count; id++)
+			free(w.rows[id]);
+	free(w.rows);
+	free(owner);
+	free(shard_seen);
+	free(first_hdr);
+	free(first_comments);
+	return rc;
+}
+
+/* ---- options ---------------------------------------------------------- */
+
+enum {
+	OPT_VARY = 256, OPT_CASES, OPT_DESIGN, OPT_SAMPLES, OPT_SEED, OPT_SHARD, OPT_RESUME,
+	OPT_KEEP, OPT_JSONL, OPT_DRY, OPT_SET, OPT_FORCE, OPT_TIMEOUT, OPT_MERGE
+};
+
+static const struct option sweep_options[] = {
+	{ "vary", required_argument, NULL, OPT_VARY },
+	{ "cases", required_argument, NULL, OPT_CASES },
+	{ "design", required_argument, NULL, OPT_DESIGN },
+	{ "samples", required_argument, NULL, OPT_SAMPLES },
+	{ "seed", required_argument, NULL, OPT_SEED },
+	{ "jobs", required_argument, NULL, 'j' },
+	{ "shard", required_argument, NULL, OPT_SHARD },
+	{ "resume", no_argument, NULL, OPT_RESUME },
+	{ "keep-runs", required_argument, NULL, OPT_KEEP },
+	{ "out", required_argument, NULL, 'o' },
+	{ "json-lines", no_argument, NULL, OPT_JSONL },
+	{ "dry-run", no_argument, NULL, OPT_DRY },
+	{ "quiet", no_argument, NULL, 'q' },
+	{ "set", required_argument, NULL, OPT_SET },
+	{ "force", no_argument, NULL, OPT_FORCE },
+	{ "case-timeout", required_argument, NULL, OPT_TIMEOUT },
+	{ "merge", required_argument, NULL, OPT_MERGE },
+	{ "help", no_argument, NULL, 'h' },
+	{ NULL, 0, NULL, 0 }
+};
+
+static int parse_long(const char *s, long lo, long hi, long *out)
+{
+	char *end;
+	errno = 0;
+	long v = strtol(s, &end, 10);
+	if (end == s || *end || errno || v < lo || v > hi)
+		return -1;
+	*out = v;
+	return 0;
+}
+
+static int usage_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+static int usage_error(const char *fmt, ...)
+{
+	char msg[512];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof msg, fmt, ap);
+	va_end(ap);
+	cli_error("sweep: %s\n%s", msg, sweep_usage);
+	return EXIT_USAGE;
+}
+
+/* The key of "section.key=value" (trimmed) into buf. */
+static void set_key(const char *as, char *buf, size_t len)
+{
+	const char *eq = strchr(as, '=');
+	size_t n = eq ? (size_t)(eq - as) : strlen(as);
+	while (n > 0 && (*as == ' ' || *as == '\t')) {
+		as++;
+		n--;
+	}
+	while (n > 0 && (as[n - 1] == ' ' || as[n - 1] == '\t'))
+		n--;
+	snprintf(buf, len, "%.*s", (int)n, as);
+}
+
+static int read_file_hash(const char *path, uint64_t *h)
+{
+	FILE *f = fopen(path, "rb");
+	char buf[8192];
+	size_t n;
+	if (!f)
+		return -1;
+	while ((n = fread(buf, 1, sizeof buf, f)) > 0)
+		*h = design_fnv1a(*h, buf, n);
+	int bad = ferror(f);
+	fclose(f);
+	return bad ? -1 : 0;
+}
+
+int cmd_sweep(int argc, char **argv)
+{
+	sweep w;
+	const char *merge_out = NULL;
+	char err[1200];
+	int rc = 0, c;
+	long *ids = NULL;
+	char **positional = NULL;
+	int npos = 0;
+
+	memset(&w, 0, sizeof w);
+	w.journal_fd = -1;
+	w.jobs = 0;
+	w.case_timeout_s = DEFAULT_CASE_TIMEOUT_S;
+	w.sets = calloc((size_t)argc + 1, sizeof *w.sets);
+	w.varies = calloc((size_t)argc + 1, sizeof *w.varies);
+	positional = calloc((size_t)argc + 1, sizeof *positional);
+	if (!w.sets || !w.varies || !positional) {
+		cli_error("%s", strerror(ENOMEM));
+		rc = EXIT_IO;
+		goto out;
+	}
+	optind = 0;
+	opterr = 0;
+	while ((c = getopt_long(argc, argv, ":j:o:qh", sweep_options, NULL)) != -1) {
+		long v;
+		switch (c) {
+		case OPT_VARY: w.varies[w.nvaries++] = optarg; break;
+		case OPT_CASES: w.cases = optarg; break;
+		case OPT_DESIGN:
+			if (strcmp(optarg, "grid") != 0 && strcmp(optarg, "lhs") != 0) {
+				rc = usage_error("--design %s: grid or lhs", optarg);
+				goto out;
+			}
+			w.design_name = optarg;
+			break;
+		case OPT_SAMPLES:
+			if (parse_long(optarg, 1, DESIGN_CASE_CAP * 1000, &v) != 0) {
+				rc = usage_error("--samples %s: a whole number >= 1", optarg);
+				goto out;
+			}
+			w.samples = v;
+			w.have_samples = 1;
+			break;
+		case OPT_SEED: {
+			char *end;
+			errno = 0;
+			unsigned long long s = strtoull(optarg, &end, 10);
+			if (end == optarg || *end || errno || optarg[0] == '-') {
+				rc = usage_error("--seed %s: a whole number from 0 to 2^64-1", optarg);
+				goto out;
+			}
+			w.seed = s;
+			w.have_seed = 1;
+			break;
+		}
+		case 'j':
+			if (parse_long(optarg, 1, 1024, &v) != 0) {
+				rc = usage_error("-j %s: a whole number of workers from 1 to 1024", optarg);
+				goto out;
+			}
+			w.jobs = (int)v;
+			break;
+		case OPT_SHARD: {
+			int k, n, used = 0;
+			if (sscanf(optarg, "%d/%d%n", &k, &n, &used) != 2 || optarg[used] ||
+			    n < 1 || k < 0 || k >= n || optarg[0] == '-' || optarg[0] == '+') {
+				rc = usage_error("--shard %s: K/N with 0 <= K < N", optarg);
+				goto out;
+			}
+			w.shard_k = k;
+			w.shard_n = n;
+			break;
+		}
+		case OPT_RESUME: w.resume = 1; break;
+		case OPT_KEEP: w.keep_runs = optarg; break;
+		case 'o': w.out = optarg; break;
+		case OPT_JSONL: w.json_lines = 1; break;
+		case OPT_DRY: w.dry_run = 1; break;
+		case 'q': w.quiet = 1; break;
+		case OPT_SET: w.sets[w.nsets++] = optarg; break;
+		case OPT_FORCE: w.force = 1; break;
+		case OPT_TIMEOUT: {
+			char *end;
+			double t = strtod(optarg, &end);
+			if (end == optarg || *end || !(t > 0) || !isfinite(t)) {
+				rc = usage_error("--case-timeout %s: a positive number of seconds", optarg);
+				goto out;
+			}
+			w.case_timeout_s = t;
+			break;
+		}
+		case OPT_MERGE: merge_out = optarg; break;
+		case 'h':
+			puts(sweep_usage);
+			rc = 0;
+			goto out;
+		case ':':
+			rc = usage_error("%s needs an argument", argv[optind - 1]);
+			goto out;
+		default:
+			rc = usage_error("unknown option '%s'", argv[optind - 1]);
+			goto out;
+		}
+	}
+	for (int i = optind; i < argc; i++)
+		positional[npos++] = argv[i];
+
+	if (merge_out) {
+		if (w.nvaries || w.cases || w.nsets || w.design_name || w.shard_n || w.resume ||
+		    w.dry_run || w.out || w.keep_runs) {
+			rc = usage_error("%s", "--merge takes only RESULTS and the shard files "
+			                 "(and --json-lines, --quiet)");
+			goto out;
+		}
+		rc = cmd_merge(merge_out, positional, npos, w.json_lines);
+		goto out;
+	}
+	if (npos == 0) {
+		rc = usage_error("%s", "no preset given");
+		goto out;
+	}
+	if (npos > 1) {
+		rc = usage_error("more than one preset ('%s' ...)", positional[1]);
+		goto out;
+	}
+	w.preset_arg = positional[0];
+	if (!w.out && !w.dry_run) {
+		rc = usage_error("%s", "--out RESULTS.csv is required");
+		goto out;
+	}
+	if (w.out && strcmp(w.out, "-") == 0) {
+		rc = usage_error("%s", "--out -: the results go to a file (written at the end, "
+		                 "with a journal beside it)");
+		goto out;
+	}
+	if (w.json_lines && w.shard_n) {
+		rc = usage_error("%s", "--json-lines with --shard: shard files are CSV; give "
+		                 "--json-lines to --merge");
+		goto out;
+	}
+	w.kind = w.cases ? DESIGN_CASES : DESIGN_GRID;
+	if (w.design_name && strcmp(w.design_name, "lhs") == 0)
+		w.kind = DESIGN_LHS;
+	if (w.cases && w.design_name) {
+		rc = usage_error("--design %s with --cases: the file is the design", w.design_name);
+		goto out;
+	}
+	if (w.kind != DESIGN_LHS && (w.have_samples || w.have_seed)) {
+		rc = usage_error("%s", "--samples and --seed belong to --design lhs");
+		goto out;
+	}
+	if (w.kind == DESIGN_LHS && !w.have_samples) {
+		rc = usage_error("%s", "--design lhs needs --samples N");
+		goto out;
+	}
+
+	/* the preset, once: loaded with the fixed --set, not yet validated */
+	if (preset_resolve(w.preset_arg, w.preset_path, sizeof w.preset_path, err,
+	                   sizeof err) != 0 ||
+	    preset_load(w.preset_path, &w.base, err, sizeof err) != 0) {
+		cli_error("%s", err);
+		rc = EXIT_USAGE;
+		goto out;
+	}
+	for (int i = 0; i < w.nsets; i++)
+		if (preset_apply_set(&w.base, w.sets[i], err, sizeof err) != 0) {
+			cli_error("%s", err);
+			rc = EXIT_USAGE;
+			goto out;
+		}
+	preset_name_of(w.preset_path, w.name, sizeof w.name);
+
+	w.d = design_new(&w.base);
+	if (!w.d) {
+		cli_error("%s", strerror(ENOMEM));
+		rc = EXIT_IO;
+		goto out;
+	}
+	for (int i = 0; i < w.nvaries; i++) {
+		char key[256];
+		set_key(w.varies[i], key, sizeof key);
+		for (int j = 0; j < w.nsets; j++) {
+			char sk[256];
+			set_key(w.sets[j], sk, sizeof sk);
+			if (strcmp(sk, key) == 0) {
+				cli_error("--vary %s: %s is also fixed by --set %s", w.varies[i], key,
+				          w.sets[j]);
+				rc = EXIT_USAGE;
+				goto out;
+			}
+		}
+		if (design_add_vary(w.d, w.varies[i], err, sizeof err) != 0) {
+			cli_error("%s", err);
+			rc = EXIT_USAGE;
+			goto out;
+		}
+	}
+	if (w.cases) {
+		int r = design_load_cases(w.d, w.cases, err, sizeof err);
+		if (r != 0) {
+			cli_error("%s", err);
+			rc = r == -1 ? EXIT_IO : EXIT_USAGE;
+			goto out;
+		}
+		for (int k = 0; k < design_nkeys(w.d); k++)
+			for (int j = 0; j < w.nsets; j++) {
+				char sk[256];
+				set_key(w.sets[j], sk, sizeof sk);
+				if (strcmp(sk, design_key(w.d, k)) == 0) {
+					cli_error("%s: column %s is also fixed by --set %s", w.cases, sk,
+					          w.sets[j]);
+					rc = EXIT_USAGE;
+					goto out;
+				}
+			}
+	}
+	if (design_expand(w.d, w.kind, w.samples, w.seed, w.force, err, sizeof err) != 0) {
+		cli_error("%s", err);
+		rc = EXIT_USAGE;
+		goto out;
+	}
+	w.count = design_count(w.d);
+
+	/* fingerprint: version, preset file, fixed sets, the design */
+	{
+		uint64_t h = DESIGN_FNV_INIT;
+		h = design_fnv1a(h, "absim " ABSIM_VERSION, strlen("absim " ABSIM_VERSION) + 1);
+		if (read_file_hash(w.preset_path, &h) != 0) {
+			cli_error("%s: %s", w.preset_path, strerror(errno));
+			rc = EXIT_IO;
+			goto out;
+		}
+		for (int i = 0; i < w.nsets; i++)
+			h = design_fnv1a(h, w.sets[i], strlen(w.sets[i]) + 1);
+		h = design_hash(w.d, h);
+		w.fingerprint = h;
+		snprintf(w.fp_text, sizeof w.fp_text, "%016llx", (unsigned long long)h);
+	}
+	if (!(w.command = canonical_command(&w))) {
+		cli_error("%s", strerror(ENOMEM));
+		rc = EXIT_IO;
+		goto out;
+	}
+
+	/* the metric columns: the JSON of a run with no samples */
+	{
+		summary *m = summary_new();
+		sim_stats st;
+		flat *f = calloc(1, sizeof *f);
+		memset(&st, 0, sizeof st);
+		if (!m || !f) {
+			summary_free(m);
+			free(f);
+			cli_error("%s", strerror(ENOMEM));
+			rc = EXIT_IO;
+			goto out;
+		}
+		summary_finish(m, &w.base, w.name, SIM_END, &st, &w.base);
+		int bad = flatten_summary(m, f);
+		summary_free(m);
+		if (bad) {
+			flat_clear(f);
+			free(f);
+			cli_error("sweep: internal error: cannot read the JSON summary");
+			rc = EXIT_IO;
+			goto out;
+		}
+		w.nmetrics = f->n;
+		for (int i = 0; i < f->n; i++)
+			snprintf(w.metric[i], sizeof w.metric[i], "%s", f->name[i]);
+		flat_clear(f);
+		free(f);
+		w.ncols = 1 + design_nkeys(w.d) + 2 + w.nmetrics + 1;
+	}
+
+	for (long id = 0; id < w.count; id++)
+		if (mine(&w, id))
+			w.nmine++;
+
+	if (w.dry_run) {
+		long shown = 0;
+		char val[1024];
+		printf("%ld cases", w.nmine);
+		if (w.shard_n)
+			printf(" in shard %d/%d (of %ld)", w.shard_k, w.shard_n, w.count);
+		printf(", fingerprint %s\n", w.fp_text);
+		for (long id = 0; id < w.count && shown < DRY_RUN_SHOW; id++) {
+			if (!mine(&w, id))
+				continue;
+			sbuf b = { 0 };
+			char num[32];
+			snprintf(num, sizeof num, "%ld: absim run ", id);
+			sb_str(&b, num);
+			shell_word(&b, w.preset_arg);
+			for (int i = 0; i < w.nsets; i++) {
+				sb_str(&b, " --set ");
+				shell_word(&b, w.sets[i]);
+			}
+			for (int k = 0; k < design_nkeys(w.d); k++) {
+				sbuf as = { 0 };
+				sb_str(&as, design_key(w.d, k));
+				sb_str(&as, "=");
+				sb_str(&as, design_value(w.d, id, k, val, sizeof val));
+				sb_str(&b, " --set ");
+				shell_word(&b, as.s ? as.s : "");
+				free(as.s);
+			}
+			puts(b.s ? b.s : "");
+			free(b.s);
+			shown++;
+		}
+		if (w.nmine > shown)
+			printf("... %ld more\n", w.nmine - shown);
+		if (fflush(stdout) != 0 || ferror(stdout)) {
+			cli_error("standard output: %s", strerror(errno));
+			rc = EXIT_IO;
+		}
+		goto out;
+	}
+
+	if (w.keep_runs) {
+		struct stat st;
+		if (stat(w.keep_runs, &st) != 0 || !S_ISDIR(st.st_mode)) {
+			cli_error("--keep-runs %s: %s", w.keep_runs,
+			          errno && stat(w.keep_runs, &st) != 0 ? strerror(errno) :
+			          "not a directory");
+			rc = EXIT_IO;
+			goto out;
+		}
+	}
+
+	w.rows = calloc((size_t)w.count, sizeof *w.rows);
+	ids = calloc((size_t)(w.nmine ? w.nmine : 1), sizeof *ids);
+	if (!w.rows || !ids) {
+		cli_error("%s", strerror(ENOMEM));
+		rc = EXIT_IO;
+		goto out;
+	}
+	rc = journal_open(&w);
+	if (rc)
+		goto out;
+	long nids = 0;
+	for (long id = 0; id < w.count; id++)
+		if (mine(&w, id) && !w.rows[id])
+			ids[nids++] = id;
+	w.done_at_start = w.ndone;
+	w.tty = isatty(STDERR_FILENO);
+	clock_gettime(CLOCK_MONOTONIC, &w.t0);
+	w.last_tick = now_s();
+	if (w.jobs == 0)
+		w.jobs = pool_default_jobs();
+
+	/* signals stop the pool; the journal stays */
+	struct sigaction sa, old[4];
+	static const int sigs[4] = { SIGINT, SIGTERM, SIGHUP, SIGQUIT };
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = on_signal;
+	sigemptyset(&sa.sa_mask);
+	stop_signal = 0;
+	for (int i = 0; i < 4; i++)
+		sigaction(sigs[i], &sa, &old[i]);
+	pool_config pc = {
+		.jobs = w.jobs, .work = worker_case, .work_ctx = &w,
+		.done = on_done, .done_ctx = &w, .tick = on_tick, .tick_ctx = &w,
+		.tick_ms = 200, .stop = &stop_signal,
+	};
+	int pr = pool_run(&pc, ids, nids, err, sizeof err);
+	for (int i = 0; i < 4; i++)
+		sigaction(sigs[i], &old[i], NULL);
+	if (w.journal_fd >= 0 && fsync(w.journal_fd) != 0 && errno != EINVAL && !w.io_error) {
+		snprintf(w.io_msg, sizeof w.io_msg, "%s.journal: %s", w.out, strerror(errno));
+		w.io_error = 1;
+	}
+	if (pr == 1) {
+		int sig = stop_signal;
+		if (!w.quiet && w.tty)
+			fputc('\n', stderr);
+		cli_error("sweep: stopped by signal %d; %ld of %ld cases in %s.journal "
+		          "(--resume continues)", sig, w.ndone, w.nmine, w.out);
+		close(w.journal_fd);
+		w.journal_fd = -1;
+		signal(sig, SIG_DFL);
+		raise(sig);
+		rc = 128 + sig;
+		goto out;
+	}
+	if (pr < 0) {
+		cli_error("sweep: %s", err);
+		rc = EXIT_IO;
+		goto out;
+	}
+	progress(&w, 1);
+	if (w.io_error) {
+		cli_error("%s", w.io_msg);
+		rc = EXIT_IO;
+		goto out;
+	}
+	if (write_output(&w, err, sizeof err) != 0) {
+		cli_error("%s", err);
+		rc = EXIT_IO;
+		goto out;
+	}
+	{
+		char jpath[4200];
+		snprintf(jpath, sizeof jpath, "%s.journal", w.out);
+		close(w.journal_fd);
+		w.journal_fd = -1;
+		unlink(jpath);
+	}
+	if (!w.quiet) {
+		char el[NUMFMT_BUFSZ];
+		struct timespec t1;
+		clock_gettime(CLOCK_MONOTONIC, &t1);
+		numfmt_g(el, (double)(t1.tv_sec - w.t0.tv_sec) +
+		         1e-9 * (double)(t1.tv_nsec - w.t0.tv_nsec), 3);
+		fprintf(stderr, "absim: sweep: %ld cases (%ld run now), %ld failed, %ld rejected, "
+		        "%s s, -j %d -> %s\n", w.nmine, w.ndone - w.done_at_start, w.nfail,
+		        w.nreject, el, w.jobs, w.out);
+	}
+	rc = (w.nfail || w.nreject) ? 1 : 0;
+out:
+	if (w.journal_fd >= 0)
+		close(w.journal_fd);
+	if (w.rows)
+		for (long id = 0; id < w.count; id++)
+			free(w.rows[id]);
+	free(w.rows);
+	free(ids);
+	free(w.command);
+	design_free(w.d);
+	free(w.sets);
+	free(w.varies);
+	free(positional);
+	return rc;
+}
