@@ -1,0 +1,185 @@
+#!/bin/sh
+# absim sweep: rows equal `absim run --json` of the same case, -j and shard
+# independence, merges refused when they do not add up, a killed sweep
+# resumed, failing cases recorded, command-line errors.  Needs $ABSIM.
+# Closing line: "sweep: N passed, N failed".
+set -u
+ABSIM=${ABSIM:-./absim}
+case "$ABSIM" in /*) ;; *) ABSIM="$(pwd)/$ABSIM" ;; esac
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+check() { if eval "$2"; then ok; else bad "$1"; fi; }
+# a results file without its wall-time column (the only one that may differ)
+nowall() { sed '/^#/!s/,[^,]*$//' "$1"; }
+same() { nowall "$1" > "$T/cmp1" && nowall "$2" > "$T/cmp2" && cmp -s "$T/cmp1" "$T/cmp2"; }
+
+# 12 cases, each a short default run
+V="--vary road.mu=0.3:0.9:3 --vary abs.mode=off,fixed --vary maneuver.pedal_kgf=20,40"
+
+"$ABSIM" sweep default $V --out "$T/j1.csv" -j 1 --quiet 2> "$T/err"
+check "sweep exit 0" '[ $? -eq 0 ]'
+check "--quiet: nothing on stderr" '[ ! -s "$T/err" ]'
+check "journal removed at the end" '[ ! -e "$T/j1.csv.journal" ]'
+check "comment lines" 'head -n 1 "$T/j1.csv" | grep -q "^# absim [0-9].* sweep$" &&
+	sed -n 2p "$T/j1.csv" | grep -q "^# command: absim sweep default --vary road.mu=0.3:0.9:3" &&
+	sed -n 3p "$T/j1.csv" | grep -q "^# fingerprint: [0-9a-f]\{16\}$" &&
+	sed -n 4p "$T/j1.csv" | grep -q "^# cases: 12$"'
+check "header row" 'sed -n 5p "$T/j1.csv" | grep -q "^id,road.mu,abs.mode,maneuver.pedal_kgf,status,message,preset,.*,lock_time_s.fl,.*,solver.steps,.*,wall_s$"'
+check "12 rows, sorted by id, all ok" '[ "$(sed 1,5d "$T/j1.csv" | cut -d, -f1 | tr "\n" " ")" = "0 1 2 3 4 5 6 7 8 9 10 11 " ] &&
+	[ "$(sed 1,5d "$T/j1.csv" | cut -d, -f5 | sort -u)" = "ok" ]'
+check "grid order: first --vary slowest" '[ "$(sed -n 6p "$T/j1.csv" | cut -d, -f1-4)" = "0,0.3,off,20" ] &&
+	[ "$(sed -n 7p "$T/j1.csv" | cut -d, -f1-4)" = "1,0.3,off,40" ] &&
+	[ "$(sed -n 8p "$T/j1.csv" | cut -d, -f1-4)" = "2,0.3,fixed,20" ] &&
+	[ "$(sed -n 17p "$T/j1.csv" | cut -d, -f1-4)" = "11,0.9,fixed,40" ]'
+
+"$ABSIM" sweep default $V --out "$T/j4.csv" -j 4 2> "$T/err4"
+check "-j 4 exit 0" '[ $? -eq 0 ]'
+check "-j 1 and -j 4 identical but for wall time" 'same "$T/j1.csv" "$T/j4.csv"'
+check "progress lines on a non-terminal stderr" 'grep -q "^absim: sweep: 12 cases" "$T/err4"'
+
+# sampled rows against absim run --json of the same case
+if command -v python3 >/dev/null 2>&1; then
+	for id in 0 5 11; do
+		sets=$(python3 - "$T/j1.csv" "$id" <<'PY'
+import csv, sys
+rows = [l for l in open(sys.argv[1]) if not l.startswith("#")]
+r = list(csv.DictReader(rows))[int(sys.argv[2])]
+print(" ".join("--set %s=%s" % (k, r[k]) for k in ("road.mu", "abs.mode", "maneuver.pedal_kgf")))
+PY
+)
+		"$ABSIM" run default $sets --json "$T/case$id.json" --quiet
+		python3 - "$T/j1.csv" "$id" "$T/case$id.json" <<'PY'
+import csv, json, sys
+rows = [l for l in open(sys.argv[1]) if not l.startswith("#")]
+r = list(csv.DictReader(rows))[int(sys.argv[2])]
+j = json.load(open(sys.argv[3]))
+flat = {}
+for k, v in j.items():
+    if isinstance(v, dict):
+        for kk, vv in v.items():
+            flat[k + "." + kk] = vv
+    else:
+        flat["run_status" if k == "status" else k] = v
+del flat["solver.wall_s"]
+n = 0
+for k, v in flat.items():
+    got = r[k]
+    if v is None:
+        assert got == "", (k, got)
+    elif isinstance(v, bool):
+        assert got == ("true" if v else "false"), (k, got)
+    elif isinstance(v, (int, float)):
+        assert float(got) == v, (k, got, v)
+    else:
+        assert got == v, (k, got, v)
+    n += 1
+assert n > 50 and r["status"] == "ok"
+PY
+		check "row $id equals absim run --json of its case" '[ $? -eq 0 ]'
+	done
+else
+	echo "SKIPPED: row = absim run --json comparison (no python3)"
+fi
+
+# shards
+for k in 0 1 2; do
+	"$ABSIM" sweep default $V --shard $k/3 --out "$T/s$k.csv" -q
+	check "shard $k/3 exit 0" '[ $? -eq 0 ]'
+done
+check "shard files carry their shard and only its ids" 'grep -q "^# shard: 1/3$" "$T/s1.csv" &&
+	[ "$(sed 1,6d "$T/s1.csv" | cut -d, -f1 | tr "\n" " ")" = "1 4 7 10 " ]'
+"$ABSIM" sweep --merge "$T/m.csv" "$T/s2.csv" "$T/s0.csv" "$T/s1.csv"
+check "merge exit 0" '[ $? -eq 0 ]'
+check "merged shards equal the unsharded run" 'same "$T/m.csv" "$T/j1.csv"'
+"$ABSIM" sweep --merge "$T/m2.csv" "$T/s0.csv" "$T/s1.csv" 2> "$T/err"
+check "missing shard refused" '[ $? -eq 2 ] && grep -q "shard 2/3 is missing" "$T/err" && [ ! -e "$T/m2.csv" ]'
+"$ABSIM" sweep --merge "$T/m2.csv" "$T/s0.csv" "$T/s1.csv" "$T/s1.csv" "$T/s2.csv" 2> "$T/err"
+check "duplicated shard refused" '[ $? -eq 2 ] && grep -q "shard 1/3 given twice" "$T/err" && [ ! -e "$T/m2.csv" ]'
+"$ABSIM" sweep default --vary road.mu=0.3:0.9:3 --vary abs.mode=off,fixed --vary maneuver.pedal_kgf=20,50 \
+	--shard 2/3 --out "$T/x2.csv" -q
+"$ABSIM" sweep --merge "$T/m2.csv" "$T/s0.csv" "$T/s1.csv" "$T/x2.csv" 2> "$T/err"
+check "shards of different sweeps refused" '[ $? -eq 2 ] && grep -q "different sweeps" "$T/err" && [ ! -e "$T/m2.csv" ]'
+"$ABSIM" sweep --merge "$T/m2.csv" "$T/j1.csv" 2> "$T/err"
+check "an unsharded file is not a shard" '[ $? -eq 2 ] && grep -q "not a shard file" "$T/err"'
+
+# killed mid-way, then resumed: the same file as an uninterrupted run
+K="--vary road.mu=0.3:0.9:20 --vary abs.mode=off,fixed"
+"$ABSIM" sweep default $K --out "$T/full.csv" -q
+check "40-case sweep exit 0" '[ $? -eq 0 ]'
+"$ABSIM" sweep default $K --out "$T/k.csv" -j 1 -q 2> "$T/kerr" &
+pid=$!
+n=0
+while [ "$n" -lt 6 ] && kill -0 $pid 2>/dev/null; do
+	sleep 0.05
+	n=$(grep -c "^[0-9]" "$T/k.csv.journal" 2>/dev/null)
+	n=${n:-0}
+done
+kill -TERM $pid
+wait $pid
+st=$?
+done_rows=$(grep -c "^[0-9]" "$T/k.csv.journal")
+check "SIGTERM ends the sweep by the signal" '[ $st -eq 143 ] && grep -q "stopped by signal 15" "$T/kerr"'
+check "killed: journal kept, no results file" '[ ! -e "$T/k.csv" ] && [ "$done_rows" -ge 6 ] && [ "$done_rows" -lt 40 ]'
+check "killed: no worker left" '! pgrep -P $pid >/dev/null 2>&1'
+"$ABSIM" sweep default $K --out "$T/k.csv" --resume 2> "$T/err"
+check "resume exit 0" '[ $? -eq 0 ]'
+check "resume ran only the missing cases" 'grep -q "(\($((40 - done_rows))\)) run now" "$T/err" || grep -q "($((40 - done_rows)) run now)" "$T/err"'
+check "resumed equals uninterrupted" 'same "$T/k.csv" "$T/full.csv"'
+printf '# absim sweep journal 0000000000000000 cases 40 shard 0/0 columns 9\n' > "$T/k.csv.journal"
+"$ABSIM" sweep default $K --out "$T/k.csv" --resume -q 2> "$T/err"
+check "resume refuses another sweep's journal" '[ $? -eq 2 ] && grep -q "journal of another sweep" "$T/err"'
+
+# failing cases: an impossible turn (rejected), a solver failure (failed)
+"$ABSIM" sweep default --vary solver.max_step_s=0,1e-7 --vary road.mu=0.05,0.3 --out "$T/f.csv" -q
+check "failing cases: exit 1" '[ $? -eq 1 ]'
+check "impossible turn rejected with the message" 'grep -q "^0,0,0.05,rejected,\"maneuver.radius_m = 100 at 50 km/h needs" "$T/f.csv"'
+check "solver failure recorded with its flag and time" 'grep -q "^3,1e-7,0.3,failed,\".*IDA_TOO_MUCH_WORK.*t = " "$T/f.csv"'
+check "the good case is ok" 'grep -q "^1,0,0.3,ok," "$T/f.csv"'
+# the message is the only quoted field: drop it, then count
+check "failed rows have every column, metrics empty" '[ "$(grep "^3," "$T/f.csv" | sed "s/\"[^\"]*\"//" | awk -F, "{print NF}")" = "$(grep "^1," "$T/f.csv" | sed "s/\"[^\"]*\"//" | awk -F, "{print NF}")" ] &&
+	grep "^3," "$T/f.csv" | sed "s/\"[^\"]*\"//" | grep -q "^3,1e-7,0.3,failed,,,,,,,,"'
+
+# JSON lines, --cases, LHS, dry run
+"$ABSIM" sweep default --vary road.mu=0.3,0.9 --out "$T/r.jsonl" --json-lines -q
+check "--json-lines: a header object and one object per case" '[ "$(wc -l < "$T/r.jsonl")" -eq 3 ] &&
+	head -n 1 "$T/r.jsonl" | grep -q "\"fingerprint\"" && sed -n 3p "$T/r.jsonl" | grep -q "^{\"id\": 1, \"road.mu\": 0.9, \"status\": \"ok\""'
+printf 'road.mu,abs.mode\n0.9,fixed\n# a comment\n0.3,off\n' > "$T/cases.csv"
+"$ABSIM" sweep default --cases "$T/cases.csv" --out "$T/c.csv" -q
+check "--cases: one case per row" '[ $? -eq 0 ] && [ "$(sed 1,5d "$T/c.csv" | cut -d, -f1-4 | tr "\n" " ")" = "0,0.9,fixed,ok 1,0.3,off,ok " ]'
+check "--cases row equals the grid row" '[ "$(grep "^1,0.3,off,ok" "$T/c.csv" | cut -d, -f5- | sed "s/,[^,]*$//")" = "$(grep "^0,0.3,off,20,ok" "$T/j1.csv" >/dev/null; "$ABSIM" sweep default --vary road.mu=0.3 --vary abs.mode=off --out "$T/g1.csv" -q; sed -n 6p "$T/g1.csv" | cut -d, -f5- | sed "s/,[^,]*$//")" ]'
+printf 'road.mu,road.mu_peek\n0.3,1\n' > "$T/badcases.csv"
+"$ABSIM" sweep default --cases "$T/badcases.csv" --out "$T/c2.csv" 2> "$T/err"
+check "--cases bad header: exit 2 with FILE:LINE" '[ $? -eq 2 ] && grep -q "badcases.csv:1: column 2: unknown key .mu_peek." "$T/err"'
+"$ABSIM" sweep default --vary road.mu=0.2:1:9 --vary abs.mode=off,variable --design lhs --samples 5 --seed 7 --dry-run > "$T/d1"
+"$ABSIM" sweep default --vary road.mu=0.2:1:9 --vary abs.mode=off,variable --design lhs --samples 5 --seed 7 --dry-run > "$T/d2"
+check "lhs dry run: 10 cases, same for the same seed" '[ $? -eq 0 ] && grep -q "^10 cases" "$T/d1" && cmp -s "$T/d1" "$T/d2"'
+check "dry run shows absim run commands" 'grep -q "^0: absim run default --set road.mu=0\.[0-9]* --set abs.mode=off$" "$T/d1"'
+
+# command-line errors: exit 2 before any case runs
+"$ABSIM" sweep default --vary road.mu_peek=0.1,0.2 --out "$T/e.csv" 2> "$T/err"
+check "unknown key: exit 2 naming --vary" '[ $? -eq 2 ] && grep -q "^absim: --vary road.mu_peek=0.1,0.2: unknown key" "$T/err" && [ ! -e "$T/e.csv" ]'
+"$ABSIM" sweep default --vary road.mu=0:1:3 --out "$T/e.csv" 2> "$T/err"
+check "value out of range: exit 2" '[ $? -eq 2 ] && grep -q "^absim: --vary road.mu=0:1:3: road.mu=0: " "$T/err"'
+"$ABSIM" sweep default --vary road.mu=0.1:1 --out "$T/e.csv" 2> "$T/err"
+check "bad SPEC: exit 2" '[ $? -eq 2 ] && grep -q "A:B:N or A:B:step=D" "$T/err"'
+"$ABSIM" sweep default --vary road.mu=0.3,0.5 --set road.mu=0.4 --out "$T/e.csv" 2> "$T/err"
+check "set and varied: exit 2" '[ $? -eq 2 ] && grep -q "also fixed by --set" "$T/err"'
+"$ABSIM" sweep default --vary road.mu=0.3,0.5 2> "$T/err"
+check "no --out: exit 2" '[ $? -eq 2 ] && grep -q "\-\-out" "$T/err"'
+"$ABSIM" sweep default --vary road.mu=0.1:1:1001 --vary maneuver.pedal_kgf=0:100:1000 --out "$T/e.csv" 2> "$T/err"
+check "over the case cap: exit 2, --force named" '[ $? -eq 2 ] && grep -q "\-\-force" "$T/err"'
+"$ABSIM" sweep default --vary road.mu=0.3 --frob --out "$T/e.csv" 2> "$T/err"
+check "unknown option: exit 2" '[ $? -eq 2 ] && grep -q "unknown option .--frob." "$T/err"'
+"$ABSIM" sweep default --vary road.mu=0.3 -j 0 --out "$T/e.csv" 2> "$T/err"
+check "-j 0: exit 2" '[ $? -eq 2 ]'
+"$ABSIM" sweep default --vary road.mu=0.3 --shard 3/3 --out "$T/e.csv" 2> "$T/err"
+check "--shard 3/3: exit 2" '[ $? -eq 2 ] && grep -q "0 <= K < N" "$T/err"'
+"$ABSIM" sweep default --vary road.mu=0.3 --out "$T/nodir/e.csv" -q 2> "$T/err"
+check "unwritable output: exit 3" '[ $? -eq 3 ]'
+
+echo "sweep: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
