@@ -4,6 +4,7 @@
 # make check      every test (unit, behaviour, CLI, dashboard under tmux)
 # make check-sanitize   the unit and behaviour tests under ASan + UBSan
 # make bench      speed of the thesis presets (not a test)
+# make bench-sweep   the 1020-case reference sweep, in-process and per process
 # make install    honours PREFIX and DESTDIR
 
 PREFIX   ?= /usr/local
@@ -39,7 +40,7 @@ TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: all run check check-unit check-sanitize bench install uninstall clean
+.PHONY: all run check check-unit check-sanitize bench bench-sweep install uninstall clean
 
 all: absim
 
@@ -90,6 +91,9 @@ $(BUILD)/bench: bench/bench.c $(BUILD)/libabsim.a
 
 bench: $(BUILD)/bench
 	@$(BUILD)/bench $(BENCH_REPS)
+
+bench-sweep: absim
+	@sh bench/sweep.sh ./absim $(BENCH_JOBS)
 
 install: absim
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(DATADIR)/presets $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
