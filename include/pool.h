@@ -12,7 +12,9 @@
  * Call order: pool_run once per batch; it returns when every id is done,
  * or when *stop became non-zero (a signal handler's flag): then every
  * worker is sent SIGTERM and reaped before it returns.  Workers also end
- * when the parent dies (PR_SET_PDEATHSIG) or closes their pipe.  The parent
+ * when the parent dies (PR_SET_PDEATHSIG) or closes their pipe.  Workers
+ * ignore SIGINT, SIGQUIT and SIGHUP (sent to a whole process group by a
+ * terminal, they are the parent's to handle) and die by SIGTERM.  The parent
  * ignores SIGPIPE while pool_run runs (a dead worker is seen as EPIPE).
  */
 #ifndef ABSIM_POOL_H

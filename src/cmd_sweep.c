@@ -623,6 +623,8 @@ static void on_done(void *ctx, long id, const char *data, size_t len, int died)
 	char *row;
 	if (id < 0 || id >= w->count || w->rows[id])
 		return;
+	if (!data && stop_signal)
+		return;         /* killed by the signal that stops the sweep: not a result */
 	if (data) {
 		row = strndup(data, len);
 	} else {

@@ -80,9 +80,14 @@ static int read_full(int fd, void *buf, size_t len)
 static void worker_main(const pool_config *c, int in, int out)
 {
 	int64_t id;
-	static const int sigs[] = { SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE, SIGALRM };
-	for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
-		signal(sigs[i], SIG_DFL);
+	/* The parent relays a stop as SIGTERM; a terminal's SIGINT or SIGQUIT
+	 * to the whole process group is the parent's to handle. */
+	static const int dfl[] = { SIGTERM, SIGPIPE, SIGALRM };
+	static const int ign[] = { SIGINT, SIGQUIT, SIGHUP };
+	for (size_t i = 0; i < sizeof dfl / sizeof dfl[0]; i++)
+		signal(dfl[i], SIG_DFL);
+	for (size_t i = 0; i < sizeof ign / sizeof ign[0]; i++)
+		signal(ign[i], SIG_IGN);
 	sigset_t none;
 	sigemptyset(&none);
 	sigprocmask(SIG_SETMASK, &none, NULL);
@@ -255,7 +260,9 @@ int pool_run(const pool_config *c, const long *ids, long n, char *err, size_t er
 				long lost = x->id;
 				int st = reap(x);
 				free(data);
-				c->done(c->done_ctx, lost, NULL, 0, st ? st : 1);
+				if (st == 0)
+					st = 1 << 8;    /* exit status 1: it quit with a case in hand */
+				c->done(c->done_ctx, lost, NULL, 0, st);
 				done++;
 				continue;
 			}
