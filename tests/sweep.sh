@@ -106,6 +106,17 @@ check "shards of different sweeps refused" '[ $? -eq 2 ] && grep -q "different s
 "$ABSIM" sweep --merge "$T/m2.csv" "$T/j1.csv" 2> "$T/err"
 check "an unsharded file is not a shard" '[ $? -eq 2 ] && grep -q "not a shard file" "$T/err"'
 
+# the GNU parallel example, locally: its merge equals the unsharded run
+if command -v parallel >/dev/null 2>&1; then
+	sh examples/parallel-sweep.sh -n 3 -a "$ABSIM" "$T/par.csv" -- default $V 2> "$T/err"
+	check "examples/parallel-sweep.sh exit 0" '[ $? -eq 0 ]'
+	check "parallel shards merged equal the unsharded run" 'same "$T/par.csv" "$T/j1.csv"'
+elif [ "${CI:-}" = true ]; then
+	bad "GNU parallel not installed (CI=true: the example must be tested)"
+else
+	echo "SKIPPED: examples/parallel-sweep.sh (GNU parallel not installed; Debian: parallel)"
+fi
+
 # killed mid-way, then resumed: the same file as an uninterrupted run
 K="--vary road.mu=0.3:0.9:20 --vary abs.mode=off,fixed"
 "$ABSIM" sweep default $K --out "$T/full.csv" -q
