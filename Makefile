@@ -5,6 +5,7 @@
 # make check-sanitize   the unit and behaviour tests under ASan + UBSan
 # make bench      speed of the thesis presets (not a test)
 # make bench-callgrind  instruction counts of whole runs (valgrind)
+# make bench-sweep   the 1020-case reference sweep, in-process and per process
 # make install    honours PREFIX, DESTDIR and the directories below
 # make uninstall  removes exactly the files install put there
 # make WERROR=1   warnings are errors (CI: .ci/run, or CI=true in the
@@ -78,7 +79,7 @@ TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: all run check check-unit check-sanitize bench bench-callgrind install uninstall clean \
+.PHONY: all run check check-unit check-sanitize bench bench-callgrind bench-sweep install uninstall clean \
         distclean FORCE
 .DEFAULT_GOAL := all
 
@@ -125,8 +126,8 @@ $(BUILD)/%.o: src/%.c $(BUILD)/flags.stamp | $(BUILD) $(SUNDIALS_STAMP)
 
 $(BUILD)/tui.o: OBJ_CPPFLAGS = $(CURSES_CFLAGS)
 $(BUILD)/presetdir.o: OBJ_CPPFLAGS = -DABSIM_PRESET_DIR='"$(PRESETDIR)"'
-$(BUILD)/main.o: OBJ_CPPFLAGS = -DABSIM_VERSION='"$(VERSION)"'
-$(BUILD)/presetdir.o $(BUILD)/main.o: $(BUILD)/paths.stamp
+$(BUILD)/main.o $(BUILD)/cmd_sweep.o: OBJ_CPPFLAGS = -DABSIM_VERSION='"$(VERSION)"'
+$(BUILD)/presetdir.o $(BUILD)/main.o $(BUILD)/cmd_sweep.o: $(BUILD)/paths.stamp
 $(BUILD)/main.o: $(BUILD)/sundials_build.h
 
 $(BUILD)/testutil.o: tests/testutil.c $(BUILD)/flags.stamp | $(BUILD)
@@ -167,6 +168,9 @@ bench: $(BUILD)/bench
 # Instruction counts of whole runs (valgrind): the repeatable speed measure.
 bench-callgrind: absim
 	@sh bench/callgrind ./absim
+
+bench-sweep: absim
+	@sh bench/sweep.sh ./absim $(BENCH_JOBS)
 
 PRESET_FILES = $(notdir $(wildcard presets/*.ini))
 
