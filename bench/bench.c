@@ -66,7 +66,7 @@ static int bench_one(const char *name, const char *extra, int reps)
 	printf("%-22s %6.2f %8.2f %8.2f %8.3f %8.0f %8ld %7ld %6ld %6ld %6ld %5ld %5ld\n",
 	       extra ? extra + strlen("abs.mode=") : name, tsim, 1e3 * best_total,
 	       1e3 * sum_total / reps, 1e3 * best_run / tsim, tsim / best_run,
-	       st.steps, st.residual_evals, st.reinits, st.valve_restarts, st.newton_iters,
+	       st.steps, st.residual_evals, st.restarts, st.valve_restarts, st.newton_iters,
 	       st.err_test_fails, st.conv_fails);
 	return 0;
 }

@@ -73,7 +73,8 @@ typedef struct {
 	long newton_iters;       /* IDA nonlinear (Newton) iterations         */
 	long err_test_fails;     /* IDA local error test failures             */
 	long conv_fails;         /* IDA nonlinear convergence failures        */
-	long reinits;            /* solver restarts (discontinuities, valves) */
+	long restarts;           /* solver restarts (discontinuities, valves);
+	                            JSON solver.reinits (INTERFACE.md)       */
 	long valve_restarts;     /* of which for an ABS valve change          */
 	long trim_iterations;    /* secant iterations of the steer trim       */
 	double wall_s;           /* wall time spent in sim_new + sim_step     */
@@ -112,7 +113,7 @@ const absim_params *sim_params(const sim *s);  /* as running (after trims, live 
 double sim_steer_trimmed_deg(const sim *s);    /* steer angle in use (deg) */
 void sim_get_stats(const sim *s, sim_stats *out);
 const char *sim_error(const sim *s);           /* message of the last error */
-const char *sim_strstatus(sim_status st);
+const char *sim_strerror(sim_status st);
 
 /* Live what-if changes, effective from the current time. */
 void sim_set_pedal_kgf(sim *s, double kgf);   /* new first-order rise from now */

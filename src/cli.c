@@ -323,7 +323,7 @@ int cmd_run(int argc, char **argv)
 		goto sim_out;
 	}
 	if (st < 0) {
-		cli_error("%s: simulation failed: %s: %s", name, sim_strstatus(st), sim_error(s));
+		cli_error("%s: simulation failed: %s: %s", name, sim_strerror(st), sim_error(s));
 		rc = EXIT_SIM;
 		goto sim_out;
 	}

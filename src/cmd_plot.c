@@ -157,7 +157,7 @@ static int run_preset(source *s, char *err, size_t errlen)
 		st = sim_step(sm, &smp);
 		if (st < 0) {
 			snprintf(err, errlen, "%s: simulation failed: %s: %s", s->name,
-			         sim_strstatus(st), sim_error(sm));
+			         sim_strerror(st), sim_error(sm));
 			rc = EXIT_SIM;
 			break;
 		}

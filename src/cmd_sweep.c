@@ -442,7 +442,7 @@ static void run_case(const sweep *w, long id, const char **status, sbuf *msg, fl
 		goto out;
 	}
 	if (st < 0) {
-		sb_str(msg, sim_strstatus(st));
+		sb_str(msg, sim_strerror(st));
 		sb_str(msg, ": ");
 		sb_str(msg, sim_error(s));
 		goto out;

@@ -1214,7 +1214,7 @@ void sim_get_stats(const sim *s, sim_stats *out)
 		out->newton_iters = d.newton_iters;
 		out->err_test_fails = d.err_test_fails;
 		out->conv_fails = d.conv_fails;
-		out->reinits = d.restarts;
+		out->restarts = d.restarts;
 	} else {
 		out->residual_evals = s->rk4_evals;
 	}
@@ -1225,7 +1225,7 @@ const char *sim_error(const sim *s)
 	return s->err;
 }
 
-const char *sim_strstatus(sim_status st)
+const char *sim_strerror(sim_status st)
 {
 	switch (st) {
 	case SIM_RUNNING: return "running";

@@ -300,7 +300,7 @@ void summary_write_json(const summary *m, FILE *f)
 	jstr(f, "abs_mode", abs_mode_name(p->abs.mode));
 	jstr(f, "abs_reference", p->abs.reference == ABS_REF_ESTIMATED ? "estimated" : "true");
 	jstr(f, "wheel_integrator", p->solver.wheel == WHEEL_IDA ? "ida" : "analytic");
-	jstr(f, "status", sim_strstatus(m->status));
+	jstr(f, "status", sim_strerror(m->status));
 	jkey(f, "mu", p->mu, 1);
 	jkey(f, "speed_kph", p->maneuver.speed_kph, 1);
 	jkey(f, "pedal_kgf", p->maneuver.pedal_kgf, 1);
@@ -341,7 +341,7 @@ void summary_write_json(const summary *m, FILE *f)
 	        "\"newton_iters\": %ld, \"err_test_fails\": %ld, \"conv_fails\": %ld, "
 	        "\"trim_iterations\": %ld, \"wall_s\": %.6f}\n",
 	        m->stats.steps, m->stats.residual_evals, m->stats.jacobian_evals,
-	        m->stats.reinits, m->stats.valve_restarts, m->stats.newton_iters,
+	        m->stats.restarts, m->stats.valve_restarts, m->stats.newton_iters,
 	        m->stats.err_test_fails, m->stats.conv_fails, m->stats.trim_iterations,
 	        m->stats.wall_s);
 	fputs("}\n", f);
@@ -369,7 +369,7 @@ void summary_write_text(const summary *m, FILE *f)
 		fprintf(f, "  stopped %.3f s after brake onset in %.2f m\n", v->stop_time_s,
 		        v->stopping_distance_m);
 	else
-		fprintf(f, "  %s at t = %.2f s (no stop)\n", sim_strstatus(m->status),
+		fprintf(f, "  %s at t = %.2f s (no stop)\n", sim_strerror(m->status),
 		        m->n ? m->tr[m->n - 1].t : 0.0);
 	fputs("  mean decel ", f);
 	tnum(f, 3, v->mean_decel_mps2);
@@ -406,6 +406,6 @@ void summary_write_text(const summary *m, FILE *f)
 	tnum(f, 4, v->max_eig_re);
 	fprintf(f, " 1/s, pair unstable %.2f s\n", v->unstable_time_pair_s);
 	fprintf(f, "  solver: %ld steps, %ld residual evaluations, %ld restarts, %.1f ms\n",
-	        m->stats.steps, m->stats.residual_evals, m->stats.reinits,
+	        m->stats.steps, m->stats.residual_evals, m->stats.restarts,
 	        1e3 * m->stats.wall_s);
 }

@@ -285,7 +285,7 @@ static void run_finished(tui_app *a, sim_status st)
 		set_msg(a, CP_YELLOW, "reached t_end at t=%.3f s; r restarts", t);
 	else
 		set_msg(a, CP_RED, "simulation failed at t=%.3f s: %s; r restarts", t,
-		        sim_error(a->s) && *sim_error(a->s) ? sim_error(a->s) : sim_strstatus(st));
+		        sim_error(a->s) && *sim_error(a->s) ? sim_error(a->s) : sim_strerror(st));
 	a->msg_until = INFINITY;
 }
 

@@ -150,7 +150,7 @@ static sim_status run_obs(const char *preset, const char *const *sets, summary_v
 	do {
 		st = sim_step(s, &smp);
 		if (st < 0) {
-			print_error("%s: sim_step: %s: %s\n", preset, sim_strstatus(st), sim_error(s));
+			print_error("%s: sim_step: %s: %s\n", preset, sim_strerror(st), sim_error(s));
 			sim_free(s);
 			summary_free(m);
 			fail();
@@ -183,7 +183,7 @@ static void print_informative(const char *what, const summary_values *v, const o
 	              v->abs_cycles[0], v->abs_cycles[1], v->abs_cycles[2], v->abs_cycles[3],
 	              v->abs_cycle_rate_hz[0], v->abs_cycle_rate_hz[1],
 	              v->abs_cycle_rate_hz[2], v->abs_cycle_rate_hz[3],
-	              o->stats.reinits, o->stats.valve_restarts, o->stats.steps);
+	              o->stats.restarts, o->stats.valve_restarts, o->stats.steps);
 	print_message("%-10s stop %.3f s, %.2f m, mean %.3f, MFDD %.3f m/s^2 (ratio %.3f),"
 	              " r(1s)/r0 %.3f, r(0.5s) %.4f, dev1 %.3f, dev %.3f m, zeta3 %.3f\n", what,
 	              v->stop_time_s, v->stopping_distance_m, v->mean_decel_mps2, v->mfdd_mps2,

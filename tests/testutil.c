@@ -65,7 +65,7 @@ sim_status test_run_params(const absim_params *p, summary_values *out,
 	do {
 		st = sim_step(s, &smp);
 		if (st < 0) {
-			print_error("sim_step: %s: %s\n", sim_strstatus(st), sim_error(s));
+			print_error("sim_step: %s: %s\n", sim_strerror(st), sim_error(s));
 			sim_free(s);
 			summary_free(m);
 			fail();
