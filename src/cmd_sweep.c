@@ -1008,7 +1008,7 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 					first_hdr = strdup(line);
 					first_comments = comments.s;
 					comments.s = NULL;
-					snprintf(w.fp_text, sizeof w.fp_text, "%s", fp);
+					snprintf(w.fp_text, sizeof w.fp_text, "%.16s", fp);
 					w.count = count;
 					shard_n = kn;
 					w.rows = calloc((size_t)(count ? count : 1), sizeof *w.rows);
@@ -1541,7 +1541,7 @@ int cmd_sweep(int argc, char **argv)
 			if (!mine(&w, id))
 				continue;
 			sbuf b = { 0 };
-			char num[32];
+			char num[48];
 			snprintf(num, sizeof num, "%ld: absim run ", id);
 			sb_str(&b, num);
 			shell_word(&b, w.preset_arg);
