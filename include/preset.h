@@ -94,5 +94,8 @@ typedef struct {
 } preset_key_info;
 /* Returns 0 and fills *out, or -1 when i is out of range. */
 int preset_key_describe(int i, preset_key_info *out);
+/* The range [min, max] of the numeric key section.key (open ends are
+ * reported as their bound); 0, or -1 for no such numeric key. */
+int preset_key_limits(const char *section, const char *key, double *min, double *max);
 
 #endif

@@ -1470,3 +1470,17 @@ int preset_key_describe(int i, preset_key_info *out)
 	out->words = d->names;
 	return 0;
 }
+
+int preset_key_limits(const char *section, const char *key, double *min, double *max)
+{
+	preset_key_info ki;
+
+	for (int i = 0; preset_key_describe(i, &ki) == 0; i++)
+		if (ki.type == PRESET_NUMBER && strcmp(ki.section, section) == 0 &&
+		    strcmp(ki.key, key) == 0) {
+			*min = ki.min;
+			*max = ki.max;
+			return 0;
+		}
+	return -1;
+}

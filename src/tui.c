@@ -37,6 +37,7 @@
 #include "outfile.h"
 #include "plot.h"
 #include "record.h"
+#include "preset.h"
 #include "ring.h"
 #include "runtable.h"
 #include "sim.h"
@@ -48,12 +49,8 @@
 #define RING_MIN 1024
 #define RING_MAX 60000           /* 10 min at 10 ms; about 60 MB           */
 #define PEDAL_STEP_KGF 5.0
-#define PEDAL_MAX_KGF 200.0      /* the preset's range of maneuver.pedal_kgf */
 #define STEER_STEP_DEG 0.1
-#define STEER_MAX_DEG 45.0       /* the preset's range of maneuver.steer_deg */
 #define MU_STEP 0.05
-#define MU_MIN 0.05
-#define MU_MAX 2.0               /* the preset's range of road.mu            */
 #define MAX_PLOTS 4
 
 static const opts_spec tui_opts[] = {
@@ -251,6 +248,18 @@ static void set_msg(tui_app *a, int pair, const char *fmt, ...)
 	a->msg_pair = pair;
 	a->msg_until = now_s() + MSG_SECONDS;
 	a->dirty = 1;
+}
+
+/* A live change stays within the key's range of the preset table (the one
+ * home of every range), so the dashboard never makes a run that a preset
+ * could not. */
+static double clamp_to_key(double v, const char *section, const char *key)
+{
+	double lo, hi;
+
+	if (preset_key_limits(section, key, &lo, &hi) != 0)
+		return v;
+	return fmin(fmax(v, lo), hi);
 }
 
 static double steer_now_deg(const sim *s)
@@ -1251,7 +1260,7 @@ static void handle_key(tui_app *a, int ch)
 		if (!live_ok(a))
 			break;
 		v = p->maneuver.pedal_kgf + (ch == KEY_UP ? PEDAL_STEP_KGF : -PEDAL_STEP_KGF);
-		v = fmin(fmax(v, 0.0), PEDAL_MAX_KGF);
+		v = clamp_to_key(v, "maneuver", "pedal_kgf");
 		sim_set_pedal_kgf(a->s, v);
 		set_msg(a, 0, "pedal %.0f kgf", v);
 		break;
@@ -1260,7 +1269,7 @@ static void handle_key(tui_app *a, int ch)
 		if (!live_ok(a))
 			break;
 		v = steer_now_deg(a->s) + (ch == KEY_RIGHT ? STEER_STEP_DEG : -STEER_STEP_DEG);
-		v = fmin(fmax(v, -STEER_MAX_DEG), STEER_MAX_DEG);
+		v = clamp_to_key(v, "maneuver", "steer_deg");
 		sim_set_steer_deg(a->s, v);
 		set_msg(a, 0, "steer %+.2f deg", v);
 		break;
@@ -1269,7 +1278,7 @@ static void handle_key(tui_app *a, int ch)
 		if (!live_ok(a))
 			break;
 		v = p->mu + (ch == 'M' ? MU_STEP : -MU_STEP);
-		v = fmin(fmax(v, MU_MIN), MU_MAX);
+		v = clamp_to_key(v, "road", "mu");
 		sim_set_mu(a->s, v);
 		set_msg(a, 0, "mu %.2f", v);
 		break;
