@@ -37,7 +37,8 @@ typedef struct {
 	double slip_threshold_rear;      /* lam1_r, fixed mode                 */
 	double slip_threshold_rear_min;  /* lam_r,min, variable mode           */
 	double slip_threshold_rear_max;  /* lam_r,max, variable mode           */
-	double dlam_s;              /* slip-only trigger margin above lam1      */
+	double dlam_trigger;        /* dlam_s of 7.3: slip-only trigger margin
+	                               above lam1 (key abs.slip_trigger_margin) */
 	double lam_hi;              /* absolute slip limit                      */
 	double kappa5;              /* fast re-apply target, fraction of P_dump */
 	double rec_frac;            /* RECOVERED when lam < rec_frac lam1       */

@@ -142,7 +142,7 @@ static abs_phase next_phase(const abs_params *p, abs_phase ph, double aw, double
 {
 	double a_dec = p->a_dec_g * ABS_G_MPS2;
 	double a_acc = p->a_acc_g * ABS_G_MPS2;
-	int trigger = (aw <= -a_dec && lam >= lam1) || lam >= lam1 + p->dlam_s ||
+	int trigger = (aw <= -a_dec && lam >= lam1) || lam >= lam1 + p->dlam_trigger ||
 	              lam >= p->lam_hi;
 	int recovered = lam < p->rec_frac * lam1;
 
@@ -150,7 +150,7 @@ static abs_phase next_phase(const abs_params *p, abs_phase ph, double aw, double
 	case ABS_PHASE_DUMP:
 		return (aw > 0.0 || recovered) ? ABS_PHASE_REACCEL : ph;
 	case ABS_PHASE_REACCEL:
-		if ((aw >= a_acc && lam < lam1 + p->dlam_s) || recovered)
+		if ((aw >= a_acc && lam < lam1 + p->dlam_trigger) || recovered)
 			return ABS_PHASE_REAPPLY;
 		if (aw < 0.0 && trigger)
 			return ABS_PHASE_DUMP;

@@ -62,7 +62,7 @@ static void abs_default(abs_params *a)
 	a->slip_threshold_rear = 0.08;  /* 7.3 lam1_r */
 	a->slip_threshold_rear_min = 0.02;  /* 8.2 */
 	a->slip_threshold_rear_max = 0.05;  /* 8.2 */
-	a->dlam_s = 0.03;               /* 7.3 */
+	a->dlam_trigger = 0.03;         /* 7.3 dlam_s */
 	a->lam_hi = 0.30;               /* 7.3 */
 	a->kappa5 = 0.8;                /* 7.3 */
 	a->rec_frac = 0.5;              /* 7.3 */

@@ -280,8 +280,9 @@ static const key_def key_table[] = {
 	    "wheel deceleration threshold -a (MODEL.md 7.3)"),
 	NUM("abs", "accel_threshold_g", "g", abs.a_acc_g, 1, GT, 0, LE, 100,
 	    "wheel acceleration threshold +a (MODEL.md 7.3)"),
-	NUM("abs", "dlam_s", "", abs.dlam_s, 1, GE, 0, LE, 1,
-	    "margin of the slip-only dump trigger above lam1 (7.3)"),
+	NUM("abs", "slip_trigger_margin", "", abs.dlam_trigger, 1, GE, 0, LE, 1,
+	    "margin dlam_s of the slip-only dump trigger above lam1 (7.3); "
+	    "alias dlam_s"),
 	NUM("abs", "lam_hi", "", abs.lam_hi, 1, GT, 0, LE, 1,
 	    "absolute slip limit (MODEL.md 7.3)"),
 	NUM("abs", "kappa5", "", abs.kappa5, 1, GE, 0, LE, 1,
@@ -354,8 +355,17 @@ static int section_index(const char *s)
 	return -1;
 }
 
+/* Old names still accepted: the key they now go by. */
+static const struct { const char *section, *old, *key; } key_aliases[] = {
+	{ "abs", "dlam_s", "slip_trigger_margin" },   /* dimensionless: "_s" misled */
+};
+
 static int key_find(const char *section, const char *key)
 {
+	for (size_t a = 0; a < sizeof key_aliases / sizeof key_aliases[0]; a++)
+		if (strcmp(key_aliases[a].section, section) == 0 &&
+		    strcmp(key_aliases[a].old, key) == 0)
+			key = key_aliases[a].key;
 	for (int i = 0; i < NKEYS; i++)
 		if (strcmp(key_table[i].section, section) == 0 &&
 		    strcmp(key_table[i].key, key) == 0)

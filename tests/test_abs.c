@@ -38,7 +38,7 @@ static void params_model(abs_params *p)
 	p->slip_threshold_rear = 0.08;
 	p->slip_threshold_rear_min = 0.02;
 	p->slip_threshold_rear_max = 0.05;
-	p->dlam_s = 0.03;
+	p->dlam_trigger = 0.03;
 	p->V_eps_mps = 0.1;
 	p->lam_hi = 0.30;
 	p->kappa5 = 0.8;
@@ -349,7 +349,7 @@ static void test_lam_hi(void **state)
 
 	(void)state;
 	params_model(&r.p);
-	r.p.dlam_s = 0.5;
+	r.p.dlam_trigger = 0.5;
 	rig_start(&r, 10.0);
 	rig_tick1(&r, 0, u);
 	for (i = 0; i < 200 && !done; i++) {

@@ -140,7 +140,7 @@ static void test_defaults(void **state)
 	assert_close(p.abs.slip_threshold_rear, 0.08, 0);
 	assert_close(p.abs.slip_threshold_rear_min, 0.02, 0);
 	assert_close(p.abs.slip_threshold_rear_max, 0.05, 0);
-	assert_close(p.abs.dlam_s, 0.03, 0);
+	assert_close(p.abs.dlam_trigger, 0.03, 0);
 	assert_close(p.abs.lam_hi, 0.30, 0);
 	assert_close(p.abs.kappa5, 0.8, 0);
 	assert_close(p.abs.rec_frac, 0.5, 0);
@@ -851,6 +851,21 @@ static int dir_entries(const char *dir, char names[][64], int max)
 	return n;
 }
 
+/* abs.dlam_s, the old name of abs.slip_trigger_margin, still works. */
+static void test_alias_dlam_s(void **state)
+{
+	absim_params p;
+	char err[256];
+	(void)state;
+
+	params_default(&p);
+	assert_int_equal(preset_apply_set(&p, "abs.dlam_s=0.05", err, sizeof err), 0);
+	assert_true(p.abs.dlam_trigger == 0.05);
+	assert_int_equal(preset_apply_set(&p, "abs.slip_trigger_margin=0.07", err, sizeof err), 0);
+	assert_true(p.abs.dlam_trigger == 0.07);
+	assert_int_not_equal(preset_apply_set(&p, "abs.dlam_s=2", err, sizeof err), 0);
+}
+
 static void test_outfile(void **state)
 {
 	char dir[512], target[600], err[1024], want[1200], names[8][64], buf[64];
@@ -1126,6 +1141,7 @@ int main(void)
 		cmocka_unit_test(test_show_format),
 		cmocka_unit_test(test_resolve),
 		cmocka_unit_test(test_list),
+		cmocka_unit_test(test_alias_dlam_s),
 		cmocka_unit_test(test_outfile),
 		cmocka_unit_test(test_finding11_cross_field_file_line),
 		cmocka_unit_test(test_finding11_decimal_only),
