@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "runtable.h"
 
@@ -328,6 +329,9 @@ fail:
 	return NULL;
 }
 
+#define RUNTABLE_MAX_FILE ((size_t)1 << 30)     /* 1 GiB: an hour's run at 10 ms */
+#define RUNTABLE_MAX_STREAM ((size_t)64 << 20)  /* 64 MiB from a pipe or device */
+
 runtable *runtable_load(const char *path, int *io_error, char *err, size_t errlen)
 {
 	FILE *f;
@@ -342,8 +346,25 @@ runtable *runtable_load(const char *path, int *io_error, char *err, size_t errle
 		snprintf(err, errlen, "%s: %s", path, strerror(errno));
 		return NULL;
 	}
+	/* A size limit, tighter for what is not a regular file (a FIFO, a
+	 * device such as /dev/zero): the text is read into memory. */
+	struct stat st;
+	size_t limit = fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode)
+	               ? RUNTABLE_MAX_FILE : RUNTABLE_MAX_STREAM;
 	for (;;) {
 		size_t got;
+		if (len > limit) {
+			long lines = 1;
+			for (size_t i = 0; i < limit; i++)
+				lines += text[i] == '\n';
+			snprintf(err, errlen, "%s:%ld: longer than %zu bytes (the limit of %s)", path,
+			         lines, limit, limit == RUNTABLE_MAX_FILE ? "a file" : "a pipe or device");
+			free(text);
+			fclose(f);
+			if (io_error)
+				*io_error = 0;
+			return NULL;
+		}
 		if (cap - len < 65536) {
 			size_t ncap = cap ? 2 * cap : 262144;
 			char *nt = realloc(text, ncap);
@@ -356,7 +377,7 @@ runtable *runtable_load(const char *path, int *io_error, char *err, size_t errle
 			text = nt;
 			cap = ncap;
 		}
-		got = fread(text + len, 1, cap - len, f);
+		got = fread(text + len, 1, cap - len < limit + 1 - len ? cap - len : limit + 1 - len, f);
 		len += got;
 		if (got == 0)
 			break;

@@ -28,6 +28,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <poll.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -61,7 +62,7 @@ static const char tui_usage[] = "usage: absim tui [PRESET] [--set SECTION.KEY=VA
 /* ---- process-wide state: signal flags and the terminal ---------------- */
 
 static volatile sig_atomic_t sig_quit;      /* SIGINT: quit like 'q'        */
-static volatile sig_atomic_t sig_fatal;     /* SIGTERM, SIGHUP: the signal  */
+static volatile sig_atomic_t sig_fatal;     /* SIGTERM, SIGHUP, SIGQUIT     */
 
 static SCREEN *tui_screen;                  /* non-NULL while curses is up  */
 static int err_fd = -1, saved_stderr = -1;  /* the stderr redirection       */
@@ -83,7 +84,7 @@ static int install_signals(void)
 	sigemptyset(&sa.sa_mask);
 	sa.sa_flags = 0;        /* no SA_RESTART: getch() returns at once */
 	if (sigaction(SIGINT, &sa, NULL) != 0 || sigaction(SIGTERM, &sa, NULL) != 0 ||
-	    sigaction(SIGHUP, &sa, NULL) != 0)
+	    sigaction(SIGHUP, &sa, NULL) != 0 || sigaction(SIGQUIT, &sa, NULL) != 0)
 		return -1;
 	return 0;
 }
@@ -230,6 +231,7 @@ typedef struct {
 	long frames;
 	plot_child plots[MAX_PLOTS];
 	int quit;
+	int term_lost;          /* the terminal went away (EOF, EIO)        */
 } tui_app;
 
 static void set_msg(tui_app *a, int pair, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -1037,6 +1039,7 @@ static void plot_child_main(tui_app *a, plot_kind kind, const char *path, int wf
 	signal(SIGINT, SIG_DFL);
 	signal(SIGTERM, SIG_DFL);
 	signal(SIGHUP, SIG_DFL);
+	signal(SIGQUIT, SIG_DFL);
 	setpgid(0, 0);              /* out of the terminal's foreground group */
 	if (saved_stderr >= 0)
 		close(saved_stderr);
@@ -1315,12 +1318,46 @@ static void handle_key(tui_app *a, int ch)
 
 /* ---- the loop ---------------------------------------------------------- */
 
+/* getch() gives ERR on a timeout and also when read() returns 0 or fails
+ * (EIO: the pty master closed without a SIGHUP).  Ask the terminal itself:
+ * a hang-up or error on it, or input pending that read() cannot deliver,
+ * means it is gone (issue 8 finding 8: no busy loop on a dead terminal). */
+static int terminal_gone(void)
+{
+	struct pollfd pf = { .fd = STDIN_FILENO, .events = POLLIN };
+	char c;
+
+	if (poll(&pf, 1, 0) <= 0)
+		return 0;
+	if (pf.revents & (POLLHUP | POLLERR | POLLNVAL))
+		return 1;
+	if (pf.revents & POLLIN) {
+		/* readable, yet getch() got nothing: EOF or an error if read()
+		 * says so; curses reads through its own buffer, so only a read of
+		 * 0 bytes or EIO counts (a real key is put back) */
+		int fl = fcntl(STDIN_FILENO, F_GETFL);
+		ssize_t n;
+
+		if (fl < 0 || fcntl(STDIN_FILENO, F_SETFL, fl | O_NONBLOCK) < 0)
+			return 0;
+		n = read(STDIN_FILENO, &c, 1);
+		int e = errno;
+		fcntl(STDIN_FILENO, F_SETFL, fl);
+		if (n == 1) {
+			ungetch((unsigned char)c);
+			return 0;
+		}
+		return n == 0 || (n < 0 && e != EAGAIN && e != EINTR);
+	}
+	return 0;
+}
+
 static void loop(tui_app *a)
 {
 	const double frame_s = TUI_FRAME_MS / 1000.0;
 	double next = now_s();
 
-	while (!a->quit && !sig_quit && !sig_fatal) {
+	while (!a->quit && !a->term_lost && !sig_quit && !sig_fatal) {
 		double t0 = now_s(), t1;
 		int idle, ch, moved = 0;
 
@@ -1349,6 +1386,8 @@ static void loop(tui_app *a)
 		ch = getch();
 		if (ch != ERR)
 			handle_key(a, ch);
+		else if (terminal_gone())
+			a->term_lost = 1;
 	}
 }
 
@@ -1469,6 +1508,10 @@ int cmd_tui(int argc, char **argv)
 	loop(a);
 	terminal_restore();
 	rc = 0;
+	if (a->term_lost) {
+		cli_error("the terminal went away (end of input)");
+		rc = EXIT_IO;
+	}
 
 out:
 	for (i = 0; i < MAX_PLOTS; i++)

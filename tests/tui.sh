@@ -1,8 +1,9 @@
 #!/bin/sh
 # tests/tui.sh - the live dashboard (absim tui) driven in a detached tmux
 # session: what the screen shows at 100x30 and 80x24, the effect of the
-# keys, resizing, colours and NO_COLOR, quitting with q and SIGTERM with the
-# terminal restored, and the refusal to start without a terminal.
+# keys, resizing, colours and NO_COLOR, quitting with q, SIGTERM and SIGQUIT
+# with the terminal restored, Ctrl-Z and fg, a pty closed under it
+# (tests/tui_ptyclose.py), and the refusal to start without a terminal.
 # Run by `make check` with ABSIM pointing at the binary.  Skips (exit 0)
 # only when tmux is not installed.  Waits poll the screen until a deadline;
 # no assertion depends on how fast the machine is.
@@ -61,10 +62,12 @@ PRESET=$(pwd)/presets/default.ini
 # #{pane_dead_status} is not always filled in by tmux 3.3.  The wrapper
 # shell catches SIGINT so that it survives a Ctrl-C meant for absim.
 cat >"$work/run.sh" <<'EOF'
-trap : INT
+trap : INT QUIT
 rm -f "$W/status" "$W/pid"
 sh -c 'echo $$ >"$0.tmp" && mv "$0.tmp" "$0" && exec "$@"' "$W/pid" "$@"
-echo $? >"$W/status.tmp" && mv "$W/status.tmp" "$W/status"
+st=$?
+stty -a >"$W/stty" 2>/dev/null
+echo $st >"$W/status.tmp" && mv "$W/status.tmp" "$W/status"
 EOF
 
 # start W H [ENV=VALUE...] ABSIM ARGS...: a new tmux server (its own
@@ -510,6 +513,68 @@ if wait_dead 100 && [ "$estatus" = 2 ] &&
 	ok "an unknown preset: message and exit 2"
 else
 	bad "unknown preset: status '$estatus'" "$scr"
+fi
+
+# issue 8 finding 8: Ctrl-\ (SIGQUIT) restores the terminal (canonical
+# mode, echo, main screen) and absim dies of the signal
+start 80 24 "$ABSIM" tui "$PRESET" || { bad "tmux"; exit 1; }
+if wait_for 'Eigenvalues'; then
+	T send-keys -t t 'C-\'
+	if wait_dead 100 && [ "$estatus" = 131 ] && [ "$(fmt '#{alternate_on}')" = 0 ] &&
+	   grep -q ' icanon' "$work/stty" && grep -q ' echo ' "$work/stty"; then
+		ok "finding8: SIGQUIT: terminal restored, died of the signal"
+	else
+		bad "finding8: SIGQUIT: status '$estatus', alternate_on '$(fmt '#{alternate_on}')', stty: $(cat "$work/stty" 2>/dev/null | tr '\n' ' ')" "$scr"
+	fi
+else
+	bad "start for SIGQUIT" "$scr"
+fi
+
+# Ctrl-Z (SIGTSTP) suspends through ncurses (the screen given back) and fg
+# redraws; q still quits with 0.  Job control needs an interactive shell:
+# the pane runs bash -i and the command is typed into it.
+if command -v bash >/dev/null 2>&1; then
+	T kill-server >/dev/null 2>&1
+	nserv=$((nserv + 1))
+	rm -f "$work/status" "$work/pid"
+	T new-session -d -s t -x 80 -y 24 -c "$work" "env PS1='$ ' bash --norc --noprofile -i" &&
+	T send-keys -t t "sh -c 'echo \$\$ >pid; exec \"\$@\"' x '$ABSIM' tui '$PRESET'" Enter
+	if wait_for 'Eigenvalues'; then
+		pid=$(cat "$work/pid")
+		T send-keys -t t C-z
+		n=100
+		while [ "$n" -gt 0 ] && ! ps -o stat= -p "$pid" 2>/dev/null | grep -q T; do
+			sleep 0.1
+			n=$((n - 1))
+		done
+		alt=$(fmt '#{alternate_on}')
+		T send-keys -t t "fg; echo \$? >status" Enter
+		if [ "$n" -gt 0 ] && [ "$alt" = 0 ] && wait_for 'Eigenvalues' 100 &&
+		   [ "$(fmt '#{alternate_on}')" = 1 ]; then
+			T send-keys -t t q
+			k=100
+			while [ "$k" -gt 0 ] && [ ! -s "$work/status" ]; do sleep 0.1; k=$((k - 1)); done
+			if [ "$(cat "$work/status" 2>/dev/null)" = 0 ]; then
+				ok "finding8: Ctrl-Z suspends with the screen given back, fg redraws"
+			else
+				bad "finding8: Ctrl-Z: q after fg: status '$(cat "$work/status" 2>/dev/null)'" "$scr"
+			fi
+		else
+			bad "finding8: Ctrl-Z: stopped '$n', alternate_on '$alt', no redraw after fg" "$scr"
+		fi
+	else
+		bad "start for Ctrl-Z" "$scr"
+	fi
+fi
+
+# The pty master closed without a SIGHUP (absim's pty is not its controlling
+# terminal): read() gives EIO; absim ends at once with status 3, no busy loop
+if command -v python3 >/dev/null 2>&1; then
+	res=$(python3 tests/tui_ptyclose.py "$ABSIM")
+	case $res in
+	"exit 3 "*) ok "finding8: pty closed under the dashboard: $res" ;;
+	*) bad "finding8: pty closed under the dashboard: $res" ;;
+	esac
 fi
 
 echo "tui: $pass passed, $fail failed"
