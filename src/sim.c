@@ -220,8 +220,6 @@ static void motion_of(const double *y, vehicle_motion *x)
 
 /* ---- the DAE ---------------------------------------------------------- */
 
-/* Residual r = y' - f(t, y) for differential components, the algebraic
- * equations for the others.  Also usable with yp = 0 to get -f. */
 /* Rates of the differential states (MODEL.md 1, 2.1, 7.5, 10, 14.3) from a
  * model evaluation o at state y under modes m; Pw only where it is a state.
  * Shared by the DAE residual and the analytic variant's RK4. */
@@ -966,6 +964,7 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 	s->mp.tire = p->tire;
 	s->mp.mu_road = p->mu;
 	s->mp.V_eps_mps = p->solver.V_eps_mps;
+	s->p.abs.V_eps_mps = p->solver.V_eps_mps;   /* one V_eps for model and ABS */
 	s->mp.omega_eps_radps = p->solver.wheel == WHEEL_IDA ? p->solver.omega_eps_radps : 0.0;
 	s->n = p->vehicle.lat_load_transfer ? IX_AY + 1 : IX_AX + 1;
 	s->V0 = p->maneuver.speed_kph / 3.6;
