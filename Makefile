@@ -3,6 +3,8 @@
 # make run        the default preset: dashboard on a terminal, else headless
 # make check      every test (unit, behaviour, CLI, dashboard under tmux)
 # make check-sanitize   the unit and behaviour tests under ASan + UBSan
+# make fuzz       libFuzzer (clang) on the preset loader and the CSV reader,
+#                 FUZZ_TIME seconds each (default 60)
 # make bench      speed of the thesis presets (not a test)
 # make install    honours PREFIX and DESTDIR
 
@@ -36,10 +38,14 @@ SRC      = $(wildcard src/*.c)
 CORE_SRC = $(filter-out src/main.c,$(SRC))
 CORE_OBJ = $(CORE_SRC:src/%.c=$(BUILD)/%.o)
 TEST_SRC = $(wildcard tests/test_*.c)
-TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%)
+# The fuzz harnesses of tests/fuzz/, replayed on their corpus by make check
+# (tests/fuzz/replay.c's main, no clang needed) as build/test_fuzz_NAME.
+FUZZ_NAMES = preset csv
+FUZZ_TIME ?= 60
+TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%) $(FUZZ_NAMES:%=$(BUILD)/test_fuzz_%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: all run check check-unit check-sanitize bench install uninstall clean
+.PHONY: all run check check-unit check-sanitize fuzz bench install uninstall clean
 
 all: absim
 
@@ -63,6 +69,10 @@ $(BUILD)/test_%: tests/test_%.c $(TEST_COMMON) $(BUILD)/libabsim.a
 	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) -Wno-missing-prototypes $(CFLAGS) -MMD -MP \
 	  -o $@ $< $(TEST_COMMON) $(BUILD)/libabsim.a $(LDFLAGS) $(CMOCKA_LIBS) $(LIBS)
 
+$(BUILD)/test_fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/replay.c $(BUILD)/libabsim.a
+	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -DREPLAY_NAME='"$*"' \
+	  -o $@ tests/fuzz/fuzz_$*.c tests/fuzz/replay.c $(BUILD)/libabsim.a $(LDFLAGS) $(LIBS)
+
 $(BUILD):
 	mkdir -p $(BUILD)
 
@@ -79,11 +89,34 @@ check: absim $(TEST_BIN)
 check-unit: $(TEST_BIN)
 	@sh tests/run $(BUILD)
 
+# float-cast-overflow is not in GCC's "undefined" group; it catches an
+# out-of-range double-to-integer conversion (issue 8 finding 2).
+SANITIZE = address,undefined,float-cast-overflow
 check-sanitize:
-	$(MAKE) BUILD=build-san CFLAGS='-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all' \
-	  LDFLAGS='-fsanitize=address,undefined' build-san/absim $(TEST_SRC:tests/%.c=build-san/%)
+	$(MAKE) BUILD=build-san CFLAGS='-O1 -g -fsanitize=$(SANITIZE) -fno-omit-frame-pointer -fno-sanitize-recover=all' \
+	  LDFLAGS='-fsanitize=$(SANITIZE)' build-san/absim $(TEST_SRC:tests/%.c=build-san/%) \
+	  $(FUZZ_NAMES:%=build-san/test_fuzz_%)
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  sh tests/run build-san build-san/absim
+
+# libFuzzer: the library rebuilt with clang and the sanitizers, each harness
+# run FUZZ_TIME seconds from the committed corpus; new inputs go to
+# build-fuzz/corpus-NAME, a crash to build-fuzz/crash-* (copy it to
+# tests/fuzz/crashes/NAME/ so that make check replays it).
+FUZZ_SAN = fuzzer-no-link,address,undefined,float-cast-overflow
+fuzz:
+	$(MAKE) BUILD=build-fuzz CC=clang WARNINGS='-Wall -Wextra' CFLAGS='-O1 -g -fsanitize=$(FUZZ_SAN) -fno-omit-frame-pointer -fno-sanitize-recover=all' \
+	  build-fuzz/libabsim.a
+	@set -e; for n in $(FUZZ_NAMES); do \
+	  clang $(ABSIM_CPPFLAGS) $(CPPFLAGS) -O1 -g -fsanitize=fuzzer,address,undefined,float-cast-overflow \
+	    -fno-sanitize-recover=all -o build-fuzz/fuzz_$$n tests/fuzz/fuzz_$$n.c build-fuzz/libabsim.a $(LIBS); \
+	  mkdir -p build-fuzz/corpus-$$n; \
+	  echo "fuzz: $$n for $(FUZZ_TIME) s"; \
+	  build-fuzz/fuzz_$$n -max_total_time=$(FUZZ_TIME) -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
+	    -print_final_stats=1 -artifact_prefix=build-fuzz/ build-fuzz/corpus-$$n tests/fuzz/corpus/$$n \
+	    2>build-fuzz/fuzz_$$n.log || { tail -40 build-fuzz/fuzz_$$n.log; exit 1; }; \
+	  grep -E 'stat::number_of_executed_units|Done' build-fuzz/fuzz_$$n.log | sed "s/^/fuzz: $$n: /"; \
+	done
 
 $(BUILD)/bench: bench/bench.c $(BUILD)/libabsim.a
 	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -o $@ $< $(BUILD)/libabsim.a $(LDFLAGS) $(LIBS)
@@ -103,6 +136,6 @@ uninstall:
 	rm -rf $(DESTDIR)$(DATADIR)
 
 clean:
-	rm -rf build build-san absim
+	rm -rf build build-san build-fuzz absim
 
 -include $(wildcard $(BUILD)/*.d)

@@ -384,6 +384,15 @@ static char *skip_blank(const char *s)
 	return (char *)s;
 }
 
+/* Control characters of a message (from a binary file or an odd argument)
+ * become '?': nothing reaches the terminal but text. */
+static void no_controls(char *s)
+{
+	for (; *s; s++)
+		if ((unsigned char)*s < 0x20 || *s == 0x7f)
+			*s = '?';
+}
+
 static void strip_trailing(char *s)
 {
 	size_t n = strlen(s);
@@ -782,12 +791,9 @@ static void fail(load_ctx *c, int line, const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(msg, sizeof msg, fmt, ap);
 	va_end(ap);
-	/* the line may be binary: no control characters on the terminal */
-	for (char *q = msg; *q; q++)
-		if ((unsigned char)*q < 0x20 || *q == 0x7f)
-			*q = '?';
 	c->err_line = line;
 	snprintf(c->err, c->errlen, "%s:%d: %s", c->path, line, msg);
+	no_controls(c->err);  /* the line may be binary */
 }
 
 /* Screen one line (newline-terminated, as libinih will see it) by libinih's
@@ -1002,7 +1008,7 @@ static void override_name(const char *assignment, const char *option, char *buf,
 		snprintf(buf, len, "--set %s", assignment);
 }
 
-int preset_apply_override(absim_params *p, const char *assignment, const char *option,
+static int apply_override(absim_params *p, const char *assignment, const char *option,
                           preset_origin *o, char *err, size_t errlen)
 {
 	const char *eq = strchr(assignment, '=');
@@ -1055,6 +1061,16 @@ int preset_apply_override(absim_params *p, const char *assignment, const char *o
 syntax:
 	snprintf(err, errlen, "%s: expected SECTION.KEY=VALUE", who);
 	return -2;
+}
+
+int preset_apply_override(absim_params *p, const char *assignment, const char *option,
+                          preset_origin *o, char *err, size_t errlen)
+{
+	int rc = apply_override(p, assignment, option, o, err, errlen);
+
+	if (rc != 0 && errlen > 0)
+		no_controls(err);
+	return rc;
 }
 
 int preset_apply_set(absim_params *p, const char *assignment, char *err, size_t errlen)
@@ -1118,6 +1134,8 @@ static int vfail(const preset_origin *o, char *err, size_t errlen,
 	} else {
 		snprintf(err, errlen, "%s", msg);
 	}
+	if (errlen > 0)
+		no_controls(err);
 	return -2;
 }
 
