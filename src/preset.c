@@ -59,12 +59,14 @@
 #define RTOL_MIN 1e-9
 #define ATOL_MIN 1e-13
 #define PRESET_MAX_BYTES (1 << 20)  /* longest preset file read: 1 MiB */
-#define DESC_MAX 160
-/* Work bounds of one run (preset_validate): at the default abs.period_s
- * (5 ms) and solver.stab_dt_s (10 ms) every t_end_s up to 3600 s passes. */
-#define PRESET_MAX_TICKS 4e6
+#define DESC_MAX 160            /* longest description, characters        */
+/* Work bounds of one run (preset_validate), each about 10 s of computing at
+ * most: at the default abs.period_s (5 ms) and solver.stab_dt_s (10 ms)
+ * every t_end_s up to 3600 s passes; the analytic variant at its default
+ * 1 ms macro step runs up to 400 s. */
+#define PRESET_MAX_TICKS 1e6
 #define PRESET_MAX_RECORDS 4e5
-#define PRESET_MAX_MACRO_STEPS 4e7            /* longest description, characters        */
+#define PRESET_MAX_MACRO_STEPS 4e5
 #define SHOW_COMMENT_COL 34     /* column of the "; unit - doc" comments   */
 
 typedef enum { K_DOUBLE, K_BOOL, K_ENUM, K_STRING, K_TIRE } key_type;
