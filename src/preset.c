@@ -128,9 +128,9 @@ static const key_def key_table[] = {
 	  .doc = "one line: what the preset reproduces (shown by absim presets)" },
 
 	/* [vehicle]: MODEL.md 11, 4, 1 */
-	NUM("vehicle", "mass_kg", "kg", vehicle.mass_kg, 1, GE, 50, LE, 50000,
+	NUM("vehicle", "mass_kg", "kg", vehicle.mass_kg, 1, GE, 50, LE, 5000,
 	    "vehicle mass m, whole car (MODEL.md 11)"),
-	NUM("vehicle", "cg_height_m", "m", vehicle.cg_height_m, 1, GE, 0, LE, 5,
+	NUM("vehicle", "cg_height_m", "m", vehicle.cg_height_m, 1, GE, 0, LE, 2,
 	    "CG height h, longitudinal load transfer (MODEL.md 4)"),
 	NUM("vehicle", "yaw_inertia_kgm2", "kg m^2", vehicle.Iz_kgm2, 1, GE, 1, LE, 1e6,
 	    "yaw moment of inertia Iz about the CG (MODEL.md 11)"),

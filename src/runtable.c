@@ -318,7 +318,7 @@ runtable *runtable_parse(const char *text, size_t len, const char *source,
 		}
 	}
 	if (!t) {
-		snprintf(err, errlen, "%s: empty file (no header row)", source);
+		snprintf(err, errlen, "%s:1: empty file (no header row)", source);
 		goto fail;
 	}
 	free(line);

@@ -81,7 +81,7 @@ static void test_parse_errors(void **state)
 	expect_parse_error("a,,c\n", "run.csv:1: header: column 2 has no name");
 	expect_parse_error("a,b\n1,2\n\n3,4\n", "run.csv:3: empty line");
 	expect_parse_error("a,b\n\"1,2\n", "run.csv:2: 1 fields, the header has 2");
-	expect_parse_error("", "run.csv: empty file (no header row)");
+	expect_parse_error("", "run.csv:1: empty file (no header row)");
 }
 
 static void test_append_and_load(void **state)

@@ -352,8 +352,8 @@ static const error_case error_cases[] = {
 	{ "[road]\nmu = inf\n", "2: road.mu: 'inf' is not a finite number" },
 	{ "[road]\nmu = nan\n", "2: road.mu: 'nan' is not a finite number" },
 	{ "[road]\nmu = 1e999\n", "2: road.mu: '1e999' is not a finite number" },
-	{ "[vehicle]\nmass_kg = 0\n", "2: vehicle.mass_kg: 0 is out of range (must be >= 50 and <= 50000)" },
-	{ "[vehicle]\nmass_kg = -5\n", "2: vehicle.mass_kg: -5 is out of range (must be >= 50 and <= 50000)" },
+	{ "[vehicle]\nmass_kg = 0\n", "2: vehicle.mass_kg: 0 is out of range (must be >= 50 and <= 5000)" },
+	{ "[vehicle]\nmass_kg = -5\n", "2: vehicle.mass_kg: -5 is out of range (must be >= 50 and <= 5000)" },
 	{ "[road]\nmu = 2.5\n", "2: road.mu: 2.5 is out of range (must be >= 0.01 and <= 2)" },
 	{ "[maneuver]\nt_end_s = 0\n", "2: maneuver.t_end_s: 0 is out of range (must be > 0 and <= 3600)" },
 	{ "[maneuver]\nbrake_start_s = -1\n",
@@ -555,7 +555,7 @@ static void test_set(void **state)
 	expect_set_error(&p, "road.mu_peek=1",
 	                 "--set road.mu_peek=1: unknown key 'mu_peek' in section [road]");
 	expect_set_error(&p, "vehicle.mass_kg=0",
-	                 "--set vehicle.mass_kg=0: 0 is out of range (must be >= 50 and <= 50000)");
+	                 "--set vehicle.mass_kg=0: 0 is out of range (must be >= 50 and <= 5000)");
 	expect_set_error(&p, "abs.mode=auto",
 	                 "--set abs.mode=auto: 'auto' is not one of off, fixed, variable");
 	expect_set_error(&p, "preset.description=x ;y",
@@ -1039,7 +1039,7 @@ static void test_finding11_decimal_only(void **state)
 	                 "(must be >= 1e-13 and <= 1)");
 	expect_set_error(&p, "vehicle.mass_kg=2.394e-4",
 	                 "--set vehicle.mass_kg=2.394e-4: 2.394e-4 is out of range "
-	                 "(must be >= 50 and <= 50000)");
+	                 "(must be >= 50 and <= 5000)");
 	char err[256];
 	assert_int_equal(preset_apply_set(&p, "road.mu=.5", err, sizeof err), 0);
 	assert_close(p.mu, 0.5, 0);

@@ -1,0 +1,162 @@
+#!/bin/sh
+# tests/hostile.sh - the hostile-input corpus of issue 8: every file of
+# tests/hostile/ (presets *.ini given to `absim run`, CSV files *.csv given
+# to `absim plot --from`), every line of tests/hostile/args.txt (options
+# after `absim run default`), and inputs made here at test time (endless
+# devices, a FIFO fed forever, a file that cannot be read, files larger than
+# the limits: nothing of megabytes is committed).
+#
+# Each case runs under `timeout 20` in an empty scratch directory.  It
+# passes when it either ran (exit 0; exit 1 with "simulation failed" counts
+# as a run that ended) or was refused with exit 2 and a message naming where:
+# "absim: FILE:LINE: ...", "absim: --set ...: ..." or "absim: --OPTION
+# VALUE: ..." (only a file that cannot be read at all may be "FILE: reason").
+# It fails on a timeout (a hang), an exit by a signal or >= 128 (a crash),
+# a sanitizer report (under make check-sanitize), control characters in the
+# message, or any file left in the scratch directory besides the output
+# asked for.  Prints the counts of outcomes and the closing line
+# "hostile: N passed, N failed".
+set -u
+
+ABSIM=${ABSIM:-./absim}
+case $ABSIM in /*) ;; *) ABSIM=$(pwd)/$ABSIM ;; esac
+top=$(pwd)
+dir=$top/tests/hostile
+
+work=$(mktemp -d "${TMPDIR:-/tmp}/absim-hostile.XXXXXX")
+feeder=
+cleanup() {
+	[ -n "$feeder" ] && kill "$feeder" 2>/dev/null
+	rm -rf "$work"
+}
+trap cleanup EXIT
+trap 'exit 1' INT TERM
+cwd=$work/cwd
+mkdir "$cwd"
+
+pass=0
+fail=0
+n_ran=0
+n_simfail=0
+n_refused=0
+n_readerr=0
+n_noline=0
+
+bad() {
+	fail=$((fail + 1))
+	echo "FAIL - $1"
+	head -c 600 "$work/err" | sed 's/^/  | /'
+}
+
+# run_case NAME SUBJECT OUTPUT -- ARGS...: SUBJECT is the path the message
+# must name (or "-" for none); OUTPUT the file the command may leave.
+run_case() {
+	name=$1
+	subject=$2
+	output=$3
+	shift 4
+	(cd "$cwd" && exec timeout 20 "$ABSIM" "$@") >"$work/out" 2>"$work/err" </dev/null
+	rc=$?
+	first=$(head -n 1 "$work/err")
+	if [ "$rc" -eq 124 ]; then
+		bad "$name: no end within 20 s"
+	elif [ "$rc" -ge 125 ]; then
+		bad "$name: crashed (status $rc)"
+	elif grep -Eq 'AddressSanitizer|LeakSanitizer|runtime error:|UndefinedBehaviorSanitizer' "$work/err"; then
+		bad "$name: sanitizer report"
+	elif LC_ALL=C grep -q '[[:cntrl:]]' "$work/err" 2>/dev/null &&
+	     LC_ALL=C tr -d '\n\t' <"$work/err" | LC_ALL=C grep -q '[[:cntrl:]]'; then
+		bad "$name: control characters in the message"
+	elif [ "$rc" -eq 0 ]; then
+		n_ran=$((n_ran + 1))
+		pass=$((pass + 1))
+	elif [ "$rc" -eq 1 ] && printf '%s\n' "$first" | grep -q 'simulation failed'; then
+		n_simfail=$((n_simfail + 1))
+		pass=$((pass + 1))
+	elif [ "$rc" -eq 2 ]; then
+		case $first in
+		"absim: $subject:"[0-9]*": "*|"absim: --set "*": "*|"absim: --dt-out "*": "*)
+			n_refused=$((n_refused + 1))
+			pass=$((pass + 1)) ;;
+		"absim: ${subject##*/}: no column "*|"absim: ${subject##*/}: the run has no rows")
+			# plot's checks of the whole table name the file, no line
+			n_noline=$((n_noline + 1))
+			pass=$((pass + 1)) ;;
+		"absim: $subject: No such file or directory"|"absim: $subject: Is a directory"|\
+		"absim: $subject: Input/output error"|"absim: $subject: Permission denied")
+			n_readerr=$((n_readerr + 1))
+			pass=$((pass + 1)) ;;
+		*)
+			bad "$name: exit 2 without FILE:LINE or the option: $first" ;;
+		esac
+	else
+		bad "$name: exit $rc"
+	fi
+	[ -n "$output" ] && rm -f "$cwd/$output"
+	left=$(ls -A "$cwd")
+	if [ -n "$left" ]; then
+		bad "$name: left files behind: $left"
+		rm -rf "$cwd" && mkdir "$cwd"
+	fi
+}
+
+# The committed corpus
+for f in "$dir"/*.ini; do
+	run_case "$(basename "$f")" "$f" run.json -- run "$f" -q --json run.json
+done
+for f in "$dir"/*.csv; do
+	run_case "$(basename "$f")" "$f" plot.txt -- plot --kind time --from "$f" --out plot.txt
+done
+n=0
+while IFS= read -r line; do
+	case $line in '#'*|'') continue ;; esac
+	n=$((n + 1))
+	# shellcheck disable=SC2086
+	run_case "args.txt:$n: $line" - "" -- run "$top/presets/default.ini" -q $line
+done <"$dir/args.txt"
+
+# Made at test time: endless, unreadable, huge
+gen=$work/gen
+mkdir "$gen"
+for dev in /dev/zero /dev/urandom; do
+	run_case "run $dev" "$dev" "" -- run "$dev" -q
+	run_case "show $dev" "$dev" "" -- show "$dev"
+	run_case "plot --from $dev" "$dev" plot.txt -- plot --kind time --from "$dev" --out plot.txt
+done
+run_case "run /proc/self/mem (EIO)" /proc/self/mem "" -- run /proc/self/mem -q
+run_case "run a directory" "$gen/" "" -- run "$gen/" -q
+run_case "run a missing file" "$gen/missing.ini" "" -- run "$gen/missing.ini" -q
+mkfifo "$gen/fifo.ini"
+(yes '; an endless FIFO of comments' >"$gen/fifo.ini" 2>/dev/null) &
+feeder=$!
+run_case "run an endless FIFO" "$gen/fifo.ini" "" -- run "$gen/fifo.ini" -q
+kill "$feeder" 2>/dev/null
+wait "$feeder" 2>/dev/null
+feeder=
+mkfifo "$gen/fifo.csv"
+(yes '1,2,3' >"$gen/fifo.csv" 2>/dev/null) &
+feeder=$!
+run_case "plot --from an endless FIFO" "$gen/fifo.csv" plot.txt -- plot --kind time --from "$gen/fifo.csv" --out plot.txt
+kill "$feeder" 2>/dev/null
+wait "$feeder" 2>/dev/null
+feeder=
+# 2 MiB of comments: past the 1 MiB limit; just under it: runs
+awk 'BEGIN { for (i = 0; i < 40000; i++) print "; a comment line to fill the file up to two MiB" }' >"$gen/huge.ini"
+run_case "run a 2 MiB preset" "$gen/huge.ini" "" -- run "$gen/huge.ini" -q
+awk 'BEGIN { for (i = 0; i < 20000; i++) print "; a comment line to fill the file up to one MiB" }' >"$gen/big.ini"
+printf '[road]\nmu = 0.5\n' >>"$gen/big.ini"
+run_case "run a 0.96 MiB preset" "$gen/big.ini" "" -- run "$gen/big.ini" -q
+awk 'BEGIN { printf "[road]\nmu = 0.3 ; "; for (i = 0; i < 100000; i++) printf "x"; print "" }' >"$gen/longline.ini"
+run_case "run a 100000-character line" "$gen/longline.ini" "" -- run "$gen/longline.ini" -q
+# a 6 MB valid CSV (a long run's worth of rows)
+head -n 1 "$top/tests/fuzz/corpus/csv/run.csv" >"$gen/long.csv"
+awk -F, 'NR == 2 { for (i = 0; i < 6000; i++) { $1 = i * 0.01; OFS = ","; print } }' \
+	"$top/tests/fuzz/corpus/csv/run.csv" >>"$gen/long.csv"
+run_case "plot --from a 6000-row CSV" "$gen/long.csv" plot.txt -- plot --kind time --from "$gen/long.csv" --out plot.txt
+# a --set value of 100000 characters
+long=$(awk 'BEGIN { for (i = 0; i < 100000; i++) printf "9" }')
+run_case "--set with a 100000-character value" - "" -- run "$top/presets/default.ini" -q --set "road.mu=$long"
+
+echo "hostile: outcomes: $n_ran ran, $n_simfail simulation failed (ended), $n_refused refused with FILE:LINE or the option, $n_readerr unreadable, $n_noline CSV tables refused by name (no line)"
+echo "hostile: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
