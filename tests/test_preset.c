@@ -1110,6 +1110,55 @@ static void test_finding4_endless_input(void **state)
 	assert_non_null(strstr(err, ":2: line longer than 198 characters"));
 }
 
+/* man/absim-preset.5 gives every numeric key the range of the key table
+ * (preset_key_describe), in the form "range: >= 50 and <= 5000." */
+static void test_man_page_ranges(void **state)
+{
+	FILE *f = fopen("man/absim-preset.5", "r");
+	char line[1024], sec[64] = "", key[128] = "", prev[1024] = "";
+	int checked = 0, numbers = 0;
+	(void)state;
+	assert_non_null(f);
+	while (fgets(line, sizeof line, f)) {
+		line[strcspn(line, "\n")] = '\0';
+		if (sscanf(line, ".SS [%63[^]]]", sec) == 1) {
+			key[0] = '\0';
+		} else if (strcmp(prev, ".TP") == 0 && sscanf(line, ".B %127s", key) == 1) {
+			;
+		} else if (key[0] && strstr(line, "range: ")) {
+			for (int i = 0; i < preset_key_count(); i++) {
+				preset_key_info ki;
+				char want[200], esc[200];
+				size_t n = 0;
+				preset_key_describe(i, &ki);
+				if (ki.type != PRESET_NUMBER || strcmp(ki.section, sec) != 0 ||
+				    strcmp(ki.key, key) != 0)
+					continue;
+				snprintf(want, sizeof want, "range: %s %g and %s %g.",
+				         ki.min_open ? ">" : ">=", ki.min, ki.max_open ? "<" : "<=", ki.max);
+				for (const char *q = want; *q && n + 2 < sizeof esc; q++) {
+					if (*q == '-')
+						esc[n++] = '\\';
+					esc[n++] = *q;
+				}
+				esc[n] = '\0';
+				if (!strstr(line, esc))
+					fail_msg("%s.%s: man page '%s', table '%s'", sec, key, line, esc);
+				checked++;
+			}
+			key[0] = '\0';
+		}
+		snprintf(prev, sizeof prev, "%s", line);
+	}
+	fclose(f);
+	for (int i = 0; i < preset_key_count(); i++) {
+		preset_key_info ki;
+		preset_key_describe(i, &ki);
+		numbers += ki.type == PRESET_NUMBER;
+	}
+	assert_int_equal(checked, numbers);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -1130,6 +1179,7 @@ int main(void)
 		cmocka_unit_test(test_finding11_decimal_only),
 		cmocka_unit_test(test_finding7_unbounded_work_refused),
 		cmocka_unit_test(test_finding4_endless_input),
+		cmocka_unit_test(test_man_page_ranges),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
