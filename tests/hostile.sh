@@ -157,6 +157,65 @@ run_case "plot --from a 6000-row CSV" "$gen/long.csv" plot.txt -- plot --kind ti
 long=$(awk 'BEGIN { for (i = 0; i < 100000; i++) printf "9" }')
 run_case "--set with a 100000-character value" - "" -- run "$top/presets/default.ini" -q --set "road.mu=$long"
 
+# One named regression test per finding of issue 8 handled here, on the
+# real binary (the unit tests test_sim.c / test_preset.c hold the rest).
+expect() {  # expect NAME RC MESSAGE-PREFIX -- ARGS...
+	name=$1
+	want_rc=$2
+	want=$3
+	shift 4
+	(cd "$cwd" && exec timeout 20 "$ABSIM" "$@") >"$work/out" 2>"$work/err" </dev/null
+	rc=$?
+	if [ "$rc" = "$want_rc" ] && case $(head -n 1 "$work/err") in "$want"*) true ;; *) false ;; esac; then
+		pass=$((pass + 1))
+		echo "ok - $name"
+	else
+		bad "$name: status $rc, want $want_rc and '$want'"
+	fi
+	rm -f "$cwd"/*
+}
+D=$top/presets/default.ini
+expect "finding2: --dt-out 21474836.48 refused, no SIGFPE" 2 "absim: --dt-out 21474836.48: " -- run "$D" -q --dt-out 21474836.48
+expect "finding2: stab_dt_s 21474836.48 refused, no SIGFPE" 2 "absim: --set solver.stab_dt_s=21474836.48: " -- run "$D" -q --set solver.stab_dt_s=21474836.48
+expect "finding2: period_s 2^-39 refused, no SIGFPE" 2 "absim: --set abs.period_s=2.3283064365386963e-12: " -- run "$D" -q --set abs.period_s=2.3283064365386963e-12
+expect "finding2: --dt-out 3600 (longer than the run) runs" 0 "" -- run "$D" -q --dt-out 3600
+expect "finding4: run /dev/zero" 2 "absim: /dev/zero:1: NUL character in line" -- run /dev/zero -q
+expect "finding4: show /dev/zero" 2 "absim: /dev/zero:1: NUL character in line" -- show /dev/zero
+expect "finding4: run /dev/urandom" 2 "absim: /dev/urandom:1: " -- run /dev/urandom -q
+expect "finding4: plot --from /dev/zero" 2 "absim: /dev/zero:1: " -- plot --kind time --from /dev/zero --out p.txt
+expect "finding7: t_end_s 1e9 refused" 2 "absim: --set maneuver.t_end_s=1e9: " -- run "$D" -q --set maneuver.t_end_s=1e9 --set maneuver.pedal_kgf=0
+expect "finding7: trim_time_s 1e9 refused" 2 "absim: --set maneuver.trim_time_s=1e9: " -- run "$D" -q --set maneuver.trim_time_s=1e9
+expect "finding7: brake_start_s 1e9 refused" 2 "absim: --set maneuver.brake_start_s=1e9: " -- run "$D" -q --set maneuver.brake_start_s=1e9
+expect "finding7: abs.period_s 1e-7 refused" 2 "absim: --set abs.period_s=1e-7: " -- run "$D" -q --set abs.period_s=1e-7
+expect "finding7: h_analytic_s 1e-9 refused" 2 "absim: --set solver.h_analytic_s=1e-9: " -- run "$D" -q --set solver.wheel=analytic --set solver.h_analytic_s=1e-9
+expect "finding7: mass 2.394e-4 refused" 2 "absim: --set vehicle.mass_kg=2.394e-4: " -- run "$D" -q --set vehicle.mass_kg=2.394e-4
+expect "finding7: mass 4e-320 (denormal) refused" 2 "absim: --set vehicle.mass_kg=4e-320: '4e-320' is too small" -- run "$D" -q --set vehicle.mass_kg=4e-320
+printf '[maneuver]\nspeed_kph = 50\nradius_m = 10\n' >"$gen/turn.ini"
+expect "finding11: the turn-radius check names FILE:LINE" 2 "absim: $gen/turn.ini:3: maneuver.radius_m = 10" -- run "$gen/turn.ini" -q
+expect "finding11: --dt-out 1e-9 is blamed on --dt-out" 2 "absim: --dt-out 1e-9: " -- run "$D" -q --dt-out 1e-9
+printf '[vehicle]\nmass_kg = 0x514\n' >"$gen/hex.ini"
+expect "finding11: hex refused" 2 "absim: $gen/hex.ini:2: vehicle.mass_kg: '0x514' is not a decimal number" -- run "$gen/hex.ini" -q
+expect "finding11: rtol 1e-12 refused" 2 "absim: --set solver.rtol=1e-12: " -- run "$D" -q --set solver.rtol=1e-12 --set solver.atol=1e-14
+# finding 6: the same summary for every output interval
+ok6=1
+for preset in default fig3-11b; do
+	(cd "$cwd" && "$ABSIM" run "$top/presets/$preset.ini" -q --json ref.json) || ok6=0
+	for dt in 0.005 0.1 1 20; do
+		(cd "$cwd" && "$ABSIM" run "$top/presets/$preset.ini" -q --dt-out "$dt" --json dt.json) || ok6=0
+		grep -v '"wall_s"\|"solver"' "$cwd/ref.json" >"$work/a"
+		grep -v '"wall_s"\|"solver"' "$cwd/dt.json" >"$work/b"
+		cmp -s "$work/a" "$work/b" || { ok6=0; echo "  $preset --dt-out $dt: JSON differs"; }
+	done
+	rm -f "$cwd"/*
+done
+if [ "$ok6" = 1 ]; then
+	pass=$((pass + 1))
+	echo "ok - finding6: the same JSON metrics for --dt-out 0.005, 0.01, 0.1, 1 and 20"
+else
+	fail=$((fail + 1))
+	echo "FAIL - finding6: the JSON depends on --dt-out"
+fi
+
 echo "hostile: outcomes: $n_ran ran, $n_simfail simulation failed (ended), $n_refused refused with FILE:LINE or the option, $n_readerr unreadable, $n_noline CSV tables refused by name (no line)"
 echo "hostile: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
