@@ -6,29 +6,68 @@
 # make fuzz       libFuzzer (clang) on the preset loader and the CSV reader,
 #                 FUZZ_TIME seconds each (default 60)
 # make bench      speed of the thesis presets (not a test)
-# make install    honours PREFIX and DESTDIR
+# make bench-callgrind  instruction counts of whole runs (valgrind)
+# make install    honours PREFIX, DESTDIR and the directories below
+# make uninstall  removes exactly the files install put there
+# make WERROR=1   warnings are errors (CI: .ci/run, or CI=true in the
+#                 environment); a user's plain make only warns
 
+# The GNU directory variables: DATADIR is the share root (/usr/share), the
+# presets go to $(DATADIR)/absim/presets.  The program looks there at run
+# time, then relative to itself (BINDIR/../share/absim/presets), so a
+# DESTDIR-staged tree finds its presets too.
 PREFIX   ?= /usr/local
 BINDIR   ?= $(PREFIX)/bin
-DATADIR  ?= $(PREFIX)/share/absim
-MANDIR   ?= $(PREFIX)/share/man
+DATADIR  ?= $(PREFIX)/share
+PRESETDIR ?= $(DATADIR)/absim/presets
+MANDIR   ?= $(DATADIR)/man
+BASHCOMPDIR ?= $(DATADIR)/bash-completion/completions
 PKG_CONFIG ?= pkg-config
+INSTALL  ?= install
 
 CC       ?= cc
 CFLAGS   ?= -O2 -g
-WARNINGS  = -Wall -Wextra -Werror -Wshadow -Wmissing-prototypes -Wstrict-prototypes \
-            -Wpointer-arith -Wformat=2 -Wundef
+ifneq ($(filter-out 0 false no,$(CI)),)
+WERROR   ?= 1
+endif
+WARNINGS  = -Wall -Wextra -Wshadow -Wmissing-prototypes -Wstrict-prototypes \
+            -Wpointer-arith -Wformat=2 -Wundef $(if $(filter 1,$(WERROR)),-Werror)
 CURSES_CFLAGS := $(shell $(PKG_CONFIG) --cflags ncursesw 2>/dev/null || echo -D_DEFAULT_SOURCE -D_XOPEN_SOURCE=600)
 CURSES_LIBS   := $(shell $(PKG_CONFIG) --libs ncursesw 2>/dev/null || echo -lncursesw -ltinfo)
 LAPACKE_LIBS  := $(shell $(PKG_CONFIG) --libs lapacke 2>/dev/null || echo -llapacke) -llapack
 INIH_LIBS     := $(shell $(PKG_CONFIG) --libs inih 2>/dev/null || echo -linih)
 CMOCKA_LIBS   := $(shell $(PKG_CONFIG) --libs cmocka 2>/dev/null || echo -lcmocka)
-# SUNDIALS 6.4 on Debian 12 installs no .pc file.
-SUNDIALS_LIBS ?= -lsundials_ida -lsundials_nvecserial -lsundials_sunmatrixdense \
-                 -lsundials_sunlinsoldense
+# SUNDIALS: Debian 12's libsundials is compiled at -O0 (README,
+# "Dependencies").  When scripts/install-deps has fetched Debian's source into
+# deps/sundials-src, make builds IDA, the serial N_Vector and the dense
+# matrix and linear solver from it once (-O2, static, PIC) into
+# deps/sundials, which make clean and the sanitizer build reuse and only
+# make distclean removes.  Without the source it links the system's
+# libraries (6.4 installs no .pc file) and says so.  Setting SUNDIALS_LIBS
+# on the command line links another installation.
+SUNDIALS_SRC    = deps/sundials-src
+SUNDIALS_BUILD  = deps/sundials-build
+SUNDIALS_PREFIX = deps/sundials
+SUNDIALS_NAMES  = sundials_ida sundials_nvecserial sundials_sunmatrixdense sundials_sunlinsoldense
+ifeq ($(origin SUNDIALS_LIBS),undefined)
+ifneq ($(wildcard $(SUNDIALS_SRC)/CMakeLists.txt),)
+SUNDIALS_STAMP    = $(SUNDIALS_PREFIX)/BUILD-INFO
+SUNDIALS_CPPFLAGS = -I$(SUNDIALS_PREFIX)/include
+SUNDIALS_LIBS     = $(SUNDIALS_NAMES:%=$(SUNDIALS_PREFIX)/lib/lib%.a)
+SUNDIALS_DESC     = $(shell cat $(SUNDIALS_STAMP) 2>/dev/null)
+else
+SUNDIALS_LIBS     = $(SUNDIALS_NAMES:%=-l%)
+SUNDIALS_DESC     = SUNDIALS system libraries (Debian 12 libsundials-dev, -O0)
+ifeq ($(MAKELEVEL),0)
+$(info absim: no SUNDIALS source in $(SUNDIALS_SRC) (run scripts/install-deps): linking the system's -O0 libsundials)
+endif
+endif
+else
+SUNDIALS_DESC     = SUNDIALS from SUNDIALS_LIBS=$(SUNDIALS_LIBS)
+endif
 
-ABSIM_CPPFLAGS = -std=c11 -Iinclude $(CURSES_CFLAGS) -DABSIM_PRESET_DIR='"$(DATADIR)/presets"' \
-                 -DABSIM_VERSION='"$(VERSION)"'
+# POSIX.1-2008 for every file; curses' own flags only for the dashboard's.
+ABSIM_CPPFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -Iinclude -I$(BUILD) $(SUNDIALS_CPPFLAGS)
 VERSION  = 1.0.0
 LIBS     = $(SUNDIALS_LIBS) $(LAPACKE_LIBS) $(INIH_LIBS) $(CURSES_LIBS) -lm
 
@@ -45,31 +84,65 @@ FUZZ_TIME ?= 60
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%) $(FUZZ_NAMES:%=$(BUILD)/test_fuzz_%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: all run check check-unit check-sanitize fuzz bench install uninstall clean
+.PHONY: all run check check-unit check-sanitize fuzz bench bench-callgrind install uninstall clean \
+        distclean FORCE
+.DEFAULT_GOAL := all
+
+# Stamps: a file whose content is a set of settings, rewritten only when
+# they change, so that objects built with other flags or another install
+# directory are rebuilt, not reused.
+define stamp
+	@printf '%s\n' $(2) > $(1).tmp
+	@if cmp -s $(1).tmp $(1); then rm -f $(1).tmp; else mv $(1).tmp $(1); fi
+endef
+FORCE:
+$(BUILD)/flags.stamp: FORCE | $(BUILD)
+	$(call stamp,$@,'$(CC)' '$(CFLAGS)' '$(CPPFLAGS)' '$(WARNINGS)' '$(LDFLAGS)' '$(CURSES_CFLAGS)')
+$(BUILD)/paths.stamp: FORCE | $(BUILD)
+	$(call stamp,$@,'$(PRESETDIR)' '$(VERSION)')
 
 all: absim
 
 absim: $(BUILD)/absim
 	cp $< $@
 
-$(BUILD)/absim: $(BUILD)/main.o $(BUILD)/libabsim.a
-	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LIBS)
+$(BUILD)/absim: $(BUILD)/main.o $(BUILD)/libabsim.a $(SUNDIALS_STAMP)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(filter-out $(SUNDIALS_STAMP),$^) $(LIBS)
+
+# Built once; make clean keeps it (the sanitizer build links the same
+# libraries, as it links the system's).
+$(SUNDIALS_PREFIX)/BUILD-INFO: $(SUNDIALS_SRC)/CMakeLists.txt scripts/build-sundials
+	sh scripts/build-sundials $(SUNDIALS_SRC) $(SUNDIALS_BUILD) $(SUNDIALS_PREFIX)
+
+# Which SUNDIALS is linked, for absim --version and make bench; rewritten
+# only when it changes.
+$(BUILD)/sundials_build.h: FORCE $(SUNDIALS_STAMP) | $(BUILD)
+	@printf '#define ABSIM_SUNDIALS_BUILD "%s"\n' '$(subst ','\'',$(subst ",\",$(SUNDIALS_DESC)))' >$@.tmp
+	@if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@; fi
+
+FORCE:
 
 $(BUILD)/libabsim.a: $(CORE_OBJ)
 	rm -f $@
 	$(AR) rcs $@ $^
 
-$(BUILD)/%.o: src/%.c | $(BUILD)
+$(BUILD)/%.o: src/%.c $(BUILD)/flags.stamp | $(BUILD) $(SUNDIALS_STAMP)
+	$(CC) $(ABSIM_CPPFLAGS) $(OBJ_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -MMD -MP -c -o $@ $<
+
+$(BUILD)/tui.o: OBJ_CPPFLAGS = $(CURSES_CFLAGS)
+$(BUILD)/presetdir.o: OBJ_CPPFLAGS = -DABSIM_PRESET_DIR='"$(PRESETDIR)"'
+$(BUILD)/main.o: OBJ_CPPFLAGS = -DABSIM_VERSION='"$(VERSION)"'
+$(BUILD)/presetdir.o $(BUILD)/main.o: $(BUILD)/paths.stamp
+$(BUILD)/main.o: $(BUILD)/sundials_build.h
+
+$(BUILD)/testutil.o: tests/testutil.c $(BUILD)/flags.stamp | $(BUILD)
 	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -MMD -MP -c -o $@ $<
 
-$(BUILD)/testutil.o: tests/testutil.c | $(BUILD)
-	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -MMD -MP -c -o $@ $<
-
-$(BUILD)/test_%: tests/test_%.c $(TEST_COMMON) $(BUILD)/libabsim.a
+$(BUILD)/test_%: tests/test_%.c $(TEST_COMMON) $(BUILD)/libabsim.a $(BUILD)/flags.stamp | $(SUNDIALS_STAMP)
 	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) -Wno-missing-prototypes $(CFLAGS) -MMD -MP \
 	  -o $@ $< $(TEST_COMMON) $(BUILD)/libabsim.a $(LDFLAGS) $(CMOCKA_LIBS) $(LIBS)
 
-$(BUILD)/test_fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/replay.c $(BUILD)/libabsim.a
+$(BUILD)/test_fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/replay.c $(BUILD)/libabsim.a $(BUILD)/flags.stamp | $(SUNDIALS_STAMP)
 	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -DREPLAY_NAME='"$*"' \
 	  -o $@ tests/fuzz/fuzz_$*.c tests/fuzz/replay.c $(BUILD)/libabsim.a $(LDFLAGS) $(LIBS)
 
@@ -118,24 +191,42 @@ fuzz:
 	  grep -E 'stat::number_of_executed_units|Done' build-fuzz/fuzz_$$n.log | sed "s/^/fuzz: $$n: /"; \
 	done
 
-$(BUILD)/bench: bench/bench.c $(BUILD)/libabsim.a
+$(BUILD)/bench: bench/bench.c $(BUILD)/libabsim.a $(BUILD)/sundials_build.h
 	$(CC) $(ABSIM_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -o $@ $< $(BUILD)/libabsim.a $(LDFLAGS) $(LIBS)
 
 bench: $(BUILD)/bench
 	@$(BUILD)/bench $(BENCH_REPS)
 
-install: absim
-	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(DATADIR)/presets $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
-	install -m 755 absim $(DESTDIR)$(BINDIR)/absim
-	install -m 644 presets/*.ini $(DESTDIR)$(DATADIR)/presets/
-	install -m 644 man/absim.1 $(DESTDIR)$(MANDIR)/man1/absim.1
-	install -m 644 man/absim-preset.5 $(DESTDIR)$(MANDIR)/man5/absim-preset.5
+# Instruction counts of whole runs (valgrind): the repeatable speed measure.
+bench-callgrind: absim
+	@sh bench/callgrind ./absim
 
+PRESET_FILES = $(notdir $(wildcard presets/*.ini))
+
+install: $(BUILD)/absim
+	$(INSTALL) -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(PRESETDIR) $(DESTDIR)$(MANDIR)/man1 \
+	  $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(BASHCOMPDIR)
+	$(INSTALL) -m 755 $(BUILD)/absim $(DESTDIR)$(BINDIR)/absim
+	$(INSTALL) -m 644 $(addprefix presets/,$(PRESET_FILES)) $(DESTDIR)$(PRESETDIR)/
+	$(INSTALL) -m 644 man/absim.1 $(DESTDIR)$(MANDIR)/man1/absim.1
+	$(INSTALL) -m 644 man/absim-preset.5 $(DESTDIR)$(MANDIR)/man5/absim-preset.5
+	$(INSTALL) -m 644 completions/absim.bash $(DESTDIR)$(BASHCOMPDIR)/absim
+
+# Only the files install wrote; the preset directory and absim's own
+# share directory go only when that leaves them empty.
 uninstall:
-	rm -f $(DESTDIR)$(BINDIR)/absim $(DESTDIR)$(MANDIR)/man1/absim.1 $(DESTDIR)$(MANDIR)/man5/absim-preset.5
-	rm -rf $(DESTDIR)$(DATADIR)
+	rm -f $(DESTDIR)$(BINDIR)/absim $(DESTDIR)$(MANDIR)/man1/absim.1 \
+	  $(DESTDIR)$(MANDIR)/man5/absim-preset.5 $(DESTDIR)$(BASHCOMPDIR)/absim
+	rm -f $(addprefix $(DESTDIR)$(PRESETDIR)/,$(PRESET_FILES))
+	rmdir $(DESTDIR)$(PRESETDIR) 2>/dev/null || true
+	rmdir $(DESTDIR)$(DATADIR)/absim 2>/dev/null || true
 
 clean:
-	rm -rf build build-san build-fuzz absim
+	rm -rf $(BUILD) build build-san build-fuzz absim
+
+# Also the SUNDIALS build (the fetched source in deps/sundials-src stays:
+# rm -rf deps removes it too).
+distclean: clean
+	rm -rf $(SUNDIALS_BUILD) $(SUNDIALS_PREFIX)
 
 -include $(wildcard $(BUILD)/*.d)

@@ -159,8 +159,8 @@ static void test_defaults(void **state)
 
 	/* solver */
 	assert_int_equal(p.solver.wheel, WHEEL_IDA);
-	assert_close(p.solver.rtol, 1e-6, 0);
-	assert_close(p.solver.atol, 1e-8, 0);
+	assert_close(p.solver.rtol, 1e-5, 0);
+	assert_close(p.solver.atol, 1e-7, 0);
 	assert_close(p.solver.dt_out_s, 0.01, 0);
 	assert_close(p.solver.stab_dt_s, 0.01, 0);
 	assert_close(p.solver.h_analytic_s, 0.001, 0);
@@ -868,7 +868,7 @@ static void test_outfile(void **state)
 	o = outfile_open(target, err, sizeof err);
 	assert_non_null(o);
 	assert_int_equal(dir_entries(dir, names, 8), 1);
-	assert_int_equal(strncmp(names[0], ".run.csv.", 9), 0);   /* the temporary */
+	assert_int_equal(strncmp(names[0], ".absim", 6), 0);   /* the temporary */
 	fprintf(outfile_stream(o), "half,a,row\n");
 	outfile_abort(o);
 	assert_int_equal(dir_entries(dir, names, 8), 0);
@@ -935,7 +935,8 @@ static void test_outfile(void **state)
 	/* "-" is standard output */
 	o = outfile_open("-", err, sizeof err);
 	assert_non_null(o);
-	assert_ptr_equal(outfile_stream(o), stdout);
+	assert_non_null(outfile_stream(o));
+	assert_int_equal(outfile_fd(o), STDOUT_FILENO);   /* written directly */
 	assert_int_equal(outfile_commit(o, err, sizeof err), 0);
 	assert_int_equal(dir_entries(dir, names, 8), 1);
 }
