@@ -177,6 +177,8 @@ check-sanitize:
 # build-fuzz/corpus-NAME, a crash to build-fuzz/crash-* (copy it to
 # tests/fuzz/crashes/NAME/ so that make check replays it).
 FUZZ_SAN = fuzzer-no-link,address,undefined,float-cast-overflow
+# the preset harness writes its input to a file: keep that in memory
+FUZZ_TMPDIR ?= $(if $(wildcard /dev/shm),/dev/shm,$(or $(TMPDIR),/tmp))
 fuzz:
 	$(MAKE) BUILD=build-fuzz CC=clang WARNINGS='-Wall -Wextra' CFLAGS='-O1 -g -fsanitize=$(FUZZ_SAN) -fno-omit-frame-pointer -fno-sanitize-recover=all' \
 	  build-fuzz/libabsim.a
@@ -185,7 +187,7 @@ fuzz:
 	    -fno-sanitize-recover=all -o build-fuzz/fuzz_$$n tests/fuzz/fuzz_$$n.c build-fuzz/libabsim.a $(LIBS); \
 	  mkdir -p build-fuzz/corpus-$$n; \
 	  echo "fuzz: $$n for $(FUZZ_TIME) s"; \
-	  build-fuzz/fuzz_$$n -max_total_time=$(FUZZ_TIME) -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
+	  TMPDIR=$(FUZZ_TMPDIR) build-fuzz/fuzz_$$n -max_total_time=$(FUZZ_TIME) -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
 	    -print_final_stats=1 -artifact_prefix=build-fuzz/ build-fuzz/corpus-$$n tests/fuzz/corpus/$$n \
 	    2>build-fuzz/fuzz_$$n.log || { tail -40 build-fuzz/fuzz_$$n.log; exit 1; }; \
 	  grep -E 'stat::number_of_executed_units|Done' build-fuzz/fuzz_$$n.log | sed "s/^/fuzz: $$n: /"; \

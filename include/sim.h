@@ -8,6 +8,7 @@
  * Call order:
  *   sim *s = sim_new(&params, err, sizeof err);   trims the steer angle
  *   sim_current_sample(s, &smp);                   optional, the t = 0 row
+ *   sim_set_recorder(s, fn, ctx);                  optional, the metrics' grid
  *   while ((st = sim_step(s, &smp)) == SIM_RUNNING) ...one row per dt_out...
  *   (st is SIM_STOPPED or SIM_END for the last row, or an error)
  *   sim_free(s);

@@ -11,8 +11,10 @@
  *
  * Time is organised on the controller grid t_j = j Ts (Ts = abs.period_s):
  * at every tick the ABS runs (if fitted); the stability analysis and the
- * variable rear threshold run every stab_dt; a sample is produced every
- * dt_out (MODEL.md 14.1 order of work).  Between ticks the IDA variant
+ * variable rear threshold run every stab_dt, where the recorder (the metrics'
+ * grid, sim_set_recorder) gets a sample too; a sample is produced every
+ * dt_out (MODEL.md 14.1 order of work).  Tick ratios are whole numbers
+ * checked before any integer conversion and clamped to the run's length.  Between ticks the IDA variant
  * integrates with a stop time at the next tick and restarts only at input
  * corners (steer ramp end, brake onset, booster jump-in), at ABS valve
  * changes, at recorded wheel locks and after live changes (MODEL.md 14.4).
