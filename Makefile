@@ -7,6 +7,7 @@
 #                 FUZZ_TIME seconds each (default 60)
 # make bench      speed of the thesis presets (not a test)
 # make bench-callgrind  instruction counts of whole runs (valgrind)
+# make bench-sweep   the 1020-case reference sweep, in-process and per process
 # make install    honours PREFIX, DESTDIR and the directories below
 # make uninstall  removes exactly the files install put there
 # make WERROR=1   warnings are errors (CI: .ci/run, or CI=true in the
@@ -84,7 +85,8 @@ FUZZ_TIME ?= 60
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%) $(FUZZ_NAMES:%=$(BUILD)/test_fuzz_%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: all run check check-unit check-sanitize fuzz bench bench-callgrind install uninstall clean \
+.PHONY: all run check check-unit check-sanitize fuzz bench bench-callgrind bench-sweep install uninstall \
+        clean \
         distclean FORCE
 .DEFAULT_GOAL := all
 
@@ -131,8 +133,8 @@ $(BUILD)/%.o: src/%.c $(BUILD)/flags.stamp | $(BUILD) $(SUNDIALS_STAMP)
 
 $(BUILD)/tui.o: OBJ_CPPFLAGS = $(CURSES_CFLAGS)
 $(BUILD)/presetdir.o: OBJ_CPPFLAGS = -DABSIM_PRESET_DIR='"$(PRESETDIR)"'
-$(BUILD)/main.o: OBJ_CPPFLAGS = -DABSIM_VERSION='"$(VERSION)"'
-$(BUILD)/presetdir.o $(BUILD)/main.o: $(BUILD)/paths.stamp
+$(BUILD)/main.o $(BUILD)/cmd_sweep.o: OBJ_CPPFLAGS = -DABSIM_VERSION='"$(VERSION)"'
+$(BUILD)/presetdir.o $(BUILD)/main.o $(BUILD)/cmd_sweep.o: $(BUILD)/paths.stamp
 $(BUILD)/main.o: $(BUILD)/sundials_build.h
 
 $(BUILD)/testutil.o: tests/testutil.c $(BUILD)/flags.stamp | $(BUILD)
@@ -202,6 +204,9 @@ bench: $(BUILD)/bench
 # Instruction counts of whole runs (valgrind): the repeatable speed measure.
 bench-callgrind: absim
 	@sh bench/callgrind ./absim
+
+bench-sweep: absim
+	@sh bench/sweep.sh ./absim $(BENCH_JOBS)
 
 PRESET_FILES = $(notdir $(wildcard presets/*.ini))
 
