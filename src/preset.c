@@ -57,12 +57,14 @@
 #define RTOL_MIN 1e-9
 #define ATOL_MIN 1e-13
 #define PRESET_MAX_BYTES (1 << 20)  /* longest preset file read: 1 MiB */
-#define DESC_MAX 160
-/* Work bounds of one run (preset_validate): at the default abs.period_s
- * (5 ms) and solver.stab_dt_s (10 ms) every t_end_s up to 3600 s passes. */
-#define PRESET_MAX_TICKS 4e6
+#define DESC_MAX 160            /* longest description, characters        */
+/* Work bounds of one run (preset_validate), each about 10 s of computing at
+ * most: at the default abs.period_s (5 ms) and solver.stab_dt_s (10 ms)
+ * every t_end_s up to 3600 s passes; the analytic variant at its default
+ * 1 ms macro step runs up to 400 s. */
+#define PRESET_MAX_TICKS 1e6
 #define PRESET_MAX_RECORDS 4e5
-#define PRESET_MAX_MACRO_STEPS 4e7            /* longest description, characters        */
+#define PRESET_MAX_MACRO_STEPS 4e5
 #define SHOW_COMMENT_COL 34     /* column of the "; unit - doc" comments   */
 
 typedef enum { K_DOUBLE, K_BOOL, K_ENUM, K_STRING, K_TIRE } key_type;
@@ -124,9 +126,9 @@ static const key_def key_table[] = {
 	  .doc = "one line: what the preset reproduces (shown by absim presets)" },
 
 	/* [vehicle]: MODEL.md 11, 4, 1 */
-	NUM("vehicle", "mass_kg", "kg", vehicle.mass_kg, 1, GE, 50, LE, 50000,
+	NUM("vehicle", "mass_kg", "kg", vehicle.mass_kg, 1, GE, 50, LE, 5000,
 	    "vehicle mass m, whole car (MODEL.md 11)"),
-	NUM("vehicle", "cg_height_m", "m", vehicle.cg_height_m, 1, GE, 0, LE, 5,
+	NUM("vehicle", "cg_height_m", "m", vehicle.cg_height_m, 1, GE, 0, LE, 2,
 	    "CG height h, longitudinal load transfer (MODEL.md 4)"),
 	NUM("vehicle", "yaw_inertia_kgm2", "kg m^2", vehicle.Iz_kgm2, 1, GE, 1, LE, 1e6,
 	    "yaw moment of inertia Iz about the CG (MODEL.md 11)"),
@@ -390,6 +392,15 @@ static char *skip_blank(const char *s)
 	while (*s && isspace((unsigned char)*s))
 		s++;
 	return (char *)s;
+}
+
+/* Control characters of a message (from a binary file or an odd argument)
+ * become '?': nothing reaches the terminal but text. */
+static void no_controls(char *s)
+{
+	for (; *s; s++)
+		if ((unsigned char)*s < 0x20 || *s == 0x7f)
+			*s = '?';
 }
 
 static void strip_trailing(char *s)
@@ -790,12 +801,9 @@ static void fail(load_ctx *c, int line, const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(msg, sizeof msg, fmt, ap);
 	va_end(ap);
-	/* the line may be binary: no control characters on the terminal */
-	for (char *q = msg; *q; q++)
-		if ((unsigned char)*q < 0x20 || *q == 0x7f)
-			*q = '?';
 	c->err_line = line;
 	snprintf(c->err, c->errlen, "%s:%d: %s", c->path, line, msg);
+	no_controls(c->err);  /* the line may be binary */
 }
 
 /* Screen one line (newline-terminated, as libinih will see it) by libinih's
@@ -1010,7 +1018,7 @@ static void override_name(const char *assignment, const char *option, char *buf,
 		snprintf(buf, len, "--set %s", assignment);
 }
 
-int preset_apply_override(absim_params *p, const char *assignment, const char *option,
+static int apply_override(absim_params *p, const char *assignment, const char *option,
                           preset_origin *o, char *err, size_t errlen)
 {
 	const char *eq = strchr(assignment, '=');
@@ -1063,6 +1071,16 @@ int preset_apply_override(absim_params *p, const char *assignment, const char *o
 syntax:
 	snprintf(err, errlen, "%s: expected SECTION.KEY=VALUE", who);
 	return -2;
+}
+
+int preset_apply_override(absim_params *p, const char *assignment, const char *option,
+                          preset_origin *o, char *err, size_t errlen)
+{
+	int rc = apply_override(p, assignment, option, o, err, errlen);
+
+	if (rc != 0 && errlen > 0)
+		no_controls(err);
+	return rc;
 }
 
 int preset_apply_set(absim_params *p, const char *assignment, char *err, size_t errlen)
@@ -1126,6 +1144,8 @@ static int vfail(const preset_origin *o, char *err, size_t errlen,
 	} else {
 		snprintf(err, errlen, "%s", msg);
 	}
+	if (errlen > 0)
+		no_controls(err);
 	return -2;
 }
 

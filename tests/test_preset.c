@@ -352,8 +352,8 @@ static const error_case error_cases[] = {
 	{ "[road]\nmu = inf\n", "2: road.mu: 'inf' is not a finite number" },
 	{ "[road]\nmu = nan\n", "2: road.mu: 'nan' is not a finite number" },
 	{ "[road]\nmu = 1e999\n", "2: road.mu: '1e999' is not a finite number" },
-	{ "[vehicle]\nmass_kg = 0\n", "2: vehicle.mass_kg: 0 is out of range (must be >= 50 and <= 50000)" },
-	{ "[vehicle]\nmass_kg = -5\n", "2: vehicle.mass_kg: -5 is out of range (must be >= 50 and <= 50000)" },
+	{ "[vehicle]\nmass_kg = 0\n", "2: vehicle.mass_kg: 0 is out of range (must be >= 50 and <= 5000)" },
+	{ "[vehicle]\nmass_kg = -5\n", "2: vehicle.mass_kg: -5 is out of range (must be >= 50 and <= 5000)" },
 	{ "[road]\nmu = 2.5\n", "2: road.mu: 2.5 is out of range (must be >= 0.01 and <= 2)" },
 	{ "[maneuver]\nt_end_s = 0\n", "2: maneuver.t_end_s: 0 is out of range (must be > 0 and <= 3600)" },
 	{ "[maneuver]\nbrake_start_s = -1\n",
@@ -555,7 +555,7 @@ static void test_set(void **state)
 	expect_set_error(&p, "road.mu_peek=1",
 	                 "--set road.mu_peek=1: unknown key 'mu_peek' in section [road]");
 	expect_set_error(&p, "vehicle.mass_kg=0",
-	                 "--set vehicle.mass_kg=0: 0 is out of range (must be >= 50 and <= 50000)");
+	                 "--set vehicle.mass_kg=0: 0 is out of range (must be >= 50 and <= 5000)");
 	expect_set_error(&p, "abs.mode=auto",
 	                 "--set abs.mode=auto: 'auto' is not one of off, fixed, variable");
 	expect_set_error(&p, "preset.description=x ;y",
@@ -1055,7 +1055,7 @@ static void test_finding11_decimal_only(void **state)
 	                 "(must be >= 1e-13 and <= 1)");
 	expect_set_error(&p, "vehicle.mass_kg=2.394e-4",
 	                 "--set vehicle.mass_kg=2.394e-4: 2.394e-4 is out of range "
-	                 "(must be >= 50 and <= 50000)");
+	                 "(must be >= 50 and <= 5000)");
 	char err[256];
 	assert_int_equal(preset_apply_set(&p, "road.mu=.5", err, sizeof err), 0);
 	assert_close(p.mu, 0.5, 0);
@@ -1126,6 +1126,55 @@ static void test_finding4_endless_input(void **state)
 	assert_non_null(strstr(err, ":2: line longer than 198 characters"));
 }
 
+/* man/absim-preset.5 gives every numeric key the range of the key table
+ * (preset_key_describe), in the form "range: >= 50 and <= 5000." */
+static void test_man_page_ranges(void **state)
+{
+	FILE *f = fopen("man/absim-preset.5", "r");
+	char line[1024], sec[64] = "", key[128] = "", prev[1024] = "";
+	int checked = 0, numbers = 0;
+	(void)state;
+	assert_non_null(f);
+	while (fgets(line, sizeof line, f)) {
+		line[strcspn(line, "\n")] = '\0';
+		if (sscanf(line, ".SS [%63[^]]]", sec) == 1) {
+			key[0] = '\0';
+		} else if (strcmp(prev, ".TP") == 0 && sscanf(line, ".B %127s", key) == 1) {
+			;
+		} else if (key[0] && strstr(line, "range: ")) {
+			for (int i = 0; i < preset_key_count(); i++) {
+				preset_key_info ki;
+				char want[200], esc[200];
+				size_t n = 0;
+				preset_key_describe(i, &ki);
+				if (ki.type != PRESET_NUMBER || strcmp(ki.section, sec) != 0 ||
+				    strcmp(ki.key, key) != 0)
+					continue;
+				snprintf(want, sizeof want, "range: %s %g and %s %g.",
+				         ki.min_open ? ">" : ">=", ki.min, ki.max_open ? "<" : "<=", ki.max);
+				for (const char *q = want; *q && n + 2 < sizeof esc; q++) {
+					if (*q == '-')
+						esc[n++] = '\\';
+					esc[n++] = *q;
+				}
+				esc[n] = '\0';
+				if (!strstr(line, esc))
+					fail_msg("%s.%s: man page '%s', table '%s'", sec, key, line, esc);
+				checked++;
+			}
+			key[0] = '\0';
+		}
+		snprintf(prev, sizeof prev, "%s", line);
+	}
+	fclose(f);
+	for (int i = 0; i < preset_key_count(); i++) {
+		preset_key_info ki;
+		preset_key_describe(i, &ki);
+		numbers += ki.type == PRESET_NUMBER;
+	}
+	assert_int_equal(checked, numbers);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -1147,6 +1196,7 @@ int main(void)
 		cmocka_unit_test(test_finding11_decimal_only),
 		cmocka_unit_test(test_finding7_unbounded_work_refused),
 		cmocka_unit_test(test_finding4_endless_input),
+		cmocka_unit_test(test_man_page_ranges),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
