@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "numfmt.h"
 #include "summary.h"
 
 typedef struct {
@@ -23,7 +24,7 @@ struct summary {
 	size_t n, cap;
 	summary_values v;
 	/* copies for the JSON */
-	char preset[128];
+	char preset[256];       /* a file name (NAME_MAX 255) fits whole */
 	absim_params p;
 	double steer_given_deg;
 	sim_status status;
@@ -131,6 +132,61 @@ double summary_ideal_decel(const absim_params *p)
 	return a;
 }
 
+/* Length of the valid UTF-8 sequence at s (1 to 4 bytes), or 0 when the
+ * byte at s does not start one (RFC 3629: no overlong forms, no
+ * surrogates, nothing above U+10FFFF). */
+static size_t utf8_len(const unsigned char *s)
+{
+	unsigned char c = s[0];
+	size_t n, i;
+	unsigned long cp;
+
+	if (c < 0x80)
+		return 1;
+	if (c >= 0xC2 && c <= 0xDF) {
+		n = 2;
+		cp = c & 0x1F;
+	} else if (c >= 0xE0 && c <= 0xEF) {
+		n = 3;
+		cp = c & 0x0F;
+	} else if (c >= 0xF0 && c <= 0xF4) {
+		n = 4;
+		cp = c & 0x07;
+	} else {
+		return 0;
+	}
+	for (i = 1; i < n; i++) {
+		if ((s[i] & 0xC0) != 0x80)
+			return 0;
+		cp = (cp << 6) | (s[i] & 0x3F);
+	}
+	if ((n == 3 && (cp < 0x800 || (cp >= 0xD800 && cp <= 0xDFFF))) ||
+	    (n == 4 && (cp < 0x10000 || cp > 0x10FFFF)))
+		return 0;
+	return n;
+}
+
+/* Copy src into dst (size len) without cutting a UTF-8 sequence: when it
+ * does not fit, the copy ends before the first character that does not. */
+static void utf8_copy(char *dst, size_t len, const char *src)
+{
+	const unsigned char *s = (const unsigned char *)src;
+	size_t at = 0;
+
+	if (!len)
+		return;
+	while (s[at]) {
+		size_t n = utf8_len(s + at);
+		if (!n)
+			n = 1;          /* an invalid byte: kept, escaped by jstr */
+		if (at + n >= len)
+			break;
+		at += n;
+	}
+	memcpy(dst, src, at);
+	dst[at] = '\0';
+}
+
 void summary_finish(summary *m, const absim_params *params, const char *preset,
                     sim_status final_status, const sim_stats *stats,
                     const absim_params *given)
@@ -140,7 +196,7 @@ void summary_finish(summary *m, const absim_params *params, const char *preset,
 
 	m->p = *params;
 	m->steer_given_deg = given->maneuver.steer_deg;
-	snprintf(m->preset, sizeof m->preset, "%s", preset);
+	utf8_copy(m->preset, sizeof m->preset, preset);
 	m->status = final_status;
 	m->stats = *stats;
 	v->t_b = t0;
@@ -254,12 +310,14 @@ const summary_values *summary_get(const summary *m)
 	return &m->v;
 }
 
+/* A JSON number that reads back as exactly x (numfmt.h); null when x is
+ * not finite. */
 static void jnum(FILE *f, double x)
 {
-	if (isfinite(x))
-		fprintf(f, "%.10g", x);
-	else
-		fputs("null", f);
+	char buf[NUMFMT_BUFSZ];
+
+	numfmt_shortest(buf, x);
+	fputs(buf, f);
 }
 
 static void jkey(FILE *f, const char *k, double x, int comma)
@@ -295,16 +353,31 @@ static void jwheels_i(FILE *f, const char *k, const int w[4], int boolean)
 	}
 }
 
+/* A JSON string member: valid UTF-8 whatever the bytes of s (a byte that
+ * does not start a valid sequence becomes U+FFFD), quotes, backslashes and
+ * control characters escaped. */
 static void jstr(FILE *f, const char *k, const char *s)
 {
+	const unsigned char *u = (const unsigned char *)s;
+
 	fprintf(f, "  \"%s\": \"", k);
-	for (; *s; s++) {
-		if (*s == '"' || *s == '\\')
-			fputc('\\', f);
-		if ((unsigned char)*s < 0x20)
-			fprintf(f, "\\u%04x", *s);
-		else
-			fputc(*s, f);
+	while (*u) {
+		size_t n = utf8_len(u);
+		if (n == 0) {
+			fputs("\\ufffd", f);
+			u++;
+		} else if (n > 1) {
+			fwrite(u, 1, n, f);
+			u += n;
+		} else {
+			if (*u == '"' || *u == '\\')
+				fprintf(f, "\\%c", *u);
+			else if (*u < 0x20 || *u == 0x7F)
+				fprintf(f, "\\u%04x", *u);
+			else
+				fputc(*u, f);
+			u++;
+		}
 	}
 	fputs("\",\n", f);
 }

@@ -868,7 +868,7 @@ static void test_outfile(void **state)
 	o = outfile_open(target, err, sizeof err);
 	assert_non_null(o);
 	assert_int_equal(dir_entries(dir, names, 8), 1);
-	assert_int_equal(strncmp(names[0], ".run.csv.", 9), 0);   /* the temporary */
+	assert_int_equal(strncmp(names[0], ".absim", 6), 0);      /* the temporary */
 	fprintf(outfile_stream(o), "half,a,row\n");
 	outfile_abort(o);
 	assert_int_equal(dir_entries(dir, names, 8), 0);
@@ -935,7 +935,8 @@ static void test_outfile(void **state)
 	/* "-" is standard output */
 	o = outfile_open("-", err, sizeof err);
 	assert_non_null(o);
-	assert_ptr_equal(outfile_stream(o), stdout);
+	assert_int_equal(outfile_fd(o), 1);
+	assert_int_equal(outfile_is_temp(o), 0);
 	assert_int_equal(outfile_commit(o, err, sizeof err), 0);
 	assert_int_equal(dir_entries(dir, names, 8), 1);
 }
