@@ -79,13 +79,17 @@ run --json "$D/dangling.json"; rc=$?
 check "1 dangling symlink: its target is created, the link kept" '[ $rc -eq 0 ] && [ -L "$D/dangling.json" ] && [ -f "$D/sub/dangling.json" ]'
 rm -rf "$D/sub" "$D/dangling.json" "$D/link.json" "$D/real.json"
 
-if is_root; then
-	run --json /dev/null; rc=$?
+# /dev/null is shared by everything on the machine, so the test writes into
+# a private node of the same device (c 1 3), which needs root like the
+# finding.
+if is_root && mknod -m 666 "$T/null" c 1 3 2>/dev/null; then
+	run --json "$T/null"; rc=$?
 	check "1 --json /dev/null as root: exit 0" '[ $rc -eq 0 ]'
-	check "1 --json /dev/null as root: /dev/null stays a character device" '[ -c /dev/null ]'
-	check "1 --json /dev/null as root: no temporary file in /dev" 'no_temp /dev'
+	check "1 --json /dev/null as root: it stays a character device" '[ -c "$T/null" ]'
+	check "1 --json /dev/null as root: no temporary file beside it" 'no_temp "$T"'
+	rm -f "$T/null"
 else
-	skip "1 --json /dev/null as root" "not root"
+	skip "1 --json /dev/null as root" "not root (mknod)"
 fi
 
 run --csv /dev/stdout > "$T/stdout.csv"; rc=$?
@@ -292,8 +296,12 @@ run --csv "$D/y" --json "$D/ylink" 2> "$T/err"; rc=$?
 check "10 --csv y --json LINK-TO-y: exit 2, y untouched" '[ $rc -eq 2 ] && [ "$(cat "$D/y")" = old ]'
 run --csv - --json /dev/stdout > /dev/null 2> "$T/err"; rc=$?
 check "10 --csv - --json /dev/stdout: exit 2" '[ $rc -eq 2 ]'
-run --csv /dev/null --json /dev/null; rc=$?
-check "10 /dev/null twice is allowed" '[ $rc -eq 0 ]'
+if [ -c /dev/null ]; then
+	run --csv /dev/null --json /dev/null; rc=$?
+	check "10 /dev/null twice is allowed" '[ $rc -eq 0 ]'
+else
+	skip "10 /dev/null twice is allowed" "/dev/null is not a character device on this machine"
+fi
 if command -v gnuplot >/dev/null 2>&1; then
 	"$ABSIM" plot "$PRESET" --kind phase --out "$D/x.png" --script "$D/x.png" 2> "$T/err"; rc=$?
 	check "10 plot --out x --script x: exit 2, nothing written" '[ $rc -eq 2 ] && [ ! -e "$D/x.png" ]'
