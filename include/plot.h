@@ -1,7 +1,8 @@
 /*
  * plot.h - the thesis pictures drawn by gnuplot through a pipe.
  *
- * plot.c is the only file that starts gnuplot (popen).  A plot is described
+ * plot.c is the only file that starts gnuplot (fork and exec, the script on
+ * its standard input).  A plot is described
  * by a plot_request: a kind, one or more sources (a run as a runtable, or
  * the parameters of a preset for the tire and brake curves), where the
  * picture goes, and its size.  The module writes a self-contained gnuplot
@@ -26,8 +27,16 @@
  *                   terminal gets the size appended; with options it is used
  *                   verbatim.
  *   out_path set    by extension: .png pngcairo, .svg svg, .txt dumb.  The
- *                   file is written under a temporary name in its directory
- *                   and renamed when gnuplot succeeded.
+ *                   file is written through outfile.h (a temporary name in
+ *                   its directory, or directly for a FIFO or device) and
+ *                   committed only when gnuplot exited 0 and the picture
+ *                   is complete (PNG IEND chunk, </svg>, PDF %%EOF, GIF and
+ *                   JPEG trailers; any other terminal: not empty).
+ *                   gnuplot never opens a file by name: it writes to its
+ *                   standard output, which is the temporary file (a picture
+ *                   with a trailer to check) or an anonymous file in
+ *                   $TMPDIR that absim checks and copies (text terminals,
+ *                   direct targets, standard output).
  *   script_only     no gnuplot at all: only script_path is written, without
  *                   terminal or output lines (gnuplot's default terminal).
  *   otherwise       a window (gnuplot -persist) when DISPLAY is set and
