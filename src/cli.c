@@ -357,11 +357,7 @@ int cmd_show(int argc, char **argv)
 	absim_params p;
 	rc = cli_load_params(ca.preset, ca.sets, ca.nsets, &p, NULL, 0);
 	if (rc == 0) {
-		preset_show(stdout, &p);
-		if (fflush(stdout) != 0 || ferror(stdout)) {
-			cli_error("standard output: %s", strerror(errno));
-			rc = EXIT_IO;
-		}
+		preset_show(stdout, &p);        /* checked at exit (outfile_close_stdio) */
 	}
 out:
 	free(ca.sets);

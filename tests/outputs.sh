@@ -249,6 +249,15 @@ for sig in INT TERM HUP QUIT ALRM XFSZ; do
 	rm -rf "$T/sig"
 done
 
+# SIGXFSZ as the kernel sends it: a file size limit (ulimit -f, 512-byte
+# blocks) reached while the CSV is written.
+mkdir "$T/fsz"
+(ulimit -f 400 && exec "$ABSIM" run "$PRESET" --quiet $LONG --csv "$T/fsz/run.csv" 2>/dev/null)
+rc=$?
+check "5 a file size limit (SIGXFSZ from the kernel): status 153, no file left" \
+	'[ $rc -eq 153 ] && [ -z "$(ls -A "$T/fsz")" ]'
+rm -rf "$T/fsz"
+
 # A killed plot: gnuplot renders a long run; absim is killed while the
 # temporary picture exists.
 if command -v gnuplot >/dev/null 2>&1; then
