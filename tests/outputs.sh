@@ -180,6 +180,10 @@ if is_root && mkdir "$T/full" && mount -t tmpfs -o size=256k tmpfs "$T/full" 2>/
 		check "3 plot --out on a full disk: no temporary file" 'no_temp "$T/full"'
 		"$ABSIM" plot "$PRESET" --kind time --out "$T/full/new.png" 2> "$T/err"; rc=$?
 		check "3 plot --out on a full file system: exit 3, no 0-byte file" '[ $rc -eq 3 ] && [ ! -e "$T/full/new.png" ]'
+		"$ABSIM" plot "$PRESET" --kind phase --out "$T/full/new.txt" 2> "$T/err"; rc=$?
+		check "3 plot --out x.txt on a full file system: exit 3 with the reason, no file" \
+			'[ $rc -eq 3 ] && grep -q "new.txt: No space left on device" "$T/err" && [ ! -e "$T/full/new.txt" ]'
+		check "3 plots on a full disk: no temporary file" 'no_temp "$T/full"'
 	else
 		skip "3 plot --out on a full disk" "no gnuplot"
 	fi
