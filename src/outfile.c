@@ -424,6 +424,15 @@ void outfile_abort(outfile *o)
 
 /* ---- standard streams at exit -------------------------------------- */
 
+/* fclose(f) after a good fflush: a descriptor that was closed when absim
+ * started (absim >&-) and never written to is not an error. */
+static int close_quiet_ebadf(FILE *f)
+{
+	if (fclose(f) == 0 || errno == EBADF)
+		return 0;
+	return errno ? errno : EIO;
+}
+
 int outfile_close_stdio(void)
 {
 	int rc = 0, e = 0;
@@ -433,16 +442,20 @@ int outfile_close_stdio(void)
 		e = errno ? errno : EIO;
 	else if (ferror(stdout))
 		e = EIO;
-	if (fclose(stdout) != 0 && !e)
-		e = errno ? errno : EIO;
+	if (!e)
+		e = close_quiet_ebadf(stdout);
+	else
+		fclose(stdout);
 	if (e) {
 		fprintf(stderr, "absim: standard output: %s\n", strerror(e));
 		rc = -1;
 	}
 	errno = 0;
-	if (fflush(stderr) != 0 || ferror(stderr))
+	if (fflush(stderr) != 0 || ferror(stderr)) {
+		fclose(stderr);
 		rc = -1;
-	if (fclose(stderr) != 0)
+	} else if (close_quiet_ebadf(stderr) != 0) {
 		rc = -1;
+	}
 	return rc;
 }

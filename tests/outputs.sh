@@ -214,6 +214,12 @@ else
 	skip "9 writes to /dev/full" "no /dev/full"
 fi
 
+# A closed standard output: nothing to write is fine, a lost summary is 3.
+run >&- 2> "$T/err"; rc=$?
+check "9 stdout closed, nothing written to it (--quiet): exit 0" '[ $rc -eq 0 ] && [ ! -s "$T/err" ]'
+"$ABSIM" run "$PRESET" >&- 2> "$T/err"; rc=$?
+check "9 stdout closed, the summary lost: exit 3" '[ $rc -eq 3 ] && grep -q "standard output" "$T/err"'
+
 # A broken pipe ends absim quietly with SIGPIPE (141), no temporary left.
 ABSIM="$ABSIM" PRESET="$PRESET" D="$D" sh -c \
 	'cd "$D" && { "$ABSIM" run "$PRESET" --csv - --json j.json 2> "$D/pipe.err"; echo $? > "$D/pipe.rc"; } | head -c 10 > /dev/null'
