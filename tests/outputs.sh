@@ -156,8 +156,16 @@ if is_root && mkdir "$T/ro" && mount -t tmpfs -o size=1m tmpfs "$T/ro" 2>/dev/nu
 	fi
 	umount "$T/ro"
 	MNT=""
+elif ! is_root; then
+	mkdir "$T/ro"
+	echo old > "$T/ro/keep.csv"
+	chmod 555 "$T/ro"
+	run --csv "$T/ro/keep.csv" 2> "$T/err"; rc=$?
+	chmod 755 "$T/ro"
+	check "1 a read-only directory: exit 3, the reason named, the old file untouched" \
+		'[ $rc -eq 3 ] && grep -q "keep.csv: Permission denied" "$T/err" && [ "$(cat "$T/ro/keep.csv")" = old ]'
 else
-	skip "1 a read-only directory" "needs root and tmpfs mounts"
+	skip "1 a read-only directory" "root without tmpfs mounts (root ignores directory permissions)"
 fi
 
 # ---- 3 and 9. full disk, full standard output ------------------------------
