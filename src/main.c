@@ -5,8 +5,10 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cleanup.h"
 #include "cli.h"
 #include "opts.h"
+#include "outfile.h"
 
 #ifndef ABSIM_VERSION
 #define ABSIM_VERSION "dev"
@@ -87,9 +89,16 @@ static int dispatch(int argc, char **argv)
 	return EXIT_USAGE;
 }
 
+/* The headless commands clean up their temporary files on a signal (the
+ * dashboard installs its own handlers); every command's output is checked
+ * at exit, so a summary lost to a full disk is status 3. */
 int main(int argc, char **argv)
 {
+	if (argc < 2 || strcmp(argv[1], "tui") != 0)
+		cleanup_install();
 	int rc = dispatch(argc, argv);
+	if (outfile_close_stdio() != 0 && rc == 0)
+		rc = EXIT_IO;
 
 	return rc;
 }
