@@ -83,21 +83,21 @@ int cli_load_params(const char *preset, const char *const *sets, int nsets,
 enum { OPT_SET = 1, OPT_CSV, OPT_JSON, OPT_DT_OUT, OPT_QUIET, OPT_KEYS };
 
 #define SET_OPTION { "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE", \
-	"override one preset key; repeatable, later ones win" }
+	"override a preset key; repeatable, later ones win" }
 
 static const opts_spec run_opts[] = {
 	SET_OPTION,
 	{ "csv", 0, OPTS_VALUE, OPT_CSV, "FILE|-", "write the time history as CSV (- = stdout)" },
 	{ "json", 0, OPTS_VALUE, OPT_JSON, "FILE|-", "write the summary metrics as JSON (- = stdout)" },
 	{ "dt-out", 0, OPTS_VALUE, OPT_DT_OUT, "SECONDS",
-	  "output interval, overrides solver.dt_out_s (a multiple of 5 ms)" },
+	  "output interval, s (a multiple of 5 ms)" },
 	{ "quiet", 'q', OPTS_FLAG, OPT_QUIET, NULL, "print no human summary" },
 	OPTS_END_TABLE
 };
 
 const opts_command cli_run_command = {
-	"run", "PRESET [--set SECTION.KEY=VALUE]... [--csv FILE|-] [--json FILE|-]\n"
-	"[--dt-out SECONDS] [--quiet]",
+	"run", "PRESET [--set SECTION.KEY=VALUE]... [--csv FILE|-]\n"
+	"[--json FILE|-] [--dt-out SECONDS] [--quiet]",
 	"Run PRESET headless to its end and print a short summary.", run_opts
 };
 
@@ -105,13 +105,13 @@ static const opts_spec show_opts[] = { SET_OPTION, OPTS_END_TABLE };
 
 const opts_command cli_show_command = {
 	"show", "PRESET [--set SECTION.KEY=VALUE]...",
-	"Print every parameter of PRESET after the overrides, with its unit, as a preset file.",
+	"Print every parameter of PRESET after the overrides, as a preset file.",
 	show_opts
 };
 
 static const opts_spec presets_opts[] = {
 	{ "keys", 0, OPTS_FLAG, OPT_KEYS, NULL,
-	  "list every preset key, SECTION.KEY and the names it takes" },
+	  "list every preset key and the names it takes" },
 	OPTS_END_TABLE
 };
 

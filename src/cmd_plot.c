@@ -32,29 +32,30 @@ enum {
 
 static const opts_spec plot_opts[] = {
 	{ "from", 0, OPTS_VALUE, OPT_FROM, "RUN.csv",
-	  "a source: a CSV of absim run (repeatable; sources keep their order)" },
+	  "a source: a CSV written by absim run" },
 	{ "kind", 0, OPTS_VALUE, OPT_KIND, "KIND",
-	  "phase, rootlocus, time, slip, path, tire or brake (required)" },
+	  "what to draw, one of the kinds above (required)" },
 	{ "label", 0, OPTS_VALUE, OPT_LABEL, "TEXT",
-	  "legend of a source: the n-th --label names the n-th source" },
+	  "the n-th --label names the n-th source" },
 	{ "out", 0, OPTS_VALUE, OPT_OUT, "FILE",
-	  "write FILE.png, FILE.svg or FILE.txt (text) instead of a window" },
+	  "write a .png, .svg or .txt file, not a window" },
 	{ "size", 0, OPTS_VALUE, OPT_SIZE, "WxH", "image size in pixels, or characters for text" },
 	{ "term", 0, OPTS_VALUE, OPT_TERM, "TERMINAL", "gnuplot terminal, overriding the choice by --out" },
 	{ "script", 0, OPTS_VALUE, OPT_SCRIPT, "FILE.gp",
-	  "keep the gnuplot script (alone: write it, draw nothing)" },
+	  "keep the gnuplot script (alone: draw nothing)" },
 	{ "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE",
-	  "override one preset key of every source; repeatable" },
+	  "override a preset key of every source; repeatable" },
 	{ "xrange", 0, OPTS_VALUE, OPT_XRANGE, "LO:HI", "x axis range; either end may be empty" },
 	{ "yrange", 0, OPTS_VALUE, OPT_YRANGE, "LO:HI", "y axis range; either end may be empty" },
 	OPTS_END_TABLE
 };
 
 const opts_command cli_plot_command = {
-	"plot", "(PRESET | --from RUN.csv)... --kind phase|rootlocus|time|slip|path|tire|brake\n"
-	"[--label TEXT]... [--out FILE.png|FILE.svg|FILE.txt] [--size WxH]\n"
-	"[--term TERMINAL] [--script FILE.gp] [--set SECTION.KEY=VALUE]...\n"
-	"[--xrange LO:HI] [--yrange LO:HI]",
+	"plot", "(PRESET | --from RUN.csv)...\n"
+	"--kind phase|rootlocus|time|slip|path|tire|brake\n"
+	"[--label TEXT]... [--out FILE.png|FILE.svg|FILE.txt]\n"
+	"[--size WxH] [--term TERMINAL] [--script FILE.gp]\n"
+	"[--set SECTION.KEY=VALUE]... [--xrange LO:HI] [--yrange LO:HI]",
 	"Plot one or more presets (run here) or CSV runs with gnuplot.", plot_opts
 };
 

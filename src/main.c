@@ -31,7 +31,7 @@ static void usage(FILE *f, int all)
 {
 	for (int i = 0; i < NCOMMANDS; i++) {
 		const opts_command *c = commands[i].cmd;
-		int indent = fprintf(f, "%s absim %-7s ", i ? "      " : "usage:", c->name);
+		int indent = fprintf(f, "%s absim %s ", i ? "      " : "usage:", c->name);
 
 		for (const char *s = c->synopsis; *s; s++) {
 			fputc(*s, f);

@@ -57,7 +57,8 @@
 #define MAX_PLOTS 4
 
 static const opts_spec tui_opts[] = {
-	{ "set", 0, OPTS_VALUE, 1, "SECTION.KEY=VALUE", "override one preset key; repeatable" },
+	{ "set", 0, OPTS_VALUE, 1, "SECTION.KEY=VALUE",
+	  "override a preset key; repeatable, later ones win" },
 	OPTS_END_TABLE
 };
 
