@@ -239,15 +239,3 @@ void opts_usage(FILE *f, const opts_command *cmd)
 	}
 	fprintf(f, "  %-*s  %s\n", width, "-h, --help", "print this help and exit");
 }
-
-void opts_print_names(FILE *f, const opts_command *cmd)
-{
-	int n = nspecs(cmd);
-
-	for (int i = 0; i < n; i++) {
-		if (cmd->opts[i].short_name)
-			fprintf(f, "-%c ", cmd->opts[i].short_name);
-		fprintf(f, "--%s%s ", cmd->opts[i].name, cmd->opts[i].has_value ? "=" : "");
-	}
-	fputs("-h --help\n", f);
-}
