@@ -33,7 +33,7 @@ int cli_load_params_opts(const char *preset, const char *const *sets, int nsets,
 /* The option tables of the commands (opts.h), for their parsers and the
  * top-level help. */
 extern const opts_command cli_run_command, cli_show_command, cli_presets_command,
-                          cli_plot_command, cli_tui_command;
+                          cli_plot_command, cli_tui_command, cli_sweep_command;
 
 int cmd_run(int argc, char **argv);
 int cmd_show(int argc, char **argv);

@@ -88,6 +88,9 @@ void opts_init(opts_parser *p, const opts_command *cmd, int argc, char **argv);
 /* The next item; *val gets the option's value or the positional word. */
 int opts_next(opts_parser *p, const char **val);
 
+/* "usage: absim CMD SYNOPSIS" alone (after an error message). */
+void opts_synopsis(FILE *f, const opts_command *cmd);
+
 /* "usage: absim CMD SYNOPSIS", the summary and one line per option,
  * "  [-x, ]--name[ VALUE]  help" (two spaces before the help).  The bash
  * completion and tests/options.sh read the options from these lines. */

@@ -26,7 +26,6 @@
 #define _GNU_SOURCE
 #include <errno.h>
 #include <fcntl.h>
-#include <getopt.h>
 #include <math.h>
 #include <signal.h>
 #include <stdarg.h>
@@ -41,6 +40,7 @@
 #include "cli.h"
 #include "design.h"
 #include "numfmt.h"
+#include "opts.h"
 #include "outfile.h"
 #include "pool.h"
 #include "preset.h"
@@ -56,13 +56,6 @@
 #define DEFAULT_CASE_TIMEOUT_S 60.0
 #define DRY_RUN_SHOW 10
 
-static const char sweep_usage[] =
-	"usage: absim sweep PRESET [--vary SECTION.KEY=SPEC]... [--cases FILE.csv]\n"
-	"                   [--design grid|lhs] [--samples N] [--seed S] [-j N]\n"
-	"                   [--shard K/N] [--resume] [--keep-runs DIR] [--case-timeout S]\n"
-	"                   [--force] --out RESULTS.csv [--json-lines] [--dry-run] [--quiet]\n"
-	"                   [--set SECTION.KEY=VALUE]...\n"
-	"       absim sweep --merge RESULTS.csv SHARD.csv...";
 
 /* ---- CSV fields ------------------------------------------------------- */
 
@@ -963,7 +956,8 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 	w.out = out;
 	w.json_lines = json_lines;
 	if (nshards < 1) {
-		cli_error("sweep --merge %s: no shard files given\n%s", out, sweep_usage);
+		cli_error("sweep --merge %s: no shard files given", out);
+		opts_synopsis(stderr, &cli_sweep_command);
 		return EXIT_USAGE;
 	}
 	for (int s = 0; s < nshards; s++) {
@@ -1172,30 +1166,44 @@ out:
 /* ---- options ---------------------------------------------------------- */
 
 enum {
-	OPT_VARY = 256, OPT_CASES, OPT_DESIGN, OPT_SAMPLES, OPT_SEED, OPT_SHARD, OPT_RESUME,
-	OPT_KEEP, OPT_JSONL, OPT_DRY, OPT_SET, OPT_FORCE, OPT_TIMEOUT, OPT_MERGE
+	OPT_VARY = 1, OPT_CASES, OPT_DESIGN, OPT_SAMPLES, OPT_SEED, OPT_SHARD, OPT_RESUME,
+	OPT_KEEP, OPT_JSONL, OPT_DRY, OPT_SET, OPT_FORCE, OPT_TIMEOUT, OPT_MERGE, OPT_JOBS,
+	OPT_OUT, OPT_QUIET
 };
 
-static const struct option sweep_options[] = {
-	{ "vary", required_argument, NULL, OPT_VARY },
-	{ "cases", required_argument, NULL, OPT_CASES },
-	{ "design", required_argument, NULL, OPT_DESIGN },
-	{ "samples", required_argument, NULL, OPT_SAMPLES },
-	{ "seed", required_argument, NULL, OPT_SEED },
-	{ "jobs", required_argument, NULL, 'j' },
-	{ "shard", required_argument, NULL, OPT_SHARD },
-	{ "resume", no_argument, NULL, OPT_RESUME },
-	{ "keep-runs", required_argument, NULL, OPT_KEEP },
-	{ "out", required_argument, NULL, 'o' },
-	{ "json-lines", no_argument, NULL, OPT_JSONL },
-	{ "dry-run", no_argument, NULL, OPT_DRY },
-	{ "quiet", no_argument, NULL, 'q' },
-	{ "set", required_argument, NULL, OPT_SET },
-	{ "force", no_argument, NULL, OPT_FORCE },
-	{ "case-timeout", required_argument, NULL, OPT_TIMEOUT },
-	{ "merge", required_argument, NULL, OPT_MERGE },
-	{ "help", no_argument, NULL, 'h' },
-	{ NULL, 0, NULL, 0 }
+static const opts_spec sweep_opts[] = {
+	{ "vary", 0, OPTS_VALUE, OPT_VARY, "SECTION.KEY=SPEC",
+	  "vary a key: A:B:N, A:B:step=D or V1,V2,..." },
+	{ "cases", 0, OPTS_VALUE, OPT_CASES, "FILE.csv", "the cases, one a row, from a CSV file" },
+	{ "design", 0, OPTS_VALUE, OPT_DESIGN, "grid|lhs", "full grid (default) or Latin hypercube" },
+	{ "samples", 0, OPTS_VALUE, OPT_SAMPLES, "N", "cases of --design lhs" },
+	{ "seed", 0, OPTS_VALUE, OPT_SEED, "S", "random seed of --design lhs" },
+	{ "jobs", 'j', OPTS_VALUE, OPT_JOBS, "N", "worker processes (default: the CPUs)" },
+	{ "shard", 0, OPTS_VALUE, OPT_SHARD, "K/N", "run only the cases whose id mod N is K" },
+	{ "resume", 0, OPTS_FLAG, OPT_RESUME, NULL, "go on from the journal of an interrupted sweep" },
+	{ "keep-runs", 0, OPTS_VALUE, OPT_KEEP, "DIR", "also write each case's CSV and JSON into DIR" },
+	{ "case-timeout", 0, OPTS_VALUE, OPT_TIMEOUT, "S", "seconds a case may take (default 60)" },
+	{ "force", 0, OPTS_FLAG, OPT_FORCE, NULL, "accept more than 1000000 cases" },
+	{ "out", 'o', OPTS_VALUE, OPT_OUT, "RESULTS.csv", "the results file (required)" },
+	{ "json-lines", 0, OPTS_FLAG, OPT_JSONL, NULL, "results as JSON lines, not CSV" },
+	{ "dry-run", 0, OPTS_FLAG, OPT_DRY, NULL, "list the cases, run nothing" },
+	{ "quiet", 'q', OPTS_FLAG, OPT_QUIET, NULL, "no progress and no closing line" },
+	{ "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE",
+	  "fix a preset key for every case; repeatable" },
+	{ "merge", 0, OPTS_VALUE, OPT_MERGE, "RESULTS.csv",
+	  "merge shard files (the arguments) into it" },
+	OPTS_END_TABLE
+};
+
+const opts_command cli_sweep_command = {
+	"sweep", "PRESET [--vary SECTION.KEY=SPEC]... [--cases FILE.csv]\n"
+	"[--design grid|lhs] [--samples N] [--seed S] [-j N]\n"
+	"[--shard K/N] [--resume] [--keep-runs DIR] [--case-timeout S]\n"
+	"[--force] --out RESULTS.csv [--json-lines] [--dry-run]\n"
+	"[--quiet] [--set SECTION.KEY=VALUE]...",
+	"Run PRESET over a design of --set values, in parallel; one result row a case.\n"
+	"Or: absim sweep --merge RESULTS.csv SHARD.csv... merges the files of --shard.",
+	sweep_opts
 };
 
 static int parse_long(const char *s, long lo, long hi, long *out)
@@ -1218,7 +1226,8 @@ static int usage_error(const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(msg, sizeof msg, fmt, ap);
 	va_end(ap);
-	cli_error("sweep: %s\n%s", msg, sweep_usage);
+	cli_error("sweep: %s", msg);
+	opts_synopsis(stderr, &cli_sweep_command);
 	return EXIT_USAGE;
 }
 
@@ -1272,23 +1281,28 @@ int cmd_sweep(int argc, char **argv)
 		rc = EXIT_IO;
 		goto out;
 	}
-	optind = 0;
-	opterr = 0;
-	while ((c = getopt_long(argc, argv, ":j:o:qh", sweep_options, NULL)) != -1) {
+	opts_parser op;
+	const char *oarg;
+
+	opts_init(&op, &cli_sweep_command, argc, argv);
+	while ((c = opts_next(&op, &oarg)) != OPTS_DONE) {
 		long v;
 		switch (c) {
-		case OPT_VARY: w.varies[w.nvaries++] = optarg; break;
-		case OPT_CASES: w.cases = optarg; break;
+		case OPTS_POSITIONAL: positional[npos++] = (char *)oarg; break;
+		case OPTS_HELP: rc = 0; goto out;
+		case OPTS_ERROR: rc = EXIT_USAGE; goto out;
+		case OPT_VARY: w.varies[w.nvaries++] = oarg; break;
+		case OPT_CASES: w.cases = oarg; break;
 		case OPT_DESIGN:
-			if (strcmp(optarg, "grid") != 0 && strcmp(optarg, "lhs") != 0) {
-				rc = usage_error("--design %s: grid or lhs", optarg);
+			if (strcmp(oarg, "grid") != 0 && strcmp(oarg, "lhs") != 0) {
+				rc = usage_error("--design %s: grid or lhs", oarg);
 				goto out;
 			}
-			w.design_name = optarg;
+			w.design_name = oarg;
 			break;
 		case OPT_SAMPLES:
-			if (parse_long(optarg, 1, DESIGN_CASE_CAP * 1000, &v) != 0) {
-				rc = usage_error("--samples %s: a whole number >= 1", optarg);
+			if (parse_long(oarg, 1, DESIGN_CASE_CAP * 1000, &v) != 0) {
+				rc = usage_error("--samples %s: a whole number >= 1", oarg);
 				goto out;
 			}
 			w.samples = v;
@@ -1297,27 +1311,27 @@ int cmd_sweep(int argc, char **argv)
 		case OPT_SEED: {
 			char *end;
 			errno = 0;
-			unsigned long long s = strtoull(optarg, &end, 10);
-			if (end == optarg || *end || errno || optarg[0] == '-') {
-				rc = usage_error("--seed %s: a whole number from 0 to 2^64-1", optarg);
+			unsigned long long s = strtoull(oarg, &end, 10);
+			if (end == oarg || *end || errno || oarg[0] == '-') {
+				rc = usage_error("--seed %s: a whole number from 0 to 2^64-1", oarg);
 				goto out;
 			}
 			w.seed = s;
 			w.have_seed = 1;
 			break;
 		}
-		case 'j':
-			if (parse_long(optarg, 1, 1024, &v) != 0) {
-				rc = usage_error("-j %s: a whole number of workers from 1 to 1024", optarg);
+		case OPT_JOBS:
+			if (parse_long(oarg, 1, 1024, &v) != 0) {
+				rc = usage_error("-j %s: a whole number of workers from 1 to 1024", oarg);
 				goto out;
 			}
 			w.jobs = (int)v;
 			break;
 		case OPT_SHARD: {
 			int k, n, used = 0;
-			if (sscanf(optarg, "%d/%d%n", &k, &n, &used) != 2 || optarg[used] ||
-			    n < 1 || k < 0 || k >= n || optarg[0] == '-' || optarg[0] == '+') {
-				rc = usage_error("--shard %s: K/N with 0 <= K < N", optarg);
+			if (sscanf(oarg, "%d/%d%n", &k, &n, &used) != 2 || oarg[used] ||
+			    n < 1 || k < 0 || k >= n || oarg[0] == '-' || oarg[0] == '+') {
+				rc = usage_error("--shard %s: K/N with 0 <= K < N", oarg);
 				goto out;
 			}
 			w.shard_k = k;
@@ -1325,38 +1339,26 @@ int cmd_sweep(int argc, char **argv)
 			break;
 		}
 		case OPT_RESUME: w.resume = 1; break;
-		case OPT_KEEP: w.keep_runs = optarg; break;
-		case 'o': w.out = optarg; break;
+		case OPT_KEEP: w.keep_runs = oarg; break;
+		case OPT_OUT: w.out = oarg; break;
 		case OPT_JSONL: w.json_lines = 1; break;
 		case OPT_DRY: w.dry_run = 1; break;
-		case 'q': w.quiet = 1; break;
-		case OPT_SET: w.sets[w.nsets++] = optarg; break;
+		case OPT_QUIET: w.quiet = 1; break;
+		case OPT_SET: w.sets[w.nsets++] = oarg; break;
 		case OPT_FORCE: w.force = 1; break;
 		case OPT_TIMEOUT: {
 			char *end;
-			double t = strtod(optarg, &end);
-			if (end == optarg || *end || !(t > 0) || !isfinite(t)) {
-				rc = usage_error("--case-timeout %s: a positive number of seconds", optarg);
+			double t = strtod(oarg, &end);
+			if (end == oarg || *end || !(t > 0) || !isfinite(t)) {
+				rc = usage_error("--case-timeout %s: a positive number of seconds", oarg);
 				goto out;
 			}
 			w.case_timeout_s = t;
 			break;
 		}
-		case OPT_MERGE: merge_out = optarg; break;
-		case 'h':
-			puts(sweep_usage);
-			rc = 0;
-			goto out;
-		case ':':
-			rc = usage_error("%s needs an argument", argv[optind - 1]);
-			goto out;
-		default:
-			rc = usage_error("unknown option '%s'", argv[optind - 1]);
-			goto out;
+		case OPT_MERGE: merge_out = oarg; break;
 		}
 	}
-	for (int i = optind; i < argc; i++)
-		positional[npos++] = argv[i];
 
 	if (merge_out) {
 		if (w.nvaries || w.cases || w.nsets || w.design_name || w.shard_n || w.resume ||

@@ -24,6 +24,7 @@ static const struct {
 	{ &cli_plot_command, cmd_plot },
 	{ &cli_show_command, cmd_show },
 	{ &cli_presets_command, cmd_presets },
+	{ &cli_sweep_command, cmd_sweep },
 };
 #define NCOMMANDS ((int)(sizeof commands / sizeof commands[0]))
 
@@ -82,8 +83,6 @@ static int dispatch(int argc, char **argv)
 	for (int i = 0; i < NCOMMANDS; i++)
 		if (strcmp(cmd, commands[i].cmd->name) == 0)
 			return commands[i].run(argc - 1, argv + 1);
-	if (strcmp(cmd, "sweep") == 0)          /* its own parser (cmd_sweep.c) */
-		return cmd_sweep(argc - 1, argv + 1);
 	if (cmd[0] == '-')
 		fprintf(stderr, "absim: unknown option '%s' (give a command first)\n", cmd);
 	else

@@ -57,7 +57,7 @@ void opts_init(opts_parser *p, const opts_command *cmd, int argc, char **argv)
 	optind = 0;             /* glibc: start a fresh scan */
 }
 
-static void synopsis_line(FILE *f, const opts_command *cmd)
+void opts_synopsis(FILE *f, const opts_command *cmd)
 {
 	int indent = fprintf(f, "usage: absim %s ", cmd->name);
 
@@ -71,7 +71,7 @@ static void synopsis_line(FILE *f, const opts_command *cmd)
 
 static void error_tail(const opts_command *cmd)
 {
-	synopsis_line(stderr, cmd);
+	opts_synopsis(stderr, cmd);
 	fprintf(stderr, "('absim %s --help' lists the options)\n", cmd->name);
 }
 
@@ -223,7 +223,7 @@ void opts_usage(FILE *f, const opts_command *cmd)
 	int n = nspecs(cmd), width = (int)strlen("-h, --help");
 	char buf[128];
 
-	synopsis_line(f, cmd);
+	opts_synopsis(f, cmd);
 	if (cmd->summary)
 		fprintf(f, "%s\n", cmd->summary);
 	fputs("options:\n", f);

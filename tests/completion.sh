@@ -48,7 +48,7 @@ has() {
 	done
 }
 
-has "absim " run tui plot show presets help --help --version
+has "absim " run tui plot show presets sweep help --help --version
 has "absim pr" presets
 has "absim help s" show
 
@@ -92,7 +92,7 @@ has "absim run default --set solver.wheel=an" analytic
 has "absim run default --set=abs.mode=v" variable
 
 # every option of every command
-for c in run tui plot show presets; do
+for c in run tui plot show presets sweep; do
 	opts=$("$ABSIM" $c --help | sed -n 's/^  \(-[a-z], \)\{0,1\}\(--[a-z][a-z-]*\).*/\2/p')
 	[[ -n $opts ]] && ok || bad "$c: no options in --help"
 	for o in $opts; do

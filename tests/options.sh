@@ -17,7 +17,7 @@ ok() { pass=$((pass + 1)); }
 bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
 check() { if eval "$2"; then ok; else bad "$1"; fi; }
 
-COMMANDS="run tui plot show presets"
+COMMANDS="run tui plot show presets sweep"
 
 # ---- --help and -h -----------------------------------------------------
 for c in $COMMANDS; do
@@ -41,7 +41,10 @@ done
 # case below (a new option without one fails here)
 CASES="run:--set run:--csv run:--json run:--dt-out run:--quiet show:--set presets:--keys
 tui:--set plot:--from plot:--kind plot:--label plot:--out plot:--size plot:--term
-plot:--script plot:--set plot:--xrange plot:--yrange"
+plot:--script plot:--set plot:--xrange plot:--yrange
+sweep:--vary sweep:--cases sweep:--design sweep:--samples sweep:--seed sweep:--jobs
+sweep:--shard sweep:--resume sweep:--keep-runs sweep:--case-timeout sweep:--force
+sweep:--out sweep:--json-lines sweep:--dry-run sweep:--quiet sweep:--set sweep:--merge"
 for c in $COMMANDS; do
 	"$ABSIM" $c --help | sed -n 's/^  \(-[a-z], \)\{0,1\}\(--[a-z][a-z-]*\).*/\2/p' > "$T/opts.$c"
 	check "$c: options listed" '[ -s "$T/opts.$c" ]'
@@ -99,6 +102,27 @@ if command -v gnuplot > /dev/null 2>&1; then
 else
 	echo "skip: plot --out (no gnuplot)"
 fi
+# sweep: parsed and checked, the cases listed, nothing run (--dry-run)
+D="--dry-run --quiet"
+V="--vary road.mu=0.3,0.5"
+printf 'road.mu\n0.3\n0.4\n' > "$T/cases.csv"
+form "sweep --vary" --vary road.mu=0.2:0.4:3 - -- sweep default $D
+form "sweep --cases" --cases "$T/cases.csv" - -- sweep default $D
+form "sweep --design" --design lhs - -- sweep default --vary road.mu=0.2:0.5:4 --samples 3 $D
+form "sweep --samples" --samples 2 - -- sweep default --vary road.mu=0.2:0.5:4 --design lhs $D
+form "sweep --seed" --seed 7 - -- sweep default --vary road.mu=0.2:0.5:4 --design lhs --samples 3 $D
+form "sweep --jobs" --jobs 2 - -- sweep default $V $D
+form "sweep --shard" --shard 1/2 - -- sweep default $V $D
+form "sweep --keep-runs" --keep-runs "$T" - -- sweep default $V $D
+form "sweep --case-timeout" --case-timeout 5 - -- sweep default $V $D
+form "sweep --out" --out "$T/sw.csv" - -- sweep default $V $D
+form "sweep --set" --set maneuver.pedal_kgf=40 - -- sweep default $V $D
+expect_rc=2 form "sweep --merge (no shards)" --merge "$T/m.csv" - -- sweep
+"$ABSIM" sweep default --vary=road.mu=0.3,0.5,0.7 --dry-run > "$T/sw.out" 2>&1
+check "sweep --vary=VALUE applied (3 cases)" 'grep -q "^3 cases" "$T/sw.out"'
+"$ABSIM" sweep default $V -j2 --dry-run > "$T/sw.out" 2>&1
+check "sweep -j2 (a short option with its value attached)" '[ $? -eq 0 ] && grep -q "^2 cases" "$T/sw.out"'
+
 # and the values really arrive
 "$ABSIM" show default --set=road.mu=0.5 | grep -q "^mu = 0.5 "; check "--set=VALUE applied" '[ $? -eq 0 ]'
 "$ABSIM" run default --quiet --dt-out=0.5 --csv=- | awk -F, 'NR == 3 { exit !($1 == 0.5) }'
@@ -118,7 +142,8 @@ for c in "run default --set" "run default --csv" "run default --json" "run defau
          "show default --set" "tui --set" "plot default --kind" "plot --from" "plot default --out" \
          "plot default --kind tire --label" "plot default --kind tire --size" "plot default --kind tire --term" \
          "plot default --kind tire --script" "plot default --kind tire --set" \
-         "plot default --kind tire --xrange" "plot default --kind tire --yrange"; do
+         "plot default --kind tire --xrange" "plot default --kind tire --yrange" \
+         "sweep default --vary" "sweep default --out" "sweep default -j" "sweep --merge"; do
 	opt=${c##* }
 	"$ABSIM" $c > "$T/out" 2> "$T/err"
 	rc=$?
@@ -133,7 +158,7 @@ check "--set --csv FILE names --set" '[ $? -eq 2 ] && grep -q "^absim: run: --se
 check "a value starting with one - is a value (--xrange -1:1)" '[ $? -eq 0 ] && [ -s "$T/neg.gp" ]'
 
 # ---- unknown options, abbreviations, flags with values ------------------
-for c in run show tui plot presets; do
+for c in run show tui plot presets sweep; do
 	"$ABSIM" $c default --frobnicate 2> "$T/err"
 	check "$c --frobnicate: exit 2, named" '[ $? -eq 2 ] && grep -q "unknown option .--frobnicate" "$T/err"'
 	"$ABSIM" $c default -Z 2> "$T/err"
