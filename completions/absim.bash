@@ -75,7 +75,7 @@ _absim()
 			local pre=""
 			[[ $word == --*=* ]] && pre="$opt="
 			case $opt in
-			--set)
+			--set|--vary)
 				local key=${val%%=*} keys
 				keys=$("$prog" presets --keys 2>/dev/null)
 				if [[ $val == *=* ]]; then
@@ -86,14 +86,20 @@ _absim()
 					cands=($(compgen -P "$pre" -S = -W "$(awk '{ print $1 }' <<< "$keys")" -- "$val"))
 				fi
 				;;
-			--kind)
-				local kinds
-				kinds=$("$prog" plot --help 2>/dev/null |
-					sed -n 's/.*--kind \([a-z|]*\).*/\1/p' | head -n 1 | tr '|' ' ')
-				cands=($(compgen -P "$pre" -W "$kinds" -- "$val"))
-				;;
-			--csv|--json|--out|--script|--from)
+			--csv|--json|--out|--script|--from|--cases|--merge)
 				cands=($(compgen -P "$pre" -f -- "$val"))
+				;;
+			--keep-runs)
+				cands=($(compgen -P "$pre" -d -- "$val"))
+				;;
+			*)
+				# a value of a few words, as the usage shows it:
+				# "--kind phase|rootlocus|...", "--design grid|lhs"
+				local w
+				w=$("$prog" "$cmd" --help 2>/dev/null |
+					grep -o -- "$opt [a-z][a-z0-9]*\(|[a-z][a-z0-9]*\)\{1,\}" | head -n 1)
+				w=${w#"$opt "}
+				[[ -n $w ]] && cands=($(compgen -P "$pre" -W "${w//|/ }" -- "$val"))
 				;;
 			esac
 		elif [[ $word == -* ]]; then

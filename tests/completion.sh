@@ -109,6 +109,9 @@ while read -r name _; do
 done < <("$ABSIM" presets)
 has "absim plot default --kind " phase rootlocus time slip path tire brake
 has "absim plot default --kind=ti" tire
+has "absim sweep default --design " grid lhs
+has "absim sweep default --vary abs.mo" abs.mode=
+has "absim sweep default --vary=abs.mode=" off fixed variable
 complete_line "absim run default --dt-out "
 [[ ${#COMPREPLY[@]} -eq 0 ]] && ok || bad "--dt-out offers '${COMPREPLY[*]}'"
 
