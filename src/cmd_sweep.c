@@ -435,7 +435,7 @@ static void run_case(const sweep *w, long id, const char **status, sbuf *msg, fl
 		goto out;
 	}
 	if (st < 0) {
-		sb_str(msg, sim_strstatus(st));
+		sb_str(msg, sim_strerror(st));
 		sb_str(msg, ": ");
 		sb_str(msg, sim_error(s));
 		goto out;
@@ -1002,7 +1002,7 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 					first_hdr = strdup(line);
 					first_comments = comments.s;
 					comments.s = NULL;
-					snprintf(w.fp_text, sizeof w.fp_text, "%s", fp);
+					snprintf(w.fp_text, sizeof w.fp_text, "%.16s", fp);
 					w.count = count;
 					shard_n = kn;
 					w.rows = calloc((size_t)(count ? count : 1), sizeof *w.rows);
@@ -1543,7 +1543,7 @@ int cmd_sweep(int argc, char **argv)
 			if (!mine(&w, id))
 				continue;
 			sbuf b = { 0 };
-			char num[32];
+			char num[48];
 			snprintf(num, sizeof num, "%ld: absim run ", id);
 			sb_str(&b, num);
 			shell_word(&b, w.preset_arg);
