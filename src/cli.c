@@ -10,11 +10,13 @@
 #include <string.h>
 
 #include "cli.h"
+#include "opts.h"
 #include "outfile.h"
 #include "preset.h"
 #include "record.h"
 #include "sim.h"
 #include "summary.h"
+#include "tire.h"
 
 void cli_error(const char *fmt, ...)
 {
@@ -77,6 +79,47 @@ int cli_load_params(const char *preset, const char *const *sets, int nsets,
 	return cli_load_params_opts(preset, sets, nsets, NULL, NULL, 0, p, name_out, namelen);
 }
 
+/* The option tables (opts.h).  The synopses are those of INTERFACE.md. */
+enum { OPT_SET = 1, OPT_CSV, OPT_JSON, OPT_DT_OUT, OPT_QUIET, OPT_KEYS };
+
+#define SET_OPTION { "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE", \
+	"override one preset key; repeatable, later ones win" }
+
+static const opts_spec run_opts[] = {
+	SET_OPTION,
+	{ "csv", 0, OPTS_VALUE, OPT_CSV, "FILE|-", "write the time history as CSV (- = stdout)" },
+	{ "json", 0, OPTS_VALUE, OPT_JSON, "FILE|-", "write the summary metrics as JSON (- = stdout)" },
+	{ "dt-out", 0, OPTS_VALUE, OPT_DT_OUT, "SECONDS",
+	  "output interval, overrides solver.dt_out_s (a multiple of 5 ms)" },
+	{ "quiet", 'q', OPTS_FLAG, OPT_QUIET, NULL, "print no human summary" },
+	OPTS_END_TABLE
+};
+
+const opts_command cli_run_command = {
+	"run", "PRESET [--set SECTION.KEY=VALUE]... [--csv FILE|-] [--json FILE|-]\n"
+	"[--dt-out SECONDS] [--quiet]",
+	"Run PRESET headless to its end and print a short summary.", run_opts
+};
+
+static const opts_spec show_opts[] = { SET_OPTION, OPTS_END_TABLE };
+
+const opts_command cli_show_command = {
+	"show", "PRESET [--set SECTION.KEY=VALUE]...",
+	"Print every parameter of PRESET after the overrides, with its unit, as a preset file.",
+	show_opts
+};
+
+static const opts_spec presets_opts[] = {
+	{ "keys", 0, OPTS_FLAG, OPT_KEYS, NULL,
+	  "list every preset key, SECTION.KEY and the names it takes" },
+	OPTS_END_TABLE
+};
+
+const opts_command cli_presets_command = {
+	"presets", "[--keys]",
+	"List the presets, one a line: name, description, and where it was found.", presets_opts
+};
+
 /* PRESET and the repeated --set of a command line. */
 typedef struct {
 	const char *preset;
@@ -84,37 +127,68 @@ typedef struct {
 	int nsets;
 } common_args;
 
-int cli_take_set(int argc, char **argv, int *i, const char **assignment)
+/* Walk a command line of PRESET and --set (and, for run, its own options
+ * through take): returns 0, OPTS_HELP or OPTS_ERROR.  ca->sets has room for
+ * argc entries. */
+static int parse_common(const opts_command *cmd, common_args *ca, int argc, char **argv,
+                        int (*take)(void *ctx, int id, const char *val), void *ctx)
 {
-	const char *a = argv[*i];
+	opts_parser op;
+	const char *val;
+	int c;
 
-	if (strncmp(a, "--set=", 6) == 0) {
-		*assignment = a + 6;
-		return 1;
-	}
-	if (strcmp(a, "--set") == 0) {
-		if (*i + 1 >= argc) {
-			cli_error("--set needs SECTION.KEY=VALUE");
-			return -1;
+	const char *extra = NULL;
+
+	opts_init(&op, cmd, argc, argv);
+	while ((c = opts_next(&op, &val)) != OPTS_DONE) {
+		if (c == OPTS_HELP || c == OPTS_ERROR)
+			return c;
+		if (c == OPT_SET) {
+			ca->sets[ca->nsets++] = val;
+		} else if (c == OPTS_POSITIONAL) {
+			if (!ca->preset)
+				ca->preset = val;
+			else if (!extra)
+				extra = val;    /* reported after the scan: --help wins */
+		} else if (!take || take(ctx, c, val) != 0) {
+			return OPTS_ERROR;
 		}
-		*assignment = argv[++*i];
-		return 1;
+	}
+	if (extra) {
+		cli_error("%s: more than one preset ('%s' and '%s')", cmd->name, ca->preset, extra);
+		return OPTS_ERROR;
+	}
+	if (!ca->preset) {
+		cli_error("%s: no preset given", cmd->name);
+		opts_usage(stderr, cmd);
+		return OPTS_ERROR;
 	}
 	return 0;
 }
 
-static int take_set(common_args *c, int argc, char **argv, int *i)
+/* The result of parse_common as an exit status, or -1 to go on. */
+static int parse_status(int r)
 {
-	int t = cli_take_set(argc, argv, i, &c->sets[c->nsets]);
-
-	if (t == 1)
-		c->nsets++;
-	return t;
+	return r == OPTS_HELP ? 0 : r == OPTS_ERROR ? EXIT_USAGE : -1;
 }
 
-static const char run_usage[] =
-	"usage: absim run PRESET [--set SECTION.KEY=VALUE]... [--csv FILE|-] "
-	"[--json FILE|-] [--dt-out SECONDS] [--quiet]";
+typedef struct {
+	const char *csv, *json, *dtout;
+	int quiet;
+} run_args;
+
+static int run_take(void *ctx, int id, const char *val)
+{
+	run_args *r = ctx;
+
+	switch (id) {
+	case OPT_CSV: r->csv = val; return 0;
+	case OPT_JSON: r->json = val; return 0;
+	case OPT_DT_OUT: r->dtout = val; return 0;
+	case OPT_QUIET: r->quiet = 1; return 0;
+	default: return -1;
+	}
+}
 
 typedef struct {
 	outfile *csv;
@@ -122,6 +196,7 @@ typedef struct {
 	char *row;
 	size_t rowlen;
 	int io_error;
+	int write_failed;       /* the CSV stream has an error: stop, commit says why */
 } run_ctx;
 
 /* The metrics come from the run's recording grid (sim_set_recorder), not
@@ -140,63 +215,34 @@ static void run_sample(run_ctx *c, const sim_sample *s)
 		if (record_csv_row(s, c->row, c->rowlen) < 0)
 			c->io_error = 1;
 		else
-			fprintf(outfile_stream(c->csv), "%s\r\n", c->row);
+			fprintf(outfile_stream(c->csv), "%s\n", c->row);
+		if (ferror(outfile_stream(c->csv)))
+			c->write_failed = 1;
 	}
 }
 
 int cmd_run(int argc, char **argv)
 {
 	common_args ca = { NULL, NULL, 0 };
-	const char *csv = NULL, *json = NULL, *dtout = NULL;
-	int quiet = 0, rc = 0;
+	run_args ra = { NULL, NULL, NULL, 0 };
+	int rc = 0;
 	char err[1024], name[256], dtset[96];
 
 	ca.sets = calloc((size_t)argc + 2, sizeof *ca.sets);
 	if (!ca.sets)
 		return EXIT_SIM;
-	for (int i = 1; i < argc; i++) {
-		const char *a = argv[i];
-		int t = take_set(&ca, argc, argv, &i);
-		if (t < 0) {
-			rc = EXIT_USAGE;
-			goto out;
-		}
-		if (t)
-			continue;
-		if ((strcmp(a, "--csv") == 0 || strcmp(a, "--json") == 0 ||
-		     strcmp(a, "--dt-out") == 0) && i + 1 >= argc) {
-			cli_error("%s needs an argument\n%s", a, run_usage);
-			rc = EXIT_USAGE;
-			goto out;
-		}
-		if (strcmp(a, "--csv") == 0)
-			csv = argv[++i];
-		else if (strcmp(a, "--json") == 0)
-			json = argv[++i];
-		else if (strcmp(a, "--dt-out") == 0)
-			dtout = argv[++i];
-		else if (strcmp(a, "--quiet") == 0 || strcmp(a, "-q") == 0)
-			quiet = 1;
-		else if (a[0] == '-' && a[1] != 0) {
-			cli_error("run: unknown option '%s'\n%s", a, run_usage);
-			rc = EXIT_USAGE;
-			goto out;
-		} else if (!ca.preset)
-			ca.preset = a;
-		else {
-			cli_error("run: more than one preset ('%s' and '%s')\n%s", ca.preset, a,
-			          run_usage);
-			rc = EXIT_USAGE;
-			goto out;
-		}
-	}
-	if (!ca.preset) {
-		cli_error("run: no preset given\n%s", run_usage);
-		rc = EXIT_USAGE;
+	rc = parse_status(parse_common(&cli_run_command, &ca, argc, argv, run_take, &ra));
+	if (rc >= 0)
 		goto out;
-	}
-	if (csv && json && strcmp(csv, "-") == 0 && strcmp(json, "-") == 0) {
-		cli_error("run: --csv - and --json - cannot both write to standard output");
+	rc = 0;
+	const char *csv = ra.csv, *json = ra.json, *dtout = ra.dtout;
+	int quiet = ra.quiet;
+	if (csv && json && outfile_same(csv, json)) {
+		if (outfile_is_stdout(csv) && outfile_is_stdout(json))
+			cli_error("run: --csv %s and --json %s cannot both write to standard output",
+			          csv, json);
+		else
+			cli_error("run: --csv %s and --json %s name the same file", csv, json);
 		rc = EXIT_USAGE;
 		goto out;
 	}
@@ -218,9 +264,9 @@ int cmd_run(int argc, char **argv)
 	if (rc)
 		goto out;
 
-	int to_stdout = (csv && strcmp(csv, "-") == 0) || (json && strcmp(json, "-") == 0);
+	int to_stdout = outfile_is_stdout(csv) || outfile_is_stdout(json);
 	FILE *human = to_stdout ? stderr : stdout;
-	run_ctx c = { NULL, summary_new(), NULL, 8192, 0 };
+	run_ctx c = { NULL, summary_new(), NULL, 8192, 0, 0 };
 	outfile *jf = NULL;
 	c.row = malloc(c.rowlen);
 	if (!c.sum || !c.row) {
@@ -241,7 +287,7 @@ int cmd_run(int argc, char **argv)
 			rc = EXIT_IO;
 			goto sim_out;
 		}
-		fprintf(outfile_stream(c.csv), "%s\r\n", record_csv_header());
+		fprintf(outfile_stream(c.csv), "%s\n", record_csv_header());
 	}
 	if (json) {
 		jf = outfile_open(json, err, sizeof err);
@@ -262,7 +308,15 @@ int cmd_run(int argc, char **argv)
 		st = sim_step(s, &smp);
 		if (st >= 0)
 			run_sample(&c, &smp);
-	} while (st == SIM_RUNNING && !c.io_error);
+	} while (st == SIM_RUNNING && !c.io_error && !c.write_failed);
+	if (c.write_failed) {
+		outfile *o = c.csv;
+		c.csv = NULL;
+		if (outfile_commit(o, err, sizeof err) != 0)
+			cli_error("%s", err);
+		rc = EXIT_IO;
+		goto sim_out;
+	}
 	if (c.io_error) {
 		cli_error("%s: cannot record the run (out of memory)", name);
 		rc = EXIT_IO;
@@ -319,26 +373,9 @@ int cmd_show(int argc, char **argv)
 	ca.sets = calloc((size_t)argc + 1, sizeof *ca.sets);
 	if (!ca.sets)
 		return EXIT_SIM;
-	for (int i = 1; i < argc; i++) {
-		int t = take_set(&ca, argc, argv, &i);
-		if (t < 0) {
-			rc = EXIT_USAGE;
-			goto out;
-		}
-		if (t)
-			continue;
-		if (argv[i][0] == '-' || ca.preset) {
-			cli_error("usage: absim show PRESET [--set SECTION.KEY=VALUE]...");
-			rc = EXIT_USAGE;
-			goto out;
-		}
-		ca.preset = argv[i];
-	}
-	if (!ca.preset) {
-		cli_error("usage: absim show PRESET [--set SECTION.KEY=VALUE]...");
-		rc = EXIT_USAGE;
+	rc = parse_status(parse_common(&cli_show_command, &ca, argc, argv, NULL, NULL));
+	if (rc >= 0)
 		goto out;
-	}
 	absim_params p;
 	rc = cli_load_params(ca.preset, ca.sets, ca.nsets, &p, NULL, 0);
 	if (rc == 0) {
@@ -353,14 +390,53 @@ out:
 	return rc;
 }
 
+/* `absim presets --keys`: "section.key" and, for a key that takes names,
+ * the names, space separated (the shell completion reads this). */
+static void print_keys(FILE *f)
+{
+	preset_key_info k;
+
+	for (int i = 0; preset_key_describe(i, &k) == 0; i++) {
+		fprintf(f, "%s.%s", k.section, k.key);
+		if (k.type == PRESET_TIRE) {
+			for (int t = 0; t < tire_type_count(); t++)
+				if (tire_type_at(t))
+					fprintf(f, " %s", tire_type_at(t)->name);
+		} else if (k.words) {
+			for (int w = 0; k.words[w]; w++)
+				fprintf(f, " %s", k.words[w]);
+		}
+		fputc('\n', f);
+	}
+}
+
 int cmd_presets(int argc, char **argv)
 {
+	opts_parser op;
+	const char *val;
 	char err[1024];
+	const char *extra = NULL;
+	int c, keys = 0;
 
-	(void)argv;
-	if (argc > 1) {
-		cli_error("usage: absim presets");
+	opts_init(&op, &cli_presets_command, argc, argv);
+	while ((c = opts_next(&op, &val)) != OPTS_DONE) {
+		if (c == OPTS_HELP)
+			return 0;
+		if (c == OPTS_ERROR)
+			return EXIT_USAGE;
+		if (c == OPTS_POSITIONAL && !extra)
+			extra = val;
+		if (c == OPT_KEYS)
+			keys = 1;
+	}
+	if (extra) {
+		cli_error("presets: takes no argument ('%s')", extra);
+		opts_usage(stderr, &cli_presets_command);
 		return EXIT_USAGE;
+	}
+	if (keys) {
+		print_keys(stdout);
+		return 0;
 	}
 	if (preset_list(stdout, err, sizeof err) != 0) {
 		cli_error("%s", err);

@@ -26,7 +26,6 @@
 #define _GNU_SOURCE
 #include <errno.h>
 #include <fcntl.h>
-#include <getopt.h>
 #include <math.h>
 #include <signal.h>
 #include <stdarg.h>
@@ -41,6 +40,7 @@
 #include "cli.h"
 #include "design.h"
 #include "numfmt.h"
+#include "opts.h"
 #include "outfile.h"
 #include "pool.h"
 #include "preset.h"
@@ -56,13 +56,6 @@
 #define DEFAULT_CASE_TIMEOUT_S 60.0
 #define DRY_RUN_SHOW 10
 
-static const char sweep_usage[] =
-	"usage: absim sweep PRESET [--vary SECTION.KEY=SPEC]... [--cases FILE.csv]\n"
-	"                   [--design grid|lhs] [--samples N] [--seed S] [-j N]\n"
-	"                   [--shard K/N] [--resume] [--keep-runs DIR] [--case-timeout S]\n"
-	"                   [--force] --out RESULTS.csv [--json-lines] [--dry-run] [--quiet]\n"
-	"                   [--set SECTION.KEY=VALUE]...\n"
-	"       absim sweep --merge RESULTS.csv SHARD.csv...";
 
 /* ---- CSV fields ------------------------------------------------------- */
 
@@ -963,7 +956,7 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 	w.out = out;
 	w.json_lines = json_lines;
 	if (nshards < 1) {
-		cli_error("sweep --merge %s: no shard files given\n%s", out, sweep_usage);
+		cli_error("sweep --merge %s: no shard files given", out);
 		return EXIT_USAGE;
 	}
 	for (int s = 0; s < nshards; s++) {
@@ -1172,30 +1165,47 @@ out:
 /* ---- options ---------------------------------------------------------- */
 
 enum {
-	OPT_VARY = 256, OPT_CASES, OPT_DESIGN, OPT_SAMPLES, OPT_SEED, OPT_SHARD, OPT_RESUME,
-	OPT_KEEP, OPT_JSONL, OPT_DRY, OPT_SET, OPT_FORCE, OPT_TIMEOUT, OPT_MERGE
+	OPT_VARY = 1, OPT_CASES, OPT_DESIGN, OPT_SAMPLES, OPT_SEED, OPT_JOBS, OPT_SHARD,
+	OPT_RESUME, OPT_KEEP, OPT_OUT, OPT_JSONL, OPT_DRY, OPT_QUIET, OPT_SET, OPT_FORCE,
+	OPT_TIMEOUT, OPT_MERGE
 };
 
-static const struct option sweep_options[] = {
-	{ "vary", required_argument, NULL, OPT_VARY },
-	{ "cases", required_argument, NULL, OPT_CASES },
-	{ "design", required_argument, NULL, OPT_DESIGN },
-	{ "samples", required_argument, NULL, OPT_SAMPLES },
-	{ "seed", required_argument, NULL, OPT_SEED },
-	{ "jobs", required_argument, NULL, 'j' },
-	{ "shard", required_argument, NULL, OPT_SHARD },
-	{ "resume", no_argument, NULL, OPT_RESUME },
-	{ "keep-runs", required_argument, NULL, OPT_KEEP },
-	{ "out", required_argument, NULL, 'o' },
-	{ "json-lines", no_argument, NULL, OPT_JSONL },
-	{ "dry-run", no_argument, NULL, OPT_DRY },
-	{ "quiet", no_argument, NULL, 'q' },
-	{ "set", required_argument, NULL, OPT_SET },
-	{ "force", no_argument, NULL, OPT_FORCE },
-	{ "case-timeout", required_argument, NULL, OPT_TIMEOUT },
-	{ "merge", required_argument, NULL, OPT_MERGE },
-	{ "help", no_argument, NULL, 'h' },
-	{ NULL, 0, NULL, 0 }
+static const opts_spec sweep_opts[] = {
+	{ "vary", 0, OPTS_VALUE, OPT_VARY, "SECTION.KEY=SPEC",
+	  "vary a key: A:B:N, A:B:step=D or V1,V2,...; repeatable" },
+	{ "cases", 0, OPTS_VALUE, OPT_CASES, "FILE.csv",
+	  "the cases from a file: a header of section.key names, a case a row" },
+	{ "design", 0, OPTS_VALUE, OPT_DESIGN, "grid|lhs",
+	  "grid (default, first --vary slowest) or Latin hypercube" },
+	{ "samples", 0, OPTS_VALUE, OPT_SAMPLES, "N", "lhs: points of the hypercube" },
+	{ "seed", 0, OPTS_VALUE, OPT_SEED, "S", "lhs: the generator's seed (default 0)" },
+	{ "jobs", 'j', OPTS_VALUE, OPT_JOBS, "N",
+	  "worker processes (default: the CPUs this process may use)" },
+	{ "shard", 0, OPTS_VALUE, OPT_SHARD, "K/N", "run only the ids with id mod N = K" },
+	{ "resume", 0, OPTS_FLAG, OPT_RESUME, NULL,
+	  "keep the journal's rows, run only the missing ids" },
+	{ "keep-runs", 0, OPTS_VALUE, OPT_KEEP, "DIR",
+	  "also write DIR/ID.csv and DIR/ID.json of every case" },
+	{ "case-timeout", 0, OPTS_VALUE, OPT_TIMEOUT, "SECONDS",
+	  "wall-time limit of one case (default 60)" },
+	{ "force", 0, OPTS_FLAG, OPT_FORCE, NULL, "accept a design over 1000000 cases" },
+	{ "out", 'o', OPTS_VALUE, OPT_OUT, "RESULTS.csv", "the results (required)" },
+	{ "json-lines", 0, OPTS_FLAG, OPT_JSONL, NULL, "JSON objects, one a line, not CSV" },
+	{ "dry-run", 0, OPTS_FLAG, OPT_DRY, NULL, "print the case count and first cases only" },
+	{ "quiet", 'q', OPTS_FLAG, OPT_QUIET, NULL, "no progress on stderr" },
+	{ "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE", "fix a key for every case" },
+	{ "merge", 0, OPTS_VALUE, OPT_MERGE, "RESULTS.csv",
+	  "merge the shard files given as arguments into RESULTS.csv" },
+	OPTS_END_TABLE
+};
+
+const opts_command cli_sweep_command = {
+	"sweep", "PRESET [--vary SECTION.KEY=SPEC]... [--cases FILE.csv]\n"
+	"[--design grid|lhs] [--samples N] [--seed S] [-j N] [--shard K/N] [--resume]\n"
+	"[--keep-runs DIR] [--case-timeout S] [--force] --out RESULTS.csv [--json-lines]\n"
+	"[--dry-run] [--quiet] [--set SECTION.KEY=VALUE]...\n"
+	"(or) --merge RESULTS.csv SHARD.csv...",
+	"Run many cases of PRESET in parallel workers into one table of results.", sweep_opts
 };
 
 static int parse_long(const char *s, long lo, long hi, long *out)
@@ -1218,7 +1228,8 @@ static int usage_error(const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(msg, sizeof msg, fmt, ap);
 	va_end(ap);
-	cli_error("sweep: %s\n%s", msg, sweep_usage);
+	cli_error("sweep: %s", msg);
+	fputs("'absim sweep --help' lists the options.\n", stderr);
 	return EXIT_USAGE;
 }
 
@@ -1272,11 +1283,16 @@ int cmd_sweep(int argc, char **argv)
 		rc = EXIT_IO;
 		goto out;
 	}
-	optind = 0;
-	opterr = 0;
-	while ((c = getopt_long(argc, argv, ":j:o:qh", sweep_options, NULL)) != -1) {
+	opts_parser op;
+	const char *optarg_;
+	opts_init(&op, &cli_sweep_command, argc, argv);
+	while ((c = opts_next(&op, &optarg_)) != OPTS_DONE) {
 		long v;
+		char *optarg = (char *)optarg_;
 		switch (c) {
+		case OPTS_HELP: rc = 0; goto out;
+		case OPTS_ERROR: rc = EXIT_USAGE; goto out;
+		case OPTS_POSITIONAL: positional[npos++] = optarg; break;
 		case OPT_VARY: w.varies[w.nvaries++] = optarg; break;
 		case OPT_CASES: w.cases = optarg; break;
 		case OPT_DESIGN:
@@ -1306,7 +1322,7 @@ int cmd_sweep(int argc, char **argv)
 			w.have_seed = 1;
 			break;
 		}
-		case 'j':
+		case OPT_JOBS:
 			if (parse_long(optarg, 1, 1024, &v) != 0) {
 				rc = usage_error("-j %s: a whole number of workers from 1 to 1024", optarg);
 				goto out;
@@ -1326,10 +1342,10 @@ int cmd_sweep(int argc, char **argv)
 		}
 		case OPT_RESUME: w.resume = 1; break;
 		case OPT_KEEP: w.keep_runs = optarg; break;
-		case 'o': w.out = optarg; break;
+		case OPT_OUT: w.out = optarg; break;
 		case OPT_JSONL: w.json_lines = 1; break;
 		case OPT_DRY: w.dry_run = 1; break;
-		case 'q': w.quiet = 1; break;
+		case OPT_QUIET: w.quiet = 1; break;
 		case OPT_SET: w.sets[w.nsets++] = optarg; break;
 		case OPT_FORCE: w.force = 1; break;
 		case OPT_TIMEOUT: {
@@ -1343,20 +1359,11 @@ int cmd_sweep(int argc, char **argv)
 			break;
 		}
 		case OPT_MERGE: merge_out = optarg; break;
-		case 'h':
-			puts(sweep_usage);
-			rc = 0;
-			goto out;
-		case ':':
-			rc = usage_error("%s needs an argument", argv[optind - 1]);
-			goto out;
 		default:
-			rc = usage_error("unknown option '%s'", argv[optind - 1]);
+			rc = EXIT_USAGE;
 			goto out;
 		}
 	}
-	for (int i = optind; i < argc; i++)
-		positional[npos++] = argv[i];
 
 	if (merge_out) {
 		if (w.nvaries || w.cases || w.nsets || w.design_name || w.shard_n || w.resume ||
@@ -1610,8 +1617,11 @@ int cmd_sweep(int argc, char **argv)
 	sa.sa_handler = on_signal;
 	sigemptyset(&sa.sa_mask);
 	stop_signal = 0;
-	for (int i = 0; i < 4; i++)
-		sigaction(sigs[i], &sa, &old[i]);
+	for (int i = 0; i < 4; i++) {
+		sigaction(sigs[i], NULL, &old[i]);
+		if (old[i].sa_handler != SIG_IGN)   /* nohup's SIGHUP stays ignored */
+			sigaction(sigs[i], &sa, NULL);
+	}
 	pool_config pc = {
 		.jobs = w.jobs, .work = worker_case, .work_ctx = &w,
 		.done = on_done, .done_ctx = &w, .tick = on_tick, .tick_ctx = &w,
@@ -1632,6 +1642,7 @@ int cmd_sweep(int argc, char **argv)
 		          "(--resume continues)", sig, w.ndone, w.nmine, w.out);
 		close(w.journal_fd);
 		w.journal_fd = -1;
+		raise(sig);             /* the handler in force again: cleanup.h's */
 		signal(sig, SIG_DFL);
 		raise(sig);
 		rc = 128 + sig;
