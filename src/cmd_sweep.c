@@ -358,7 +358,7 @@ static void case_sample(case_ctx *c, const sim_sample *s)
 		if (record_csv_row(s, c->row, c->rowlen) < 0)
 			c->oom = 1;
 		else
-			fprintf(outfile_stream(c->csv), "%s\r\n", c->row);
+			fprintf(outfile_stream(c->csv), "%s\n", c->row);
 	}
 }
 
@@ -396,7 +396,7 @@ static void run_case(const sweep *w, long id, const char **status, sbuf *msg, fl
 			sb_str(msg, err);
 			goto out;
 		}
-		fprintf(outfile_stream(c.csv), "%s\r\n", record_csv_header());
+		fprintf(outfile_stream(c.csv), "%s\n", record_csv_header());
 		snprintf(path, sizeof path, "%s/%ld.json", w->keep_runs, id);
 		if (!(jf = outfile_open(path, err, sizeof err))) {
 			sb_str(msg, err);

@@ -154,6 +154,14 @@ check "the good case is ok" 'grep -q "^1,0,0.3,ok," "$T/f.csv"'
 check "failed rows have every column, metrics empty" '[ "$(grep "^3," "$T/f.csv" | sed "s/\"[^\"]*\"//" | awk -F, "{print NF}")" = "$(grep "^1," "$T/f.csv" | sed "s/\"[^\"]*\"//" | awk -F, "{print NF}")" ] &&
 	grep "^3," "$T/f.csv" | sed "s/\"[^\"]*\"//" | grep -q "^3,1e-7,0.3,failed,,,,,,,,"'
 
+# --keep-runs: the files of absim run --csv --json of the case
+mkdir "$T/runs"
+"$ABSIM" sweep default --vary road.mu=0.3,0.9 --vary abs.mode=fixed --keep-runs "$T/runs" --out "$T/kr.csv" -q
+"$ABSIM" run default --set road.mu=0.9 --set abs.mode=fixed --csv "$T/kr1.csv" --json "$T/kr1.json" --quiet
+check "--keep-runs: ID.csv = absim run --csv" '[ -s "$T/runs/1.csv" ] && cmp -s "$T/runs/1.csv" "$T/kr1.csv"'
+check "--keep-runs: ID.json = absim run --json but for wall_s" '[ "$(grep -v wall_s "$T/runs/1.json")" = "$(grep -v wall_s "$T/kr1.json")" ] && [ -s "$T/runs/0.json" ]'
+check "--keep-runs: no temporary files left" '[ "$(ls -A "$T/runs" | tr "\n" " ")" = "0.csv 0.json 1.csv 1.json " ]'
+
 # JSON lines, --cases, LHS, dry run
 "$ABSIM" sweep default --vary road.mu=0.3,0.9 --out "$T/r.jsonl" --json-lines -q
 check "--json-lines: a header object and one object per case" '[ "$(wc -l < "$T/r.jsonl")" -eq 3 ] &&
