@@ -587,8 +587,10 @@ static void progress(sweep *w, int final)
 	if (!final && t - w->last_tick < (w->tty ? 0.2 : 10.0))
 		return;
 	w->last_tick = t;
-	numfmt_g(rate, r, 3);
-	numfmt_g(eta, r > 0 ? (double)(w->nmine - w->ndone) / r : NAN, 2);
+	/* 3 significant digits, whole numbers from 100 (no exponents) */
+	double e = r > 0 ? (double)(w->nmine - w->ndone) / r : NAN;
+	numfmt_g(rate, r >= 100 ? round(r) : r, r >= 100 ? 12 : 3);
+	numfmt_g(eta, e >= 100 ? round(e) : e, e >= 100 ? 12 : 2);
 	if (w->tty) {
 		int width = 30, fill = w->nmine ? (int)(width * w->ndone / w->nmine) : width;
 		char bar[64];
