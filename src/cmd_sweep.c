@@ -293,7 +293,10 @@ typedef struct {
 	int ncols;                   /* of a row */
 	/* results */
 	long count;
-	char **rows;                 /* by id; NULL: not done */
+	char **rows;                 /* merge: by id; NULL: not there */
+	int64_t *row_off;            /* sweep: each row's place in the journal, */
+	uint32_t *row_len;           /* by id; -1: not done                     */
+	int64_t journal_size;
 	long nmine, ndone, nfail, nreject;
 	int journal_fd;
 	int io_error;
@@ -555,12 +558,14 @@ static void count_status(sweep *w, const char *row)
 	free(copy);
 }
 
-static void journal_append(sweep *w, const char *row)
+/* Append to the journal; returns the offset written at, -1 on failure. */
+static int64_t journal_append(sweep *w, const char *row)
 {
 	if (w->journal_fd < 0 || w->io_error)
-		return;
+		return -1;
 	size_t len = strlen(row);
 	const char *p = row;
+	int64_t at = w->journal_size;
 	while (len > 0) {
 		ssize_t r = write(w->journal_fd, p, len);
 		if (r < 0 && errno == EINTR)
@@ -569,11 +574,38 @@ static void journal_append(sweep *w, const char *row)
 			snprintf(w->io_msg, sizeof w->io_msg, "%s.journal: %s", w->out,
 			         strerror(errno));
 			w->io_error = 1;
-			return;
+			return -1;
 		}
 		p += r;
 		len -= (size_t)r;
 	}
+	w->journal_size += (int64_t)strlen(row);
+	return at;
+}
+
+/* Row id from the journal into *buf (grown as needed); NULL on failure. */
+static const char *journal_row(sweep *w, long id, char **buf, size_t *cap)
+{
+	size_t len = w->row_len[id];
+	if (len + 1 > *cap) {
+		char *nb = realloc(*buf, len + 1);
+		if (!nb)
+			return NULL;
+		*buf = nb;
+		*cap = len + 1;
+	}
+	size_t got = 0;
+	while (got < len) {
+		ssize_t r = pread(w->journal_fd, *buf + got, len - got,
+		                  (off_t)(w->row_off[id] + (int64_t)got));
+		if (r < 0 && errno == EINTR)
+			continue;
+		if (r <= 0)
+			return NULL;
+		got += (size_t)r;
+	}
+	(*buf)[len] = '\0';
+	return *buf;
 }
 
 static void progress(sweep *w, int final)
@@ -616,7 +648,7 @@ static void on_done(void *ctx, long id, const char *data, size_t len, int died)
 {
 	sweep *w = ctx;
 	char *row;
-	if (id < 0 || id >= w->count || w->rows[id])
+	if (id < 0 || id >= w->count || w->row_off[id] >= 0)
 		return;
 	if (!data && stop_signal)
 		return;         /* killed by the signal that stops the sweep: not a result */
@@ -637,10 +669,14 @@ static void on_done(void *ctx, long id, const char *data, size_t len, int died)
 		snprintf(w->io_msg, sizeof w->io_msg, "out of memory");
 		return;
 	}
-	w->rows[id] = row;
-	w->ndone++;
-	count_status(w, row);
-	journal_append(w, row);
+	int64_t at = journal_append(w, row);
+	if (at >= 0) {
+		w->row_off[id] = at;
+		w->row_len[id] = (uint32_t)strlen(row);
+		w->ndone++;
+		count_status(w, row);
+	}
+	free(row);
 	progress(w, 0);
 }
 
@@ -804,6 +840,9 @@ static void json_row(sbuf *b, char **names, int n, const char *row)
 static int write_output(sweep *w, char *err, size_t errlen)
 {
 	sbuf b = { 0 }, hdr = { 0 };
+	char *rbuf = NULL;
+	size_t rcap = 0;
+	int rerr = 0;
 	outfile *o = outfile_open(w->out, err, errlen);
 	if (!o)
 		return -1;
@@ -828,10 +867,14 @@ static int write_output(sweep *w, char *err, size_t errlen)
 		sb_str(&b, "}\n");
 		fputs(b.s ? b.s : "", outfile_stream(o));
 		for (long id = 0; id < w->count && nn > 0; id++) {
-			if (!w->rows[id])
+			if (w->row_off[id] < 0)
 				continue;
+			if (!journal_row(w, id, &rbuf, &rcap)) {
+				rerr = errno ? errno : EIO;
+				break;
+			}
 			b.len = 0;
-			json_row(&b, names, nn, w->rows[id]);
+			json_row(&b, names, nn, rbuf);
 			fputs(b.s, outfile_stream(o));
 		}
 		free(hcopy);
@@ -839,9 +882,23 @@ static int write_output(sweep *w, char *err, size_t errlen)
 		comment_lines(w, &b, 1);
 		fputs(b.s, outfile_stream(o));
 		fputs(hdr.s, outfile_stream(o));
-		for (long id = 0; id < w->count; id++)
-			if (w->rows[id])
-				fputs(w->rows[id], outfile_stream(o));
+		for (long id = 0; id < w->count; id++) {
+			if (w->row_off[id] < 0)
+				continue;
+			if (!journal_row(w, id, &rbuf, &rcap)) {
+				rerr = errno ? errno : EIO;
+				break;
+			}
+			fputs(rbuf, outfile_stream(o));
+		}
+	}
+	free(rbuf);
+	if (rerr) {
+		outfile_abort(o);
+		free(b.s);
+		free(hdr.s);
+		snprintf(err, errlen, "%s.journal: %s", w->out, strerror(rerr));
+		return -1;
 	}
 	int oom = b.oom || hdr.oom;
 	free(b.s);
@@ -906,13 +963,9 @@ static int journal_open(sweep *w)
 					break;                  /* not a row of ours: stop here */
 				}
 				free(copy);
-				if (!w->rows[id]) {
-					if (!(w->rows[id] = strdup(line))) {
-						free(line);
-						fclose(f);
-						cli_error("%s", strerror(ENOMEM));
-						return EXIT_IO;
-					}
+				if (w->row_off[id] < 0) {
+					w->row_off[id] = keep;
+					w->row_len[id] = (uint32_t)n;
 					w->ndone++;
 					count_status(w, line);
 				}
@@ -921,16 +974,18 @@ static int journal_open(sweep *w)
 			free(line);
 			fclose(f);
 			if (!first) {
-				w->journal_fd = open(path, O_WRONLY | O_APPEND);
+				w->journal_fd = open(path, O_RDWR | O_APPEND);
 				if (w->journal_fd < 0 || ftruncate(w->journal_fd, keep) != 0) {
 					cli_error("%s: %s", path, strerror(errno));
 					return EXIT_IO;
 				}
+				w->journal_size = keep;
 				return 0;
 			}
 		}
 	}
-	w->journal_fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+	w->journal_fd = open(path, O_RDWR | O_APPEND | O_CREAT | O_TRUNC, 0666);
+	w->journal_size = 0;
 	if (w->journal_fd < 0) {
 		cli_error("%s: %s", path, strerror(errno));
 		return EXIT_IO;
@@ -1591,9 +1646,13 @@ int cmd_sweep(int argc, char **argv)
 		}
 	}
 
-	w.rows = calloc((size_t)w.count, sizeof *w.rows);
+	w.row_off = malloc((size_t)w.count * sizeof *w.row_off);
+	w.row_len = calloc((size_t)w.count, sizeof *w.row_len);
 	ids = calloc((size_t)(w.nmine ? w.nmine : 1), sizeof *ids);
-	if (!w.rows || !ids) {
+	if (w.row_off)
+		for (long id = 0; id < w.count; id++)
+			w.row_off[id] = -1;
+	if (!w.row_off || !w.row_len || !ids) {
 		cli_error("%s", strerror(ENOMEM));
 		rc = EXIT_IO;
 		goto out;
@@ -1603,7 +1662,7 @@ int cmd_sweep(int argc, char **argv)
 		goto out;
 	long nids = 0;
 	for (long id = 0; id < w.count; id++)
-		if (mine(&w, id) && !w.rows[id])
+		if (mine(&w, id) && w.row_off[id] < 0)
 			ids[nids++] = id;
 	w.done_at_start = w.ndone;
 	w.tty = isatty(STDERR_FILENO);
@@ -1687,10 +1746,8 @@ int cmd_sweep(int argc, char **argv)
 out:
 	if (w.journal_fd >= 0)
 		close(w.journal_fd);
-	if (w.rows)
-		for (long id = 0; id < w.count; id++)
-			free(w.rows[id]);
-	free(w.rows);
+	free(w.row_off);
+	free(w.row_len);
 	free(ids);
 	free(w.command);
 	design_free(w.d);
