@@ -98,6 +98,11 @@ typedef struct {
 	                                rootlocus, path only)                    */
 	double tire_Fz_N;            /* PLOT_TIRE load, NaN: 3825 N (MODEL.md S0) */
 	double tire_mu;              /* PLOT_TIRE road friction, NaN: 0.85 (S0)  */
+	/* A body prepared elsewhere (sweepplot.h: data blocks and plot
+	 * commands, no terminal or output line): when set, kind and sources
+	 * are ignored and body_name names the plot in the script's header. */
+	const char *body;
+	const char *body_name;
 } plot_request;
 
 /* Defaults: PLOT_PHASE, no sources, NULL paths, sizes 0, NaN ranges. */

@@ -24,10 +24,11 @@
 #include "record.h"
 #include "runtable.h"
 #include "sim.h"
+#include "sweepplot.h"
 
 enum {
 	OPT_FROM = 1, OPT_KIND, OPT_LABEL, OPT_OUT, OPT_SIZE, OPT_TERM, OPT_SCRIPT, OPT_SET,
-	OPT_XRANGE, OPT_YRANGE
+	OPT_XRANGE, OPT_YRANGE, OPT_SWX, OPT_SWY, OPT_SWZ, OPT_SWBY, OPT_SWDIFF
 };
 
 static const opts_spec plot_opts[] = {
@@ -47,6 +48,14 @@ static const opts_spec plot_opts[] = {
 	  "override one preset key of every source; repeatable" },
 	{ "xrange", 0, OPTS_VALUE, OPT_XRANGE, "LO:HI", "x axis range; either end may be empty" },
 	{ "yrange", 0, OPTS_VALUE, OPT_YRANGE, "LO:HI", "y axis range; either end may be empty" },
+	/* --kind sweep|heatmap of absim sweep results (sweepplot.h) */
+	{ "x", 0, OPTS_VALUE, OPT_SWX, "KEY", "sweep, heatmap: the varied key along x" },
+	{ "y", 0, OPTS_VALUE, OPT_SWY, "METRIC|KEY",
+	  "sweep: the column along y; heatmap: the varied key along y" },
+	{ "z", 0, OPTS_VALUE, OPT_SWZ, "METRIC", "heatmap: the column coloured" },
+	{ "by", 0, OPTS_VALUE, OPT_SWBY, "KEY",
+	  "sweep: a line per value of KEY; heatmap: a map per value" },
+	{ "diff", 0, OPTS_VALUE, OPT_SWDIFF, "A,B", "heatmap: one map of z(by = A) - z(by = B)" },
 	OPTS_END_TABLE
 };
 
@@ -54,7 +63,10 @@ const opts_command cli_plot_command = {
 	"plot", "(PRESET | --from RUN.csv)... --kind phase|rootlocus|time|slip|path|tire|brake\n"
 	"[--label TEXT]... [--out FILE.png|FILE.svg|FILE.txt] [--size WxH]\n"
 	"[--term TERMINAL] [--script FILE.gp] [--set SECTION.KEY=VALUE]...\n"
-	"[--xrange LO:HI] [--yrange LO:HI]",
+	"[--xrange LO:HI] [--yrange LO:HI]\n"
+	"(or) --from RESULTS.csv --kind sweep --x KEY --y METRIC [--by KEY] [--out FILE]...\n"
+	"(or) --from RESULTS.csv --kind heatmap --x KEY --y KEY --z METRIC [--by KEY]\n"
+	"[--diff A,B] [--out FILE]...",
 	"Plot one or more presets (run here) or CSV runs with gnuplot.", plot_opts
 };
 
@@ -196,8 +208,12 @@ int cmd_plot(int argc, char **argv)
 	absim_params defaults;
 	int have_defaults = 0;
 	char err[2048];
+	sweepplot_request sp;
+	int sweep_kind = 0, sweep_opts = 0;
+	char *body = NULL;
 
 	plot_request_init(&rq);
+	memset(&sp, 0, sizeof sp);
 	src = calloc((size_t)argc + 1, sizeof *src);
 	sets = calloc((size_t)argc + 1, sizeof *sets);
 	labels = calloc((size_t)argc + 1, sizeof *labels);
@@ -226,9 +242,16 @@ int cmd_plot(int argc, char **argv)
 			nsrc++;
 			break;
 		case OPT_KIND:
+			if (strcmp(val, "sweep") == 0 || strcmp(val, "heatmap") == 0) {
+				sweep_kind = 1;
+				sp.heatmap = val[0] == 'h';
+				have_kind = 1;
+				break;
+			}
+			sweep_kind = 0;
 			if (plot_kind_parse(val, &rq.kind) != 0) {
 				cli_error("--kind %s: unknown (phase, rootlocus, time, slip, path, "
-				          "tire or brake)", val);
+				          "tire, brake, sweep or heatmap)", val);
 				rc = EXIT_USAGE;
 				goto out;
 			}
@@ -267,7 +290,17 @@ int cmd_plot(int argc, char **argv)
 			}
 			break;
 		}
+		case OPT_SWX: sp.x = val; sweep_opts = 1; break;
+		case OPT_SWY: sp.y = val; sweep_opts = 1; break;
+		case OPT_SWZ: sp.z = val; sweep_opts = 1; break;
+		case OPT_SWBY: sp.by = val; sweep_opts = 1; break;
+		case OPT_SWDIFF: sp.diff = val; sweep_opts = 1; break;
 		}
+	}
+	if (sweep_opts && !sweep_kind) {
+		cli_error("plot: --x, --y, --z, --by and --diff belong to --kind sweep and heatmap");
+		rc = EXIT_USAGE;
+		goto out;
 	}
 	if (!have_kind) {
 		cli_error("plot: --kind is required");
@@ -298,6 +331,30 @@ int cmd_plot(int argc, char **argv)
 		          "to standard output");
 		rc = EXIT_USAGE;
 		goto out;
+	}
+
+	if (sweep_kind) {
+		/* absim sweep results: one --from, drawn from its table */
+		if (nsrc != 1 || !src[0].is_csv || nsets || nlabels) {
+			cli_error("plot --kind %s: one --from RESULTS.csv of absim sweep (no preset, "
+			          "--set or --label)", sp.heatmap ? "heatmap" : "sweep");
+			rc = EXIT_USAGE;
+			goto out;
+		}
+		sp.path = src[0].arg;
+		sp.xmin = rq.xmin;
+		sp.xmax = rq.xmax;
+		sp.ymin = rq.ymin;
+		sp.ymax = rq.ymax;
+		rq.xmin = rq.xmax = rq.ymin = rq.ymax = NAN;
+		rc = sweepplot_body(&sp, &body, err, sizeof err);
+		if (rc) {
+			cli_error("%s", err);
+			goto out;
+		}
+		rq.body = body;
+		rq.body_name = sp.heatmap ? "heatmap" : "sweep";
+		goto draw;
 	}
 
 	/* Parameters and runs. */
@@ -363,6 +420,7 @@ int cmd_plot(int argc, char **argv)
 	if (rq.kind == PLOT_TIRE && sets_road_mu(sets, nsets))
 		rq.tire_mu = src[0].params.mu;
 
+draw:
 	if (!rq.out_path && !rq.term) {
 		if (rq.script_path) {
 			/* --script alone: write the script, draw nothing. */
@@ -394,6 +452,7 @@ out:
 		for (i = 0; i < nsrc; i++)
 			runtable_free(src[i].table);
 	free(ps);
+	free(body);
 	free(src);
 	free(sets);
 	free(labels);

@@ -1311,6 +1311,8 @@ static int kind_brake(ctx *c)
 static int check_request(const plot_request *rq, char *err, size_t errlen)
 {
 	int k;
+	if (rq->body)
+		return 0;               /* prepared elsewhere (sweepplot.c) */
 	if ((int)rq->kind < 0 || rq->kind >= PLOT_KIND_COUNT) {
 		snprintf(err, errlen, "unknown plot kind");
 		return PLOT_USAGE;
@@ -1356,6 +1358,11 @@ static int build_body(const plot_request *rq, const term_choice *tc, sbuf *b,
 	sb_puts(b, "set termoption noenhanced\nset encoding utf8\n");
 	if (tc->cls == TC_DUMB)
 		sb_puts(b, "set tmargin 4\n");
+	if (rq->body) {
+		sb_puts(b, rq->body);
+		return b->oom ? (snprintf(err, errlen, "out of memory while building the plot"),
+		                 PLOT_IO) : 0;
+	}
 	switch (rq->kind) {
 	case PLOT_PHASE: rc = kind_phase(&c); break;
 	case PLOT_ROOTLOCUS: rc = kind_rootlocus(&c); break;
@@ -1377,7 +1384,7 @@ static void build_head(const plot_request *rq, const term_choice *tc,
                        const char *output, sbuf *b)
 {
 	int k;
-	sb_printf(b, "# absim plot --kind %s:", plot_kind_name(rq->kind));
+	sb_printf(b, "# absim plot --kind %s:", rq->body ? rq->body_name : plot_kind_name(rq->kind));
 	for (k = 0; k < rq->nsrc; k++) {
 		sb_puts(b, k ? ", " : " ");
 		sb_quote(b, rq->src[k].label);

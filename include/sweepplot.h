@@ -1,0 +1,32 @@
+/*
+ * sweepplot.h - the gnuplot body of `absim plot --from RESULTS.csv --kind
+ * sweep|heatmap`, from the results table of absim sweep (cmd_sweep.c).
+ * plot.c draws it (plot_request.body), so terminals, --out and --script
+ * work as for every other kind.
+ *
+ *   sweep    y (a column) against x (a varied key), one line per value of
+ *            `by` (a varied key; none: one line)
+ *   heatmap  z (a column) over x and y (varied keys), one map per value of
+ *            `by`; with diff "A,B" one map of z(by = A) - z(by = B)
+ * A case that is not ok, or an empty value, is a gap (no point, no pixel),
+ * never a zero.  Every (x, by) of a sweep, and (x, y, by) of a heatmap,
+ * must be one case: a table that varies other keys as well is refused
+ * with their names.  A heatmap needs a grid: every x with every y.
+ */
+#ifndef ABSIM_SWEEPPLOT_H
+#define ABSIM_SWEEPPLOT_H
+
+#include <stddef.h>
+
+typedef struct {
+	const char *path;       /* RESULTS.csv                                 */
+	int heatmap;            /* 0: sweep, 1: heatmap                        */
+	const char *x, *y, *z, *by, *diff;
+	double xmin, xmax, ymin, ymax;   /* NaN: automatic                     */
+} sweepplot_request;
+
+/* The body into *body (malloc'd).  Returns 0, 2 (bad request or table,
+ * "FILE:LINE: ..." where it applies) or 3 (cannot read), message in err. */
+int sweepplot_body(const sweepplot_request *rq, char **body, char *err, size_t errlen);
+
+#endif
