@@ -418,7 +418,7 @@ int sweepplot_body(const sweepplot_request *rq, char **body, char *err, size_t e
 		}
 		b_quote(&b, tt.s ? tt.s : "");
 		free(tt.s);
-		b_str(&b, "\nset key outside right\n");
+		b_str(&b, "\nset key top right\n");
 		for (int g = 0; g < ngroups; g++) {
 			char name[32];
 			snprintf(name, sizeof name, "$D%d", g + 1);

@@ -17,7 +17,7 @@ ok() { pass=$((pass + 1)); }
 bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
 check() { if eval "$2"; then ok; else bad "$1"; fi; }
 
-COMMANDS="run tui plot show presets"
+COMMANDS="run tui plot show presets sweep"
 
 # ---- --help and -h -----------------------------------------------------
 for c in $COMMANDS; do
@@ -41,7 +41,11 @@ done
 # case below (a new option without one fails here)
 CASES="run:--set run:--csv run:--json run:--dt-out run:--quiet show:--set presets:--keys
 tui:--set plot:--from plot:--kind plot:--label plot:--out plot:--size plot:--term
-plot:--script plot:--set plot:--xrange plot:--yrange"
+plot:--script plot:--set plot:--xrange plot:--yrange
+plot:--x plot:--y plot:--z plot:--by plot:--diff
+sweep:--vary sweep:--cases sweep:--design sweep:--samples sweep:--seed sweep:--jobs
+sweep:--shard sweep:--resume sweep:--keep-runs sweep:--case-timeout sweep:--force
+sweep:--out sweep:--json-lines sweep:--dry-run sweep:--quiet sweep:--set sweep:--merge"
 for c in $COMMANDS; do
 	"$ABSIM" $c --help | sed -n 's/^  \(-[a-z], \)\{0,1\}\(--[a-z][a-z-]*\).*/\2/p' > "$T/opts.$c"
 	check "$c: options listed" '[ -s "$T/opts.$c" ]'
@@ -94,6 +98,34 @@ form "plot --script" --script "$T/p.gp" "$T/p.gp" -- plot default --kind tire
 form "plot --set" --set road.mu=0.5 "$T/p.gp" -- plot default --kind tire $P
 form "plot --xrange" --xrange -0.5:0.5 "$T/p.gp" -- plot --from "$T/from.csv" --kind phase $P
 form "plot --yrange" --yrange :3 "$T/p.gp" -- plot --from "$T/from.csv" --kind phase $P
+# plot of sweep results (sweepplot.h), sweep itself (through --dry-run)
+printf '%s\n' "id,road.mu,abs.mode,status,message,stopping_distance_m,wall_s" \
+	"0,0.3,off,ok,\"\",30,0.1" "1,0.3,fixed,ok,\"\",25,0.1" "2,0.6,off,ok,\"\",20,0.1" \
+	"3,0.6,fixed,ok,\"\",18,0.1" > "$T/res.csv"
+S="--from $T/res.csv --script $T/p.gp"
+form "plot --x" --x road.mu "$T/p.gp" -- plot $S --kind sweep --y stopping_distance_m --by abs.mode
+form "plot --y" --y stopping_distance_m "$T/p.gp" -- plot $S --kind sweep --x road.mu --by abs.mode
+form "plot --by" --by abs.mode "$T/p.gp" -- plot $S --kind sweep --x road.mu --y stopping_distance_m
+printf '%s\n' "id,road.mu,maneuver.pedal_kgf,abs.mode,status,message,stopping_distance_m,wall_s" \
+	"0,0.3,20,off,ok,\"\",30,0.1" "1,0.3,20,fixed,ok,\"\",25,0.1" "2,0.6,20,off,ok,\"\",20,0.1" \
+	"3,0.6,20,fixed,ok,\"\",18,0.1" > "$T/res2.csv"
+H="--from $T/res2.csv --script $T/p.gp --kind heatmap --x road.mu --y maneuver.pedal_kgf"
+form "plot --z" --z stopping_distance_m "$T/p.gp" -- plot $H --by abs.mode
+form "plot --diff" --diff off,fixed "$T/p.gp" -- plot $H --z stopping_distance_m --by abs.mode
+printf 'road.mu\n0.3\n' > "$T/cases.csv"
+D="default --dry-run"
+form "sweep --vary" --vary road.mu=0.3,0.5 - -- sweep $D
+form "sweep --cases" --cases "$T/cases.csv" - -- sweep $D
+form "sweep --design" --design lhs - -- sweep $D --vary road.mu=0.2:1:3 --samples 4
+form "sweep --samples" --samples 4 - -- sweep $D --vary road.mu=0.2:1:3 --design lhs
+form "sweep --seed" --seed 9 - -- sweep $D --vary road.mu=0.2:1:3 --design lhs --samples 4
+form "sweep --jobs" --jobs 2 - -- sweep $D --vary road.mu=0.3
+form "sweep --shard" --shard 1/2 - -- sweep $D --vary road.mu=0.3,0.5,0.7
+form "sweep --keep-runs" --keep-runs "$T" - -- sweep $D --vary road.mu=0.3
+form "sweep --case-timeout" --case-timeout 30 - -- sweep $D --vary road.mu=0.3
+form "sweep --out" --out "$T/sw.csv" - -- sweep $D --vary road.mu=0.3
+form "sweep --set" --set maneuver.pedal_kgf=40 - -- sweep $D --vary road.mu=0.3
+expect_rc=2 form "sweep --merge (no shard files: refused alike)" --merge "$T/m.csv" - -- sweep
 if command -v gnuplot > /dev/null 2>&1; then
 	form "plot --out" --out "$T/o.txt" "$T/o.txt" -- plot default --kind brake --size 60x20
 else
@@ -133,7 +165,7 @@ check "--set --csv FILE names --set" '[ $? -eq 2 ] && grep -q "^absim: run: --se
 check "a value starting with one - is a value (--xrange -1:1)" '[ $? -eq 0 ] && [ -s "$T/neg.gp" ]'
 
 # ---- unknown options, abbreviations, flags with values ------------------
-for c in run show tui plot presets; do
+for c in run show tui plot presets sweep; do
 	"$ABSIM" $c default --frobnicate 2> "$T/err"
 	check "$c --frobnicate: exit 2, named" '[ $? -eq 2 ] && grep -q "unknown option .--frobnicate" "$T/err"'
 	"$ABSIM" $c default -Z 2> "$T/err"

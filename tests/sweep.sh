@@ -178,6 +178,32 @@ check "--cases bad header: exit 2 with FILE:LINE" '[ $? -eq 2 ] && grep -q "badc
 check "lhs dry run: 10 cases, same for the same seed" '[ $? -eq 0 ] && grep -q "^10 cases" "$T/d1" && cmp -s "$T/d1" "$T/d2"'
 check "dry run shows absim run commands" 'grep -q "^0: absim run default --set road.mu=0\.[0-9]* --set abs.mode=off$" "$T/d1"'
 
+# plots of the results: failed cases are gaps, never zeros
+"$ABSIM" sweep default --vary road.mu=0.05,0.3,0.55 --vary abs.mode=off,fixed --vary maneuver.pedal_kgf=20,40 \
+	--out "$T/pl.csv" -q
+check "plot sweep: results with a rejected mu" '[ $? -eq 1 ] && grep -q "^0,0.05,off,20,rejected" "$T/pl.csv"'
+"$ABSIM" sweep default --vary road.mu=0.05,0.3,0.6 --vary abs.mode=off,fixed --set maneuver.pedal_kgf=40 \
+	--out "$T/pl1.csv" -q
+"$ABSIM" plot --from "$T/pl1.csv" --kind sweep --x road.mu --y stopping_distance_m --by abs.mode --script "$T/sw.gp"
+check "plot --kind sweep: script, one block per --by value" '[ $? -eq 0 ] && [ "$(grep -c "<< EOD" "$T/sw.gp")" -eq 2 ] &&
+	grep -q "title \"abs.mode = fixed\"" "$T/sw.gp"'
+check "plot --kind sweep: the rejected case is a gap, not a zero" '! grep -q "^0.05 " "$T/sw.gp" &&
+	[ "$(sed -n "/^\$D1 << EOD/,/^EOD/p" "$T/sw.gp" | sed -n 2p)" = "" ] &&
+	sed -n "/^\$D1 << EOD/,/^EOD/p" "$T/sw.gp" | grep -q "^0.3 $(grep "^2,0.3,off," "$T/pl1.csv" | cut -d, -f19)$"'
+"$ABSIM" plot --from "$T/pl1.csv" --kind sweep --x road.mu --y stopping_distance_m --by abs.mode --out "$T/sw.txt"
+check "plot --kind sweep: drawn" '[ $? -eq 0 ] && grep -q "abs.mode = off" "$T/sw.txt"'
+"$ABSIM" plot --from "$T/pl.csv" --kind heatmap --x road.mu --y maneuver.pedal_kgf --z stopping_distance_m \
+	--by abs.mode --diff off,fixed --script "$T/hm.gp"
+check "plot --kind heatmap --diff: one map, the rejected cells NaN" '[ $? -eq 0 ] && [ "$(grep -c "<< EOD" "$T/hm.gp")" -eq 1 ] &&
+	grep -q "^0.05 20 NaN$" "$T/hm.gp" && grep -q "with image" "$T/hm.gp"'
+"$ABSIM" plot --from "$T/pl.csv" --kind sweep --x road.mu --y stopping_distance_m --by abs.mode --script "$T/x.gp" 2> "$T/err"
+check "plot --kind sweep: a table varying another key is refused" '[ $? -eq 2 ] &&
+	grep -q "also varies maneuver.pedal_kgf" "$T/err" && [ ! -e "$T/x.gp" ]'
+"$ABSIM" plot --from "$T/pl1.csv" --kind sweep --x road.mu --y no_such_metric --script "$T/x.gp" 2> "$T/err"
+check "plot --kind sweep: unknown column" '[ $? -eq 2 ] && grep -q "no_such_metric: no such column" "$T/err"'
+"$ABSIM" plot --from "$T/pl1.csv" --kind phase --x road.mu 2> "$T/err"
+check "--x without --kind sweep|heatmap: exit 2" '[ $? -eq 2 ]'
+
 # command-line errors: exit 2 before any case runs
 "$ABSIM" sweep default --vary road.mu_peek=0.1,0.2 --out "$T/e.csv" 2> "$T/err"
 check "unknown key: exit 2 naming --vary" '[ $? -eq 2 ] && grep -q "^absim: --vary road.mu_peek=0.1,0.2: unknown key" "$T/err" && [ ! -e "$T/e.csv" ]'
