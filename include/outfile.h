@@ -61,6 +61,10 @@ int outfile_same(const char *a, const char *b);
 /* At exit: fflush, ferror and fclose standard output, then standard
  * error.  0, or -1 after a message "absim: standard output: REASON" to
  * stderr (when stderr still works); the caller exits with status 3. */
+/* Route standard output through a stream that remembers the errno of its
+ * first failed write (for outfile_close_stdio's message); call once at
+ * start of a headless command, before anything is printed. */
+void outfile_checked_stdout(void);
 int outfile_close_stdio(void);
 
 #endif

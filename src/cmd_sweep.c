@@ -293,7 +293,10 @@ typedef struct {
 	int ncols;                   /* of a row */
 	/* results */
 	long count;
-	char **rows;                 /* by id; NULL: not done */
+	char **rows;                 /* merge: by id; NULL: not there */
+	int64_t *row_off;            /* sweep: each row's place in the journal, */
+	uint32_t *row_len;           /* by id; -1: not done                     */
+	int64_t journal_size;
 	long nmine, ndone, nfail, nreject;
 	int journal_fd;
 	int io_error;
@@ -358,7 +361,7 @@ static void case_sample(case_ctx *c, const sim_sample *s)
 		if (record_csv_row(s, c->row, c->rowlen) < 0)
 			c->oom = 1;
 		else
-			fprintf(outfile_stream(c->csv), "%s\r\n", c->row);
+			fprintf(outfile_stream(c->csv), "%s\n", c->row);
 	}
 }
 
@@ -396,7 +399,7 @@ static void run_case(const sweep *w, long id, const char **status, sbuf *msg, fl
 			sb_str(msg, err);
 			goto out;
 		}
-		fprintf(outfile_stream(c.csv), "%s\r\n", record_csv_header());
+		fprintf(outfile_stream(c.csv), "%s\n", record_csv_header());
 		snprintf(path, sizeof path, "%s/%ld.json", w->keep_runs, id);
 		if (!(jf = outfile_open(path, err, sizeof err))) {
 			sb_str(msg, err);
@@ -555,12 +558,14 @@ static void count_status(sweep *w, const char *row)
 	free(copy);
 }
 
-static void journal_append(sweep *w, const char *row)
+/* Append to the journal; returns the offset written at, -1 on failure. */
+static int64_t journal_append(sweep *w, const char *row)
 {
 	if (w->journal_fd < 0 || w->io_error)
-		return;
+		return -1;
 	size_t len = strlen(row);
 	const char *p = row;
+	int64_t at = w->journal_size;
 	while (len > 0) {
 		ssize_t r = write(w->journal_fd, p, len);
 		if (r < 0 && errno == EINTR)
@@ -569,11 +574,38 @@ static void journal_append(sweep *w, const char *row)
 			snprintf(w->io_msg, sizeof w->io_msg, "%s.journal: %s", w->out,
 			         strerror(errno));
 			w->io_error = 1;
-			return;
+			return -1;
 		}
 		p += r;
 		len -= (size_t)r;
 	}
+	w->journal_size += (int64_t)strlen(row);
+	return at;
+}
+
+/* Row id from the journal into *buf (grown as needed); NULL on failure. */
+static const char *journal_row(sweep *w, long id, char **buf, size_t *cap)
+{
+	size_t len = w->row_len[id];
+	if (len + 1 > *cap) {
+		char *nb = realloc(*buf, len + 1);
+		if (!nb)
+			return NULL;
+		*buf = nb;
+		*cap = len + 1;
+	}
+	size_t got = 0;
+	while (got < len) {
+		ssize_t r = pread(w->journal_fd, *buf + got, len - got,
+		                  (off_t)(w->row_off[id] + (int64_t)got));
+		if (r < 0 && errno == EINTR)
+			continue;
+		if (r <= 0)
+			return NULL;
+		got += (size_t)r;
+	}
+	(*buf)[len] = '\0';
+	return *buf;
 }
 
 static void progress(sweep *w, int final)
@@ -587,8 +619,10 @@ static void progress(sweep *w, int final)
 	if (!final && t - w->last_tick < (w->tty ? 0.2 : 10.0))
 		return;
 	w->last_tick = t;
-	numfmt_g(rate, r, 3);
-	numfmt_g(eta, r > 0 ? (double)(w->nmine - w->ndone) / r : NAN, 2);
+	/* 3 significant digits, whole numbers from 100 (no exponents) */
+	double e = r > 0 ? (double)(w->nmine - w->ndone) / r : NAN;
+	numfmt_g(rate, r >= 100 ? round(r) : r, r >= 100 ? 12 : 3);
+	numfmt_g(eta, e >= 100 ? round(e) : e, e >= 100 ? 12 : 2);
 	if (w->tty) {
 		int width = 30, fill = w->nmine ? (int)(width * w->ndone / w->nmine) : width;
 		char bar[64];
@@ -614,7 +648,7 @@ static void on_done(void *ctx, long id, const char *data, size_t len, int died)
 {
 	sweep *w = ctx;
 	char *row;
-	if (id < 0 || id >= w->count || w->rows[id])
+	if (id < 0 || id >= w->count || w->row_off[id] >= 0)
 		return;
 	if (!data && stop_signal)
 		return;         /* killed by the signal that stops the sweep: not a result */
@@ -635,10 +669,14 @@ static void on_done(void *ctx, long id, const char *data, size_t len, int died)
 		snprintf(w->io_msg, sizeof w->io_msg, "out of memory");
 		return;
 	}
-	w->rows[id] = row;
-	w->ndone++;
-	count_status(w, row);
-	journal_append(w, row);
+	int64_t at = journal_append(w, row);
+	if (at >= 0) {
+		w->row_off[id] = at;
+		w->row_len[id] = (uint32_t)strlen(row);
+		w->ndone++;
+		count_status(w, row);
+	}
+	free(row);
 	progress(w, 0);
 }
 
@@ -802,6 +840,9 @@ static void json_row(sbuf *b, char **names, int n, const char *row)
 static int write_output(sweep *w, char *err, size_t errlen)
 {
 	sbuf b = { 0 }, hdr = { 0 };
+	char *rbuf = NULL;
+	size_t rcap = 0;
+	int rerr = 0;
 	outfile *o = outfile_open(w->out, err, errlen);
 	if (!o)
 		return -1;
@@ -826,10 +867,14 @@ static int write_output(sweep *w, char *err, size_t errlen)
 		sb_str(&b, "}\n");
 		fputs(b.s ? b.s : "", outfile_stream(o));
 		for (long id = 0; id < w->count && nn > 0; id++) {
-			if (!w->rows[id])
+			if (w->row_off[id] < 0)
 				continue;
+			if (!journal_row(w, id, &rbuf, &rcap)) {
+				rerr = errno ? errno : EIO;
+				break;
+			}
 			b.len = 0;
-			json_row(&b, names, nn, w->rows[id]);
+			json_row(&b, names, nn, rbuf);
 			fputs(b.s, outfile_stream(o));
 		}
 		free(hcopy);
@@ -837,9 +882,23 @@ static int write_output(sweep *w, char *err, size_t errlen)
 		comment_lines(w, &b, 1);
 		fputs(b.s, outfile_stream(o));
 		fputs(hdr.s, outfile_stream(o));
-		for (long id = 0; id < w->count; id++)
-			if (w->rows[id])
-				fputs(w->rows[id], outfile_stream(o));
+		for (long id = 0; id < w->count; id++) {
+			if (w->row_off[id] < 0)
+				continue;
+			if (!journal_row(w, id, &rbuf, &rcap)) {
+				rerr = errno ? errno : EIO;
+				break;
+			}
+			fputs(rbuf, outfile_stream(o));
+		}
+	}
+	free(rbuf);
+	if (rerr) {
+		outfile_abort(o);
+		free(b.s);
+		free(hdr.s);
+		snprintf(err, errlen, "%s.journal: %s", w->out, strerror(rerr));
+		return -1;
 	}
 	int oom = b.oom || hdr.oom;
 	free(b.s);
@@ -904,13 +963,9 @@ static int journal_open(sweep *w)
 					break;                  /* not a row of ours: stop here */
 				}
 				free(copy);
-				if (!w->rows[id]) {
-					if (!(w->rows[id] = strdup(line))) {
-						free(line);
-						fclose(f);
-						cli_error("%s", strerror(ENOMEM));
-						return EXIT_IO;
-					}
+				if (w->row_off[id] < 0) {
+					w->row_off[id] = keep;
+					w->row_len[id] = (uint32_t)n;
 					w->ndone++;
 					count_status(w, line);
 				}
@@ -919,16 +974,18 @@ static int journal_open(sweep *w)
 			free(line);
 			fclose(f);
 			if (!first) {
-				w->journal_fd = open(path, O_WRONLY | O_APPEND);
+				w->journal_fd = open(path, O_RDWR | O_APPEND);
 				if (w->journal_fd < 0 || ftruncate(w->journal_fd, keep) != 0) {
 					cli_error("%s: %s", path, strerror(errno));
 					return EXIT_IO;
 				}
+				w->journal_size = keep;
 				return 0;
 			}
 		}
 	}
-	w->journal_fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+	w->journal_fd = open(path, O_RDWR | O_APPEND | O_CREAT | O_TRUNC, 0666);
+	w->journal_size = 0;
 	if (w->journal_fd < 0) {
 		cli_error("%s: %s", path, strerror(errno));
 		return EXIT_IO;
@@ -957,7 +1014,6 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 	w.json_lines = json_lines;
 	if (nshards < 1) {
 		cli_error("sweep --merge %s: no shard files given", out);
-		opts_synopsis(stderr, &cli_sweep_command);
 		return EXIT_USAGE;
 	}
 	for (int s = 0; s < nshards; s++) {
@@ -1166,44 +1222,47 @@ out:
 /* ---- options ---------------------------------------------------------- */
 
 enum {
-	OPT_VARY = 1, OPT_CASES, OPT_DESIGN, OPT_SAMPLES, OPT_SEED, OPT_SHARD, OPT_RESUME,
-	OPT_KEEP, OPT_JSONL, OPT_DRY, OPT_SET, OPT_FORCE, OPT_TIMEOUT, OPT_MERGE, OPT_JOBS,
-	OPT_OUT, OPT_QUIET
+	OPT_VARY = 1, OPT_CASES, OPT_DESIGN, OPT_SAMPLES, OPT_SEED, OPT_JOBS, OPT_SHARD,
+	OPT_RESUME, OPT_KEEP, OPT_OUT, OPT_JSONL, OPT_DRY, OPT_QUIET, OPT_SET, OPT_FORCE,
+	OPT_TIMEOUT, OPT_MERGE
 };
 
 static const opts_spec sweep_opts[] = {
 	{ "vary", 0, OPTS_VALUE, OPT_VARY, "SECTION.KEY=SPEC",
-	  "vary a key: A:B:N, A:B:step=D or V1,V2,..." },
-	{ "cases", 0, OPTS_VALUE, OPT_CASES, "FILE.csv", "the cases, one a row, from a CSV file" },
-	{ "design", 0, OPTS_VALUE, OPT_DESIGN, "grid|lhs", "full grid (default) or Latin hypercube" },
-	{ "samples", 0, OPTS_VALUE, OPT_SAMPLES, "N", "cases of --design lhs" },
-	{ "seed", 0, OPTS_VALUE, OPT_SEED, "S", "random seed of --design lhs" },
-	{ "jobs", 'j', OPTS_VALUE, OPT_JOBS, "N", "worker processes (default: the CPUs)" },
-	{ "shard", 0, OPTS_VALUE, OPT_SHARD, "K/N", "run only the cases whose id mod N is K" },
-	{ "resume", 0, OPTS_FLAG, OPT_RESUME, NULL, "go on from the journal of an interrupted sweep" },
-	{ "keep-runs", 0, OPTS_VALUE, OPT_KEEP, "DIR", "also write each case's CSV and JSON into DIR" },
-	{ "case-timeout", 0, OPTS_VALUE, OPT_TIMEOUT, "S", "seconds a case may take (default 60)" },
-	{ "force", 0, OPTS_FLAG, OPT_FORCE, NULL, "accept more than 1000000 cases" },
-	{ "out", 'o', OPTS_VALUE, OPT_OUT, "RESULTS.csv", "the results file (required)" },
-	{ "json-lines", 0, OPTS_FLAG, OPT_JSONL, NULL, "results as JSON lines, not CSV" },
-	{ "dry-run", 0, OPTS_FLAG, OPT_DRY, NULL, "list the cases, run nothing" },
-	{ "quiet", 'q', OPTS_FLAG, OPT_QUIET, NULL, "no progress and no closing line" },
-	{ "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE",
-	  "fix a preset key for every case; repeatable" },
+	  "vary a key: A:B:N, A:B:step=D or V1,V2,...; repeatable" },
+	{ "cases", 0, OPTS_VALUE, OPT_CASES, "FILE.csv",
+	  "the cases from a file: a header of section.key names, a case a row" },
+	{ "design", 0, OPTS_VALUE, OPT_DESIGN, "grid|lhs",
+	  "grid (default, first --vary slowest) or Latin hypercube" },
+	{ "samples", 0, OPTS_VALUE, OPT_SAMPLES, "N", "lhs: points of the hypercube" },
+	{ "seed", 0, OPTS_VALUE, OPT_SEED, "S", "lhs: the generator's seed (default 0)" },
+	{ "jobs", 'j', OPTS_VALUE, OPT_JOBS, "N",
+	  "worker processes (default: the CPUs this process may use)" },
+	{ "shard", 0, OPTS_VALUE, OPT_SHARD, "K/N", "run only the ids with id mod N = K" },
+	{ "resume", 0, OPTS_FLAG, OPT_RESUME, NULL,
+	  "keep the journal's rows, run only the missing ids" },
+	{ "keep-runs", 0, OPTS_VALUE, OPT_KEEP, "DIR",
+	  "also write DIR/ID.csv and DIR/ID.json of every case" },
+	{ "case-timeout", 0, OPTS_VALUE, OPT_TIMEOUT, "SECONDS",
+	  "wall-time limit of one case (default 60)" },
+	{ "force", 0, OPTS_FLAG, OPT_FORCE, NULL, "accept a design over 1000000 cases" },
+	{ "out", 'o', OPTS_VALUE, OPT_OUT, "RESULTS.csv", "the results (required)" },
+	{ "json-lines", 0, OPTS_FLAG, OPT_JSONL, NULL, "JSON objects, one a line, not CSV" },
+	{ "dry-run", 0, OPTS_FLAG, OPT_DRY, NULL, "print the case count and first cases only" },
+	{ "quiet", 'q', OPTS_FLAG, OPT_QUIET, NULL, "no progress on stderr" },
+	{ "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE", "fix a key for every case" },
 	{ "merge", 0, OPTS_VALUE, OPT_MERGE, "RESULTS.csv",
-	  "merge shard files (the arguments) into it" },
+	  "merge the shard files given as arguments into RESULTS.csv" },
 	OPTS_END_TABLE
 };
 
 const opts_command cli_sweep_command = {
 	"sweep", "PRESET [--vary SECTION.KEY=SPEC]... [--cases FILE.csv]\n"
-	"[--design grid|lhs] [--samples N] [--seed S] [-j N]\n"
-	"[--shard K/N] [--resume] [--keep-runs DIR] [--case-timeout S]\n"
-	"[--force] --out RESULTS.csv [--json-lines] [--dry-run]\n"
-	"[--quiet] [--set SECTION.KEY=VALUE]...",
-	"Run PRESET over a design of --set values, in parallel; one result row a case.\n"
-	"Or: absim sweep --merge RESULTS.csv SHARD.csv... merges the files of --shard.",
-	sweep_opts
+	"[--design grid|lhs] [--samples N] [--seed S] [-j N] [--shard K/N] [--resume]\n"
+	"[--keep-runs DIR] [--case-timeout S] [--force] --out RESULTS.csv [--json-lines]\n"
+	"[--dry-run] [--quiet] [--set SECTION.KEY=VALUE]...\n"
+	"(or) --merge RESULTS.csv SHARD.csv...",
+	"Run many cases of PRESET in parallel workers into one table of results.", sweep_opts
 };
 
 static int parse_long(const char *s, long lo, long hi, long *out)
@@ -1227,7 +1286,7 @@ static int usage_error(const char *fmt, ...)
 	vsnprintf(msg, sizeof msg, fmt, ap);
 	va_end(ap);
 	cli_error("sweep: %s", msg);
-	opts_synopsis(stderr, &cli_sweep_command);
+	fputs("'absim sweep --help' lists the options.\n", stderr);
 	return EXIT_USAGE;
 }
 
@@ -1282,27 +1341,27 @@ int cmd_sweep(int argc, char **argv)
 		goto out;
 	}
 	opts_parser op;
-	const char *oarg;
-
+	const char *optarg_;
 	opts_init(&op, &cli_sweep_command, argc, argv);
-	while ((c = opts_next(&op, &oarg)) != OPTS_DONE) {
+	while ((c = opts_next(&op, &optarg_)) != OPTS_DONE) {
 		long v;
+		char *optarg = (char *)optarg_;
 		switch (c) {
-		case OPTS_POSITIONAL: positional[npos++] = (char *)oarg; break;
 		case OPTS_HELP: rc = 0; goto out;
 		case OPTS_ERROR: rc = EXIT_USAGE; goto out;
-		case OPT_VARY: w.varies[w.nvaries++] = oarg; break;
-		case OPT_CASES: w.cases = oarg; break;
+		case OPTS_POSITIONAL: positional[npos++] = optarg; break;
+		case OPT_VARY: w.varies[w.nvaries++] = optarg; break;
+		case OPT_CASES: w.cases = optarg; break;
 		case OPT_DESIGN:
-			if (strcmp(oarg, "grid") != 0 && strcmp(oarg, "lhs") != 0) {
-				rc = usage_error("--design %s: grid or lhs", oarg);
+			if (strcmp(optarg, "grid") != 0 && strcmp(optarg, "lhs") != 0) {
+				rc = usage_error("--design %s: grid or lhs", optarg);
 				goto out;
 			}
-			w.design_name = oarg;
+			w.design_name = optarg;
 			break;
 		case OPT_SAMPLES:
-			if (parse_long(oarg, 1, DESIGN_CASE_CAP * 1000, &v) != 0) {
-				rc = usage_error("--samples %s: a whole number >= 1", oarg);
+			if (parse_long(optarg, 1, DESIGN_CASE_CAP * 1000, &v) != 0) {
+				rc = usage_error("--samples %s: a whole number >= 1", optarg);
 				goto out;
 			}
 			w.samples = v;
@@ -1311,9 +1370,9 @@ int cmd_sweep(int argc, char **argv)
 		case OPT_SEED: {
 			char *end;
 			errno = 0;
-			unsigned long long s = strtoull(oarg, &end, 10);
-			if (end == oarg || *end || errno || oarg[0] == '-') {
-				rc = usage_error("--seed %s: a whole number from 0 to 2^64-1", oarg);
+			unsigned long long s = strtoull(optarg, &end, 10);
+			if (end == optarg || *end || errno || optarg[0] == '-') {
+				rc = usage_error("--seed %s: a whole number from 0 to 2^64-1", optarg);
 				goto out;
 			}
 			w.seed = s;
@@ -1321,17 +1380,17 @@ int cmd_sweep(int argc, char **argv)
 			break;
 		}
 		case OPT_JOBS:
-			if (parse_long(oarg, 1, 1024, &v) != 0) {
-				rc = usage_error("-j %s: a whole number of workers from 1 to 1024", oarg);
+			if (parse_long(optarg, 1, 1024, &v) != 0) {
+				rc = usage_error("-j %s: a whole number of workers from 1 to 1024", optarg);
 				goto out;
 			}
 			w.jobs = (int)v;
 			break;
 		case OPT_SHARD: {
 			int k, n, used = 0;
-			if (sscanf(oarg, "%d/%d%n", &k, &n, &used) != 2 || oarg[used] ||
-			    n < 1 || k < 0 || k >= n || oarg[0] == '-' || oarg[0] == '+') {
-				rc = usage_error("--shard %s: K/N with 0 <= K < N", oarg);
+			if (sscanf(optarg, "%d/%d%n", &k, &n, &used) != 2 || optarg[used] ||
+			    n < 1 || k < 0 || k >= n || optarg[0] == '-' || optarg[0] == '+') {
+				rc = usage_error("--shard %s: K/N with 0 <= K < N", optarg);
 				goto out;
 			}
 			w.shard_k = k;
@@ -1339,24 +1398,27 @@ int cmd_sweep(int argc, char **argv)
 			break;
 		}
 		case OPT_RESUME: w.resume = 1; break;
-		case OPT_KEEP: w.keep_runs = oarg; break;
-		case OPT_OUT: w.out = oarg; break;
+		case OPT_KEEP: w.keep_runs = optarg; break;
+		case OPT_OUT: w.out = optarg; break;
 		case OPT_JSONL: w.json_lines = 1; break;
 		case OPT_DRY: w.dry_run = 1; break;
 		case OPT_QUIET: w.quiet = 1; break;
-		case OPT_SET: w.sets[w.nsets++] = oarg; break;
+		case OPT_SET: w.sets[w.nsets++] = optarg; break;
 		case OPT_FORCE: w.force = 1; break;
 		case OPT_TIMEOUT: {
 			char *end;
-			double t = strtod(oarg, &end);
-			if (end == oarg || *end || !(t > 0) || !isfinite(t)) {
-				rc = usage_error("--case-timeout %s: a positive number of seconds", oarg);
+			double t = strtod(optarg, &end);
+			if (end == optarg || *end || !(t > 0) || !isfinite(t)) {
+				rc = usage_error("--case-timeout %s: a positive number of seconds", optarg);
 				goto out;
 			}
 			w.case_timeout_s = t;
 			break;
 		}
-		case OPT_MERGE: merge_out = oarg; break;
+		case OPT_MERGE: merge_out = optarg; break;
+		default:
+			rc = EXIT_USAGE;
+			goto out;
 		}
 	}
 
@@ -1584,9 +1646,13 @@ int cmd_sweep(int argc, char **argv)
 		}
 	}
 
-	w.rows = calloc((size_t)w.count, sizeof *w.rows);
+	w.row_off = malloc((size_t)w.count * sizeof *w.row_off);
+	w.row_len = calloc((size_t)w.count, sizeof *w.row_len);
 	ids = calloc((size_t)(w.nmine ? w.nmine : 1), sizeof *ids);
-	if (!w.rows || !ids) {
+	if (w.row_off)
+		for (long id = 0; id < w.count; id++)
+			w.row_off[id] = -1;
+	if (!w.row_off || !w.row_len || !ids) {
 		cli_error("%s", strerror(ENOMEM));
 		rc = EXIT_IO;
 		goto out;
@@ -1596,7 +1662,7 @@ int cmd_sweep(int argc, char **argv)
 		goto out;
 	long nids = 0;
 	for (long id = 0; id < w.count; id++)
-		if (mine(&w, id) && !w.rows[id])
+		if (mine(&w, id) && w.row_off[id] < 0)
 			ids[nids++] = id;
 	w.done_at_start = w.ndone;
 	w.tty = isatty(STDERR_FILENO);
@@ -1612,8 +1678,11 @@ int cmd_sweep(int argc, char **argv)
 	sa.sa_handler = on_signal;
 	sigemptyset(&sa.sa_mask);
 	stop_signal = 0;
-	for (int i = 0; i < 4; i++)
-		sigaction(sigs[i], &sa, &old[i]);
+	for (int i = 0; i < 4; i++) {
+		sigaction(sigs[i], NULL, &old[i]);
+		if (old[i].sa_handler != SIG_IGN)   /* nohup's SIGHUP stays ignored */
+			sigaction(sigs[i], &sa, NULL);
+	}
 	pool_config pc = {
 		.jobs = w.jobs, .work = worker_case, .work_ctx = &w,
 		.done = on_done, .done_ctx = &w, .tick = on_tick, .tick_ctx = &w,
@@ -1634,6 +1703,7 @@ int cmd_sweep(int argc, char **argv)
 		          "(--resume continues)", sig, w.ndone, w.nmine, w.out);
 		close(w.journal_fd);
 		w.journal_fd = -1;
+		raise(sig);             /* the handler in force again: cleanup.h's */
 		signal(sig, SIG_DFL);
 		raise(sig);
 		rc = 128 + sig;
@@ -1676,10 +1746,8 @@ int cmd_sweep(int argc, char **argv)
 out:
 	if (w.journal_fd >= 0)
 		close(w.journal_fd);
-	if (w.rows)
-		for (long id = 0; id < w.count; id++)
-			free(w.rows[id]);
-	free(w.rows);
+	free(w.row_off);
+	free(w.row_len);
 	free(ids);
 	free(w.command);
 	design_free(w.d);

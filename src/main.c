@@ -22,6 +22,7 @@ static const struct {
 	{ &cli_run_command, cmd_run },
 	{ &cli_tui_command, cmd_tui },
 	{ &cli_plot_command, cmd_plot },
+	{ &cli_sweep_command, cmd_sweep },
 	{ &cli_show_command, cmd_show },
 	{ &cli_presets_command, cmd_presets },
 	{ &cli_sweep_command, cmd_sweep },
@@ -96,8 +97,10 @@ static int dispatch(int argc, char **argv)
  * at exit, so a summary lost to a full disk is status 3. */
 int main(int argc, char **argv)
 {
-	if (argc < 2 || strcmp(argv[1], "tui") != 0)
+	if (argc < 2 || strcmp(argv[1], "tui") != 0) {
 		cleanup_install();
+		outfile_checked_stdout();
+	}
 	int rc = dispatch(argc, argv);
 	if (outfile_close_stdio() != 0 && rc == 0)
 		rc = EXIT_IO;

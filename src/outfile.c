@@ -426,6 +426,53 @@ void outfile_abort(outfile *o)
 
 /* fclose(f) after a good fflush: a descriptor that was closed when absim
  * started (absim >&-) and never written to is not an error. */
+/* Standard output through a stream that keeps the errno of its first
+ * failed write: stdio forgets it once a buffer flush inside printf has
+ * failed, and the exit check would then report a vague EIO. */
+static int stdout_werr;
+
+static ssize_t so_write(void *cookie, const char *buf, size_t n)
+{
+	size_t done = 0;
+
+	(void)cookie;
+	if (stdout_werr) {
+		errno = stdout_werr;
+		return 0;
+	}
+	while (done < n) {
+		ssize_t w = write(STDOUT_FILENO, buf + done, n - done);
+		if (w < 0 && errno == EINTR)
+			continue;
+		if (w <= 0) {
+			stdout_werr = w < 0 ? errno : EIO;
+			errno = stdout_werr;
+			return 0;
+		}
+		done += (size_t)w;
+	}
+	return (ssize_t)n;
+}
+
+static int so_close(void *cookie)
+{
+	(void)cookie;
+	return close(STDOUT_FILENO) == 0 || errno == EBADF ? 0 : -1;
+}
+
+void outfile_checked_stdout(void)
+{
+	cookie_io_functions_t io = { NULL, so_write, NULL, so_close };
+	FILE *f;
+
+	fflush(stdout);
+	f = fopencookie(NULL, "w", io);
+	if (!f)
+		return;                 /* keep the plain stdout */
+	setvbuf(f, NULL, isatty(STDOUT_FILENO) ? _IOLBF : _IOFBF, BUFSIZ);
+	stdout = f;                     /* glibc: stdout is an assignable variable */
+}
+
 static int close_quiet_ebadf(FILE *f)
 {
 	if (fclose(f) == 0 || errno == EBADF)
@@ -442,6 +489,8 @@ int outfile_close_stdio(void)
 		e = errno ? errno : EIO;
 	else if (ferror(stdout))
 		e = EIO;
+	if (e && stdout_werr)
+		e = stdout_werr;
 	if (!e)
 		e = close_quiet_ebadf(stdout);
 	else

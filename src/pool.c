@@ -20,6 +20,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cleanup.h"
 #include "pool.h"
 
 typedef struct {
@@ -80,12 +81,15 @@ static int read_full(int fd, void *buf, size_t len)
 static void worker_main(const pool_config *c, int in, int out)
 {
 	int64_t id;
-	/* The parent relays a stop as SIGTERM; a terminal's SIGINT or SIGQUIT
-	 * to the whole process group is the parent's to handle. */
-	static const int dfl[] = { SIGTERM, SIGPIPE, SIGALRM };
+	/* The parent relays a stop as SIGTERM, which removes the worker's
+	 * temporary files (cleanup.h) and ends it; a terminal's SIGINT or
+	 * SIGQUIT to the whole process group is the parent's to handle.  The
+	 * parent's own handlers, inherited, are replaced first. */
+	static const int dfl[] = { SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGALRM };
 	static const int ign[] = { SIGINT, SIGQUIT, SIGHUP };
 	for (size_t i = 0; i < sizeof dfl / sizeof dfl[0]; i++)
 		signal(dfl[i], SIG_DFL);
+	cleanup_install();
 	for (size_t i = 0; i < sizeof ign / sizeof ign[0]; i++)
 		signal(ign[i], SIG_IGN);
 	sigset_t none;
