@@ -34,7 +34,7 @@ pass=0
 fail=0
 ok() { pass=$((pass + 1)); }
 bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-check() { if eval "$2"; then ok; else bad "$1"; fi; }
+check() { if eval "$2"; then ok; else bad "$1"; return 1; fi; }
 skip() { if [ -n "$ci" ]; then bad "$1 (CI=true: this must run)"; else echo "SKIPPED: $1"; fi; }
 nowall() { sed '/^#/!s/,[^,]*$//' "$1"; }
 same() { [ -s "$1" ] && nowall "$1" > "$T/cmp1" && nowall "$2" > "$T/cmp2" && cmp -s "$T/cmp1" "$T/cmp2"; }
@@ -170,6 +170,8 @@ until munge -n -S "$S/munge/socket" > /dev/null 2>&1; do
 	sleep 0.1
 done
 
+# OverSubscribe: all six tasks of the two arrays below start at once on the
+# two CPUs instead of in scheduler passes a few seconds apart
 cat > "$S/slurm.conf" <<EOF
 ClusterName=absimtest
 SlurmctldHost=localhost
@@ -195,7 +197,7 @@ AccountingStorageType=accounting_storage/none
 ReturnToService=2
 MpiDefault=none
 NodeName=localhost CPUs=2 State=UNKNOWN
-PartitionName=debug Nodes=localhost Default=YES MaxTime=INFINITE State=UP
+PartitionName=debug Nodes=localhost Default=YES MaxTime=INFINITE State=UP OverSubscribe=FORCE:4
 EOF
 export SLURM_CONF="$S/slurm.conf"
 # no site defaults of the caller's environment in our jobs
