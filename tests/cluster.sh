@@ -10,7 +10,8 @@
 #     slurm.conf for localhost on two free private ports, all files in a
 #     private temporary directory; the daemons are stopped by their pids and
 #     the directory removed at exit (also on failure or a signal).  A shard
-#     failure must cancel the merge job (--kill-on-invalid-dep).
+#     that fails (exit 2) must cancel the merge job (--kill-on-invalid-dep);
+#     one with a rejected case (exit 1) must not.
 # Files are compared byte for byte except the last column (wall_s) of the
 # non-comment lines; the comment lines (version, command, fingerprint, case
 # count) are the same, since the command line they record leaves out
@@ -63,7 +64,11 @@ trap 'exit 143' TERM
 closing() { echo "cluster: $pass passed, $fail failed"; [ "$fail" -eq 0 ]; exit; }
 
 "$ABSIM" sweep "$P" $V --out "$T/ref.csv" -q
-check "unsharded reference sweep exit 0" '[ $? -eq 0 ] && [ "$(grep -c "^[0-9]*,.*,ok," "$T/ref.csv")" -eq 24 ]'
+rc=$?
+refok='[ $rc -eq 0 ] && [ "$(grep -c "^[0-9]*,.*,ok," "$T/ref.csv")" -eq 24 ]'
+# under --slurm-only (the Slurm part through sudo) only a failure counts
+if [ -z "$only_slurm" ]; then check "unsharded reference sweep exit 0" "$refok"
+elif ! eval "$refok"; then bad "unsharded reference sweep exit 0"; fi
 
 # ---- 1. GNU parallel ----------------------------------------------------
 if [ -n "$only_slurm" ]; then
@@ -126,7 +131,7 @@ if [ "$(id -u)" -ne 0 ]; then
 			bad "Slurm part under sudo gave no closing line"
 		else
 			set -- $line
-			pass=$((pass + $2 - 1))   # the reference sweep is counted here too
+			pass=$((pass + $2))
 			fail=$((fail + $4))
 		fi
 	else
@@ -170,7 +175,7 @@ until munge -n -S "$S/munge/socket" > /dev/null 2>&1; do
 	sleep 0.1
 done
 
-# OverSubscribe: all six tasks of the two arrays below start at once on the
+# OverSubscribe: all eight tasks of the three arrays below start at once on the
 # two CPUs instead of in scheduler passes a few seconds apart
 cat > "$S/slurm.conf" <<EOF
 ClusterName=absimtest
@@ -238,6 +243,12 @@ cd "$S/run" || slurm_broken "cd $S/run"
 sh "$SRC/examples/slurm-sweep.sh" -n 2 -a "$ABSIM" bad.csv -- "$P" --vary nosuch.key=1,2 > bad.out 2>&1
 check "slurm-sweep.sh (failing shards) submits: exit 0" '[ $? -eq 0 ] && [ -n "$(merge_id bad.out)" ]' || cat bad.out
 jobs_submitted="$(array_id bad.out) $(merge_id bad.out)"
+# a sweep with a rejected case (mu 0.05 cannot hold the turn): its task
+# exits 1, still counts as done, and the merge runs (and exits 1)
+"$ABSIM" sweep "$P" --vary road.mu=0.05,0.3 --out "$T/rej.csv" -q
+sh "$SRC/examples/slurm-sweep.sh" -n 2 -a "$ABSIM" rej.csv -- "$P" --vary road.mu=0.05,0.3 > rej.out 2>&1
+check "slurm-sweep.sh (a rejected case) submits: exit 0" '[ $? -eq 0 ] && [ -n "$(merge_id rej.out)" ]' || cat rej.out
+jobs_submitted="$jobs_submitted $(array_id rej.out) $(merge_id rej.out)"
 t0=$(now)
 sh "$SRC/examples/slurm-sweep.sh" -n 4 -a "$ABSIM" res.csv -- "$P" $V > good.out 2>&1
 check "slurm-sweep.sh submits: exit 0" '[ $? -eq 0 ] && [ -n "$(merge_id good.out)" ]' || cat good.out
@@ -255,6 +266,14 @@ if [ -n "$m" ]; then
 	st=$(wait_job "$m")
 	check "slurm: failing shards cancel the merge (state $st)" '[ "$st" = CANCELLED ] && [ ! -e bad.csv ]'
 	check "slurm: the shard log names the bad --vary" 'grep -q "nosuch.key" bad.shards/shard-0.log'
+fi
+m=$(merge_id rej.out)
+if [ -n "$m" ]; then
+	st=$(wait_job "$m")
+	check "slurm: a shard with a rejected case still lets the merge run (state $st, exit 1)" \
+		'[ "$st" = FAILED ] && scontrol show job "$m" | grep -q "ExitCode=1:0"'
+	check "slurm: the rejected case is a row of the merge, which equals the unsharded run" \
+		'grep -q "^0,0.05,rejected," rej.csv && same rej.csv "$T/rej.csv"'
 fi
 cd "$SRC" || exit 3
 echo "slurm part: $(($(now) - t_start)) s"
