@@ -6,7 +6,8 @@
 #   examples/parallel-sweep.sh [-n SHARDS] [-S HOSTS] [-a ABSIM] RESULTS.csv \
 #           -- PRESET [sweep options: --vary, --cases, --design, --set ...]
 #
-#   -n SHARDS  number of shards (default: 4 x the local CPUs, or 2 per host)
+#   -n SHARDS  number of shards (default $SHARDS, else 4 x the local CPUs,
+#              or 2 per host)
 #   -S HOSTS   GNU parallel's --sshlogin list ("host1,4/host2,:" ...); each
 #              host needs absim on its PATH (or -a) and the preset (a bundled
 #              name, or the same path there).  Each host runs one shard at a
@@ -14,7 +15,7 @@
 #              come back with --return and are removed there (--cleanup).
 #              Without -S the shards run here, each with -j 1, as many at
 #              once as there are CPUs.
-#   -a ABSIM   the absim program (default: absim)
+#   -a ABSIM   the absim program (default $ABSIM, else absim)
 #
 # Shard K of N runs the case ids with id mod N = K (absim sweep --shard).
 # The merge refuses shards of different sweeps, a missing shard or a case
@@ -23,9 +24,9 @@
 #       --vary road.mu=0.2:1:20 --vary maneuver.pedal_kgf=10:80:17 \
 #       --vary abs.mode=off,fixed,variable
 set -eu
-n=
+n=${SHARDS:-}
 hosts=
-absim=absim
+absim=${ABSIM:-absim}
 while getopts n:S:a: opt; do
 	case $opt in
 	n) n=$OPTARG ;;
