@@ -113,6 +113,8 @@ EOF
 fi
 
 # ---- 2. Slurm -----------------------------------------------------------
+# the daemons are in sbin, often not on a user's PATH
+PATH="$PATH:/usr/sbin:/sbin"
 missing=
 for c in munged munge slurmctld slurmd sbatch scontrol scancel sinfo; do
 	command -v "$c" >/dev/null 2>&1 || missing="$missing $c"
@@ -166,7 +168,7 @@ pidof_file() {
 	done
 	daemons="$daemons $(cat "$1")"
 }
-su -s /bin/sh munge -c "/usr/sbin/munged --socket=$S/munge/socket --pid-file=$S/munge/munged.pid \
+su -s /bin/sh munge -c "$(command -v munged) --socket=$S/munge/socket --pid-file=$S/munge/munged.pid \
 	--log-file=$S/munge/munged.log --seed-file=$S/munge/seed" > "$S/munged.out" 2>&1 ||
 	slurm_broken "munged did not start: $(cat "$S/munged.out")"
 pidof_file "$S/munge/munged.pid" munged
