@@ -248,7 +248,7 @@ jobs_submitted="$(array_id bad.out) $(merge_id bad.out)"
 # a sweep with a rejected case (mu 0.05 cannot hold the turn): its task
 # exits 1, still counts as done, and the merge runs (and exits 1)
 "$ABSIM" sweep "$P" --vary road.mu=0.05,0.3 --out "$T/rej.csv" -q
-sh "$SRC/examples/slurm-sweep.sh" -n 2 -a "$ABSIM" rej.csv -- "$P" --vary road.mu=0.05,0.3 > rej.out 2>&1
+sh "$SRC/examples/slurm-sweep.sh" -n 2 -c 2 -d rej-dir -a "$ABSIM" rej.csv -- "$P" --vary road.mu=0.05,0.3 > rej.out 2>&1
 check "slurm-sweep.sh (a rejected case) submits: exit 0" '[ $? -eq 0 ] && [ -n "$(merge_id rej.out)" ]' || cat rej.out
 jobs_submitted="$jobs_submitted $(array_id rej.out) $(merge_id rej.out)"
 t0=$(now)
@@ -276,6 +276,8 @@ if [ -n "$m" ]; then
 		'[ "$st" = FAILED ] && scontrol show job "$m" | grep -q "ExitCode=1:0"'
 	check "slurm: the rejected case is a row of the merge, which equals the unsharded run" \
 		'grep -q "^0,0.05,rejected," rej.csv && same rej.csv "$T/rej.csv"'
+	check "slurm-sweep.sh -c 2 -d rej-dir: two CPUs per task, shards in rej-dir" \
+		'scontrol show job "$(array_id rej.out)" | grep -q "CPUs/Task=2" && [ -f rej-dir/shard-1.csv ] && [ -f rej-dir/merge.log ]'
 fi
 cd "$SRC" || exit 3
 echo "slurm part: $(($(now) - t_start)) s"
