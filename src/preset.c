@@ -34,6 +34,7 @@
 #include <ctype.h>
 #include <dirent.h>
 #include <errno.h>
+#include <float.h>
 #include <ini.h>
 #include <math.h>
 #include <stdarg.h>
@@ -45,13 +46,23 @@
 #include <sys/types.h>
 
 #include "preset.h"
+#include "presetdir.h"
 
-#ifndef ABSIM_PRESET_DIR
-#define ABSIM_PRESET_DIR "/usr/local/share/absim/presets"
-#endif
 
 #define MPA 1.0e6
-#define DESC_MAX 160            /* longest description, characters        */
+/* The tightest tolerances IDA meets on every bundled preset (measured:
+ * rtol 1e-9 with atol down to 1e-13 runs all 17; rtol 1e-10 with atol
+ * <= 1e-10 fails on 8 to 12 of them with IDA_TOO_MUCH_WORK or
+ * IDA_CONV_FAIL). */
+#define RTOL_MIN 1e-9
+#define ATOL_MIN 1e-13
+#define PRESET_MAX_BYTES (1 << 20)  /* longest preset file read: 1 MiB */
+#define DESC_MAX 160
+/* Work bounds of one run (preset_validate): at the default abs.period_s
+ * (5 ms) and solver.stab_dt_s (10 ms) every t_end_s up to 3600 s passes. */
+#define PRESET_MAX_TICKS 4e6
+#define PRESET_MAX_RECORDS 4e5
+#define PRESET_MAX_MACRO_STEPS 4e7            /* longest description, characters        */
 #define SHOW_COMMENT_COL 34     /* column of the "; unit - doc" comments   */
 
 typedef enum { K_DOUBLE, K_BOOL, K_ENUM, K_STRING, K_TIRE } key_type;
@@ -113,35 +124,35 @@ static const key_def key_table[] = {
 	  .doc = "one line: what the preset reproduces (shown by absim presets)" },
 
 	/* [vehicle]: MODEL.md 11, 4, 1 */
-	NUM("vehicle", "mass_kg", "kg", vehicle.mass_kg, 1, GT, 0, NO, 0,
+	NUM("vehicle", "mass_kg", "kg", vehicle.mass_kg, 1, GE, 50, LE, 50000,
 	    "vehicle mass m, whole car (MODEL.md 11)"),
-	NUM("vehicle", "cg_height_m", "m", vehicle.cg_height_m, 1, GE, 0, NO, 0,
+	NUM("vehicle", "cg_height_m", "m", vehicle.cg_height_m, 1, GE, 0, LE, 5,
 	    "CG height h, longitudinal load transfer (MODEL.md 4)"),
-	NUM("vehicle", "yaw_inertia_kgm2", "kg m^2", vehicle.Iz_kgm2, 1, GT, 0, NO, 0,
+	NUM("vehicle", "yaw_inertia_kgm2", "kg m^2", vehicle.Iz_kgm2, 1, GE, 1, LE, 1e6,
 	    "yaw moment of inertia Iz about the CG (MODEL.md 11)"),
-	NUM("vehicle", "a_m", "m", vehicle.a_m, 1, GT, 0, NO, 0,
+	NUM("vehicle", "a_m", "m", vehicle.a_m, 1, GE, 0.05, LE, 10,
 	    "CG to front axle a (MODEL.md 11)"),
-	NUM("vehicle", "b_m", "m", vehicle.b_m, 1, GT, 0, NO, 0,
+	NUM("vehicle", "b_m", "m", vehicle.b_m, 1, GE, 0.05, LE, 10,
 	    "CG to rear axle b (MODEL.md 11)"),
-	NUM("vehicle", "track_front_m", "m", vehicle.track_front_m, 1, GT, 0, NO, 0,
+	NUM("vehicle", "track_front_m", "m", vehicle.track_front_m, 1, GE, 0.1, LE, 5,
 	    "front track Tf (MODEL.md 11; 1.43 is realistic)"),
-	NUM("vehicle", "track_rear_m", "m", vehicle.track_rear_m, 1, GT, 0, NO, 0,
+	NUM("vehicle", "track_rear_m", "m", vehicle.track_rear_m, 1, GE, 0.1, LE, 5,
 	    "rear track Tr (MODEL.md 11)"),
-	NUM("vehicle", "wheel_inertia_kgm2", "kg m^2", vehicle.Iw_kgm2, 1, GT, 0, NO, 0,
+	NUM("vehicle", "wheel_inertia_kgm2", "kg m^2", vehicle.Iw_kgm2, 1, GE, 0.01, LE, 100,
 	    "spin inertia Iw of one wheel (MODEL.md 11)"),
-	NUM("vehicle", "rolling_radius_m", "m", vehicle.rw_m, 1, GT, 0, NO, 0,
+	NUM("vehicle", "rolling_radius_m", "m", vehicle.rw_m, 1, GE, 0.05, LE, 2,
 	    "tire rolling radius rw (MODEL.md 11)"),
-	NUM("vehicle", "fz_min_N", "N", vehicle.Fz_min_N, 1, GE, 0, NO, 0,
+	NUM("vehicle", "fz_min_N", "N", vehicle.Fz_min_N, 1, GE, 0, LE, 10000,
 	    "floor of each normal load (MODEL.md 4)"),
 	BOOLK("vehicle", "lat_load_transfer", vehicle.lat_load_transfer,
 	      "lateral load transfer (4.3), extension; off = thesis model"),
 	NUM("vehicle", "roll_share_front", "", vehicle.roll_share_front, 1, GE, 0, LE, 1,
 	    "front roll stiffness share chi_f of (4.3)"),
-	NUM("vehicle", "c_rr", "", vehicle.c_rr, 1, GE, 0, LT, 1,
+	NUM("vehicle", "c_rr", "", vehicle.c_rr, 1, GE, 0, LE, 0.5,
 	    "rolling resistance coefficient, extension (MODEL.md 1)"),
-	NUM("vehicle", "cda_m2", "m^2", vehicle.CdA_m2, 1, GE, 0, NO, 0,
+	NUM("vehicle", "cda_m2", "m^2", vehicle.CdA_m2, 1, GE, 0, LE, 20,
 	    "drag area Cd A, extension (MODEL.md 1)"),
-	NUM("vehicle", "rho_air_kgm3", "kg/m^3", vehicle.rho_air_kgm3, 1, GE, 0, NO, 0,
+	NUM("vehicle", "rho_air_kgm3", "kg/m^3", vehicle.rho_air_kgm3, 1, GE, 0, LE, 10,
 	    "air density for the drag force (MODEL.md 1)"),
 
 	/* [tire]: MODEL.md 5.5, 5.6; coefficients in the model's US units */
@@ -151,103 +162,103 @@ static const key_def key_table[] = {
 	  .doc = "tire set of MODEL.md 5.5 on all wheels; loads its coefficients" },
 	ENUMK("tire", "peak_mode", tire.peak_mode, peak_mode_names,
 	      "peak friction: load = mu_p(Fz) mu/mu_nom (5.6), constant = mu"),
-	NUM("tire", "width_in", "in", tire.Tw_in, 1, GT, 0, NO, 0,
+	NUM("tire", "width_in", "in", tire.Tw_in, 1, GE, 1, LE, 50,
 	    "tire width Tw (MODEL.md 5.5)"),
-	NUM("tire", "pressure_psi", "psi", tire.Tp_psi, 1, GE, 0, NO, 0,
+	NUM("tire", "pressure_psi", "psi", tire.Tp_psi, 1, GE, 0, LE, 200,
 	    "inflation pressure Tp (MODEL.md 5.5)"),
-	NUM("tire", "design_load_lbf", "lbf", tire.FzT_lbf, 1, GT, 0, NO, 0,
+	NUM("tire", "design_load_lbf", "lbf", tire.FzT_lbf, 1, GE, 10, LE, 100000,
 	    "design load FzT (MODEL.md 5.5)"),
-	NUM("tire", "a0_lbf_per_rad", "lbf/rad", tire.A0, 1, GE, 0, NO, 0,
+	NUM("tire", "a0_lbf_per_rad", "lbf/rad", tire.A0, 1, GE, 0, LE, 1e6,
 	    "cornering stiffness coefficient A0 (5.4)"),
-	NUM("tire", "a1_per_rad", "1/rad", tire.A1, 1, NO, 0, NO, 0,
+	NUM("tire", "a1_per_rad", "1/rad", tire.A1, 1, GE, -1e4, LE, 1e4,
 	    "cornering stiffness coefficient A1 (5.4)"),
-	NUM("tire", "a2_lbf", "lbf", tire.A2, 1, GT, 0, NO, 0,
+	NUM("tire", "a2_lbf", "lbf", tire.A2, 1, GE, 1, LE, 1e7,
 	    "cornering stiffness coefficient A2 (5.4)"),
 	NUM("tire", "ka", "", tire.Ka, 1, GE, 0, LT, 1,
 	    "patch-length reduction under braking Ka (5.3)"),
 	NUM("tire", "k_mu", "", tire.K_mu, 1, GE, 0, LT, 1,
 	    "friction reduction with slip magnitude K_mu (5.8)"),
-	NUM("tire", "b1_per_lbf", "1/lbf", tire.B1, 1, NO, 0, NO, 0,
+	NUM("tire", "b1_per_lbf", "1/lbf", tire.B1, 1, GE, -1, LE, 1,
 	    "peak friction vs load B1 (5.6)"),
-	NUM("tire", "b3", "", tire.B3, 1, GT, 0, NO, 0,
+	NUM("tire", "b3", "", tire.B3, 1, GT, 0, LE, 10,
 	    "peak friction constant B3 (5.6)"),
-	NUM("tire", "b4_per_lbf2", "1/lbf^2", tire.B4, 1, NO, 0, NO, 0,
+	NUM("tire", "b4_per_lbf2", "1/lbf^2", tire.B4, 1, GE, -1, LE, 1,
 	    "peak friction vs load squared B4 (5.6)"),
-	NUM("tire", "cs_fz", "", tire.CS_FZ, 1, GT, 0, NO, 0,
+	NUM("tire", "cs_fz", "", tire.CS_FZ, 1, GE, 0.1, LE, 1000,
 	    "longitudinal stiffness per unit load CS/FZ (5.5)"),
-	NUM("tire", "mu_nom", "", tire.mu_nom, 1, GT, 0, NO, 0,
+	NUM("tire", "mu_nom", "", tire.mu_nom, 1, GE, 0.05, LE, 2,
 	    "friction of the test surface SN_T/100 (5.6)"),
 
 	/* [road] */
-	NUM("road", "mu", "", mu, 1, GT, 0, LE, 2,
+	NUM("road", "mu", "", mu, 1, GE, 0.01, LE, 2,
 	    "road friction level mu_road (MODEL.md 5.6)"),
 
 	/* [maneuver]: MODEL.md 12.1, 12.2, 14.3, 14.5 */
-	NUM("maneuver", "speed_kph", "km/h", maneuver.speed_kph, 1, GT, 0, LE, 300,
+	NUM("maneuver", "speed_kph", "km/h", maneuver.speed_kph, 1, GE, 1, LE, 300,
 	    "initial speed V_0, straight line, steady (MODEL.md 12.1)"),
-	NUM("maneuver", "radius_m", "m", maneuver.radius_m, 1, GE, 0, NO, 0,
+	NUM("maneuver", "radius_m", "m", maneuver.radius_m, 1, GE, 0, LE, 100000,
 	    "target steady-turn radius for the steer trim; 0 = straight (12.2)"),
 	NUM("maneuver", "steer_deg", "deg", maneuver.steer_deg, 1, GE, -45, LE, 45,
 	    "road-wheel angle delta_max; empty = trimmed to radius_m (12.2)"),
-	NUM("maneuver", "lat_accel_mps2", "m/s^2", maneuver.lat_accel_mps2, 1, GT, 0, NO, 0,
+	NUM("maneuver", "lat_accel_mps2", "m/s^2", maneuver.lat_accel_mps2, 1, GT, 0, LE, 30,
 	    "trim target ay_0 (radius V_0^2/ay_0) instead of radius_m; empty = radius_m (12.2)"),
-	NUM("maneuver", "steer_ramp_s", "s", maneuver.steer_ramp_s, 1, GE, 0, NO, 0,
+	NUM("maneuver", "steer_ramp_s", "s", maneuver.steer_ramp_s, 1, GE, 0, LE, 3600,
 	    "steer ramp time t_str from t = 0 (MODEL.md 12.1)"),
-	NUM("maneuver", "brake_start_s", "s", maneuver.brake_start_s, 1, GE, 0, NO, 0,
+	NUM("maneuver", "brake_start_s", "s", maneuver.brake_start_s, 1, GE, 0, LT, 3600,
 	    "brake onset t_b (MODEL.md 12.1)"),
 	NUM("maneuver", "pedal_kgf", "kgf", maneuver.pedal_kgf, 1, GE, 0, LE, 200,
 	    "driver pedal force Fp_max, 1 kgf = 9.80665 N (MODEL.md 6.1)"),
-	NUM("maneuver", "pedal_tau_s", "s", maneuver.pedal_tau_s, 1, GE, 0, NO, 0,
+	NUM("maneuver", "pedal_tau_s", "s", maneuver.pedal_tau_s, 1, GE, 0, LE, 60,
 	    "time constant Tc of the pedal force rise; 0 = step (6.1)"),
-	NUM("maneuver", "t_end_s", "s", maneuver.t_end_s, 1, GT, 0, NO, 0,
+	NUM("maneuver", "t_end_s", "s", maneuver.t_end_s, 1, GT, 0, LE, 3600,
 	    "end of the run if the car has not stopped (MODEL.md 14.5)"),
-	NUM("maneuver", "trim_time_s", "s", maneuver.trim_time_s, 1, GT, 0, NO, 0,
+	NUM("maneuver", "trim_time_s", "s", maneuver.trim_time_s, 1, GE, 0.1, LE, 60,
 	    "t_trim: the steer trim compares the yaw rate here (12.2)"),
-	NUM("maneuver", "speed_kp", "N m s/m", maneuver.speed_kp, 1, GE, 0, NO, 0,
+	NUM("maneuver", "speed_kp", "N m s/m", maneuver.speed_kp, 1, GE, 0, LE, 1e6,
 	    "Kp of the speed-holding PI controller (14.1)"),
-	NUM("maneuver", "speed_ki", "N m/m", maneuver.speed_ki, 1, GE, 0, NO, 0,
+	NUM("maneuver", "speed_ki", "N m/m", maneuver.speed_ki, 1, GE, 0, LE, 1e6,
 	    "Ki of the speed-holding PI controller (14.1)"),
-	NUM("maneuver", "v_stop_mps", "m/s", maneuver.V_stop_mps, 1, GT, 0, NO, 0,
+	NUM("maneuver", "v_stop_mps", "m/s", maneuver.V_stop_mps, 1, GE, 0.01, LE, 10,
 	    "stop criterion V < V_stop after brake onset (MODEL.md 3)"),
 
 	/* [brake]: MODEL.md 6.2, 6.3 */
-	NUM("brake", "lp", "", brake.lp, 1, GT, 0, NO, 0,
+	NUM("brake", "lp", "", brake.lp, 1, GT, 0, LE, 100,
 	    "pedal lever ratio lp (6.2)"),
 	NUM("brake", "eta_p", "", brake.eta_p, 1, GT, 0, LE, 1,
 	    "pedal linkage efficiency eta_p (6.2)"),
-	NUM("brake", "booster_drag_N", "N", brake.Fbd_N, 1, GE, 0, NO, 0,
+	NUM("brake", "booster_drag_N", "N", brake.Fbd_N, 1, GE, 0, LE, 1e5,
 	    "booster drag (pre-load) input force Fbd (6.3)"),
-	NUM("brake", "booster_jump_in_N", "N", brake.Fbj_N, 1, GE, 0, NO, 0,
+	NUM("brake", "booster_jump_in_N", "N", brake.Fbj_N, 1, GE, 0, LE, 1e5,
 	    "booster jump-in output force Fbj (6.3)"),
-	NUM("brake", "boost_ratio", "", brake.alpha_b, 1, GT, 0, NO, 0,
+	NUM("brake", "boost_ratio", "", brake.alpha_b, 1, GT, 0, LE, 100,
 	    "booster boost ratio alpha_b (6.3)"),
-	NUM("brake", "booster_runout_N", "N", brake.Fbr_N, 1, GT, 0, NO, 0,
+	NUM("brake", "booster_runout_N", "N", brake.Fbr_N, 1, GT, 0, LE, 1e5,
 	    "booster input force at run-out Fbr (6.3)"),
-	NUM("brake", "mc_area_m2", "m^2", brake.Amc_m2, 1, GT, 0, NO, 0,
+	NUM("brake", "mc_area_m2", "m^2", brake.Amc_m2, 1, GE, 1e-6, LE, 0.1,
 	    "master-cylinder bore area Amc (6.5)"),
 	NUM("brake", "eta_m", "", brake.eta_m, 1, GT, 0, LE, 1,
 	    "master-cylinder efficiency eta_m (6.5)"),
-	NUM("brake", "knee_MPa", "MPa", brake.Pk_Pa, MPA, GE, 0, NO, 0,
+	NUM("brake", "knee_MPa", "MPa", brake.Pk_Pa, MPA, GE, 0, LE, 100,
 	    "proportioning valve knee pressure Pk (6.6)"),
 	NUM("brake", "prop_ratio", "", brake.alpha_p, 1, GE, 0, LE, 1,
 	    "proportioning ratio alpha_p above the knee (6.6)"),
-	NUM("brake", "front_piston_area_m2", "m^2", brake.Awf_m2, 1, GT, 0, NO, 0,
+	NUM("brake", "front_piston_area_m2", "m^2", brake.Awf_m2, 1, GE, 1e-6, LE, 0.1,
 	    "front caliper piston area Awf (6.7)"),
-	NUM("brake", "front_brake_factor", "", brake.BFf, 1, GE, 0, NO, 0,
+	NUM("brake", "front_brake_factor", "", brake.BFf, 1, GE, 0, LE, 20,
 	    "front brake factor BFf (6.7)"),
-	NUM("brake", "front_disc_radius_m", "m", brake.rdf_m, 1, GT, 0, NO, 0,
+	NUM("brake", "front_disc_radius_m", "m", brake.rdf_m, 1, GE, 0.01, LE, 1,
 	    "front effective disc radius rdf (6.7)"),
-	NUM("brake", "front_push_out_MPa", "MPa", brake.Pof_Pa, MPA, GE, 0, NO, 0,
+	NUM("brake", "front_push_out_MPa", "MPa", brake.Pof_Pa, MPA, GE, 0, LE, 10,
 	    "front push-out pressure Pof (6.7)"),
-	NUM("brake", "rear_cylinder_area_m2", "m^2", brake.Awr_m2, 1, GT, 0, NO, 0,
+	NUM("brake", "rear_cylinder_area_m2", "m^2", brake.Awr_m2, 1, GE, 1e-6, LE, 0.1,
 	    "rear wheel-cylinder area Awr (6.7)"),
-	NUM("brake", "rear_brake_factor", "", brake.BFr, 1, GE, 0, NO, 0,
+	NUM("brake", "rear_brake_factor", "", brake.BFr, 1, GE, 0, LE, 20,
 	    "rear brake factor BFr (6.7)"),
-	NUM("brake", "rear_drum_radius_m", "m", brake.rdr_m, 1, GT, 0, NO, 0,
+	NUM("brake", "rear_drum_radius_m", "m", brake.rdr_m, 1, GE, 0.01, LE, 1,
 	    "rear drum radius rdr (6.7)"),
-	NUM("brake", "rear_push_out_MPa", "MPa", brake.Por_Pa, MPA, GE, 0, NO, 0,
+	NUM("brake", "rear_push_out_MPa", "MPa", brake.Por_Pa, MPA, GE, 0, LE, 10,
 	    "rear push-out pressure Por (6.7)"),
-	NUM("brake", "line_lag_s", "s", brake.tau_line_s, 1, GE, 0, NO, 0,
+	NUM("brake", "line_lag_s", "s", brake.tau_line_s, 1, GE, 0, LE, 10,
 	    "without ABS: first-order lag of the wheel pressure; 0 = none (6.4)"),
 
 	/* [abs]: MODEL.md 7.2, 7.3, 7.5, 8.2, 9.3 */
@@ -263,11 +274,11 @@ static const key_def key_table[] = {
 	    "lam_r,min, variable rear threshold lower bound (8.2)"),
 	NUM("abs", "slip_threshold_rear_max", "", abs.slip_threshold_rear_max, 1, GT, 0, LE, 1,
 	    "lam_r,max, variable rear threshold upper bound (8.2)"),
-	NUM("abs", "period_s", "s", abs.period_s, 1, GT, 0, LE, 1,
+	NUM("abs", "period_s", "s", abs.period_s, 1, GE, 0.0001, LE, 0.1,
 	    "controller sample period Ts (MODEL.md 7.2)"),
-	NUM("abs", "decel_threshold_g", "g", abs.a_dec_g, 1, GT, 0, NO, 0,
+	NUM("abs", "decel_threshold_g", "g", abs.a_dec_g, 1, GT, 0, LE, 100,
 	    "wheel deceleration threshold -a (MODEL.md 7.3)"),
-	NUM("abs", "accel_threshold_g", "g", abs.a_acc_g, 1, GT, 0, NO, 0,
+	NUM("abs", "accel_threshold_g", "g", abs.a_acc_g, 1, GT, 0, LE, 100,
 	    "wheel acceleration threshold +a (MODEL.md 7.3)"),
 	NUM("abs", "dlam_s", "", abs.dlam_s, 1, GE, 0, LE, 1,
 	    "margin of the slip-only dump trigger above lam1 (7.3)"),
@@ -277,27 +288,27 @@ static const key_def key_table[] = {
 	    "fast re-apply target, fraction of P_dump (7.3, 7.4)"),
 	NUM("abs", "rec_frac", "", abs.rec_frac, 1, GE, 0, LE, 1,
 	    "RECOVERED when lam < rec_frac lam1 (7.3, 7.4)"),
-	NUM("abs", "v_min_mps", "m/s", abs.V_min_mps, 1, GE, 0, NO, 0,
+	NUM("abs", "v_min_mps", "m/s", abs.V_min_mps, 1, GE, 0, LE, 100,
 	    "ABS passive below this reference speed V_abs_min (7.3)"),
-	NUM("abs", "p_arm_MPa", "MPa", abs.P_arm_Pa, MPA, GE, 0, NO, 0,
+	NUM("abs", "p_arm_MPa", "MPa", abs.P_arm_Pa, MPA, GE, 0, LE, 100,
 	    "ABS passive below this line pressure P_arm (7.3)"),
 	ENUMK("abs", "phase4", abs.phase4_hold, phase4_names,
 	      "valve of phase 4: dump (thesis) or hold (MODEL.md 7.3)"),
-	NUM("abs", "tau_h_s", "s", abs.tau_h_s, 1, GT, 0, NO, 0,
+	NUM("abs", "tau_h_s", "s", abs.tau_h_s, 1, GE, 0.0001, LE, 10,
 	    "modulator lag tau_h (7.5)"),
-	NUM("abs", "r_fast_MPaps", "MPa/s", abs.R_fast_Paps, MPA, GT, 0, NO, 0,
+	NUM("abs", "r_fast_MPaps", "MPa/s", abs.R_fast_Paps, MPA, GE, 0.01, LE, 1e5,
 	    "fast (and apply) pressure build rate R_fast (7.5)"),
-	NUM("abs", "r_slow_MPaps", "MPa/s", abs.R_slow_Paps, MPA, GT, 0, NO, 0,
+	NUM("abs", "r_slow_MPaps", "MPa/s", abs.R_slow_Paps, MPA, GE, 0.01, LE, 1e5,
 	    "slow pressure build rate R_slow (7.5)"),
-	NUM("abs", "r_dump_MPaps", "MPa/s", abs.R_dump_Paps, MPA, GT, 0, NO, 0,
+	NUM("abs", "r_dump_MPaps", "MPa/s", abs.R_dump_Paps, MPA, GE, 0.01, LE, 1e5,
 	    "pressure dump rate R_dump (7.5)"),
 	NUM("abs", "zeta_lo", "", abs.zeta_lo, 1, GE, 0, LE, 1,
 	    "damping at which the rear threshold is largest (8.2)"),
 	NUM("abs", "zeta_hi", "", abs.zeta_hi, 1, GE, 0, LE, 1,
 	    "damping at which the rear threshold is smallest (8.2)"),
-	NUM("abs", "sigma_spin", "1/s", abs.sigma_spin, 1, GE, 0, NO, 0,
+	NUM("abs", "sigma_spin", "1/s", abs.sigma_spin, 1, GE, 0, LE, 100,
 	    "spin margin: spin when the pair's Re > -sigma_spin (9.3)"),
-	NUM("abs", "tau_zeta_s", "s", abs.tau_zeta_s, 1, GE, 0, NO, 0,
+	NUM("abs", "tau_zeta_s", "s", abs.tau_zeta_s, 1, GE, 0, LE, 100,
 	    "damping-ratio filter time constant tau_zeta (8.1)"),
 	NUM("abs", "ref_decel_g", "g", abs.ref_decel_g, 1, GE, 0, LE, 5,
 	    "estimated reference: a_ref; 0 = mu_road g (7.2)"),
@@ -305,31 +316,33 @@ static const key_def key_table[] = {
 	/* [solver]: MODEL.md 2.1, 2.2, 9.1, 14 */
 	ENUMK("solver", "wheel", solver.wheel, wheel_names,
 	      "ida: fully coupled DAE; analytic: thesis slip update (14.2)"),
-	NUM("solver", "rtol", "", solver.rtol, 1, GT, 0, LT, 1,
+	NUM("solver", "rtol", "", solver.rtol, 1, GE, RTOL_MIN, LE, 0.01,
 	    "relative tolerance of the integrator"),
-	NUM("solver", "atol", "", solver.atol, 1, GT, 0, NO, 0,
+	NUM("solver", "atol", "", solver.atol, 1, GE, ATOL_MIN, LE, 1,
 	    "absolute tolerance of the integrator"),
-	NUM("solver", "dt_out_s", "s", solver.dt_out_s, 1, GT, 0, NO, 0,
+	NUM("solver", "dt_out_s", "s", solver.dt_out_s, 1, GE, 0.0001, LE, 3600,
 	    "output interval, a positive multiple of abs.period_s"),
-	NUM("solver", "stab_dt_s", "s", solver.stab_dt_s, 1, GT, 0, NO, 0,
+	NUM("solver", "stab_dt_s", "s", solver.stab_dt_s, 1, GE, 0.0001, LE, 0.1,
 	    "grid of the stability analysis and variable threshold (8.2, 9.1)"),
-	NUM("solver", "h_analytic_s", "s", solver.h_analytic_s, 1, GT, 0, NO, 0,
+	NUM("solver", "h_analytic_s", "s", solver.h_analytic_s, 1, GE, 1e-05, LE, 0.01,
 	    "macro step h_a of the analytic wheel variant (14.2)"),
 	BOOLK("solver", "wheel_dvdt", solver.wheel_dvdt,
 	      "analytic variant keeps the dV/dt terms (MODEL.md 2.2)"),
-	NUM("solver", "v_eps_mps", "m/s", solver.V_eps_mps, 1, GT, 0, NO, 0,
+	NUM("solver", "v_eps_mps", "m/s", solver.V_eps_mps, 1, GE, 0.0001, LE, 10,
 	    "low-speed regularisation V_eps (MODEL.md 3)"),
-	NUM("solver", "omega_eps_radps", "rad/s", solver.omega_eps_radps, 1, GE, 0, NO, 0,
+	NUM("solver", "omega_eps_radps", "rad/s", solver.omega_eps_radps, 1, GE, 0, LE, 10,
 	    "lock regularisation of the brake torque, 0 = none (2.1)"),
-	NUM("solver", "omega_lock_radps", "rad/s", solver.omega_lock_radps, 1, GT, 0, NO, 0,
+	NUM("solver", "omega_lock_radps", "rad/s", solver.omega_lock_radps, 1, GE, 0.0001, LE, 100,
 	    "a wheel counts as locked at or below this speed (2.1)"),
-	NUM("solver", "max_step_s", "s", solver.max_step_s, 1, GE, 0, NO, 0,
+	NUM("solver", "max_step_s", "s", solver.max_step_s, 1, GE, 0, LE, 3600,
 	    "largest integrator step; 0 = no limit"),
 	ENUMK("solver", "jac_freeze", solver.jac, jac_names,
 	      "what the stability Jacobian holds frozen (MODEL.md 9.1)"),
 };
 
 #define NKEYS ((int)(sizeof key_table / sizeof key_table[0]))
+_Static_assert(sizeof key_table / sizeof key_table[0] <= PRESET_MAX_KEYS,
+               "preset_origin is too small for the key table");
 
 /* ---- small helpers ---------------------------------------------------- */
 
@@ -456,18 +469,64 @@ static int in_range(const key_def *d, double x)
 	return 1;
 }
 
+/* A decimal number: [+-] digits [. digits] [(e|E) [+-] digits], at least one
+ * mantissa digit; nothing else (no hex, inf, nan, no blanks inside). */
+static int is_decimal(const char *s)
+{
+	int digits = 0;
+
+	if (*s == '+' || *s == '-')
+		s++;
+	while (isdigit((unsigned char)*s)) {
+		s++;
+		digits++;
+	}
+	if (*s == '.') {
+		s++;
+		while (isdigit((unsigned char)*s)) {
+			s++;
+			digits++;
+		}
+	}
+	if (!digits)
+		return 0;
+	if (*s == 'e' || *s == 'E') {
+		s++;
+		if (*s == '+' || *s == '-')
+			s++;
+		if (!isdigit((unsigned char)*s))
+			return 0;
+		while (isdigit((unsigned char)*s))
+			s++;
+	}
+	return *s == '\0';
+}
+
 static int parse_double(const char *s, double *out, char *msg, size_t len)
 {
 	char *end;
 	double x;
+
 	errno = 0;
 	x = strtod(s, &end);
-	if (end == s || *skip_blank(end) != '\0') {
-		snprintf(msg, len, "'%s' is not a number", s);
+	if (!is_decimal(s)) {
+		const char *t = *s == '+' || *s == '-' ? s + 1 : s;
+		if (end != s && *end == '\0' && !isfinite(x))
+			snprintf(msg, len, "'%.64s' is not a finite number", s);
+		else if (end != s && *end == '\0' && t[0] == '0' && (t[1] == 'x' || t[1] == 'X'))
+			snprintf(msg, len, "'%.64s' is not a decimal number (no hexadecimal)", s);
+		else
+			snprintf(msg, len, "'%.64s' is not a number", s);
 		return -1;
 	}
 	if (!isfinite(x)) {
-		snprintf(msg, len, "'%s' is not a finite number", s);
+		snprintf(msg, len, "'%.64s' is not a finite number", s);
+		return -1;
+	}
+	/* Underflow: a denormal (subnormal) result, or a non-zero decimal that
+	 * became zero. */
+	if (fpclassify(x) == FP_SUBNORMAL || (errno == ERANGE && x == 0.0)) {
+		snprintf(msg, len, "'%.64s' is too small (below %g in magnitude)", s, DBL_MIN);
 		return -1;
 	}
 	*out = x;
@@ -698,8 +757,7 @@ typedef struct {
 	absim_params *p;
 	const char *path;
 	FILE *f;
-	char *buf;
-	size_t cap;
+	long bytes;                 /* read so far                           */
 	int lineno;
 	int err_line;               /* line of the first error; 0 = none     */
 	int read_errno;             /* a read error (not a content error)    */
@@ -722,6 +780,10 @@ static void fail(load_ctx *c, int line, const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(msg, sizeof msg, fmt, ap);
 	va_end(ap);
+	/* the line may be binary: no control characters on the terminal */
+	for (char *q = msg; *q; q++)
+		if ((unsigned char)*q < 0x20 || *q == 0x7f)
+			*q = '?';
 	c->err_line = line;
 	snprintf(c->err, c->errlen, "%s:%d: %s", c->path, line, msg);
 }
@@ -774,42 +836,57 @@ static int screen_line(load_ctx *c, const char *line)
 	return 0;
 }
 
-/* fgets-like reader for ini_parse_stream: one physical line per call. */
+/* fgets-like reader for ini_parse_stream: one physical line per call, read
+ * with a bound on its length and on the whole file (PRESET_MAX_BYTES), so
+ * that no input (/dev/zero, /dev/urandom, an endless FIFO) makes it grow
+ * or run on.  After the first error it reports the end of the input:
+ * libinih goes on after an error, this reader does not. */
 static char *ctx_reader(char *str, int num, void *stream)
 {
 	load_ctx *c = stream;
-	ssize_t n;
-	size_t len;
+	size_t len = 0, max;
+	int ch = EOF, nul = 0;
 
-	if (num < 2)
+	if (num < 2 || c->err_line || c->read_errno)
 		return NULL;
+	max = (size_t)num - 2;  /* room for the newline and the NUL */
 	errno = 0;
-	n = getline(&c->buf, &c->cap, c->f);
-	if (n < 0) {
-		if (ferror(c->f))
-			c->read_errno = errno ? errno : EIO;
+	while ((ch = getc(c->f)) != EOF && ch != '\n') {
+		if (++c->bytes > PRESET_MAX_BYTES)
+			break;
+		if (ch == '\0')
+			nul = 1;
+		if (len >= max || nul)
+			break;
+		str[len++] = (char)ch;
+	}
+	if (ch == EOF && ferror(c->f)) {
+		c->read_errno = errno ? errno : EIO;
 		return NULL;
 	}
+	if (ch == EOF && len == 0)
+		return NULL;
 	c->lineno++;
-	len = (size_t)n;
-	if (len > 0 && c->buf[len - 1] == '\n')
-		len--;
-	if (strlen(c->buf) < (size_t)n) {
+	if (c->bytes > PRESET_MAX_BYTES) {
+		fail(c, c->lineno, "file longer than %d bytes", PRESET_MAX_BYTES);
+		return NULL;
+	}
+	if (nul) {
 		fail(c, c->lineno, "NUL character in line");
-		strcpy(str, "\n");
-		return str;
+		return NULL;
 	}
-	if (len + 2 > (size_t)num) {
+	if (ch != '\n' && ch != EOF) {
+		/* the loop stopped on a character past the limit */
 		fail(c, c->lineno, "line longer than %d characters", num - 2);
-		strcpy(str, "\n");
-		return str;
+		return NULL;
 	}
-	memcpy(str, c->buf, len);
+	if (ch == '\n')
+		c->bytes++;
 	str[len] = '\n';
 	str[len + 1] = '\0';
 	if (screen_line(c, str))
 		strcpy(str, "\n");
-	return str;
+	return c->err_line ? NULL : str;
 }
 
 static int ctx_handler(void *user, const char *section, const char *name,
@@ -848,13 +925,16 @@ static int ctx_handler(void *user, const char *section, const char *name,
 	return 1;
 }
 
-int preset_load(const char *path, absim_params *p, char *err, size_t errlen)
+int preset_load_origin(const char *path, absim_params *p, preset_origin *o, char *err,
+                       size_t errlen)
 {
 	load_ctx *c;
 	FILE *f;
 	int rc;
 
 	params_default(p);
+	if (o)
+		preset_origin_init(o, path);
 	f = fopen(path, "r");
 	if (!f) {
 		snprintf(err, errlen, "%s: %s", path, strerror(errno));
@@ -872,7 +952,6 @@ int preset_load(const char *path, absim_params *p, char *err, size_t errlen)
 	c->err = err;
 	c->errlen = errlen;
 	rc = ini_parse_stream(ctx_reader, c, ctx_handler, c);
-	free(c->buf);
 	fclose(f);
 	if (c->read_errno) {
 		snprintf(err, errlen, "%s: %s", path, strerror(c->read_errno));
@@ -890,20 +969,47 @@ int preset_load(const char *path, absim_params *p, char *err, size_t errlen)
 		fail(c, rc, "syntax error");
 	}
 	rc = c->err_line ? -2 : 0;
+	if (o)
+		for (int k = 0; k < NKEYS; k++)
+			o->line[k] = c->given_line[k];
 	free(c);
 	return rc;
 }
 
+int preset_load(const char *path, absim_params *p, char *err, size_t errlen)
+{
+	return preset_load_origin(path, p, NULL, err, errlen);
+}
+
+void preset_origin_init(preset_origin *o, const char *path)
+{
+	memset(o, 0, sizeof *o);
+	o->path = path;
+}
+
 /* ---- --set ------------------------------------------------------------ */
 
-int preset_apply_set(absim_params *p, const char *assignment, char *err, size_t errlen)
+/* The name of an override in messages: "--set a.b=v" or "--dt-out v". */
+static void override_name(const char *assignment, const char *option, char *buf, size_t len)
 {
 	const char *eq = strchr(assignment, '=');
-	char lhs[128], msg[400];
+
+	if (option)
+		snprintf(buf, len, "%s %s", option, eq ? eq + 1 : assignment);
+	else
+		snprintf(buf, len, "--set %s", assignment);
+}
+
+int preset_apply_override(absim_params *p, const char *assignment, const char *option,
+                          preset_origin *o, char *err, size_t errlen)
+{
+	const char *eq = strchr(assignment, '=');
+	char lhs[128], msg[400], who[600];
 	char *sec, *key, *dot, *value;
 	size_t n;
 	int k;
 
+	override_name(assignment, option, who, sizeof who);
 	if (!eq)
 		goto syntax;
 	n = (size_t)(eq - assignment);
@@ -919,31 +1025,39 @@ int preset_apply_set(absim_params *p, const char *assignment, char *err, size_t 
 	*dot = '\0';
 	key = dot + 1;
 	if (section_index(sec) < 0) {
-		snprintf(err, errlen, "--set %s: unknown section [%s]", assignment, sec);
+		snprintf(err, errlen, "%s: unknown section [%s]", who, sec);
 		return -2;
 	}
 	k = key_find(sec, key);
 	if (k < 0) {
-		snprintf(err, errlen, "--set %s: unknown key '%s' in section [%s]",
-		         assignment, key, sec);
+		snprintf(err, errlen, "%s: unknown key '%s' in section [%s]", who, key, sec);
 		return -2;
 	}
 	value = strdup(skip_blank(eq + 1));
 	if (!value) {
-		snprintf(err, errlen, "--set %s: %s", assignment, strerror(ENOMEM));
+		snprintf(err, errlen, "%s: %s", who, strerror(ENOMEM));
 		return -2;
 	}
 	strip_trailing(value);
 	if (key_apply(p, k, value, 1, NULL, msg, sizeof msg) != 0) {
-		snprintf(err, errlen, "--set %s: %s", assignment, msg);
+		snprintf(err, errlen, "%s: %s", who, msg);
 		free(value);
 		return -2;
 	}
 	free(value);
+	if (o) {
+		o->set[k] = assignment;
+		o->option[k] = option;
+	}
 	return 0;
 syntax:
-	snprintf(err, errlen, "--set %s: expected SECTION.KEY=VALUE", assignment);
+	snprintf(err, errlen, "%s: expected SECTION.KEY=VALUE", who);
 	return -2;
+}
+
+int preset_apply_set(absim_params *p, const char *assignment, char *err, size_t errlen)
+{
+	return preset_apply_override(p, assignment, NULL, NULL, err, errlen);
 }
 
 /* ---- cross-field checks ----------------------------------------------- */
@@ -955,7 +1069,58 @@ static int is_multiple(double x, double base)
 	return n >= 1.0 && fabs(x - n * base) <= 1e-9 * x;
 }
 
-int preset_validate(const absim_params *p, char *err, size_t errlen)
+/* Where key k was given: 2 by an override, 1 in the file, 0 default. */
+static int origin_rank(const preset_origin *o, int k)
+{
+	if (k < 0 || !o)
+		return 0;
+	if (o->set[k])
+		return 2;
+	return o->line[k] ? 1 : 0;
+}
+
+/* A cross-field error, prefixed with where the blamed key was given: the
+ * first of keys set by an override, else the one given last in the file,
+ * else (all defaults) the file itself.  Returns -2. */
+static int vfail(const preset_origin *o, char *err, size_t errlen,
+                 const char *const *keys, const char *fmt, ...)
+	__attribute__((format(printf, 5, 6)));
+
+static int vfail(const preset_origin *o, char *err, size_t errlen,
+                 const char *const *keys, const char *fmt, ...)
+{
+	char msg[600], who[600], sec[32];
+	int best = -1, rank = 0;
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof msg, fmt, ap);
+	va_end(ap);
+	for (int i = 0; keys[i] && o; i++) {
+		const char *dot = strchr(keys[i], '.');
+		snprintf(sec, sizeof sec, "%.*s", (int)(dot - keys[i]), keys[i]);
+		int k = key_find(sec, dot + 1);
+		int r = origin_rank(o, k);
+		if (r > rank || (r == 1 && rank == 1 && o->line[k] > o->line[best])) {
+			best = k;
+			rank = r;
+		}
+	}
+	if (o && rank == 2) {
+		override_name(o->set[best], o->option[best], who, sizeof who);
+		snprintf(err, errlen, "%s: %s", who, msg);
+	} else if (o && rank == 1) {
+		snprintf(err, errlen, "%s:%d: %s", o->path, o->line[best], msg);
+	} else if (o && o->path) {
+		snprintf(err, errlen, "%s: %s", o->path, msg);
+	} else {
+		snprintf(err, errlen, "%s", msg);
+	}
+	return -2;
+}
+
+int preset_validate_origin(const absim_params *p, const preset_origin *o, char *err,
+                           size_t errlen)
 {
 	const solver_params *s = &p->solver;
 	const abs_params *a = &p->abs;
@@ -963,72 +1128,94 @@ int preset_validate(const absim_params *p, char *err, size_t errlen)
 	double v0 = m->speed_kph / 3.6;
 
 	if (!is_multiple(s->dt_out_s, a->period_s)) {
-		snprintf(err, errlen, "solver.dt_out_s = %g is not a positive multiple of "
+		return vfail(o, err, errlen, (const char *const[]){ "solver.dt_out_s", "abs.period_s", NULL },
+		             "solver.dt_out_s = %g is not a positive multiple of "
 		         "abs.period_s = %g", s->dt_out_s, a->period_s);
-		return -2;
 	}
 	if (!is_multiple(s->stab_dt_s, a->period_s)) {
-		snprintf(err, errlen, "solver.stab_dt_s = %g is not a positive multiple of "
+		return vfail(o, err, errlen, (const char *const[]){ "solver.stab_dt_s", "abs.period_s", NULL },
+		             "solver.stab_dt_s = %g is not a positive multiple of "
 		         "abs.period_s = %g", s->stab_dt_s, a->period_s);
-		return -2;
 	}
 	if (s->wheel == WHEEL_ANALYTIC && !is_multiple(a->period_s, s->h_analytic_s)) {
-		snprintf(err, errlen, "abs.period_s = %g is not a multiple of "
+		return vfail(o, err, errlen, (const char *const[]){ "solver.h_analytic_s", "abs.period_s", "solver.wheel", NULL },
+		             "abs.period_s = %g is not a multiple of "
 		         "solver.h_analytic_s = %g (solver.wheel = analytic)",
 		         a->period_s, s->h_analytic_s);
-		return -2;
 	}
 	if (a->slip_threshold_rear_min > a->slip_threshold_rear_max) {
-		snprintf(err, errlen, "abs.slip_threshold_rear_min = %g exceeds "
+		return vfail(o, err, errlen, (const char *const[]){ "abs.slip_threshold_rear_min", "abs.slip_threshold_rear_max", NULL },
+		             "abs.slip_threshold_rear_min = %g exceeds "
 		         "abs.slip_threshold_rear_max = %g",
 		         a->slip_threshold_rear_min, a->slip_threshold_rear_max);
-		return -2;
 	}
 	if (!(a->zeta_lo < a->zeta_hi)) {
-		snprintf(err, errlen, "abs.zeta_lo = %g must be below abs.zeta_hi = %g",
+		return vfail(o, err, errlen, (const char *const[]){ "abs.zeta_lo", "abs.zeta_hi", NULL },
+		             "abs.zeta_lo = %g must be below abs.zeta_hi = %g",
 		         a->zeta_lo, a->zeta_hi);
-		return -2;
 	}
 	if (!(m->t_end_s > m->brake_start_s)) {
-		snprintf(err, errlen, "maneuver.t_end_s = %g must be later than "
+		return vfail(o, err, errlen, (const char *const[]){ "maneuver.t_end_s", "maneuver.brake_start_s", NULL },
+		             "maneuver.t_end_s = %g must be later than "
 		         "maneuver.brake_start_s = %g", m->t_end_s, m->brake_start_s);
-		return -2;
 	}
 	/* A steady turn needs ay = V0^2/R0; the tires give at most about mu g
 	 * (their peak lateral coefficient is within 10 % of mu, MODEL.md 5.6). */
 	if (isnan(m->steer_deg) && !isnan(m->lat_accel_mps2) &&
 	    m->lat_accel_mps2 > 1.1 * p->mu * ABSIM_G) {
-		snprintf(err, errlen, "maneuver.lat_accel_mps2 = %g is more than road.mu = %g "
+		return vfail(o, err, errlen, (const char *const[]){ "maneuver.lat_accel_mps2", "road.mu", NULL },
+		             "maneuver.lat_accel_mps2 = %g is more than road.mu = %g "
 		         "allows (about %.3g m/s^2)", m->lat_accel_mps2, p->mu, p->mu * ABSIM_G);
-		return -2;
 	}
 	if (m->radius_m > 0.0 && isnan(m->steer_deg) && isnan(m->lat_accel_mps2) &&
 	    v0 * v0 / m->radius_m > 1.1 * p->mu * ABSIM_G) {
-		snprintf(err, errlen, "maneuver.radius_m = %g at %g km/h needs a lateral "
+		return vfail(o, err, errlen, (const char *const[]){ "maneuver.radius_m", "maneuver.speed_kph", "road.mu", NULL },
+		             "maneuver.radius_m = %g at %g km/h needs a lateral "
 		         "acceleration of %.3g m/s^2; road.mu = %g allows about %.3g m/s^2",
 		         m->radius_m, m->speed_kph, v0 * v0 / m->radius_m, p->mu,
 		         p->mu * ABSIM_G);
-		return -2;
 	}
 	if (!(m->V_stop_mps < v0)) {
-		snprintf(err, errlen, "maneuver.v_stop_mps = %g must be below the initial "
+		return vfail(o, err, errlen, (const char *const[]){ "maneuver.v_stop_mps", "maneuver.speed_kph", NULL },
+		             "maneuver.v_stop_mps = %g must be below the initial "
 		         "speed (maneuver.speed_kph = %g, %g m/s)", m->V_stop_mps,
 		         m->speed_kph, v0);
-		return -2;
 	}
 	if (!(p->brake.Fbr_N > p->brake.Fbd_N)) {
-		snprintf(err, errlen, "brake.booster_runout_N = %g must exceed "
+		return vfail(o, err, errlen, (const char *const[]){ "brake.booster_runout_N", "brake.booster_drag_N", NULL },
+		             "brake.booster_runout_N = %g must exceed "
 		         "brake.booster_drag_N = %g", p->brake.Fbr_N, p->brake.Fbd_N);
-		return -2;
 	}
 	if (s->wheel == WHEEL_IDA && s->omega_eps_radps > s->omega_lock_radps) {
-		snprintf(err, errlen, "solver.omega_eps_radps = %g exceeds "
+		return vfail(o, err, errlen, (const char *const[]){ "solver.omega_eps_radps", "solver.omega_lock_radps", NULL },
+		             "solver.omega_eps_radps = %g exceeds "
 		         "solver.omega_lock_radps = %g: a locked wheel would creep above "
 		         "the lock threshold (MODEL.md 2.1)", s->omega_eps_radps,
 		         s->omega_lock_radps);
-		return -2;
 	}
+	/* Bounded work: controller ticks, recorded samples (the metrics' trace
+	 * and the analysis), macro steps of the analytic variant. */
+	if (m->t_end_s / a->period_s > PRESET_MAX_TICKS)
+		return vfail(o, err, errlen,
+		             (const char *const[]){ "maneuver.t_end_s", "abs.period_s", NULL },
+		             "maneuver.t_end_s / abs.period_s = %.0f controller ticks; at most %.0f "
+		             "are allowed", m->t_end_s / a->period_s, PRESET_MAX_TICKS);
+	if (m->t_end_s / s->stab_dt_s > PRESET_MAX_RECORDS)
+		return vfail(o, err, errlen,
+		             (const char *const[]){ "maneuver.t_end_s", "solver.stab_dt_s", NULL },
+		             "maneuver.t_end_s / solver.stab_dt_s = %.0f analysis instants; at most "
+		             "%.0f are allowed", m->t_end_s / s->stab_dt_s, PRESET_MAX_RECORDS);
+	if (s->wheel == WHEEL_ANALYTIC && m->t_end_s / s->h_analytic_s > PRESET_MAX_MACRO_STEPS)
+		return vfail(o, err, errlen,
+		             (const char *const[]){ "maneuver.t_end_s", "solver.h_analytic_s", NULL },
+		             "maneuver.t_end_s / solver.h_analytic_s = %.0f macro steps; at most %.0f "
+		             "are allowed", m->t_end_s / s->h_analytic_s, PRESET_MAX_MACRO_STEPS);
 	return 0;
+}
+
+int preset_validate(const absim_params *p, char *err, size_t errlen)
+{
+	return preset_validate_origin(p, NULL, err, errlen);
 }
 
 /* ---- show ------------------------------------------------------------- */
@@ -1079,7 +1266,8 @@ static int ends_with_ini(const char *s)
 
 int preset_resolve(const char *arg, char *out, size_t outlen, char *err, size_t errlen)
 {
-	const char *dirs[2] = { "presets", ABSIM_PRESET_DIR };
+	presetdir dirs[PRESETDIR_MAX];
+	int ndirs = presetdir_list(dirs);
 	struct stat st;
 	char name[256], path[4096];
 	size_t n = strlen(arg);
@@ -1113,8 +1301,10 @@ int preset_resolve(const char *arg, char *out, size_t outlen, char *err, size_t 
 	}
 	memcpy(name, arg, n);
 	name[n] = '\0';
-	for (int i = 0; i < 2; i++) {
-		snprintf(path, sizeof path, "%s/%s.ini", dirs[i], name);
+	for (int i = 0; i < ndirs; i++) {
+		if ((size_t)snprintf(path, sizeof path, "%s/%s.ini", dirs[i].path, name) >=
+		    sizeof path)
+			continue;
 		if (is_regular(path)) {
 			if ((size_t)snprintf(out, outlen, "%s", path) >= outlen) {
 				snprintf(err, errlen, "%s: %s", path, strerror(ENAMETOOLONG));
@@ -1123,14 +1313,16 @@ int preset_resolve(const char *arg, char *out, size_t outlen, char *err, size_t 
 			return 0;
 		}
 	}
-	snprintf(err, errlen, "%s: no such preset file, and no %s.ini in ./presets or %s "
-	         "('absim presets' lists them)", arg, name, ABSIM_PRESET_DIR);
+	presetdir_describe(path, sizeof path);
+	snprintf(err, errlen, "%s: no such preset file, and no %s.ini in %s "
+	         "('absim presets' lists them)", arg, name, path);
 	return -1;
 }
 
 typedef struct {
 	char *name;
 	char *path;
+	const char *origin;     /* presetdir.h: local, user, installed */
 } preset_entry;
 
 static int entry_cmp(const void *x, const void *y)
@@ -1140,7 +1332,8 @@ static int entry_cmp(const void *x, const void *y)
 }
 
 /* Add the *.ini of dir not already listed (earlier directories shadow). */
-static int scan_dir(const char *dir, preset_entry **list, size_t *n, size_t *cap)
+static int scan_dir(const char *dir, const char *origin, preset_entry **list, size_t *n,
+                    size_t *cap)
 {
 	DIR *d = opendir(dir);
 	struct dirent *e;
@@ -1177,6 +1370,7 @@ static int scan_dir(const char *dir, preset_entry **list, size_t *n, size_t *cap
 			*cap = nc;
 		}
 		(*list)[*n].path = path;
+		(*list)[*n].origin = origin;
 		(*list)[*n].name = strndup(e->d_name, len - 4);
 		if (!(*list)[*n].name) {
 			free(path);
@@ -1196,11 +1390,15 @@ int preset_list(FILE *f, char *err, size_t errlen)
 	absim_params *p;
 	char msg[512];
 
-	scan_dir("presets", &list, &n, &cap);
-	scan_dir(ABSIM_PRESET_DIR, &list, &n, &cap);
+	presetdir dirs[PRESETDIR_MAX];
+	int ndirs = presetdir_list(dirs);
+
+	for (int i = 0; i < ndirs; i++)
+		scan_dir(dirs[i].path, dirs[i].origin, &list, &n, &cap);
 	if (n == 0) {
 		free(list);
-		snprintf(err, errlen, "no presets found in ./presets or %s", ABSIM_PRESET_DIR);
+		presetdir_describe(msg, sizeof msg);
+		snprintf(err, errlen, "no presets found in %s", msg);
 		return -1;
 	}
 	qsort(list, n, sizeof *list, entry_cmp);
@@ -1209,13 +1407,18 @@ int preset_list(FILE *f, char *err, size_t errlen)
 			width = (int)strlen(list[i].name);
 	p = malloc(sizeof *p);
 	for (size_t i = 0; i < n; i++) {
+		/* "name  description  [origin]": the origin last, so that the
+		 * name stays the first field and the description follows it */
 		if (!p)
-			fprintf(f, "%-*s  %s\n", width, list[i].name, list[i].path);
+			fprintf(f, "%-*s  %s  [%s]\n", width, list[i].name, list[i].path,
+			        list[i].origin);
 		else if (preset_load(list[i].path, p, msg, sizeof msg) != 0)
-			fprintf(f, "%-*s  (invalid: %s)\n", width, list[i].name, msg);
+			fprintf(f, "%-*s  (invalid: %s)  [%s]\n", width, list[i].name, msg,
+			        list[i].origin);
 		else
-			fprintf(f, "%-*s  %s\n", width, list[i].name,
-			        p->description[0] ? p->description : "(no description)");
+			fprintf(f, "%-*s  %s  [%s]\n", width, list[i].name,
+			        p->description[0] ? p->description : "(no description)",
+			        list[i].origin);
 		free(list[i].name);
 		free(list[i].path);
 	}
@@ -1241,4 +1444,29 @@ const char *preset_key_name(int i, const char **section)
 	if (section)
 		*section = key_table[i].section;
 	return key_table[i].key;
+}
+
+int preset_key_describe(int i, preset_key_info *out)
+{
+	static const preset_key_type types[] = {
+		[K_DOUBLE] = PRESET_NUMBER, [K_BOOL] = PRESET_BOOL, [K_ENUM] = PRESET_ENUM,
+		[K_STRING] = PRESET_STRING, [K_TIRE] = PRESET_TIRE
+	};
+	const key_def *d;
+
+	if (i < 0 || i >= NKEYS)
+		return -1;
+	d = &key_table[i];
+	memset(out, 0, sizeof *out);
+	out->section = d->section;
+	out->key = d->key;
+	out->type = types[d->type];
+	out->unit = d->unit;
+	out->doc = d->doc;
+	out->min = d->lo_b ? d->lo : -HUGE_VAL;
+	out->max = d->hi_b ? d->hi : HUGE_VAL;
+	out->min_open = d->lo_b == GT;
+	out->max_open = d->hi_b == LT;
+	out->words = d->names;
+	return 0;
 }
