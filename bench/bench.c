@@ -24,6 +24,16 @@ static double now_s(void)
 	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* CPU time of the process: on a machine shared with other work it is far
+ * steadier than wall time (it does not count the waits for a core). */
+static double cpu_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static int bench_one(const char *name, const char *extra, int reps)
 {
 	char path[512], err[1024];
@@ -35,7 +45,8 @@ static int bench_one(const char *name, const char *extra, int reps)
 		fprintf(stderr, "bench: %s\n", err);
 		return -1;
 	}
-	double best_total = INFINITY, best_run = INFINITY, sum_total = 0, tsim = 0;
+	double best_total = INFINITY, best_run = INFINITY, best_cpu = INFINITY, sum_total = 0;
+	double tsim = 0;
 	sim_stats st = { 0 };
 	for (int i = 0; i < reps; i++) {
 		double t0 = now_s();
@@ -44,13 +55,13 @@ static int bench_one(const char *name, const char *extra, int reps)
 			fprintf(stderr, "bench: %s: %s\n", name, err);
 			return -1;
 		}
-		double t1 = now_s();
+		double t1 = now_s(), c1 = cpu_s();
 		sim_sample smp;
 		sim_status r;
 		do
 			r = sim_step(s, &smp);
 		while (r == SIM_RUNNING);
-		double t2 = now_s();
+		double t2 = now_s(), c2 = cpu_s();
 		if (r < 0) {
 			fprintf(stderr, "bench: %s: %s\n", name, sim_error(s));
 			sim_free(s);
@@ -61,12 +72,16 @@ static int bench_one(const char *name, const char *extra, int reps)
 		sim_free(s);
 		best_total = fmin(best_total, t2 - t0);
 		best_run = fmin(best_run, t2 - t1);
+		best_cpu = fmin(best_cpu, c2 - c1);
 		sum_total += t2 - t0;
 	}
-	printf("%-22s %6.2f %8.2f %8.2f %8.3f %8.0f %8ld %7ld %6ld %6ld %6ld %5ld %5ld\n",
-	       extra ? extra + strlen("abs.mode=") : name, tsim, 1e3 * best_total,
-	       1e3 * sum_total / reps, 1e3 * best_run / tsim, tsim / best_run,
-	       st.steps, st.residual_evals, st.reinits, st.valve_restarts, st.newton_iters,
+	char label[64];
+	snprintf(label, sizeof label, "%s%s%s", name, extra ? " " : "",
+	         extra ? extra + strlen("abs.mode=") : "");
+	printf("%-22s %6.2f %8.2f %8.2f %8.3f %8.0f %8.3f %8.0f %6ld %6ld %6ld %5ld %6ld %4ld %4ld\n",
+	       label, tsim, 1e3 * best_total, 1e3 * sum_total / reps, 1e3 * best_run / tsim,
+	       tsim / best_run, 1e3 * best_cpu / tsim, tsim / best_cpu, st.steps,
+	       st.residual_evals, st.reinits, st.valve_restarts, st.newton_iters,
 	       st.err_test_fails, st.conv_fails);
 	return 0;
 }
@@ -82,11 +97,11 @@ int main(int argc, char **argv)
 
 	printf("absim bench: %d runs per preset, best-of and mean wall time\n", reps);
 	printf("linked: %s\n", ABSIM_SUNDIALS_BUILD);
-	printf("%-22s %6s %8s %8s %8s %8s %8s %7s %6s %6s %6s %5s %5s\n", "preset", "t_sim",
-	       "best_ms", "mean_ms", "ms/s_sim", "x_real", "steps", "resid", "reinit", "valve",
-	       "newton", "etf", "ncf");
-	printf("%-22s %6s %8s %8s %8s %8s\n", "", "s", "(+trim)", "(+trim)", "(no trim)",
-	       "(no trim)");
+	printf("%-22s %6s %8s %8s %8s %8s %8s %8s %6s %6s %6s %5s %6s %4s %4s\n", "preset",
+	       "t_sim", "best_ms", "mean_ms", "ms/s_sim", "x_real", "cpu_ms/s", "x_cpu", "steps",
+	       "resid", "reinit", "valve", "newton", "etf", "ncf");
+	printf("%-22s %6s %8s %8s %8s %8s %8s %8s\n", "", "s", "(+trim)", "(+trim)", "(no trim)",
+	       "(no trim)", "(no trim)", "(no trim)");
 	for (size_t i = 0; i < sizeof presets / sizeof presets[0]; i++)
 		rc |= bench_one(presets[i], NULL, reps);
 	/* The thesis ABS manoeuvre (S3 with ABS) and S5 with each ABS mode. */
