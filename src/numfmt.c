@@ -171,16 +171,26 @@ int numfmt_g(char *buf, double x, int sig)
 	return n;
 }
 
+/*
+ * The fewest digits p with strtod("%.{p}g") == x, by bisection: if p digits
+ * read back, so do p + 1 (the p-digit decimal is also a (p+1)-digit one, and
+ * the nearest (p+1)-digit decimal is no farther from x), so the property is
+ * monotone in p and 17 always holds.  About 4 formats instead of up to 17.
+ */
 int numfmt_shortest(char *buf, double x)
 {
 	if (!isfinite(x))
 		return snprintf(buf, NUMFMT_BUFSZ, "null");
 	if (x == 0.0)
 		return snprintf(buf, NUMFMT_BUFSZ, "0");
-	for (int p = 1; p <= 17; p++) {
-		int n = snprintf(buf, NUMFMT_BUFSZ, "%.*g", p, x);
+	int lo = 1, hi = 17;                    /* hi reads back; below lo nothing does */
+	while (lo < hi) {
+		int mid = (lo + hi) / 2;
+		snprintf(buf, NUMFMT_BUFSZ, "%.*g", mid, x);
 		if (strtod(buf, NULL) == x)
-			return n;
+			hi = mid;
+		else
+			lo = mid + 1;
 	}
-	return snprintf(buf, NUMFMT_BUFSZ, "%.17g", x);
+	return snprintf(buf, NUMFMT_BUFSZ, "%.*g", hi, x);
 }

@@ -181,17 +181,47 @@ static void test_powers_and_limits(void **state)
 	check(NAN);
 }
 
+/* The first p of 1..17 that reads back: what numfmt_shortest must find. */
+static int shortest_linear(char *buf, double x)
+{
+	for (int p = 1; p <= 17; p++) {
+		int n = snprintf(buf, NUMFMT_BUFSZ, "%.*g", p, x);
+		if (strtod(buf, NULL) == x)
+			return n;
+	}
+	return -1;
+}
+
+static void check_shortest(double x)
+{
+	char b[NUMFMT_BUFSZ], want[NUMFMT_BUFSZ];
+	int n = numfmt_shortest(b, x);
+	int nw = shortest_linear(want, x);
+	if (strcmp(b, want) != 0 || n != nw || strtod(b, NULL) != x) {
+		print_error("numfmt_shortest(%a) = \"%s\", the fewest digits give \"%s\"\n", x, b,
+		            want);
+		fail();
+	}
+}
+
 static void test_shortest(void **state)
 {
 	(void)state;
 	char b[NUMFMT_BUFSZ];
 	for (int i = 0; i < 20000; i++) {
 		double x = from_bits(rng());
-		if (!isfinite(x))
+		if (!isfinite(x) || x == 0.0)
 			continue;
-		numfmt_shortest(b, x);
-		assert_true(strtod(b, NULL) == x);
+		check_shortest(x);
 	}
+	for (int i = 1; i < 20000; i++) {       /* short decimals, their neighbours */
+		check_shortest(i * 1e-3);
+		check_shortest(nextafter(i * 1e-3, 0.0));
+		check_shortest(0.005 * i);
+	}
+	check_shortest(DBL_TRUE_MIN);
+	check_shortest(DBL_MAX);
+	check_shortest(-0.1);
 	numfmt_shortest(b, 0.1);
 	assert_string_equal(b, "0.1");
 	numfmt_shortest(b, NAN);
