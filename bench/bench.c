@@ -81,7 +81,7 @@ static int bench_one(const char *name, const char *extra, int reps)
 	printf("%-22s %6.2f %8.2f %8.2f %8.3f %8.0f %8.3f %8.0f %6ld %6ld %6ld %5ld %6ld %4ld %4ld\n",
 	       label, tsim, 1e3 * best_total, 1e3 * sum_total / reps, 1e3 * best_run / tsim,
 	       tsim / best_run, 1e3 * best_cpu / tsim, tsim / best_cpu, st.steps,
-	       st.residual_evals, st.reinits, st.valve_restarts, st.newton_iters,
+	       st.residual_evals, st.restarts, st.valve_restarts, st.newton_iters,
 	       st.err_test_fails, st.conv_fails);
 	return 0;
 }
@@ -99,7 +99,7 @@ int main(int argc, char **argv)
 	printf("linked: %s\n", ABSIM_SUNDIALS_BUILD);
 	printf("%-22s %6s %8s %8s %8s %8s %8s %8s %6s %6s %6s %5s %6s %4s %4s\n", "preset",
 	       "t_sim", "best_ms", "mean_ms", "ms/s_sim", "x_real", "cpu_ms/s", "x_cpu", "steps",
-	       "resid", "reinit", "valve", "newton", "etf", "ncf");
+	       "resid", "rstrt", "valve", "newton", "etf", "ncf");
 	printf("%-22s %6s %8s %8s %8s %8s %8s %8s\n", "", "s", "(+trim)", "(+trim)", "(no trim)",
 	       "(no trim)", "(no trim)", "(no trim)");
 	for (size_t i = 0; i < sizeof presets / sizeof presets[0]; i++)
