@@ -186,8 +186,8 @@ int numfmt_shortest(char *buf, double x)
 	int lo = 1, hi = 17;                    /* hi reads back; below lo nothing does */
 	while (lo < hi) {
 		int mid = (lo + hi) / 2;
-		snprintf(buf, NUMFMT_BUFSZ, "%.*g", mid, x);
-		if (strtod(buf, NULL) == x)
+		int n = snprintf(buf, NUMFMT_BUFSZ, "%.*g", mid, x);
+		if (n > 0 && n < NUMFMT_BUFSZ && strtod(buf, NULL) == x)
 			hi = mid;
 		else
 			lo = mid + 1;
