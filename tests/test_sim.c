@@ -519,6 +519,35 @@ static void test_trim_to_lateral_acceleration(void **st)
 	sim_free(s);
 }
 
+/* The analytic wheel variant trims with the IDA probe (src/sim.c
+ * trim_probe): the same angle as the IDA variant, and its own run meets the
+ * trim's tolerance, |r(t_trim) - V_0/R_0| < 1e-4 rad/s, on both roads. */
+static void test_analytic_trim_meets_tolerance(void **st)
+{
+	(void)st;
+	const char *presets[] = { "fig3-7", "fig3-6-30kgf", "fig3-9" };
+	const char *an[] = { "solver.wheel=analytic", NULL };
+	for (int i = 0; i < 3; i++) {
+		absim_params p;
+		char err[512];
+		test_load(presets[i], an, &p);
+		probe_ctx c;
+		memset(&c, 0, sizeof c);
+		c.t_probe = p.maneuver.trim_time_s;
+		summary_values v;
+		assert_int_equal(test_run_params(&p, &v, probe, &c), SIM_STOPPED);
+		assert_true(c.have);
+		double rstar = p.maneuver.speed_kph / 3.6 / p.maneuver.radius_m;
+		print_message("%s analytic: r(t_trim) - r* = %.3g rad/s\n", presets[i],
+		              c.at.r_radps - rstar);
+		assert_true(fabs(c.at.r_radps - rstar) < 1e-4);
+		sim *s = sim_new(&p, err, sizeof err);
+		assert_non_null(s);
+		assert_true(sim_steer_trimmed_deg(s) == trimmed(presets[i]));
+		sim_free(s);
+	}
+}
+
 /* ---- line-pressure lag (MODEL.md 6.4 [X]) --------------------------------- */
 
 typedef struct {
@@ -848,6 +877,7 @@ int main(void)
 		cmocka_unit_test(test_jacobian_freeze_omega),
 		cmocka_unit_test(test_trimmed_steer_angles),
 		cmocka_unit_test(test_trim_to_lateral_acceleration),
+		cmocka_unit_test(test_analytic_trim_meets_tolerance),
 		cmocka_unit_test(test_line_pressure_lag),
 		cmocka_unit_test(test_integrators_agree),
 		cmocka_unit_test(test_tolerance_convergence),
