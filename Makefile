@@ -35,8 +35,23 @@ WARNINGS  = -Wall -Wextra -Wshadow -Wmissing-prototypes -Wstrict-prototypes \
             -Wpointer-arith -Wformat=2 -Wundef $(if $(filter 1,$(WERROR)),-Werror)
 CURSES_CFLAGS := $(shell $(PKG_CONFIG) --cflags ncursesw 2>/dev/null || echo -D_DEFAULT_SOURCE -D_XOPEN_SOURCE=600)
 CURSES_LIBS   := $(shell $(PKG_CONFIG) --libs ncursesw 2>/dev/null || echo -lncursesw -ltinfo)
-LAPACKE_LIBS  := $(shell $(PKG_CONFIG) --libs lapacke 2>/dev/null || echo -llapacke) -llapack
-INIH_LIBS     := $(shell $(PKG_CONFIG) --libs inih 2>/dev/null || echo -linih)
+# LAPACK(E) and libinih are linked from Debian's static archives where they
+# are installed (liblapacke-dev, liblapack-dev, libblas-dev, libinih-dev ship
+# them): the shared liblapacke and liblapack alone carry 4,100 of the 5,150
+# symbol relocations that the dynamic loader resolves at every start, and
+# absim needs only dgeev of them (README, "Speed": process start 4.5 M to
+# 0.7 M instructions).  libgfortran stays shared.  STATIC_DEPS=0, or setting
+# LAPACKE_LIBS or INIH_LIBS, links the shared libraries.
+STATIC_DEPS  ?= 1
+static_a      = $(if $(filter 1,$(STATIC_DEPS)),$(abspath $(filter /%,$(foreach l,$(1),$(shell $(CC) -print-file-name=lib$(l).a)))))
+LAPACK_A     := $(call static_a,lapacke lapack blas)
+INIH_A       := $(call static_a,inih)
+ifeq ($(origin LAPACKE_LIBS),undefined)
+LAPACKE_LIBS := $(if $(filter 3,$(words $(LAPACK_A))),$(LAPACK_A) -lgfortran,$(shell $(PKG_CONFIG) --libs lapacke 2>/dev/null || echo -llapacke) -llapack)
+endif
+ifeq ($(origin INIH_LIBS),undefined)
+INIH_LIBS    := $(or $(INIH_A),$(shell $(PKG_CONFIG) --libs inih 2>/dev/null || echo -linih))
+endif
 CMOCKA_LIBS   := $(shell $(PKG_CONFIG) --libs cmocka 2>/dev/null || echo -lcmocka)
 # SUNDIALS: Debian 12's libsundials is compiled at -O0 (README,
 # "Dependencies").  When scripts/install-deps has fetched Debian's source into
@@ -99,7 +114,7 @@ define stamp
 endef
 FORCE:
 $(BUILD)/flags.stamp: FORCE | $(BUILD)
-	$(call stamp,$@,'$(CC)' '$(CFLAGS)' '$(CPPFLAGS)' '$(WARNINGS)' '$(LDFLAGS)' '$(CURSES_CFLAGS)')
+	$(call stamp,$@,'$(CC)' '$(CFLAGS)' '$(CPPFLAGS)' '$(WARNINGS)' '$(LDFLAGS)' '$(CURSES_CFLAGS)' '$(LIBS)')
 $(BUILD)/paths.stamp: FORCE | $(BUILD)
 	$(call stamp,$@,'$(PRESETDIR)' '$(VERSION)')
 
