@@ -40,14 +40,15 @@ CURSES_LIBS   := $(shell $(PKG_CONFIG) --libs ncursesw 2>/dev/null || echo -lncu
 # them): the shared liblapacke and liblapack alone carry 4,100 of the 5,150
 # symbol relocations that the dynamic loader resolves at every start, and
 # absim needs only dgeev of them (README, "Speed": process start 4.5 M to
-# 0.7 M instructions).  libgfortran stays shared.  STATIC_DEPS=0, or setting
-# LAPACKE_LIBS or INIH_LIBS, links the shared libraries.
-STATIC_DEPS  ?= 1
-static_a      = $(if $(filter 1,$(STATIC_DEPS)),$(abspath $(filter /%,$(foreach l,$(1),$(shell $(CC) -print-file-name=lib$(l).a)))))
-LAPACK_A     := $(call static_a,lapacke lapack blas)
-INIH_A       := $(call static_a,inih)
+# 0.7 M instructions).  The Fortran runtime stays shared (libgfortran.so.5,
+# which liblapack3 needs anyway: no gfortran package is needed).
+# STATIC_DEPS=0, or setting LAPACKE_LIBS or INIH_LIBS, links the shared ones.
+STATIC_DEPS ?= 1
+found_all    = $(if $(filter 1,$(STATIC_DEPS)),$(abspath $(filter /%,$(foreach f,$(1),$(shell $(CC) -print-file-name=$(f))))))
+LAPACK_A    := $(call found_all,liblapacke.a liblapack.a libblas.a libgfortran.so.5)
+INIH_A      := $(call found_all,libinih.a)
 ifeq ($(origin LAPACKE_LIBS),undefined)
-LAPACKE_LIBS := $(if $(filter 3,$(words $(LAPACK_A))),$(LAPACK_A) -lgfortran,$(shell $(PKG_CONFIG) --libs lapacke 2>/dev/null || echo -llapacke) -llapack)
+LAPACKE_LIBS := $(if $(filter 4,$(words $(LAPACK_A))),$(LAPACK_A),$(shell $(PKG_CONFIG) --libs lapacke 2>/dev/null || echo -llapacke) -llapack)
 endif
 ifeq ($(origin INIH_LIBS),undefined)
 INIH_LIBS    := $(or $(INIH_A),$(shell $(PKG_CONFIG) --libs inih 2>/dev/null || echo -linih))
