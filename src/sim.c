@@ -40,6 +40,14 @@ enum {
 
 enum { RESTART_WARM = 1, RESTART_COLD = 2 };
 
+/* Time tolerances, each for one purpose (s, or a fraction of a tick). */
+#define T_SAME_S 1e-12       /* two instants this close are the same instant  */
+#define T_CORNER_S 1e-10     /* an input corner this close after t is passed  */
+#define T_END_S 1e-9         /* a step this close to t_end ends the run       */
+#define T_PROBE_S 1e-9       /* "just after t" when probing an input's side   */
+#define TICK_ROUND 1e-9      /* tick counts: time / Ts within this of a whole */
+#define JUMP_IN_MARGIN 1e-12 /* booster on: pedal force just above jump-in    */
+
 #define NROOTS 5  /* V - V_stop, omega_k - omega_lock */
 
 /* Input modes: change only at restarts (IDA) or are derived from time
@@ -168,7 +176,7 @@ static void line_at(const sim *s, const input_modes *m, double Fp, brake_line *b
 	if (!m->booster_on)
 		Fp = fmin(Fp, jump);
 	else if (Fp <= jump)
-		Fp = jump * (1.0 + 1e-12) + 1e-12;
+		Fp = jump * (1.0 + JUMP_IN_MARGIN) + JUMP_IN_MARGIN;
 	brake_chain(b, Fp, bl);
 }
 
@@ -206,12 +214,12 @@ static void inputs_at(const sim *s, const input_modes *m, double t, const double
 static void modes_at(const sim *s, double t, input_modes *m)
 {
 	m->ramp_on = !s->steer_live && s->p.maneuver.steer_ramp_s > 0 &&
-	             t < s->p.maneuver.steer_ramp_s - 1e-12;
-	m->braking = t >= s->t_b - 1e-12;
+	             t < s->p.maneuver.steer_ramp_s - T_SAME_S;
+	m->braking = t >= s->t_b - T_SAME_S;
 	m->drive_on = !m->braking;
 	double jump = brake_pedal_jump_in_N(&s->p.brake);
 	/* Look just past t: the mode holds over the interval that starts at t. */
-	m->booster_on = m->braking && pedal_force(&s->pedal, t + 1e-9) > jump;
+	m->booster_on = m->braking && pedal_force(&s->pedal, t + T_PROBE_S) > jump;
 }
 
 static void motion_of(const double *y, vehicle_motion *x)
@@ -466,7 +474,7 @@ static int restart(sim *s, int calc_ic)
 static double next_corner(const sim *s, double t)
 {
 	double tc = INFINITY;
-	const double eps = 1e-10;
+	const double eps = T_CORNER_S;
 
 	if (s->mode.ramp_on && s->p.maneuver.steer_ramp_s > t + eps)
 		tc = fmin(tc, s->p.maneuver.steer_ramp_s);
@@ -582,7 +590,7 @@ static int analytic_step(sim *s, double h)
 	}
 	s->stats.steps++;
 	double V = hypot(s->y[IX_VX], s->y[IX_VY]);
-	return m1.braking && s->t > s->t_b + 1e-12 && V < s->p.maneuver.V_stop_mps;
+	return m1.braking && s->t > s->t_b + T_SAME_S && V < s->p.maneuver.V_stop_mps;
 }
 
 /* ---- stepping ---------------------------------------------------------- */
@@ -612,7 +620,7 @@ static long quiet_end_tick(sim *s, double tc)
 	for (int k = 0; k < 4; k++)
 		if (s->abs.valve[k] != VALVE_APPLY)
 			return s->quiet_end = j;
-	for (; j < s->n_run && (double)j * s->Ts < tc - 1e-12; j++) {
+	for (; j < s->n_run && (double)j * s->Ts < tc - T_SAME_S; j++) {
 		double t = (double)j * s->Ts;
 		input_modes m = s->mode;
 		brake_line bl;
@@ -630,7 +638,7 @@ static long quiet_end_tick(sim *s, double tc)
  * negative sim_status. */
 static int ida_advance(sim *s, double t1)
 {
-	while (s->t < t1 - 1e-12) {
+	while (s->t < t1 - T_SAME_S) {
 		if (s->need_restart && restart(s, 0) != 0)
 			return SIM_ERR_SOLVER;
 		double tc = next_corner(s, s->t);
@@ -647,7 +655,7 @@ static int ida_advance(sim *s, double t1)
 		 * without the ABS while no valve can switch. */
 		double tout = fmin(t1, tstop);
 		if (s->ida_fresh)
-			tout = fmin(tout, (floor(s->t / s->Ts + 1e-9) + 1.0) * s->Ts);
+			tout = fmin(tout, (floor(s->t / s->Ts + TICK_ROUND) + 1.0) * s->Ts);
 		s->ida_fresh = 0;
 		int rf[NROOTS] = { 0 };
 		double t = s->t;
@@ -670,7 +678,7 @@ static int ida_advance(sim *s, double t1)
 				want_restart(s, RESTART_WARM);  /* a fresh start forgets the root */
 			continue;
 		}
-		if (fabs(s->t - tc) < 1e-12)
+		if (fabs(s->t - tc) < T_SAME_S)
 			want_restart(s, RESTART_COLD);  /* an input corner: switch modes */
 	}
 	s->t = t1;
@@ -715,7 +723,7 @@ static void analyse(sim *s)
 	s->t_stab = s->t;
 	s->thr_rear_used = abs_threshold(&s->p.abs, &s->abs, W_RL);
 	s->t_thr = s->t;
-	if (s->p.abs.mode == ABS_VARIABLE && s->t >= s->t_b - 1e-12)
+	if (s->p.abs.mode == ABS_VARIABLE && s->t >= s->t_b - T_SAME_S)
 		abs_update_threshold(&s->p.abs, &s->abs, s->stab.zeta_pair, s->stab.spin,
 		                     s->p.solver.stab_dt_s);
 }
@@ -784,7 +792,7 @@ static sim_status advance_tick(sim *s)
 	double t1 = (double)jn * s->Ts;
 	int stopped = 0, ended = 0;
 
-	if (t1 >= s->p.maneuver.t_end_s - 1e-9) {
+	if (t1 >= s->p.maneuver.t_end_s - T_END_S) {
 		t1 = s->p.maneuver.t_end_s;
 		ended = 1;
 	}
@@ -931,7 +939,7 @@ sim_status sim_advance(sim *s, double t_target_s, sim_sink_fn sink, void *ctx)
 	sim_sample smp;
 	sim_status st = s->done ? (sim_status)s->done : SIM_RUNNING;
 
-	while (!s->done && s->t < t_target_s - 1e-12) {
+	while (!s->done && s->t < t_target_s - T_SAME_S) {
 		st = sim_step(s, &smp);
 		if (st < 0)
 			return st;
@@ -990,7 +998,7 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 		free(s);
 		return NULL;
 	}
-	s->n_run = (long)ceil(run_ticks - 1e-9);
+	s->n_run = (long)ceil(run_ticks - TICK_ROUND);
 	if (s->n_run < 1)
 		s->n_run = 1;
 	if (!check_grid(p->solver.dt_out_s, s->Ts, &s->n_out) ||
@@ -1249,7 +1257,7 @@ void sim_set_pedal_kgf(sim *s, double kgf)
 		return;
 	double F = fmax(kgf, 0.0) * ABSIM_G;
 	s->p.maneuver.pedal_kgf = fmax(kgf, 0.0);
-	if (s->t < s->t_b - 1e-12) {
+	if (s->t < s->t_b - T_SAME_S) {
 		s->pedal.F_target_N = F;  /* takes effect at brake onset */
 		return;
 	}
