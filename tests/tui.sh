@@ -546,6 +546,9 @@ if command -v bash >/dev/null 2>&1; then
 		while [ "$n" -gt 0 ] && ! ps -o stat= -p "$pid" 2>/dev/null | grep -q T; do
 			sleep 0.1
 			n=$((n - 1))
+			# One lost Ctrl-Z was seen once, under the sanitizers on a
+			# machine at load 8: a second press, as a user would.
+			[ "$n" = 50 ] && T send-keys -t t C-z
 		done
 		alt=$(fmt '#{alternate_on}')
 		T send-keys -t t "fg; echo \$? >status" Enter
