@@ -40,6 +40,7 @@
 #include "cli.h"
 #include "design.h"
 #include "numfmt.h"
+#include "strbuf.h"
 #include "opts.h"
 #include "outfile.h"
 #include "pool.h"
@@ -59,57 +60,28 @@
 
 /* ---- CSV fields ------------------------------------------------------- */
 
-typedef struct {
-	char *s;
-	size_t len, cap;
-	int oom;
-} sbuf;
-
-static void sb_add(sbuf *b, const char *s, size_t n)
-{
-	if (b->oom)
-		return;
-	if (b->len + n + 1 > b->cap) {
-		size_t nc = 2 * (b->len + n + 1) + 64;
-		char *t = realloc(b->s, nc);
-		if (!t) {
-			b->oom = 1;
-			return;
-		}
-		b->s = t;
-		b->cap = nc;
-	}
-	memcpy(b->s + b->len, s, n);
-	b->len += n;
-	b->s[b->len] = '\0';
-}
-
-static void sb_str(sbuf *b, const char *s)
-{
-	sb_add(b, s, strlen(s));
-}
 
 /* One CSV field, quoted when it has to be (or always). */
-static void sb_field(sbuf *b, const char *s, int first, int always_quote)
+static void sb_field(strbuf *b, const char *s, int first, int always_quote)
 {
 	int q = always_quote || strpbrk(s, ",\"\r\n") != NULL ||
 	        (*s && (s[0] == ' ' || s[strlen(s) - 1] == ' '));
 	if (!first)
-		sb_add(b, ",", 1);
+		strbuf_add(b, ",", 1);
 	if (!q) {
-		sb_str(b, s);
+		strbuf_str(b, s);
 		return;
 	}
-	sb_add(b, "\"", 1);
+	strbuf_add(b, "\"", 1);
 	for (; *s; s++) {
 		if (*s == '"')
-			sb_add(b, "\"\"", 2);
+			strbuf_add(b, "\"\"", 2);
 		else if (*s == '\n' || *s == '\r')
-			sb_add(b, " ", 1);
+			strbuf_add(b, " ", 1);
 		else
-			sb_add(b, s, 1);
+			strbuf_add(b, s, 1);
 	}
-	sb_add(b, "\"", 1);
+	strbuf_add(b, "\"", 1);
 }
 
 /* ---- the JSON summary, flattened -------------------------------------- */
@@ -136,7 +108,7 @@ static const char *skip_ws(const char *p)
 
 /* A JSON string at p (after its opening quote) into out; returns the
  * character after the closing quote, NULL if malformed. */
-static const char *jstring(const char *p, sbuf *out)
+static const char *jstring(const char *p, strbuf *out)
 {
 	while (*p && *p != '"') {
 		if (*p == '\\') {
@@ -149,18 +121,18 @@ static const char *jstring(const char *p, sbuf *out)
 					                        c >= 'A' ? c - 'A' + 10 : c - '0');
 				}
 				char ch = (char)(v < 0x80 ? v : '?');
-				sb_add(out, &ch, 1);
+				strbuf_add(out, &ch, 1);
 				p += 5;
 				continue;
 			}
 			char ch = *p == 'n' ? '\n' : *p == 't' ? '\t' : *p;
 			if (!*p)
 				return NULL;
-			sb_add(out, &ch, 1);
+			strbuf_add(out, &ch, 1);
 			p++;
 			continue;
 		}
-		sb_add(out, p, 1);
+		strbuf_add(out, p, 1);
 		p++;
 	}
 	return *p == '"' ? p + 1 : NULL;
@@ -194,7 +166,7 @@ static const char *jobject(const char *p, const char *prefix, flat *f)
 	if (*p == '}')
 		return p + 1;
 	for (;;) {
-		sbuf key = { 0 };
+		strbuf key = { 0 };
 		if (*p != '"' || !(p = jstring(p + 1, &key)) || key.oom) {
 			free(key.s);
 			return NULL;
@@ -210,7 +182,7 @@ static const char *jobject(const char *p, const char *prefix, flat *f)
 			if (*prefix || !(p = jobject(p, key.s ? key.s : "", f)))
 				rc = -1;
 		} else if (*p == '"') {
-			sbuf v = { 0 };
+			strbuf v = { 0 };
 			if (!(p = jstring(p + 1, &v)) || v.oom)
 				rc = -1;
 			else
@@ -366,7 +338,7 @@ static void case_sample(case_ctx *c, const sim_sample *s)
 }
 
 /* Fill status, message and the metrics of case id. */
-static void run_case(const sweep *w, long id, const char **status, sbuf *msg, flat *f)
+static void run_case(const sweep *w, long id, const char **status, strbuf *msg, flat *f)
 {
 	absim_params p = w->base;
 	char err[1200], path[4200];
@@ -378,31 +350,31 @@ static void run_case(const sweep *w, long id, const char **status, sbuf *msg, fl
 	*status = "rejected";
 	if (design_apply(w->d, id, &p, err, sizeof err) != 0 ||
 	    preset_validate(&p, err, sizeof err) != 0) {
-		sb_str(msg, err);
+		strbuf_str(msg, err);
 		return;
 	}
 	*status = "failed";
 	c.sum = summary_new();
 	c.row = malloc(c.rowlen);
 	if (!c.sum || !c.row) {
-		sb_str(msg, "out of memory");
+		strbuf_str(msg, "out of memory");
 		goto out;
 	}
 	s = sim_new(&p, err, sizeof err);
 	if (!s) {
-		sb_str(msg, err);
+		strbuf_str(msg, err);
 		goto out;
 	}
 	if (w->keep_runs) {
 		snprintf(path, sizeof path, "%s/%ld.csv", w->keep_runs, id);
 		if (!(c.csv = outfile_open(path, err, sizeof err))) {
-			sb_str(msg, err);
+			strbuf_str(msg, err);
 			goto out;
 		}
 		fprintf(outfile_stream(c.csv), "%s\n", record_csv_header());
 		snprintf(path, sizeof path, "%s/%ld.json", w->keep_runs, id);
 		if (!(jf = outfile_open(path, err, sizeof err))) {
-			sb_str(msg, err);
+			strbuf_str(msg, err);
 			goto out;
 		}
 	}
@@ -424,23 +396,23 @@ static void run_case(const sweep *w, long id, const char **status, sbuf *msg, fl
 		}
 	} while (st == SIM_RUNNING && !c.oom);
 	if (c.oom) {
-		sb_str(msg, "cannot record the run (out of memory)");
+		strbuf_str(msg, "cannot record the run (out of memory)");
 		goto out;
 	}
 	if (timed_out) {
 		numfmt_g(num, w->case_timeout_s, 6);
-		sb_str(msg, "wall-time limit of ");
-		sb_str(msg, num);
-		sb_str(msg, " s per case reached at t = ");
+		strbuf_str(msg, "wall-time limit of ");
+		strbuf_str(msg, num);
+		strbuf_str(msg, " s per case reached at t = ");
 		numfmt_g(num, sim_time(s), 6);
-		sb_str(msg, num);
-		sb_str(msg, " s");
+		strbuf_str(msg, num);
+		strbuf_str(msg, " s");
 		goto out;
 	}
 	if (st < 0) {
-		sb_str(msg, sim_strerror(st));
-		sb_str(msg, ": ");
-		sb_str(msg, sim_error(s));
+		strbuf_str(msg, sim_strerror(st));
+		strbuf_str(msg, ": ");
+		strbuf_str(msg, sim_error(s));
 		goto out;
 	}
 	absim_params given = p;
@@ -449,13 +421,13 @@ static void run_case(const sweep *w, long id, const char **status, sbuf *msg, fl
 	summary_finish(c.sum, sim_params(s), w->name, st, &stats, &given);
 	if (flatten_summary(c.sum, f) != 0 || f->n != w->nmetrics) {
 		flat_clear(f);
-		sb_str(msg, "internal error: the JSON summary did not flatten to the columns");
+		strbuf_str(msg, "internal error: the JSON summary did not flatten to the columns");
 		goto out;
 	}
 	for (int i = 0; i < f->n; i++)
 		if (strcmp(f->name[i], w->metric[i]) != 0) {
 			flat_clear(f);
-			sb_str(msg, "internal error: the JSON summary's keys changed");
+			strbuf_str(msg, "internal error: the JSON summary's keys changed");
 			goto out;
 		}
 	if (jf)
@@ -465,7 +437,7 @@ static void run_case(const sweep *w, long id, const char **status, sbuf *msg, fl
 		c.csv = NULL;
 		if (outfile_commit(o, err, sizeof err) != 0) {
 			flat_clear(f);
-			sb_str(msg, err);
+			strbuf_str(msg, err);
 			goto out;
 		}
 	}
@@ -474,7 +446,7 @@ static void run_case(const sweep *w, long id, const char **status, sbuf *msg, fl
 		jf = NULL;
 		if (outfile_commit(o, err, sizeof err) != 0) {
 			flat_clear(f);
-			sb_str(msg, err);
+			strbuf_str(msg, err);
 			goto out;
 		}
 	}
@@ -491,7 +463,7 @@ out:
 static char *make_row(const sweep *w, long id, const char *status, const char *msg,
                       const flat *f, double wall_s)
 {
-	sbuf b = { 0 };
+	strbuf b = { 0 };
 	char num[NUMFMT_BUFSZ], val[1024];
 	snprintf(num, sizeof num, "%ld", id);
 	sb_field(&b, num, 1, 0);
@@ -503,7 +475,7 @@ static char *make_row(const sweep *w, long id, const char *status, const char *m
 		sb_field(&b, f && f->n == w->nmetrics ? f->val[i] : "", 0, 0);
 	numfmt_g(num, wall_s, 6);
 	sb_field(&b, isfinite(wall_s) ? num : "", 0, 0);
-	sb_add(&b, "\n", 1);
+	strbuf_add(&b, "\n", 1);
 	if (b.oom) {
 		free(b.s);
 		return NULL;
@@ -515,7 +487,7 @@ static int worker_case(void *ctx, long id, char **out, size_t *len)
 {
 	const sweep *w = ctx;
 	const char *status;
-	sbuf msg = { 0 };
+	strbuf msg = { 0 };
 	flat *f = calloc(1, sizeof *f);
 	double t = now_s();
 	if (!f)
@@ -682,22 +654,22 @@ static void on_done(void *ctx, long id, const char *data, size_t len, int died)
 
 /* ---- header lines ----------------------------------------------------- */
 
-static void shell_word(sbuf *b, const char *s)
+static void shell_word(strbuf *b, const char *s)
 {
 	if (*s && !strpbrk(s, " \t\n'\"\\$`*?[]{}()<>|&;#~!")) {
-		sb_str(b, s);
+		strbuf_str(b, s);
 		return;
 	}
-	sb_add(b, "'", 1);
+	strbuf_add(b, "'", 1);
 	for (; *s; s++) {
 		if (*s == '\'')
-			sb_str(b, "'\\''");
+			strbuf_str(b, "'\\''");
 		else if (*s == '\n')
-			sb_add(b, " ", 1);
+			strbuf_add(b, " ", 1);
 		else
-			sb_add(b, s, 1);
+			strbuf_add(b, s, 1);
 	}
-	sb_add(b, "'", 1);
+	strbuf_add(b, "'", 1);
 }
 
 /* The sweep's canonical command: what defines its cases, not how it ran
@@ -705,34 +677,34 @@ static void shell_word(sbuf *b, const char *s)
  * an unsharded run write the same line. */
 static char *canonical_command(const sweep *w)
 {
-	sbuf b = { 0 };
+	strbuf b = { 0 };
 	char num[32];
-	sb_str(&b, "absim sweep ");
+	strbuf_str(&b, "absim sweep ");
 	shell_word(&b, w->preset_arg);
 	for (int i = 0; i < w->nsets; i++) {
-		sb_str(&b, " --set ");
+		strbuf_str(&b, " --set ");
 		shell_word(&b, w->sets[i]);
 	}
 	for (int i = 0; i < w->nvaries; i++) {
-		sb_str(&b, " --vary ");
+		strbuf_str(&b, " --vary ");
 		shell_word(&b, w->varies[i]);
 	}
 	if (w->cases) {
-		sb_str(&b, " --cases ");
+		strbuf_str(&b, " --cases ");
 		shell_word(&b, w->cases);
 	} else {
-		sb_str(&b, w->kind == DESIGN_LHS ? " --design lhs" : " --design grid");
+		strbuf_str(&b, w->kind == DESIGN_LHS ? " --design lhs" : " --design grid");
 	}
 	if (w->kind == DESIGN_LHS) {
 		snprintf(num, sizeof num, " --samples %ld", w->samples);
-		sb_str(&b, num);
+		strbuf_str(&b, num);
 		snprintf(num, sizeof num, " --seed %llu", (unsigned long long)w->seed);
-		sb_str(&b, num);
+		strbuf_str(&b, num);
 	}
 	return b.oom ? (free(b.s), NULL) : b.s;
 }
 
-static void header_row(const sweep *w, sbuf *b)
+static void header_row(const sweep *w, strbuf *b)
 {
 	sb_field(b, "id", 1, 0);
 	for (int k = 0; k < design_nkeys(w->d); k++)
@@ -742,20 +714,20 @@ static void header_row(const sweep *w, sbuf *b)
 	for (int i = 0; i < w->nmetrics; i++)
 		sb_field(b, w->metric[i], 0, 0);
 	sb_field(b, "wall_s", 0, 0);
-	sb_add(b, "\n", 1);
+	strbuf_add(b, "\n", 1);
 }
 
-static void comment_lines(const sweep *w, sbuf *b, int shard_line)
+static void comment_lines(const sweep *w, strbuf *b, int shard_line)
 {
 	char line[256];
 	snprintf(line, sizeof line, "# absim %s sweep\n# command: ", ABSIM_VERSION);
-	sb_str(b, line);
-	sb_str(b, w->command);
+	strbuf_str(b, line);
+	strbuf_str(b, w->command);
 	snprintf(line, sizeof line, "\n# fingerprint: %s\n# cases: %ld\n", w->fp_text, w->count);
-	sb_str(b, line);
+	strbuf_str(b, line);
 	if (shard_line && w->shard_n) {
 		snprintf(line, sizeof line, "# shard: %d/%d\n", w->shard_k, w->shard_n);
-		sb_str(b, line);
+		strbuf_str(b, line);
 	}
 }
 
@@ -792,45 +764,45 @@ static int json_number(const char *s)
 	return *p == '\0';
 }
 
-static void json_str(sbuf *b, const char *s)
+static void json_str(strbuf *b, const char *s)
 {
 	char u[8];
-	sb_add(b, "\"", 1);
+	strbuf_add(b, "\"", 1);
 	for (; *s; s++) {
 		if (*s == '"' || *s == '\\') {
-			sb_add(b, "\\", 1);
-			sb_add(b, s, 1);
+			strbuf_add(b, "\\", 1);
+			strbuf_add(b, s, 1);
 		} else if ((unsigned char)*s < 0x20) {
 			snprintf(u, sizeof u, "\\u%04x", (unsigned char)*s);
-			sb_str(b, u);
+			strbuf_str(b, u);
 		} else {
-			sb_add(b, s, 1);
+			strbuf_add(b, s, 1);
 		}
 	}
-	sb_add(b, "\"", 1);
+	strbuf_add(b, "\"", 1);
 }
 
 /* A row as one JSON object: numbers as numbers, empty fields null, true
  * and false as booleans, the rest strings. */
-static void json_row(sbuf *b, char **names, int n, const char *row)
+static void json_row(strbuf *b, char **names, int n, const char *row)
 {
 	char *copy, *f[MAX_COLS + 8];
 	int nf = split_row(row, &copy, f, MAX_COLS + 8);
-	sb_add(b, "{", 1);
+	strbuf_add(b, "{", 1);
 	for (int i = 0; i < n && i < nf; i++) {
 		if (i)
-			sb_add(b, ", ", 2);
+			strbuf_add(b, ", ", 2);
 		json_str(b, names[i]);
-		sb_add(b, ": ", 2);
+		strbuf_add(b, ": ", 2);
 		if (*f[i] == '\0')
-			sb_str(b, "null");
+			strbuf_str(b, "null");
 		else if (json_number(f[i]) || strcmp(f[i], "true") == 0 ||
 		         strcmp(f[i], "false") == 0)
-			sb_str(b, f[i]);
+			strbuf_str(b, f[i]);
 		else
 			json_str(b, f[i]);
 	}
-	sb_str(b, "}\n");
+	strbuf_str(b, "}\n");
 	free(copy);
 }
 
@@ -839,7 +811,7 @@ static void json_row(sbuf *b, char **names, int n, const char *row)
 /* Write the rows we own (all of them, or a shard's) to w->out. */
 static int write_output(sweep *w, char *err, size_t errlen)
 {
-	sbuf b = { 0 }, hdr = { 0 };
+	strbuf b = { 0 }, hdr = { 0 };
 	char *rbuf = NULL;
 	size_t rcap = 0;
 	int rerr = 0;
@@ -854,17 +826,17 @@ static int write_output(sweep *w, char *err, size_t errlen)
 		hdr.s[hdr.len - 1] = '\0';
 		hcopy = strdup(hdr.s);
 		nn = hcopy ? design_csv_split(hcopy, names, MAX_COLS + 8) : -1;
-		sb_str(&b, "{\"absim\": ");
+		strbuf_str(&b, "{\"absim\": ");
 		json_str(&b, ABSIM_VERSION);
-		sb_str(&b, ", \"command\": ");
+		strbuf_str(&b, ", \"command\": ");
 		json_str(&b, w->command);
-		sb_str(&b, ", \"fingerprint\": ");
+		strbuf_str(&b, ", \"fingerprint\": ");
 		json_str(&b, w->fp_text);
 		char num[32];
 		snprintf(num, sizeof num, "%ld", w->count);
-		sb_str(&b, ", \"cases\": ");
-		sb_str(&b, num);
-		sb_str(&b, "}\n");
+		strbuf_str(&b, ", \"cases\": ");
+		strbuf_str(&b, num);
+		strbuf_str(&b, "}\n");
 		fputs(b.s ? b.s : "", outfile_stream(o));
 		for (long id = 0; id < w->count && nn > 0; id++) {
 			if (w->row_off[id] < 0)
@@ -1024,7 +996,7 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 		int lineno = 0, k = -1, kn = 0, in_hdr = 1;
 		char fp[64] = "";
 		long count = -1;
-		sbuf comments = { 0 };
+		strbuf comments = { 0 };
 		if (!f) {
 			cli_error("%s: %s", shards[s], strerror(errno));
 			rc = EXIT_IO;
@@ -1042,7 +1014,7 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 					continue;             /* not part of the merged file */
 				sscanf(line, "# fingerprint: %63s", fp);
 				sscanf(line, "# cases: %ld", &count);
-				sb_str(&comments, line);
+				strbuf_str(&comments, line);
 				continue;
 			}
 			if (in_hdr) {
@@ -1158,15 +1130,15 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 			goto out;
 		}
 		if (json_lines) {
-			sbuf b = { 0 };
+			strbuf b = { 0 };
 			char *hc = strdup(first_hdr), *names[MAX_COLS + 8];
 			hc[strlen(hc) - 1] = '\0';
 			int nn = design_csv_split(hc, names, MAX_COLS + 8);
 			char *cmd = strstr(first_comments, "# command: ");
 			char *cmd_end = cmd ? strchr(cmd, '\n') : NULL;
-			sb_str(&b, "{\"absim\": ");
+			strbuf_str(&b, "{\"absim\": ");
 			json_str(&b, ABSIM_VERSION);
-			sb_str(&b, ", \"command\": ");
+			strbuf_str(&b, ", \"command\": ");
 			if (cmd && cmd_end) {
 				*cmd_end = '\0';
 				json_str(&b, cmd + 11);
@@ -1174,11 +1146,11 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 			} else {
 				json_str(&b, "");
 			}
-			sb_str(&b, ", \"fingerprint\": ");
+			strbuf_str(&b, ", \"fingerprint\": ");
 			json_str(&b, w.fp_text);
 			char num[32];
 			snprintf(num, sizeof num, ", \"cases\": %ld}\n", w.count);
-			sb_str(&b, num);
+			strbuf_str(&b, num);
 			fputs(b.s, outfile_stream(o));
 			for (long id = 0; id < w.count; id++) {
 				b.len = 0;
@@ -1604,21 +1576,21 @@ int cmd_sweep(int argc, char **argv)
 		for (long id = 0; id < w.count && shown < DRY_RUN_SHOW; id++) {
 			if (!mine(&w, id))
 				continue;
-			sbuf b = { 0 };
+			strbuf b = { 0 };
 			char num[48];
 			snprintf(num, sizeof num, "%ld: absim run ", id);
-			sb_str(&b, num);
+			strbuf_str(&b, num);
 			shell_word(&b, w.preset_arg);
 			for (int i = 0; i < w.nsets; i++) {
-				sb_str(&b, " --set ");
+				strbuf_str(&b, " --set ");
 				shell_word(&b, w.sets[i]);
 			}
 			for (int k = 0; k < design_nkeys(w.d); k++) {
-				sbuf as = { 0 };
-				sb_str(&as, design_key(w.d, k));
-				sb_str(&as, "=");
-				sb_str(&as, design_value(w.d, id, k, val, sizeof val));
-				sb_str(&b, " --set ");
+				strbuf as = { 0 };
+				strbuf_str(&as, design_key(w.d, k));
+				strbuf_str(&as, "=");
+				strbuf_str(&as, design_value(w.d, id, k, val, sizeof val));
+				strbuf_str(&b, " --set ");
 				shell_word(&b, as.s ? as.s : "");
 				free(as.s);
 			}

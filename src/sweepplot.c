@@ -12,73 +12,45 @@
 
 #include "design.h"
 #include "numfmt.h"
+#include "strbuf.h"
 #include "sweepplot.h"
 
 #define MAX_COLS 512
 
-typedef struct {
-	char *s;
-	size_t len, cap;
-	int oom;
-} buf;
-
-static void b_add(buf *b, const char *s, size_t n)
-{
-	if (b->oom)
-		return;
-	if (b->len + n + 1 > b->cap) {
-		size_t nc = 2 * (b->len + n + 1) + 256;
-		char *t = realloc(b->s, nc);
-		if (!t) {
-			b->oom = 1;
-			return;
-		}
-		b->s = t;
-		b->cap = nc;
-	}
-	memcpy(b->s + b->len, s, n);
-	b->len += n;
-	b->s[b->len] = '\0';
-}
-
-static void b_str(buf *b, const char *s)
-{
-	b_add(b, s, strlen(s));
-}
 
 /* A gnuplot double-quoted string. */
-static void b_quote(buf *b, const char *s)
+static void b_quote(strbuf *b, const char *s)
 {
-	b_add(b, "\"", 1);
+	strbuf_add(b, "\"", 1);
 	for (; *s; s++) {
 		if (*s == '"' || *s == '\\')
-			b_add(b, "\\", 1);
+			strbuf_add(b, "\\", 1);
 		if ((unsigned char)*s >= 0x20)
-			b_add(b, s, 1);
+			strbuf_add(b, s, 1);
 	}
-	b_add(b, "\"", 1);
+	strbuf_add(b, "\"", 1);
 }
 
-static void b_num(buf *b, double x)
+static void b_num(strbuf *b, double x)
 {
 	char n[NUMFMT_BUFSZ];
 	numfmt_g(n, x, NUMFMT_CSV_SIG);
-	b_str(b, *n ? n : "NaN");
+	strbuf_str(b, *n ? n : "NaN");
 }
 
-static void b_range(buf *b, const char *axis, double lo, double hi)
+static void b_range(strbuf *b, const char *axis, double lo, double hi)
 {
 	if (isnan(lo) && isnan(hi))
 		return;
-	b_str(b, "set ");
-	b_str(b, axis);
-	b_str(b, "range [");
+	strbuf_str(b, "set ");
+	strbuf_str(b, axis);
+	strbuf_str(b, "range [");
 	if (!isnan(lo))
 		b_num(b, lo);
-	b_str(b, ":");
+	strbuf_str(b, ":");
 	if (!isnan(hi))
 		b_num(b, hi);
-	b_str(b, "]\n");
+	strbuf_str(b, "]\n");
 }
 
 typedef struct {
@@ -246,10 +218,10 @@ static int column(table *t, const char *opt, const char *name, int varied, int *
 			*col = k;
 			return 0;
 		}
-	buf keys = { 0 };
+	strbuf keys = { 0 };
 	for (int k = 1; k < t->status_col; k++) {
-		b_str(&keys, k > 1 ? ", " : "");
-		b_str(&keys, t->names[k]);
+		strbuf_str(&keys, k > 1 ? ", " : "");
+		strbuf_str(&keys, t->names[k]);
 	}
 	int rc = fail(t, 2, "--%s %s: no such column in %s%s%s", opt, name, t->rq->path,
 	              varied ? " (varied keys: " : "", varied ? (keys.s ? keys.s : "") : "");
@@ -260,15 +232,15 @@ static int column(table *t, const char *opt, const char *name, int varied, int *
 }
 
 /* The names of the varied keys not in use, for the duplicate message. */
-static void others(table *t, const int *used, int nused, buf *b)
+static void others(table *t, const int *used, int nused, strbuf *b)
 {
 	for (int k = 1; k < t->status_col; k++) {
 		int u = 0;
 		for (int i = 0; i < nused; i++)
 			u |= used[i] == k;
 		if (!u) {
-			b_str(b, b->len ? ", " : "");
-			b_str(b, t->names[k]);
+			strbuf_str(b, b->len ? ", " : "");
+			strbuf_str(b, t->names[k]);
 		}
 	}
 }
@@ -279,7 +251,7 @@ int sweepplot_body(const sweepplot_request *rq, char **body, char *err, size_t e
 	entry *e = NULL;
 	char **groups = NULL;
 	int ngroups = 0, rc, cx = -1, cy = -1, cv = -1, cby = -1;
-	buf b = { 0 };
+	strbuf b = { 0 };
 	const char *vname = rq->heatmap ? rq->z : rq->y;
 	const char *vopt = rq->heatmap ? "z" : "y";
 
@@ -360,7 +332,7 @@ int sweepplot_body(const sweepplot_request *rq, char **body, char *err, size_t e
 	for (long i = 1; i < t.nrows; i++)
 		if (e[i].group == e[i - 1].group && e[i].x == e[i - 1].x && e[i].y == e[i - 1].y) {
 			int used[3] = { cx, cy, cby };
-			buf o = { 0 };
+			strbuf o = { 0 };
 			others(&t, used, 3, &o);
 			rc = fail(&t, 2, "%s:%d: a second case with %s = %s%s%s%s%s%s%s%s%s (first on "
 			          "line %d): the table also varies %s; plot a sweep of only the keys "
@@ -398,64 +370,64 @@ int sweepplot_body(const sweepplot_request *rq, char **body, char *err, size_t e
 		}
 	}
 
-	b_str(&b, "set grid\n");
-	b_str(&b, "set xlabel ");
+	strbuf_str(&b, "set grid\n");
+	strbuf_str(&b, "set xlabel ");
 	b_quote(&b, rq->x);
-	b_str(&b, "\n");
+	strbuf_str(&b, "\n");
 	b_range(&b, "x", rq->xmin, rq->xmax);
 	b_range(&b, "y", rq->ymin, rq->ymax);
 	if (!rq->heatmap) {
-		b_str(&b, "set ylabel ");
+		strbuf_str(&b, "set ylabel ");
 		b_quote(&b, rq->y);
-		b_str(&b, "\nset title ");
-		buf tt = { 0 };
-		b_str(&tt, rq->y);
-		b_str(&tt, " against ");
-		b_str(&tt, rq->x);
+		strbuf_str(&b, "\nset title ");
+		strbuf tt = { 0 };
+		strbuf_str(&tt, rq->y);
+		strbuf_str(&tt, " against ");
+		strbuf_str(&tt, rq->x);
 		if (rq->by) {
-			b_str(&tt, ", by ");
-			b_str(&tt, rq->by);
+			strbuf_str(&tt, ", by ");
+			strbuf_str(&tt, rq->by);
 		}
 		b_quote(&b, tt.s ? tt.s : "");
 		free(tt.s);
-		b_str(&b, "\nset key top right\n");
+		strbuf_str(&b, "\nset key top right\n");
 		for (int g = 0; g < ngroups; g++) {
 			char name[32];
 			snprintf(name, sizeof name, "$D%d", g + 1);
-			b_str(&b, name);
-			b_str(&b, " << EOD\n");
+			strbuf_str(&b, name);
+			strbuf_str(&b, " << EOD\n");
 			for (long i = 0; i < t.nrows; i++) {
 				if (e[i].group != g)
 					continue;
 				if (!e[i].ok) {
-					b_str(&b, "\n");        /* a gap: the line breaks here */
+					strbuf_str(&b, "\n");        /* a gap: the line breaks here */
 					continue;
 				}
-				b_str(&b, e[i].xtext);
-				b_str(&b, " ");
-				b_str(&b, e[i].val);
-				b_str(&b, "\n");
+				strbuf_str(&b, e[i].xtext);
+				strbuf_str(&b, " ");
+				strbuf_str(&b, e[i].val);
+				strbuf_str(&b, "\n");
 			}
-			b_str(&b, "EOD\n");
+			strbuf_str(&b, "EOD\n");
 		}
-		b_str(&b, "plot ");
+		strbuf_str(&b, "plot ");
 		for (int g = 0; g < ngroups; g++) {
 			char name[128];
 			snprintf(name, sizeof name, "%s$D%d using 1:2 with linespoints pt 7 ps 0.5 title ",
 			         g ? ", \\\n     " : "", g + 1);
-			b_str(&b, name);
-			buf lt = { 0 };
+			strbuf_str(&b, name);
+			strbuf lt = { 0 };
 			if (rq->by) {
-				b_str(&lt, rq->by);
-				b_str(&lt, " = ");
-				b_str(&lt, groups[g]);
+				strbuf_str(&lt, rq->by);
+				strbuf_str(&lt, " = ");
+				strbuf_str(&lt, groups[g]);
 			} else {
-				b_str(&lt, rq->y);
+				strbuf_str(&lt, rq->y);
 			}
 			b_quote(&b, lt.s ? lt.s : "");
 			free(lt.s);
 		}
-		b_str(&b, "\n");
+		strbuf_str(&b, "\n");
 	} else {
 		/* a grid: every x with every y, evenly spaced, in every map */
 		long nx = 0, ny = 0;
@@ -492,66 +464,66 @@ int sweepplot_body(const sweepplot_request *rq, char **body, char *err, size_t e
 			}
 		}
 		int nmaps = rq->diff ? 1 : ngroups;
-		b_str(&b, "set ylabel ");
+		strbuf_str(&b, "set ylabel ");
 		b_quote(&b, rq->y);
-		b_str(&b, "\nset cblabel ");
+		strbuf_str(&b, "\nset cblabel ");
 		b_quote(&b, rq->z);
-		b_str(&b, "\nset palette rgbformulae 33,13,10\nset grid front\nset autoscale fix\n");
-		b_str(&b, "set key off\n");
+		strbuf_str(&b, "\nset palette rgbformulae 33,13,10\nset grid front\nset autoscale fix\n");
+		strbuf_str(&b, "set key off\n");
 		for (int m = 0; m < nmaps; m++) {
 			char name[32];
 			snprintf(name, sizeof name, "$D%d", m + 1);
-			b_str(&b, name);
-			b_str(&b, " << EOD\n");
+			strbuf_str(&b, name);
+			strbuf_str(&b, " << EOD\n");
 			for (long k = 0; k < nx * ny; k++) {
 				const entry *p = &e[(rq->diff ? ga : m) * nx * ny + k];
-				b_str(&b, p->xtext);
-				b_str(&b, " ");
-				b_str(&b, p->ytext);
-				b_str(&b, " ");
+				strbuf_str(&b, p->xtext);
+				strbuf_str(&b, " ");
+				strbuf_str(&b, p->ytext);
+				strbuf_str(&b, " ");
 				if (rq->diff) {
 					const entry *q = &e[gb * nx * ny + k];
 					b_num(&b, p->ok && q->ok ? p->v - q->v : NAN);
 				} else {
-					b_str(&b, p->ok ? p->val : "NaN");
+					strbuf_str(&b, p->ok ? p->val : "NaN");
 				}
-				b_str(&b, "\n");
+				strbuf_str(&b, "\n");
 			}
-			b_str(&b, "EOD\n");
+			strbuf_str(&b, "EOD\n");
 		}
 		if (nmaps > 1) {
 			char lay[64];
 			snprintf(lay, sizeof lay, "set multiplot layout 1,%d title ", nmaps);
-			b_str(&b, lay);
+			strbuf_str(&b, lay);
 			b_quote(&b, rq->z);
-			b_str(&b, "\n");
+			strbuf_str(&b, "\n");
 		}
 		for (int m = 0; m < nmaps; m++) {
-			buf tt = { 0 };
+			strbuf tt = { 0 };
 			if (rq->diff) {
-				b_str(&tt, rq->z);
-				b_str(&tt, ": ");
-				b_str(&tt, rq->by);
-				b_str(&tt, " = ");
-				b_str(&tt, groups[ga]);
-				b_str(&tt, " minus ");
-				b_str(&tt, groups[gb]);
+				strbuf_str(&tt, rq->z);
+				strbuf_str(&tt, ": ");
+				strbuf_str(&tt, rq->by);
+				strbuf_str(&tt, " = ");
+				strbuf_str(&tt, groups[ga]);
+				strbuf_str(&tt, " minus ");
+				strbuf_str(&tt, groups[gb]);
 			} else if (rq->by) {
-				b_str(&tt, rq->by);
-				b_str(&tt, " = ");
-				b_str(&tt, groups[m]);
+				strbuf_str(&tt, rq->by);
+				strbuf_str(&tt, " = ");
+				strbuf_str(&tt, groups[m]);
 			} else {
-				b_str(&tt, rq->z);
+				strbuf_str(&tt, rq->z);
 			}
-			b_str(&b, "set title ");
+			strbuf_str(&b, "set title ");
 			b_quote(&b, tt.s ? tt.s : "");
 			free(tt.s);
 			char cmd[64];
 			snprintf(cmd, sizeof cmd, "\nplot $D%d using 1:2:3 with image\n", m + 1);
-			b_str(&b, cmd);
+			strbuf_str(&b, cmd);
 		}
 		if (nmaps > 1)
-			b_str(&b, "unset multiplot\n");
+			strbuf_str(&b, "unset multiplot\n");
 	}
 	if (b.oom) {
 		rc = fail(&t, 3, "%s", strerror(ENOMEM));
