@@ -1,5 +1,5 @@
 #!/bin/sh
-# The man pages: mandoc -Tlint finds nothing at warning level or above
+# The man pages: mandoc -Tlint finds nothing, at the style level included
 # (a date it can parse, no broken macros), absim.1 documents every option
 # that the commands' --help lists and the environment variables absim reads.
 # Needs $ABSIM; mandoc (Debian: mandoc, in scripts/install-deps).
@@ -17,9 +17,11 @@ if command -v mandoc > /dev/null 2>&1; then
 		out=$(mandoc -Tlint -W warning "$m" 2>&1)
 		if [ -z "$out" ]; then ok; else bad "mandoc -Tlint $m:"; echo "$out" | head -10; fi
 	done
-	# absim.1 is clean at the style level too
-	out=$(mandoc -Tlint man/absim.1 2>&1)
-	if [ -z "$out" ]; then ok; else bad "mandoc -Tlint (style) man/absim.1:"; echo "$out" | head -10; fi
+	# both are clean at the style level too
+	for m in man/absim.1 man/absim-preset.5; do
+		out=$(mandoc -Tlint "$m" 2>&1)
+		if [ -z "$out" ]; then ok; else bad "mandoc -Tlint (style) $m:"; echo "$out" | head -10; fi
+	done
 else
 	echo "man: mandoc not installed (scripts/install-deps installs it): lint skipped"
 fi
