@@ -1089,8 +1089,8 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 /* Yaw rate at t_trim with the steer angle delta (no braking).  The probe
  * always integrates with IDA, whichever wheel integrator the run uses: the
  * wheels roll freely to t_trim, where the analytic variant's RK4 at 1 ms
- * cost 17x IDA's instructions (a trim of 32-38 ms against 2-3 ms), and the
- * two trims agreed to 1.7e-5 deg on every preset, under 1/70 of what the
+ * cost 17x IDA's instructions (a trim of 32-46 ms against 1.3-1.4 ms), and
+ * the two trims agreed to 1.7e-5 deg on every preset, under 1/70 of what the
  * trim's own yaw-rate tolerance allows (1e-4 rad/s is about 1.3e-3 deg on
  * the dry road).  tests/test_sim.c checks the analytic run's r(t_trim). */
 static int trim_probe(const absim_params *p, double delta, double *r_out, long *work,
