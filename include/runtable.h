@@ -14,7 +14,7 @@
  *
  * Building a table row by row (the dashboard: the run so far):
  *   runtable *t = runtable_new(record_csv_header(), err, sizeof err);
- *   for each sample: record_csv_row(&smp, buf, sizeof buf);
+ *   for each sample: record_csv_row(&smp, buf, RECORD_CSV_ROW_BUFSZ);
  *                    runtable_append(t, buf, err, sizeof err);
  *   ... plot_render() with t ...
  *   runtable_free(t);

@@ -193,8 +193,6 @@ static int run_take(void *ctx, int id, const char *val)
 typedef struct {
 	outfile *csv;
 	summary *sum;
-	char *row;
-	size_t rowlen;
 	int io_error;
 	int write_failed;       /* the CSV stream has an error: stop, commit says why */
 } run_ctx;
@@ -212,10 +210,8 @@ static void run_record(void *ctx, const sim_sample *s)
 static void run_sample(run_ctx *c, const sim_sample *s)
 {
 	if (c->csv) {
-		if (record_csv_row(s, c->row, c->rowlen) < 0)
+		if (record_csv_write_row(outfile_stream(c->csv), s) != 0)
 			c->io_error = 1;
-		else
-			fprintf(outfile_stream(c->csv), "%s\n", c->row);
 		if (ferror(outfile_stream(c->csv)))
 			c->write_failed = 1;
 	}
@@ -266,10 +262,9 @@ int cmd_run(int argc, char **argv)
 
 	int to_stdout = outfile_is_stdout(csv) || outfile_is_stdout(json);
 	FILE *human = to_stdout ? stderr : stdout;
-	run_ctx c = { NULL, summary_new(), NULL, 8192, 0, 0 };
+	run_ctx c = { NULL, summary_new(), 0, 0 };
 	outfile *jf = NULL;
-	c.row = malloc(c.rowlen);
-	if (!c.sum || !c.row) {
+	if (!c.sum) {
 		cli_error("out of memory");
 		rc = EXIT_SIM;
 		goto run_out;
@@ -287,7 +282,7 @@ int cmd_run(int argc, char **argv)
 			rc = EXIT_IO;
 			goto sim_out;
 		}
-		fprintf(outfile_stream(c.csv), "%s\n", record_csv_header());
+		record_csv_write_header(outfile_stream(c.csv));
 	}
 	if (json) {
 		jf = outfile_open(json, err, sizeof err);
@@ -359,7 +354,6 @@ run_out:
 	outfile_abort(c.csv);
 	outfile_abort(jf);
 	summary_free(c.sum);
-	free(c.row);
 out:
 	free(ca.sets);
 	return rc;

@@ -135,7 +135,7 @@ static void basename_of(const char *path, char *out, size_t len)
 /* Run a preset to its end, recording every sample into a runtable. */
 static int run_preset(source *s, char *err, size_t errlen)
 {
-	char row[8192], msg[1024];
+	char row[RECORD_CSV_ROW_BUFSZ], msg[1024];
 	sim_sample smp;
 	sim_status st;
 	sim *sm;

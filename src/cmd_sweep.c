@@ -344,8 +344,6 @@ typedef struct {
 	summary *sum;
 	int oom;
 	outfile *csv;
-	char *row;
-	size_t rowlen;
 } case_ctx;
 
 static void case_record(void *ctx, const sim_sample *s)
@@ -358,10 +356,8 @@ static void case_record(void *ctx, const sim_sample *s)
 static void case_sample(case_ctx *c, const sim_sample *s)
 {
 	if (c->csv) {
-		if (record_csv_row(s, c->row, c->rowlen) < 0)
+		if (record_csv_write_row(outfile_stream(c->csv), s) != 0)
 			c->oom = 1;
-		else
-			fprintf(outfile_stream(c->csv), "%s\n", c->row);
 	}
 }
 
@@ -371,7 +367,7 @@ static void run_case(const sweep *w, long id, const char **status, sbuf *msg, fl
 	absim_params p = w->base;
 	char err[1200], path[4200];
 	char num[NUMFMT_BUFSZ];
-	case_ctx c = { NULL, 0, NULL, NULL, 8192 };
+	case_ctx c = { NULL, 0, NULL };
 	outfile *jf = NULL;
 	sim *s = NULL;
 
@@ -383,8 +379,7 @@ static void run_case(const sweep *w, long id, const char **status, sbuf *msg, fl
 	}
 	*status = "failed";
 	c.sum = summary_new();
-	c.row = malloc(c.rowlen);
-	if (!c.sum || !c.row) {
+	if (!c.sum) {
 		sb_str(msg, "out of memory");
 		goto out;
 	}
@@ -399,7 +394,7 @@ static void run_case(const sweep *w, long id, const char **status, sbuf *msg, fl
 			sb_str(msg, err);
 			goto out;
 		}
-		fprintf(outfile_stream(c.csv), "%s\n", record_csv_header());
+		record_csv_write_header(outfile_stream(c.csv));
 		snprintf(path, sizeof path, "%s/%ld.json", w->keep_runs, id);
 		if (!(jf = outfile_open(path, err, sizeof err))) {
 			sb_str(msg, err);
@@ -484,7 +479,6 @@ out:
 	outfile_abort(jf);
 	sim_free(s);
 	summary_free(c.sum);
-	free(c.row);
 }
 
 /* The CSV row of a case (with its newline). */

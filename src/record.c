@@ -9,6 +9,8 @@
 #include "numfmt.h"
 #include "record.h"
 
+#define CSV_EOL "\n"             /* the line ending of INTERFACE.md's CSV */
+
 static const char header[] =
 	"t_s,vx_mps,vy_mps,r_radps,rdot_radps2,ax_mps2,ay_mps2,"
 	"X_m,Y_m,psi_rad,delta_rad,pedal_N,"
@@ -97,4 +99,22 @@ int record_csv_row(const sim_sample *s, char *buf, size_t len)
 	put_num(&r, s->slip_thr_front, 0);
 	put_num(&r, s->slip_thr_rear, 0);
 	return r.overflow ? -1 : (int)r.pos;
+}
+
+int record_csv_write_header(FILE *f)
+{
+	fputs(header, f);
+	fputs(CSV_EOL, f);
+	return 0;
+}
+
+int record_csv_write_row(FILE *f, const sim_sample *s)
+{
+	char line[RECORD_CSV_ROW_BUFSZ];
+
+	if (record_csv_row(s, line, sizeof line) < 0)
+		return -1;
+	fputs(line, f);
+	fputs(CSV_EOL, f);
+	return 0;
 }

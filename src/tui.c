@@ -1007,7 +1007,7 @@ static void out_name(const tui_app *a, const char *kind, const char *ext, char *
 
 static void export_csv(tui_app *a)
 {
-	char path[512], err[1024], row[16384];
+	char path[512], err[1024];
 	size_t i, n = ring_count(a->rg);
 	outfile *o;
 	FILE *f;
@@ -1019,14 +1019,13 @@ static void export_csv(tui_app *a)
 		return;
 	}
 	f = outfile_stream(o);
-	fprintf(f, "%s\n", record_csv_header());
+	record_csv_write_header(f);
 	for (i = 0; i < n; i++) {
-		if (record_csv_row(ring_at(a->rg, i), row, sizeof row) < 0) {
+		if (record_csv_write_row(f, ring_at(a->rg, i)) != 0) {
 			outfile_abort(o);
 			set_msg(a, CP_RED, "export: a row did not fit");
 			return;
 		}
-		fprintf(f, "%s\n", row);
 	}
 	if (outfile_commit(o, err, sizeof err) != 0) {
 		set_msg(a, CP_RED, "export: %s", err);
@@ -1046,7 +1045,7 @@ static void plot_child_main(tui_app *a, plot_kind kind, const char *path, int wf
 	__attribute__((noreturn));
 static void plot_child_main(tui_app *a, plot_kind kind, const char *path, int wfd)
 {
-	char err[1024], row[16384], res[1200], term[64];
+	char err[1024], row[RECORD_CSV_ROW_BUFSZ], res[1200], term[64];
 	size_t i, n = ring_count(a->rg);
 	runtable *t;
 	plot_request rq;

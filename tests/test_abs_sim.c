@@ -566,7 +566,7 @@ typedef struct {
 	int bad_front, bad_rear, bad_phase, bad_csv;
 	int phase_seen[6];
 	int col_thr_f, col_thr_r, col_phase[4];
-	char row[8192];
+	char row[RECORD_CSV_ROW_BUFSZ];
 } thr_ctx;
 
 /* Field i (0-based) of a CSV row without quotes, into buf. */
@@ -682,6 +682,55 @@ static void run_thr(const char *preset, int mode, double front, double rear, dou
 	assert_int_equal(c->bad_rear, 0);
 	assert_int_equal(c->bad_phase, 0);
 	assert_int_equal(c->bad_csv, 0);
+}
+
+/* The one CSV writer: as many fields as the header, LF line endings, and
+ * RECORD_CSV_ROW_BUFSZ holds the longest row (every field the longest
+ * number numfmt_g prints). */
+static void test_csv_writer(void **st)
+{
+	(void)st;
+	sim_sample smp;
+	const double big = -1.23456789e-300;     /* 16 bytes, the longest "%.9g" */
+	char *buf = NULL;
+	size_t len = 0;
+	FILE *f;
+
+	assert_int_equal(record_csv_columns(), RECORD_CSV_COLUMNS);
+	memset(&smp, 0, sizeof smp);
+	smp.t_s = smp.vx_mps = smp.vy_mps = smp.r_radps = smp.rdot_radps2 = big;
+	smp.ax_mps2 = smp.ay_mps2 = smp.X_m = smp.Y_m = smp.psi_rad = big;
+	smp.delta_rad = smp.pedal_N = smp.slip_thr_front = smp.slip_thr_rear = big;
+	for (int k = 0; k < 4; k++) {
+		sim_wheel_sample *w = &smp.w[k];
+		w->omega_radps = w->slip = w->alpha_rad = w->Fx_N = w->Fy_N = big;
+		w->Fz_N = w->p_Pa = w->Tb_Nm = big;
+		w->phase = -2147483647;
+	}
+	for (int i = 0; i < 3; i++)
+		smp.stab.re[i] = smp.stab.im[i] = big;
+	smp.stab.zeta_min = smp.stab.zeta_pair = big;
+
+	f = open_memstream(&buf, &len);
+	assert_non_null(f);
+	assert_int_equal(record_csv_write_header(f), 0);
+	assert_int_equal(record_csv_write_row(f, &smp), 0);
+	assert_int_equal(fclose(f), 0);
+	size_t hl = strlen(record_csv_header());
+	assert_true(len > hl + 1);
+	assert_memory_equal(buf, record_csv_header(), hl);
+	assert_int_equal(buf[hl], '\n');
+	const char *row = buf + hl + 1;
+	size_t rl = strlen(row);
+	assert_int_equal(row[rl - 1], '\n');
+	assert_null(strchr(row, '\r'));
+	assert_true(rl + 1 <= RECORD_CSV_ROW_BUFSZ);
+	int fields = 1;
+	for (const char *c = row; *c; c++)
+		fields += *c == ',';
+	assert_int_equal(fields, RECORD_CSV_COLUMNS);
+	assert_non_null(strstr(row, "-1.23456789e-300,"));
+	free(buf);
 }
 
 static void test_thresholds_and_phases_in_output(void **st)
@@ -868,6 +917,7 @@ int main(void)
 		cmocka_unit_test(test_straight_line_stops),
 		cmocka_unit_test(test_improved_abs_case_c_best),
 		cmocka_unit_test(test_estimated_reference),
+		cmocka_unit_test(test_csv_writer),
 		cmocka_unit_test(test_thresholds_and_phases_in_output),
 		cmocka_unit_test(test_eigenvalues_with_abs),
 	};

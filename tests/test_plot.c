@@ -125,7 +125,7 @@ static void test_append_and_load(void **state)
 
 static runtable *run_table(const char *preset, absim_params *p)
 {
-	char err[1024], row[8192];
+	char err[1024], row[RECORD_CSV_ROW_BUFSZ];
 	sim_sample smp;
 	sim_status st = SIM_RUNNING;
 	runtable *t;
