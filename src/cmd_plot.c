@@ -178,23 +178,22 @@ static int run_preset(source *s, char *err, size_t errlen)
 	return rc;
 }
 
-/* Is one of the --set assignments for road.mu? */
-static int sets_road_mu(const char *const *sets, int nsets)
+/* The road.mu the --set assignments give (the last one wins), or NaN if
+ * none sets it: the preset layer applies them to a copy of the defaults
+ * whose mu is NaN.  The sets have been applied to every source already, so
+ * they all parse here. */
+static double sets_road_mu(const char *const *sets, int nsets)
 {
+	absim_params p;
+	char err[1024];
 	int i;
-	for (i = 0; i < nsets; i++) {
-		const char *a = sets[i];
-		while (*a == ' ')
-			a++;
-		if (strncmp(a, "road.mu", 7) == 0) {
-			const char *e = a + 7;
-			while (*e == ' ')
-				e++;
-			if (*e == '=')
-				return 1;
-		}
-	}
-	return 0;
+
+	params_default(&p);
+	p.mu = NAN;
+	for (i = 0; i < nsets; i++)
+		if (preset_apply_set(&p, sets[i], err, sizeof err) != 0)
+			return NAN;
+	return p.mu;
 }
 
 int cmd_plot(int argc, char **argv)
@@ -417,8 +416,8 @@ int cmd_plot(int argc, char **argv)
 	}
 	rq.src = ps;
 	rq.nsrc = nsrc;
-	if (rq.kind == PLOT_TIRE && sets_road_mu(sets, nsets))
-		rq.tire_mu = src[0].params.mu;
+	if (rq.kind == PLOT_TIRE)
+		rq.tire_mu = sets_road_mu(sets, nsets);
 
 draw:
 	if (!rq.out_path && !rq.term) {
