@@ -1405,17 +1405,58 @@ static int write_all(FILE *f, const char *s, size_t n)
 	return fwrite(s, 1, n, f) == n ? 0 : -1;
 }
 
-/* Save head + body to path (atomically, outfile.h). */
+/* The terminal of the script: none when there is neither --term nor --out
+ * and nothing is drawn (probe 0: plot_write_script; script_only); else
+ * choose_term's.  probe: may ask gnuplot for window terminals. */
+static int script_term(const plot_request *rq, int probe, term_choice *tc,
+                       char *err, size_t errlen)
+{
+	if (!rq->term && !rq->out_path && (!probe || rq->script_only)) {
+		memset(tc, 0, sizeof *tc);
+		tc->cls = TC_NONE;
+		return 0;
+	}
+	return choose_term(rq, probe, tc, err, errlen);
+}
+
+/* The script of rq for the terminal tc: head (comment, terminal and output
+ * lines) and body.  The one builder of plot_write_script and plot_render. */
+static int build_script(const plot_request *rq, const term_choice *tc, sbuf *head,
+                        sbuf *body, char *err, size_t errlen)
+{
+	int rc = build_body(rq, tc, body, err, errlen);
+
+	if (rc)
+		return rc;
+	build_head(rq, tc, tc->to_file ? rq->out_path : NULL, head);
+	if (head->oom) {
+		snprintf(err, errlen, "out of memory while building the plot");
+		return PLOT_IO;
+	}
+	return 0;
+}
+
+/* head + body to f; a write error as "WHAT: reason".  The one writer of
+ * plot_write_script and plot_render's --script. */
+static int write_script(FILE *f, const sbuf *head, const sbuf *body, const char *what,
+                        char *err, size_t errlen)
+{
+	if (write_all(f, head->s, head->len) || write_all(f, body->s, body->len)) {
+		snprintf(err, errlen, "%s: %s", what, strerror(errno ? errno : EIO));
+		return PLOT_IO;
+	}
+	return 0;
+}
+
+/* Save the script to path (atomically, outfile.h). */
 static int save_script(const char *path, const sbuf *head, const sbuf *body,
                        char *err, size_t errlen)
 {
 	outfile *o = outfile_open(path, err, errlen);
-	FILE *f;
+
 	if (!o)
 		return PLOT_IO;
-	f = outfile_stream(o);
-	if (write_all(f, head->s, head->len) || write_all(f, body->s, body->len)) {
-		snprintf(err, errlen, "%s: %s", path, strerror(errno ? errno : EIO));
+	if (write_script(outfile_stream(o), head, body, path, err, errlen)) {
 		outfile_abort(o);
 		return PLOT_IO;
 	}
@@ -1432,21 +1473,12 @@ int plot_write_script(const plot_request *rq, FILE *f, char *err, size_t errlen)
 
 	if ((rc = check_request(rq, err, errlen)))
 		return rc;
-	if (rq->term || rq->out_path) {
-		if ((rc = choose_term(rq, 0, &tc, err, errlen)))
-			return rc;
-	} else {
-		memset(&tc, 0, sizeof tc);
-		tc.cls = TC_NONE;
-	}
-	build_head(rq, &tc, tc.to_file ? rq->out_path : NULL, &head);
-	rc = build_body(rq, &tc, &body, err, errlen);
-	if (rc == 0 && head.oom) {
-		snprintf(err, errlen, "out of memory while building the plot");
-		rc = PLOT_IO;
-	}
-	if (rc == 0 && (write_all(f, head.s, head.len) || write_all(f, body.s, body.len) ||
-	                fflush(f) != 0)) {
+	if ((rc = script_term(rq, 0, &tc, err, errlen)))
+		return rc;
+	rc = build_script(rq, &tc, &head, &body, err, errlen);
+	if (rc == 0)
+		rc = write_script(f, &head, &body, "writing the script", err, errlen);
+	if (rc == 0 && fflush(f) != 0) {
 		snprintf(err, errlen, "writing the script: %s", strerror(errno ? errno : EIO));
 		rc = PLOT_IO;
 	}
@@ -1837,27 +1869,15 @@ int plot_render(const plot_request *rq, char *err, size_t errlen)
 			snprintf(err, errlen, "script_only without a script path");
 			return PLOT_USAGE;
 		}
-		memset(&tc, 0, sizeof tc);
-		tc.cls = TC_NONE;
-	} else {
+	} else if (plot_find_gnuplot(gp, sizeof gp) != 0) {
 		/* gnuplot is looked for before anything else is written. */
-		if (plot_find_gnuplot(gp, sizeof gp) != 0) {
-			snprintf(err, errlen,
-			         "gnuplot not found on PATH; install gnuplot (Debian: gnuplot-nox)");
-			return PLOT_IO;
-		}
-		if ((rc = choose_term(rq, 1, &tc, err, errlen)))
-			return rc;
+		snprintf(err, errlen,
+		         "gnuplot not found on PATH; install gnuplot (Debian: gnuplot-nox)");
+		return PLOT_IO;
 	}
-
-	rc = build_body(rq, &tc, &body, err, errlen);
-	if (rc == 0) {
-		build_head(rq, &tc, tc.to_file ? rq->out_path : NULL, &head_save);
-		if (head_save.oom) {
-			snprintf(err, errlen, "out of memory while building the plot");
-			rc = PLOT_IO;
-		}
-	}
+	if ((rc = script_term(rq, 1, &tc, err, errlen)))
+		return rc;
+	rc = build_script(rq, &tc, &head_save, &body, err, errlen);
 	if (rc)
 		goto out;
 	if (rq->script_path) {

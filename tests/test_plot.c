@@ -569,6 +569,46 @@ static unsigned be32(const unsigned char *p)
 	return ((unsigned)p[0] << 24) | ((unsigned)p[1] << 16) | ((unsigned)p[2] << 8) | p[3];
 }
 
+/* plot_render's --script (script_only, as `absim plot --script F`) and
+ * plot_write_script build and write the same bytes, every kind. */
+static void test_render_script_same(void **state)
+{
+	const fixture *fx = *state;
+	plot_request rq;
+	plot_source src;
+	char err[512] = "", dir[] = "/tmp/absim-test-plot-XXXXXX", gp[128];
+
+	assert_non_null(mkdtemp(dir));
+	snprintf(gp, sizeof gp, "%s/s.gp", dir);
+	for (int k = 0; k < PLOT_KIND_COUNT; k++) {
+		char *want, *got;
+		long n;
+		FILE *f;
+
+		request(&rq, &src, (plot_kind)k, fx, "same");
+		want = script_of(&rq);
+		rq.script_path = gp;
+		rq.script_only = 1;
+		if (plot_render(&rq, err, sizeof err) != 0)
+			fail_msg("plot_render %s: %s", plot_kind_name((plot_kind)k), err);
+		f = fopen(gp, "rb");
+		assert_non_null(f);
+		assert_int_equal(fseek(f, 0, SEEK_END), 0);
+		n = ftell(f);
+		rewind(f);
+		got = malloc((size_t)n + 1);
+		assert_non_null(got);
+		assert_int_equal((long)fread(got, 1, (size_t)n, f), n);
+		got[n] = '\0';
+		fclose(f);
+		assert_string_equal(got, want);
+		free(got);
+		free(want);
+	}
+	unlink(gp);
+	rmdir(dir);
+}
+
 /* The dashboard's use: plot the run so far, quiet, into a file. */
 static void test_render_png_and_txt(void **state)
 {
@@ -718,6 +758,7 @@ int main(void)
 		cmocka_unit_test_setup_teardown(test_rootlocus_window, setup_run, teardown_run),
 		cmocka_unit_test_setup_teardown(test_time_rw, setup_run, teardown_run),
 		cmocka_unit_test_setup_teardown(test_request_errors, setup_run, teardown_run),
+		cmocka_unit_test_setup_teardown(test_render_script_same, setup_run, teardown_run),
 		cmocka_unit_test_setup_teardown(test_render_png_and_txt, setup_run, teardown_run),
 		cmocka_unit_test_setup_teardown(test_render_without_gnuplot, setup_run, teardown_run),
 		cmocka_unit_test_setup_teardown(test_render_broken_pipe, setup_run, teardown_run),
