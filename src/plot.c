@@ -762,69 +762,182 @@ static double rw_of(const plot_source *s)
 	return s->params ? s->params->vehicle.rw_m : DEFAULT_RW_M;
 }
 
+/* kind time: five panels over a shared time axis.  The data block has t,
+ * then the columns of these series in order (a wheel series is four
+ * columns, FL FR RL RR); a panel draws its series, in order. */
+typedef enum { TS_RAW, TS_HYPOT, TS_RW, TS_MPA } time_conv;
+
+typedef struct {
+	int panel;
+	const char *col, *suf;  /* the CSV column: col, or col + wheel + suf   */
+	int wheels;             /* 1: one series per wheel                      */
+	const char *col2;       /* TS_HYPOT: hypot(col, col2)                   */
+	time_conv conv;         /* TS_RW: times the wheel radius; TS_MPA: /1e6  */
+	const char *title;      /* a wheel series adds " FL" ...                */
+	const char *lw;         /* line width clause, or ""                     */
+	const char *colour;     /* NULL: the wheel's; "": the source's          */
+	const char *head;       /* the block's comment line names the column(s) */
+} time_series;
+
+static const time_series time_tab[] = {
+	{ 0, "vx_mps", "", 0, "vy_mps", TS_HYPOT, "V (car)", " lw 2", "#000000", "V_mps" },
+	{ 0, "omega_", "_radps", 1, NULL, TS_RW, "rw omega", "", NULL, "rw*omega_fl..rr_mps" },
+	{ 1, "slip_", "", 1, NULL, TS_RAW, "slip", "", NULL, "slip_fl..rr" },
+	{ 2, "r_radps", "", 0, NULL, TS_RAW, "r", " lw 1.5", "", "r_radps" },
+	{ 3, "ax_mps2", "", 0, NULL, TS_RAW, "ax", "", "#d62728", "ax_mps2" },
+	{ 3, "ay_mps2", "", 0, NULL, TS_RAW, "ay", "", "#1f77b4", "ay_mps2" },
+	{ 4, "p_", "_Pa", 1, NULL, TS_MPA, "p", "", NULL, "p_fl..rr_MPa" },
+};
+#define TIME_NSERIES ((int)(sizeof time_tab / sizeof time_tab[0]))
+#define TIME_NPANELS 5
+#define TIME_MAXCOLS (1 + 4 * TIME_NSERIES)     /* data columns at most */
+
+static const char *const time_ylabel[TIME_NPANELS] = {
+	"speed (m/s)", "slip (-)", "yaw rate (rad/s)", "accel. (m/s^2)", "pressure (MPa)"
+};
+
+/* The time plot's input columns and, per data column after t, where its
+ * inputs are among them: t_s, then the body columns of the series, then
+ * the wheel columns (the order need_cols reports a missing one in). */
+typedef struct {
+	const char *cols[TIME_MAXCOLS + TIME_NSERIES];
+	char names[TIME_MAXCOLS][32];
+	int ncols, ndata;
+	int in[TIME_MAXCOLS], in2[TIME_MAXCOLS], series[TIME_MAXCOLS];
+} time_layout;
+
+static void time_layout_init(time_layout *L)
+{
+	int s, w, j, nn = 0;
+
+	L->cols[0] = "t_s";
+	L->ncols = 1;
+	for (s = 0; s < TIME_NSERIES; s++) {
+		if (time_tab[s].wheels)
+			continue;
+		L->cols[L->ncols++] = time_tab[s].col;
+		if (time_tab[s].col2)
+			L->cols[L->ncols++] = time_tab[s].col2;
+	}
+	for (s = 0; s < TIME_NSERIES; s++) {
+		if (!time_tab[s].wheels)
+			continue;
+		for (w = 0; w < 4; w++) {
+			snprintf(L->names[nn], sizeof L->names[nn], "%s%s%s", time_tab[s].col,
+			         absim_wheel_lc(w), time_tab[s].suf);
+			L->cols[L->ncols++] = L->names[nn++];
+		}
+	}
+	/* the data columns, in the series' order */
+	L->ndata = 0;
+	for (s = 0; s < TIME_NSERIES; s++) {
+		for (w = 0; w < (time_tab[s].wheels ? 4 : 1); w++) {
+			char name[32];
+			int jj = L->ndata++;
+			if (time_tab[s].wheels)
+				snprintf(name, sizeof name, "%s%s%s", time_tab[s].col,
+				         absim_wheel_lc(w), time_tab[s].suf);
+			else
+				snprintf(name, sizeof name, "%s", time_tab[s].col);
+			L->series[jj] = s;
+			L->in[jj] = L->in2[jj] = -1;
+			for (j = 0; j < L->ncols; j++) {
+				if (strcmp(L->cols[j], name) == 0)
+					L->in[jj] = j;
+				if (time_tab[s].col2 && strcmp(L->cols[j], time_tab[s].col2) == 0)
+					L->in2[jj] = j;
+			}
+		}
+	}
+}
+
+/* Data column jj of row i of a table whose inputs are idx. */
+static double time_value(const time_layout *L, const runtable *t, size_t i,
+                         const int *idx, int jj, double rw)
+{
+	double v = runtable_get(t, i, idx[L->in[jj]]);
+
+	switch (time_tab[L->series[jj]].conv) {
+	case TS_HYPOT: return hypot(v, runtable_get(t, i, idx[L->in2[jj]]));
+	case TS_RW: return rw * v;
+	case TS_MPA: return v / 1e6;
+	default: return v;
+	}
+}
+
+/* The data block of source k; widens each panel's range. */
+static int time_block(ctx *c, const time_layout *L, int k, double *lo, double *hi)
+{
+	const runtable *t = c->rq->src[k].table;
+	double rw = rw_of(&c->rq->src[k]);
+	int idx[TIME_MAXCOLS + TIME_NSERIES], rc, s, jj;
+	size_t i, n;
+
+	if ((rc = need_cols(c, k, L->cols, L->ncols, idx)))
+		return rc;
+	n = runtable_rows(t);
+	sb_printf(c->b, "$S%d_time << EOD\n# t_s", k + 1);
+	for (s = 0; s < TIME_NSERIES; s++)
+		sb_printf(c->b, " %s", time_tab[s].head);
+	sb_printf(c->b, " (rw = %.6g m)\n", rw);
+	for (i = 0; i < n; i++) {
+		sb_num(c->b, runtable_get(t, i, idx[0]));
+		for (jj = 0; jj < L->ndata; jj++) {
+			double v = time_value(L, t, i, idx, jj, rw);
+			int panel = time_tab[L->series[jj]].panel;
+			sb_num(c->b, v);
+			widen(&lo[panel], &hi[panel], v);
+		}
+		sb_puts(c->b, "\n");
+	}
+	sb_puts(c->b, "EOD\n");
+	return 0;
+}
+
+/* The series of panel for source k into the plot command. */
+static void time_panel_series(ctx *c, plotcmd *pc, int panel, int k)
+{
+	int s, w, col = 2;      /* data column 1 is t */
+
+	for (s = 0; s < TIME_NSERIES; s++) {
+		const time_series *ts = &time_tab[s];
+		int nw = ts->wheels ? 4 : 1;
+
+		if (ts->panel != panel) {
+			col += nw;
+			continue;
+		}
+		for (w = 0; w < nw; w++, col++) {
+			const char *colour = !ts->colour ? wheel_colour[w]
+			                     : ts->colour[0] ? ts->colour : colour_of(k);
+			char what[64];
+			pc_next(pc);
+			sb_printf(c->b, "$S%d_time using 1:%d with lines%s dt %d lc rgb '%s'",
+			          k + 1, col, ts->lw, dash_of(k), colour);
+			if (ts->wheels)
+				snprintf(what, sizeof what, "%s %s", ts->title, absim_wheel_uc(w));
+			else
+				snprintf(what, sizeof what, "%s", ts->title);
+			series_title(c, k, what);
+		}
+	}
+}
+
 static int kind_time(ctx *c)
 {
-	/* Columns: t vx vy r ax ay omega*4 slip*4 p*4 */
-	const char *cols[18];
-	char names[12][24];
+	time_layout L;
 	plotcmd pc;
-	int k, w, idx[18], rc, panel;
-	double lo[5], hi[5];
-	static const char *const what_axy[2] = { "ax", "ay" };
+	int k, rc, panel;
+	double lo[TIME_NPANELS], hi[TIME_NPANELS];
 
-	for (panel = 0; panel < 5; panel++) {
+	for (panel = 0; panel < TIME_NPANELS; panel++) {
 		lo[panel] = INFINITY;
 		hi[panel] = -INFINITY;
 	}
-
-	cols[0] = "t_s";
-	cols[1] = "vx_mps";
-	cols[2] = "vy_mps";
-	cols[3] = "r_radps";
-	cols[4] = "ax_mps2";
-	cols[5] = "ay_mps2";
-	for (w = 0; w < 4; w++) {
-		snprintf(names[w], sizeof names[w], "omega_%s_radps", absim_wheel_lc(w));
-		snprintf(names[4 + w], sizeof names[4 + w], "slip_%s", absim_wheel_lc(w));
-		snprintf(names[8 + w], sizeof names[8 + w], "p_%s_Pa", absim_wheel_lc(w));
-		cols[6 + w] = names[w];
-		cols[10 + w] = names[4 + w];
-		cols[14 + w] = names[8 + w];
-	}
-	for (k = 0; k < c->rq->nsrc; k++) {
-		const runtable *t = c->rq->src[k].table;
-		double rw = rw_of(&c->rq->src[k]);
-		size_t i, n;
-		if ((rc = need_cols(c, k, cols, 18, idx)))
+	time_layout_init(&L);
+	for (k = 0; k < c->rq->nsrc; k++)
+		if ((rc = time_block(c, &L, k, lo, hi)))
 			return rc;
-		n = runtable_rows(t);
-		sb_printf(c->b, "$S%d_time << EOD\n# t_s V_mps rw*omega_fl..rr_mps slip_fl..rr "
-		          "r_radps ax_mps2 ay_mps2 p_fl..rr_MPa (rw = %.6g m)\n", k + 1, rw);
-		for (i = 0; i < n; i++) {
-			double v[17];
-			int j;
-			v[0] = runtable_get(t, i, idx[0]);
-			v[1] = hypot(runtable_get(t, i, idx[1]), runtable_get(t, i, idx[2]));
-			for (w = 0; w < 4; w++) {
-				v[2 + w] = rw * runtable_get(t, i, idx[6 + w]);
-				v[6 + w] = runtable_get(t, i, idx[10 + w]);
-				v[13 + w] = runtable_get(t, i, idx[14 + w]) / 1e6;
-			}
-			v[10] = runtable_get(t, i, idx[3]);
-			v[11] = runtable_get(t, i, idx[4]);
-			v[12] = runtable_get(t, i, idx[5]);
-			for (j = 0; j < 17; j++) {
-				static const int panel_of[17] = {
-					-1, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 3, 3, 4, 4, 4, 4
-				};
-				sb_num(c->b, v[j]);
-				if (panel_of[j] >= 0)
-					widen(&lo[panel_of[j]], &hi[panel_of[j]], v[j]);
-			}
-			sb_puts(c->b, "\n");
-		}
-		sb_puts(c->b, "EOD\n");
-	}
 	/* Shared time axis: tic labels on the bottom panel only; the keys sit
 	 * in the right fifth of the page. */
 	main_title(c, "Time histories", 1,
@@ -832,12 +945,10 @@ static int kind_time(ctx *c)
 	                                 : "5,1 margins 0.1,0.78,0.08,0.93 spacing 0,0.025");
 	sb_puts(c->b, "set grid\nset key outside right top vertical samplen 2\n");
 	user_xrange(c);
-	/* Data columns: 1 t, 2 V, 3-6 wheel speeds, 7-10 slips, 11 r, 12 ax,
-	 * 13 ay, 14-17 pressures. */
-	for (panel = 0; panel < 5; panel++) {
+	for (panel = 0; panel < TIME_NPANELS; panel++) {
 		double step = nice_step(hi[panel] - lo[panel], 4);
 		unset_ylabels(c);
-		if (panel == 4)
+		if (panel == TIME_NPANELS - 1)
 			sb_puts(c->b, "set xlabel 'time t (s)'\nset format x '%g'\n");
 		else
 			sb_puts(c->b, "unset xlabel\nset format x ''\n");
@@ -845,65 +956,10 @@ static int kind_time(ctx *c)
 			sb_printf(c->b, "set ytics %.10g\n", step);
 		else
 			sb_puts(c->b, "set ytics autofreq\n");
-		switch (panel) {
-		case 0: ylabel(c, "speed (m/s)", 0); break;
-		case 1: ylabel(c, "slip (-)", 0); break;
-		case 2: ylabel(c, "yaw rate (rad/s)", 0); break;
-		case 3: ylabel(c, "accel. (m/s^2)", 0); break;
-		default: ylabel(c, "pressure (MPa)", 0); break;
-		}
+		ylabel(c, time_ylabel[panel], 0);
 		pc_begin(&pc, c->b);
-		for (k = 0; k < c->rq->nsrc; k++) {
-			char what[64];
-			int q;
-			switch (panel) {
-			case 0:
-				pc_next(&pc);
-				sb_printf(c->b, "$S%d_time using 1:2 with lines lw 2 dt %d lc rgb '#000000'",
-				          k + 1, dash_of(k));
-				series_title(c, k, "V (car)");
-				for (w = 0; w < 4; w++) {
-					pc_next(&pc);
-					sb_printf(c->b, "$S%d_time using 1:%d with lines dt %d lc rgb '%s'",
-					          k + 1, 3 + w, dash_of(k), wheel_colour[w]);
-					snprintf(what, sizeof what, "rw omega %s", absim_wheel_uc(w));
-					series_title(c, k, what);
-				}
-				break;
-			case 1:
-				for (w = 0; w < 4; w++) {
-					pc_next(&pc);
-					sb_printf(c->b, "$S%d_time using 1:%d with lines dt %d lc rgb '%s'",
-					          k + 1, 7 + w, dash_of(k), wheel_colour[w]);
-					snprintf(what, sizeof what, "slip %s", absim_wheel_uc(w));
-					series_title(c, k, what);
-				}
-				break;
-			case 2:
-				pc_next(&pc);
-				sb_printf(c->b, "$S%d_time using 1:11 with lines lw 1.5 dt %d lc rgb '%s'",
-				          k + 1, dash_of(k), colour_of(k));
-				series_title(c, k, "r");
-				break;
-			case 3:
-				for (q = 0; q < 2; q++) {
-					pc_next(&pc);
-					sb_printf(c->b, "$S%d_time using 1:%d with lines dt %d lc rgb '%s'",
-					          k + 1, 12 + q, dash_of(k), q ? "#1f77b4" : "#d62728");
-					series_title(c, k, what_axy[q]);
-				}
-				break;
-			default:
-				for (w = 0; w < 4; w++) {
-					pc_next(&pc);
-					sb_printf(c->b, "$S%d_time using 1:%d with lines dt %d lc rgb '%s'",
-					          k + 1, 14 + w, dash_of(k), wheel_colour[w]);
-					snprintf(what, sizeof what, "p %s", absim_wheel_uc(w));
-					series_title(c, k, what);
-				}
-				break;
-			}
-		}
+		for (k = 0; k < c->rq->nsrc; k++)
+			time_panel_series(c, &pc, panel, k);
 		pc_end(&pc);
 	}
 	sb_puts(c->b, "unset multiplot\n");
