@@ -37,12 +37,12 @@
 #include "charts.h"
 #include "cleanup.h"
 #include "outfile.h"
+#include "params.h"
 #include "plot.h"
 
 #define PLOT_USAGE EXIT_USAGE
 #define PLOT_IO EXIT_IO
 
-#define DEFAULT_RW_M 0.288          /* MODEL.md 11 */
 #define TIRE_CURVE_POINTS 401        /* slip -1 .. 1 by 0.005 */
 #define S0_FZ_N 3825.0              /* MODEL.md 12.3, S0 */
 #define S0_MU 0.85
@@ -759,7 +759,12 @@ static void widen(double *lo, double *hi, double v)
 
 static double rw_of(const plot_source *s)
 {
-	return s->params ? s->params->vehicle.rw_m : DEFAULT_RW_M;
+	absim_params d;
+
+	if (s->params)
+		return s->params->vehicle.rw_m;
+	params_default(&d);     /* a --from run without a preset: the default car */
+	return d.vehicle.rw_m;
 }
 
 /* kind time: five panels over a shared time axis.  The data block has t,
