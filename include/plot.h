@@ -13,7 +13,7 @@
  *   PLOT_ROOTLOCUS  table: t_s, eig1_re .. eig3_im (vx_mps, vy_mps optional)
  *   PLOT_TIME       table: t_s, vx_mps, vy_mps, r_radps, ax_mps2, ay_mps2,
  *                   omega_*_radps, slip_*, p_*_Pa; params for rw (NULL:
- *                   MODEL.md default 0.288 m)
+ *                   the default vehicle of params_default)
  *   PLOT_SLIP       table: t_s, slip_*, phase_*, slip_thr_front, slip_thr_rear
  *   PLOT_PATH       table: X_m, Y_m, vx_mps, vy_mps, r_radps, psi_rad, pedal_N
  *   PLOT_TIRE       params (tire set); the load and road friction of the request

@@ -217,144 +217,172 @@ static void run_sample(run_ctx *c, const sim_sample *s)
 	}
 }
 
-int cmd_run(int argc, char **argv)
+/* Parse: the options and the checks that need no file.  An exit status,
+ * or -1 to go on; dtset gets --dt-out as a preset assignment. */
+static int run_parse(int argc, char **argv, common_args *ca, run_args *ra, char *dtset,
+                     size_t dtlen)
 {
-	common_args ca = { NULL, NULL, 0 };
-	run_args ra = { NULL, NULL, NULL, 0 };
-	int rc = 0;
-	char err[1024], name[256], dtset[96];
+	int rc = parse_status(parse_common(&cli_run_command, ca, argc, argv, run_take, ra));
+	const char *csv = ra->csv, *json = ra->json, *dtout = ra->dtout;
 
-	ca.sets = calloc((size_t)argc + 2, sizeof *ca.sets);
-	if (!ca.sets)
-		return EXIT_SIM;
-	rc = parse_status(parse_common(&cli_run_command, &ca, argc, argv, run_take, &ra));
 	if (rc >= 0)
-		goto out;
-	rc = 0;
-	const char *csv = ra.csv, *json = ra.json, *dtout = ra.dtout;
-	int quiet = ra.quiet;
+		return rc;
 	if (csv && json && outfile_same(csv, json)) {
 		if (outfile_is_stdout(csv) && outfile_is_stdout(json))
 			cli_error("run: --csv %s and --json %s cannot both write to standard output",
 			          csv, json);
 		else
 			cli_error("run: --csv %s and --json %s name the same file", csv, json);
-		rc = EXIT_USAGE;
-		goto out;
+		return EXIT_USAGE;
 	}
 	if (dtout) {
 		char *end;
 		double v = strtod(dtout, &end);
 		if (end == dtout || *end || !(v > 0) || !isfinite(v)) {
 			cli_error("--dt-out %s: not a positive number of seconds", dtout);
-			rc = EXIT_USAGE;
-			goto out;
+			return EXIT_USAGE;
 		}
-		snprintf(dtset, sizeof dtset, "solver.dt_out_s=%s", dtout);
+		snprintf(dtset, dtlen, "solver.dt_out_s=%s", dtout);
 	}
+	return -1;
+}
 
-	absim_params p;
-	const char *opt_sets[] = { dtset }, *opt_names[] = { "--dt-out" };
-	rc = cli_load_params_opts(ca.preset, ca.sets, ca.nsets, opt_sets, opt_names,
-	                          dtout ? 1 : 0, &p, name, sizeof name);
-	if (rc)
-		goto out;
+/* Open --csv (with its header) and --json; 0 or EXIT_IO. */
+static int run_open(run_ctx *c, outfile **jf, const run_args *ra)
+{
+	char err[1024];
 
-	int to_stdout = outfile_is_stdout(csv) || outfile_is_stdout(json);
-	FILE *human = to_stdout ? stderr : stdout;
-	run_ctx c = { NULL, summary_new(), 0, 0 };
-	outfile *jf = NULL;
-	if (!c.sum) {
-		cli_error("out of memory");
-		rc = EXIT_SIM;
-		goto run_out;
-	}
-	sim *s = sim_new(&p, err, sizeof err);
-	if (!s) {
-		cli_error("%s: simulation failed: %s", name, err);
-		rc = EXIT_SIM;
-		goto run_out;
-	}
-	if (csv) {
-		c.csv = outfile_open(csv, err, sizeof err);
-		if (!c.csv) {
+	if (ra->csv) {
+		c->csv = outfile_open(ra->csv, err, sizeof err);
+		if (!c->csv) {
 			cli_error("%s", err);
-			rc = EXIT_IO;
-			goto sim_out;
+			return EXIT_IO;
 		}
-		record_csv_write_header(outfile_stream(c.csv));
+		record_csv_write_header(outfile_stream(c->csv));
 	}
-	if (json) {
-		jf = outfile_open(json, err, sizeof err);
-		if (!jf) {
+	if (ra->json) {
+		*jf = outfile_open(ra->json, err, sizeof err);
+		if (!*jf) {
 			cli_error("%s", err);
-			rc = EXIT_IO;
-			goto sim_out;
+			return EXIT_IO;
 		}
 	}
+	return 0;
+}
 
+/* The run: the first sample, then sim_step until the end or a failure. */
+static sim_status run_loop(sim *s, run_ctx *c)
+{
 	sim_sample smp;
-	sim_current_sample(s, &smp);
-	run_record(&c, &smp);
-	run_sample(&c, &smp);
-	sim_set_recorder(s, run_record, &c);
 	sim_status st;
+
+	sim_current_sample(s, &smp);
+	run_record(c, &smp);
+	run_sample(c, &smp);
+	sim_set_recorder(s, run_record, c);
 	do {
 		st = sim_step(s, &smp);
 		if (st >= 0)
-			run_sample(&c, &smp);
-	} while (st == SIM_RUNNING && !c.io_error && !c.write_failed);
-	if (c.write_failed) {
-		outfile *o = c.csv;
-		c.csv = NULL;
-		if (outfile_commit(o, err, sizeof err) != 0)
-			cli_error("%s", err);
-		rc = EXIT_IO;
-		goto sim_out;
+			run_sample(c, &smp);
+	} while (st == SIM_RUNNING && !c->io_error && !c->write_failed);
+	return st;
+}
+
+/* Commit *o (taken: *o becomes NULL); 0 or EXIT_IO with the message. */
+static int run_commit(outfile **o)
+{
+	char err[1024];
+	outfile *f = *o;
+
+	*o = NULL;
+	if (f && outfile_commit(f, err, sizeof err) != 0) {
+		cli_error("%s", err);
+		return EXIT_IO;
 	}
-	if (c.io_error) {
+	return 0;
+}
+
+/* After the loop: the failures, else the summary into --json, the files
+ * committed and the text summary. */
+static int run_report(run_ctx *c, outfile **jf, sim *s, sim_status st, const char *name,
+                      const absim_params *given, const run_args *ra)
+{
+	FILE *human = outfile_is_stdout(ra->csv) || outfile_is_stdout(ra->json) ? stderr : stdout;
+	sim_stats stats;
+
+	if (c->write_failed) {
+		run_commit(&c->csv);
+		return EXIT_IO;
+	}
+	if (c->io_error) {
 		cli_error("%s: cannot record the run (out of memory)", name);
-		rc = EXIT_IO;
-		goto sim_out;
+		return EXIT_IO;
 	}
 	if (st < 0) {
 		cli_error("%s: simulation failed: %s: %s", name, sim_strerror(st), sim_error(s));
-		rc = EXIT_SIM;
-		goto sim_out;
+		return EXIT_SIM;
 	}
-	absim_params given = p;
-	sim_stats stats;
 	sim_get_stats(s, &stats);
-	summary_finish(c.sum, sim_params(s), name, st, &stats, &given);
-	if (jf)
-		summary_write_json(c.sum, outfile_stream(jf));
-	if (c.csv) {
-		outfile *o = c.csv;
-		c.csv = NULL;
-		if (outfile_commit(o, err, sizeof err) != 0) {
-			cli_error("%s", err);
-			rc = EXIT_IO;
-			goto sim_out;
-		}
+	summary_finish(c->sum, sim_params(s), name, st, &stats, given);
+	if (*jf)
+		summary_write_json(c->sum, outfile_stream(*jf));
+	if (run_commit(&c->csv) || run_commit(jf))
+		return EXIT_IO;
+	if (!ra->quiet)
+		summary_write_text(c->sum, human);
+	return 0;
+}
+
+/* Act: run p, write what the options ask for. */
+static int run_act(const absim_params *p, const char *name, const run_args *ra)
+{
+	char err[1024];
+	run_ctx c = { NULL, summary_new(), 0, 0 };
+	outfile *jf = NULL;
+	sim *s = NULL;
+	int rc;
+
+	if (!c.sum) {
+		cli_error("out of memory");
+		rc = EXIT_SIM;
+		goto out;
 	}
-	if (jf) {
-		outfile *o = jf;
-		jf = NULL;
-		if (outfile_commit(o, err, sizeof err) != 0) {
-			cli_error("%s", err);
-			rc = EXIT_IO;
-			goto sim_out;
-		}
+	s = sim_new(p, err, sizeof err);
+	if (!s) {
+		cli_error("%s: simulation failed: %s", name, err);
+		rc = EXIT_SIM;
+		goto out;
 	}
-	if (!quiet)
-		summary_write_text(c.sum, human);
-sim_out:
+	rc = run_open(&c, &jf, ra);
+	if (rc == 0)
+		rc = run_report(&c, &jf, s, run_loop(s, &c), name, p, ra);
+out:
 	sim_free(s);
-run_out:
 	outfile_abort(c.csv);
 	outfile_abort(jf);
 	summary_free(c.sum);
-out:
+	return rc;
+}
+
+int cmd_run(int argc, char **argv)
+{
+	common_args ca = { NULL, NULL, 0 };
+	run_args ra = { NULL, NULL, NULL, 0 };
+	char name[256], dtset[96];
+	absim_params p;
+	int rc;
+
+	ca.sets = calloc((size_t)argc + 2, sizeof *ca.sets);
+	if (!ca.sets)
+		return EXIT_SIM;
+	rc = run_parse(argc, argv, &ca, &ra, dtset, sizeof dtset);
+	if (rc < 0) {
+		const char *opt_sets[] = { dtset }, *opt_names[] = { "--dt-out" };
+		rc = cli_load_params_opts(ca.preset, ca.sets, ca.nsets, opt_sets, opt_names,
+		                          ra.dtout ? 1 : 0, &p, name, sizeof name);
+		if (rc == 0)
+			rc = run_act(&p, name, &ra);
+	}
 	free(ca.sets);
 	return rc;
 }
