@@ -196,264 +196,297 @@ static double sets_road_mu(const char *const *sets, int nsets)
 	return p.mu;
 }
 
-int cmd_plot(int argc, char **argv)
-{
-	source *src = NULL;
-	plot_source *ps = NULL;
-	const char **sets = NULL, **labels = NULL;
-	int nsrc = 0, nsets = 0, nlabels = 0, rc = 0, i, have_kind = 0;
-	char win[32];            /* the window terminal; rq.term may point here */
+/* What the command line asks for. */
+typedef struct {
+	source *src;
+	const char **sets, **labels;
+	int nsrc, nsets, nlabels;
+	int have_kind, sweep_kind, sweep_opts;
 	plot_request rq;
-	absim_params defaults;
-	int have_defaults = 0;
-	char err[2048];
 	sweepplot_request sp;
-	int sweep_kind = 0, sweep_opts = 0;
-	char *body = NULL;
+} plot_args;
 
-	plot_request_init(&rq);
-	memset(&sp, 0, sizeof sp);
-	src = calloc((size_t)argc + 1, sizeof *src);
-	sets = calloc((size_t)argc + 1, sizeof *sets);
-	labels = calloc((size_t)argc + 1, sizeof *labels);
-	if (!src || !sets || !labels) {
-		cli_error("out of memory");
-		rc = EXIT_IO;
-		goto out;
+/* One option; 0 or EXIT_USAGE with the message. */
+static int plot_option(plot_args *a, int c, const char *val)
+{
+	plot_request *rq = &a->rq;
+
+	switch (c) {
+	case OPTS_POSITIONAL:
+	case OPT_FROM:
+		a->src[a->nsrc].arg = val;
+		a->src[a->nsrc].is_csv = c == OPT_FROM;
+		a->nsrc++;
+		break;
+	case OPT_KIND:
+		a->have_kind = 1;
+		a->sweep_kind = strcmp(val, "sweep") == 0 || strcmp(val, "heatmap") == 0;
+		if (a->sweep_kind) {
+			a->sp.heatmap = val[0] == 'h';
+		} else if (plot_kind_parse(val, &rq->kind) != 0) {
+			cli_error("--kind %s: unknown (phase, rootlocus, time, slip, path, "
+			          "tire, brake, sweep or heatmap)", val);
+			return EXIT_USAGE;
+		}
+		break;
+	case OPT_LABEL: a->labels[a->nlabels++] = val; break;
+	case OPT_OUT: rq->out_path = val; break;
+	case OPT_SIZE:
+		if (parse_size(val, &rq->width, &rq->height) != 0) {
+			cli_error("--size %s: expected WxH, e.g. 1000x700", val);
+			return EXIT_USAGE;
+		}
+		break;
+	case OPT_TERM: rq->term = val; break;
+	case OPT_SCRIPT: rq->script_path = val; break;
+	case OPT_SET: a->sets[a->nsets++] = val; break;
+	case OPT_XRANGE:
+	case OPT_YRANGE: {
+		int x = c == OPT_XRANGE;
+		if (parse_range(val, x ? &rq->xmin : &rq->ymin, x ? &rq->xmax : &rq->ymax) != 0) {
+			cli_error("--%s %s: expected LO:HI (either may be empty)",
+			          x ? "xrange" : "yrange", val);
+			return EXIT_USAGE;
+		}
+		break;
 	}
+	case OPT_SWX: a->sp.x = val; a->sweep_opts = 1; break;
+	case OPT_SWY: a->sp.y = val; a->sweep_opts = 1; break;
+	case OPT_SWZ: a->sp.z = val; a->sweep_opts = 1; break;
+	case OPT_SWBY: a->sp.by = val; a->sweep_opts = 1; break;
+	case OPT_SWDIFF: a->sp.diff = val; a->sweep_opts = 1; break;
+	}
+	return 0;
+}
 
+/* The checks across options; 0 or EXIT_USAGE with the message. */
+static int plot_check(const plot_args *a)
+{
+	const plot_request *rq = &a->rq;
+
+	if (a->sweep_opts && !a->sweep_kind) {
+		cli_error("plot: --x, --y, --z, --by and --diff belong to --kind sweep and heatmap");
+		return EXIT_USAGE;
+	}
+	if (!a->have_kind || a->nsrc == 0) {
+		cli_error(!a->have_kind ? "plot: --kind is required"
+		                        : "plot: nothing to plot: give a PRESET or --from RUN.csv");
+		opts_usage(stderr, &cli_plot_command);
+		return EXIT_USAGE;
+	}
+	if (a->nlabels > a->nsrc) {
+		cli_error("plot: %d --label for %d source%s (one label per source, in order)",
+		          a->nlabels, a->nsrc, a->nsrc == 1 ? "" : "s");
+		return EXIT_USAGE;
+	}
+	if (rq->out_path && rq->script_path && outfile_same(rq->out_path, rq->script_path)) {
+		cli_error("plot: --out %s and --script %s name the same file", rq->out_path,
+		          rq->script_path);
+		return EXIT_USAGE;
+	}
+	if (rq->out_path && strcmp(rq->out_path, "-") == 0) {
+		cli_error("--out -: give a file name; without --out a dumb-terminal plot goes "
+		          "to standard output");
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
+/* Parse: an exit status, or -1 to go on. */
+static int plot_parse(int argc, char **argv, plot_args *a)
+{
 	opts_parser op;
 	const char *val;
-	int c;
+	int c, rc;
 
 	opts_init(&op, &cli_plot_command, argc, argv);
 	while ((c = opts_next(&op, &val)) != OPTS_DONE) {
-		switch (c) {
-		case OPTS_HELP:
-			goto out;
-		case OPTS_ERROR:
-			rc = EXIT_USAGE;
-			goto out;
-		case OPTS_POSITIONAL:
-		case OPT_FROM:
-			src[nsrc].arg = val;
-			src[nsrc].is_csv = c == OPT_FROM;
-			nsrc++;
-			break;
-		case OPT_KIND:
-			if (strcmp(val, "sweep") == 0 || strcmp(val, "heatmap") == 0) {
-				sweep_kind = 1;
-				sp.heatmap = val[0] == 'h';
-				have_kind = 1;
-				break;
-			}
-			sweep_kind = 0;
-			if (plot_kind_parse(val, &rq.kind) != 0) {
-				cli_error("--kind %s: unknown (phase, rootlocus, time, slip, path, "
-				          "tire, brake, sweep or heatmap)", val);
-				rc = EXIT_USAGE;
-				goto out;
-			}
-			have_kind = 1;
-			break;
-		case OPT_LABEL:
-			labels[nlabels++] = val;
-			break;
-		case OPT_OUT:
-			rq.out_path = val;
-			break;
-		case OPT_SIZE:
-			if (parse_size(val, &rq.width, &rq.height) != 0) {
-				cli_error("--size %s: expected WxH, e.g. 1000x700", val);
-				rc = EXIT_USAGE;
-				goto out;
-			}
-			break;
-		case OPT_TERM:
-			rq.term = val;
-			break;
-		case OPT_SCRIPT:
-			rq.script_path = val;
-			break;
-		case OPT_SET:
-			sets[nsets++] = val;
-			break;
-		case OPT_XRANGE:
-		case OPT_YRANGE: {
-			int x = c == OPT_XRANGE;
-			if (parse_range(val, x ? &rq.xmin : &rq.ymin, x ? &rq.xmax : &rq.ymax) != 0) {
-				cli_error("--%s %s: expected LO:HI (either may be empty)",
-				          x ? "xrange" : "yrange", val);
-				rc = EXIT_USAGE;
-				goto out;
-			}
-			break;
-		}
-		case OPT_SWX: sp.x = val; sweep_opts = 1; break;
-		case OPT_SWY: sp.y = val; sweep_opts = 1; break;
-		case OPT_SWZ: sp.z = val; sweep_opts = 1; break;
-		case OPT_SWBY: sp.by = val; sweep_opts = 1; break;
-		case OPT_SWDIFF: sp.diff = val; sweep_opts = 1; break;
-		}
+		if (c == OPTS_HELP)
+			return 0;
+		if (c == OPTS_ERROR)
+			return EXIT_USAGE;
+		if ((rc = plot_option(a, c, val)))
+			return rc;
 	}
-	if (sweep_opts && !sweep_kind) {
-		cli_error("plot: --x, --y, --z, --by and --diff belong to --kind sweep and heatmap");
-		rc = EXIT_USAGE;
-		goto out;
-	}
-	if (!have_kind) {
-		cli_error("plot: --kind is required");
-		opts_usage(stderr, &cli_plot_command);
-		rc = EXIT_USAGE;
-		goto out;
-	}
-	if (nsrc == 0) {
-		cli_error("plot: nothing to plot: give a PRESET or --from RUN.csv");
-		opts_usage(stderr, &cli_plot_command);
-		rc = EXIT_USAGE;
-		goto out;
-	}
-	if (nlabels > nsrc) {
-		cli_error("plot: %d --label for %d source%s (one label per source, in order)",
-		          nlabels, nsrc, nsrc == 1 ? "" : "s");
-		rc = EXIT_USAGE;
-		goto out;
-	}
-	if (rq.out_path && rq.script_path && outfile_same(rq.out_path, rq.script_path)) {
-		cli_error("plot: --out %s and --script %s name the same file", rq.out_path,
-		          rq.script_path);
-		rc = EXIT_USAGE;
-		goto out;
-	}
-	if (rq.out_path && strcmp(rq.out_path, "-") == 0) {
-		cli_error("--out -: give a file name; without --out a dumb-terminal plot goes "
-		          "to standard output");
-		rc = EXIT_USAGE;
-		goto out;
-	}
+	rc = plot_check(a);
+	return rc ? rc : -1;
+}
 
-	if (sweep_kind) {
-		/* absim sweep results: one --from, drawn from its table */
-		if (nsrc != 1 || !src[0].is_csv || nsets || nlabels) {
-			cli_error("plot --kind %s: one --from RESULTS.csv of absim sweep (no preset, "
-			          "--set or --label)", sp.heatmap ? "heatmap" : "sweep");
-			rc = EXIT_USAGE;
-			goto out;
-		}
-		sp.path = src[0].arg;
-		sp.xmin = rq.xmin;
-		sp.xmax = rq.xmax;
-		sp.ymin = rq.ymin;
-		sp.ymax = rq.ymax;
-		rq.xmin = rq.xmax = rq.ymin = rq.ymax = NAN;
-		rc = sweepplot_body(&sp, &body, err, sizeof err);
-		if (rc) {
-			cli_error("%s", err);
-			goto out;
-		}
-		rq.body = body;
-		rq.body_name = sp.heatmap ? "heatmap" : "sweep";
-		goto draw;
-	}
+/* --kind sweep|heatmap: one --from of absim sweep results, drawn from its
+ * table into *body. */
+static int plot_sweep_body(plot_args *a, char **body)
+{
+	char err[2048];
+	int rc;
 
-	/* Parameters and runs. */
-	for (i = 0; i < nsrc; i++) {
-		source *s = &src[i];
-		if (s->is_csv) {
-			int io = 0;
-			if (!plot_kind_needs_run(rq.kind)) {
-				cli_error("--kind %s draws a preset's parameters; --from %s has none",
-				          plot_kind_name(rq.kind), s->arg);
-				rc = EXIT_USAGE;
-				goto out;
-			}
-			basename_of(s->arg, s->name, sizeof s->name);
-			if (!have_defaults) {
-				int k;
-				params_default(&defaults);
-				for (k = 0; k < nsets; k++) {
-					if (preset_apply_set(&defaults, sets[k], err, sizeof err) != 0) {
-						cli_error("%s", err);
-						rc = EXIT_USAGE;
-						goto out;
-					}
-				}
-				have_defaults = 1;
-			}
-			s->params = defaults;
-			s->have_params = 1;
-			s->table = runtable_load(s->arg, &io, err, sizeof err);
-			if (!s->table) {
+	if (a->nsrc != 1 || !a->src[0].is_csv || a->nsets || a->nlabels) {
+		cli_error("plot --kind %s: one --from RESULTS.csv of absim sweep (no preset, "
+		          "--set or --label)", a->sp.heatmap ? "heatmap" : "sweep");
+		return EXIT_USAGE;
+	}
+	a->sp.path = a->src[0].arg;
+	a->sp.xmin = a->rq.xmin;
+	a->sp.xmax = a->rq.xmax;
+	a->sp.ymin = a->rq.ymin;
+	a->sp.ymax = a->rq.ymax;
+	a->rq.xmin = a->rq.xmax = a->rq.ymin = a->rq.ymax = NAN;
+	rc = sweepplot_body(&a->sp, body, err, sizeof err);
+	if (rc) {
+		cli_error("%s", err);
+		return rc;
+	}
+	a->rq.body = *body;
+	a->rq.body_name = a->sp.heatmap ? "heatmap" : "sweep";
+	return 0;
+}
+
+/* A --from source: its table; its parameters are the defaults with the
+ * --set assignments (*defaults, made on first use). */
+static int load_csv_source(plot_args *a, source *s, absim_params *defaults, int *have)
+{
+	char err[2048];
+	int k, io = 0;
+
+	if (!plot_kind_needs_run(a->rq.kind)) {
+		cli_error("--kind %s draws a preset's parameters; --from %s has none",
+		          plot_kind_name(a->rq.kind), s->arg);
+		return EXIT_USAGE;
+	}
+	basename_of(s->arg, s->name, sizeof s->name);
+	if (!*have) {
+		params_default(defaults);
+		for (k = 0; k < a->nsets; k++) {
+			if (preset_apply_set(defaults, a->sets[k], err, sizeof err) != 0) {
 				cli_error("%s", err);
-				rc = io ? EXIT_IO : EXIT_USAGE;
-				goto out;
+				return EXIT_USAGE;
 			}
-		} else {
-			rc = cli_load_params(s->arg, sets, nsets, &s->params, s->name, sizeof s->name);
-			if (rc)
-				goto out;
-			s->have_params = 1;
-			if (plot_kind_needs_run(rq.kind)) {
-				rc = run_preset(s, err, sizeof err);
-				if (rc) {
-					cli_error("%s", err);
-					goto out;
-				}
+		}
+		*have = 1;
+	}
+	s->params = *defaults;
+	s->have_params = 1;
+	s->table = runtable_load(s->arg, &io, err, sizeof err);
+	if (!s->table) {
+		cli_error("%s", err);
+		return io ? EXIT_IO : EXIT_USAGE;
+	}
+	return 0;
+}
+
+/* Load: every source's parameters and, where the kind needs one, its run. */
+static int plot_load(plot_args *a)
+{
+	absim_params defaults;
+	int i, rc, have_defaults = 0;
+	char err[2048];
+
+	for (i = 0; i < a->nsrc; i++) {
+		source *s = &a->src[i];
+		if (s->is_csv) {
+			if ((rc = load_csv_source(a, s, &defaults, &have_defaults)))
+				return rc;
+			continue;
+		}
+		rc = cli_load_params(s->arg, a->sets, a->nsets, &s->params, s->name,
+		                     sizeof s->name);
+		if (rc)
+			return rc;
+		s->have_params = 1;
+		if (plot_kind_needs_run(a->rq.kind)) {
+			rc = run_preset(s, err, sizeof err);
+			if (rc) {
+				cli_error("%s", err);
+				return rc;
 			}
 		}
 	}
+	return 0;
+}
 
-	ps = calloc(nsrc > 0 ? (size_t)nsrc : 1, sizeof *ps);
-	if (!ps) {
+/* Act: the terminal when none is given, then plot_render. */
+static int plot_draw(plot_request *rq)
+{
+	char win[32];            /* the window terminal; rq->term may point here */
+	char err[2048];
+	int rc;
+
+	if (!rq->out_path && !rq->term) {
+		if (rq->script_path) {
+			/* --script alone: write the script, draw nothing. */
+			rq->script_only = 1;
+		} else if (plot_window_available(win, sizeof win)) {
+			rq->term = win;
+		} else {
+			struct winsize ws;
+			rq->term = "dumb";
+			if (rq->width == 0 && isatty(STDOUT_FILENO) &&
+			    ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 &&
+			    ws.ws_col >= 40 && ws.ws_row >= 15) {
+				rq->width = ws.ws_col;
+				rq->height = ws.ws_row - 1;
+			}
+		}
+	}
+	rc = plot_render(rq, err, sizeof err);
+	rq->term = NULL;        /* win ends here */
+	if (rc)
+		cli_error("%s", err);
+	else if (rq->out_path && fflush(stdout) != 0) {
+		cli_error("standard output: %s", strerror(errno));
+		rc = EXIT_IO;
+	}
+	return rc;
+}
+
+int cmd_plot(int argc, char **argv)
+{
+	plot_args a;
+	plot_source *ps = NULL;
+	char *body = NULL;
+	int rc, i;
+
+	memset(&a, 0, sizeof a);
+	plot_request_init(&a.rq);
+	a.src = calloc((size_t)argc + 1, sizeof *a.src);
+	a.sets = calloc((size_t)argc + 1, sizeof *a.sets);
+	a.labels = calloc((size_t)argc + 1, sizeof *a.labels);
+	if (!a.src || !a.sets || !a.labels) {
 		cli_error("out of memory");
 		rc = EXIT_IO;
 		goto out;
 	}
-	for (i = 0; i < nsrc; i++) {
-		ps[i].table = src[i].table;
-		ps[i].params = src[i].have_params ? &src[i].params : NULL;
-		ps[i].label = i < nlabels ? labels[i] : src[i].name;
-	}
-	rq.src = ps;
-	rq.nsrc = nsrc;
-	if (rq.kind == PLOT_TIRE)
-		rq.tire_mu = sets_road_mu(sets, nsets);
-
-draw:
-	if (!rq.out_path && !rq.term) {
-		if (rq.script_path) {
-			/* --script alone: write the script, draw nothing. */
-			rq.script_only = 1;
-		} else {
-			if (plot_window_available(win, sizeof win)) {
-				rq.term = win;
-			} else {
-				struct winsize ws;
-				rq.term = "dumb";
-				if (rq.width == 0 && isatty(STDOUT_FILENO) &&
-				    ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 &&
-				    ws.ws_col >= 40 && ws.ws_row >= 15) {
-					rq.width = ws.ws_col;
-					rq.height = ws.ws_row - 1;
-				}
-			}
+	rc = plot_parse(argc, argv, &a);
+	if (rc >= 0)
+		goto out;
+	if (a.sweep_kind) {
+		rc = plot_sweep_body(&a, &body);
+	} else if ((rc = plot_load(&a)) == 0) {
+		ps = calloc((size_t)a.nsrc, sizeof *ps);
+		if (!ps) {
+			cli_error("out of memory");
+			rc = EXIT_IO;
+			goto out;
 		}
+		for (i = 0; i < a.nsrc; i++) {
+			ps[i].table = a.src[i].table;
+			ps[i].params = a.src[i].have_params ? &a.src[i].params : NULL;
+			ps[i].label = i < a.nlabels ? a.labels[i] : a.src[i].name;
+		}
+		a.rq.src = ps;
+		a.rq.nsrc = a.nsrc;
+		if (a.rq.kind == PLOT_TIRE)
+			a.rq.tire_mu = sets_road_mu(a.sets, a.nsets);
 	}
-	rc = plot_render(&rq, err, sizeof err);
-	if (rc)
-		cli_error("%s", err);
-	else if (rq.out_path && fflush(stdout) != 0) {
-		cli_error("standard output: %s", strerror(errno));
-		rc = EXIT_IO;
-	}
+	if (rc == 0)
+		rc = plot_draw(&a.rq);
 out:
-	if (src)
-		for (i = 0; i < nsrc; i++)
-			runtable_free(src[i].table);
+	if (a.src)
+		for (i = 0; i < a.nsrc; i++)
+			runtable_free(a.src[i].table);
 	free(ps);
 	free(body);
-	free(src);
-	free(sets);
-	free(labels);
+	free(a.src);
+	free(a.sets);
+	free(a.labels);
 	return rc;
 }
