@@ -1418,58 +1418,48 @@ static size_t ring_size_for(const absim_params *p)
 	return (size_t)n;
 }
 
-int cmd_tui(int argc, char **argv)
+/* Parse: the preset (default "default") and the --set assignments; an
+ * exit status, or -1 to go on. */
+static int tui_parse(int argc, char **argv, const char **preset, const char **sets,
+                     int *nsets)
 {
-	const char *preset = NULL;
-	const char **sets, *val, *extra = NULL;
-	int nsets = 0, i, rc, k, c;
-	char err[1024];
+	const char *val, *extra = NULL;
 	opts_parser op;
-	tui_app *a;
+	int c;
 
-	sets = calloc((size_t)argc + 1, sizeof *sets);
-	if (!sets) {
-		cli_error("out of memory");
-		return EXIT_SIM;
-	}
+	*preset = NULL;
 	opts_init(&op, &cli_tui_command, argc, argv);
 	while ((c = opts_next(&op, &val)) != OPTS_DONE) {
-		if (c == OPTS_HELP || c == OPTS_ERROR) {
-			free(sets);
+		if (c == OPTS_HELP || c == OPTS_ERROR)
 			return c == OPTS_HELP ? 0 : EXIT_USAGE;
-		}
-		if (c == OPTS_POSITIONAL && preset && !extra)
+		if (c == OPTS_POSITIONAL && *preset && !extra)
 			extra = val;    /* reported after the scan: --help wins */
 		else if (c == OPTS_POSITIONAL)
-			preset = val;
+			*preset = val;
 		else
-			sets[nsets++] = val;
+			sets[(*nsets)++] = val;
 	}
 	if (extra) {
-		cli_error("tui: more than one preset ('%s' and '%s')", preset, extra);
-		free(sets);
+		cli_error("tui: more than one preset ('%s' and '%s')", *preset, extra);
 		return EXIT_USAGE;
 	}
-	if (!preset)
-		preset = "default";
+	if (!*preset)
+		*preset = "default";
 	if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
 		cli_error("tui needs a terminal (%s is not a tty); use 'absim run PRESET' for "
 		          "headless runs", !isatty(STDIN_FILENO) ? "stdin" : "stdout");
-		free(sets);
 		return EXIT_USAGE;
 	}
-	a = calloc(1, sizeof *a);
-	if (!a) {
-		cli_error("out of memory");
-		free(sets);
-		return EXIT_SIM;
-	}
-	rc = cli_load_params(preset, sets, nsets, &a->params0, a->preset, sizeof a->preset);
-	free(sets);
-	if (rc) {
-		free(a);
-		return rc;
-	}
+	return -1;
+}
+
+/* Load: the buffers sized for a->params0, the run started, the signal
+ * handlers; 0 or an exit status with the message. */
+static int tui_load(tui_app *a)
+{
+	char err[1024];
+	int k;
+
 	a->rg = ring_new(ring_size_for(&a->params0));
 	if (a->rg) {
 		/* the root locus takes three points a sample */
@@ -1481,22 +1471,24 @@ int cmd_tui(int argc, char **argv)
 	}
 	if (!a->rg || !a->xs || !a->ys[0] || !a->ys[1] || !a->ys[2]) {
 		cli_error("out of memory");
-		rc = EXIT_SIM;
-		goto out;
+		return EXIT_SIM;
 	}
 	a->speed_idx = TUI_SPEED_1X;
 	a->slice = 4;
 	if (run_start(a, &a->params0, err, sizeof err) != 0) {
 		cli_error("%s: simulation failed: %s", a->preset, err);
-		rc = EXIT_SIM;
-		goto out;
+		return EXIT_SIM;
 	}
 	if (install_signals() != 0) {
 		cli_error("sigaction: %s", strerror(errno));
-		rc = EXIT_SIM;
-		goto out;
+		return EXIT_SIM;
 	}
+	return 0;
+}
 
+/* Act: the dashboard on the terminal until the user quits. */
+static int tui_act(tui_app *a)
+{
 	/* the terminal is ours from here to terminal_restore() */
 	setlocale(LC_CTYPE, "");
 	atexit(restore_at_exit);
@@ -1506,8 +1498,7 @@ int cmd_tui(int argc, char **argv)
 		terminal_restore();
 		cli_error("cannot start curses on terminal type '%s'",
 		          getenv("TERM") ? getenv("TERM") : "(unset)");
-		rc = EXIT_USAGE;
-		goto out;
+		return EXIT_USAGE;
 	}
 	set_term(tui_screen);
 	cbreak();
@@ -1521,13 +1512,17 @@ int cmd_tui(int argc, char **argv)
 	relayout(a);
 	loop(a);
 	terminal_restore();
-	rc = 0;
 	if (a->term_lost) {
 		cli_error("the terminal went away (end of input)");
-		rc = EXIT_IO;
+		return EXIT_IO;
 	}
+	return 0;
+}
 
-out:
+static void tui_free(tui_app *a)
+{
+	int i, k;
+
 	for (i = 0; i < MAX_PLOTS; i++)
 		if (a->plots[i].pid > 0)
 			close(a->plots[i].fd);   /* the children finish on their own */
@@ -1540,6 +1535,40 @@ out:
 	ring_free(a->rg);
 	sim_free(a->s);
 	free(a);
+}
+
+int cmd_tui(int argc, char **argv)
+{
+	const char *preset, **sets;
+	int nsets = 0, rc;
+	tui_app *a;
+
+	sets = calloc((size_t)argc + 1, sizeof *sets);
+	if (!sets) {
+		cli_error("out of memory");
+		return EXIT_SIM;
+	}
+	rc = tui_parse(argc, argv, &preset, sets, &nsets);
+	if (rc >= 0) {
+		free(sets);
+		return rc;
+	}
+	a = calloc(1, sizeof *a);
+	if (!a) {
+		cli_error("out of memory");
+		free(sets);
+		return EXIT_SIM;
+	}
+	rc = cli_load_params(preset, sets, nsets, &a->params0, a->preset, sizeof a->preset);
+	free(sets);
+	if (rc) {
+		free(a);
+		return rc;
+	}
+	rc = tui_load(a);
+	if (rc == 0)
+		rc = tui_act(a);
+	tui_free(a);
 	if (sig_fatal) {
 		int sig = sig_fatal;
 
