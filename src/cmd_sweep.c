@@ -316,8 +316,6 @@ typedef struct {
 	summary *sum;
 	int oom;
 	outfile *csv;
-	char *row;
-	size_t rowlen;
 } case_ctx;
 
 static void case_record(void *ctx, const sim_sample *s)
@@ -330,10 +328,8 @@ static void case_record(void *ctx, const sim_sample *s)
 static void case_sample(case_ctx *c, const sim_sample *s)
 {
 	if (c->csv) {
-		if (record_csv_row(s, c->row, c->rowlen) < 0)
+		if (record_csv_write_row(outfile_stream(c->csv), s) != 0)
 			c->oom = 1;
-		else
-			fprintf(outfile_stream(c->csv), "%s\n", c->row);
 	}
 }
 
@@ -343,7 +339,7 @@ static void run_case(const sweep *w, long id, const char **status, strbuf *msg, 
 	absim_params p = w->base;
 	char err[1200], path[4200];
 	char num[NUMFMT_BUFSZ];
-	case_ctx c = { NULL, 0, NULL, NULL, 8192 };
+	case_ctx c = { NULL, 0, NULL };
 	outfile *jf = NULL;
 	sim *s = NULL;
 
@@ -355,8 +351,7 @@ static void run_case(const sweep *w, long id, const char **status, strbuf *msg, 
 	}
 	*status = "failed";
 	c.sum = summary_new();
-	c.row = malloc(c.rowlen);
-	if (!c.sum || !c.row) {
+	if (!c.sum) {
 		strbuf_str(msg, "out of memory");
 		goto out;
 	}
@@ -371,7 +366,7 @@ static void run_case(const sweep *w, long id, const char **status, strbuf *msg, 
 			strbuf_str(msg, err);
 			goto out;
 		}
-		fprintf(outfile_stream(c.csv), "%s\n", record_csv_header());
+		record_csv_write_header(outfile_stream(c.csv));
 		snprintf(path, sizeof path, "%s/%ld.json", w->keep_runs, id);
 		if (!(jf = outfile_open(path, err, sizeof err))) {
 			strbuf_str(msg, err);
@@ -456,7 +451,6 @@ out:
 	outfile_abort(jf);
 	sim_free(s);
 	summary_free(c.sum);
-	free(c.row);
 }
 
 /* The CSV row of a case (with its newline). */
