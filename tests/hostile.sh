@@ -181,7 +181,14 @@ expect "finding2: period_s 2^-39 refused, no SIGFPE" 2 "absim: --set abs.period_
 expect "finding2: --dt-out 3600 (longer than the run) runs" 0 "" -- run "$D" -q --dt-out 3600
 expect "finding4: run /dev/zero" 2 "absim: /dev/zero:1: NUL character in line" -- run /dev/zero -q
 expect "finding4: show /dev/zero" 2 "absim: /dev/zero:1: NUL character in line" -- show /dev/zero
-expect "finding4: run /dev/urandom" 2 "absim: /dev/urandom:1: " -- run /dev/urandom -q
+# random bytes may start with a comment or an empty line: the error's line
+# is then not 1, but it is always FILE:LINE
+expect "finding4: run /dev/urandom" 2 "absim: /dev/urandom:" -- run /dev/urandom -q
+if head -n 1 "$work/err" | grep -q '^absim: /dev/urandom:[0-9][0-9]*: '; then
+	pass=$((pass + 1)); echo "ok - finding4: run /dev/urandom names the line"
+else
+	bad "finding4: run /dev/urandom: no FILE:LINE in '$(head -n 1 "$work/err")'"
+fi
 expect "finding4: plot --from /dev/zero" 2 "absim: /dev/zero:1: " -- plot --kind time --from /dev/zero --out p.txt
 expect "finding7: t_end_s 1e9 refused" 2 "absim: --set maneuver.t_end_s=1e9: " -- run "$D" -q --set maneuver.t_end_s=1e9 --set maneuver.pedal_kgf=0
 expect "finding7: trim_time_s 1e9 refused" 2 "absim: --set maneuver.trim_time_s=1e9: " -- run "$D" -q --set maneuver.trim_time_s=1e9
