@@ -40,4 +40,14 @@ double charts_brake_jump_in_N(const brake_params *b);
  * ideal_decel_mps2), m/s^2, on the uniform road p->mu. */
 double charts_ideal_decel(const absim_params *p);
 
+/* A memo of charts_ideal_decel for many runs of one vehicle (a sweep's
+ * worker): the value depends only on p->vehicle, p->tire and p->mu, and a
+ * hit requires those to be bitwise equal, so a memoised value is exactly
+ * the one charts_ideal_decel would return.  A few entries, most recent
+ * kept.  charts_ideal_decel_memo(NULL, p) is charts_ideal_decel(p). */
+typedef struct charts_memo charts_memo;
+charts_memo *charts_memo_new(void);
+void charts_memo_free(charts_memo *m);          /* NULL is a no-op */
+double charts_ideal_decel_memo(charts_memo *m, const absim_params *p);
+
 #endif

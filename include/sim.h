@@ -87,6 +87,20 @@ typedef struct {
 sim *sim_new(const absim_params *p, char *err, size_t errlen);
 void sim_free(sim *s);                  /* sim_free(NULL) is a no-op */
 
+/* A memo of steer trims for many runs (a sweep's worker): sim_new_memo is
+ * sim_new, except that a run whose trim inputs equal an earlier one's
+ * reuses that trim.  The trim inputs are the parameters with what the trim
+ * never sees set aside: the brake onset and t_end (the trim runs to
+ * trim_time_s without braking), the pedal (zero before onset) and the ABS
+ * mode (the trim runs without ABS); every other field must be bitwise
+ * equal, so a reused trim is exactly the one sim_new would compute, its
+ * iteration count included (tests/test_sim.c holds both equal).
+ * sim_new_memo(p, NULL, ...) is sim_new(p, ...). */
+typedef struct sim_trim_memo sim_trim_memo;
+sim_trim_memo *sim_trim_memo_new(void);
+void sim_trim_memo_free(sim_trim_memo *m);      /* NULL is a no-op */
+sim *sim_new_memo(const absim_params *p, sim_trim_memo *m, char *err, size_t errlen);
+
 /* The sample at the current time without advancing. */
 void sim_current_sample(const sim *s, sim_sample *out);
 

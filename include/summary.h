@@ -41,6 +41,10 @@ int summary_add(summary *m, const sim_sample *s);   /* 0, -1 out of memory */
 void summary_finish(summary *m, const absim_params *params, const char *preset,
                     sim_status final_status, const sim_stats *stats,
                     const absim_params *given);
+/* Use this ideal deceleration (m/s^2) in summary_finish instead of
+ * computing it: for a caller that memoises charts_ideal_decel (a sweep).
+ * Call before summary_finish. */
+void summary_set_ideal_decel(summary *m, double a_mps2);
 const summary_values *summary_get(const summary *m);
 void summary_write_json(const summary *m, FILE *f);
 void summary_write_text(const summary *m, FILE *f);

@@ -8,6 +8,8 @@
  */
 #include <math.h>
 #include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "absim.h"
 #include "brake.h"
@@ -70,5 +72,59 @@ double charts_ideal_decel(const absim_params *p)
 		}
 		a = an;
 	}
+	return a;
+}
+
+/* ---- the memo --------------------------------------------------------- */
+
+#define MEMO_SLOTS 16
+
+typedef struct {
+	vehicle_params vehicle;
+	tire_params tire;
+	double mu;
+} ideal_key;
+
+struct charts_memo {
+	ideal_key key[MEMO_SLOTS];
+	double value[MEMO_SLOTS];
+	int n, next;
+};
+
+/* memcpy, not assignment: the padding bytes take part in the memcmp. */
+static void make_key(ideal_key *k, const absim_params *p)
+{
+	memset(k, 0, sizeof *k);
+	memcpy(&k->vehicle, &p->vehicle, sizeof k->vehicle);
+	memcpy(&k->tire, &p->tire, sizeof k->tire);
+	k->mu = p->mu;
+}
+
+charts_memo *charts_memo_new(void)
+{
+	return calloc(1, sizeof(charts_memo));
+}
+
+void charts_memo_free(charts_memo *m)
+{
+	free(m);
+}
+
+double charts_ideal_decel_memo(charts_memo *m, const absim_params *p)
+{
+	ideal_key k;
+
+	if (!m)
+		return charts_ideal_decel(p);
+	make_key(&k, p);
+	for (int i = 0; i < m->n; i++)
+		if (memcmp(&m->key[i], &k, sizeof k) == 0)
+			return m->value[i];
+	double a = charts_ideal_decel(p);
+	m->key[m->next] = k;
+	m->value[m->next] = a;
+	m->next = (m->next + 1) % MEMO_SLOTS;
+	if (m->n < MEMO_SLOTS)
+		m->n++;
 	return a;
 }

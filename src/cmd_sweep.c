@@ -37,6 +37,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "charts.h"
 #include "cli.h"
 #include "design.h"
 #include "numfmt.h"
@@ -277,6 +278,10 @@ typedef struct {
 	double last_tick;
 	long done_at_start;
 	int tty;
+	/* Each worker's memos (copied by fork): the steer trim and the ideal
+	 * deceleration of cases that share their inputs are computed once. */
+	sim_trim_memo *trim_memo;
+	charts_memo *ideal_memo;
 } sweep;
 
 static volatile sig_atomic_t stop_signal;
@@ -355,7 +360,7 @@ static void run_case(const sweep *w, long id, const char **status, strbuf *msg, 
 		strbuf_str(msg, "out of memory");
 		goto out;
 	}
-	s = sim_new(&p, err, sizeof err);
+	s = sim_new_memo(&p, w->trim_memo, err, sizeof err);
 	if (!s) {
 		strbuf_str(msg, err);
 		goto out;
@@ -413,6 +418,7 @@ static void run_case(const sweep *w, long id, const char **status, strbuf *msg, 
 	absim_params given = p;
 	sim_stats stats;
 	sim_get_stats(s, &stats);
+	summary_set_ideal_decel(c.sum, charts_ideal_decel_memo(w->ideal_memo, sim_params(s)));
 	summary_finish(c.sum, sim_params(s), w->name, st, &stats, &given);
 	if (flatten_summary(c.sum, f) != 0 || f->n != w->nmetrics) {
 		flat_clear(f);
@@ -1654,7 +1660,13 @@ int cmd_sweep(int argc, char **argv)
 		.done = on_done, .done_ctx = &w, .tick = on_tick, .tick_ctx = &w,
 		.tick_ms = 200, .stop = &stop_signal,
 	};
+	w.trim_memo = sim_trim_memo_new();      /* NULL (no memo) still works */
+	w.ideal_memo = charts_memo_new();
 	int pr = pool_run(&pc, ids, nids, err, sizeof err);
+	sim_trim_memo_free(w.trim_memo);
+	charts_memo_free(w.ideal_memo);
+	w.trim_memo = NULL;
+	w.ideal_memo = NULL;
 	for (int i = 0; i < 4; i++)
 		sigaction(sigs[i], &old[i], NULL);
 	if (w.journal_fd >= 0 && fsync(w.journal_fd) != 0 && errno != EINVAL && !w.io_error) {

@@ -1163,16 +1163,82 @@ static int trim_steer(const absim_params *p, double *delta_out, long *iters,
 	return 0;
 }
 
-sim *sim_new(const absim_params *p, char *err, size_t errlen)
+/* ---- the trim memo ---------------------------------------------------- */
+
+#define TRIM_MEMO_SLOTS 16
+
+struct sim_trim_memo {
+	absim_params key[TRIM_MEMO_SLOTS];
+	double delta[TRIM_MEMO_SLOTS];
+	long iters[TRIM_MEMO_SLOTS];
+	int n, next;
+};
+
+/* The trim inputs of p (see sim.h); memcpy so that padding compares too. */
+static void trim_key(const absim_params *p, absim_params *k)
+{
+	memcpy(k, p, sizeof *k);
+	k->maneuver.brake_start_s = 0.0;
+	k->maneuver.t_end_s = 0.0;
+	k->maneuver.pedal_kgf = 0.0;
+	k->maneuver.pedal_tau_s = 0.0;
+	k->abs.mode = ABS_OFF;
+}
+
+sim_trim_memo *sim_trim_memo_new(void)
+{
+	return calloc(1, sizeof(sim_trim_memo));
+}
+
+void sim_trim_memo_free(sim_trim_memo *m)
+{
+	free(m);
+}
+
+/* The steer angle of p: given, trimmed (through the memo when m is not
+ * NULL), or 0 for a straight run.  0, or -1 with the message in err. */
+static int steer_of(const absim_params *p, sim_trim_memo *m, double *delta, long *iters,
+                    char *err, size_t errlen)
+{
+	absim_params k;
+
+	*delta = 0.0;
+	*iters = 0;
+	if (!isnan(p->maneuver.steer_deg)) {
+		*delta = p->maneuver.steer_deg * M_PI / 180.0;
+		return 0;
+	}
+	if (!(p->maneuver.radius_m > 0.0 || !isnan(p->maneuver.lat_accel_mps2)))
+		return 0;
+	if (m) {
+		trim_key(p, &k);
+		for (int i = 0; i < m->n; i++)
+			if (memcmp(&m->key[i], &k, sizeof k) == 0) {
+				*delta = m->delta[i];
+				*iters = m->iters[i];
+				return 0;
+			}
+	}
+	if (trim_steer(p, delta, iters, err, errlen))
+		return -1;
+	if (m) {
+		m->key[m->next] = k;
+		m->delta[m->next] = *delta;
+		m->iters[m->next] = *iters;
+		m->next = (m->next + 1) % TRIM_MEMO_SLOTS;
+		if (m->n < TRIM_MEMO_SLOTS)
+			m->n++;
+	}
+	return 0;
+}
+
+sim *sim_new_memo(const absim_params *p, sim_trim_memo *m, char *err, size_t errlen)
 {
 	double w0 = now_s();
-	double delta = 0.0;
-	long iters = 0;
+	double delta;
+	long iters;
 
-	if (!isnan(p->maneuver.steer_deg))
-		delta = p->maneuver.steer_deg * M_PI / 180.0;
-	else if ((p->maneuver.radius_m > 0.0 || !isnan(p->maneuver.lat_accel_mps2)) &&
-	         trim_steer(p, &delta, &iters, err, errlen))
+	if (steer_of(p, m, &delta, &iters, err, errlen))
 		return NULL;
 	sim *s = sim_create(p, delta, 0, err, errlen);
 	if (!s)
@@ -1182,6 +1248,11 @@ sim *sim_new(const absim_params *p, char *err, size_t errlen)
 	s->stats.trim_iterations = iters;
 	s->stats.wall_s = now_s() - w0;
 	return s;
+}
+
+sim *sim_new(const absim_params *p, char *err, size_t errlen)
+{
+	return sim_new_memo(p, NULL, err, errlen);
 }
 
 void sim_free(sim *s)

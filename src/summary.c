@@ -34,6 +34,7 @@ struct summary {
 	double last_t_lock[4];
 	int lock_passive[4];
 	int cycles[4];
+	double ideal_given;     /* summary_set_ideal_decel, NaN if not given */
 	double abs_active_time[4];
 	double max_slip[4];
 };
@@ -42,7 +43,14 @@ summary *summary_new(void)
 {
 	summary *m = calloc(1, sizeof *m);
 
+	if (m)
+		m->ideal_given = NAN;
 	return m;
+}
+
+void summary_set_ideal_decel(summary *m, double a_mps2)
+{
+	m->ideal_given = a_mps2;
 }
 
 void summary_free(summary *m)
@@ -215,7 +223,7 @@ void summary_finish(summary *m, const absim_params *params, const char *preset,
 		v->stopping_distance_m = NAN;
 		v->mean_decel_mps2 = NAN;
 	}
-	v->ideal_decel_mps2 = charts_ideal_decel(params);
+	v->ideal_decel_mps2 = isnan(m->ideal_given) ? charts_ideal_decel(params) : m->ideal_given;
 	v->decel_ratio = v->mfdd_mps2 / v->ideal_decel_mps2;
 
 	for (int k = 0; k < 4; k++) {

@@ -548,6 +548,58 @@ static void test_analytic_trim_meets_tolerance(void **st)
 	}
 }
 
+/* The trim memo (sim.h): runs that differ only in what the trim never sees
+ * (brake onset, t_end, pedal, ABS mode) reuse one trim, and the reused
+ * angle and iteration count are exactly what sim_new computes for each;
+ * a run on another road is trimmed anew. */
+static void trim_of(const absim_params *p, sim_trim_memo *m, double *deg, long *iters)
+{
+	char err[512];
+	sim_stats st;
+	sim *s = m ? sim_new_memo(p, m, err, sizeof err) : sim_new(p, err, sizeof err);
+	assert_non_null(s);
+	*deg = sim_steer_trimmed_deg(s);
+	sim_get_stats(s, &st);
+	*iters = st.trim_iterations;
+	sim_free(s);
+}
+
+static void test_trim_memo(void **st)
+{
+	(void)st;
+	absim_params base, p;
+	sim_trim_memo *m = sim_trim_memo_new();
+	double d_new, d_memo, d_first;
+	long i_new, i_memo, i_first;
+
+	assert_non_null(m);
+	test_load("fig3-7", NULL, &base);
+	trim_of(&base, m, &d_first, &i_first);
+	assert_true(i_first >= 2);
+	for (int v = 0; v < 5; v++) {
+		p = base;
+		switch (v) {
+		case 0: p.maneuver.pedal_kgf = 80.0; break;
+		case 1: p.abs.mode = ABS_VARIABLE; break;
+		case 2: p.maneuver.brake_start_s = base.maneuver.brake_start_s + 0.5; break;
+		case 3: p.maneuver.t_end_s = base.maneuver.t_end_s + 1.0; break;
+		default: p.maneuver.pedal_tau_s = 2.0 * base.maneuver.pedal_tau_s; break;
+		}
+		trim_of(&p, NULL, &d_new, &i_new);       /* computed */
+		trim_of(&p, m, &d_memo, &i_memo);        /* reused */
+		assert_true(d_new == d_first && d_memo == d_first);
+		assert_true(i_new == i_first && i_memo == i_first);
+	}
+	p = base;
+	p.mu = base.mu + 0.2;                   /* another road: trimmed anew */
+	trim_of(&p, NULL, &d_new, &i_new);
+	trim_of(&p, m, &d_memo, &i_memo);
+	assert_true(d_memo == d_new && i_memo == i_new);
+	assert_true(d_new != d_first);
+	sim_trim_memo_free(m);
+	sim_trim_memo_free(NULL);
+}
+
 /* ---- line-pressure lag (MODEL.md 6.4 [X]) --------------------------------- */
 
 typedef struct {
@@ -878,6 +930,7 @@ int main(void)
 		cmocka_unit_test(test_trimmed_steer_angles),
 		cmocka_unit_test(test_trim_to_lateral_acceleration),
 		cmocka_unit_test(test_analytic_trim_meets_tolerance),
+		cmocka_unit_test(test_trim_memo),
 		cmocka_unit_test(test_line_pressure_lag),
 		cmocka_unit_test(test_integrators_agree),
 		cmocka_unit_test(test_tolerance_convergence),

@@ -210,9 +210,29 @@ static void test_ideal_deceleration(void **state)
 	assert_close(F / p.vehicle.mass_kg, a, 1e-6);
 }
 
+/* The ideal-deceleration memo returns exactly charts_ideal_decel's value,
+ * for a repeated and for a changed road. */
+static void test_ideal_memo(void **state)
+{
+	(void)state;
+	absim_params p;
+	charts_memo *m = charts_memo_new();
+
+	assert_non_null(m);
+	params_default(&p);
+	for (int i = 0; i < 40; i++) {
+		p.mu = 0.1 + 0.05 * (i % 20);
+		assert_true(charts_ideal_decel_memo(m, &p) == charts_ideal_decel(&p));
+	}
+	assert_true(charts_ideal_decel_memo(NULL, &p) == charts_ideal_decel(&p));
+	charts_memo_free(m);
+	charts_memo_free(NULL);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_ideal_memo),
 		cmocka_unit_test(test_constant_deceleration_on_the_circle),
 		cmocka_unit_test(test_drift_out_deviation),
 		cmocka_unit_test(test_unstable_times_and_damping),
