@@ -2,15 +2,10 @@
 # CLI behaviour of absim run / show / presets: outputs, error forms, exit
 # codes, nothing half-written.  Needs $ABSIM (set by tests/run).
 set -u
+TESTS=$(cd "$(dirname "$0")" && pwd)
 ABSIM=${ABSIM:-./absim}
 case "$ABSIM" in /*) ;; *) ABSIM="$(pwd)/$ABSIM" ;; esac
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-check() { if eval "$2"; then ok; else bad "$1"; fi; }
+. "$TESTS/lib/common.sh"
 
 HEADER='t_s,vx_mps,vy_mps,r_radps,rdot_radps2,ax_mps2,ay_mps2,X_m,Y_m,psi_rad,delta_rad,pedal_N,omega_fl_radps,slip_fl,alpha_fl_rad,Fx_fl_N,Fy_fl_N,Fz_fl_N,p_fl_Pa,Tb_fl_Nm,phase_fl,omega_fr_radps,slip_fr,alpha_fr_rad,Fx_fr_N,Fy_fr_N,Fz_fr_N,p_fr_Pa,Tb_fr_Nm,phase_fr,omega_rl_radps,slip_rl,alpha_rl_rad,Fx_rl_N,Fy_rl_N,Fz_rl_N,p_rl_Pa,Tb_rl_Nm,phase_rl,omega_rr_radps,slip_rr,alpha_rr_rad,Fx_rr_N,Fy_rr_N,Fz_rr_N,p_rr_Pa,Tb_rr_Nm,phase_rr,eig1_re,eig1_im,eig2_re,eig2_im,eig3_re,eig3_im,zeta_min,zeta_pair,slip_thr_front,slip_thr_rear'
 

@@ -6,17 +6,12 @@
 # build directory (only the install-path objects are recompiled), so the
 # tree's own build is untouched.  Needs $ABSIM.
 set -u
+TESTS=$(cd "$(dirname "$0")" && pwd)
 ABSIM=${ABSIM:-./absim}
 case "$ABSIM" in /*) ;; *) ABSIM="$(pwd)/$ABSIM" ;; esac
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-check() { if eval "$2"; then ok; else bad "$1"; fi; }
+. "$TESTS/lib/common.sh"
 
 B=${BUILD:-build}
 if [ -f "$B/libabsim.a" ]; then cp -pR "$B" "$T/build"; fi

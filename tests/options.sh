@@ -6,16 +6,11 @@
 # naming the option, unknown options and abbreviations are refused, and the
 # top-level help lists every option of every command.  Needs $ABSIM.
 set -u
+TESTS=$(cd "$(dirname "$0")" && pwd)
 ABSIM=${ABSIM:-./absim}
 case "$ABSIM" in /*) ;; *) ABSIM="$(pwd)/$ABSIM" ;; esac
 cd "$(dirname "$0")/.."
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-check() { if eval "$2"; then ok; else bad "$1"; fi; }
+. "$TESTS/lib/common.sh"
 
 COMMANDS="run tui plot show presets sweep"
 

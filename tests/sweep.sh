@@ -4,15 +4,10 @@
 # resumed, failing cases recorded, command-line errors.  Needs $ABSIM.
 # Closing line: "sweep: N passed, N failed".
 set -u
+TESTS=$(cd "$(dirname "$0")" && pwd)
 ABSIM=${ABSIM:-./absim}
 case "$ABSIM" in /*) ;; *) ABSIM="$(pwd)/$ABSIM" ;; esac
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-check() { if eval "$2"; then ok; else bad "$1"; fi; }
+. "$TESTS/lib/common.sh"
 # a results file without its wall-time column (the only one that may differ)
 nowall() { sed '/^#/!s/,[^,]*$//' "$1"; }
 same() { nowall "$1" > "$T/cmp1" && nowall "$2" > "$T/cmp2" && cmp -s "$T/cmp1" "$T/cmp2"; }
