@@ -13,12 +13,7 @@ case "$ABSIM" in /*) ;; *) ABSIM="$(pwd)/$ABSIM" ;; esac
 cd "$(dirname "$0")/.."
 G=tests/golden
 dt=0.25
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+. tests/lib/common.sh
 
 # compare KIND REF NEW: prints the differences, exit 1 on any.
 compare() {
