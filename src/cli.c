@@ -197,24 +197,18 @@ typedef struct {
 	int write_failed;       /* the CSV stream has an error: stop, commit says why */
 } run_ctx;
 
-/* The metrics come from the run's recording grid (sim_set_recorder), not
- * from the rows --dt-out prints (issue 8 finding 6). */
-static void run_record(void *ctx, const sim_sample *s)
+/* One output row; nonzero stops the run (summary_run). */
+static int run_sample(void *ctx, const sim_sample *s)
 {
 	run_ctx *c = ctx;
 
-	if (summary_add(c->sum, s) != 0)
-		c->io_error = 1;
-}
-
-static void run_sample(run_ctx *c, const sim_sample *s)
-{
 	if (c->csv) {
 		if (record_csv_write_row(outfile_stream(c->csv), s) != 0)
 			c->io_error = 1;
 		if (ferror(outfile_stream(c->csv)))
 			c->write_failed = 1;
 	}
+	return c->io_error || c->write_failed;
 }
 
 /* Parse: the options and the checks that need no file.  An exit status,
@@ -271,20 +265,15 @@ static int run_open(run_ctx *c, outfile **jf, const run_args *ra)
 }
 
 /* The run: the first sample, then sim_step until the end or a failure. */
+/* The metrics come from the run's recording grid, not from the rows
+ * --dt-out prints (issue 8 finding 6): summary_run keeps the two apart. */
 static sim_status run_loop(sim *s, run_ctx *c)
 {
-	sim_sample smp;
-	sim_status st;
+	int oom;
+	sim_status st = summary_run(c->sum, s, run_sample, c, &oom);
 
-	sim_current_sample(s, &smp);
-	run_record(c, &smp);
-	run_sample(c, &smp);
-	sim_set_recorder(s, run_record, c);
-	do {
-		st = sim_step(s, &smp);
-		if (st >= 0)
-			run_sample(c, &smp);
-	} while (st == SIM_RUNNING && !c->io_error && !c->write_failed);
+	if (oom)
+		c->io_error = 1;
 	return st;
 }
 

@@ -316,26 +316,27 @@ static int mine(const sweep *w, long id)
 	return w->shard_n == 0 || id % w->shard_n == w->shard_k;
 }
 
-/* The run of one case, as cmd_run does it. */
+/* The run of one case, as cmd_run does it (summary_run). */
 typedef struct {
 	summary *sum;
 	int oom;
 	outfile *csv;
+	const sim *s;
+	double t_start, timeout_s;
+	int timed_out;
 } case_ctx;
 
-static void case_record(void *ctx, const sim_sample *s)
+/* An output row (--keep-runs), and the case's wall-time limit; nonzero
+ * stops the run. */
+static int case_sample(void *ctx, const sim_sample *smp)
 {
 	case_ctx *c = ctx;
-	if (summary_add(c->sum, s) != 0)
-		c->oom = 1;
-}
 
-static void case_sample(case_ctx *c, const sim_sample *s)
-{
-	if (c->csv) {
-		if (record_csv_write_row(outfile_stream(c->csv), s) != 0)
-			c->oom = 1;
-	}
+	if (c->csv && record_csv_write_row(outfile_stream(c->csv), smp) != 0)
+		c->oom = 1;
+	if (!sim_done(c->s) && now_s() - c->t_start > c->timeout_s)
+		c->timed_out = 1;
+	return c->oom || c->timed_out;
 }
 
 /* Fill status, message and the metrics of case id. */
@@ -344,7 +345,7 @@ static void run_case(const sweep *w, long id, const char **status, strbuf *msg, 
 	absim_params p = w->base;
 	char err[1200], path[4200];
 	char num[NUMFMT_BUFSZ];
-	case_ctx c = { NULL, 0, NULL };
+	case_ctx c = { .timeout_s = w->case_timeout_s };
 	outfile *jf = NULL;
 	sim *s = NULL;
 
@@ -378,28 +379,17 @@ static void run_case(const sweep *w, long id, const char **status, strbuf *msg, 
 			goto out;
 		}
 	}
-	double t_start = now_s();
-	sim_sample smp;
-	sim_current_sample(s, &smp);
-	case_record(&c, &smp);
-	case_sample(&c, &smp);
-	sim_set_recorder(s, case_record, &c);
-	sim_status st;
-	int timed_out = 0;
-	do {
-		st = sim_step(s, &smp);
-		if (st >= 0)
-			case_sample(&c, &smp);
-		if (st == SIM_RUNNING && now_s() - t_start > w->case_timeout_s) {
-			timed_out = 1;
-			break;
-		}
-	} while (st == SIM_RUNNING && !c.oom);
+	c.s = s;
+	c.t_start = now_s();
+	int sum_oom;
+	sim_status st = summary_run(c.sum, s, case_sample, &c, &sum_oom);
+	if (sum_oom)
+		c.oom = 1;
 	if (c.oom) {
 		strbuf_str(msg, "cannot record the run (out of memory)");
 		goto out;
 	}
-	if (timed_out) {
+	if (c.timed_out) {
 		numfmt_g(num, w->case_timeout_s, 6);
 		strbuf_str(msg, "wall-time limit of ");
 		strbuf_str(msg, num);

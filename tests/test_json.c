@@ -11,11 +11,6 @@
 #include "sim.h"
 #include "summary.h"
 
-static void add_to_summary(void *ctx, const sim_sample *smp)
-{
-	summary_add(ctx, smp);
-}
-
 /* Run the default parameters, finish with name, write the JSON into buf. */
 static void json_of(const char *name, char *buf, size_t len, summary_values *vals,
                     absim_params *used)
@@ -27,14 +22,7 @@ static void json_of(const char *name, char *buf, size_t len, summary_values *val
 	assert_non_null(s);
 	summary *m = summary_new();
 	assert_non_null(m);
-	sim_sample smp;
-	sim_current_sample(s, &smp);
-	summary_add(m, &smp);
-	sim_set_recorder(s, add_to_summary, m);
-	sim_status st;
-	do
-		st = sim_step(s, &smp);
-	while (st == SIM_RUNNING);
+	sim_status st = summary_run(m, s, NULL, NULL, NULL);
 	assert_true(st >= 0);
 	sim_stats stats;
 	sim_get_stats(s, &stats);

@@ -37,10 +37,21 @@ void test_load(const char *preset, const char *const *sets, absim_params *p)
 	}
 }
 
-/* The metrics come from the recording grid, as in `absim run`. */
-static void add_to_summary(void *ctx, const sim_sample *smp)
+/* The test's sample function under summary_run, which feeds the metrics
+ * from the recording grid as `absim run` does. */
+typedef struct {
+	test_sample_fn fn;
+	void *ctx;
+	const sim *s;
+} each_ctx;
+
+static int each_sample(void *ctx, const sim_sample *smp)
 {
-	summary_add(ctx, smp);
+	each_ctx *e = ctx;
+
+	if (e->fn)
+		e->fn(e->ctx, smp, e->s);
+	return 0;
 }
 
 sim_status test_run_params(const absim_params *p, summary_values *out,
@@ -55,24 +66,16 @@ sim_status test_run_params(const absim_params *p, summary_values *out,
 	}
 	summary *m = summary_new();
 	assert_non_null(m);
-	sim_sample smp;
-	sim_current_sample(s, &smp);
-	summary_add(m, &smp);
-	sim_set_recorder(s, add_to_summary, m);
-	if (fn)
-		fn(ctx, &smp, s);
-	sim_status st;
-	do {
-		st = sim_step(s, &smp);
-		if (st < 0) {
-			print_error("sim_step: %s: %s\n", sim_strerror(st), sim_error(s));
-			sim_free(s);
-			summary_free(m);
-			fail();
-		}
-		if (fn)
-			fn(ctx, &smp, s);
-	} while (st == SIM_RUNNING);
+	each_ctx e = { fn, ctx, s };
+	int oom;
+	sim_status st = summary_run(m, s, each_sample, &e, &oom);
+	if (st < 0 || oom) {
+		print_error("sim_step: %s: %s\n", oom ? "out of memory" : sim_strerror(st),
+		            sim_error(s));
+		sim_free(s);
+		summary_free(m);
+		fail();
+	}
 	sim_stats stats;
 	sim_get_stats(s, &stats);
 	summary_finish(m, sim_params(s), "test", st, &stats, p);
