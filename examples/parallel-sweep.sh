@@ -24,6 +24,10 @@
 #       --vary road.mu=0.2:1:20 --vary maneuver.pedal_kgf=10:80:17 \
 #       --vary abs.mode=off,fixed,variable
 set -eu
+# GNU parallel quotes the command for the shell named by $SHELL; without it
+# (cron, CI runners, `env -i`) the remote jobs do not run at all
+SHELL=${SHELL:-/bin/sh}
+export SHELL
 n=${SHARDS:-}
 hosts=
 absim=${ABSIM:-absim}
