@@ -12,7 +12,7 @@
 _absim_prog()
 {
 	local p=${COMP_WORDS[0]}
-	p=${p/#\~/$HOME}
+	p=${p/#\~/${HOME-}}
 	if [[ $p == */* && -x $p ]]; then
 		printf '%s\n' "$p"
 	else
