@@ -46,12 +46,53 @@ typedef struct {
 	jac_freeze jac;         /* what the stability Jacobian holds frozen    */
 } solver_params;
 
+/* [road]: friction along and across the path (man absim-preset.5 [road]).
+ * A side's friction is its base level (mu_left / mu_right, else mu) before
+ * its first boundary, then piecewise constant: mu[i] from s_m[i] on, with
+ * an optional linear ramp of transition_m after each boundary.  s is the
+ * arc length travelled by the CG, from the start or from brake onset; a
+ * wheel at longitudinal offset d from the CG is at s + d. */
+#define ROAD_SEG_MAX 16         /* boundaries per list (fits a 200-byte line) */
+typedef struct {
+	int n;                  /* 0 = not given                                */
+	double s_m[ROAD_SEG_MAX];   /* boundaries, >= 0, strictly increasing    */
+	double mu[ROAD_SEG_MAX];    /* friction from s_m[i] on                  */
+} road_segments;
+
+typedef enum { ROAD_FROM_START = 0, ROAD_FROM_BRAKE = 1 } road_origin;
+
+typedef struct {
+	double mu_left;         /* left wheels' base level; NAN = absim_params.mu */
+	double mu_right;        /* right wheels' base level; NAN = absim_params.mu */
+	road_segments both;     /* segments: both sides (unless a side's own)   */
+	road_segments left;     /* segments_left: overrides both on the left    */
+	road_segments right;    /* segments_right                               */
+	int from;               /* road_origin: where s = 0 is                  */
+	double transition_m;    /* linear ramp after each boundary; 0 = a step  */
+} road_params;
+
+/* [driver]: open = the open-loop steer of MODEL.md 12.1 (ramp, then held);
+ * path = a preview driver from brake onset holding the path the car is on
+ * then (man absim-preset.5 [driver]). */
+typedef enum { DRIVER_OPEN = 0, DRIVER_PATH = 1 } driver_mode;
+
+typedef struct {
+	int mode;               /* driver_mode                                  */
+	double steering_ratio;  /* hand-wheel angle / road-wheel angle (11)     */
+	double preview_s;       /* preview time T_p: preview distance V T_p     */
+	double preview_min_m;   /* shortest preview distance L_min              */
+	double lag_s;           /* first-order lag tau_d of the hand wheel      */
+	double hw_rate_degps;   /* hand-wheel rate limit                        */
+} driver_params;
+
 typedef struct {
 	char description[256];
 	char tire_type[24];
 	vehicle_params vehicle;
 	tire_params tire;
 	double mu;              /* road friction level                         */
+	road_params road;       /* split-mu and segments (default: uniform mu) */
+	driver_params driver;
 	maneuver_params maneuver;
 	brake_params brake;
 	abs_params abs;

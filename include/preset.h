@@ -39,7 +39,7 @@ int preset_validate(const absim_params *p, char *err, size_t errlen);
  * line of the key it blames ("FILE:LINE: ..."), or the override that set it
  * ("--set a.b=v: ...", "--dt-out v: ...").  Pointers are not copied: the
  * path and the assignment strings must outlive the record. */
-#define PRESET_MAX_KEYS 128
+#define PRESET_MAX_KEYS 192
 typedef struct {
 	const char *path;                     /* the preset file              */
 	int line[PRESET_MAX_KEYS];            /* line of each key; 0 = not in the file */

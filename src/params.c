@@ -112,6 +112,16 @@ void params_default(absim_params *p)
 		snprintf(p->tire_type, sizeof p->tire_type, "%s", DEFAULT_TIRE);
 	p->tire.peak_mode = TIRE_PEAK_LOAD;  /* 5.6 */
 	p->mu = 0.3;                         /* 12.3 S5 */
+	p->road.mu_left = NAN;               /* = mu */
+	p->road.mu_right = NAN;
+	p->road.from = ROAD_FROM_START;
+	p->road.transition_m = 0.0;          /* a step */
+	p->driver.mode = DRIVER_OPEN;        /* 12.1 */
+	p->driver.steering_ratio = 18.0;     /* 11 */
+	p->driver.preview_s = 1.0;
+	p->driver.preview_min_m = 5.0;
+	p->driver.lag_s = 0.15;
+	p->driver.hw_rate_degps = 720.0;
 	maneuver_default(&p->maneuver);
 	brake_params_default(&p->brake);
 	abs_default(&p->abs);

@@ -67,7 +67,7 @@
 #define PRESET_MAX_MACRO_STEPS 4e5
 #define SHOW_COMMENT_COL 34     /* column of the "; unit - doc" comments   */
 
-typedef enum { K_DOUBLE, K_BOOL, K_ENUM, K_STRING, K_TIRE } key_type;
+typedef enum { K_DOUBLE, K_BOOL, K_ENUM, K_STRING, K_TIRE, K_SEGMENTS } key_type;
 
 /* Bound kinds: lower GE/GT, upper LE/LT, or none. */
 enum { NO = 0, GE = 1, GT = 2, LE = 1, LT = 2 };
@@ -99,6 +99,11 @@ typedef struct {
 #define ENUMK(sec, k, f, nm, d) \
 	{ .section = sec, .key = k, .type = K_ENUM, .unit = "", .off = FIELD_INT(f), \
 	  .scale = 1, .names = nm, .doc = d }
+#define SEGK(k, f, d) \
+	{ .section = "road", .key = k, .type = K_SEGMENTS, .unit = "", \
+	  .off = offsetof(absim_params, f) + \
+	  0 * sizeof(char[_Generic(((absim_params *)0)->f, road_segments: 1, default: -1)]), \
+	  .scale = 1, .lo = 0.01, .lo_b = GE, .hi = 2, .hi_b = LE, .doc = d }
 #define BOOLK(sec, k, f, d) \
 	{ .section = sec, .key = k, .type = K_BOOL, .unit = "", .off = FIELD_INT(f), \
 	  .scale = 1, .names = bool_names, .doc = d }
@@ -112,9 +117,11 @@ static const char *const abs_ref_names[] = { "true", "estimated", NULL };
 static const char *const phase4_names[] = { "dump", "hold", NULL };
 static const char *const wheel_names[] = { "ida", "analytic", NULL };
 static const char *const jac_names[] = { "slip", "omega", NULL };
+static const char *const road_from_names[] = { "start", "brake", NULL };
+static const char *const driver_mode_names[] = { "open", "path", NULL };
 
 static const char *const section_names[] = {
-	"preset", "vehicle", "tire", "road", "maneuver", "brake", "abs", "solver"
+	"preset", "vehicle", "tire", "road", "maneuver", "driver", "brake", "abs", "solver"
 };
 #define NSECTIONS ((int)(sizeof section_names / sizeof section_names[0]))
 
@@ -194,6 +201,20 @@ static const key_def key_table[] = {
 	/* [road] */
 	NUM("road", "mu", "", mu, 1, GE, 0.01, LE, 2,
 	    "road friction level mu_road (MODEL.md 5.6)"),
+	NUM("road", "mu_left", "", road.mu_left, 1, GE, 0.01, LE, 2,
+	    "friction under the left wheels; empty = road.mu"),
+	NUM("road", "mu_right", "", road.mu_right, 1, GE, 0.01, LE, 2,
+	    "friction under the right wheels; empty = road.mu"),
+	SEGK("segments", road.both,
+	     "S0:MU0 S1:MU1 ...: mu MUi from distance Si on, both sides; empty = uniform"),
+	SEGK("segments_left", road.left,
+	     "segments of the left wheels (instead of road.segments)"),
+	SEGK("segments_right", road.right,
+	     "segments of the right wheels (instead of road.segments)"),
+	ENUMK("road", "segments_from", road.from, road_from_names,
+	      "distance 0 of the segments: the start of the run or brake onset"),
+	NUM("road", "transition_m", "m", road.transition_m, 1, GE, 0, LE, 1000,
+	    "linear change of mu over this distance after a boundary; 0 = a step"),
 
 	/* [maneuver]: MODEL.md 12.1, 12.2, 14.3, 14.5 */
 	NUM("maneuver", "speed_kph", "km/h", maneuver.speed_kph, 1, GE, 1, LE, 300,
@@ -222,6 +243,20 @@ static const key_def key_table[] = {
 	    "Ki of the speed-holding PI controller (14.1)"),
 	NUM("maneuver", "v_stop_mps", "m/s", maneuver.V_stop_mps, 1, GE, 0.01, LE, 10,
 	    "stop criterion V < V_stop after brake onset (MODEL.md 3)"),
+
+	/* [driver] */
+	ENUMK("driver", "mode", driver.mode, driver_mode_names,
+	      "open = open-loop steer (12.1); path = preview driver from brake onset"),
+	NUM("driver", "steering_ratio", "", driver.steering_ratio, 1, GE, 1, LE, 100,
+	    "hand-wheel angle per road-wheel angle (MODEL.md 11)"),
+	NUM("driver", "preview_s", "s", driver.preview_s, 1, GT, 0, LE, 10,
+	    "path driver: preview time T_p, preview distance V T_p"),
+	NUM("driver", "preview_min_m", "m", driver.preview_min_m, 1, GT, 0, LE, 1000,
+	    "path driver: shortest preview distance L_min"),
+	NUM("driver", "lag_s", "s", driver.lag_s, 1, GE, 0, LE, 10,
+	    "path driver: first-order lag tau_d of the hand wheel; 0 = none"),
+	NUM("driver", "hw_rate_degps", "deg/s", driver.hw_rate_degps, 1, GT, 0, LE, 1e5,
+	    "path driver: hand-wheel rate limit"),
 
 	/* [brake]: MODEL.md 6.2, 6.3 */
 	NUM("brake", "lp", "", brake.lp, 1, GT, 0, LE, 100,
@@ -383,6 +418,7 @@ static size_t field_size(const key_def *d)
 	case K_ENUM: return sizeof(int);
 	case K_STRING:
 	case K_TIRE: return d->size;
+	case K_SEGMENTS: return sizeof(road_segments);
 	}
 	return 0;
 }
@@ -586,6 +622,91 @@ static int string_ok(const key_def *d, const char *s, char *msg, size_t len)
 	return 0;
 }
 
+/* ---- road segments ---------------------------------------------------- */
+
+#define SEG_DIST_MAX 1e6        /* longest boundary distance, m */
+
+/* "S0:MU0 S1:MU1 ..." (blank separated, distances >= 0 and strictly
+ * increasing, each mu in the key's range) into *out. */
+static int parse_segments(const key_def *d, const char *text, road_segments *out,
+                          char *msg, size_t len)
+{
+	char buf[INI_MAX_LINE + 1], item[64];
+	road_segments r;
+	char *tok, *save = NULL;
+
+	memset(&r, 0, sizeof r);
+	if (strlen(text) >= sizeof buf) {
+		snprintf(msg, len, "longer than %zu characters", sizeof buf - 1);
+		return -1;
+	}
+	snprintf(buf, sizeof buf, "%s", text);
+	for (tok = strtok_r(buf, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
+		char *colon = strchr(tok, ':');
+		double x, mu;
+		char r_text[80];
+
+		if (!colon || colon == tok || colon[1] == '\0' || strchr(colon + 1, ':')) {
+			snprintf(msg, len, "'%.40s' is not DISTANCE:MU (e.g. '0:0.8 30:0.3')", tok);
+			return -1;
+		}
+		if (r.n == ROAD_SEG_MAX) {
+			snprintf(msg, len, "more than %d segments", ROAD_SEG_MAX);
+			return -1;
+		}
+		snprintf(item, sizeof item, "%.*s", (int)(colon - tok), tok);
+		if (parse_double(item, &x, msg, len) != 0)
+			return -1;
+		if (x < 0.0) {
+			snprintf(msg, len, "distance %s in '%.40s' is negative", item, tok);
+			return -1;
+		}
+		if (x > SEG_DIST_MAX) {
+			snprintf(msg, len, "distance %s in '%.40s' is out of range (must be <= %g m)",
+			         item, tok, SEG_DIST_MAX);
+			return -1;
+		}
+		if (r.n > 0 && !(x > r.s_m[r.n - 1])) {
+			snprintf(msg, len, "distances must increase: %s after %.10g in '%.40s'",
+			         item, r.s_m[r.n - 1], tok);
+			return -1;
+		}
+		if (parse_double(colon + 1, &mu, msg, len) != 0)
+			return -1;
+		if (!in_range(d, mu)) {
+			range_text(d, r_text, sizeof r_text);
+			snprintf(msg, len, "mu %s in '%.40s' is out of range (must be %s)",
+			         colon + 1, tok, r_text);
+			return -1;
+		}
+		r.s_m[r.n] = x;
+		r.mu[r.n] = mu;
+		r.n++;
+	}
+	if (r.n == 0) {
+		snprintf(msg, len, "no DISTANCE:MU pairs");
+		return -1;
+	}
+	*out = r;
+	return 0;
+}
+
+static void format_segments(const road_segments *r, char *buf, size_t len)
+{
+	size_t used = 0;
+	buf[0] = '\0';
+	for (int i = 0; i < r->n && i < ROAD_SEG_MAX; i++) {
+		char a[32], b[32];
+		int n;
+		format_double(a, sizeof a, r->s_m[i]);
+		format_double(b, sizeof b, r->mu[i]);
+		n = snprintf(buf + used, len - used, "%s%s:%s", i ? " " : "", a, b);
+		if (n < 0 || (size_t)n >= len - used)
+			return;
+		used += (size_t)n;
+	}
+}
+
 /* ---- setting values --------------------------------------------------- */
 
 /* Load the tire set `name` into p, keeping peak_mode and, when given is not
@@ -700,6 +821,13 @@ static int key_apply(absim_params *p, int k, const char *value, int reset_empty,
 		return 0;
 	case K_TIRE:
 		return tire_set_type(p, value, given, msg, len);
+	case K_SEGMENTS: {
+		road_segments r;
+		if (parse_segments(d, value, &r, msg, len) != 0)
+			return -1;
+		memcpy(field, &r, sizeof r);
+		return 0;
+	}
 	}
 	return -1;
 }
@@ -735,6 +863,12 @@ static void key_format(const absim_params *p, int k, char *buf, size_t len)
 	case K_TIRE:
 		snprintf(buf, len, "%.*s", (int)d->size, field);
 		return;
+	case K_SEGMENTS: {
+		road_segments r;
+		memcpy(&r, field, sizeof r);
+		format_segments(&r, buf, len);
+		return;
+	}
 	}
 	buf[0] = '\0';
 }
@@ -1223,6 +1357,23 @@ int preset_validate_origin(const absim_params *p, const preset_origin *o, char *
 		         "the lock threshold (MODEL.md 2.1)", s->omega_eps_radps,
 		         s->omega_lock_radps);
 	}
+	/* A ramp after a boundary must end before the next boundary. */
+	if (p->road.transition_m > 0.0) {
+		static const char *const names[3] = {
+			"road.segments", "road.segments_left", "road.segments_right"
+		};
+		const road_segments *lists[3] = { &p->road.both, &p->road.left, &p->road.right };
+		for (int l = 0; l < 3; l++)
+			for (int i = 1; i < lists[l]->n; i++)
+				if (lists[l]->s_m[i] - lists[l]->s_m[i - 1] <= p->road.transition_m)
+					return vfail(o, err, errlen,
+					             (const char *const[]){ "road.transition_m", names[l], NULL },
+					             "road.transition_m = %g is not shorter than the "
+					             "%g m between boundaries %g and %g of %s",
+					             p->road.transition_m,
+					             lists[l]->s_m[i] - lists[l]->s_m[i - 1],
+					             lists[l]->s_m[i - 1], lists[l]->s_m[i], names[l]);
+	}
 	/* Bounded work: controller ticks, recorded samples (the metrics' trace
 	 * and the analysis), macro steps of the analytic variant. */
 	if (m->t_end_s / a->period_s > PRESET_MAX_TICKS)
@@ -1480,7 +1631,8 @@ int preset_key_describe(int i, preset_key_info *out)
 {
 	static const preset_key_type types[] = {
 		[K_DOUBLE] = PRESET_NUMBER, [K_BOOL] = PRESET_BOOL, [K_ENUM] = PRESET_ENUM,
-		[K_STRING] = PRESET_STRING, [K_TIRE] = PRESET_TIRE
+		[K_STRING] = PRESET_STRING, [K_TIRE] = PRESET_TIRE,
+		[K_SEGMENTS] = PRESET_STRING
 	};
 	const key_def *d;
 

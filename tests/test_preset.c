@@ -209,8 +209,9 @@ static void test_key_table(void **state)
 	int n = preset_key_count();
 	const char *sec;
 	(void)state;
-	/* every field of absim_params has a key: 1 + 15 + 15 + 1 + 13 + 19 + 25 + 12 */
-	assert_int_equal(n, 101);
+	/* every field of absim_params has a key: 1 + 15 + 15 + 1 + 13 + 19 + 25 + 12,
+	 * + 7 [road] + 6 [driver] (issue 12) */
+	assert_int_equal(n, 114);
 	for (int i = 0; i < n; i++) {
 		const char *key = preset_key_name(i, &sec);
 		assert_non_null(key);
@@ -758,8 +759,12 @@ static void test_show_format(void **state)
 			assert_true(eq[3] == ' ' || eq[3] == '\n');  /* empty = trim */
 		if (strcmp(line, "p_arm_MPa") == 0)
 			assert_true(strncmp(eq + 3, "0.05 ", 5) == 0);
-		if (strcmp(line, "mode") == 0)
+		if (strcmp(section, "abs") == 0 && strcmp(line, "mode") == 0)
 			assert_non_null(strstr(eq + 3, "off|fixed|variable"));
+		if (strcmp(section, "driver") == 0 && strcmp(line, "mode") == 0)
+			assert_non_null(strstr(eq + 3, "open|path"));
+		if (strcmp(line, "segments") == 0)
+			assert_true(eq[3] == ' ' || eq[3] == '\n');  /* empty = uniform */
 		if (strcmp(line, "mass_kg") == 0)
 			assert_non_null(strstr(eq + 3, "; kg - "));
 	}
