@@ -12,12 +12,13 @@
 
 /* Number of CSV columns (record_csv_columns() counts the header's: a test
  * holds the two equal). */
-#define RECORD_CSV_COLUMNS 58
+#define RECORD_CSV_COLUMNS 63
 /* A row buffer that always fits: each field at most NUMFMT_BUFSZ - 1
  * bytes plus its separator, then the line ending and the NUL. */
 #define RECORD_CSV_ROW_BUFSZ (RECORD_CSV_COLUMNS * NUMFMT_BUFSZ + 2)
 
-/* The header row, exactly INTERFACE.md's columns (no newline). */
+/* The header row: INTERFACE.md's columns, then those of issue 12 (mu_fl ..
+ * mu_rr, steer_hw_deg), no newline. */
 const char *record_csv_header(void);
 /* Number of CSV columns. */
 int record_csv_columns(void);

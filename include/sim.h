@@ -49,12 +49,16 @@ typedef struct {
 	double lam_ctrl;               /* slip seen by the controller           */
 	double t_lock_s;               /* first lock time (absolute), NaN if none */
 	int lock_passive;              /* the first lock came with the ABS passive */
+	double mu;                     /* friction under the wheel now (road.h) */
+	double t_road_s;               /* its last crossing of a road boundary,
+	                                  NaN if none (absolute time)           */
 } sim_wheel_sample;
 
 typedef struct {
 	double t_s;
 	double vx_mps, vy_mps, r_radps, rdot_radps2, ax_mps2, ay_mps2;
 	double X_m, Y_m, psi_rad, delta_rad, pedal_N;
+	double steer_hw_deg;           /* hand-wheel angle: delta steering_ratio */
 	double V_mps;
 	double FX_N, FY_N, MZ_Nm;
 	sim_wheel_sample w[4];

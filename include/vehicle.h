@@ -38,6 +38,11 @@ typedef struct {
 	vehicle_params veh;
 	tire_params tire;
 	double mu_road;          /* road friction level                       */
+	/* A non-uniform road (road.h): when mu_per_wheel, the tire of wheel k
+	 * sees mu_wheel[k] instead of mu_road (held by the caller's mode
+	 * flags, like the other inputs of one evaluation). */
+	int mu_per_wheel;
+	double mu_wheel[NWHEELS];
 	double V_eps_mps;        /* low-speed regularisation speed (3.3, 3.5) */
 	double omega_eps_radps;  /* lock regularisation (2.1); 0 = none       */
 } model_params;
@@ -70,6 +75,9 @@ typedef struct {
 	double domega[NWHEELS];                 /* wheel derivatives (2.1)      */
 	double ax_mps2, ay_mps2;                /* FX/m, FY/m (1.8)             */
 } vehicle_eval_out;
+
+/* The friction under wheel k: mu_wheel[k] or mu_road. */
+double vehicle_wheel_mu(const model_params *p, int k);
 
 /* Geometry: contact point of wheel k in body axes (MODEL.md 0.4). */
 void vehicle_wheel_position(const vehicle_params *p, int k, double *x_m, double *y_m);

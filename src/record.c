@@ -19,7 +19,8 @@ static const char header[] =
 	"omega_rl_radps,slip_rl,alpha_rl_rad,Fx_rl_N,Fy_rl_N,Fz_rl_N,p_rl_Pa,Tb_rl_Nm,phase_rl,"
 	"omega_rr_radps,slip_rr,alpha_rr_rad,Fx_rr_N,Fy_rr_N,Fz_rr_N,p_rr_Pa,Tb_rr_Nm,phase_rr,"
 	"eig1_re,eig1_im,eig2_re,eig2_im,eig3_re,eig3_im,zeta_min,zeta_pair,"
-	"slip_thr_front,slip_thr_rear";
+	"slip_thr_front,slip_thr_rear,"
+	"mu_fl,mu_fr,mu_rl,mu_rr,steer_hw_deg";
 
 const char *record_csv_header(void)
 {
@@ -98,6 +99,9 @@ int record_csv_row(const sim_sample *s, char *buf, size_t len)
 	put_num(&r, e->zeta_pair, 0);
 	put_num(&r, s->slip_thr_front, 0);
 	put_num(&r, s->slip_thr_rear, 0);
+	for (int k = 0; k < 4; k++)
+		put_num(&r, s->w[k].mu, 0);
+	put_num(&r, s->steer_hw_deg, 0);
 	return r.overflow ? -1 : (int)r.pos;
 }
 

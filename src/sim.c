@@ -31,12 +31,16 @@
 #include <time.h>
 
 #include "dae.h"
+#include "road.h"
 #include "sim.h"
 
 enum {
 	IX_VX = 0, IX_VY, IX_R, IX_X, IX_Y, IX_PSI, IX_W0, IX_Z = IX_W0 + 4,
-	IX_PW0, IX_AX = IX_PW0 + 4, IX_AY, NX_MAX
+	IX_PW0, IX_AX = IX_PW0 + 4, IX_AY,
+	NX_MAX = IX_AY + 2  /* room for the road's arc length s (ix_s) */
 };
+
+#define HAS_AY(s) ((s)->p.vehicle.lat_load_transfer != 0)
 
 enum { RESTART_WARM = 1, RESTART_COLD = 2 };
 
@@ -48,7 +52,11 @@ enum { RESTART_WARM = 1, RESTART_COLD = 2 };
 #define TICK_ROUND 1e-9      /* tick counts: time / Ts within this of a whole */
 #define JUMP_IN_MARGIN 1e-12 /* booster on: pedal force just above jump-in    */
 
-#define NROOTS 5  /* V - V_stop, omega_k - omega_lock */
+/* V - V_stop, omega_k - omega_lock; on a road with boundaries also
+ * x_k - (end of wheel k's zone): each wheel's next boundary ahead. */
+#define NROOTS_BASE 5
+#define ROOT_ROAD0 NROOTS_BASE
+#define NROOTS (NROOTS_BASE + 4)
 
 /* Input modes: change only at restarts (IDA) or are derived from time
  * (analytic variant). */
@@ -87,6 +95,21 @@ struct sim {
 
 	double t_lock[4];
 	int lock_passive[4];
+
+	/* The road (road.h).  Each wheel's zone is a mode flag: it changes only
+	 * at a restart, when a root function finds the wheel at the end of its
+	 * zone (IDA), or at a macro step (analytic variant).  The CG's arc
+	 * length s is the differential state ix_s, ds/dt = hypot(vx, vy), on a
+	 * road with boundaries only (-1 otherwise: uniform and split-mu roads
+	 * keep the state vector of MODEL.md 0.5). */
+	road road;
+	int ix_s;
+	int nroots;
+	int zone[4];
+	int road_ramp;           /* some wheel is on a ramp (mu follows s)     */
+	int road_live;           /* positions count: from the start, or after onset */
+	double s_origin;         /* s at the road's distance 0                 */
+	double t_road[4];        /* last boundary crossing per wheel, NaN none */
 	double slip[4];          /* analytic variant: the slip states         */
 
 	dae *dae;
@@ -231,6 +254,77 @@ static void motion_of(const double *y, vehicle_motion *x)
 		x->omega_radps[k] = y[IX_W0 + k];
 }
 
+/* ---- the road ---------------------------------------------------------- */
+
+/* Road coordinate of wheel k at state y. */
+static double road_x(const sim *s, const double *y, int k)
+{
+	return y[s->ix_s] - s->s_origin + road_wheel_offset(&s->p.vehicle, k);
+}
+
+static int road_ramping(const sim *s)
+{
+	for (int k = 0; k < 4; k++)
+		if (road_zone_ramps(&s->road, road_side_of(k), s->zone[k]))
+			return 1;
+	return 0;
+}
+
+/* Hold each wheel's friction of its zone in s->mp (on a ramp: at s->y). */
+static void road_hold(sim *s)
+{
+	s->road_ramp = s->ix_s >= 0 && road_ramping(s);
+	for (int k = 0; k < 4; k++)
+		s->mp.mu_wheel[k] = road_zone_mu(&s->road, road_side_of(k), s->zone[k],
+		                                  s->ix_s >= 0 && s->road_live
+		                                  ? road_x(s, s->y, k) : 0.0);
+}
+
+/* Every wheel's zone from its position (at the start, at onset, and after
+ * each macro step of the analytic variant); returns a mask of the wheels
+ * whose zone changed. */
+static unsigned road_locate(sim *s)
+{
+	unsigned changed = 0;
+
+	for (int k = 0; k < 4; k++) {
+		int z = s->ix_s >= 0 && s->road_live
+		        ? road_zone(&s->road, road_side_of(k), road_x(s, s->y, k)) : 0;
+		if (z != s->zone[k])
+			changed |= 1u << k;
+		s->zone[k] = z;
+	}
+	road_hold(s);
+	return changed;
+}
+
+/* With road.segments_from = brake the positions count from brake onset. */
+static void road_onset(sim *s, const input_modes *m)
+{
+	if (s->ix_s < 0 || s->road_live || !m->braking)
+		return;
+	s->road_live = 1;
+	s->s_origin = s->y[s->ix_s];
+	unsigned c = road_locate(s);
+	for (int k = 0; k < 4; k++)
+		if (c & (1u << k))
+			s->t_road[k] = s->t;
+}
+
+/* The model parameters at state y: s->mp, or on a ramp a copy in *tmp
+ * with the friction of each ramping wheel at its position in y. */
+static const model_params *model_at(const sim *s, const double *y, model_params *tmp)
+{
+	if (!s->road_ramp || !s->road_live)
+		return &s->mp;
+	*tmp = s->mp;
+	for (int k = 0; k < 4; k++)
+		if (road_zone_ramps(&s->road, road_side_of(k), s->zone[k]))
+			tmp->mu_wheel[k] = road_zone_mu(&s->road, road_side_of(k), s->zone[k],
+			                                road_x(s, y, k));
+	return tmp;
+}
+
 /* ---- the DAE ---------------------------------------------------------- */
 
 /* Rates of the differential states (MODEL.md 1, 2.1, 7.5, 10, 14.3) from a
@@ -247,6 +341,8 @@ static void state_rates(const sim *s, const input_modes *m, const double *y,
 	for (int k = 0; k < 4; k++)
 		dy[IX_W0 + k] = o->domega[k];
 	dy[IX_Z] = m->drive_on ? s->V0 - y[IX_VX] : 0.0;
+	if (s->ix_s >= 0)
+		dy[s->ix_s] = hypot(y[IX_VX], y[IX_VY]);  /* speed along the path */
 	for (int k = 0; k < 4; k++)
 		dy[IX_PW0 + k] = pw_dynamic(s)
 		    ? pw_rate(s, k, y[IX_PW0 + k], circuit_line(&io->line, k)) : 0.0;
@@ -260,20 +356,23 @@ static int residual(double t, const double *y, const double *yp, double *r, void
 	inputs io;
 	vehicle_motion x;
 	vehicle_eval_out o;
+	model_params tmp;
 	double dy[NX_MAX];
 
 	inputs_at(s, &s->mode, t, y, &io);
 	motion_of(y, &x);
-	vehicle_eval(&s->mp, &io.in, &x, y[IX_AX],
+	vehicle_eval(model_at(s, y, &tmp), &io.in, &x, y[IX_AX],
 	             s->p.vehicle.lat_load_transfer ? y[IX_AY] : 0.0, &o);
 	state_rates(s, &s->mode, y, &io, &o, dy);
 	for (int i = 0; i < IX_AX; i++)
 		r[i] = yp[i] - dy[i];
+	if (s->ix_s >= 0)
+		r[s->ix_s] = yp[s->ix_s] - dy[s->ix_s];
 	if (!pw_dynamic(s))
 		for (int k = 0; k < 4; k++)  /* Pw = line pressure, scaled to MPa */
 			r[IX_PW0 + k] = (y[IX_PW0 + k] - circuit_line(&io.line, k)) * 1e-6;
 	r[IX_AX] = y[IX_AX] - o.ax_mps2;
-	if (s->n > IX_AY)
+	if (HAS_AY(s))
 		r[IX_AY] = y[IX_AY] - o.ay_mps2;
 	for (int i = 0; i < s->n; i++)
 		if (!isfinite(r[i]))
@@ -292,7 +391,11 @@ static int roots(double t, const double *y, const double *yp, double *g, void *u
 	for (int k = 0; k < 4; k++)
 		g[1 + k] = (s->mode.braking && isnan(s->t_lock[k]))
 		           ? y[IX_W0 + k] - s->p.solver.omega_lock_radps : 1.0;
-	for (int i = 0; i < NROOTS; i++)
+	for (int k = 0; k < 4 && s->nroots > ROOT_ROAD0; k++) {
+		double end = road_zone_end(&s->road, road_side_of(k), s->zone[k]);
+		g[ROOT_ROAD0 + k] = s->road_live && isfinite(end) ? road_x(s, y, k) - end : -1.0;
+	}
+	for (int i = 0; i < s->nroots; i++)
 		if (!isfinite(g[i]))
 			g[i] = 1.0;
 	return 0;
@@ -319,10 +422,12 @@ static int jacobian(double t, double cj, const double *y, const double *yp,
 	for (int i = 0; i < n; i++)
 		F0[i] = r[i] - s->id[i] * yp[i];
 	memcpy(yy, y, (size_t)n * sizeof(double));
-	const int full[] = { IX_VX, IX_VY, IX_R, IX_AX, IX_AY };
+	/* s enters the model only on a ramp; its own row (ds/dt = V) comes
+	 * with the vx and vy columns. */
+	const int full[] = { IX_VX, IX_VY, IX_R, IX_AX, IX_AY, s->ix_s };
 	for (size_t c = 0; c < sizeof full / sizeof full[0]; c++) {
 		int j = full[c];
-		if (j >= n)
+		if ((j == IX_AY && !HAS_AY(s)) || j < 0 || (j == s->ix_s && !s->road_ramp))
 			continue;
 		double h = sq * fmax(fabs(y[j]), 1.0);
 		yy[j] = y[j] + h;
@@ -336,15 +441,17 @@ static int jacobian(double t, double cj, const double *y, const double *yp,
 	inputs io;
 	vehicle_motion x;
 	vehicle_eval_out o;
+	model_params tmp;
+	const model_params *mp = model_at(s, y, &tmp);
 	inputs_at(s, &s->mode, t, y, &io);
 	motion_of(y, &x);
-	vehicle_eval(&s->mp, &io.in, &x, y[IX_AX], n > IX_AY ? y[IX_AY] : 0.0, &o);
+	vehicle_eval(mp, &io.in, &x, y[IX_AX], HAS_AY(s) ? y[IX_AY] : 0.0, &o);
 	for (int k = 0; k < 4; k++) {
 		int j = IX_W0 + k;
 		double xk, yk, Fx, Fy, FB;
 		double h = sq * fmax(fabs(y[j]), 1.0);
 		vehicle_wheel_position(v, k, &xk, &yk);
-		vehicle_wheel_forces_at(&s->mp, io.in.delta_rad, &o, k, y[j] + h, &Fx, &Fy, &FB);
+		vehicle_wheel_forces_at(mp, io.in.delta_rad, &o, k, y[j] + h, &Fx, &Fy, &FB);
 		double dFx = (Fx - o.Fx_N[k]) / h, dFy = (Fy - o.Fy_N[k]) / h;
 		double dFB = (FB - o.FB_N[k]) / h;
 		double dTb = 0.0;
@@ -359,7 +466,7 @@ static int jacobian(double t, double cj, const double *y, const double *yp,
 		JE(IX_R, j) = -(xk * dFy - yk * dFx) / v->Iz_kgm2;
 		JE(j, j) = -(v->rw_m * dFB - dTb) / v->Iw_kgm2;
 		JE(IX_AX, j) = -dFx / v->mass_kg;
-		if (n > IX_AY)
+		if (HAS_AY(s))
 			JE(IX_AY, j) = -dFy / v->mass_kg;
 	}
 	/* psi: only the position rates depend on it. */
@@ -409,12 +516,13 @@ static void make_consistent(sim *s)
 	if (!pw_dynamic(s))
 		for (int k = 0; k < 4; k++)
 			s->y[IX_PW0 + k] = circuit_line(&io.line, k);
+	model_params tmp;
 	inputs_at(s, &s->mode, s->t, s->y, &io);
 	motion_of(s->y, &x);
-	vehicle_eval_consistent(&s->mp, &io.in, &x, s->y[IX_AX],
-	                        s->n > IX_AY ? s->y[IX_AY] : 0.0, &o);
+	vehicle_eval_consistent(model_at(s, s->y, &tmp), &io.in, &x, s->y[IX_AX],
+	                        HAS_AY(s) ? s->y[IX_AY] : 0.0, &o);
 	s->y[IX_AX] = o.ax_mps2;
-	if (s->n > IX_AY)
+	if (HAS_AY(s))
 		s->y[IX_AY] = o.ay_mps2;
 	residual(s->t, s->y, zero, r, s);
 	for (int i = 0; i < s->n; i++)
@@ -428,7 +536,7 @@ static void set_ids(sim *s)
 	for (int k = 0; k < 4; k++)
 		s->id[IX_PW0 + k] = pw_dynamic(s) ? 1.0 : 0.0;
 	s->id[IX_AX] = 0.0;
-	if (s->n > IX_AY)
+	if (HAS_AY(s))
 		s->id[IX_AY] = 0.0;
 }
 
@@ -449,6 +557,7 @@ static int restart(sim *s, int calc_ic)
 
 	set_ids(s);
 	modes_at(s, s->t, &s->mode);
+	road_onset(s, &s->mode);
 	make_consistent(s);
 	s->need_restart = 0;
 	if (s->p.solver.wheel != WHEEL_IDA)
@@ -518,10 +627,11 @@ static void rk4_deriv(sim *s, double t, const double *y, double *dy, double *ax_
 	inputs io;
 	vehicle_motion x;
 
+	model_params tmp;
 	modes_at(s, t, &m);
 	inputs_at(s, &m, t, y, &io);
 	motion_of(y, &x);
-	vehicle_eval_slip_consistent(&s->mp, &io.in, &x, s->slip, ax_guess[0],
+	vehicle_eval_slip_consistent(model_at(s, y, &tmp), &io.in, &x, s->slip, ax_guess[0],
 	                             ax_guess[1], o);
 	s->rk4_evals++;
 	ax_guess[0] = o->ax_mps2;
@@ -536,31 +646,43 @@ static void rk4_deriv(sim *s, double t, const double *y, double *dy, double *ax_
 static int analytic_step(sim *s, double h)
 {
 	double t0 = s->t, y0[NX_MAX], k1[NX_MAX], k2[NX_MAX], k3[NX_MAX], k4[NX_MAX];
-	double yt[NX_MAX], ax[2] = { s->y[IX_AX], s->n > IX_AY ? s->y[IX_AY] : 0.0 };
+	double yt[NX_MAX], ax[2] = { s->y[IX_AX], HAS_AY(s) ? s->y[IX_AY] : 0.0 };
 	vehicle_eval_out o1, o;
 	input_modes m0, m1;
 	inputs io0;
 	const int nb = IX_AX;  /* integrated components (omega is overwritten) */
 
 	memcpy(y0, s->y, sizeof y0);
+	double mu_k0[4];
+	{
+		model_params tmp;
+		const model_params *mp0 = model_at(s, y0, &tmp);
+		for (int k = 0; k < 4; k++)
+			mu_k0[k] = vehicle_wheel_mu(mp0, k);
+	}
 	modes_at(s, t0, &m0);
 	inputs_at(s, &m0, t0, y0, &io0);
 	rk4_deriv(s, t0, y0, k1, ax, &o1);
 	double ax1[2] = { ax[0], ax[1] };
-	for (int i = 0; i < nb; i++)
-		yt[i] = y0[i] + 0.5 * h * k1[i];
+	/* the integrated components: 0 .. nb-1, and s on a road with boundaries */
+	const int ni = s->ix_s >= 0 ? nb + 1 : nb;
+#define IC(c) ((c) < nb ? (c) : s->ix_s)
+	memcpy(yt, y0, sizeof yt);
+	for (int c = 0; c < ni; c++)
+		yt[IC(c)] = y0[IC(c)] + 0.5 * h * k1[IC(c)];
 	rk4_deriv(s, t0 + 0.5 * h, yt, k2, ax, &o);
-	for (int i = 0; i < nb; i++)
-		yt[i] = y0[i] + 0.5 * h * k2[i];
+	for (int c = 0; c < ni; c++)
+		yt[IC(c)] = y0[IC(c)] + 0.5 * h * k2[IC(c)];
 	rk4_deriv(s, t0 + 0.5 * h, yt, k3, ax, &o);
-	for (int i = 0; i < nb; i++)
-		yt[i] = y0[i] + h * k3[i];
+	for (int c = 0; c < ni; c++)
+		yt[IC(c)] = y0[IC(c)] + h * k3[IC(c)];
 	rk4_deriv(s, t0 + h, yt, k4, ax, &o);
-	for (int i = 0; i < nb; i++)
-		s->y[i] = y0[i] + (h / 6.0) * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+	for (int c = 0; c < ni; c++)
+		s->y[IC(c)] = y0[IC(c)] + (h / 6.0) * (k1[IC(c)] + 2 * k2[IC(c)] + 2 * k3[IC(c)] + k4[IC(c)]);
+#undef IC
 	s->t = t0 + h;
 	s->y[IX_AX] = ax1[0];  /* the fixed point restarts from k1's ax (14.1 step 6) */
-	if (s->n > IX_AY)
+	if (HAS_AY(s))
 		s->y[IX_AY] = ax1[1];
 
 	modes_at(s, s->t, &m1);
@@ -570,7 +692,12 @@ static int analytic_step(sim *s, double h)
 		                                  s->y[IX_R], d1);
 		double dVdt = s->p.solver.wheel_dvdt ? (V1 - o1.V_mps[k]) / h : 0.0;
 		double omega_prev = y0[IX_W0 + k];
-		s->slip[k] = vehicle_slip_update(&s->mp, s->slip[k], o1.Fz_N[k],
+		/* the friction of this wheel over the step (its value at the
+		 * step's start: the zones change between macro steps) */
+		model_params mk = s->mp;
+		mk.mu_road = mu_k0[k];
+		mk.mu_per_wheel = 0;
+		s->slip[k] = vehicle_slip_update(&mk, s->slip[k], o1.Fz_N[k],
 		                                 o1.alpha_rad[k], io0.in.Tb_Nm[k],
 		                                 io0.in.Td_Nm[k], o1.V_mps[k], dVdt, h);
 		s->y[IX_W0 + k] = fmax(V1 * (1.0 - s->slip[k]) / s->p.vehicle.rw_m, 0.0);
@@ -587,6 +714,15 @@ static int analytic_step(sim *s, double h)
 		inputs_at(s, &m1, s->t, s->y, &io1);
 		for (int k = 0; k < 4; k++)
 			s->y[IX_PW0 + k] = io1.Pw[k];
+	}
+	/* The road at the macro step's end: onset, then each wheel's zone from
+	 * its position (a crossing inside the step acts from the next step). */
+	if (s->ix_s >= 0) {
+		road_onset(s, &m1);
+		unsigned c = road_locate(s);
+		for (int k = 0; k < 4; k++)
+			if (c & (1u << k))
+				s->t_road[k] = s->t;
 	}
 	s->stats.steps++;
 	double V = hypot(s->y[IX_VX], s->y[IX_VY]);
@@ -658,6 +794,7 @@ static int ida_advance(sim *s, double t1)
 			tout = fmin(tout, (floor(s->t / s->Ts + TICK_ROUND) + 1.0) * s->Ts);
 		s->ida_fresh = 0;
 		int rf[NROOTS] = { 0 };
+		int road_cross = 0;
 		double t = s->t;
 		int rc = dae_solve(s->dae, tout, tstop, &t, s->y, s->yp, rf);
 		s->t = t;
@@ -672,9 +809,22 @@ static int ida_advance(sim *s, double t1)
 					record_lock(s, k, s->t);
 					locked = 1;
 				}
+			/* A wheel at the end of its zone: the next zone from now on. */
+			for (int k = 0; k < 4 && s->nroots > ROOT_ROAD0; k++)
+				if (rf[ROOT_ROAD0 + k]) {
+					s->zone[k]++;
+					s->t_road[k] = s->t;
+					road_cross = 1;
+				}
+			if (road_cross) {
+				road_hold(s);
+				s->eval_cached = 0;
+			}
 			if (rf[0] && s->mode.braking)
 				return 1;
-			if (locked)
+			if (road_cross)
+				want_restart(s, RESTART_COLD);  /* the friction changed */
+			else if (locked)
 				want_restart(s, RESTART_WARM);  /* a fresh start forgets the root */
 			continue;
 		}
@@ -710,15 +860,19 @@ static void analyse(sim *s)
 	vehicle_motion x;
 	vehicle_eval_out o;
 
+	model_params tmp;
+	const model_params *mp;
+
 	if (s->p.solver.wheel != WHEEL_IDA)
 		modes_at(s, s->t, &s->mode);
+	mp = model_at(s, s->y, &tmp);
 	inputs_at(s, &s->mode, s->t, s->y, &io);
 	motion_of(s->y, &x);
-	vehicle_eval_consistent(&s->mp, &io.in, &x, s->y[IX_AX],
-	                        s->n > IX_AY ? s->y[IX_AY] : 0.0, &o);
+	vehicle_eval_consistent(mp, &io.in, &x, s->y[IX_AX],
+	                        HAS_AY(s) ? s->y[IX_AY] : 0.0, &o);
 	s->eval = o;
 	s->eval_cached = 1;
-	stability_analyze(&s->mp, &io.in, &x, o.Fz_N, o.slip, s->p.solver.jac,
+	stability_analyze(mp, &io.in, &x, o.Fz_N, o.slip, s->p.solver.jac,
 	                  s->p.abs.sigma_spin, &s->stab);
 	s->t_stab = s->t;
 	s->thr_rear_used = abs_threshold(&s->p.abs, &s->abs, W_RL);
@@ -850,6 +1004,8 @@ void sim_current_sample(const sim *s, sim_sample *out)
 	vehicle_eval_out o;
 	input_modes m;
 	const double *y = s->y;
+	model_params tmp;
+	const model_params *mp = model_at(s, y, &tmp);
 
 	if (s->p.solver.wheel == WHEEL_IDA)
 		m = s->mode;
@@ -861,8 +1017,8 @@ void sim_current_sample(const sim *s, sim_sample *out)
 	if (s->eval_cached)
 		o = s->eval;
 	else
-		vehicle_eval_consistent(&s->mp, &io.in, &x, y[IX_AX],
-		                        s->n > IX_AY ? y[IX_AY] : 0.0, &o);
+		vehicle_eval_consistent(mp, &io.in, &x, y[IX_AX],
+		                        HAS_AY(s) ? y[IX_AY] : 0.0, &o);
 	out->t_s = s->t;
 	out->vx_mps = y[IX_VX];
 	out->vy_mps = y[IX_VY];
@@ -874,6 +1030,7 @@ void sim_current_sample(const sim *s, sim_sample *out)
 	out->Y_m = y[IX_Y];
 	out->psi_rad = y[IX_PSI];
 	out->delta_rad = io.in.delta_rad;
+	out->steer_hw_deg = io.in.delta_rad * (180.0 / M_PI) * s->p.driver.steering_ratio;
 	out->pedal_N = io.Fp_N;
 	out->V_mps = hypot(y[IX_VX], y[IX_VY]);
 	out->FX_N = o.FX_N;
@@ -900,6 +1057,8 @@ void sim_current_sample(const sim *s, sim_sample *out)
 		w->lam_ctrl = s->abs.lam[k];
 		w->t_lock_s = s->t_lock[k];
 		w->lock_passive = s->lock_passive[k];
+		w->mu = vehicle_wheel_mu(mp, k);
+		w->t_road_s = s->t_road[k];
 	}
 	out->stab = s->stab;
 	out->t_stab_s = s->t_stab;
@@ -1030,6 +1189,14 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 	s->p.abs.V_eps_mps = p->solver.V_eps_mps;   /* one V_eps for model and ABS */
 	s->mp.omega_eps_radps = p->solver.wheel == WHEEL_IDA ? p->solver.omega_eps_radps : 0.0;
 	s->n = p->vehicle.lat_load_transfer ? IX_AY + 1 : IX_AX + 1;
+	road_init(&s->road, p);
+	s->mp.mu_per_wheel = road_has_boundaries(&s->road) ||
+	                     s->road.side[ROAD_LEFT].base != p->mu ||
+	                     s->road.side[ROAD_RIGHT].base != p->mu;
+	s->ix_s = road_has_boundaries(&s->road) ? s->n++ : -1;
+	s->nroots = s->ix_s >= 0 ? NROOTS : NROOTS_BASE;
+	s->road_live = p->road.from == ROAD_FROM_START;
+	s->s_origin = 0.0;
 	s->V0 = p->maneuver.speed_kph / 3.6;
 	s->delta_max_rad = delta_rad;
 	s->t_b = p->maneuver.brake_start_s;
@@ -1039,6 +1206,7 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 	s->pedal.tau_s = p->maneuver.pedal_tau_s;
 	for (int k = 0; k < 4; k++) {
 		s->t_lock[k] = NAN;
+		s->t_road[k] = NAN;
 		s->slip[k] = 0.0;
 	}
 	s->t_thr = NAN;
@@ -1046,6 +1214,7 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 	for (int k = 0; k < 4; k++)
 		s->y[IX_W0 + k] = s->V0 / p->vehicle.rw_m;
 	abs_init(&p->abs, &s->abs, s->y + IX_W0, s->V0);
+	road_locate(s);  /* s = 0: the wheels at their offsets (from the start) */
 
 	/* Absolute tolerances: atol on SI states; pressures in MPa. */
 	for (int i = 0; i < s->n; i++)
@@ -1057,8 +1226,8 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 	modes_at(s, 0.0, &s->mode);
 	make_consistent(s);
 	if (p->solver.wheel == WHEEL_IDA) {
-		int dir[NROOTS] = { -1, -1, -1, -1, -1 };
-		s->dae = dae_new(s->n, residual, s, NROOTS, roots, dir, p->solver.rtol,
+		int dir[NROOTS] = { -1, -1, -1, -1, -1, 1, 1, 1, 1 };
+		s->dae = dae_new(s->n, residual, s, s->nroots, roots, dir, p->solver.rtol,
 		                 s->atol, p->solver.max_step_s, err, errlen);
 		if (!s->dae) {
 			free(s);
@@ -1363,6 +1532,14 @@ void sim_set_mu(sim *s, double mu)
 		return;
 	s->mp.mu_road = mu;
 	s->p.mu = mu;
+	/* a uniform road from now on (the arc length state, if any, stays) */
+	s->p.road.mu_left = s->p.road.mu_right = NAN;
+	s->p.road.both.n = s->p.road.left.n = s->p.road.right.n = 0;
+	road_init(&s->road, &s->p);
+	s->mp.mu_per_wheel = 0;
+	for (int k = 0; k < 4; k++)
+		s->zone[k] = 0;
+	road_hold(s);
 	want_restart(s, RESTART_COLD);
 }
 

@@ -107,7 +107,7 @@ static void forces(const model_params *p, double delta, double vx, double vy,
 		}
 		o->Fz_N[k] = Fz[k];
 
-		tire_input ti = { Fz[k], o->alpha_rad[k], o->slip[k], p->mu_road };
+		tire_input ti = { Fz[k], o->alpha_rad[k], o->slip[k], vehicle_wheel_mu(p, k) };
 		tire_output to;
 		tire_forces(&p->tire, &ti, &to);
 		o->FB_N[k] = to.FB_N;
@@ -125,6 +125,11 @@ static void forces(const model_params *p, double delta, double vx, double vy,
 		         + 0.5 * v->rho_air_kgm3 * v->CdA_m2 * vx * fabs(vx);
 }
 
+double vehicle_wheel_mu(const model_params *p, int k)
+{
+	return p->mu_per_wheel ? p->mu_wheel[k] : p->mu_road;
+}
+
 void vehicle_wheel_forces_at(const model_params *p, double delta_rad,
                              const vehicle_eval_out *base, int k, double omega_radps,
                              double *Fx_N, double *Fy_N, double *FB_N)
@@ -132,7 +137,7 @@ void vehicle_wheel_forces_at(const model_params *p, double delta_rad,
 	double d = k < 2 ? delta_rad : 0.0;
 	double Vk = base->V_mps[k];
 	double s = clamp((Vk - p->veh.rw_m * omega_radps) / fmax(Vk, p->V_eps_mps), -1.0, 1.0);
-	tire_input ti = { base->Fz_N[k], base->alpha_rad[k], s, p->mu_road };
+	tire_input ti = { base->Fz_N[k], base->alpha_rad[k], s, vehicle_wheel_mu(p, k) };
 	tire_output to;
 
 	tire_forces(&p->tire, &ti, &to);
@@ -246,8 +251,8 @@ void vehicle_body_jacobian_slip_frozen(const model_params *p, const vehicle_inpu
 		double da_dw = -ue / q;
 		double da[3] = { da_du, da_dw, -yk * da_du + xk * da_dw };
 		double alpha = d - atan2(w, ue);
-		tire_input tp = { Fz_N[k], alpha + ha, slip[k], p->mu_road };
-		tire_input tm = { Fz_N[k], alpha - ha, slip[k], p->mu_road };
+		tire_input tp = { Fz_N[k], alpha + ha, slip[k], vehicle_wheel_mu(p, k) };
+		tire_input tm = { Fz_N[k], alpha - ha, slip[k], vehicle_wheel_mu(p, k) };
 		tire_output op, om;
 		tire_forces(&p->tire, &tp, &op);
 		tire_forces(&p->tire, &tm, &om);

@@ -7,7 +7,7 @@ ABSIM=${ABSIM:-./absim}
 case "$ABSIM" in /*) ;; *) ABSIM="$(pwd)/$ABSIM" ;; esac
 . "$TESTS/lib/common.sh"
 
-HEADER='t_s,vx_mps,vy_mps,r_radps,rdot_radps2,ax_mps2,ay_mps2,X_m,Y_m,psi_rad,delta_rad,pedal_N,omega_fl_radps,slip_fl,alpha_fl_rad,Fx_fl_N,Fy_fl_N,Fz_fl_N,p_fl_Pa,Tb_fl_Nm,phase_fl,omega_fr_radps,slip_fr,alpha_fr_rad,Fx_fr_N,Fy_fr_N,Fz_fr_N,p_fr_Pa,Tb_fr_Nm,phase_fr,omega_rl_radps,slip_rl,alpha_rl_rad,Fx_rl_N,Fy_rl_N,Fz_rl_N,p_rl_Pa,Tb_rl_Nm,phase_rl,omega_rr_radps,slip_rr,alpha_rr_rad,Fx_rr_N,Fy_rr_N,Fz_rr_N,p_rr_Pa,Tb_rr_Nm,phase_rr,eig1_re,eig1_im,eig2_re,eig2_im,eig3_re,eig3_im,zeta_min,zeta_pair,slip_thr_front,slip_thr_rear'
+HEADER='t_s,vx_mps,vy_mps,r_radps,rdot_radps2,ax_mps2,ay_mps2,X_m,Y_m,psi_rad,delta_rad,pedal_N,omega_fl_radps,slip_fl,alpha_fl_rad,Fx_fl_N,Fy_fl_N,Fz_fl_N,p_fl_Pa,Tb_fl_Nm,phase_fl,omega_fr_radps,slip_fr,alpha_fr_rad,Fx_fr_N,Fy_fr_N,Fz_fr_N,p_fr_Pa,Tb_fr_Nm,phase_fr,omega_rl_radps,slip_rl,alpha_rl_rad,Fx_rl_N,Fy_rl_N,Fz_rl_N,p_rl_Pa,Tb_rl_Nm,phase_rl,omega_rr_radps,slip_rr,alpha_rr_rad,Fx_rr_N,Fy_rr_N,Fz_rr_N,p_rr_Pa,Tb_rr_Nm,phase_rr,eig1_re,eig1_im,eig2_re,eig2_im,eig3_re,eig3_im,zeta_min,zeta_pair,slip_thr_front,slip_thr_rear,mu_fl,mu_fr,mu_rl,mu_rr,steer_hw_deg'
 
 # --help, --version
 "$ABSIM" --help > "$T/help" 2>&1; check "--help exits 0" '[ $? -eq 0 ]'
@@ -20,7 +20,7 @@ check "--help names run" 'grep -q "absim run" "$T/help"'
 check "run exit 0" '[ $? -eq 0 ]'
 check "summary printed" 'grep -q "stopped" "$T/out"'
 check "CSV header exact" '[ "$(head -n 1 "$T/a.csv")" = "$HEADER" ]'
-check "CSV rows have 58 fields" '[ "$(awk -F, "NF != 58" "$T/a.csv" | wc -l)" -eq 0 ]'
+check "CSV rows have 63 fields" '[ "$(awk -F, "NF != 63" "$T/a.csv" | wc -l)" -eq 0 ]'
 check "CSV no spaces" '! grep -q " " "$T/a.csv"'
 check "CSV LF line endings, no CR" '! grep -q "$(printf "\r")" "$T/a.csv"'
 check "CSV no -0" '! grep -Eq "(^|,)-0(,|$)" "$T/a.csv"'
