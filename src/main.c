@@ -25,7 +25,6 @@ static const struct {
 	{ &cli_sweep_command, cmd_sweep },
 	{ &cli_show_command, cmd_show },
 	{ &cli_presets_command, cmd_presets },
-	{ &cli_sweep_command, cmd_sweep },
 };
 #define NCOMMANDS ((int)(sizeof commands / sizeof commands[0]))
 
