@@ -39,6 +39,9 @@ double charts_brake_jump_in_N(const brake_params *b);
  * force at the loads this deceleration produces (INTERFACE.md's
  * ideal_decel_mps2), m/s^2, on the uniform road p->mu. */
 double charts_ideal_decel(const absim_params *p);
+/* The same with friction mu[k] under wheel k (FL, FR, RL, RR): the ideal
+ * deceleration of a non-uniform road (issue 12). */
+double charts_ideal_decel_wheels(const absim_params *p, const double mu[ABSIM_NWHEELS]);
 
 /* A memo of charts_ideal_decel for many runs of one vehicle (a sweep's
  * worker): the value depends only on p->vehicle, p->tire and p->mu, and a

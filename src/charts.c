@@ -58,13 +58,20 @@ double charts_brake_jump_in_N(const brake_params *b)
 
 double charts_ideal_decel(const absim_params *p)
 {
+	const double mu[ABSIM_NWHEELS] = { p->mu, p->mu, p->mu, p->mu };
+
+	return charts_ideal_decel_wheels(p, mu);
+}
+
+double charts_ideal_decel_wheels(const absim_params *p, const double mu[ABSIM_NWHEELS])
+{
 	double a = 0.5 * p->mu * ABSIM_G_MPS2;
 
 	for (int it = 0; it < 60; it++) {
 		double Fz[ABSIM_NWHEELS], F = 0.0;
 		vehicle_loads(&p->vehicle, -a, 0.0, Fz);
 		for (int k = 0; k < ABSIM_NWHEELS; k++)
-			F += tire_peak_brake_coeff(&p->tire, Fz[k], p->mu, NULL) * Fz[k];
+			F += tire_peak_brake_coeff(&p->tire, Fz[k], mu[k], NULL) * Fz[k];
 		double an = F / p->vehicle.mass_kg;
 		if (fabs(an - a) < 1e-9) {
 			a = an;

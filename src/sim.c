@@ -110,6 +110,17 @@ struct sim {
 	int road_live;           /* positions count: from the start, or after onset */
 	double s_origin;         /* s at the road's distance 0                 */
 	double t_road[4];        /* last boundary crossing per wheel, NaN none */
+
+	/* The path driver (driver.mode = path), sampled at the ABS ticks: from
+	 * brake onset the hand wheel moves linearly over each tick from
+	 * drv_hw0 (at drv_t0) to drv_hw1 (at drv_t0 + Ts), deg. */
+	int drv_on;
+	double drv_t0, drv_hw0, drv_hw1;
+	double drv_delta0;       /* road-wheel angle at onset, rad             */
+	double drv_X0, drv_Y0;   /* the path: a point of it (the CG at onset),  */
+	double drv_chi0;         /* its direction there (the course angle),     */
+	double drv_kappa;        /* curvature r/V at onset, > 0 to the right;   */
+	double drv_cx, drv_cy;   /* the circle's centre (kappa != 0)            */
 	double slip[4];          /* analytic variant: the slip states         */
 
 	dae *dae;
@@ -180,6 +191,11 @@ static double steer_at(const sim *s, const input_modes *m, double t)
 {
 	if (s->steer_live)
 		return s->steer_live_rad;
+	if (s->drv_on) {
+		double f = (t - s->drv_t0) / s->Ts;
+		double hw = s->drv_hw0 + (s->drv_hw1 - s->drv_hw0) * fmin(fmax(f, 0.0), 1.0);
+		return hw / s->p.driver.steering_ratio * (M_PI / 180.0);
+	}
 	if (m->ramp_on)
 		return s->delta_max_rad * t / s->p.maneuver.steer_ramp_s;
 	return s->delta_max_rad;
@@ -617,6 +633,70 @@ static void record_lock(sim *s, int k, double t)
 	                     reference_speed(s, k) < s->p.abs.V_min_mps;
 }
 
+/* ---- the path driver ---------------------------------------------------- */
+
+#define DRV_KAPPA_LINE 1e-6  /* 1/m: a straight line below this curvature */
+#define DRV_LOCK_DEG 40.0    /* largest road-wheel angle the driver asks for */
+
+/* Lateral offset of the preview point (X, Y) + L (cos psi, sin psi) from
+ * where it would be on the path with the car on it and headed along it,
+ * > 0 to the right (man absim-preset.5 [driver]). */
+static double driver_offset(const sim *s, double L)
+{
+	double X = s->y[IX_X], Y = s->y[IX_Y], psi = s->y[IX_PSI];
+	double px = X + L * cos(psi), py = Y + L * sin(psi);
+
+	if (fabs(s->drv_kappa) < DRV_KAPPA_LINE)
+		return (px - s->drv_X0) * -sin(s->drv_chi0) + (py - s->drv_Y0) * cos(s->drv_chi0);
+	double R = 1.0 / fabs(s->drv_kappa);
+	double dist = hypot(px - s->drv_cx, py - s->drv_cy);
+	double on = sqrt(R * R + L * L);
+	return s->drv_kappa > 0.0 ? on - dist : dist - on;
+}
+
+/* The driver's work at a tick (IDA: at every tick from onset; the steer
+ * is continuous, so the restart there is warm). */
+static void driver_tick(sim *s)
+{
+	const driver_params *d = &s->p.driver;
+	const double deg = 180.0 / M_PI;
+
+	if (d->mode != DRIVER_PATH || s->steer_live || s->t < s->t_b - T_SAME_S)
+		return;
+	double hw_now = steer_at(s, &s->mode, s->t) * d->steering_ratio * deg;
+	if (!s->drv_on) {
+		/* the path the car is on at onset */
+		double V = hypot(s->y[IX_VX], s->y[IX_VY]);
+		s->drv_delta0 = steer_at(s, &s->mode, s->t);
+		s->drv_X0 = s->y[IX_X];
+		s->drv_Y0 = s->y[IX_Y];
+		s->drv_chi0 = s->y[IX_PSI] + atan2(s->y[IX_VY], s->y[IX_VX]);
+		s->drv_kappa = V > 0.0 ? s->y[IX_R] / V : 0.0;
+		if (fabs(s->drv_kappa) >= DRV_KAPPA_LINE) {
+			s->drv_cx = s->drv_X0 - sin(s->drv_chi0) / s->drv_kappa;
+			s->drv_cy = s->drv_Y0 + cos(s->drv_chi0) / s->drv_kappa;
+		}
+		s->drv_on = 1;
+	}
+	double V = hypot(s->y[IX_VX], s->y[IX_VY]);
+	double L = fmax(V * d->preview_s, d->preview_min_m);
+	double e = driver_offset(s, L);
+	double wb = s->p.vehicle.a_m + s->p.vehicle.b_m;
+	double hw_d = (s->drv_delta0 - 2.0 * wb * e / (L * L)) * d->steering_ratio * deg;
+	double hw_next = d->lag_s > 0.0 ? hw_d + (hw_now - hw_d) * exp(-s->Ts / d->lag_s) : hw_d;
+	double step = d->hw_rate_degps * s->Ts;
+	hw_next = fmin(fmax(hw_next, hw_now - step), hw_now + step);
+	/* the steering lock: a road-wheel angle of at most 40 deg */
+	double lock = DRV_LOCK_DEG * d->steering_ratio;
+	hw_next = fmin(fmax(hw_next, -lock), lock);
+	s->drv_t0 = s->t;
+	s->drv_hw0 = hw_now;
+	s->drv_hw1 = hw_next;
+	s->eval_cached = 0;
+	if (s->p.solver.wheel == WHEEL_IDA)
+		want_restart(s, RESTART_WARM);
+}
+
 /* ---- the analytic variant (MODEL.md 14.2) ------------------------------ */
 
 /* Body derivatives with the slips held; fills details of the stage. */
@@ -789,6 +869,8 @@ static int ida_advance(sim *s, double t1)
 		 * the first output time asked for; aiming at the next tick makes
 		 * the step sequence independent of dt_out and the same with and
 		 * without the ABS while no valve can switch. */
+		if (s->drv_on)
+			tstop = fmin(tstop, t1);  /* the steer's slope changes at the tick */
 		double tout = fmin(t1, tstop);
 		if (s->ida_fresh)
 			tout = fmin(tout, (floor(s->t / s->Ts + TICK_ROUND) + 1.0) * s->Ts);
@@ -890,6 +972,7 @@ static void do_tick(sim *s)
 	abs_sense in;
 	sense(s, &in);
 	unsigned changed = abs_tick(&s->p.abs, &s->abs, &in);
+	driver_tick(s);
 	if (changed && abs_fitted(s)) {
 		s->stats.valve_restarts++;
 		if (s->p.solver.wheel == WHEEL_IDA)
@@ -912,7 +995,9 @@ static long next_tick(const sim *s)
 {
 	long j = s->tick + 1;
 
-	if (abs_fitted(s) || s->p.solver.wheel != WHEEL_IDA)
+	int driver = s->p.driver.mode == DRIVER_PATH && !s->steer_live;
+	if (abs_fitted(s) || s->p.solver.wheel != WHEEL_IDA ||
+	    (driver && (double)j * s->Ts >= s->t_b - T_SAME_S))
 		return j;
 	/* The next multiple of n_out or (with the analysis) of n_stab, but not
 	 * past the end of the run: computed, not searched tick by tick. */
@@ -924,6 +1009,12 @@ static long next_tick(const sim *s)
 	}
 	if (jn > s->n_run)
 		jn = s->n_run;
+	if (driver) {
+		/* the path driver starts at the first tick at or after onset */
+		double jb = ceil(s->t_b / s->Ts - TICK_ROUND);
+		if ((double)jn > jb)
+			jn = (long)jb;
+	}
 	return jn > j ? jn : j;
 }
 

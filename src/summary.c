@@ -19,6 +19,8 @@
 
 typedef struct {
 	double t, V, vx, vy, r, ay, X, Y, psi, zeta_pair, max_re, pair_re, t_stab;
+	double hw;              /* hand-wheel angle, deg                 */
+	double mu[4];           /* friction under each wheel             */
 } trace;
 
 struct summary {
@@ -124,6 +126,9 @@ int summary_add(summary *m, const sim_sample *s)
 	t->max_re = s->stab.max_re;
 	t->pair_re = s->stab.pair_re_max;
 	t->t_stab = s->t_stab_s;
+	t->hw = s->steer_hw_deg;
+	for (int k = 0; k < 4; k++)
+		t->mu[k] = s->w[k].mu;
 	m->n++;
 	for (int k = 0; k < 4; k++) {
 		m->last_t_lock[k] = s->w[k].t_lock_s;
@@ -261,8 +266,49 @@ void summary_finish(summary *m, const absim_params *params, const char *preset,
 		v->stopping_distance_m = NAN;
 		v->mean_decel_mps2 = NAN;
 	}
-	v->ideal_decel_mps2 = isnan(m->ideal_given) ? charts_ideal_decel(params) : m->ideal_given;
+	/* The friction under each wheel averaged over time from onset to the
+	 * end (trapezoid); a road is uniform when every wheel saw road.mu at
+	 * every instant.  On a non-uniform road the ideal deceleration is the
+	 * one of these mean frictions (charts_ideal_decel_wheels). */
+	v->road_uniform = 1;
+	for (size_t i = 0; i < m->n; i++)
+		for (int k = 0; k < 4; k++)
+			if (m->tr[i].mu[k] != params->mu)
+				v->road_uniform = 0;
+	for (int k = 0; k < 4; k++) {
+		double integ = 0.0, span = 0.0;
+		int constant = 1;
+		for (size_t i = i0 + 1; i < m->n; i++) {
+			double dt = m->tr[i].t - m->tr[i - 1].t;
+			integ += 0.5 * (m->tr[i - 1].mu[k] + m->tr[i].mu[k]) * dt;
+			span += dt;
+			constant &= m->tr[i].mu[k] == m->tr[i0].mu[k];
+		}
+		/* a constant friction is its own mean, exactly */
+		v->mu_wheel_mean[k] = i0 >= m->n ? NAN
+		                      : constant || !(span > 0.0) ? m->tr[i0].mu[k]
+		                      : integ / span;
+	}
+	if (v->road_uniform)
+		v->ideal_decel_mps2 = isnan(m->ideal_given) ? charts_ideal_decel(params)
+		                                            : m->ideal_given;
+	else
+		v->ideal_decel_mps2 = charts_ideal_decel_wheels(params, v->mu_wheel_mean);
 	v->decel_ratio = v->mfdd_mps2 / v->ideal_decel_mps2;
+
+	/* Hand-wheel corrections: the largest |H(t) - H(t_b)| over the first
+	 * 2 s after onset and over the whole stop. */
+	double hw0 = AT(m, t0, hw);
+	v->hw_correction_2s_deg = v->hw_correction_max_deg = NAN;
+	if (!isnan(hw0)) {
+		v->hw_correction_2s_deg = v->hw_correction_max_deg = 0.0;
+		for (size_t i = i0; i < m->n; i++) {
+			double c = fabs(m->tr[i].hw - hw0);
+			if (m->tr[i].t <= t0 + 2.0 + 1e-9)
+				v->hw_correction_2s_deg = fmax(v->hw_correction_2s_deg, c);
+			v->hw_correction_max_deg = fmax(v->hw_correction_max_deg, c);
+		}
+	}
 
 	for (int k = 0; k < 4; k++) {
 		int passive = m->lock_passive[k];
@@ -455,6 +501,14 @@ void summary_write_json(const summary *m, FILE *f)
 	jkey(f, "path_deviation_1s_m", v->path_deviation_1s_m, 1);
 	jkey(f, "path_deviation_m", v->path_deviation_m, 1);
 	jkey(f, "steer_deg_used", p->maneuver.steer_deg, 1);
+	fprintf(f, "  \"road_uniform\": %s,\n", v->road_uniform ? "true" : "false");
+	jwheels_d(f, "mu_wheel_mean", v->mu_wheel_mean);
+	fprintf(f, "  \"driver\": {\"mode\": \"%s\", \"hw_correction_2s_deg\": ",
+	        p->driver.mode == DRIVER_PATH ? "path" : "open");
+	jnum(f, v->hw_correction_2s_deg);
+	fputs(", \"hw_correction_max_deg\": ", f);
+	jnum(f, v->hw_correction_max_deg);
+	fputs("},\n", f);
 	fprintf(f, "  \"solver\": {\"steps\": %ld, \"residual_evals\": %ld, "
 	        "\"jacobian_evals\": %ld, \"reinits\": %ld, \"valve_restarts\": %ld, "
 	        "\"newton_iters\": %ld, \"err_test_fails\": %ld, \"conv_fails\": %ld, "
