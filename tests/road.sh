@@ -49,5 +49,45 @@ check "show: driver" 'grep -q "^mode = path " "$T/shown.ini" && grep -q "^steeri
 "$ABSIM" show "$T/shown.ini" > "$T/shown2.ini" 2> "$T/err"
 check "show: round trip" 'cmp -s "$T/shown.ini" "$T/shown2.ini"'
 
+# col FILE NAME: the column number of NAME in a CSV header
+col() { head -n 1 "$1" | tr ',' '\n' | grep -n "^$2\$" | cut -d: -f1; }
+
+# a uniform segment list is the uniform road: the same CSV, byte for byte
+"$ABSIM" run fig3-7-abs --quiet --csv "$T/u1.csv" > /dev/null 2>&1
+"$ABSIM" run fig3-7-abs --quiet --csv "$T/u2.csv" --set road.segments="0:0.3 40:0.3" \
+	--set road.mu_right=0.3 > /dev/null 2>&1
+check "uniform segments: same CSV" 'cmp -s "$T/u1.csv" "$T/u2.csv"'
+# ... and a real boundary changes it
+"$ABSIM" run fig3-7-abs --quiet --csv "$T/u3.csv" --set road.segments="0:0.3 40:0.35" > /dev/null 2>&1
+check "a boundary: another CSV" '! cmp -s "$T/u1.csv" "$T/u3.csv"'
+
+# split-mu, no ABS, no driver: the car yaws toward the high-mu side (left
+# is psi < 0: r > 0 turns right), and the mirror road mirrors it
+"$ABSIM" run split-mu --quiet --set driver.mode=open --csv "$T/sl.csv" > /dev/null 2>&1
+"$ABSIM" run split-mu --quiet --set driver.mode=open --set road.mu_left=0.3 \
+	--set road.mu_right=0.8 --csv "$T/sr.csv" > /dev/null 2>&1
+c=$(col "$T/sl.csv" psi_rad)
+check "split-mu high left: yaws left" '[ "$(tail -n 1 "$T/sl.csv" | cut -d, -f$c | awk "{print (\$1 < -0.05)}")" = 1 ]'
+check "split-mu high right: yaws right" '[ "$(tail -n 1 "$T/sr.csv" | cut -d, -f$c | awk "{print (\$1 > 0.05)}")" = 1 ]'
+c=$(col "$T/sl.csv" steer_hw_deg)
+check "open driver: hand wheel at 0" '[ "$(tail -n +2 "$T/sl.csv" | cut -d, -f$c | sort -u | tr -d "\n")" = 0 ]'
+
+# with the path driver (and ABS, so that the fronts can steer) the
+# hand-wheel correction steers away from the high-mu side: to the right
+# (> 0) with the left on mu 0.8, and the car yaws far less
+"$ABSIM" run split-mu-abs --quiet --csv "$T/pl.csv" --json "$T/pl.json" > /dev/null 2>&1
+"$ABSIM" run split-mu-abs --quiet --set road.mu_left=0.3 --set road.mu_right=0.8 \
+	--csv "$T/pr.csv" > /dev/null 2>&1
+"$ABSIM" run split-mu-abs --quiet --set driver.mode=open --csv "$T/po.csv" > /dev/null 2>&1
+c=$(col "$T/pl.csv" steer_hw_deg)
+check "path driver, high left: steers right" 'awk -F, -v c=$c "NR > 1 { if (\$c < mn) mn = \$c; if (\$c > mx) mx = \$c } END { exit !(mx > 30 && mn > -1) }" "$T/pl.csv"'
+check "path driver, high right: steers left" 'awk -F, -v c=$c "NR > 1 { if (\$c < mn) mn = \$c; if (\$c > mx) mx = \$c } END { exit !(mn < -30 && mx < 1) }" "$T/pr.csv"'
+p=$(col "$T/pl.csv" psi_rad)
+psi_l=$(tail -n 1 "$T/pl.csv" | cut -d, -f$p)
+psi_o=$(tail -n 1 "$T/po.csv" | cut -d, -f$p)
+check "path driver: less yaw than open" 'awk -v x="$psi_l" -v y="$psi_o" "BEGIN { x = x < 0 ? -x : x; y = y < 0 ? -y : y; exit !(x < 0.5 * y && y > 0.5) }"'
+check "JSON: driver keys" 'grep -q "\"driver\": {\"mode\": \"path\", \"hw_correction_2s_deg\": [0-9]" "$T/pl.json"'
+check "JSON: road keys" 'grep -q "\"road_uniform\": false" "$T/pl.json" && grep -q "\"mu_wheel_mean\": {\"fl\": 0.8, \"fr\": 0.3, \"rl\": 0.8, \"rr\": 0.3}" "$T/pl.json"'
+
 echo "road: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
