@@ -197,6 +197,62 @@ static void test_uniform_segments(void **state)
 	}
 }
 
+/* The path driver holds the circle of onset: with ABS on the wet turn
+ * (fig3-7-abs) the final path deviation is a fraction of the open-loop
+ * one; coasting on the circle (no pedal) it hardly corrects at all. */
+static void test_driver_circle(void **state)
+{
+	summary_values open_v, path_v, coast_v;
+	const char *const path[] = { "driver.mode=path", NULL };
+	const char *const coast_sets[] = { "driver.mode=path", "maneuver.pedal_kgf=0",
+	                                   "maneuver.t_end_s=8", NULL };
+	(void)state;
+	test_run("fig3-7-abs", NULL, &open_v, NULL, NULL);
+	test_run("fig3-7-abs", path, &path_v, NULL, NULL);
+	assert_true(fabs(open_v.path_deviation_m) > 1.0);
+	assert_true(fabs(path_v.path_deviation_m) < 0.25 * fabs(open_v.path_deviation_m));
+	assert_true(open_v.hw_correction_max_deg == 0.0);
+	assert_true(path_v.hw_correction_max_deg > 10.0);
+	test_run("fig3-7", coast_sets, &coast_v, NULL, NULL);
+	assert_true(coast_v.hw_correction_max_deg < 3.0);
+	assert_true(fabs(coast_v.path_deviation_1s_m) < 0.05);
+}
+
+typedef struct {
+	double ratio, rate, t_prev, hw_prev, worst_rate, worst_lock, worst_open;
+	int n, path;
+} hw_ctx;
+
+static void on_hw(void *vctx, const sim_sample *s, const sim *sm)
+{
+	hw_ctx *c = vctx;
+	(void)sm;
+	if (c->n++ > 0 && s->t_s > c->t_prev)
+		c->worst_rate = fmax(c->worst_rate, fabs(s->steer_hw_deg - c->hw_prev) /
+		                                    (s->t_s - c->t_prev));
+	c->worst_lock = fmax(c->worst_lock, fabs(s->steer_hw_deg) - 40.0 * c->ratio);
+	c->worst_open = fmax(c->worst_open, fabs(s->steer_hw_deg -
+	                                         s->delta_rad * 180.0 / M_PI * c->ratio));
+	c->t_prev = s->t_s;
+	c->hw_prev = s->steer_hw_deg;
+}
+
+/* The hand wheel moves at most at its rate limit, stays within the lock,
+ * and is always the road-wheel angle times the steering ratio. */
+static void test_driver_limits(void **state)
+{
+	hw_ctx c = { 0 };
+	const char *const sets[] = { "driver.hw_rate_degps=200", "driver.steering_ratio=15",
+	                             "solver.dt_out_s=0.005", NULL };
+	(void)state;
+	c.ratio = 15.0;
+	test_run("split-mu", sets, NULL, on_hw, &c);
+	assert_true(c.worst_rate <= 200.0 * (1.0 + 1e-9));
+	assert_true(c.worst_rate > 150.0);       /* the limit is reached */
+	assert_true(c.worst_lock <= 1e-9);
+	assert_true(c.worst_open < 1e-9);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -205,6 +261,8 @@ int main(void)
 		cmocka_unit_test(test_crossing_analytic),
 		cmocka_unit_test(test_ramp),
 		cmocka_unit_test(test_uniform_segments),
+		cmocka_unit_test(test_driver_circle),
+		cmocka_unit_test(test_driver_limits),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
