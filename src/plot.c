@@ -1071,6 +1071,59 @@ static int path_onset(const runtable *t, const int idx[6], double o[5])
 	       isfinite(o[4]);
 }
 
+/* The friction zones (issue 12): on a run whose CSV has the mu_* columns
+ * and whose wheels did not all see one friction, a band 1 m to each side
+ * of the path, coloured by the friction under that side's wheels (the
+ * mean of its front and rear wheel), into $S<k>_mu_left / _right.
+ * Returns 1 when the bands were written; lo, hi widen to their range. */
+#define PATH_BAND_M 1.0
+#define PATH_BAND_SRC_MAX 16     /* runs that get bands (the first ones) */
+static int path_road_bands(ctx *c, int k, const int idx[6], double *lo, double *hi)
+{
+	static const char *const mu_cols[] = { "mu_fl", "mu_fr", "mu_rl", "mu_rr" };
+	const runtable *t = c->rq->src[k].table;
+	size_t n = runtable_rows(t);
+	int m[4], varies = 0;
+	double first = NAN;
+
+	for (int w = 0; w < 4; w++)
+		if ((m[w] = runtable_col(t, mu_cols[w])) < 0)
+			return 0;
+	for (size_t i = 0; i < n && !varies; i++)
+		for (int w = 0; w < 4; w++) {
+			double v = runtable_get(t, i, m[w]);
+			if (!isfinite(v))
+				continue;
+			if (isnan(first))
+				first = v;
+			else if (v != first)
+				varies = 1;
+		}
+	if (!varies)
+		return 0;
+	for (int side = 0; side < 2; side++) {
+		/* left: FL, RL, at -PATH_BAND_M along body y; right: FR, RR */
+		double sgn = side == 0 ? -1.0 : 1.0;
+		sb_printf(c->b, "$S%d_mu_%s << EOD\n# X_m Y_m mu\n", k + 1,
+		          side == 0 ? "left" : "right");
+		for (size_t i = 0; i < n; i++) {
+			double X = runtable_get(t, i, idx[0]), Y = runtable_get(t, i, idx[1]);
+			double psi = runtable_get(t, i, idx[5]);
+			double mu = 0.5 * (runtable_get(t, i, m[side]) + runtable_get(t, i, m[side + 2]));
+			if (!isfinite(X) || !isfinite(Y) || !isfinite(psi) || !isfinite(mu))
+				continue;
+			sb_num(c->b, X - sgn * PATH_BAND_M * sin(psi));
+			sb_num(c->b, Y + sgn * PATH_BAND_M * cos(psi));
+			sb_num(c->b, mu);
+			sb_puts(c->b, "\n");
+			*lo = fmin(*lo, mu);
+			*hi = fmax(*hi, mu);
+		}
+		sb_puts(c->b, "EOD\n");
+	}
+	return 1;
+}
+
 static int kind_path(ctx *c)
 {
 	static const char *const cols[] = {
@@ -1080,6 +1133,8 @@ static int kind_path(ctx *c)
 	int k, idx[6], rc;
 	double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
 	double o[5];
+	double mu_lo = INFINITY, mu_hi = -INFINITY;
+	int bands[PATH_BAND_SRC_MAX] = { 0 }, any_band = 0;
 
 	for (k = 0; k < c->rq->nsrc; k++) {
 		const runtable *t = c->rq->src[k].table;
@@ -1101,6 +1156,8 @@ static int kind_path(ctx *c)
 			}
 		}
 		sb_puts(c->b, "EOD\n");
+		if (k < PATH_BAND_SRC_MAX && path_road_bands(c, k, idx, &mu_lo, &mu_hi))
+			bands[k] = any_band = 1;
 		if (path_onset(t, idx, o)) {
 			double X0 = o[0], Y0 = o[1], V0 = o[2], r0 = o[3], chi = o[4];
 			int j;
@@ -1148,7 +1205,22 @@ static int kind_path(ctx *c)
 	}
 	user_xrange(c);
 	user_yrange(c);
+	if (any_band) {
+		/* light blue: low friction (ice, wet), dark grey: dry asphalt */
+		sb_puts(c->b, "set palette defined (0 '#cfe6fa', 1 '#4d4d4d')\n"
+		              "set cblabel 'mu under the wheels'\n");
+		range_cmd(c->b, "cb", mu_hi > mu_lo ? mu_lo : mu_lo - 0.05,
+		          mu_hi > mu_lo ? mu_hi : mu_hi + 0.05);
+	}
 	pc_begin(&pc, c->b);
+	for (k = 0; k < c->rq->nsrc && k < PATH_BAND_SRC_MAX; k++) {
+		if (!bands[k])
+			continue;
+		pc_next(&pc);
+		sb_printf(c->b, "$S%d_mu_left using 1:2:3 with lines lw 7 lc palette notitle", k + 1);
+		pc_next(&pc);
+		sb_printf(c->b, "$S%d_mu_right using 1:2:3 with lines lw 7 lc palette notitle", k + 1);
+	}
 	for (k = 0; k < c->rq->nsrc; k++) {
 		const runtable *t = c->rq->src[k].table;
 		need_cols(c, k, cols, 6, idx);

@@ -89,5 +89,17 @@ check "path driver: less yaw than open" 'awk -v x="$psi_l" -v y="$psi_o" "BEGIN 
 check "JSON: driver keys" 'grep -q "\"driver\": {\"mode\": \"path\", \"hw_correction_2s_deg\": [0-9]" "$T/pl.json"'
 check "JSON: road keys" 'grep -q "\"road_uniform\": false" "$T/pl.json" && grep -q "\"mu_wheel_mean\": {\"fl\": 0.8, \"fr\": 0.3, \"rl\": 0.8, \"rr\": 0.3}" "$T/pl.json"'
 
+# the path plot shades the friction zones of a non-uniform road only
+if "$ABSIM" plot split-mu split-mu-abs --kind path --out "$T/p.txt" --script "$T/p.gp" 2> "$T/err"; then
+	check "plot: bands for split-mu" 'grep -q "^\$S1_mu_left << EOD" "$T/p.gp" && grep -q "^\$S2_mu_right << EOD" "$T/p.gp" && grep -q "lc palette" "$T/p.gp"'
+	# the left band of split-mu: 1 m to the left (Y = -1 on the straight), mu 0.8
+	sed -n '/^\$S1_mu_left << EOD/,/^EOD/p' "$T/p.gp" | grep -v '^[#$E]' > "$T/band"
+	check "plot: left band at mu 0.8" 'awk "{ n++; if (\$3 != 0.8) bad++; if (n <= 200 && \$2 != -1) bad++ } END { exit !(n > 200 && bad == 0) }" "$T/band"'
+	"$ABSIM" plot fig3-7 --kind path --out "$T/q.txt" --script "$T/q.gp" 2> "$T/err"
+	check "plot: no bands on a uniform road" '! grep -q "_mu_left" "$T/q.gp" && ! grep -q "palette" "$T/q.gp"'
+else
+	echo "SKIPPED: plot (no gnuplot: $(cat "$T/err"))"
+fi
+
 echo "road: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
