@@ -27,7 +27,12 @@ typedef struct {
 	double Por_Pa;      /* rear push-out pressure, Pa                    */
 	double tau_line_s;  /* [X] lag of the wheel pressure behind the line
 	                       pressure without ABS (6.4), s; 0 = none      */
+	int axles;          /* brake_axles: which brakes act (a test rig)    */
 } brake_params;
+
+/* brake.axles: the brakes of the other axle give no torque (the pressure
+ * chain is unchanged), as on the rig of R13-H Annex 6 Appendix 2. */
+typedef enum { BRAKE_AXLES_BOTH = 0, BRAKE_AXLES_FRONT = 1, BRAKE_AXLES_REAR = 2 } brake_axles;
 
 typedef struct {
 	double Fbi_N;       /* booster input force (6.2)                     */
@@ -47,7 +52,7 @@ double brake_booster_runout_output(const brake_params *p);
 void brake_chain(const brake_params *p, double Fp_N, brake_line *out);
 
 /* Brake torque (N m, >= 0) of a front (front != 0) or rear wheel from its
- * wheel-cylinder pressure (6.7). */
+ * wheel-cylinder pressure (6.7); 0 for an axle that brake.axles leaves out. */
 double brake_torque(const brake_params *p, int front, double Pw_Pa);
 
 /* Pedal force at which the booster input reaches the drag force Fbd: below

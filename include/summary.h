@@ -54,6 +54,10 @@ void summary_set_ideal_decel(summary *m, double a_mps2);
  * it or m could not grow); *oom (may be NULL) is 1 when m could not grow. */
 typedef int (*summary_each_fn)(void *ctx, const sim_sample *smp);
 sim_status summary_run(summary *m, sim *s, summary_each_fn each, void *ctx, int *oom);
+/* Also hand every sample that goes into m (summary_add: the current one
+ * and the recording grid of summary_run) to fn(ctx, smp), for a caller
+ * that measures more from the same stream (absim test); fn NULL: none. */
+void summary_set_tap(summary *m, sim_sink_fn fn, void *ctx);
 const summary_values *summary_get(const summary *m);
 void summary_write_json(const summary *m, FILE *f);
 void summary_write_text(const summary *m, FILE *f);

@@ -31,6 +31,10 @@ typedef struct {
 	double c_rr;             /* [X] rolling resistance coefficient        */
 	double CdA_m2;           /* [X] drag area                             */
 	double rho_air_kgm3;     /* [X] air density                           */
+	/* Procedure data (absim test), never read by the model: */
+	double mass_unladen_kg;  /* unladen mass; NaN = not given            */
+	double cg_height_unladen_m; /* its CG height; NaN = cg_height_m      */
+	double v_max_kph;        /* maximum design speed                      */
 } vehicle_params;
 
 /* Everything the model function needs (parameters, not state). */

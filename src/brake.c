@@ -49,6 +49,7 @@ void brake_params_default(brake_params *p)
 	p->rdr_m = 0.100;
 	p->Por_Pa = 0.10 * MPA;
 	p->tau_line_s = 0.0;            /* [X] 6.4: off */
+	p->axles = BRAKE_AXLES_BOTH;
 }
 
 double brake_booster_runout_output(const brake_params *p)
@@ -81,6 +82,8 @@ void brake_chain(const brake_params *p, double Fp_N, brake_line *out)
 double brake_torque(const brake_params *p, int front, double Pw_Pa)
 {
 	double A, Po, BF, rd;
+	if ((front && p->axles == BRAKE_AXLES_REAR) || (!front && p->axles == BRAKE_AXLES_FRONT))
+		return 0.0;
 	if (front) {
 		A = p->Awf_m2;
 		Po = p->Pof_Pa;

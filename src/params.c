@@ -32,6 +32,10 @@ static void vehicle_default(vehicle_params *v)
 	v->c_rr = 0.0;                  /* 1 [X] */
 	v->CdA_m2 = 0.0;                /* 1 [X] */
 	v->rho_air_kgm3 = 1.2;
+	v->mass_unladen_kg = NAN;       /* absim test: not given, laden only */
+	v->cg_height_unladen_m = NAN;   /* not given: cg_height_m */
+	v->v_max_kph = 180.0;           /* absim test: not in MODEL.md; a small
+	                                   car's top speed (0.8 v_max > 120) */
 }
 
 static void maneuver_default(maneuver_params *m)

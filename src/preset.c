@@ -112,6 +112,7 @@ static const char *const abs_ref_names[] = { "true", "estimated", NULL };
 static const char *const phase4_names[] = { "dump", "hold", NULL };
 static const char *const wheel_names[] = { "ida", "analytic", NULL };
 static const char *const jac_names[] = { "slip", "omega", NULL };
+static const char *const axles_names[] = { "both", "front", "rear", NULL };
 
 static const char *const section_names[] = {
 	"preset", "vehicle", "tire", "road", "maneuver", "brake", "abs", "solver"
@@ -156,6 +157,12 @@ static const key_def key_table[] = {
 	    "drag area Cd A, extension (MODEL.md 1)"),
 	NUM("vehicle", "rho_air_kgm3", "kg/m^3", vehicle.rho_air_kgm3, 1, GE, 0, LE, 10,
 	    "air density for the drag force (MODEL.md 1)"),
+	NUM("vehicle", "mass_unladen_kg", "kg", vehicle.mass_unladen_kg, 1, GE, 50, LE, 5000,
+	    "absim test: unladen mass; empty = not given (laden runs only)"),
+	NUM("vehicle", "cg_height_unladen_m", "m", vehicle.cg_height_unladen_m, 1, GE, 0, LE, 2,
+	    "absim test: CG height unladen; empty = cg_height_m"),
+	NUM("vehicle", "v_max_kph", "km/h", vehicle.v_max_kph, 1, GT, 0, LE, 500,
+	    "absim test: maximum design speed v_max (r13h runs at 0.8 v_max, <= 120)"),
 
 	/* [tire]: MODEL.md 5.5, 5.6; coefficients in the model's US units */
 	{ .section = "tire", .key = "type", .type = K_TIRE, .unit = "", .scale = 1,
@@ -262,6 +269,8 @@ static const key_def key_table[] = {
 	    "rear push-out pressure Por (6.7)"),
 	NUM("brake", "line_lag_s", "s", brake.tau_line_s, 1, GE, 0, LE, 10,
 	    "without ABS: first-order lag of the wheel pressure; 0 = none (6.4)"),
+	ENUMK("brake", "axles", brake.axles, axles_names,
+	      "test rig: only these brakes act (both, front, rear); absim test r13h"),
 
 	/* [abs]: MODEL.md 7.2, 7.3, 7.5, 8.2, 9.3 */
 	ENUMK("abs", "mode", abs.mode, abs_mode_names,

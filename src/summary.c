@@ -37,6 +37,8 @@ struct summary {
 	double ideal_given;     /* summary_set_ideal_decel, NaN if not given */
 	double abs_active_time[4];
 	double max_slip[4];
+	sim_sink_fn tap;        /* summary_set_tap */
+	void *tap_ctx;
 };
 
 summary *summary_new(void)
@@ -86,6 +88,12 @@ sim_status summary_run(summary *m, sim *s, summary_each_fn each, void *ctx, int 
 	return st;
 }
 
+void summary_set_tap(summary *m, sim_sink_fn fn, void *ctx)
+{
+	m->tap = fn;
+	m->tap_ctx = ctx;
+}
+
 void summary_set_ideal_decel(summary *m, double a_mps2)
 {
 	m->ideal_given = a_mps2;
@@ -109,6 +117,8 @@ int summary_add(summary *m, const sim_sample *s)
 		m->tr = t;
 		m->cap = cap;
 	}
+	if (m->tap)
+		m->tap(m->tap_ctx, s);
 	trace *t = &m->tr[m->n];
 	double dt = m->n ? s->t_s - m->tr[m->n - 1].t : 0.0;
 	t->t = s->t_s;
