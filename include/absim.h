@@ -21,7 +21,8 @@
 #define ABSIM_UNSTABLE_RE_PER_S 1e-3
 
 /* Process exit statuses (INTERFACE.md). */
-enum { EXIT_SIM = 1, EXIT_USAGE = 2, EXIT_IO = 3 };
+enum { EXIT_SIM = 1, EXIT_USAGE = 2, EXIT_IO = 3,
+       EXIT_FAIL = 4 /* absim test: a check failed (1-3 win over it) */ };
 
 /* "fl", "fr", "rl", "rr" (CSV and JSON names) and "FL", ... (text). */
 static inline const char *absim_wheel_lc(int k)

@@ -35,6 +35,7 @@ int cli_load_params_opts(const char *preset, const char *const *sets, int nsets,
 extern const opts_command cli_run_command, cli_show_command, cli_presets_command,
                           cli_plot_command, cli_tui_command;
 extern const opts_command cli_sweep_command;      /* cmd_sweep.c */
+extern const opts_command cli_test_command;       /* cmd_test.c */
 
 int cmd_run(int argc, char **argv);
 int cmd_show(int argc, char **argv);
@@ -42,5 +43,6 @@ int cmd_presets(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_tui(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);   /* cmd_sweep.c */
+int cmd_test(int argc, char **argv);    /* cmd_test.c: exit 4 when a check fails */
 
 #endif

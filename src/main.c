@@ -23,6 +23,7 @@ static const struct {
 	{ &cli_tui_command, cmd_tui },
 	{ &cli_plot_command, cmd_plot },
 	{ &cli_sweep_command, cmd_sweep },
+	{ &cli_test_command, cmd_test },
 	{ &cli_show_command, cmd_show },
 	{ &cli_presets_command, cmd_presets },
 };
