@@ -12,6 +12,11 @@
  * never a zero.  Every (x, by) of a sweep, and (x, y, by) of a heatmap,
  * must be one case: a table that varies other keys as well is refused
  * with their names.  A heatmap needs a grid: every x with every y.
+ *   iso7975  from the series of `absim test iso7975 --out`: yaw-rate ratio
+ *            and path deviation at 1 s after onset (two panels) against
+ *            the mean deceleration (x: a column, default mean_decel_mps2),
+ *            a line per ABS mode and test point (speed, radius), in
+ *            pedal order
  */
 #ifndef ABSIM_SWEEPPLOT_H
 #define ABSIM_SWEEPPLOT_H
@@ -21,6 +26,7 @@
 typedef struct {
 	const char *path;       /* RESULTS.csv                                 */
 	int heatmap;            /* 0: sweep, 1: heatmap                        */
+	int iso7975;            /* 1: the series of absim test iso7975 --out   */
 	const char *x, *y, *z, *by, *diff;
 	double xmin, xmax, ymin, ymax;   /* NaN: automatic                     */
 } sweepplot_request;

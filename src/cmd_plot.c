@@ -66,7 +66,8 @@ const opts_command cli_plot_command = {
 	"[--xrange LO:HI] [--yrange LO:HI]\n"
 	"(or) --from RESULTS.csv --kind sweep --x KEY --y METRIC [--by KEY] [--out FILE]...\n"
 	"(or) --from RESULTS.csv --kind heatmap --x KEY --y KEY --z METRIC [--by KEY]\n"
-	"[--diff A,B] [--out FILE]...",
+	"[--diff A,B] [--out FILE]...\n"
+	"(or) --from SERIES.csv --kind iso7975 [--x METRIC] [--out FILE]...",
 	"Plot one or more presets (run here) or CSV runs with gnuplot.", plot_opts
 };
 
@@ -220,12 +221,14 @@ static int plot_option(plot_args *a, int c, const char *val)
 		break;
 	case OPT_KIND:
 		a->have_kind = 1;
-		a->sweep_kind = strcmp(val, "sweep") == 0 || strcmp(val, "heatmap") == 0;
+		a->sweep_kind = strcmp(val, "sweep") == 0 || strcmp(val, "heatmap") == 0 ||
+		                strcmp(val, "iso7975") == 0;
 		if (a->sweep_kind) {
 			a->sp.heatmap = val[0] == 'h';
+			a->sp.iso7975 = val[0] == 'i';
 		} else if (plot_kind_parse(val, &rq->kind) != 0) {
 			cli_error("--kind %s: unknown (phase, rootlocus, time, slip, path, "
-			          "tire, brake, sweep or heatmap)", val);
+			          "tire, brake, sweep, heatmap or iso7975)", val);
 			return EXIT_USAGE;
 		}
 		break;
@@ -321,7 +324,7 @@ static int plot_sweep_body(plot_args *a, char **body)
 
 	if (a->nsrc != 1 || !a->src[0].is_csv || a->nsets || a->nlabels) {
 		cli_error("plot --kind %s: one --from RESULTS.csv of absim sweep (no preset, "
-		          "--set or --label)", a->sp.heatmap ? "heatmap" : "sweep");
+		          "--set or --label)", a->sp.iso7975 ? "iso7975" : a->sp.heatmap ? "heatmap" : "sweep");
 		return EXIT_USAGE;
 	}
 	a->sp.path = a->src[0].arg;
@@ -336,7 +339,7 @@ static int plot_sweep_body(plot_args *a, char **body)
 		return rc;
 	}
 	a->rq.body = *body;
-	a->rq.body_name = a->sp.heatmap ? "heatmap" : "sweep";
+	a->rq.body_name = a->sp.iso7975 ? "iso7975" : a->sp.heatmap ? "heatmap" : "sweep";
 	return 0;
 }
 

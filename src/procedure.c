@@ -55,6 +55,7 @@
 #define HW_ALL_LIMIT_DEG 240.0
 #define ISO_RADIUS_M 100.0
 #define ISO_AY_FRACTION 0.8         /* a test point needs ay <= 0.8 mu g   */
+#define ISO_PEDAL_SPAN 64.0         /* pedal series: full / 64 .. full     */
 
 const char *const proc_names[] = { "r13h", "iso7975", NULL };
 const char *const proc_key_names[] = {
@@ -1566,6 +1567,13 @@ static double sv_get(const summary_values *v, int i)
 	return *(const double *)((const char *)v + iso_metrics[i].off);
 }
 
+static void csv_key(FILE *f, double x)
+{
+	char b[40];
+	num_text(b, sizeof b, x);
+	fputs(b, f);
+}
+
 static void csv_num(FILE *f, double x)
 {
 	char b[NUMFMT_BUFSZ];
@@ -1595,11 +1603,11 @@ static int write_iso_csv(const proc_ctx *c)
 		const task_out *r = &c->out[id];
 		const absim_params *b = &ps->base;
 		fprintf(f, "%ld,", id);
-		csv_num(f, t->radius_m > 0 ? t->radius_m : b->maneuver.radius_m);
+		csv_key(f, t->radius_m > 0 ? t->radius_m : b->maneuver.radius_m);
 		fputc(',', f);
-		csv_num(f, t->radius_m > 0 ? t->v_kph : b->maneuver.speed_kph);
+		csv_key(f, t->radius_m > 0 ? t->v_kph : b->maneuver.speed_kph);
 		fprintf(f, ",%s,", t->abs_on ? c->abs_on : "off");
-		csv_num(f, t->pedal_kgf);
+		csv_key(f, t->pedal_kgf);
 		fprintf(f, ",ok,\"\",%s", r->sv.stopped ? "true" : "false");
 		for (int i = 0; i < NMETRICS; i++) {
 			fputc(',', f);
@@ -1652,6 +1660,16 @@ static void iso_json(const proc_ctx *c, FILE *f)
 	fputs("\n  ]", f);
 }
 
+/* Stop i of 1..stops: a geometric series from pedal_full / 64 up to
+ * pedal_full (one stop: pedal_full), rounded to 0.01 kgf. */
+static double iso_pedal(const proc_setup *ps, int i)
+{
+	if (ps->stops == 1)
+		return ps->pedal_full_kgf;
+	double f = pow(ISO_PEDAL_SPAN, (double)(i - ps->stops) / (ps->stops - 1));
+	return i == ps->stops ? ps->pedal_full_kgf : round(100.0 * ps->pedal_full_kgf * f) / 100.0;
+}
+
 int proc_run_iso7975(const proc_setup *ps, FILE *out)
 {
 	proc_ctx c;
@@ -1663,7 +1681,7 @@ int proc_run_iso7975(const proc_setup *ps, FILE *out)
 	for (int i = 0; i < 2; i++)
 		if (ay_points[i] <= ISO_AY_FRACTION * b->mu * ABSIM_G) {
 			radius[npoints] = ISO_RADIUS_M;
-			speed[npoints] = sqrt(ay_points[i] * ISO_RADIUS_M) / KPH;
+			speed[npoints] = round(10.0 * sqrt(ay_points[i] * ISO_RADIUS_M) / KPH) / 10.0;
 			npoints++;
 		}
 	if (npoints == 0) {
@@ -1683,7 +1701,7 @@ int proc_run_iso7975(const proc_setup *ps, FILE *out)
 			for (int i = 1; i <= ps->stops; i++)
 				tasks[id++] = (task_def){ .kind = T_ISO, .abs_on = abs_on, .point = pt,
 				                          .radius_m = radius[pt], .v_kph = speed[pt],
-				                          .pedal_kgf = ps->pedal_full_kgf * i / ps->stops };
+				                          .pedal_kgf = iso_pedal(ps, i) };
 	memset(&c, 0, sizeof c);
 	c.ps = ps;
 	c.tasks = tasks;

@@ -245,6 +245,127 @@ static void others(table *t, const int *used, int nused, strbuf *b)
 	}
 }
 
+/* --kind iso7975 (sweepplot.h). */
+static int iso_body(table *t, char **body)
+{
+	const sweepplot_request *rq = t->rq;
+	const char *xname = rq->x ? rq->x : "mean_decel_mps2";
+	static const char *const ynames[2] = { "yaw_rate_ratio_1s", "path_deviation_1s_m" };
+	static const char *const ylabels[2] = { "yaw-rate ratio at 1 s", "path deviation at 1 s, m" };
+	int cx = -1, cy[2] = { -1, -1 }, cabs = -1, cv = -1, cr = -1, cp = -1, rc;
+	strbuf b = { 0 };
+	char **groups = NULL;
+	int *grp = NULL, ngroups = 0;
+
+	if ((rc = table_load(t)) != 0)
+		return rc;
+	if ((rc = column(t, "x", xname, 0, &cx)) || (rc = column(t, "y", ynames[0], 0, &cy[0])) ||
+	    (rc = column(t, "y", ynames[1], 0, &cy[1])) ||
+	    (rc = column(t, "by", "abs.mode", 1, &cabs)) ||
+	    (rc = column(t, "by", "maneuver.speed_kph", 1, &cv)) ||
+	    (rc = column(t, "by", "maneuver.radius_m", 1, &cr)) ||
+	    (rc = column(t, "by", "maneuver.pedal_kgf", 1, &cp)))
+		return rc;
+	groups = calloc((size_t)t->nrows, sizeof *groups);
+	grp = calloc((size_t)t->nrows, sizeof *grp);
+	if (!groups || !grp) {
+		rc = fail(t, 3, "%s", strerror(ENOMEM));
+		goto out;
+	}
+	for (long i = 0; i < t->nrows; i++) {
+		char **c = t->cells[i];
+		strbuf g = { 0 };
+		strbuf_str(&g, "ABS ");
+		strbuf_str(&g, c[cabs]);
+		strbuf_str(&g, ", ");
+		strbuf_str(&g, c[cv]);
+		strbuf_str(&g, " km/h, R ");
+		strbuf_str(&g, c[cr]);
+		strbuf_str(&g, " m");
+		if (g.oom) {
+			rc = fail(t, 3, "%s", strerror(ENOMEM));
+			goto out;
+		}
+		int gi = 0;
+		while (gi < ngroups && strcmp(groups[gi], g.s) != 0)
+			gi++;
+		if (gi == ngroups)
+			groups[ngroups++] = g.s;
+		else
+			free(g.s);
+		grp[i] = gi;
+		double x;
+		if (number(c[cp], &x) != 0) {
+			rc = fail(t, 2, "%s:%d: maneuver.pedal_kgf = '%s' is not a number", rq->path,
+			          t->lineno[i], c[cp]);
+			goto out;
+		}
+	}
+	strbuf_str(&b, "set grid\nset key outside right top\nset xlabel ");
+	b_quote(&b, xname);
+	strbuf_str(&b, "\n");
+	b_range(&b, "x", rq->xmin, rq->xmax);
+	for (int g = 0; g < ngroups; g++) {
+		char name[32];
+		snprintf(name, sizeof name, "$D%d", g + 1);
+		strbuf_str(&b, name);
+		strbuf_str(&b, " << EOD\n");
+		/* rows of the group in pedal order (the file's order within a series) */
+		for (long i = 0; i < t->nrows; i++) {
+			if (grp[i] != g)
+				continue;
+			char **c = t->cells[i];
+			double xv, y0, y1;
+			int ok = strcmp(c[t->status_col], "ok") == 0 && number(c[cx], &xv) == 0;
+			if (!ok) {
+				strbuf_str(&b, "\n");
+				continue;
+			}
+			strbuf_str(&b, c[cx]);
+			strbuf_str(&b, " ");
+			strbuf_str(&b, number(c[cy[0]], &y0) == 0 ? c[cy[0]] : "NaN");
+			strbuf_str(&b, " ");
+			strbuf_str(&b, number(c[cy[1]], &y1) == 0 ? c[cy[1]] : "NaN");
+			strbuf_str(&b, "\n");
+		}
+		strbuf_str(&b, "EOD\n");
+	}
+	strbuf_str(&b, "set multiplot layout 2,1 title \"ISO 7975: braking in a turn\"\n");
+	for (int panel = 0; panel < 2; panel++) {
+		strbuf_str(&b, "set ylabel ");
+		b_quote(&b, ylabels[panel]);
+		strbuf_str(&b, "\n");
+		if (panel == 0)
+			b_range(&b, "y", rq->ymin, rq->ymax);
+		else
+			strbuf_str(&b, "set autoscale y\n");
+		strbuf_str(&b, "plot ");
+		for (int g = 0; g < ngroups; g++) {
+			char spec[128];
+			snprintf(spec, sizeof spec, "%s$D%d using 1:%d with linespoints pt 7 ps 0.6 title ",
+			         g ? ", \\\n     " : "", g + 1, 2 + panel);
+			strbuf_str(&b, spec);
+			b_quote(&b, groups[g]);
+		}
+		strbuf_str(&b, "\n");
+	}
+	strbuf_str(&b, "unset multiplot\n");
+	if (b.oom) {
+		rc = fail(t, 3, "%s", strerror(ENOMEM));
+		goto out;
+	}
+	*body = b.s;
+	b.s = NULL;
+	rc = 0;
+out:
+	for (int g = 0; g < ngroups; g++)
+		free(groups[g]);
+	free(groups);
+	free(grp);
+	free(b.s);
+	return rc;
+}
+
 int sweepplot_body(const sweepplot_request *rq, char **body, char *err, size_t errlen)
 {
 	table t;
@@ -260,6 +381,11 @@ int sweepplot_body(const sweepplot_request *rq, char **body, char *err, size_t e
 	t.err = err;
 	t.errlen = errlen;
 	*body = NULL;
+	if (rq->iso7975) {
+		rc = iso_body(&t, body);
+		table_free(&t);
+		return rc;
+	}
 	if (!rq->x || !vname || (rq->heatmap && !rq->y)) {
 		snprintf(err, errlen, rq->heatmap ? "--kind heatmap needs --x KEY, --y KEY and "
 		         "--z METRIC" : "--kind sweep needs --x KEY and --y METRIC");
