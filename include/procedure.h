@@ -74,7 +74,7 @@ int proc_trace_push(proc_trace *tr, const proc_point *pt);
  * (or is below V_mps already at onset). */
 double proc_time_at_speed(const proc_trace *tr, double V_mps);
 /* The arc length from brake onset there, interpolated alike; NaN. */
-double proc_dist_at_speed(const proc_trace *tr, double V_mps);
+double proc_dist_at_speed(const proc_trace *tr, double V_mps);  /* trapezoid to there */
 /* t(v_hi) to t(v_lo), km/h; NaN when either is missing. */
 double proc_time_between_kph(const proc_trace *tr, double v_hi_kph, double v_lo_kph);
 

@@ -182,7 +182,9 @@ double proc_dist_at_speed(const proc_trace *tr, double V_mps)
 	if (i == 0)
 		return NAN;
 	const proc_point *a = &tr->p[i - 1], *b = &tr->p[i];
-	return a->s + (a->V - V_mps) / (a->V - b->V) * (b->s - a->s);
+	/* the trapezoid from the sample before to the crossing, as s is summed */
+	double t = a->t + (a->V - V_mps) / (a->V - b->V) * (b->t - a->t);
+	return (a->braking ? a->s : 0.0) + 0.5 * (a->V + V_mps) * (t - a->t);
 }
 
 double proc_time_between_kph(const proc_trace *tr, double v_hi_kph, double v_lo_kph)

@@ -1,0 +1,148 @@
+#!/bin/sh
+# absim test: r13h and iso7975 give a verdict per check and exit 0 or 4
+# (never 1-3) on the default car, with ABS fixed and variable; the figures
+# of a check are reproduced by the `absim run` line --verbose and the JSON
+# print; a failing controller exits 4; usage errors exit 2; the iso7975
+# series plots.  Needs $ABSIM.  Closing line: "procedure: N passed, N failed".
+set -u
+TESTS=$(cd "$(dirname "$0")" && pwd)
+ABSIM=${ABSIM:-./absim}
+case "$ABSIM" in /*) ;; *) ABSIM="$(pwd)/$ABSIM" ;; esac
+. "$TESTS/lib/common.sh"
+
+# t at which sqrt(vx^2 + vy^2) first falls to V km/h after t = TB, linearly
+# interpolated between the rows of a run CSV (rows on the 10 ms grid)
+cross() {
+	awk -F, -v v="$2" -v tb="$3" 'NR > 1 {
+		V = sqrt($2 * $2 + $3 * $3); t = $1
+		if (have && t >= tb && V <= v / 3.6 && pV > v / 3.6) {
+			printf "%.12g\n", pt + (pV - v / 3.6) / (pV - V) * (t - pt); exit
+		}
+		have = 1; pt = t; pV = V
+	}' "$1"
+}
+# |a - b| <= rel |b|
+near() { awk -v a="$1" -v b="$2" -v r="$3" 'BEGIN { d = a - b; if (d < 0) d = -d;
+	m = b < 0 ? -b : b; exit !(a != "" && d <= r * m) }'; }
+
+for mode in fixed variable; do
+	"$ABSIM" test r13h default --set abs.mode=$mode -j2 --json "$T/r13h-$mode.json" \
+		> "$T/r13h-$mode.txt" 2> "$T/err"
+	rc=$?
+	check "r13h $mode: exit 0 or 4 (got $rc)" '[ $rc -eq 0 ] || [ $rc -eq 4 ]'
+	check "r13h $mode: nothing on stderr" '[ ! -s "$T/err" ]'
+	check "r13h $mode: a verdict line per check, and the summary" \
+		'[ "$(grep -c "^[1-5]  *laden .* \(PASS\|FAIL\|-\)$" "$T/r13h-$mode.txt")" -ge 20 ] &&
+		 grep -q "^r13h: \(PASS\|FAIL\) ([0-9]* passed, [0-9]* failed)$" "$T/r13h-$mode.txt"'
+	check "r13h $mode: every check 1-5 is there" \
+		'(for n in 1 2 3 4 5; do grep -q "^$n " "$T/r13h-$mode.txt" || exit 1; done)'
+	check "r13h $mode: exit 4 exactly when a check fails" \
+		'if grep -q " FAIL$" "$T/r13h-$mode.txt"; then [ $rc -eq 4 ]; else [ $rc -eq 0 ]; fi'
+	check "r13h $mode: JSON verdict agrees" \
+		'v=$(jq -r .verdict "$T/r13h-$mode.json"); [ "$v" = PASS -a $rc -eq 0 ] || [ "$v" = FAIL -a $rc -eq 4 ]'
+	check "r13h $mode: JSON checks = text lines" \
+		'[ "$(jq ".checks | length" "$T/r13h-$mode.json")" -eq "$(grep -c "^[1-5]  *laden" "$T/r13h-$mode.txt")" ]'
+	check "r13h $mode: the ABS runs use abs.mode=$mode, the k runs abs.mode=off" \
+		'jq -r ".runs[]" "$T/r13h-$mode.json" | grep -q "abs.mode=$mode --set maneuver.speed_kph=55" &&
+		 jq -r ".runs[]" "$T/r13h-$mode.json" | grep -q "abs.mode=off --set brake.axles=rear"'
+done
+
+# check 1's figures from the run it names: t_m from 40 to 20 km/h
+J=$T/r13h-fixed.json
+for axle in 0 1; do
+	run=$(jq -r "[.checks[] | select(.check == \"1\" and .road == \"H\")][$axle].run" "$J")
+	tm=$(jq -r "[.checks[] | select(.check == \"1\" and .road == \"H\")][$axle].figures.t_m_s" "$J")
+	k=$(jq -r "[.checks[] | select(.check == \"1\" and .road == \"H\")][$axle].value" "$J")
+	eval "\"\$ABSIM\" ${run#absim } --csv \"\$T/k$axle.csv\" -q"
+	t40=$(cross "$T/k$axle.csv" 40 0.5)
+	t20=$(cross "$T/k$axle.csv" 20 0.5)
+	check "check 1 axle $axle: t_m = $tm s reproduced by its absim run line" \
+		'near "$(awk -v a="$t20" -v b="$t40" "BEGIN { printf \"%.15g\", a - b }")" "$tm" 1e-6'
+	# k by hand from t_m: default car m 1300, a 1.0, b 1.5 (E 2.5), h 0.5
+	kh=$(awk -v t="$tm" -v ax=$axle 'BEGIN { g = 9.80665; P = 1300; E = 2.5; h = 0.5
+		Ff = P * g * 1.5 / E; Fr = P * g * 1.0 / E; zPg = 0.566 / t * P * g
+		if (ax == 0) printf "%.15g", (zPg - 0.015 * Fr) / (Ff + h / E * zPg)
+		else printf "%.15g", (zPg - 0.010 * Ff) / (Fr - h / E * zPg) }')
+	check "check 1 axle $axle: k = $k from t_m by hand" 'near "$k" "$kh" 1e-9'
+	check "check 1 axle $axle: the run is among the --verbose lines" \
+		'"$ABSIM" test r13h default --set abs.mode=fixed -j2 --verbose | grep -qxF -- "$run"'
+done
+check "check 1: the rear alone on mu 0.8 does not lock within 200 kgf: a lower bound" \
+	'[ "$(jq -r "[.checks[] | select(.check == \"1\" and .road == \"H\")][1].bound" "$J")" = lower ] &&
+	 [ "$(jq -r "[.checks[] | select(.check == \"2\" and .road == \"H\")][0].bound" "$J")" = upper ]'
+# check 2: epsilon = z_AL / k_M with z_AL = 0.849 / t(45 -> 15 km/h) of its run
+run=$(jq -r '[.checks[] | select(.check == "2")][1].run' "$J")
+eps=$(jq -r '[.checks[] | select(.check == "2")][1].value' "$J")
+kM=$(jq -r '[.checks[] | select(.check == "2")][1].figures.k_M' "$J")
+eval "\"\$ABSIM\" ${run#absim } --csv \"\$T/e.csv\" -q"
+t45=$(cross "$T/e.csv" 45 0.5)
+t15=$(cross "$T/e.csv" 15 0.5)
+check "check 2 (mu low): epsilon = 0.849 / t_m / k_M from its run" \
+	'near "$eps" "$(awk -v a="$t15" -v b="$t45" -v k="$kM" "BEGIN { printf \"%.15g\", 0.849 / (a - b) / k }")" 1e-6'
+
+# a controller that never releases (thresholds at slip 1) locks: exit 4
+"$ABSIM" test r13h default -j2 --set abs.slip_threshold_front=1 --set abs.slip_threshold_rear=1 \
+	--set abs.lam_hi=1 --set abs.decel_threshold_g=100 > "$T/fail.txt" 2>&1
+rc=$?
+check "a controller that lets the wheels lock: exit 4 (got $rc)" '[ $rc -eq 4 ]'
+check "... and check 3 says FAIL with the lock" \
+	'grep "^3 .*locked at .* FAIL$" "$T/fail.txt" | grep -q "sudden full pedal at 40 km/h"'
+
+# laden and unladen
+"$ABSIM" test r13h default -j2 --set vehicle.mass_unladen_kg=1000 \
+	--set vehicle.cg_height_unladen_m=0.45 --json "$T/ul.json" > "$T/ul.txt"
+rc=$?
+check "unladen given: exit 0 or 4" '[ $rc -eq 0 ] || [ $rc -eq 4 ]'
+check "unladen given: every check twice" \
+	'[ "$(grep -c "^[1-5]  *unladen" "$T/ul.txt")" -eq "$(grep -c "^[1-5]  *laden" "$T/ul.txt")" ]'
+check "unladen runs: mass, CG height and Iz scaled with the mass" \
+	'jq -r ".runs[]" "$T/ul.json" | grep -q -- "--set vehicle.mass_kg=1000 --set vehicle.cg_height_m=0.45 --set vehicle.yaw_inertia_kgm2=1251.538461538461[0-9]*\\( \\|$\\)"'
+"$ABSIM" test r13h default --set vehicle.mass_unladen_kg=1400 > /dev/null 2> "$T/err"
+check "unladen heavier than laden: exit 2" '[ $? -eq 2 ] && grep -q mass_unladen_kg "$T/err"'
+
+# usage errors
+"$ABSIM" test r13x default > /dev/null 2> "$T/err"
+check "unknown procedure: exit 2" '[ $? -eq 2 ] && grep -q "unknown procedure .r13x." "$T/err"'
+"$ABSIM" test r13h default --set abs.mod=fixed > /dev/null 2> "$T/err"
+check "bad --set: exit 2 naming it" '[ $? -eq 2 ] && grep -q "abs.mod" "$T/err"'
+"$ABSIM" test r13h default --set test.pedal_full_kgf=0 > /dev/null 2> "$T/err"
+check "bad procedure key: exit 2" '[ $? -eq 2 ] && grep -q "test.pedal_full_kgf" "$T/err"'
+"$ABSIM" test r13h default --out "$T/x.csv" > /dev/null 2>&1
+check "--out with r13h: exit 2" '[ $? -eq 2 ]'
+"$ABSIM" test > /dev/null 2>&1
+check "no procedure: exit 2" '[ $? -eq 2 ]'
+"$ABSIM" test r13h no-such-preset > /dev/null 2>&1
+check "unknown preset: exit 2" '[ $? -eq 2 ]'
+"$ABSIM" test r13h default -j 0 > /dev/null 2>&1
+check "-j 0: exit 2" '[ $? -eq 2 ]'
+"$ABSIM" test r13h default -j2 --json /nonexistent-dir/x.json > /dev/null 2>&1
+check "--json into a missing directory: exit 3" '[ $? -eq 3 ]'
+
+# iso7975: the table, the series file, its plot
+"$ABSIM" test iso7975 default -j2 --set test.stops=4 --out "$T/iso.csv" --json "$T/iso.json" \
+	> "$T/iso.txt" 2> "$T/err"
+check "iso7975: exit 0" '[ $? -eq 0 ] && [ ! -s "$T/err" ]'
+check "iso7975: 8 table rows (4 stops, ABS off and fixed, the preset's turn)" \
+	'[ "$(grep -c "^100\.0  *50\.0 " "$T/iso.txt")" -eq 8 ]'
+check "iso7975: a results table like the sweep's" \
+	'grep -q "^# absim .* iso7975$" "$T/iso.csv" &&
+	 grep -q "^id,maneuver.radius_m,maneuver.speed_kph,abs.mode,maneuver.pedal_kgf,status,message,.*,mean_decel_mps2,.*,yaw_rate_ratio_1s,.*,path_deviation_1s_m,.*,wall_s$" "$T/iso.csv" &&
+	 [ "$(grep -c "^[0-9]*,100,50,\(off\|fixed\),[0-9.]*,ok," "$T/iso.csv")" -eq 8 ]'
+# a stop's figures are those of its absim run
+run=$(jq -r '.stops[5].run' "$T/iso.json")
+sd=$(jq -r '.stops[5].stopping_distance_m' "$T/iso.json")
+yr=$(jq -r '.stops[5].yaw_rate_ratio_1s' "$T/iso.json")
+eval "\"\$ABSIM\" ${run#absim } --json \"\$T/one.json\" -q"
+check "iso7975: a stop's figures are its absim run's" \
+	'[ "$(jq .stopping_distance_m "$T/one.json")" = "$sd" ] && [ "$(jq .yaw_rate_ratio_1s "$T/one.json")" = "$yr" ]'
+"$ABSIM" plot --kind iso7975 --from "$T/iso.csv" --script "$T/iso.gp" 2> "$T/err"
+check "plot --kind iso7975: a script of two panels, a line per ABS mode" \
+	'[ $? -eq 0 ] && grep -q "multiplot layout 2,1" "$T/iso.gp" &&
+	 [ "$(grep -c "^\$D[0-9]* << EOD$" "$T/iso.gp")" -eq 2 ] &&
+	 grep -q "ABS off, 50 km/h, R 100 m" "$T/iso.gp" && grep -q "ABS fixed, 50 km/h, R 100 m" "$T/iso.gp"'
+"$ABSIM" test iso7975 default -j2 --set road.mu=0.9 --set test.stops=2 > "$T/iso9.txt"
+check "iso7975 on mu 0.9: the standard's points, R 100 m at 5 and 6 m/s^2" \
+	'grep -q "^100\.0  *80\.5 " "$T/iso9.txt" && grep -q "^100\.0  *88\.2 " "$T/iso9.txt"'
+
+echo "procedure: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
