@@ -26,7 +26,7 @@ else
 	echo "man: mandoc not installed (scripts/install-deps installs it): lint skipped"
 fi
 
-for c in run tui plot show presets sweep; do
+for c in run tui plot show presets sweep test; do
 	for o in $("$ABSIM" $c --help | sed -n 's/^  \(-[a-z], \)\{0,1\}--\([a-z][a-z-]*\).*/\2/p'); do
 		lit="\\-\\-$(echo "$o" | sed 's/-/\\-/g')"   # \-\-dt\-out
 		if grep -qF -- "$lit" man/absim.1; then ok; else bad "absim.1 does not document $c --$o"; fi
