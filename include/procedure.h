@@ -49,7 +49,7 @@ double r13h_k_M(const r13h_vehicle *v, double kf, double kr, double z_AL);
 
 typedef struct {
 	double t, V, ax, r;             /* s, m/s, m/s^2, rad/s            */
-	double s;                       /* CG arc length from brake onset  */
+	double s;                       /* CG arc length from the start    */
 	double omega[4];                /* wheel spin, rad/s               */
 	double mu[4];                   /* friction under each wheel       */
 	double hw_deg;                  /* hand-wheel angle                */
@@ -60,7 +60,8 @@ typedef struct {
 	proc_point *p;
 	size_t n, cap;
 	int oom;
-	double t_b;                     /* brake onset; NaN until seen     */
+	double t_b;                     /* brake onset: set it before the
+	                                   run, else the first braking sample */
 } proc_trace;
 
 void proc_trace_clear(proc_trace *tr);         /* frees and empties      */
@@ -73,7 +74,7 @@ int proc_trace_push(proc_trace *tr, const proc_point *pt);
  * interpolated between the two samples around it; NaN when it never does
  * (or is below V_mps already at onset). */
 double proc_time_at_speed(const proc_trace *tr, double V_mps);
-/* The arc length from brake onset there, interpolated alike; NaN. */
+/* The arc length from brake onset (t_b) there (a trapezoid); NaN. */
 double proc_dist_at_speed(const proc_trace *tr, double V_mps);  /* trapezoid to there */
 /* t(v_hi) to t(v_lo), km/h; NaN when either is missing. */
 double proc_time_between_kph(const proc_trace *tr, double v_hi_kph, double v_lo_kph);

@@ -33,9 +33,6 @@
 #define ABSIM_VERSION "dev"
 #endif
 
-#ifndef PROC_HAVE_ROAD
-#define PROC_HAVE_ROAD 0
-#endif
 #define KPH (1.0 / 3.6)             /* m/s per km/h */
 
 /* The procedure's fixed choices (man absim(1), PROCEDURES). */
@@ -117,9 +114,9 @@ int proc_trace_push(proc_trace *tr, const proc_point *pt)
 	if (q.braking && isnan(tr->t_b))
 		tr->t_b = q.t;
 	q.s = 0.0;
-	if (tr->n > 0 && q.braking) {
+	if (tr->n > 0) {
 		const proc_point *a = &tr->p[tr->n - 1];
-		q.s = a->braking ? a->s + 0.5 * (a->V + q.V) * (q.t - a->t) : 0.0;
+		q.s = a->s + 0.5 * (a->V + q.V) * (q.t - a->t);
 	}
 	tr->p[tr->n++] = q;
 	return 0;
@@ -137,20 +134,27 @@ void proc_trace_add(void *ctx, const sim_sample *s)
 	pt.r = s->r_radps;
 	for (int k = 0; k < 4; k++) {
 		pt.omega[k] = s->w[k].omega_radps;
-#if PROC_HAVE_ROAD
 		pt.mu[k] = s->w[k].mu;
-#else
-		pt.mu[k] = NAN;
-#endif
 	}
-#if PROC_HAVE_ROAD
 	pt.hw_deg = s->steer_hw_deg;
-#else
-	pt.hw_deg = NAN;
-#endif
 	pt.braking = s->braking;
 	if (!tr->oom)
 		proc_trace_push(tr, &pt);
+}
+
+/* The arc length from the start at time t (linear between samples). */
+static double s_at_time(const proc_trace *tr, double t)
+{
+	if (tr->n == 0)
+		return NAN;
+	if (t <= tr->p[0].t)
+		return tr->p[0].s;
+	for (size_t i = 1; i < tr->n; i++) {
+		const proc_point *a = &tr->p[i - 1], *b = &tr->p[i];
+		if (b->t >= t)
+			return a->s + (t - a->t) / (b->t - a->t) * (b->s - a->s);
+	}
+	return tr->p[tr->n - 1].s;
 }
 
 /* Index i of the first braking sample with V <= V_mps (i > 0 and the one
@@ -184,7 +188,7 @@ double proc_dist_at_speed(const proc_trace *tr, double V_mps)
 	const proc_point *a = &tr->p[i - 1], *b = &tr->p[i];
 	/* the trapezoid from the sample before to the crossing, as s is summed */
 	double t = a->t + (a->V - V_mps) / (a->V - b->V) * (b->t - a->t);
-	return (a->braking ? a->s : 0.0) + 0.5 * (a->V + V_mps) * (t - a->t);
+	return a->s + 0.5 * (a->V + V_mps) * (t - a->t) - s_at_time(tr, tr->t_b);
 }
 
 double proc_time_between_kph(const proc_trace *tr, double v_hi_kph, double v_lo_kph)
@@ -193,12 +197,13 @@ double proc_time_between_kph(const proc_trace *tr, double v_hi_kph, double v_lo_
 }
 
 /* Time and speed where the arc length reaches s_m (first time); NaN. */
-static void at_distance(const proc_trace *tr, double s_m, double *t, double *V)
+static void at_distance(const proc_trace *tr, double s_rel_m, double *t, double *V)
 {
+	double s_m = s_rel_m + s_at_time(tr, tr->t_b);
 	*t = *V = NAN;
 	for (size_t i = 1; i < tr->n; i++) {
 		const proc_point *a = &tr->p[i - 1], *b = &tr->p[i];
-		if (b->braking && a->braking && a->s < s_m && b->s >= s_m) {
+		if (b->t > tr->t_b && a->s < s_m && b->s >= s_m) {
 			double f = (s_m - a->s) / (b->s - a->s);
 			*t = a->t + f * (b->t - a->t);
 			*V = a->V + f * (b->V - a->V);
@@ -488,6 +493,7 @@ static int do_run(proc_ctx *c, const run_spec *rs, run_result *rr, task_out *o, 
 		snprintf(o->msg, sizeof o->msg, "simulation failed: %s", err);
 		goto out;
 	}
+	rr->tr.t_b = p.maneuver.brake_start_s;     /* the onset, not the first sample after */
 	summary_set_tap(m, proc_trace_add, &rr->tr);
 	int oom = 0;
 	sim_status st = summary_run(m, s, keep_last, &lc, &oom);
@@ -534,7 +540,6 @@ static void spec_r13h(const proc_ctx *c, run_spec *rs, int load, double mu)
 	spec_num(rs, "maneuver.brake_start_s", BRAKE_AT_S);
 	spec_num(rs, "maneuver.t_end_s", T_END_S);
 	spec_num(rs, "road.mu", mu);
-#if PROC_HAVE_ROAD
 	if (!(isnan(b->road.mu_left) && isnan(d->road.mu_left)) && !(b->road.mu_left == d->road.mu_left))
 		spec_add(rs, "road.mu_left=");
 	if (!(isnan(b->road.mu_right) && isnan(d->road.mu_right)) && !(b->road.mu_right == d->road.mu_right))
@@ -549,9 +554,6 @@ static void spec_r13h(const proc_ctx *c, run_spec *rs, int load, double mu)
 		spec_add(rs, "road.transition_m=");
 	if (b->driver.mode != DRIVER_OPEN)
 		spec_add(rs, "driver.mode=open");
-#else
-	(void)d;
-#endif
 	if (b->brake.axles != BRAKE_AXLES_BOTH)
 		spec_add(rs, "brake.axles=both");
 	if (load) {
@@ -842,10 +844,8 @@ static int task_iso(proc_ctx *c, const task_def *t, task_out *o, strbuf *lines)
 		if (!isnan(b->maneuver.lat_accel_mps2))
 			spec_add(&rs, "maneuver.lat_accel_mps2=");
 	}
-#if PROC_HAVE_ROAD
 	if (b->driver.mode != DRIVER_OPEN)
 		spec_add(&rs, "driver.mode=open");
-#endif
 	spec_add(&rs, "abs.mode=%s", t->abs_on ? c->abs_on : "off");
 	spec_num(&rs, "maneuver.pedal_kgf", t->pedal_kgf);
 	spec_num(&rs, "maneuver.t_end_s", b->maneuver.brake_start_s + T_END_S);
@@ -1332,7 +1332,6 @@ static void r13h_load_checks(const proc_ctx *c, const r13h_index *x, int load, c
 			lock_figs(k, o);
 		}
 	}
-#if PROC_HAVE_ROAD
 	/* check 4: high to low at both speeds, low to high */
 	for (int sp = 0; sp < 2; sp++) {
 		const task_out *o = &c->out[x->hl[sp]];
@@ -1444,7 +1443,6 @@ static void r13h_load_checks(const proc_ctx *c, const r13h_index *x, int load, c
 		k->run = o->key_run;
 		fig(k, "hw_correction_deg", o->hw_all_deg);
 	}
-#endif
 }
 
 static int overall(const checklist *l)
@@ -1489,7 +1487,6 @@ int proc_run_r13h(const proc_setup *ps, FILE *out)
 				                         .v_kph = sp ? v_high_kph(ps) : 40.0 };
 			}
 		}
-#if PROC_HAVE_ROAD
 		for (int sp = 0; sp < 2; sp++) {
 			x->hl[sp] = n;
 			tasks[n++] = (task_def){ .kind = T_JUMP_HL, .load = load,
@@ -1499,7 +1496,6 @@ int proc_run_r13h(const proc_setup *ps, FILE *out)
 		tasks[n++] = (task_def){ .kind = T_JUMP_LH, .load = load };
 		x->split = n;
 		tasks[n++] = (task_def){ .kind = T_SPLIT, .load = load };
-#endif
 	}
 	c.tasks = tasks;
 	c.ntasks = n;
