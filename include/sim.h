@@ -67,6 +67,10 @@ typedef struct {
 	double slip_thr_front, slip_thr_rear;  /* NaN when ABS off              */
 	int abs_mode;                  /* abs_mode in force                     */
 	double mu_road;
+	/* The CG's road coordinate (the origin of road.segments_from), m; NaN
+	 * where positions do not count: a road without boundaries, or before
+	 * onset with segments_from = brake. */
+	double road_s_m;
 	double kinetic_energy_J;
 	int braking;                   /* t >= brake onset                       */
 } sim_sample;

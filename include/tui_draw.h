@@ -12,6 +12,7 @@
 #define ABSIM_TUI_DRAW_H
 
 #include <stddef.h>
+#include "road.h"
 #include "stability.h"
 
 /* ---- layout ------------------------------------------------------------ */
@@ -203,5 +204,20 @@ void tui_plot_vline(tui_grid *g, double xv, double x0, double x1, char c,
  * in the left half plane, Im = +/- tan(acos zeta) |Re|, on empty cells. */
 void tui_plot_zeta_rays(tui_grid *g, double zeta, double x0, double x1,
                         double y0, double y1, char c, unsigned char cls);
+
+/* ---- the road (issue 12) ------------------------------------------------ */
+
+/* The friction ahead on one side of the road: w cells, cell i for the road
+ * coordinate x0_m + (i + 0.5) span_m / w, each the tenths digit of mu there
+ * ('3' for 0.3; '9' for 0.9 and above).  out gets w characters and a NUL. */
+void tui_road_strip(char *out, int w, const road *r, int side, double x0_m,
+                    double span_m);
+/* The dashboard's road row on a non-uniform road, at most width characters
+ * (and < len): "mu FL 0.80 FR 0.30 RL 0.80 RR 0.30", then, when there is
+ * room, "  next 40 m L 8888833333 R 3333333333": the strips of both sides
+ * ahead of the front wheels (road coordinate x_front_m; NaN: from the
+ * road's origin).  Returns its length. */
+int tui_road_line(char *buf, size_t len, int width, const double mu[4], const road *r,
+                  double x_front_m);
 
 #endif

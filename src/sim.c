@@ -1161,6 +1161,7 @@ void sim_current_sample(const sim *s, sim_sample *out)
 	                     : s->t_thr == s->t ? s->thr_rear_used
 	                     : abs_threshold(&s->p.abs, &s->abs, W_RL);
 	out->mu_road = s->mp.mu_road;
+	out->road_s_m = s->ix_s >= 0 && s->road_live ? y[s->ix_s] - s->s_origin : NAN;
 	out->kinetic_energy_J = vehicle_kinetic_energy(&s->p.vehicle, &x);
 	out->braking = m.braking;
 }

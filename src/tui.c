@@ -828,6 +828,26 @@ static void draw_strip(tui_app *a, int ch)
 	draw_grid(a, g, r.y + 1, r.x + lab);
 }
 
+/* On a non-uniform road, the friction under each wheel and the road
+ * ahead of the front wheels in the message row; 0 on a uniform road. */
+static int draw_road(const tui_app *a, tui_rect r)
+{
+	const absim_params *p = sim_params(a->s);
+	const sim_sample *c = &a->cur;
+	double mu[4];
+	char line[256];
+	road rd;
+
+	road_init(&rd, p);
+	if (road_is_uniform(&rd) && rd.side[ROAD_LEFT].base == p->mu)
+		return 0;
+	for (int k = 0; k < 4; k++)
+		mu[k] = c->w[k].mu;
+	tui_road_line(line, sizeof line, r.w, mu, &rd, c->road_s_m + p->vehicle.a_m);
+	put(r.y, r.x, r.w, A_NORMAL, line);
+	return 1;
+}
+
 static void draw_msg(const tui_app *a)
 {
 	tui_rect r = a->L.msg;
@@ -837,6 +857,8 @@ static void draw_msg(const tui_app *a)
 		running += a->plots[i].pid > 0;
 	if (a->msg[0] && now_s() < a->msg_until)
 		put(r.y, r.x, r.w, pair_attr(a, a->msg_pair) | A_BOLD, a->msg);
+	else if (!a->done && draw_road(a, r))
+		;                       /* the road row (issue 12) */
 	else if (a->done)
 		putf(r.y, r.x, r.w, A_BOLD, "%s at t=%.3f s; r restarts",
 		     a->st == SIM_STOPPED ? "stopped" : a->st == SIM_END ? "reached t_end" : "failed",

@@ -655,3 +655,50 @@ void tui_plot_zeta_rays(tui_grid *g, double zeta, double x0, double x1,
 			tui_grid_set(g, col, i, c, cls);
 	}
 }
+
+/* ---- the road (issue 12) ------------------------------------------------ */
+
+#define TUI_ROAD_AHEAD_M 40.0
+
+void tui_road_strip(char *out, int w, const road *r, int side, double x0_m,
+                    double span_m)
+{
+	int i;
+
+	for (i = 0; i < w; i++) {
+		double mu = road_mu(r, side, x0_m + (i + 0.5) * span_m / w);
+		int d = (int)floor(10.0 * mu + 0.5);
+		out[i] = (char)('0' + (d < 0 ? 0 : d > 9 ? 9 : d));
+	}
+	out[w > 0 ? w : 0] = '\0';
+}
+
+int tui_road_line(char *buf, size_t len, int width, const double mu[4], const road *r,
+                  double x_front_m)
+{
+	char sl[128], sr[128];
+	int n, w;
+
+	if (len == 0)
+		return 0;
+	if (width >= (int)len)
+		width = (int)len - 1;
+	n = snprintf(buf, len, "mu FL %.2f FR %.2f RL %.2f RR %.2f", mu[0], mu[1], mu[2],
+	             mu[3]);
+	if (n < 0 || n > width) {
+		buf[width > 0 ? width : 0] = '\0';
+		return (int)strlen(buf);
+	}
+	/* "  next 40 m L " strip " R " strip */
+	w = (width - n - 17) / 2;
+	if (w > (int)sizeof sl - 1)
+		w = (int)sizeof sl - 1;
+	if (w >= 4) {
+		double x0 = isnan(x_front_m) ? 0.0 : x_front_m;
+		tui_road_strip(sl, w, r, ROAD_LEFT, x0, TUI_ROAD_AHEAD_M);
+		tui_road_strip(sr, w, r, ROAD_RIGHT, x0, TUI_ROAD_AHEAD_M);
+		n += snprintf(buf + n, len - (size_t)n, "  next %.0f m L %s R %s",
+		              TUI_ROAD_AHEAD_M, sl, sr);
+	}
+	return n;
+}

@@ -7,6 +7,7 @@
 
 #include "road.h"
 #include "testutil.h"
+#include "tui_draw.h"
 
 static absim_params base(void)
 {
@@ -126,6 +127,35 @@ static void test_wheels(void **state)
 	assert_close(road_wheel_offset(&p.vehicle, 3), -p.vehicle.b_m, 0);
 }
 
+/* The dashboard's road row: the friction under each wheel, the strips of
+ * both sides ahead of the front wheels (tenths digits). */
+static void test_dashboard_row(void **state)
+{
+	absim_params p = base();
+	road r;
+	char buf[256], strip[16];
+	const double mu[4] = { 0.8, 0.3, 0.8, 0.3 };
+	(void)state;
+	p.road.mu_left = 0.8;
+	seg(&p.road.right, 1, (double[]){ 20 }, (double[]){ 0.1 });
+	road_init(&r, &p);
+	/* 10 cells over 40 m from x = 0: the right side changes at 20 m */
+	tui_road_strip(strip, 10, &r, ROAD_RIGHT, 0.0, 40.0);
+	assert_string_equal(strip, "5555511111");
+	tui_road_strip(strip, 10, &r, ROAD_LEFT, 0.0, 40.0);
+	assert_string_equal(strip, "8888888888");
+	int n = tui_road_line(buf, sizeof buf, 80, mu, &r, 10.0);
+	assert_int_equal(n, (int)strlen(buf));
+	assert_true(n <= 80);
+	assert_non_null(strstr(buf, "mu FL 0.80 FR 0.30 RL 0.80 RR 0.30"));
+	assert_non_null(strstr(buf, "next 40 m L 888"));
+	assert_non_null(strstr(buf, " R 555"));
+	/* narrow: the strips go first, then the text is cut */
+	n = tui_road_line(buf, sizeof buf, 40, mu, &r, 10.0);
+	assert_true(n <= 40);
+	assert_null(strstr(buf, "next"));
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -133,6 +163,7 @@ int main(void)
 		cmocka_unit_test(test_steps),
 		cmocka_unit_test(test_ramp),
 		cmocka_unit_test(test_wheels),
+		cmocka_unit_test(test_dashboard_row),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
