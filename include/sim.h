@@ -100,7 +100,8 @@ void sim_free(sim *s);                  /* sim_free(NULL) is a no-op */
  * reuses that trim.  The trim inputs are the parameters with what the trim
  * never sees set aside: the brake onset and t_end (the trim runs to
  * trim_time_s without braking), the pedal (zero before onset) and the ABS
- * mode (the trim runs without ABS); every other field must be bitwise
+ * mode (the trim runs without ABS), and the [driver] keys (the driver acts
+ * from onset only); every other field must be bitwise
  * equal, so a reused trim is exactly the one sim_new would compute, its
  * iteration count included (tests/test_sim.c holds both equal).
  * sim_new_memo(p, NULL, ...) is sim_new(p, ...). */

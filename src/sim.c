@@ -1444,6 +1444,9 @@ static void trim_key(const absim_params *p, absim_params *k)
 	k->maneuver.pedal_kgf = 0.0;
 	k->maneuver.pedal_tau_s = 0.0;
 	k->abs.mode = ABS_OFF;
+	/* the path driver acts from brake onset only; the steering ratio
+	 * scales an output */
+	memset(&k->driver, 0, sizeof k->driver);
 }
 
 sim_trim_memo *sim_trim_memo_new(void)
