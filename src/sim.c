@@ -443,7 +443,10 @@ static int jacobian(double t, double cj, const double *y, const double *yp,
 	const int full[] = { IX_VX, IX_VY, IX_R, IX_AX, IX_AY, s->ix_s };
 	for (size_t c = 0; c < sizeof full / sizeof full[0]; c++) {
 		int j = full[c];
-		if ((j == IX_AY && !HAS_AY(s)) || j < 0 || (j == s->ix_s && !s->road_ramp))
+		/* (without lateral load transfer s sits where ay would) */
+		if (j < 0 || (j == s->ix_s ? !s->road_ramp : j == IX_AY && !HAS_AY(s)))
+			continue;
+		if (c > 0 && full[c - 1] == j)
 			continue;
 		double h = sq * fmax(fabs(y[j]), 1.0);
 		yy[j] = y[j] + h;
