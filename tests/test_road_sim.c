@@ -253,6 +253,29 @@ static void test_driver_limits(void **state)
 	assert_true(c.worst_open < 1e-9);
 }
 
+/* The two wheel integrators agree on the road presets (the analytic one
+ * switches friction up to h_a late, the driver runs in both). */
+static void test_integrators_agree(void **state)
+{
+	static const char *const presets[] = {
+		"split-mu-abs", "mu-jump-high-low-abs", "mu-jump-low-high-abs"
+	};
+	const char *const analytic[] = { "solver.wheel=analytic", NULL };
+	(void)state;
+	for (size_t i = 0; i < sizeof presets / sizeof presets[0]; i++) {
+		summary_values a, b;
+		test_run(presets[i], NULL, &a, NULL, NULL);
+		test_run(presets[i], analytic, &b, NULL, NULL);
+		assert_true(a.stopped && b.stopped);
+		assert_rel(b.stop_time_s, a.stop_time_s, 0.01);
+		assert_rel(b.stopping_distance_m, a.stopping_distance_m, 0.01);
+		for (int k = 0; k < 4; k++)
+			assert_rel(b.mu_wheel_mean[k], a.mu_wheel_mean[k], 0.01);
+		assert_close(b.hw_correction_max_deg, a.hw_correction_max_deg,
+		             0.02 * a.hw_correction_max_deg + 1e-9);
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -263,6 +286,7 @@ int main(void)
 		cmocka_unit_test(test_uniform_segments),
 		cmocka_unit_test(test_driver_circle),
 		cmocka_unit_test(test_driver_limits),
+		cmocka_unit_test(test_integrators_agree),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
