@@ -1501,6 +1501,15 @@ static int tui_act(tui_app *a)
 		return EXIT_USAGE;
 	}
 	set_term(tui_screen);
+	/* One write() a frame instead of one per cursor move (issue 14): until
+	 * the first endwin(), ncurses 6.4 counts the screen as not yet set up
+	 * and flushes after every cursor motion of doupdate (about 980
+	 * writes/s at 100x30, measured with strace); an endwin() and refresh()
+	 * before the first frame put it in its running state.  typeahead(-1)
+	 * keeps doupdate from stopping for a look at the keyboard mid-frame. */
+	typeahead(-1);
+	endwin();
+	refresh();
 	cbreak();
 	noecho();
 	nonl();

@@ -1,0 +1,331 @@
+/*
+ * tui_run.c - one simulation as the dashboard holds it: sim, ring,
+ * summary and event log (see tui_run.h).  No curses.
+ */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "abs.h"
+#include "tui_run.h"
+
+/* ---- the event log ----------------------------------------------------- */
+
+void tui_events_clear(tui_events *ev)
+{
+	memset(ev, 0, sizeof *ev);
+}
+
+void tui_events_add(tui_events *ev, double t_s, int wheel, tui_event_kind kind,
+                    const char *text)
+{
+	tui_event *e;
+
+	if (wheel < -1 || wheel > 3 || (int)kind < 0 || kind >= TUI_EV_KINDS)
+		return;
+	ev->count[wheel + 1][kind]++;
+	if (ev->n == TUI_EV_MAX) {
+		ev->head = (ev->head + 1) % TUI_EV_MAX;
+		ev->n--;
+		ev->dropped++;
+	}
+	e = &ev->e[(ev->head + ev->n) % TUI_EV_MAX];
+	ev->n++;
+	e->t_s = t_s;
+	e->wheel = wheel;
+	e->kind = kind;
+	snprintf(e->text, sizeof e->text, "%s", text ? text : tui_event_kind_name(kind));
+}
+
+size_t tui_events_count(const tui_events *ev)
+{
+	return ev->n;
+}
+
+const tui_event *tui_events_at(const tui_events *ev, size_t i)
+{
+	return i < ev->n ? &ev->e[(ev->head + i) % TUI_EV_MAX] : NULL;
+}
+
+size_t tui_events_find_time(const tui_events *ev, double t_s)
+{
+	size_t lo = 0, hi = ev->n;
+
+	while (lo < hi) {
+		size_t mid = lo + (hi - lo) / 2;
+
+		if (tui_events_at(ev, mid)->t_s < t_s)
+			lo = mid + 1;
+		else
+			hi = mid;
+	}
+	return lo;
+}
+
+const tui_event *tui_events_first(const tui_events *ev, int wheel, tui_event_kind kind)
+{
+	size_t i;
+
+	for (i = 0; i < ev->n; i++) {
+		const tui_event *e = tui_events_at(ev, i);
+
+		if (e->kind == kind && (wheel < 0 || e->wheel == wheel))
+			return e;
+	}
+	return NULL;
+}
+
+const char *tui_event_kind_name(tui_event_kind k)
+{
+	static const char *const names[TUI_EV_KINDS] = {
+		"brake", "dump", "hold", "reapply", "lock", "release", "passive", "input", "end"
+	};
+
+	return (int)k >= 0 && k < TUI_EV_KINDS ? names[k] : "?";
+}
+
+/* A wheel is passive (MODEL.md 7.3) while its line pressure is below P_arm
+ * or the speed below V_min; here judged by the true contact-point speed. */
+static int wheel_passive(const sim_wheel_sample *w, const absim_params *p)
+{
+	return w->p_line_Pa < p->abs.P_arm_Pa || w->V_mps < p->abs.V_min_mps;
+}
+
+void tui_events_observe(tui_events *ev, const sim_sample *smp, const absim_params *p)
+{
+	int k;
+
+	if (!ev->have_prev) {
+		ev->have_prev = 1;
+		ev->braking = smp->braking;
+		for (k = 0; k < 4; k++) {
+			ev->phase[k] = smp->w[k].phase;
+			ev->locked[k] = smp->w[k].omega_radps <= TUI_EV_LOCK_RADPS;
+			ev->passive[k] = 1;
+		}
+		return;
+	}
+	if (smp->braking && !ev->braking)
+		tui_events_add(ev, smp->t_s, -1, TUI_EV_BRAKE, "brake onset");
+	ev->braking = smp->braking;
+	for (k = 0; k < 4; k++) {
+		const sim_wheel_sample *w = &smp->w[k];
+		int ph = w->phase, pas;
+
+		if (ph != ev->phase[k]) {
+			if (ph == ABS_PHASE_DUMP)
+				tui_events_add(ev, smp->t_s, k, TUI_EV_DUMP, "dump (3)");
+			else if (ph == ABS_PHASE_REACCEL)
+				tui_events_add(ev, smp->t_s, k, TUI_EV_HOLD, "hold (4)");
+			else if (ph == ABS_PHASE_REAPPLY)
+				tui_events_add(ev, smp->t_s, k, TUI_EV_REAPPLY, "reapply (5)");
+			ev->phase[k] = ph;
+		}
+		if (!ev->locked[k] && w->omega_radps <= TUI_EV_LOCK_RADPS) {
+			ev->locked[k] = 1;
+			tui_events_add(ev, smp->t_s, k, TUI_EV_LOCK, "lock");
+		} else if (ev->locked[k] && w->omega_radps > TUI_EV_RELEASE_RADPS) {
+			ev->locked[k] = 0;
+			tui_events_add(ev, smp->t_s, k, TUI_EV_RELEASE, "release");
+		}
+		/* passive: logged when an armed ABS wheel (active once since the
+		 * brake onset) turns passive, not at every onset */
+		pas = smp->abs_mode == ABS_OFF || !smp->braking || wheel_passive(w, p);
+		if (smp->abs_mode != ABS_OFF && smp->braking && pas && !ev->passive[k])
+			tui_events_add(ev, smp->t_s, k, TUI_EV_PASSIVE, "ABS passive");
+		ev->passive[k] = pas;
+	}
+}
+
+/* ---- one run ----------------------------------------------------------- */
+
+void tui_run_params(const absim_params *p, absim_params *out)
+{
+	*out = *p;
+	if (p->abs.mode != ABS_OFF && p->abs.period_s > 0)
+		out->solver.dt_out_s = p->abs.period_s;
+}
+
+size_t tui_run_ring_size(const absim_params *p)
+{
+	double n = p->maneuver.t_end_s / p->solver.dt_out_s + 16.0;
+	double max = (double)(TUI_RUN_RING_BYTES / sizeof(sim_sample));
+
+	if (!(n >= 1024))
+		return 1024;
+	return n > max ? (size_t)max : (size_t)n;
+}
+
+static void note(tui_run *r, const sim_sample *smp)
+{
+	int k;
+
+	r->cur = *smp;
+	for (k = 0; k < 4; k++) {
+		double p = fmax(smp->w[k].p_line_Pa, smp->w[k].p_Pa);
+
+		if (p * 1.1 > r->p_scale_Pa)
+			r->p_scale_Pa = ceil(p * 1.1 / 1e6) * 1e6;
+	}
+}
+
+/* Every output sample: into the ring, the event log, the screen. */
+static void run_sink(void *ctx, const sim_sample *smp)
+{
+	tui_run *r = ctx;
+
+	ring_push(r->rg, smp);
+	tui_events_observe(&r->ev, smp, sim_params(r->s));
+	note(r, smp);
+}
+
+/* The recording grid (and the first sample): into the summary, as
+ * summary_run does for `absim run`. */
+static void run_recorder(void *ctx, const sim_sample *smp)
+{
+	tui_run *r = ctx;
+
+	if (!r->sum_oom && summary_add(r->sum, smp) != 0)
+		r->sum_oom = 1;
+}
+
+int tui_run_restart(tui_run *r, const absim_params *p, char *err, size_t errlen)
+{
+	sim *s = sim_new(p, err, errlen);
+	summary *m;
+	sim_sample smp;
+
+	if (!s)
+		return -1;
+	m = summary_new();
+	if (!m) {
+		sim_free(s);
+		snprintf(err, errlen, "out of memory");
+		return -1;
+	}
+	sim_free(r->s);
+	summary_free(r->sum);
+	r->s = s;
+	r->sum = m;
+	r->sum_oom = 0;
+	r->sum_done = 0;
+	ring_clear(r->rg);
+	tui_events_clear(&r->ev);
+	r->p_scale_Pa = 5e6;
+	r->done = 0;
+	r->st = SIM_RUNNING;
+	r->view = -1;
+	sim_current_sample(s, &smp);
+	run_recorder(r, &smp);
+	run_sink(r, &smp);
+	sim_set_recorder(s, run_recorder, r);
+	return 0;
+}
+
+int tui_run_init(tui_run *r, const char *label, const char *preset, const absim_params *p,
+                 char *err, size_t errlen)
+{
+	memset(r, 0, sizeof *r);
+	snprintf(r->label, sizeof r->label, "%s", label);
+	snprintf(r->preset, sizeof r->preset, "%s", preset);
+	r->given = *p;
+	tui_run_params(p, &r->params0);
+	r->rg = ring_new(tui_run_ring_size(&r->params0));
+	if (!r->rg) {
+		snprintf(err, errlen, "out of memory");
+		return -1;
+	}
+	return tui_run_restart(r, &r->params0, err, errlen);
+}
+
+void tui_run_free(tui_run *r)
+{
+	sim_free(r->s);
+	summary_free(r->sum);
+	ring_free(r->rg);
+	r->s = NULL;
+	r->sum = NULL;
+	r->rg = NULL;
+}
+
+static void run_end(tui_run *r, sim_status st)
+{
+	sim_stats stats;
+	char t[40];
+
+	r->done = 1;
+	r->st = st;
+	snprintf(t, sizeof t, "%s", st == SIM_STOPPED ? "stopped" : st == SIM_END ? "t_end"
+	                            : "failed");
+	tui_events_add(&r->ev, sim_time(r->s), -1, TUI_EV_END, t);
+	sim_set_recorder(r->s, NULL, NULL);
+	if (st < 0 || r->sum_oom)
+		return;
+	sim_get_stats(r->s, &stats);
+	summary_finish(r->sum, sim_params(r->s), r->preset, st, &stats, &r->given);
+	r->sum_done = 1;
+}
+
+sim_status tui_run_advance(tui_run *r, double t_target_s)
+{
+	sim_status st;
+
+	if (r->done)
+		return r->st;
+	st = sim_advance(r->s, t_target_s, run_sink, r);
+	if (st != SIM_RUNNING || sim_done(r->s)) {
+		sim_sample smp;
+
+		sim_current_sample(r->s, &smp);
+		note(r, &smp);
+		run_end(r, st);
+		return st;
+	}
+	return SIM_RUNNING;
+}
+
+sim_status tui_run_step(tui_run *r)
+{
+	sim_sample smp;
+	sim_status st;
+
+	if (r->done)
+		return r->st;
+	st = sim_step(r->s, &smp);
+	if (st >= 0)
+		run_sink(r, &smp);
+	if (st != SIM_RUNNING || sim_done(r->s)) {
+		if (st < 0) {
+			sim_current_sample(r->s, &smp);
+			note(r, &smp);
+		}
+		run_end(r, st);
+		return st;
+	}
+	return SIM_RUNNING;
+}
+
+void tui_run_input(tui_run *r, const char *fmt, ...)
+{
+	char text[40];
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(text, sizeof text, fmt, ap);
+	va_end(ap);
+	tui_events_add(&r->ev, sim_time(r->s), -1, TUI_EV_INPUT, text);
+}
+
+const summary_values *tui_run_result(const tui_run *r)
+{
+	return r->sum_done ? summary_get(r->sum) : NULL;
+}
+
+const sim_sample *tui_run_view(const tui_run *r)
+{
+	if (r->view >= 0 && (size_t)r->view < ring_count(r->rg))
+		return ring_at(r->rg, (size_t)r->view);
+	return &r->cur;
+}
