@@ -33,6 +33,7 @@ typedef struct {
 	tui_rect strip[2];      /* strip chart: yaw rate, speed (title row + plot) */
 	tui_rect msg;           /* one row of messages                        */
 	tui_rect help;          /* one row of key help                        */
+	tui_rect bottom;        /* eig, eigplot and strips together (focus view) */
 	int bar_w;              /* cells between the brackets of a wheel bar  */
 } tui_layout;
 
@@ -40,6 +41,23 @@ typedef struct {
  * rows/cols) when the screen is smaller than TUI_MIN_COLS x TUI_MIN_ROWS.
  * Every rectangle lies inside the screen and no two overlap. */
 int tui_layout_compute(int rows, int cols, tui_layout *L);
+
+/* Compare mode (two runs): the status line, for each run a head row and
+ * two rows of compact wheels (FL FR, RL RR), the bottom split in halves
+ * (left: yaw-rate strip or the result table; right: speed strip), message
+ * and key rows.  Returns 0, or -1 below TUI_MIN_COLS x TUI_MIN_ROWS. */
+typedef struct {
+	int rows, cols;
+	tui_rect status;
+	tui_rect head[2];       /* run A, run B: label, mode, speeds, verdict */
+	tui_rect wheel[2][4];   /* one row each                                */
+	tui_rect left, right;   /* the bottom halves                           */
+	tui_rect bottom;        /* both halves together (focus view)           */
+	tui_rect msg, help;
+	int bar_w;              /* cells of a compact slip bar                 */
+	int show_p;             /* room for the wheel pressure (>= 100 columns) */
+} tui_clayout;
+int tui_clayout_compute(int rows, int cols, tui_clayout *L);
 
 /* ---- bars -------------------------------------------------------------- */
 
@@ -70,6 +88,13 @@ typedef enum {
  */
 void tui_bar(char *out, unsigned char *cls, int w, double frac,
              double band_lo, double band_hi, double mark);
+
+/* The slip bar's scale: 0-30 % slip on the first three quarters of the
+ * bar, 30-100 % on the last quarter (the ABS band lies in the first
+ * part).  slip clamped to [0, 1]; NaN stays NaN. */
+#define TUI_SLIP_KNEE 0.30
+#define TUI_SLIP_KNEE_FRAC 0.75
+double tui_slip_frac(double slip);
 
 /* ---- numbers ----------------------------------------------------------- */
 
@@ -141,14 +166,56 @@ typedef enum {
 	TUI_STAB_UNKNOWN = 0,   /* no analysis yet (NaN)                      */
 	TUI_STAB_STABLE,        /* pair well in the left half plane           */
 	TUI_STAB_SPIN,          /* spin flag of MODEL.md 9.3, pair not yet > 0 */
-	TUI_STAB_UNSTABLE       /* pair real part > 1e-3 1/s (MODEL.md 9.2)   */
+	TUI_STAB_UNSTABLE,      /* pair real part > 1e-3 1/s (MODEL.md 9.2)   */
+	TUI_STAB_LOW_SPEED      /* V below TUI_STAB_V_MIN_MPS: not judged     */
 } tui_stab;
+
+/* Below this speed the linearisation's eigenvalues grow like 1/V and the
+ * verdict means little (the eigenvalue plots leave these instants out). */
+#define TUI_STAB_V_MIN_MPS 2.0
+/* A new verdict is shown once it has held for this many analyses in a row
+ * (10 ms each): no flip on one sample. */
+#define TUI_STAB_HOLD 5
+
+/* The verdict on screen, with hysteresis.  tui_verdict_update is called
+ * with every sample shown; it acts once per new analysis (t_stab_s). */
+typedef struct {
+	tui_stab shown, cand;
+	int n;
+	double t_last;
+} tui_verdict;
+void tui_verdict_reset(tui_verdict *v);
+tui_stab tui_verdict_update(tui_verdict *v, const stability_result *st, double t_stab_s,
+                            double V_mps);
 
 /* Judged by the lateral-yaw pair and the spin flag only (the near-zero
  * speed mode is ignored: it sits slightly positive through most of a
  * braked run, MODEL.md 13.1). */
 tui_stab tui_stability(const stability_result *st);
-const char *tui_stab_label(tui_stab v);   /* "STABLE", "SPIN", "UNSTABLE", "--" */
+/* "STABLE", "SPIN", "UNSTABLE", "LOW SPEED", "--" */
+const char *tui_stab_label(tui_stab v);
+
+/* ---- the key line ------------------------------------------------------ */
+
+typedef struct { const char *key, *label; } tui_key_item;
+/*
+ * Fit the key items into width columns: "kLabel" items separated by one
+ * space; when they do not all fit, labels are dropped ("k") from the last
+ * item backward (the first two keep theirs), then items are left off the
+ * end.  The first item ("?Help") is always there when width allows.  Writes the key/label
+ * spans as offsets: out_key[i] (or -1 when item i is left off) and
+ * out_lab[i] (-1 when its label is dropped); returns the line's length.
+ */
+int tui_key_line(const tui_key_item *items, int n, int width, int *out_key, int *out_lab);
+
+/* ---- per-column traces ------------------------------------------------- */
+
+/* The value shown in a column of a trace that covers several samples: the
+ * one in vals[0..n-1] that comes first in the priority string prio (as
+ * characters '0' + value), else vals[n - 1]; -1 when n is 0.  For the
+ * phase row the priority is "43521": a short phase 4 is never hidden by
+ * its neighbours. */
+int tui_column_pick(const int *vals, size_t n, const char *prio);
 
 /* ---- text plots -------------------------------------------------------- */
 

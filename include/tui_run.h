@@ -8,10 +8,10 @@
  * The API for front ends that build on the dashboard (replay, branch):
  *
  *   tui_run r;  tui_run_init(&r, "A", preset, &params, err, sizeof err);
- *       params as loaded; the run keeps every controller tick while the ABS
- *       is fitted (solver.dt_out_s set to abs.period_s, which moves no
- *       metric: sim.h's recording grid feeds the summary) and otherwise the
- *       preset's dt_out.
+ *       params as loaded; the run keeps every controller tick
+ *       (solver.dt_out_s set to abs.period_s, which moves no metric: sim.h's
+ *       recording grid feeds the summary), so no ABS phase is ever skipped
+ *       and two runs share one time grid.
  *   tui_run_advance(&r, t)      simulate to t (whole output steps), feeding
  *                               the ring, the summary and the event log;
  *   tui_run_step(&r)            one output step (one tick with ABS);
@@ -118,7 +118,7 @@ typedef struct {
 	double p_scale_Pa;      /* full scale of the pressure bars            */
 } tui_run;
 
-/* The dashboard's copy of p: dt_out = abs.period_s when the ABS is fitted. */
+/* The dashboard's copy of p: dt_out = abs.period_s (every tick kept). */
 void tui_run_params(const absim_params *p, absim_params *out);
 /* Ring capacity for p (after tui_run_params): t_end / dt_out + 16, within
  * [1024, TUI_RUN_RING_BYTES / sizeof(sim_sample)]. */

@@ -54,9 +54,10 @@ int tui_layout_compute(int rows, int cols, tui_layout *L)
 	L->wheel[2] = rect(y_rear, 0, TUI_WHEEL_ROWS, wheel_w);
 	L->wheel[3] = rect(y_rear, right_x, TUI_WHEEL_ROWS, cols - right_x);
 	L->car = rect(y_front, wheel_w, 2 * TUI_WHEEL_ROWS + 1, car_w);
-	/* "slip [" bar "] " value (9: "12.34 MPa") and one free column on the
-	 * car's side (the right wheels start one column after the car) */
-	L->bar_w = wheel_w - 18;
+	/* "slip [" bar "] " value "%" " |" threshold (or 9: "12.34 MPa") and
+	 * one free column on the car's side (the right wheels start one column
+	 * after the car) */
+	L->bar_w = wheel_w - 21;
 
 	half = cols / 2;
 	L->eig = rect(y_bot, 0, TUI_EIG_TEXT_ROWS, half);
@@ -67,6 +68,42 @@ int tui_layout_compute(int rows, int cols, tui_layout *L)
 	L->strip[1] = rect(y_bot + sh, sx, bot_h - sh, cols - sx);
 	L->msg = rect(rows - 2, 0, 1, cols);
 	L->help = rect(rows - 1, 0, 1, cols);
+	L->bottom = rect(y_bot, 0, bot_h, cols);
+	return 0;
+}
+
+int tui_clayout_compute(int rows, int cols, tui_clayout *L)
+{
+	int j, k, half = cols / 2, y, bot_y, bot_h;
+
+	L->rows = rows;
+	L->cols = cols;
+	if (rows < TUI_MIN_ROWS || cols < TUI_MIN_COLS)
+		return -1;
+	L->status = rect(0, 0, 1, cols);
+	y = 1;
+	for (j = 0; j < 2; j++) {
+		L->head[j] = rect(y, 0, 1, cols);
+		for (k = 0; k < 4; k++)
+			L->wheel[j][k] = rect(y + 1 + k / 2, k % 2 ? half : 0, 1,
+			                      k % 2 ? cols - half : half - 1);
+		y += 3;
+		if (rows >= 28)
+			y++;        /* a blank row after each run when there is room */
+	}
+	bot_y = y;
+	bot_h = rows - 2 - bot_y;
+	L->left = rect(bot_y, 0, bot_h, half - 1);
+	L->right = rect(bot_y, half, bot_h, cols - half);
+	L->bottom = rect(bot_y, 0, bot_h, cols);
+	L->msg = rect(rows - 2, 0, 1, cols);
+	L->help = rect(rows - 1, 0, 1, cols);
+	/* "FL [" bar "] " "100.0%" " 5 reapply" " 12.34MPa": 3+2+7+10+9; below
+	 * 100 columns the pressure is left out (bar_w + 23 columns) */
+	L->bar_w = half - 1 - 32;
+	L->show_p = L->bar_w >= 14;
+	if (!L->show_p)
+		L->bar_w = half - 1 - 23;
 	return 0;
 }
 
@@ -112,6 +149,20 @@ void tui_bar(char *out, unsigned char *cls, int w, double frac,
 			cls[i] = k;
 	}
 	out[w] = '\0';
+}
+
+double tui_slip_frac(double slip)
+{
+	if (isnan(slip))
+		return slip;
+	if (slip <= 0)
+		return 0;
+	if (slip >= 1)
+		return 1;
+	if (slip <= TUI_SLIP_KNEE)
+		return TUI_SLIP_KNEE_FRAC * slip / TUI_SLIP_KNEE;
+	return TUI_SLIP_KNEE_FRAC +
+	       (1 - TUI_SLIP_KNEE_FRAC) * (slip - TUI_SLIP_KNEE) / (1 - TUI_SLIP_KNEE);
 }
 
 /* ---- numbers ----------------------------------------------------------- */
@@ -350,8 +401,116 @@ const char *tui_stab_label(tui_stab v)
 	case TUI_STAB_STABLE: return "STABLE";
 	case TUI_STAB_SPIN: return "SPIN";
 	case TUI_STAB_UNSTABLE: return "UNSTABLE";
+	case TUI_STAB_LOW_SPEED: return "LOW SPEED";
 	default: return "--";
 	}
+}
+
+void tui_verdict_reset(tui_verdict *v)
+{
+	v->shown = v->cand = TUI_STAB_UNKNOWN;
+	v->n = 0;
+	v->t_last = NAN;
+}
+
+tui_stab tui_verdict_update(tui_verdict *v, const stability_result *st, double t_stab_s,
+                            double V_mps)
+{
+	tui_stab now;
+
+	if (isnan(t_stab_s) || t_stab_s == v->t_last)
+		return v->shown;
+	v->t_last = t_stab_s;
+	if (V_mps < TUI_STAB_V_MIN_MPS) {
+		/* low speed is shown at once: the analysis below it is not judged */
+		v->shown = v->cand = TUI_STAB_LOW_SPEED;
+		v->n = 0;
+		return v->shown;
+	}
+	now = tui_stability(st);
+	if (v->shown == TUI_STAB_UNKNOWN || v->shown == TUI_STAB_LOW_SPEED || now == v->shown) {
+		if (v->shown == TUI_STAB_UNKNOWN || v->shown == TUI_STAB_LOW_SPEED)
+			v->shown = now;
+		v->cand = now;
+		v->n = 0;
+		return v->shown;
+	}
+	if (now != v->cand) {
+		v->cand = now;
+		v->n = 0;
+	}
+	if (++v->n >= TUI_STAB_HOLD) {
+		v->shown = now;
+		v->n = 0;
+	}
+	return v->shown;
+}
+
+/* ---- the key line ------------------------------------------------------ */
+
+/* Lay the items out with labels on items [0, labels_to) and on the first
+ * two; -1 (and out_key -1 from the first item that does not fit) when
+ * they do not all fit. */
+static int key_line_try(const tui_key_item *items, int n, int width, int labels_to,
+                        int *out_key, int *out_lab)
+{
+	int i, x = 0, ret = 0;
+
+	for (i = 0; i < n; i++) {
+		int kw = (int)strlen(items[i].key);
+		int lw = i < labels_to || i < 2 ? (int)strlen(items[i].label) : 0;
+		int gap = i ? 1 : 0;
+
+		if (ret < 0 || x + gap + kw + lw > width) {
+			out_key[i] = out_lab[i] = -1;
+			ret = -1;
+			continue;
+		}
+		x += gap;
+		out_key[i] = x;
+		out_lab[i] = lw ? x + kw : -1;
+		x += kw + lw;
+	}
+	return ret < 0 ? -1 : x;
+}
+
+int tui_key_line(const tui_key_item *items, int n, int width, int *out_key, int *out_lab)
+{
+	int len, keep, i, x = 0;
+
+	if (n <= 0)
+		return 0;
+	/* labels dropped from the end, one at a time */
+	for (keep = n; keep >= 0; keep--)
+		if ((len = key_line_try(items, n, width, keep, out_key, out_lab)) >= 0)
+			return len;
+	/* then items left off the end (the last try did that) */
+	for (i = 0; i < n; i++)
+		if (out_key[i] >= 0)
+			x = out_lab[i] >= 0 ? out_lab[i] + (int)strlen(items[i].label)
+			                    : out_key[i] + (int)strlen(items[i].key);
+	if (out_key[0] < 0 && (int)strlen(items[0].key) <= width) {
+		out_key[0] = 0;
+		out_lab[0] = -1;
+		x = (int)strlen(items[0].key);
+	}
+	return x;
+}
+
+/* ---- per-column traces ------------------------------------------------- */
+
+int tui_column_pick(const int *vals, size_t n, const char *prio)
+{
+	const char *p;
+	size_t i;
+
+	if (n == 0)
+		return -1;
+	for (p = prio; p && *p; p++)
+		for (i = 0; i < n; i++)
+			if (vals[i] == *p - '0')
+				return vals[i];
+	return vals[n - 1];
 }
 
 /* ---- text plots -------------------------------------------------------- */

@@ -144,7 +144,7 @@ void tui_events_observe(tui_events *ev, const sim_sample *smp, const absim_param
 void tui_run_params(const absim_params *p, absim_params *out)
 {
 	*out = *p;
-	if (p->abs.mode != ABS_OFF && p->abs.period_s > 0)
+	if (p->abs.period_s > 0)
 		out->solver.dt_out_s = p->abs.period_s;
 }
 

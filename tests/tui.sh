@@ -144,7 +144,7 @@ steps() {
 		T send-keys -t t n
 		k=$((k - 1))
 	done
-	want=$(awk "BEGIN { printf \"%.3f\", $t_from + $1 * 0.01 }")
+	want=$(awk "BEGIN { printf \"%.3f\", $t_from + $1 * 0.005 }")
 	wait_for "t= *$want" 100
 }
 
@@ -243,12 +243,13 @@ else
 	bad "space did not pause" "$scr"
 fi
 
-# single step: exactly one output interval (dt_out = 0.01 s)
+# single step: exactly one controller tick (abs.period_s = 5 ms; the
+# dashboard keeps every tick, issue 14), not the preset's dt_out (10 ms)
 t1=$(sim_t)
-want=$(awk "BEGIN { printf \"%.3f\", $t1 + 0.01 }")
+want=$(awk "BEGIN { printf \"%.3f\", $t1 + 0.005 }")
 T send-keys -t t n
 if wait_for "t= *$want s" 100 && sleep 0.3 && [ "$(sim_t)" = "$want" ]; then
-	ok "n advances by one step ($t1 -> $want)"
+	ok "n advances by one tick of 5 ms ($t1 -> $want)"
 else
 	bad "n: expected t=$want" "$scr"
 fi
@@ -460,8 +461,9 @@ while [ $i -lt 14 ]; do T send-keys -t t +; i=$((i + 1)); done
 if wait_for ' max +(RUN|STOP)' 100; then ok "+ up to max"; else bad "max" "$scr"; fi
 
 # at max the run goes to its end; the screen stays with the final state
-if wait_for 'stopped at t=[0-9.]+ s' 600 && grep -q ' STOP ' "$scr" && grep -q 'Eigenvalues' "$scr"; then
-	ok "the stopped run stays on screen: $(grep -o 'stopped at t=[0-9.]* s' "$scr" | head -n 1)"
+if wait_for 'stopped at t=[0-9.]+ s' 600 && grep -q ' STOP ' "$scr" && grep -q 'result (= absim run --json)' "$scr" &&
+   grep -q 'FL .*RR ' "$scr"; then
+	ok "the stopped run stays on screen with its result panel: $(grep -o 'stopped at t=[0-9.]* s' "$scr" | head -n 1)"
 else
 	bad "run end" "$scr"
 fi
