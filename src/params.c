@@ -32,6 +32,10 @@ static void vehicle_default(vehicle_params *v)
 	v->c_rr = 0.0;                  /* 1 [X] */
 	v->CdA_m2 = 0.0;                /* 1 [X] */
 	v->rho_air_kgm3 = 1.2;
+	v->mass_unladen_kg = NAN;       /* absim test: not given, laden only */
+	v->cg_height_unladen_m = NAN;   /* not given: cg_height_m */
+	v->v_max_kph = 180.0;           /* absim test: not in MODEL.md; a small
+	                                   car's top speed (0.8 v_max > 120) */
 }
 
 static void maneuver_default(maneuver_params *m)
@@ -112,6 +116,16 @@ void params_default(absim_params *p)
 		snprintf(p->tire_type, sizeof p->tire_type, "%s", DEFAULT_TIRE);
 	p->tire.peak_mode = TIRE_PEAK_LOAD;  /* 5.6 */
 	p->mu = 0.3;                         /* 12.3 S5 */
+	p->road.mu_left = NAN;               /* = mu */
+	p->road.mu_right = NAN;
+	p->road.from = ROAD_FROM_START;
+	p->road.transition_m = 0.0;          /* a step */
+	p->driver.mode = DRIVER_OPEN;        /* 12.1 */
+	p->driver.steering_ratio = 18.0;     /* 11 */
+	p->driver.preview_s = 1.0;
+	p->driver.preview_min_m = 5.0;
+	p->driver.lag_s = 0.15;
+	p->driver.hw_rate_degps = 720.0;
 	maneuver_default(&p->maneuver);
 	brake_params_default(&p->brake);
 	abs_default(&p->abs);
