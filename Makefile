@@ -168,9 +168,12 @@ $(BUILD):
 	mkdir -p $(BUILD)
 
 # The main job on the default preset: the live dashboard when there is a
-# terminal, else the headless run.
+# terminal, else the headless run; also when the dashboard refuses the
+# terminal (exit 2: an unknown or dumb TERM).
 run: absim
-	@if [ -t 0 ] && [ -t 1 ]; then ./absim tui default; else ./absim run default; fi
+	@if [ -t 0 ] && [ -t 1 ]; then ./absim tui default; rc=$$?; \
+	  if [ $$rc -eq 2 ]; then ./absim run default; else exit $$rc; fi; \
+	else ./absim run default; fi
 
 # The whole suite: unit and behaviour tests, then the CLI and dashboard
 # tests that drive ./absim.  tests/run prints one closing summary line.
