@@ -186,8 +186,8 @@ check_layout() {     # $1: label
 	else
 		bad "$1: plots" "$scr"
 	fi
-	if grep -q 'Pause' "$scr" && grep -q 'Quit' "$scr"; then
-		ok "$1: key help line"
+	if grep -q 'Pause' "$scr" && grep -q 'Quit' "$scr" && grep -q '^?Help' "$scr"; then
+		ok "$1: key help line, ?Help first"
 	else
 		bad "$1: key help line" "$scr"
 	fi
@@ -581,6 +581,180 @@ if command -v python3 >/dev/null 2>&1; then
 	*) bad "finding8: pty closed under the dashboard: $res" ;;
 	esac
 fi
+
+
+# ---------------------------------------------------------------- issue 14
+PRESETS=$(pwd)/presets
+
+# an unknown or dumb TERM is refused with a message and exit 2
+for term in dumb no-such-terminal-xyz; do
+	start 80 24 TERM=$term "$ABSIM" tui "$PRESET" || { bad "tmux"; exit 1; }
+	if wait_dead 100 && [ "$estatus" = 2 ] &&
+	   T capture-pane -p -J -S -100 -t t | grep -q "absim: tui: terminal type '$term'.*absim run"; then
+		ok "issue14: TERM=$term: a message and exit 2"
+	else
+		bad "issue14: TERM=$term: status '$estatus'" "$scr"
+	fi
+done
+
+# a result row of the compare table: res_row LABEL COLUMN (1 = A, 2 = B)
+res_row() { sed -n "s/^$1  *\([-0-9.]*\)  *\([-0-9.]*\) .*/\\$2/p" "$scr" | head -n 1; }
+# a value of absim run --json: jval FILE KEY
+jval() { sed -n "s/^  \"$2\": \([-0-9.e+]*\),*$/\1/p" "$1"; }
+
+# compare mode: fig3-7-abs (A) against fig3-7 (B), both labelled; after
+# the stop the table's stop times and distances are those of absim run
+"$ABSIM" run "$PRESETS/fig3-7-abs.ini" --json "$work/a.json" -q
+"$ABSIM" run "$PRESETS/fig3-7.ini" --json "$work/b.json" -q
+start 100 30 "$ABSIM" tui "$PRESETS/fig3-7-abs.ini" --compare "$PRESETS/fig3-7.ini" || { bad "tmux"; exit 1; }
+if wait_for '^B fig3-7 +ABS off ' && grep -Eq '^A fig3-7-abs +ABS fixed ' "$scr" &&
+   [ "$(grep -Ec '^(FL|RL) \[.*(FR|RR) \[' "$scr")" -eq 4 ] && grep -q '^compare ' "$scr"; then
+	ok "issue14: compare: runs A and B labelled with their ABS modes, four wheels each"
+else
+	bad "issue14: compare: labels" "$scr"
+fi
+if grep -q 'A\* .* Bo ' "$scr"; then ok "issue14: compare: strip charts overlaid (A * B o)"; else bad "issue14: compare strips" "$scr"; fi
+i=0
+while [ $i -lt 7 ]; do T send-keys -t t +; i=$((i + 1)); done
+if wait_for '^stop dist m ' 600; then
+	good=1
+	for pair in "stop time s:stop_time_s:3" "stop dist m:stopping_distance_m:2"; do
+		lab=${pair%%:*}; rest=${pair#*:}; key=${rest%%:*}; prec=${rest#*:}
+		for col in 1 2; do
+			f=$work/a.json; [ $col = 2 ] && f=$work/b.json
+			want=$(awk -v v="$(jval "$f" "$key")" -v p="$prec" 'BEGIN { printf "%.*f", p, v }')
+			got=$(res_row "$lab" $col)
+			[ "$got" = "$want" ] || { good=0; echo "# $lab column $col: $got, absim run: $want"; }
+		done
+	done
+	if [ $good = 1 ]; then
+		ok "issue14: compare: stop times and distances of A and B = absim run --json"
+	else
+		bad "issue14: compare: result table" "$scr"
+	fi
+	if grep -Eq '^result +A +B +A - B' "$scr" && grep -Eq '^lock FL s ' "$scr" && grep -Eq '^MFDD' "$scr"; then
+		ok "issue14: compare: the result table has A, B, A - B and the lock times"
+	else
+		bad "issue14: compare: table layout" "$scr"
+	fi
+else
+	bad "issue14: compare: no result table" "$scr"
+fi
+T send-keys -t t e
+if wait_for 'exported A [0-9]+ rows to absim-fig3-7-abs-A-.*B [0-9]+ rows to absim-fig3-7-B-' 100; then
+	ok "issue14: compare: e exports both runs, named by run"
+else
+	bad "issue14: compare export" "$scr"
+fi
+T send-keys -t t c
+if wait_for '^fig3-7-abs +t= ' 100 && ! grep -q '^B ' "$scr"; then ok "issue14: c leaves compare mode"; else bad "issue14: c back" "$scr"; fi
+T send-keys -t t c
+if wait_for '^B fig3-7-abs +ABS off ' 100; then ok "issue14: c pairs the preset with itself, ABS off"; else bad "issue14: c" "$scr"; fi
+T send-keys -t t Tab
+if wait_for 'keys: A \(Tab\)' 100; then ok "issue14: Tab: keys act on A"; else bad "issue14: Tab" "$scr"; fi
+T send-keys -t t q
+wait_dead 100 >/dev/null
+
+# 80x24 compare: everything needed fits, ? visible
+start 80 24 "$ABSIM" tui "$PRESETS/fig3-7-abs.ini" --compare-abs || { bad "tmux"; exit 1; }
+if wait_for '^B fig3-7-abs +ABS off' && [ "$(grep -Ec '^(FL|RL) \[.*(FR|RR) \[' "$scr")" -eq 4 ] &&
+   grep -q '^?Help' "$scr" && awk 'length($0) > 80 { bad = 1 } END { exit bad }' "$scr"; then
+	ok "issue14: 80x24 compare: both runs' wheels and ?Help fit"
+else
+	bad "issue14: 80x24 compare" "$scr"
+fi
+T send-keys -t t q
+wait_dead 100 >/dev/null
+
+# wheel focus during fig3-7-abs: every front cycle (dump to dump) passes
+# phase 4; single step moves the clock by one 5 ms tick
+"$ABSIM" run "$PRESETS/fig3-7-abs.ini" --csv "$work/abs.csv" --dt-out 0.005 -q
+start 100 30 "$ABSIM" tui "$PRESETS/fig3-7-abs.ini" || { bad "tmux"; exit 1; }
+wait_for 't= +(4\.[5-9]|[5-9]\.)' 300 >/dev/null
+T send-keys -t t Space
+wait_for ' PAUSE ' 100 >/dev/null
+for k in 1 2; do
+	T send-keys -t t $k
+	w=FL; [ $k = 2 ] && w=FR
+	if wait_for "^$w  slip " 100; then
+		ph=$(sed -n 's/^phase   //p' "$scr")
+		# the cycles between the first and the last dump seen
+		cyc=$(printf '%s\n' "$ph" | sed 's/^[^3]*3*//; s/3*[^3]*$//' | tr -s 3 '\n' | grep -c .)
+		no4=$(printf '%s\n' "$ph" | sed 's/^[^3]*3*//; s/3*[^3]*$//' | tr -s 3 '\n' | grep -vc 4)
+		if [ "$cyc" -ge 3 ] && [ "$no4" -eq 0 ]; then
+			ok "issue14: focus $w: phase 4 in each of $cyc cycles"
+		else
+			bad "issue14: focus $w: $cyc cycles, $no4 without phase 4: $ph" "$scr"
+		fi
+		if grep -Eq '^valve +[AFSHD ]*D' "$scr" && grep -q '^aw ' "$scr" && grep -q '^sl% ' "$scr" && grep -q '^MPa ' "$scr"; then
+			ok "issue14: focus $w: slip, aw, pressure, valve and phase traces"
+		else
+			bad "issue14: focus $w: traces" "$scr"
+		fi
+	else
+		bad "issue14: focus $w" "$scr"
+	fi
+done
+t1=$(sim_t)
+want=$(awk "BEGIN { printf \"%.3f\", $t1 + 0.005 }")
+T send-keys -t t n
+if wait_for "t= *$want s" 100 && sleep 0.3 && [ "$(sim_t)" = "$want" ]; then
+	ok "issue14: focus: n moves the clock by 5 ms ($t1 -> $want)"
+else
+	bad "issue14: focus: n: expected $want" "$scr"
+fi
+T send-keys -t t w w w
+if wait_gone '^(FL|FR|RL|RR)  slip ' 100 && grep -q 'Eigenvalues' "$scr"; then ok "issue14: w cycles the focus off"; else bad "issue14: w" "$scr"; fi
+
+# event log: the first dump of each front wheel at the first phase-3 row
+# of the CSV
+T send-keys -t t L
+if wait_for 'events +dump/hold' 100; then
+	good=1
+	for w in FL FR; do
+		col=21; [ $w = FR ] && col=30
+		want=$(awk -F, -v c=$col 'NR > 1 && $c == 3 { printf "%.3f", $1; exit }' "$work/abs.csv")
+		got=$(sed -n "s/.*$w *[0-9]*\/ *[0-9]*\/ *[0-9]*\/[0-9]* 1st dump \([0-9.]*\).*/\1/p" "$scr" | head -n 1)
+		[ -n "$want" ] && [ "$got" = "$want" ] || { good=0; echo "# $w: log $got, CSV $want"; }
+	done
+	if [ $good = 1 ]; then ok "issue14: event log: first dumps at the CSV's first phase 3"; else bad "issue14: event log" "$scr"; fi
+	if grep -Eq ' [0-9]+\.[0-9]{3} (FL|FR|RL|RR) (dump \(3\)|hold \(4\)|reapply \(5\))' "$scr"; then
+		ok "issue14: event log lists dump / hold / reapply with times"
+	else
+		bad "issue14: event log entries" "$scr"
+	fi
+else
+	bad "issue14: L: no event log" "$scr"
+fi
+T send-keys -t t Up
+if wait_for ' [0-9]+\.[0-9]{3} -- pedal 35 kgf' 100; then ok "issue14: event log: a live input change"; else bad "issue14: input event" "$scr"; fi
+
+# the help: every key, then the page on reading the screen
+T send-keys -t t '?'
+if wait_for 'absim tui - keys' 100 && grep -q 'compare' "$scr" && grep -q 'wheel focus' "$scr" &&
+   grep -q 'event log' "$scr"; then
+	ok "issue14: help lists the new keys"
+else
+	bad "issue14: help keys" "$scr"
+fi
+T send-keys -t t '?'
+if wait_for 'reading the screen' 100 && grep -q 'LOW SPEED' "$scr" && grep -q 'UNSTABLE' "$scr" &&
+   grep -q 'zeta_pair' "$scr"; then
+	ok "issue14: help explains the verdict"
+else
+	bad "issue14: help page 2" "$scr"
+fi
+T send-keys -t t x
+wait_gone 'reading the screen' 100 >/dev/null
+# at the end: LOW SPEED, not SPIN / UNSTABLE, once the car is slow
+T send-keys -t t L Space + + + + + + +
+if wait_for 'result \(= absim run' 600 && T send-keys -t t r && wait_for ' RUN ' 100; then
+	ok "issue14: the result panel until the restart"
+else
+	bad "issue14: result panel" "$scr"
+fi
+T send-keys -t t q
+wait_dead 100 >/dev/null
 
 echo "tui: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
