@@ -636,6 +636,155 @@ static void test_ring(void **state)
 	ring_free(r);
 }
 
+/* ---- issue 14: slip scale, verdict, key line, columns, compare layout -- */
+
+static void test_slip_frac(void **state)
+{
+	(void)state;
+	assert_close(tui_slip_frac(0.0), 0.0, 0.0);
+	assert_close(tui_slip_frac(0.30), 0.75, 1e-12);
+	assert_close(tui_slip_frac(1.0), 1.0, 0.0);
+	assert_close(tui_slip_frac(0.65), 0.875, 1e-12);
+	assert_close(tui_slip_frac(-0.2), 0.0, 0.0);
+	assert_close(tui_slip_frac(2.0), 1.0, 0.0);
+	assert_true(isnan(tui_slip_frac(NAN)));
+	/* on a 16-cell bar, 5 % and 10 % slip differ by two cells, not one */
+	{
+		char b1[32], b2[32];
+
+		tui_bar(b1, NULL, 16, tui_slip_frac(0.05), NAN, NAN, NAN);
+		tui_bar(b2, NULL, 16, tui_slip_frac(0.10), NAN, NAN, NAN);
+		assert_int_equal((int)(strchr(b2, '.') - b2) - (int)(strchr(b1, '.') - b1), 2);
+	}
+	/* monotone */
+	for (double x = 0; x < 1; x += 0.01)
+		assert_true(tui_slip_frac(x + 0.01) > tui_slip_frac(x));
+}
+
+static void stab(stability_result *st, double pair_re, int spin)
+{
+	memset(st, 0, sizeof *st);
+	st->pair_re_max = pair_re;
+	st->spin = spin;
+}
+
+static void test_verdict_hysteresis(void **state)
+{
+	tui_verdict v;
+	stability_result st;
+	double t = 0;
+	int i;
+
+	(void)state;
+	tui_verdict_reset(&v);
+	stab(&st, -2.0, 0);
+	assert_int_equal(tui_verdict_update(&v, &st, t += 0.01, 10.0), TUI_STAB_STABLE);
+	/* one sample of SPIN does not flip it, nor TUI_STAB_HOLD - 1 */
+	stab(&st, -0.1, 1);
+	for (i = 0; i < TUI_STAB_HOLD - 1; i++)
+		assert_int_equal(tui_verdict_update(&v, &st, t += 0.01, 10.0), TUI_STAB_STABLE);
+	/* the same analysis again counts once */
+	assert_int_equal(tui_verdict_update(&v, &st, t, 10.0), TUI_STAB_STABLE);
+	assert_int_equal(tui_verdict_update(&v, &st, t += 0.01, 10.0), TUI_STAB_SPIN);
+	/* alternating SPIN / UNSTABLE never shows UNSTABLE */
+	for (i = 0; i < 20; i++) {
+		stab(&st, i % 2 ? -0.1 : 0.5, i % 2);
+		assert_int_equal(tui_verdict_update(&v, &st, t += 0.01, 10.0), TUI_STAB_SPIN);
+	}
+	/* low speed at once, then judged again above it */
+	assert_int_equal(tui_verdict_update(&v, &st, t += 0.01, TUI_STAB_V_MIN_MPS - 0.1),
+	                 TUI_STAB_LOW_SPEED);
+	assert_string_equal(tui_stab_label(TUI_STAB_LOW_SPEED), "LOW SPEED");
+	stab(&st, -2.0, 0);
+	assert_int_equal(tui_verdict_update(&v, &st, t += 0.01, 10.0), TUI_STAB_STABLE);
+	assert_int_equal(tui_verdict_update(&v, &st, NAN, 10.0), TUI_STAB_STABLE);
+}
+
+static void test_key_line(void **state)
+{
+	static const tui_key_item it[] = {
+		{ "?", "Help" }, { "q", "Quit" }, { "Spc", "Pause" }, { "n", "Step" },
+		{ "+-", "Speed" }, { "Up/Dn", "Pedal" }, { "c", "Compare" }, { "L", "Log" },
+	};
+	int ok[8], ol[8], len, i;
+
+	(void)state;
+	/* everything fits */
+	len = tui_key_line(it, 8, 200, ok, ol);
+	assert_int_equal(len, (int)strlen("?Help qQuit SpcPause nStep +-Speed Up/DnPedal cCompare LLog"));
+	for (i = 0; i < 8; i++)
+		assert_true(ok[i] >= 0 && ol[i] >= 0);
+	/* labels go from the end first */
+	len = tui_key_line(it, 8, 50, ok, ol);
+	assert_true(len <= 50);
+	assert_true(ol[7] < 0 && ol[0] >= 0 && ol[1] >= 0 && ol[2] >= 0);
+	for (i = 0; i < 8; i++)
+		assert_true(ok[i] >= 0);
+	/* items go from the end; ?Help stays */
+	len = tui_key_line(it, 8, 16, ok, ol);
+	assert_true(len <= 16);
+	assert_int_equal(ok[0], 0);
+	assert_int_equal(ol[0], 1);
+	assert_true(ok[7] < 0);
+	len = tui_key_line(it, 8, 3, ok, ol);
+	assert_int_equal(ok[0], 0);
+	assert_true(len <= 3);
+}
+
+static void test_column_pick(void **state)
+{
+	int a[] = { 2, 3, 3, 4 }, b[] = { 5, 2, 2 }, c[] = { 1, 1 };
+
+	(void)state;
+	assert_int_equal(tui_column_pick(a, 4, "43521"), 4);
+	assert_int_equal(tui_column_pick(a, 3, "43521"), 3);
+	assert_int_equal(tui_column_pick(b, 3, "43521"), 5);
+	assert_int_equal(tui_column_pick(c, 2, "43521"), 1);
+	assert_int_equal(tui_column_pick(c, 2, "4"), 1);
+	assert_int_equal(tui_column_pick(c, 0, "4"), -1);
+}
+
+static void test_clayout(void **state)
+{
+	static const int sizes[][2] = { { 24, 80 }, { 30, 100 }, { 50, 200 } };
+	size_t s;
+
+	(void)state;
+	for (s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
+		tui_clayout L;
+		tui_rect all[16];
+		int rows = sizes[s][0], cols = sizes[s][1], n = 0, i, j, k;
+
+		assert_int_equal(tui_clayout_compute(rows, cols, &L), 0);
+		all[n++] = L.status;
+		for (j = 0; j < 2; j++) {
+			all[n++] = L.head[j];
+			for (k = 0; k < 4; k++)
+				all[n++] = L.wheel[j][k];
+		}
+		all[n++] = L.left;
+		all[n++] = L.right;
+		all[n++] = L.msg;
+		all[n++] = L.help;
+		for (i = 0; i < n; i++) {
+			assert_true(rect_inside(all[i], rows, cols));
+			for (j = i + 1; j < n; j++)
+				assert_false(rects_overlap(all[i], all[j]));
+		}
+		/* a slip bar that resolves the band; the result table's 10 rows */
+		assert_true(L.bar_w >= 14);
+		assert_true(L.left.h >= 11);
+		assert_int_equal(L.show_p, cols >= 100);
+		/* one row per wheel: "FL [" bar "] 100.0% 5 reapply" (+ pressure) */
+		assert_true(3 + L.bar_w + 2 + 8 + 10 + (L.show_p ? 9 : 0) <= L.wheel[0][0].w + 1);
+	}
+	{
+		tui_clayout L;
+
+		assert_int_equal(tui_clayout_compute(23, 80, &L), -1);
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -658,6 +807,11 @@ int main(void)
 		cmocka_unit_test(test_plot_axes_and_points),
 		cmocka_unit_test(test_plot_zeta_rays),
 		cmocka_unit_test(test_ring),
+		cmocka_unit_test(test_slip_frac),
+		cmocka_unit_test(test_verdict_hysteresis),
+		cmocka_unit_test(test_key_line),
+		cmocka_unit_test(test_column_pick),
+		cmocka_unit_test(test_clayout),
 	};
 
 	return cmocka_run_group_tests(tests, NULL, NULL);
