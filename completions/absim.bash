@@ -92,6 +92,11 @@ _absim()
 			--keep-runs)
 				cands=($(compgen -P "$pre" -d -- "$val"))
 				;;
+			--compare)
+				# tui --compare OTHER: a preset, as for the positional one
+				cands=($(compgen -P "$pre" -W "$("$prog" presets 2>/dev/null | awk '{ print $1 }')" -- "$val")
+				       $(compgen -P "$pre" -f -X '!*.ini' -- "$val"))
+				;;
 			*)
 				# a value of a few words, as the usage shows it:
 				# "--kind phase|rootlocus|...", "--design grid|lhs"

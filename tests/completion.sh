@@ -92,6 +92,9 @@ has "absim run default --set solver.wheel=an" analytic
 has "absim run default --set=abs.mode=v" variable
 
 # every option of every command
+# tui --compare OTHER: a preset name
+has "absim tui fig3-7-abs --compare fig3-" fig3-7 fig3-7-abs
+has "absim tui --compare=fig3-7" fig3-7 fig3-7-abs
 for c in run tui plot show presets sweep; do
 	opts=$("$ABSIM" $c --help | sed -n 's/^  \(-[a-z], \)\{0,1\}\(--[a-z][a-z-]*\).*/\2/p')
 	[[ -n $opts ]] && ok || bad "$c: no options in --help"
