@@ -65,6 +65,15 @@ int dae_restart(dae *d, double t0, double *y0, double *yp0, const double *id,
 int dae_solve(dae *d, double tout, double tstop, double *t, double *y, double *yp,
               int *roots);
 
+/* The last accepted step (0 before the first); a snapshot keeps it
+ * (sim.h), and dae_set_last_step(d, h) makes the next warm restart start
+ * from h as if it had been the last step (once; 0 clears it). */
+double dae_last_step(const dae *d);
+void dae_set_last_step(dae *d, double h);
+/* Set the counters dae_get_stats reports to st (a restored snapshot's);
+ * later work adds to them. */
+void dae_set_stats(dae *d, const dae_stats *st);
+
 const char *dae_error(const dae *d);
 void dae_get_stats(const dae *d, dae_stats *out);
 

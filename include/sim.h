@@ -24,6 +24,8 @@
 #include "stability.h"
 
 typedef struct sim sim;
+typedef struct sim_snapshot sim_snapshot;
+typedef struct sim_snapring sim_snapring;
 
 typedef enum {
 	SIM_RUNNING = 0,     /* a sample was produced, more to come             */
@@ -135,5 +137,65 @@ void sim_set_pedal_kgf(sim *s, double kgf);   /* new first-order rise from now *
 void sim_set_steer_deg(sim *s, double deg);   /* step to the new road-wheel angle */
 void sim_set_mu(sim *s, double mu);
 void sim_set_abs_mode(sim *s, abs_mode m);
+
+/* ---- snapshots: go back to an instant and run on from there ----------
+ *
+ * A snapshot is the full state of a run at one instant: the continuous
+ * state y, y', the ABS controller, the inputs and their ramps (pedal
+ * profile, steer, the live changes made so far), the events (locks, the
+ * stop), the stability analysis, the position on the recording grid and
+ * the statistics.  It is a copy of the sim's value (sim.c keeps no heap
+ * pointer in it besides the solver, the recorder and the ring, which the
+ * restored run keeps its own of).  sim_snapshot_bytes() bytes each, about
+ * 5 kB (4800 bytes on x86-64 today).
+ *
+ * Restoring goes through a solver restart (IDAReInit at the instant, from
+ * the state, at order 1, first step the original's last step): IDA's step
+ * history (its order and the divided differences of its last steps) has
+ * no public setter in SUNDIALS, so a restored run repeats the original
+ * only to the solver's tolerance, not bit for bit, unless the original
+ * restarted at that very instant too (an ABS valve change, an input
+ * corner, a live change, a lock): then it is the same restart and the
+ * rest of the run is identical (sim_snapshot_exact).  tests/test_snapshot.c
+ * measures both.  The analytic wheel variant has no solver history and is
+ * always exact. */
+sim_snapshot *sim_snapshot_take(const sim *s);    /* NULL: out of memory */
+void sim_snapshot_free(sim_snapshot *snap);       /* NULL is a no-op */
+double sim_snapshot_time(const sim_snapshot *snap);
+int sim_snapshot_exact(const sim_snapshot *snap); /* 1: restores bit for bit */
+size_t sim_snapshot_bytes(void);
+/* Put the snapshot's state into s, which must use the same solver settings
+ * (wheel integrator, state size, tolerances, step limit: any run of the same
+ * preset does); s keeps its recorder and ring (which forgets what lay
+ * after the instant).  0, or -1 with the message in err. */
+int sim_snapshot_restore(sim *s, const sim_snapshot *snap, char *err, size_t errlen);
+/* A new run from the snapshot (no steer trim), as if it had run to there;
+ * NULL with the message in err.  Live changes act from the instant on:
+ * sim_set_pedal_kgf(b, 0) is "the driver releases the pedal here". */
+sim *sim_branch(const sim_snapshot *snap, char *err, size_t errlen);
+
+/* A bounded ring of snapshots, taken automatically every interval_s of run
+ * time (on the controller tick grid) once attached to a run with
+ * sim_set_snapring, and on demand (sim_snapring_push, e.g. after every
+ * live change, so that re-running from the snapshot before an instant
+ * reaches it with the same inputs).  Its memory is fixed when it is made:
+ * sim_snapring_bytes() = capacity x sim_snapshot_bytes() + a few bytes.
+ * When it is full, every second automatic snapshot is dropped and the
+ * interval doubles (the ring keeps spanning the whole run); snapshots
+ * pushed on demand are kept (when all are, the oldest goes).  The ring
+ * belongs to the caller; one ring serves one run at a time (a branch
+ * restored into the run cuts the ring at the branch instant). */
+#define SIM_SNAPRING_MAX 100000
+sim_snapring *sim_snapring_new(int capacity, double interval_s);  /* NULL: bad args, OOM */
+void sim_snapring_free(sim_snapring *r);                          /* NULL is a no-op */
+void sim_set_snapring(sim *s, sim_snapring *r);  /* takes one at once; NULL detaches */
+int sim_snapring_push(sim_snapring *r, const sim *s);    /* index of the new one */
+const sim_snapshot *sim_snapring_at(const sim_snapring *r, double t_s); /* latest <= t */
+const sim_snapshot *sim_snapring_get(const sim_snapring *r, int i);    /* oldest first */
+int sim_snapring_count(const sim_snapring *r);
+double sim_snapring_interval(const sim_snapring *r);     /* in force now */
+void sim_snapring_truncate(sim_snapring *r, double t_s); /* drop those after t */
+void sim_snapring_clear(sim_snapring *r);
+size_t sim_snapring_bytes(const sim_snapring *r);
 
 #endif

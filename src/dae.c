@@ -38,6 +38,8 @@ struct dae {
 	dae_jac_fn jac;
 	void *user;
 	int initialised;
+	double h_hint;          /* dae_set_last_step: the next warm restart's
+	                         * last step, instead of IDA's (0: none)       */
 	long restarts, ic_calls;
 	/* Counters of earlier IDA lives are kept across IDAReInit, which resets
 	 * IDA's own. */
@@ -268,8 +270,11 @@ int dae_restart(dae *d, double t0, double *y0, double *yp0, const double *id,
 	 * (brake onset, steer ramp end) the step before may be far too long:
 	 * there IDA picks the first step itself. */
 	realtype hlast = 0.0;
-	if (d->initialised && IDAGetLastStep(d->mem, &hlast) != IDA_SUCCESS)
+	if (d->h_hint > 0.0)
+		hlast = d->h_hint;
+	else if (d->initialised && IDAGetLastStep(d->mem, &hlast) != IDA_SUCCESS)
 		hlast = 0.0;
+	d->h_hint = 0.0;
 	fold_counters(d);
 	if (check(d, IDAReInit(d->mem, t0, d->y, d->yp), "IDAReInit"))
 		return -1;
@@ -323,6 +328,38 @@ int dae_solve(dae *d, double tout, double tstop, double *t, double *y, double *y
 int dae_set_jacobian_reuse(dae *d, double dcj)
 {
 	return check(d, IDASetDeltaCjLSetup(d->mem, dcj), "IDASetDeltaCjLSetup");
+}
+
+double dae_last_step(const dae *d)
+{
+	realtype h = 0.0;
+
+	if (d->h_hint > 0.0)
+		return d->h_hint;
+	if (!d->initialised || IDAGetLastStep(d->mem, &h) != IDA_SUCCESS)
+		return 0.0;
+	return (double)h;
+}
+
+void dae_set_last_step(dae *d, double h)
+{
+	d->h_hint = h > 0.0 && isfinite(h) ? h : 0.0;
+}
+
+void dae_set_stats(dae *d, const dae_stats *st)
+{
+	long c[6];
+
+	/* dae_get_stats adds the current life's counters to the bases. */
+	life_counters(d, c);
+	d->base_steps = st->steps - c[0];
+	d->base_res = st->residual_evals - c[1];
+	d->base_jac = st->jacobian_evals - c[2];
+	d->base_nni = st->newton_iters - c[3];
+	d->base_netf = st->err_test_fails - c[4];
+	d->base_ncfn = st->conv_fails - c[5];
+	d->restarts = st->restarts;
+	d->ic_calls = st->ic_calls;
 }
 
 const char *dae_error(const dae *d)

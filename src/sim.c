@@ -89,7 +89,6 @@ struct sim {
 	int lock_passive[4];
 	double slip[4];          /* analytic variant: the slip states         */
 
-	dae *dae;
 	int need_restart;        /* 0 none, RESTART_WARM, RESTART_COLD        */
 	long quiet_end;          /* ABS: first tick a valve may change (valid
 	                          * while > tick; 0 after any restart)         */
@@ -108,10 +107,21 @@ struct sim {
 	/* The recording grid (sim_set_recorder): every n_stab-th tick and the
 	 * final sample; rec holds the last sample given to the recorder while
 	 * the state has not moved (rec_valid), for sim_step to reuse. */
-	sim_sink_fn rec_fn;
-	void *rec_ctx;
 	sim_sample rec;
 	int rec_valid;
+
+	/* POINTER MEMBERS: these four and no others.  A snapshot
+	 * (sim_snapshot_take) is a copy of this whole struct value, so every
+	 * plain field added above is captured without further code; restore
+	 * keeps the target's values of these four (its own solver, recorder
+	 * and ring).  A heap pointer added anywhere else would be shared
+	 * between a run and its snapshots: keep new run state in plain fields
+	 * or fixed arrays (tests/test_snapshot.c frees the source of a branch
+	 * before running it, which ASan turns into an error if one is). */
+	dae *dae;
+	sim_sink_fn rec_fn;
+	void *rec_ctx;
+	sim_snapring *ring;      /* automatic snapshots (sim_set_snapring)    */
 };
 
 static double now_s(void)
@@ -784,6 +794,9 @@ static void record(sim *s)
 	s->rec_fn(s->rec_ctx, &s->rec);
 }
 
+static void snapring_auto(sim *s);
+static void snapshot_fill(sim_snapshot *snap, const sim *s);
+
 static sim_status advance_tick(sim *s)
 {
 	s->eval_cached = 0;
@@ -840,6 +853,8 @@ static sim_status advance_tick(sim *s)
 	do_tick(s);
 	if (s->tick % s->n_stab == 0)
 		record(s);
+	if (s->ring)
+		snapring_auto(s);
 	return SIM_RUNNING;
 }
 
@@ -1389,4 +1404,262 @@ void sim_set_abs_mode(sim *s, abs_mode m)
 		s->abs.zeta_init = 0;
 	}
 	want_restart(s, RESTART_COLD);
+}
+
+/* ---- snapshots (sim.h) ------------------------------------------------- */
+
+struct sim_snapshot {
+	struct sim s;           /* the value; its pointer members are NULL      */
+	dae_stats ds;           /* the solver's counters at the instant         */
+	double h_last;          /* IDA's last accepted step there               */
+	int pinned;             /* taken on demand: the ring's thinning keeps it */
+};
+
+sim_snapshot *sim_snapshot_take(const sim *s)
+{
+	sim_snapshot *snap = malloc(sizeof *snap);
+
+	if (!snap)
+		return NULL;
+	snapshot_fill(snap, s);
+	return snap;
+}
+
+static void snapshot_fill(sim_snapshot *snap, const sim *s)
+{
+	memset(snap, 0, sizeof *snap);
+	snap->s = *s;
+	snap->s.dae = NULL;
+	snap->s.rec_fn = NULL;
+	snap->s.rec_ctx = NULL;
+	snap->s.ring = NULL;
+	if (s->dae) {
+		dae_get_stats(s->dae, &snap->ds);
+		snap->h_last = dae_last_step(s->dae);
+	}
+}
+
+void sim_snapshot_free(sim_snapshot *snap)
+{
+	free(snap);
+}
+
+double sim_snapshot_time(const sim_snapshot *snap)
+{
+	return snap->s.t;
+}
+
+int sim_snapshot_exact(const sim_snapshot *snap)
+{
+	return snap->s.p.solver.wheel != WHEEL_IDA || snap->s.done != 0 ||
+	       snap->s.need_restart != 0;
+}
+
+size_t sim_snapshot_bytes(void)
+{
+	return sizeof(sim_snapshot);
+}
+
+int sim_snapshot_restore(sim *s, const sim_snapshot *snap, char *err, size_t errlen)
+{
+	const struct sim *o = &snap->s;
+
+	if (o->p.solver.wheel != s->p.solver.wheel || o->n != s->n ||
+	    o->p.solver.rtol != s->p.solver.rtol || o->p.solver.atol != s->p.solver.atol ||
+	    o->p.solver.max_step_s != s->p.solver.max_step_s) {
+		snprintf(err, errlen, "the snapshot's solver (wheel integrator, state size, "
+		         "tolerances, step limit) differs from this run's; use sim_branch");
+		return -1;
+	}
+	dae *d = s->dae;
+	sim_sink_fn fn = s->rec_fn;
+	void *ctx = s->rec_ctx;
+	sim_snapring *ring = s->ring;
+	*s = *o;
+	s->dae = d;
+	s->rec_fn = fn;
+	s->rec_ctx = ctx;
+	s->ring = ring;
+	s->rec_valid = 0;
+	if (ring)
+		sim_snapring_truncate(ring, s->t);   /* this run goes on from here */
+	/* IDA's step history (its order, the divided differences of its
+	 * last steps, its error weights) has no public setter: the solver
+	 * restarts here from the state, at order 1, from the last step the
+	 * original took (a pending restart, which the original took here
+	 * too, is the same restart and repeats it bit for bit).  The analytic
+	 * variant keeps its whole state in the struct and needs no restart. */
+	if (d) {
+		dae_set_stats(d, &snap->ds);
+		dae_set_last_step(d, snap->h_last);
+		if (!s->done)
+			want_restart(s, RESTART_WARM);
+	}
+	return 0;
+}
+
+sim *sim_branch(const sim_snapshot *snap, char *err, size_t errlen)
+{
+	/* A run of the snapshot's own parameters (no trim: its steer angle
+	 * is the snapshot's), its state then replaced by the snapshot's. */
+	sim *s = sim_create(&snap->s.p, snap->s.delta_max_rad, snap->s.no_stability,
+	                    err, errlen);
+
+	if (!s)
+		return NULL;
+	if (sim_snapshot_restore(s, snap, err, errlen) != 0) {
+		sim_free(s);
+		return NULL;
+	}
+	return s;
+}
+
+/* ---- the snapshot ring ------------------------------------------------- */
+
+struct sim_snapring {
+	sim_snapshot *slot;     /* cap slots, n used, in time order            */
+	int cap, n;
+	double interval_s;      /* automatic: every interval_s of run time     */
+	double interval0_s;
+	double next_t;          /* the next automatic snapshot's time          */
+	long thinned;           /* times the interval was doubled              */
+};
+
+sim_snapring *sim_snapring_new(int capacity, double interval_s)
+{
+	if (capacity < 2 || capacity > SIM_SNAPRING_MAX || !(interval_s > 0.0) ||
+	    !isfinite(interval_s))
+		return NULL;
+	sim_snapring *r = calloc(1, sizeof *r);
+	if (!r)
+		return NULL;
+	r->slot = calloc((size_t)capacity, sizeof *r->slot);
+	if (!r->slot) {
+		free(r);
+		return NULL;
+	}
+	r->cap = capacity;
+	r->interval_s = r->interval0_s = interval_s;
+	r->next_t = 0.0;
+	return r;
+}
+
+void sim_snapring_free(sim_snapring *r)
+{
+	if (!r)
+		return;
+	free(r->slot);
+	free(r);
+}
+
+size_t sim_snapring_bytes(const sim_snapring *r)
+{
+	return sizeof *r + (size_t)r->cap * sizeof *r->slot;
+}
+
+int sim_snapring_count(const sim_snapring *r)
+{
+	return r->n;
+}
+
+double sim_snapring_interval(const sim_snapring *r)
+{
+	return r->interval_s;
+}
+
+const sim_snapshot *sim_snapring_get(const sim_snapring *r, int i)
+{
+	return i >= 0 && i < r->n ? &r->slot[i] : NULL;
+}
+
+const sim_snapshot *sim_snapring_at(const sim_snapring *r, double t_s)
+{
+	for (int i = r->n - 1; i >= 0; i--)
+		if (r->slot[i].s.t <= t_s + T_SAME_S)
+			return &r->slot[i];
+	return NULL;
+}
+
+static void snapring_next(sim_snapring *r, double t)
+{
+	r->next_t = (floor(t / r->interval_s + TICK_ROUND) + 1.0) * r->interval_s;
+}
+
+void sim_snapring_truncate(sim_snapring *r, double t_s)
+{
+	while (r->n > 0 && r->slot[r->n - 1].s.t > t_s + T_SAME_S)
+		r->n--;
+	snapring_next(r, r->n > 0 ? r->slot[r->n - 1].s.t : t_s);
+}
+
+void sim_snapring_clear(sim_snapring *r)
+{
+	r->n = 0;
+	r->interval_s = r->interval0_s;
+	r->thinned = 0;
+	r->next_t = 0.0;
+}
+
+/* Full: drop every second automatic snapshot (the first one stays) and
+ * double the interval, so the ring spans the whole run at half the
+ * resolution; if every snapshot is pinned, drop the oldest. */
+static void snapring_thin(sim_snapring *r)
+{
+	int w = 0, nauto = 0;
+
+	for (int i = 0; i < r->n; i++) {
+		int keep = r->slot[i].pinned || (nauto++ % 2) == 0;
+		if (keep) {
+			if (w != i)
+				r->slot[w] = r->slot[i];
+			w++;
+		}
+	}
+	if (w == r->n) {
+		memmove(r->slot, r->slot + 1, (size_t)(r->n - 1) * sizeof *r->slot);
+		w = r->n - 1;
+	} else {
+		r->interval_s *= 2.0;
+		r->thinned++;
+	}
+	r->n = w;
+}
+
+static int snapring_add(sim_snapring *r, const sim *s, int pinned)
+{
+	/* A later run of the same ring (a branch) forgets what lay after it. */
+	while (r->n > 0 && r->slot[r->n - 1].s.t > s->t + T_SAME_S)
+		r->n--;
+	if (r->n > 0 && fabs(r->slot[r->n - 1].s.t - s->t) <= T_SAME_S) {
+		pinned |= r->slot[r->n - 1].pinned;
+		r->n--;          /* the same instant: the newer state replaces it */
+	}
+	if (r->n == r->cap)
+		snapring_thin(r);
+	snapshot_fill(&r->slot[r->n], s);
+	r->slot[r->n].pinned = pinned;
+	r->n++;
+	snapring_next(r, s->t);
+	return r->n - 1;
+}
+
+int sim_snapring_push(sim_snapring *r, const sim *s)
+{
+	return snapring_add(r, s, 1);
+}
+
+static void snapring_auto(sim *s)
+{
+	if (s->t >= s->ring->next_t - T_SAME_S)
+		snapring_add(s->ring, s, 0);
+}
+
+void sim_set_snapring(sim *s, sim_snapring *r)
+{
+	s->ring = r;
+	if (r) {
+		snapring_next(r, s->t);
+		if (r->n == 0 || r->slot[r->n - 1].s.t < s->t - T_SAME_S)
+			snapring_add(r, s, 0);   /* the instant it is attached */
+	}
 }
