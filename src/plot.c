@@ -489,9 +489,29 @@ static double max_of(const runtable *t, int col)
 	return m;
 }
 
+static void widen(double *lo, double *hi, double v)
+{
+	if (isfinite(v)) {
+		if (v < *lo)
+			*lo = v;
+		if (v > *hi)
+			*hi = v;
+	}
+}
+
 static const char *colour_of(int k)
 {
 	return src_colour[k % NSRC_COLOUR];
+}
+
+/* A light tint of the source's colour (secondary series of a run). */
+static const char *light_of(int k)
+{
+	static const char *const light[] = {
+		"#8fbbd9", "#eb9394", "#95d095", "#c9b3de", "#ffbf87", "#8bdee7",
+		"#c5aaa5", "#f1bbe3"
+	};
+	return light[k % (int)(sizeof light / sizeof light[0])];
 }
 
 static int dash_of(int k)
@@ -617,6 +637,27 @@ static int kind_phase(ctx *c)
 /* ------------------------------------------------------------------ */
 /* rootlocus: eigenvalues in the complex plane, coloured by time.       */
 
+/* The colour of source k at the fraction f (0 early .. 1 late) of the
+ * time range, as gnuplot's 0xRRGGBB: from a light tint of the source's
+ * colour (70 % white) to a dark one (35 % black). */
+static long run_shade(int k, double f)
+{
+	unsigned r, g, b;
+	long out = 0;
+	int i;
+
+	if (sscanf(colour_of(k), "#%2x%2x%2x", &r, &g, &b) != 3)
+		r = g = b = 0;
+	f = isfinite(f) ? fmax(0.0, fmin(1.0, f)) : 1.0;
+	unsigned ch[3] = { r, g, b };
+	for (i = 0; i < 3; i++) {
+		double light = ch[i] + 0.7 * (255.0 - ch[i]), dark = 0.65 * ch[i];
+		long v = lround(light + f * (dark - light));
+		out = out * 256 + (v < 0 ? 0 : v > 255 ? 255 : v);
+	}
+	return out;
+}
+
 static int kind_rootlocus(ctx *c)
 {
 	static const char *const cols[] = {
@@ -629,6 +670,18 @@ static int kind_rootlocus(ctx *c)
 	double xlo, xhi, yhi;
 	size_t npts_total = 0;
 
+	/* Overlaid runs: each in its own palette (its colour, light early to
+	 * dark late) and marker; the time range is needed before the data. */
+	int multi = c->rq->nsrc > 1;
+	double t_lo = INFINITY, t_hi = -INFINITY;
+	for (k = 0; multi && k < c->rq->nsrc; k++) {
+		const runtable *t = c->rq->src[k].table;
+		size_t i;
+		if ((rc = need_cols(c, k, cols, 7, idx)))
+			return rc;
+		for (i = 0; i < runtable_rows(t); i++)
+			widen(&t_lo, &t_hi, runtable_get(t, i, idx[0]));
+	}
 	for (k = 0; k < c->rq->nsrc; k++) {
 		const runtable *t = c->rq->src[k].table;
 		int cvx, cvy;
@@ -653,6 +706,9 @@ static int kind_rootlocus(ctx *c)
 				sb_num(c->b, ts);
 				sb_num(c->b, re);
 				sb_num(c->b, im);
+				if (multi)
+					sb_printf(c->b, " %ld", run_shade(k, t_hi > t_lo
+					          ? (ts - t_lo) / (t_hi - t_lo) : 1.0));
 				sb_puts(c->b, "\n");
 				npts_total++;
 				if (ts < tmin)
@@ -695,7 +751,8 @@ static int kind_rootlocus(ctx *c)
 		sb_printf(c->b, "$zeta << EOD\n0 0\n%.10g %.10g\n\n\n0 0\n%.10g %.10g\nEOD\n",
 		          xe, ye, xe, -ye);
 	}
-	main_title(c, "Root locus of the body Jacobian (eigenvalues over the run)", 0, NULL);
+	main_title(c, multi ? "Root locus of the body Jacobian (eigenvalues over the runs)"
+	                    : "Root locus of the body Jacobian (eigenvalues over the run)", 0, NULL);
 	sb_puts(c->b, "set xlabel 'Re lambda (1/s)'\n");
 	ylabel(c, "Im lambda (1/s)", 0);
 	sb_puts(c->b, "set grid\nset xzeroaxis lt -1\nset yzeroaxis lt -1\n");
@@ -703,7 +760,9 @@ static int kind_rootlocus(ctx *c)
 	range_cmd(c->b, "x", xlo, xhi);
 	range_cmd(c->b, "y", -yhi, yhi);
 	user_yrange(c);
-	if (npts_total > 0) {
+	if (npts_total > 0 && multi) {
+		sb_puts(c->b, "unset colorbox\n");
+	} else if (npts_total > 0) {
 		if (!(tmax > tmin))
 			tmax = tmin + 1.0;
 		sb_puts(c->b, "set palette rgbformulae 33,13,10\n");
@@ -723,6 +782,19 @@ static int kind_rootlocus(ctx *c)
 		if (n1 == 0)
 			continue;
 		pc_next(&pc);
+		if (multi) {
+			char what[300];
+			sb_printf(c->b, "$S%d_eig using 2:3:4 with points pt %d ps 0.7 lc rgb variable "
+			          "notitle", k + 1, src_point[k % 8]);
+			/* The key: the run's marker in its palette's middle shade. */
+			pc_next(&pc);
+			sb_printf(c->b, "keyentry with points pt %d ps 1.2 lc rgb '#%06lx' title ",
+			          src_point[k % 8], run_shade(k, 0.5));
+			snprintf(what, sizeof what, "%s (light: early, dark: late)",
+			         c->rq->src[k].label);
+			sb_quote(c->b, what);
+			continue;
+		}
 		sb_printf(c->b, "$S%d_eig using 2:3:1 with points pt %d ps 0.7 lc palette",
 		          k + 1, src_point[k % 8]);
 		series_title(c, k, NULL);
@@ -745,16 +817,6 @@ static double nice_step(double range, int n)
 	mag = pow(10.0, floor(log10(raw)));
 	f = raw / mag;
 	return (f <= 1.0 ? 1.0 : f <= 2.0 ? 2.0 : f <= 5.0 ? 5.0 : 10.0) * mag;
-}
-
-static void widen(double *lo, double *hi, double v)
-{
-	if (isfinite(v)) {
-		if (v < *lo)
-			*lo = v;
-		if (v > *hi)
-			*hi = v;
-	}
 }
 
 static double rw_of(const plot_source *s)
@@ -899,10 +961,15 @@ static int time_block(ctx *c, const time_layout *L, int k, double *lo, double *h
 	return 0;
 }
 
-/* The series of panel for source k into the plot command. */
+/* The series of panel for source k into the plot command.  One source:
+ * wheels in their colours, each series titled.  Several: every series of a
+ * source in the source's colour (the runs are told apart by colour, the
+ * wheels and ax / ay by the dash), untitled: time_panel_keys draws one
+ * legend per panel, outside it. */
 static void time_panel_series(ctx *c, plotcmd *pc, int panel, int k)
 {
 	int s, w, col = 2;      /* data column 1 is t */
+	int multi = c->rq->nsrc > 1, nth = 0;
 
 	for (s = 0; s < TIME_NSERIES; s++) {
 		const time_series *ts = &time_tab[s];
@@ -917,6 +984,16 @@ static void time_panel_series(ctx *c, plotcmd *pc, int panel, int k)
 			                     : ts->colour[0] ? ts->colour : colour_of(k);
 			char what[64];
 			pc_next(pc);
+			if (multi) {
+				/* V (car) thick; the wheels dashed by wheel; ax solid, ay dashed */
+				int dt = ts->wheels ? 1 + w : 1 + nth;
+				sb_printf(c->b, "$S%d_time using 1:%d with lines lw %s dt %d lc rgb '%s' "
+				          "notitle", k + 1, col, ts->col2 ? "2.5" : "1", dt,
+				          colour_of(k));
+				if (!ts->wheels)
+					nth++;
+				continue;
+			}
 			sb_printf(c->b, "$S%d_time using 1:%d with lines%s dt %d lc rgb '%s'",
 			          k + 1, col, ts->lw, dash_of(k), colour);
 			if (ts->wheels)
@@ -925,6 +1002,40 @@ static void time_panel_series(ctx *c, plotcmd *pc, int panel, int k)
 				snprintf(what, sizeof what, "%s", ts->title);
 			series_title(c, k, what);
 		}
+	}
+}
+
+/* One legend entry without data (gnuplot 5.2.6's keyentry). */
+static void key_entry(ctx *c, plotcmd *pc, const char *lw, int dt, const char *colour,
+                      const char *title)
+{
+	pc_next(pc);
+	sb_printf(c->b, "keyentry with lines lw %s dt %d lc rgb '%s' title ", lw, dt, colour);
+	sb_quote(c->b, title);
+}
+
+/* The legend of a panel of an overlaid time plot (outside the panels, in
+ * the right fifth of the page): the runs' colours on the first panel, the
+ * dashes of the wheels on the slip panel, of ax and ay on theirs. */
+static void time_panel_keys(ctx *c, plotcmd *pc, int panel)
+{
+	int k, w;
+
+	if (c->rq->nsrc < 2)
+		return;
+	if (panel == 0) {
+		for (k = 0; k < c->rq->nsrc; k++)
+			key_entry(c, pc, "2.5", 1, colour_of(k), c->rq->src[k].label);
+		key_entry(c, pc, "2.5", 1, "#000000", "thick: V (car)");
+		key_entry(c, pc, "1", 1, "#000000", "thin: rw omega");
+	} else if (panel == 1) {
+		for (w = 0; w < 4; w++)
+			key_entry(c, pc, "1", 1 + w, "#000000", absim_wheel_uc(w));
+	} else if (panel == 3) {
+		key_entry(c, pc, "1", 1, "#000000", "ax");
+		key_entry(c, pc, "1", 2, "#000000", "ay");
+	} else if (panel == 4) {
+		key_entry(c, pc, "1", 1, "#000000", "dashes: wheels");
 	}
 }
 
@@ -962,7 +1073,12 @@ static int kind_time(ctx *c)
 		else
 			sb_puts(c->b, "set ytics autofreq\n");
 		ylabel(c, time_ylabel[panel], 0);
+		if (panel == 1)
+			user_yrange(c);
+		else if (panel == 2)
+			sb_puts(c->b, "set autoscale y\n");
 		pc_begin(&pc, c->b);
+		time_panel_keys(c, &pc, panel);
 		for (k = 0; k < c->rq->nsrc; k++)
 			time_panel_series(c, &pc, panel, k);
 		pc_end(&pc);
@@ -973,6 +1089,14 @@ static int kind_time(ctx *c)
 
 /* ------------------------------------------------------------------ */
 /* slip: per-wheel slip, ABS phase and threshold.                       */
+
+/* The line type of series j (0 slip, 1 threshold, 2 phase) of source k:
+ * the dumb terminal draws each line type with its own character, and the
+ * legend (keyentry) shows the same one. */
+static int slip_lt(int k, int j)
+{
+	return 1 + 3 * k + j;
+}
 
 static int kind_slip(ctx *c)
 {
@@ -1006,16 +1130,43 @@ static int kind_slip(ctx *c)
 		}
 		sb_puts(c->b, "EOD\n");
 	}
-	main_title(c, "Wheel slips, ABS phases and slip thresholds", 1, "2,2");
-	key_inside(c, "top right font ',8'");
-	sb_puts(c->b, "set grid\nset y2range [-0.5:10]\n"
-	        "set y2tics 0,1,5 nomirror\nset ytics nomirror\nset xlabel 'time t (s)'\n");
+	/* The ABS band: slip 0 .. 0.3 (the thresholds sit at 0.02 .. 0.1),
+	 * not the 0 .. 1 of a lock, which would squeeze the cycle into the
+	 * bottom tenth; a locked wheel leaves through the top (--yrange
+	 * changes it).  The phases (right axis) live in the upper half, above
+	 * the band's slips.  The panels are placed by hand, so that one legend
+	 * for all four can span the page below them. */
+	{
+		char t[512];
+		if (c->rq->nsrc == 1)
+			snprintf(t, sizeof t, "Wheel slips in the ABS band, ABS phases and slip "
+			         "thresholds: %s", c->rq->src[0].label);
+		else
+			snprintf(t, sizeof t, "Wheel slips in the ABS band, ABS phases and slip "
+			         "thresholds");
+		sb_puts(c->b, "set multiplot title ");
+		sb_quote(c->b, t);
+		sb_puts(c->b, "\n");
+	}
+	sb_puts(c->b, "set grid\nset y2range [-6:5.5]\n"
+	        "set y2tics 0,1,5 nomirror\nset ytics nomirror\nunset key\n");
+	if (isfinite(c->rq->ymin) || isfinite(c->rq->ymax))
+		user_yrange(c);
+	else
+		range_cmd(c->b, "y", 0.0, 0.3);
 	user_xrange(c);
 	for (w = 0; w < 4; w++) {
+		static const double x0[2] = { 0.09, 0.57 }, x1[2] = { 0.45, 0.93 };
+		static const double y0[2] = { 0.6, 0.2 }, y1[2] = { 0.88, 0.49 };
+		int col = w % 2, row = w / 2;
+		sb_printf(c->b, "set lmargin at screen %.3f\nset rmargin at screen %.3f\n"
+		          "set bmargin at screen %.3f\nset tmargin at screen %.3f\n",
+		          x0[col], x1[col], y0[row], y1[row]);
 		unset_ylabels(c);
 		panel_title(c, absim_wheel_uc(w));
-		ylabel(c, "slip ratio (-)", 0);
-		ylabel(c, "ABS phase", 1);
+		if (col == 0)
+			ylabel(c, "slip ratio (-)", 0);
+		sb_puts(c->b, row == 0 ? "unset xlabel\n" : "set xlabel 'time t (s)'\n");
 		pc_begin(&pc, c->b);
 		for (k = 0; k < c->rq->nsrc; k++) {
 			const runtable *t = c->rq->src[k].table;
@@ -1023,26 +1174,63 @@ static int kind_slip(ctx *c)
 			need_cols(c, k, cols, 11, idx);
 			if (finite_pairs(t, idx[0], idx[1 + w]) > 0) {
 				pc_next(&pc);
-				sb_printf(c->b, "$S%d_slip using 1:%d with lines lw 1.5 dt %d lc rgb '%s'",
-				          k + 1, 2 + w, dash_of(k), colour_of(k));
+				sb_printf(c->b, "$S%d_slip using 1:%d with lines lt %d lw 1.2 lc rgb '%s'",
+				          k + 1, 2 + w, slip_lt(k, 0), colour_of(k));
 				series_title(c, k, "slip");
 			}
 			if (finite_pairs(t, idx[0], idx[thr_col]) > 0) {
 				pc_next(&pc);
-				sb_printf(c->b, "$S%d_slip using 1:%d with lines dt 2 lc rgb '%s'",
-				          k + 1, thr_col + 1, colour_of(k));
-				series_title(c, k, "threshold");
+				sb_printf(c->b, "$S%d_slip using 1:%d with lines lt %d lw 1 dt 2 "
+				          "lc rgb '%s'", k + 1, thr_col + 1, slip_lt(k, 1), colour_of(k));
+				series_title(c, k, "slip threshold");
 			}
 			/* Phase 0 everywhere (ABS off) is not drawn. */
 			if (max_of(t, idx[5 + w]) > 0.0) {
 				pc_next(&pc);
-				sb_printf(c->b, "$S%d_slip using 1:%d axes x1y2 with steps lw 1 "
-				          "lc rgb '%s'", k + 1, 6 + w, "#888888");
-				series_title(c, k, "phase");
+				sb_printf(c->b, "$S%d_slip using 1:%d axes x1y2 with steps lt %d lw 0.7 "
+				          "lc rgb '%s'", k + 1, 6 + w, slip_lt(k, 2),
+				          c->rq->nsrc > 1 ? light_of(k) : "#888888");
+				series_title(c, k, "ABS phase (right axis)");
 			}
 		}
 		pc_end(&pc);
 	}
+	/* The legend: a plot of nothing across the bottom of the page. */
+	sb_puts(c->b, "set lmargin at screen 0.02\nset rmargin at screen 0.98\n"
+	        "set bmargin at screen 0.0\nset tmargin at screen 0.08\n"
+	        "unset title\nunset xlabel\nunset border\nunset tics\nunset grid\n"
+	        "set xrange [0:1]\nset yrange [0:1]\nunset y2tics\n");
+	unset_ylabels(c);
+	sb_printf(c->b, "set key center center horizontal samplen 2%s\n",
+	          c->tc->cls == TC_DUMB ? "" : " font ',9'");
+	pc_begin(&pc, c->b);
+	pc_next(&pc);
+	sb_puts(c->b, "NaN notitle");   /* gnuplot 5.4 asserts on keyentry alone */
+	for (k = 0; k < c->rq->nsrc; k++) {
+		const runtable *t = c->rq->src[k].table;
+		double thr = 0.0, ph = 0.0;
+		need_cols(c, k, cols, 11, idx);
+		for (w = 0; w < 4; w++)
+			ph = fmax(ph, max_of(t, idx[5 + w]));
+		thr = fmax(finite_pairs(t, idx[0], idx[9]), finite_pairs(t, idx[0], idx[10]));
+		pc_next(&pc);
+		sb_printf(c->b, "keyentry with lines lt %d lw 1.2 lc rgb '%s'", slip_lt(k, 0),
+		          colour_of(k));
+		series_title(c, k, "slip");
+		if (thr > 0) {
+			pc_next(&pc);
+			sb_printf(c->b, "keyentry with lines lt %d lw 1 dt 2 lc rgb '%s'",
+			          slip_lt(k, 1), colour_of(k));
+			series_title(c, k, "slip threshold");
+		}
+		if (ph > 0.0) {
+			pc_next(&pc);
+			sb_printf(c->b, "keyentry with lines lt %d lw 0.7 lc rgb '%s'", slip_lt(k, 2),
+			          c->rq->nsrc > 1 ? light_of(k) : "#888888");
+			series_title(c, k, "ABS phase (right axis)");
+		}
+	}
+	pc_end(&pc);
 	sb_puts(c->b, "unset multiplot\n");
 	return 0;
 }
@@ -1079,7 +1267,7 @@ static int kind_path(ctx *c)
 	plotcmd pc;
 	int k, idx[6], rc;
 	double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
-	double o[5];
+	double o[5], ystart = 0.0, yend = 0.0;
 
 	for (k = 0; k < c->rq->nsrc; k++) {
 		const runtable *t = c->rq->src[k].table;
@@ -1101,6 +1289,21 @@ static int kind_path(ctx *c)
 			}
 		}
 		sb_puts(c->b, "EOD\n");
+		/* The stop (or the end of the run): the last row with a position. */
+		for (i = n; i-- > 0;) {
+			double X = runtable_get(t, i, idx[0]), Y = runtable_get(t, i, idx[1]);
+			if (isfinite(X) && isfinite(Y)) {
+				sb_printf(c->b, "$S%d_stop << EOD\n", k + 1);
+				sb_num(c->b, X);
+				sb_num(c->b, Y);
+				sb_puts(c->b, "\nEOD\n");
+				if (k == 0) {
+					ystart = runtable_get(t, 0, idx[1]);
+					yend = Y;
+				}
+				break;
+			}
+		}
 		if (path_onset(t, idx, o)) {
 			double X0 = o[0], Y0 = o[1], V0 = o[2], r0 = o[3], chi = o[4];
 			int j;
@@ -1136,15 +1339,47 @@ static int kind_path(ctx *c)
 		}
 	}
 	main_title(c, c->rq->nsrc > 1
-	           ? "Trajectory and the initial circle at brake onset (dots: brake onset)"
+	           ? "Trajectory and the initial circle at brake onset (dots: brake onset, "
+	             "triangles: stop)"
 	           : "Trajectory and the initial circle at brake onset", 0, NULL);
 	sb_puts(c->b, "set xlabel 'X (m), along the initial heading'\n");
 	ylabel(c, "Y (m), to the right", 0);
-	sb_puts(c->b, "set grid\nset key outside right top\nset size ratio -1\n");
+	sb_puts(c->b, "set grid\n");
+	/* The key inside, in the corner the path leaves empty: a turn to the
+	 * right (Y grows) leaves the top left, one to the left the bottom. */
+	key_inside(c, yend >= ystart ? "top left" : "bottom left");
+	if (c->tc->cls != TC_DUMB)
+		sb_puts(c->b, "set size ratio -1\n");
 	if (isfinite(xmin)) {
+		/* The frame fits the paths (not the circle) with a margin, and is
+		 * widened along its short side to the page's shape, so that one
+		 * metre is as long along X as along Y and the frame fills the
+		 * page (the dumb terminal's cells are about twice as tall as
+		 * wide; there the ranges alone keep the scale). */
 		double dx = xmax - xmin, dy = ymax - ymin, m = 0.05 * fmax(fmax(dx, dy), 10.0);
-		range_cmd(c->b, "x", xmin - m, xmax + m);
-		range_cmd(c->b, "y", ymin - m, ymax + m);
+		double x0 = xmin - m, x1 = xmax + m, y0 = ymin - m, y1 = ymax + m;
+		double aw, ah, want;
+		if (c->tc->cls == TC_DUMB) {
+			aw = c->tc->w - 12.0;
+			ah = 2.0 * (c->tc->h - 8.0);
+		} else {
+			aw = c->tc->w - 110.0;
+			ah = c->tc->h - 110.0;
+		}
+		if (aw > 10.0 && ah > 10.0) {
+			want = ah / aw;     /* height / width of the frame */
+			if ((y1 - y0) < want * (x1 - x0)) {
+				double e = 0.5 * (want * (x1 - x0) - (y1 - y0));
+				y0 -= e;
+				y1 += e;
+			} else {
+				double e = 0.5 * ((y1 - y0) / want - (x1 - x0));
+				x0 -= e;
+				x1 += e;
+			}
+		}
+		range_cmd(c->b, "x", x0, x1);
+		range_cmd(c->b, "y", y0, y1);
 	}
 	user_xrange(c);
 	user_yrange(c);
@@ -1183,6 +1418,10 @@ static int kind_path(ctx *c)
 			          k + 1, colour_of(k));
 			onset_title(c, k);
 		}
+		pc_next(&pc);
+		sb_printf(c->b, "$S%d_stop using 1:2 with points pt 9 ps 1.8 lc rgb '%s'",
+		          k + 1, colour_of(k));
+		series_title(c, k, "stop");
 	}
 	pc_end(&pc);
 	return 0;
@@ -1235,6 +1474,7 @@ static int kind_tire(ctx *c)
 	sb_puts(c->b, "set grid\nset key font ',9'\nset xlabel 'longitudinal slip s (-)'\n"
 	        "set xrange [-1:1]\nset xzeroaxis lt -1\nset yzeroaxis lt -1\n");
 	user_xrange(c);
+	user_yrange(c);     /* both panels: forces over mu_0 Fz */
 	for (panel = 0; panel < 2; panel++) {
 		unset_ylabels(c);
 		if (panel == 0) {
@@ -1334,8 +1574,16 @@ static int kind_brake(ctx *c)
 			/* The same scale in N m (left) and kgf m (right). */
 			if (!(Tmax > 0.0))
 				Tmax = 1.0;
-			sb_printf(c->b, "set ytics nomirror\nset y2tics\nset yrange [0:%.10g]\n"
-			          "set y2range [0:%.10g]\n", 1.05 * Tmax, 1.05 * Tmax / ABSIM_G_MPS2);
+			{
+				/* --yrange: the torque axis (N m); the kgf m axis follows */
+				double lo = isfinite(c->rq->ymin) ? c->rq->ymin : 0.0;
+				double hi = isfinite(c->rq->ymax) ? c->rq->ymax : 1.05 * Tmax;
+				if (!(hi > lo))
+					hi = lo + 1.0;
+				sb_printf(c->b, "set ytics nomirror\nset y2tics\nset yrange [%.10g:%.10g]\n"
+				          "set y2range [%.10g:%.10g]\n", lo, hi, lo / ABSIM_G_MPS2,
+				          hi / ABSIM_G_MPS2);
+			}
 		} else {
 			panel_title(c, "(b) rear against front torque");
 			sb_puts(c->b, "set xlabel 'front brake torque (N m)'\nset autoscale x\n"
@@ -1387,11 +1635,6 @@ static int check_request(const plot_request *rq, char *err, size_t errlen)
 			snprintf(err, errlen, "source %d has no label", k + 1);
 			return PLOT_USAGE;
 		}
-	}
-	if ((isfinite(rq->ymin) || isfinite(rq->ymax)) &&
-	    rq->kind != PLOT_PHASE && rq->kind != PLOT_ROOTLOCUS && rq->kind != PLOT_PATH) {
-		snprintf(err, errlen, "--yrange applies to --kind phase, rootlocus and path only");
-		return PLOT_USAGE;
 	}
 	if (isfinite(rq->xmin) && isfinite(rq->xmax) && !(rq->xmin < rq->xmax)) {
 		snprintf(err, errlen, "--xrange: the low end must be below the high end");

@@ -80,7 +80,7 @@ texts() {
 	phase) echo "Phase plane: yaw acceleration against yaw rate|yaw rate r (rad/s)|yaw acceleration dr/dt (rad/s^2)" ;;
 	rootlocus) echo "Root locus of the body Jacobian|Re lambda (1/s)|Im lambda (1/s)" ;;
 	time) echo "Time histories|time t (s)|speed (m/s)|slip (-)|yaw rate (rad/s)|accel. (m/s^2)|pressure (MPa)" ;;
-	slip) echo "Wheel slips, ABS phases and slip thresholds|time t (s)|slip ratio (-)|ABS phase|FL|RR" ;;
+	slip) echo "Wheel slips in the ABS band, ABS phases and slip thresholds|time t (s)|slip ratio (-)|ABS phase|FL|RR" ;;
 	path) echo "Trajectory and the initial circle at brake onset|X (m), along the initial heading|Y (m), to the right" ;;
 	tire) echo "Tire curves, Fz 3825 N, mu_road 0.85|longitudinal slip s (-)|F_B/(mu_0 Fz) (-)|F_L/(mu_0 Fz) (-)" ;;
 	brake) echo "Brake characteristic: pedal force to brake torque|pedal force (kgf)|brake torque (N m)|brake torque (kgf m)|rear brake torque (N m)" ;;
@@ -121,9 +121,13 @@ for k in $all_kinds; do
 		# source: the damping-ratio line of the root locus, the grey
 		# pre-braking part of the phase plane, the onset dots (explained
 		# in the title when there are several sources).
+		# An untitled series of a run (overlaid time, rootlocus) is in its
+		# run's colour or palette, and a legend entry names the run.
 		bad=$(grep -E "^(plot |     )\\$" "$T/ov_$k.gp" | grep -v "damping ratio 0.5" |
 			grep -v -e "_onset using 1:2 with points .* notitle" |
 			grep -v -e "_phase using 1:2 with lines lw 1 lc rgb '#aaaaaa' \(title 'before brake onset'\|notitle\)" |
+			grep -v -e "^\(plot \)\? *\\\$S1_.*lc rgb \('#1f77b4'\|variable\) notitle" \
+				-e "^\(plot \)\? *\\\$S2_.*lc rgb \('#d62728'\|variable\) notitle" |
 			grep -v -e "title 'no ABS" -e "title 'with ABS" | head -n 1)
 		n1=$(grep -c "title 'no ABS" "$T/ov_$k.gp")
 		n2=$(grep -c "title 'with ABS" "$T/ov_$k.gp")
@@ -221,6 +225,95 @@ grep -qF "bad.csv:3: column r_radps: not a number" "$T/err" && pass ||
 [ ! -e "$T/x.png" ] && [ ! -e "$T/x.out" ] && pass || fail "a failed plot left an output file"
 leftover=$(find "$T" -name '.*.??????' | head -n 1)
 [ -z "$leftover" ] && pass || fail "temporary file left behind: $leftover"
+
+# 7b. Two runs overlaid (the thesis pair fig3-7 and fig3-7-abs): every kind
+# renders, and the two runs are drawn in different colours: each run's
+# series use its colour (time, slip, path) or its own palette (rootlocus:
+# light to dark shades of its colour, per point).
+for k in time rootlocus path slip; do
+	if "$ABSIM" plot fig3-7 fig3-7-abs --kind $k --out "$T/pair_$k.png" --size ${W}x$H \
+		--script "$T/pair_$k.gp" 2>"$T/err"; then
+		check_png "$T/pair_$k.png" "fig3-7 + fig3-7-abs --kind $k"
+	else
+		fail "fig3-7 + fig3-7-abs --kind $k: exit $? ($(cat "$T/err"))"
+		continue
+	fi
+	case $k in
+	rootlocus)
+		# column 4 of each block is the colour; the blocks' colours differ
+		c1=$(awk '/^\$S1_eig << EOD/ { on = 1; next } /^EOD/ { on = 0 } on && !/^#/ { print $4 }' \
+			"$T/pair_$k.gp" | sort -u)
+		c2=$(awk '/^\$S2_eig << EOD/ { on = 1; next } /^EOD/ { on = 0 } on && !/^#/ { print $4 }' \
+			"$T/pair_$k.gp" | sort -u)
+		common=$(printf '%s\n%s\n' "$c1" "$c2" | sort | uniq -d | head -n 1)
+		n1=$(printf '%s\n' "$c1" | wc -l)
+		if [ "$n1" -gt 10 ] && [ -n "$c2" ] && [ -z "$common" ] &&
+			grep -q "S1_eig using 2:3:4 .*lc rgb variable" "$T/pair_$k.gp"; then pass; else
+			fail "rootlocus overlay: the runs share colours ($common) or have too few shades ($n1)"
+		fi ;;
+	*)
+		# every clause of $S1 in colour 1 and of $S2 in colour 2 (the
+		# light tints of the slip phases are the run's own too)
+		w1=$(grep -E "^(plot |     )\\\$S1_" "$T/pair_$k.gp" | grep -v -e "#1f77b4" -e "#8fbbd9" | head -n 1)
+		w2=$(grep -E "^(plot |     )\\\$S2_" "$T/pair_$k.gp" | grep -v -e "#d62728" -e "#eb9394" | head -n 1)
+		n2=$(grep -cE "^(plot |     )\\\$S2_" "$T/pair_$k.gp")
+		if [ -z "$w1$w2" ] && [ "$n2" -gt 0 ]; then pass; else
+			fail "--kind $k overlay: a series not in its run's colour: $w1$w2"
+		fi ;;
+	esac
+done
+# The PNG itself: both run colours are among the time plot's pixels
+# (pngcairo writes RGB pixels, decoded here with python3's zlib; skipped
+# without python3).
+if command -v python3 >/dev/null 2>&1; then
+	if python3 - "$T/pair_time.png" <<'PY'
+import sys, zlib, struct
+d = open(sys.argv[1], 'rb').read()
+i, idat, w, h, ct = 8, b'', 0, 0, 0
+while i < len(d):
+    n, t = struct.unpack('>I4s', d[i:i + 8])
+    c = d[i + 8:i + 8 + n]
+    if t == b'IHDR':
+        w, h, bd, ct = struct.unpack('>IIBB', c[:10])
+    elif t == b'IDAT':
+        idat += c
+    i += 12 + n
+raw = zlib.decompress(idat)
+bpp = 4 if ct == 6 else 3
+stride = w * bpp
+seen = set()
+prev = bytearray(stride)
+pos = 0
+for y in range(h):
+    f = raw[pos]; line = bytearray(raw[pos + 1:pos + 1 + stride]); pos += 1 + stride
+    for x in range(stride):
+        a = line[x - bpp] if x >= bpp else 0
+        b = prev[x]; c = prev[x - bpp] if x >= bpp else 0
+        if f == 1: line[x] = (line[x] + a) & 255
+        elif f == 2: line[x] = (line[x] + b) & 255
+        elif f == 3: line[x] = (line[x] + (a + b) // 2) & 255
+        elif f == 4:
+            p = a + b - c; pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+            line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+    prev = line
+    for x in range(0, stride, bpp):
+        seen.add(bytes(line[x:x + 3]))
+sys.exit(0 if bytes.fromhex('1f77b4') in seen and bytes.fromhex('d62728') in seen else 1)
+PY
+	then pass; else fail "time overlay PNG: not both run colours among its pixels"; fi
+fi
+# --yrange is accepted by every kind and reaches the script
+for k in $all_kinds; do
+	if "$ABSIM" plot "$T/s5abs.ini" --kind $k --yrange 0:0.5 --script "$T/yr_$k.gp" --out "$T/yr_$k.txt" 2>"$T/err" &&
+		grep -q "range \[0:0.5\]" "$T/yr_$k.gp"; then pass; else
+		fail "--kind $k --yrange 0:0.5: $(cat "$T/err")"
+	fi
+done
+# slip: scaled to the ABS band by default
+grep -q "^set yrange \[0:0.3\]" "$T/pair_slip.gp" && pass || fail "--kind slip: not scaled to 0..0.3"
+# path: the stop points marked, one per run
+[ "$(grep -c '_stop using 1:2 with points' "$T/pair_path.gp")" -eq 2 ] && pass ||
+	fail "--kind path: the stop points are not marked"
 
 # 8. Without --out and without a display: the dumb terminal on stdout.
 if DISPLAY= "$ABSIM" plot "$T/s5.ini" --kind phase --size 90x30 >"$T/stdout.txt" 2>"$T/err"; then
