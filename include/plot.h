@@ -139,4 +139,34 @@ int plot_write_script(const plot_request *rq, FILE *f, char *err, size_t errlen)
 /* Draw the plot (see the call contract above). */
 int plot_render(const plot_request *rq, char *err, size_t errlen);
 
+/* The same call contract, but what gnuplot writes for the terminal rq->term
+ * (required; no out_path) goes into a new NUL-terminated buffer *out of
+ * *len bytes (free it), not to standard output.  0, 2 or 3 as above. */
+int plot_render_mem(const plot_request *rq, char **out, size_t *len, char *err, size_t errlen);
+/* The plot as text: gnuplot's dumb terminal at cols x rows characters
+ * (30x10 to 2000x2000), form feeds and carriage returns removed: rows
+ * lines of cols characters each.  For an overlay inside a terminal. */
+int plot_render_text(const plot_request *rq, int cols, int rows, char **text, size_t *len,
+                     char *err, size_t errlen);
+/* The plot as sixel graphics: gnuplot's sixelgd terminal (Debian's
+ * gnuplot-nox 5.4 has it) at width x height pixels, the bytes to write to a
+ * sixel-capable terminal (DCS ... ST; checked complete). */
+int plot_render_sixel(const plot_request *rq, int width_px, int height_px, char **data,
+                      size_t *len, char *err, size_t errlen);
+
+/* A terminal's reply to the primary device attributes query DA1 (the
+ * program writes ESC [ c, the terminal answers CSI ? Ps ; ... ; Ps c, CSI
+ * being ESC [ or the 8-bit 0x9b): 1 if the last complete reply in the len
+ * bytes lists attribute 4 (sixel graphics), 0 if it does not, -1 if there
+ * is no complete reply (no answer, a cut one, noise).  Pure. */
+int plot_da1_has_sixel(const char *resp, size_t len);
+
+/* An absolute output path that no earlier call gave and no file has:
+ * DIR/absim-STEM-YYYYmmdd-HHMMSS-PID-N.EXT, N a counter of this process
+ * (so two calls within one second differ), the pid for other processes; a
+ * relative or NULL dir is taken from the current directory.  0, or -1
+ * (the name does not fit, getcwd failed). */
+int plot_unique_path(char *out, size_t len, const char *dir, const char *stem,
+                     const char *ext);
+
 #endif

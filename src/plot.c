@@ -31,6 +31,7 @@
 #include <sys/statvfs.h>
 #include <sys/types.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "absim.h"
@@ -1993,6 +1994,7 @@ static int has_trailer(const char *name, const char **what)
 		{ "svg", "closing </svg> tag" },
 		{ "pdf", "PDF trailer %%EOF" }, { "pdfcairo", "PDF trailer %%EOF" },
 		{ "gif", "GIF trailer" }, { "jpeg", "JPEG end marker" },
+		{ "sixelgd", "sixel string terminator ESC \\" },
 	};
 	size_t i;
 	for (i = 0; i < sizeof t / sizeof t[0]; i++)
@@ -2037,6 +2039,9 @@ static int picture_complete(int fd, const char *name, int need_output, char *why
 	if (name[0] == 'p' && name[1] == 'n') {
 		static const unsigned char iend[8] = { 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82 };
 		if (n >= 8 && memcmp(tail + n - 8, iend, 8) == 0)
+			return 0;
+	} else if (strcmp(name, "sixelgd") == 0) {
+		if (n >= 2 && tail[n - 2] == 0x1b && tail[n - 1] == '\\')
 			return 0;
 	} else if (name[0] == 's') {
 		if (n >= 6 && memcmp(tail + n - 6, "</svg>", 6) == 0)
@@ -2153,7 +2158,186 @@ static int run_gnuplot(const char *gp, int persist, int out_fd, int err_fd,
 	return status;
 }
 
+/* Read everything behind fd (from its start) into a new buffer. */
+static int slurp(int fd, char **out, size_t *outlen)
+{
+	char buf[65536], *m = NULL;
+	size_t len = 0, cap = 0;
+	off_t at = 0;
+	ssize_t n;
+
+	while ((n = pread(fd, buf, sizeof buf, at)) > 0) {
+		if (len + (size_t)n + 1 > cap) {
+			size_t nc = cap ? 2 * cap : 65536;
+			while (nc < len + (size_t)n + 1)
+				nc *= 2;
+			char *nm = realloc(m, nc);
+			if (!nm) {
+				free(m);
+				errno = ENOMEM;
+				return -1;
+			}
+			m = nm;
+			cap = nc;
+		}
+		memcpy(m + len, buf, (size_t)n);
+		len += (size_t)n;
+		at += n;
+	}
+	if (n < 0) {
+		free(m);
+		return -1;
+	}
+	if (!m && !(m = malloc(1)))
+		return -1;
+	m[len] = '\0';
+	*out = m;
+	*outlen = len;
+	return 0;
+}
+
+static int render(const plot_request *rq, char **mem, size_t *memlen, char *err,
+                  size_t errlen);
+
 int plot_render(const plot_request *rq, char *err, size_t errlen)
+{
+	return render(rq, NULL, NULL, err, errlen);
+}
+
+int plot_render_mem(const plot_request *rq, char **out, size_t *len, char *err, size_t errlen)
+{
+	*out = NULL;
+	*len = 0;
+	if (rq->out_path || !rq->term || rq->script_only) {
+		snprintf(err, errlen, "plot_render_mem: give a terminal and no output file");
+		return PLOT_USAGE;
+	}
+	return render(rq, out, len, err, errlen);
+}
+
+int plot_render_text(const plot_request *rq, int cols, int rows, char **text, size_t *len,
+                     char *err, size_t errlen)
+{
+	plot_request q = *rq;
+	char term[64];
+	int rc;
+
+	snprintf(term, sizeof term, "dumb size %d,%d", cols, rows);
+	q.term = term;
+	q.width = cols;
+	q.height = rows;
+	q.out_path = NULL;
+	q.script_only = 0;
+	rc = plot_render_mem(&q, text, len, err, errlen);
+	if (rc == 0) {
+		/* The dumb terminal starts every page with a form feed. */
+		size_t w = 0;
+		for (size_t i = 0; i < *len; i++)
+			if ((*text)[i] != '\f' && (*text)[i] != '\r')
+				(*text)[w++] = (*text)[i];
+		(*text)[w] = '\0';
+		*len = w;
+	}
+	return rc;
+}
+
+int plot_render_sixel(const plot_request *rq, int width_px, int height_px, char **data,
+                      size_t *len, char *err, size_t errlen)
+{
+	plot_request q = *rq;
+	char term[96];
+
+	snprintf(term, sizeof term, "sixelgd truecolor size %d,%d", width_px, height_px);
+	q.term = term;
+	q.width = width_px;
+	q.height = height_px;
+	q.out_path = NULL;
+	q.script_only = 0;
+	return plot_render_mem(&q, data, len, err, errlen);
+}
+
+int plot_da1_has_sixel(const char *resp, size_t len)
+{
+	/* The last complete reply CSI ? Ps ; ... ; Ps c (CSI: ESC [ or 0x9b). */
+	int found = -1;
+	size_t i = 0;
+
+	while (i < len) {
+		size_t j;
+		if ((unsigned char)resp[i] == 0x9b)
+			j = i + 1;
+		else if (resp[i] == '\033' && i + 1 < len && resp[i + 1] == '[')
+			j = i + 2;
+		else {
+			i++;
+			continue;
+		}
+		if (j >= len || resp[j] != '?') {
+			i = j;
+			continue;
+		}
+		j++;
+		int has4 = 0, ok = 1;
+		long v = -1;
+		for (; j < len; j++) {
+			char ch = resp[j];
+			if (ch >= '0' && ch <= '9') {
+				v = (v < 0 ? 0 : v) * 10 + (ch - '0');
+				if (v > 100000)
+					ok = 0;
+			} else if (ch == ';' || ch == 'c') {
+				if (v == 4)
+					has4 = 1;
+				v = -1;
+				if (ch == 'c')
+					break;
+			} else {
+				ok = 0;
+				break;
+			}
+		}
+		if (j < len && resp[j] == 'c' && ok)
+			found = has4;
+		i = j;
+	}
+	return found;
+}
+
+int plot_unique_path(char *out, size_t len, const char *dir, const char *stem,
+                     const char *ext)
+{
+	static unsigned long counter;
+	char cwd[4096], stamp[32];
+	time_t now = time(NULL);
+	struct tm tmv;
+
+	if (!dir || dir[0] != '/') {
+		if (!getcwd(cwd, sizeof cwd))
+			return -1;
+		if (dir && *dir && strcmp(dir, ".") != 0) {
+			size_t n = strlen(cwd);
+			if (snprintf(cwd + n, sizeof cwd - n, "/%s", dir) >= (int)(sizeof cwd - n))
+				return -1;
+		}
+		dir = cwd;
+	}
+	localtime_r(&now, &tmv);
+	strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tmv);
+	for (int tries = 0; tries < 1000; tries++) {
+		unsigned long n = ++counter;
+		int w = snprintf(out, len, "%s%sabsim-%s-%s-%ld-%lu.%s", dir,
+		                 dir[strlen(dir) - 1] == '/' ? "" : "/", stem, stamp,
+		                 (long)getpid(), n, ext);
+		if (w < 0 || (size_t)w >= len)
+			return -1;
+		if (access(out, F_OK) != 0)
+			return 0;
+	}
+	return -1;
+}
+
+static int render(const plot_request *rq, char **mem, size_t *memlen, char *err,
+                  size_t errlen)
 {
 	term_choice tc;
 	sbuf head_save = { 0 }, head_pipe = { 0 }, body = { 0 };
@@ -2276,6 +2460,13 @@ int plot_render(const plot_request *rq, char *err, size_t errlen)
 			snprintf(why, sizeof why, "%s", strerror(ENOSPC));
 		snprintf(err, errlen, "%s: %s", tc.to_file ? rq->out_path : "standard output", why);
 		rc = PLOT_IO;
+		goto out;
+	}
+	if (to_stdout && mem) {
+		if (slurp(capfd, mem, memlen) != 0) {
+			snprintf(err, errlen, "reading gnuplot's output: %s", strerror(errno));
+			rc = PLOT_IO;
+		}
 		goto out;
 	}
 	if (to_stdout) {

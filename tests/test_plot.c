@@ -536,7 +536,8 @@ static void test_request_errors(void **state)
 	assert_int_equal(plot_write_script(&rq, f, err, sizeof err), 2);
 	assert_string_equal(err, "csv: --kind tire needs a preset");
 
-	/* Unknown extension, bad size, --yrange where it does not apply. */
+	/* Unknown extension, bad size, an empty --yrange (--yrange applies to
+	 * every kind). */
 	request(&rq, &src, PLOT_PHASE, fx, "S5");
 	rq.out_path = "/tmp/x.bmp";
 	assert_int_equal(plot_write_script(&rq, f, err, sizeof err), 2);
@@ -546,7 +547,10 @@ static void test_request_errors(void **state)
 	assert_int_equal(plot_write_script(&rq, f, err, sizeof err), 2);
 	request(&rq, &src, PLOT_TIME, fx, "S5");
 	rq.ymin = 0;
+	assert_int_equal(plot_write_script(&rq, f, err, sizeof err), 0);
+	rq.ymax = -1;
 	assert_int_equal(plot_write_script(&rq, f, err, sizeof err), 2);
+	assert_string_equal(err, "--yrange: the low end must be below the high end");
 	assert_int_equal(plot_kind_needs_run(PLOT_BRAKE), 0);
 	fclose(f);
 }
@@ -673,6 +677,103 @@ static void test_render_png_and_txt(void **state)
 	assert_int_equal(rmdir(dir), 0);
 }
 
+/* In memory for the dashboard: the dumb terminal's text at a given size
+ * (rows lines of cols characters, no form feed), the sixel bytes. */
+static void test_render_text_and_sixel(void **state)
+{
+	const fixture *fx = *state;
+	plot_request rq;
+	plot_source src;
+	char err[512] = "", *text = NULL, *six = NULL;
+	size_t len = 0, slen = 0;
+	char gp[4096];
+
+	if (plot_find_gnuplot(gp, sizeof gp) != 0)
+		fail_msg("gnuplot is not installed (Debian: gnuplot-nox)");
+	request(&rq, &src, PLOT_SLIP, fx, "overlay");
+	rq.quiet = 1;
+	if (plot_render_text(&rq, 78, 20, &text, &len, err, sizeof err) != 0)
+		fail_msg("plot_render_text: %s", err);
+	assert_int_equal(strlen(text), len);
+	assert_null(strchr(text, '\f'));
+	assert_non_null(strstr(text, "Wheel slips in the ABS band"));
+	{
+		int lines = 0;
+		const char *p = text;
+		while (*p) {
+			const char *e = strchr(p, '\n');
+			assert_non_null(e);
+			assert_int_equal((int)(e - p), 78);
+			lines++;
+			p = e + 1;
+		}
+		assert_int_equal(lines, 20);
+	}
+	free(text);
+
+	/* Debian's gnuplot-nox 5.4 has sixelgd: DCS ... ST. */
+	if (plot_render_sixel(&rq, 640, 400, &six, &slen, err, sizeof err) != 0)
+		fail_msg("plot_render_sixel: %s", err);
+	assert_true(slen > 1000);
+	assert_true(six[0] == '\033' && six[1] == 'P');
+	assert_non_null(memchr(six, 'q', 16));            /* the sixel introducer */
+	assert_true(six[slen - 2] == '\033' && six[slen - 1] == '\\');
+	free(six);
+
+	/* plot_render_mem wants a terminal and no file. */
+	rq.out_path = "/tmp/x.png";
+	assert_int_equal(plot_render_mem(&rq, &text, &len, err, sizeof err), 2);
+	assert_null(text);
+}
+
+/* The reply to ESC [ c. */
+static void test_da1_sixel(void **state)
+{
+	(void)state;
+	/* xterm -ti vt340, mlterm, foot: 4 among the attributes */
+	assert_int_equal(plot_da1_has_sixel("\033[?63;1;2;4;6;9;15;22c", 22), 1);
+	assert_int_equal(plot_da1_has_sixel("\033[?4c", 5), 1);
+	assert_int_equal(plot_da1_has_sixel("\x9b?62;4c", 7), 1);
+	/* tmux 3.3a, xterm default, the Linux console: no 4 */
+	assert_int_equal(plot_da1_has_sixel("\033[?1;2c", 7), 0);
+	assert_int_equal(plot_da1_has_sixel("\033[?62;22c", 9), 0);
+	assert_int_equal(plot_da1_has_sixel("\033[?6c", 5), 0);
+	assert_int_equal(plot_da1_has_sixel("\033[?14;44c", 9), 0);   /* 14, 44: not 4 */
+	/* keys typed before the reply, and the last of two replies */
+	assert_int_equal(plot_da1_has_sixel("ab\033[A\033[?62;4c", 14), 1);
+	assert_int_equal(plot_da1_has_sixel("\033[?62;4c\033[?1;2c", 15), 0);
+	/* nothing, a cut reply, not a DA1 reply */
+	assert_int_equal(plot_da1_has_sixel("", 0), -1);
+	assert_int_equal(plot_da1_has_sixel("\033[?62;4", 7), -1);
+	assert_int_equal(plot_da1_has_sixel("\033[62;4c", 7), -1);
+	assert_int_equal(plot_da1_has_sixel("\033[?6x2;4c", 9), -1);
+	/* the length bounds the reply (no NUL needed) */
+	assert_int_equal(plot_da1_has_sixel("\033[?4c", 4), -1);
+}
+
+/* Output names: absolute, and two within one second differ. */
+static void test_unique_path(void **state)
+{
+	char a[512], b[512], cwd[4096], pid[32];
+	(void)state;
+
+	assert_int_equal(plot_unique_path(a, sizeof a, NULL, "fig3-7-slip", "png"), 0);
+	assert_int_equal(plot_unique_path(b, sizeof b, NULL, "fig3-7-slip", "png"), 0);
+	assert_true(a[0] == '/' && b[0] == '/');
+	assert_string_not_equal(a, b);
+	assert_non_null(getcwd(cwd, sizeof cwd));
+	assert_int_equal(strncmp(a, cwd, strlen(cwd)), 0);
+	snprintf(pid, sizeof pid, "-%ld-", (long)getpid());
+	assert_non_null(strstr(a, pid));
+	assert_non_null(strstr(a, "/absim-fig3-7-slip-"));
+	assert_string_equal(a + strlen(a) - 4, ".png");
+	assert_int_equal(plot_unique_path(a, sizeof a, "/tmp/", "x", "txt"), 0);
+	assert_int_equal(strncmp(a, "/tmp/absim-x-", 13), 0);
+	assert_int_equal(plot_unique_path(a, sizeof a, "sub", "x", "txt"), 0);
+	assert_non_null(strstr(a, "/sub/absim-x-"));
+	assert_int_equal(plot_unique_path(a, 20, NULL, "x", "png"), -1);   /* too long */
+}
+
 static void test_render_without_gnuplot(void **state)
 {
 	const fixture *fx = *state;
@@ -760,6 +861,9 @@ int main(void)
 		cmocka_unit_test_setup_teardown(test_request_errors, setup_run, teardown_run),
 		cmocka_unit_test_setup_teardown(test_render_script_same, setup_run, teardown_run),
 		cmocka_unit_test_setup_teardown(test_render_png_and_txt, setup_run, teardown_run),
+		cmocka_unit_test_setup_teardown(test_render_text_and_sixel, setup_run, teardown_run),
+		cmocka_unit_test(test_da1_sixel),
+		cmocka_unit_test(test_unique_path),
 		cmocka_unit_test_setup_teardown(test_render_without_gnuplot, setup_run, teardown_run),
 		cmocka_unit_test_setup_teardown(test_render_broken_pipe, setup_run, teardown_run),
 	};
