@@ -175,7 +175,9 @@ int sim_snapshot_restore(sim *s, const sim_snapshot *snap, char *err, size_t err
 sim *sim_branch(const sim_snapshot *snap, char *err, size_t errlen);
 
 /* A bounded ring of snapshots, taken automatically every interval_s of run
- * time (on the controller tick grid) once attached to a run with
+ * time (on the controller tick grid: at the first tick from the due time
+ * on where the solver restarts anyway, so that the snapshot is exact, or
+ * half an interval later at the latest) once attached to a run with
  * sim_set_snapring, and on demand (sim_snapring_push, e.g. after every
  * live change, so that re-running from the snapshot before an instant
  * reaches it with the same inputs).  Its memory is fixed when it is made:

@@ -1648,10 +1648,19 @@ int sim_snapring_push(sim_snapring *r, const sim *s)
 	return snapring_add(r, s, 1);
 }
 
+/* Due every interval; taken at the first tick from then on at which the
+ * solver restarts anyway (an ABS valve change, a corner, a lock: the
+ * snapshot is then exact, sim_snapshot_exact), or half an interval late
+ * at the latest. */
 static void snapring_auto(sim *s)
 {
-	if (s->t >= s->ring->next_t - T_SAME_S)
-		snapring_add(s->ring, s, 0);
+	sim_snapring *r = s->ring;
+
+	if (s->t < r->next_t - T_SAME_S)
+		return;
+	if (s->dae && !s->need_restart && s->t < r->next_t + 0.5 * r->interval_s - T_SAME_S)
+		return;
+	snapring_add(r, s, 0);
 }
 
 void sim_set_snapring(sim *s, sim_snapring *r)

@@ -456,6 +456,18 @@ static void test_ring_bound(void **st)
 		found_pushed |= fabs(t1 - t_pushed) < 1e-9;
 	}
 	assert_true(found_pushed);
+	/* In the ABS cycle the automatic snapshots are exact ones. */
+	int exact = 0, in_abs = 0;
+	for (int i = 0; i < n; i++) {
+		double ti = sim_snapshot_time(sim_snapring_get(r, i));
+		if (ti > 2.7 && ti < 6.5 && fabs(ti - t_pushed) > 1e-9) {  /* automatic ones */
+			in_abs++;
+			exact += sim_snapshot_exact(sim_snapring_get(r, i));
+		}
+	}
+	print_message("ring: %d snapshots, interval %.2f s, %d of %d in the ABS cycle exact\n",
+	              n, sim_snapring_interval(r), exact, in_abs);
+	assert_true(in_abs > 0 && exact == in_abs);
 	/* The last snapshot lies within two intervals of the stop. */
 	double tl = sim_snapshot_time(sim_snapring_get(r, n - 1));
 	assert_true(sim_time(s) - tl <= 2.0 * sim_snapring_interval(r) + 1e-9);
