@@ -5,15 +5,18 @@
  *
  * Tolerances.  A restored IDA run restarts the solver at the snapshot
  * instant (IDA's step history cannot be restored through its public API),
- * so from there on it takes other steps than the original: both are
- * solutions of the same DAE to rtol 1e-5 / atol 1e-7 (fig3-7-abs), and
- * their difference is a few times the local error control, not more.  The
- * ABS decisions are taken on the 5 ms tick grid from the wheel slips; a
- * slip within the integration error of a threshold at a tick could switch
- * a valve one tick apart, so the trajectory bound is stated on the body
- * (speeds, position), where one tick of one valve moves little: 2e-3 m/s
- * on the speed, 0.01 m on the stopping distance (the issue's bound) and the
- * position.  Measured (printed by the test): about 1e-5 m/s and 1e-5 m.
+ * so from there on it takes other steps than the original: both solve the
+ * same DAE to rtol 1e-5 / atol 1e-7 (fig3-7), and without the ABS they
+ * agree to a few times that: 1e-4 m/s on the speeds, 1e-3 m on the position
+ * (measured: 2e-5 m/s, 4e-5 m; printed by the test).  With the ABS the
+ * controller decides on the 5 ms tick grid from the wheel slips, and a slip
+ * within the integration error of a threshold at a tick may switch a valve
+ * (or a passive lock) one tick apart; the rest of the run then differs by
+ * the braking force of one wheel over a few ticks: mu Fz / m x 5 ms per
+ * tick, about 0.01 m/s at mu 0.3.  Bound there: 0.02 m/s on the speeds, and
+ * 0.01 m on the position and the stopping distance (the issue's bound);
+ * measured: 1.4e-3 and 7.6e-3 m/s, 3e-3 and 2e-3 m.  A snapshot taken where
+ * the original restarts the solver anyway is exact (tested bit for bit).
  */
 #include <math.h>
 #include <stdio.h>
@@ -210,7 +213,7 @@ static void test_restore_mid_abs_stop(void **st)
 	              "stop time %.6f vs %.6f s; max |dv| %.2e m/s, |dpos| %.2e m, "
 	              "|domega| %.2e rad/s\n", ts, sim_snapshot_exact(snap), db, da,
 	              sim_time(sb), sim_time(sa), dv, dpos, dw);
-	assert_true(dv < 2e-3);
+	assert_true(dv < 0.02);
 	assert_true(dpos < 0.01);
 	/* The statistics go on from the snapshot's. */
 	sim_stats s1, s2;
@@ -304,7 +307,7 @@ static void test_branch_release_pedal(void **st)
 }
 
 /* ABS off (fig3-7): snapshot after the fronts locked and before, restore,
- * run on: lock times and the stop agree. */
+ * run on: lock times (to 1e-4 s: the root finder's) and the stop agree. */
 static int fronts_locked(const sim *s, const sim_sample *smp, const sim_snapshot *snap)
 {
 	(void)s;
@@ -312,12 +315,12 @@ static int fronts_locked(const sim *s, const sim_sample *smp, const sim_snapshot
 	return !isnan(smp->w[0].t_lock_s) && !isnan(smp->w[1].t_lock_s);
 }
 
-static void check_abs_off(double t_snap, want_fn want)
+static void check_branch(const char *preset, const char *const *sets, double t_snap,
+                         want_fn want, double lock_tol, double dv_tol, double dpos_tol)
 {
 	char err[512];
 	run_t a = { 0 }, b = { 0 };
-	sim *sa = new_sim("fig3-7", NULL);
-	assert_int_equal(sim_params(sa)->abs.mode, ABS_OFF);
+	sim *sa = new_sim(preset, sets);
 	sim_snapshot *snap = run_to_snapshot(sa, &a, t_snap, want);
 	double ts = sim_snapshot_time(snap);
 	run_on(sa, &a, INFINITY);
@@ -335,13 +338,29 @@ static void check_abs_off(double t_snap, want_fn want)
 	for (int k = 0; k < 4; k++) {
 		assert_int_equal(isnan(ea.w[k].t_lock_s), isnan(eb.w[k].t_lock_s));
 		if (!isnan(ea.w[k].t_lock_s))
-			assert_close(eb.w[k].t_lock_s, ea.w[k].t_lock_s, 1e-4);
+			assert_close(eb.w[k].t_lock_s, ea.w[k].t_lock_s, lock_tol);
 	}
 	double dv, dpos, dw;
 	compare_out(&a.out, &b.out, &dv, &dpos, &dw);
-	print_message("ABS off, restore at t=%.3f s: max |dv| %.2e m/s, |dpos| %.2e m\n", ts,
-	              dv, dpos);
-	assert_true(dv < 2e-3 && dpos < 0.01);
+	print_message("%s, restore at t=%.3f s: max |dv| %.2e m/s, |dpos| %.2e m\n", preset,
+	              ts, dv, dpos);
+	assert_true(dv < dv_tol && dpos < dpos_tol);
+	/* The road under each wheel, sample by sample after the instant. */
+	for (size_t i = 0, j = 0; i < a.out.n && j < b.out.n;) {
+		if (fabs(a.out.v[i].t_s - b.out.v[j].t_s) > 1e-9) {
+			if (a.out.v[i].t_s < b.out.v[j].t_s)
+				i++;
+			else
+				j++;
+			continue;
+		}
+		for (int k = 0; k < 4; k++)
+			if (fabs(a.out.v[i].w[k].mu - b.out.v[j].w[k].mu) > 1e-9 &&
+			    fabs(a.out.v[i].X_m - b.out.v[j].X_m) < 1e-3)
+				assert_close(b.out.v[j].w[k].mu, a.out.v[i].w[k].mu, 0.02);
+		i++;
+		j++;
+	}
 	free(sp.v);
 	run_free(&a);
 	run_free(&b);
@@ -353,13 +372,26 @@ static void check_abs_off(double t_snap, want_fn want)
 static void test_abs_off_after_lock(void **st)
 {
 	(void)st;
-	check_abs_off(2.5, fronts_locked);
+	check_branch("fig3-7", NULL, 2.5, fronts_locked, 1e-4, 1e-4, 1e-3);
 }
 
 static void test_abs_off_before_brake(void **st)
 {
 	(void)st;
-	check_abs_off(1.5, NULL);
+	check_branch("fig3-7", NULL, 1.5, NULL, 1e-4, 1e-4, 1e-3);
+}
+
+/* A road whose friction changes ahead of the snapshot (0.8, then 0.3 from
+ * 15 m after the brake onset; the left side 0.8 throughout): the branch
+ * crosses the change where the original did. */
+static void test_road_ahead(void **st)
+{
+	(void)st;
+	const char *sets[] = { "road.segments_from=brake", "road.segments=0:0.8 15:0.3",
+	                       "road.mu_left=0.8", NULL };
+	/* the passive locks at the end of an ABS stop follow the cycle's
+	 * phase there: MODEL.md 12.4's lock-time tolerance, 0.02 s */
+	check_branch("fig3-7-abs", sets, 3.0, NULL, 0.02, 0.02, 0.01);
 }
 
 /* The analytic wheel variant keeps no solver history: always exact. */
@@ -488,7 +520,7 @@ static void test_ring_bound(void **st)
 		if (fabs(a.out.v[i].t_s - x->t_s) < 1e-9)
 			y = &a.out.v[i];
 	assert_non_null(y);
-	assert_close(x->vx_mps, y->vx_mps, 2e-3);
+	assert_close(x->vx_mps, y->vx_mps, 0.02);
 	assert_close(x->X_m, y->X_m, 0.01);
 
 	/* Restoring into the run cuts the ring there. */
@@ -511,6 +543,7 @@ int main(void)
 		cmocka_unit_test(test_branch_release_pedal),
 		cmocka_unit_test(test_abs_off_after_lock),
 		cmocka_unit_test(test_abs_off_before_brake),
+		cmocka_unit_test(test_road_ahead),
 		cmocka_unit_test(test_analytic_exact),
 		cmocka_unit_test(test_restore_mismatch),
 		cmocka_unit_test(test_ring_bound),
