@@ -39,5 +39,8 @@ const sim_sample *ring_last(const ring *r);
 /* Index (for ring_at) of the oldest sample with t_s >= t_s_min, or
  * ring_count() when there is none.  Samples are assumed in time order. */
 size_t ring_find_time(const ring *r, double t_s_min);
+/* Keep the oldest n samples (a replay that branches at sample n - 1 drops
+ * the ones after it); n >= ring_count() changes nothing. */
+void ring_truncate(ring *r, size_t n);
 
 #endif

@@ -105,3 +105,9 @@ size_t ring_find_time(const ring *r, double t_s_min)
 	}
 	return lo;
 }
+
+void ring_truncate(ring *r, size_t n)
+{
+	if (n < r->count)
+		r->count = n;
+}
