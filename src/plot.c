@@ -988,9 +988,10 @@ static void time_panel_series(ctx *c, plotcmd *pc, int panel, int k)
 			if (multi) {
 				/* V (car) thick; the wheels dashed by wheel; ax solid, ay dashed */
 				int dt = ts->wheels ? 1 + w : 1 + nth;
-				sb_printf(c->b, "$S%d_time using 1:%d with lines lw %s dt %d lc rgb '%s' "
-				          "notitle", k + 1, col, ts->col2 ? "2.5" : "1", dt,
-				          colour_of(k));
+				/* lt: the dumb terminal draws a run with one character */
+				sb_printf(c->b, "$S%d_time using 1:%d with lines lt %d lw %s dt %d "
+				          "lc rgb '%s' notitle", k + 1, col, 1 + k,
+				          ts->col2 ? "2.5" : "1", dt, colour_of(k));
 				if (!ts->wheels)
 					nth++;
 				continue;
@@ -1007,11 +1008,12 @@ static void time_panel_series(ctx *c, plotcmd *pc, int panel, int k)
 }
 
 /* One legend entry without data (gnuplot 5.2.6's keyentry). */
-static void key_entry(ctx *c, plotcmd *pc, const char *lw, int dt, const char *colour,
-                      const char *title)
+static void key_entry(ctx *c, plotcmd *pc, int lt, const char *lw, int dt,
+                      const char *colour, const char *title)
 {
 	pc_next(pc);
-	sb_printf(c->b, "keyentry with lines lw %s dt %d lc rgb '%s' title ", lw, dt, colour);
+	sb_printf(c->b, "keyentry with lines lt %d lw %s dt %d lc rgb '%s' title ", lt, lw, dt,
+	          colour);
 	sb_quote(c->b, title);
 }
 
@@ -1024,19 +1026,21 @@ static void time_panel_keys(ctx *c, plotcmd *pc, int panel)
 
 	if (c->rq->nsrc < 2)
 		return;
+	/* the runs' line types (1, 2, ...) for the runs; the others share one */
+	int lt = c->rq->nsrc + 1;
 	if (panel == 0) {
 		for (k = 0; k < c->rq->nsrc; k++)
-			key_entry(c, pc, "2.5", 1, colour_of(k), c->rq->src[k].label);
-		key_entry(c, pc, "2.5", 1, "#000000", "thick: V (car)");
-		key_entry(c, pc, "1", 1, "#000000", "thin: rw omega");
+			key_entry(c, pc, 1 + k, "2.5", 1, colour_of(k), c->rq->src[k].label);
+		key_entry(c, pc, lt, "2.5", 1, "#000000", "thick: V (car)");
+		key_entry(c, pc, lt, "1", 1, "#000000", "thin: rw omega");
 	} else if (panel == 1) {
 		for (w = 0; w < 4; w++)
-			key_entry(c, pc, "1", 1 + w, "#000000", absim_wheel_uc(w));
+			key_entry(c, pc, lt, "1", 1 + w, "#000000", absim_wheel_uc(w));
 	} else if (panel == 3) {
-		key_entry(c, pc, "1", 1, "#000000", "ax");
-		key_entry(c, pc, "1", 2, "#000000", "ay");
+		key_entry(c, pc, lt, "1", 1, "#000000", "ax");
+		key_entry(c, pc, lt, "1", 2, "#000000", "ay");
 	} else if (panel == 4) {
-		key_entry(c, pc, "1", 1, "#000000", "dashes: wheels");
+		key_entry(c, pc, lt, "1", 1, "#000000", "dashes: wheels");
 	}
 }
 
