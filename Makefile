@@ -121,8 +121,10 @@ $(BUILD)/paths.stamp: FORCE | $(BUILD)
 
 all: absim
 
+# copied beside, then renamed: a running ./absim (a dashboard, a bench)
+# keeps its file and never makes the build fail with "Text file busy"
 absim: $(BUILD)/absim
-	cp $< $@
+	cp $< $@.tmp && mv -f $@.tmp $@
 
 $(BUILD)/absim: $(BUILD)/main.o $(BUILD)/libabsim.a $(SUNDIALS_STAMP)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $(filter-out $(SUNDIALS_STAMP),$^) $(LIBS)
