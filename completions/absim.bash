@@ -35,6 +35,28 @@ _absim_options()
 		sed 's/ .*/=/'
 }
 
+# How many positional words are among $3...: those that are neither an
+# option nor the value of the option before them (command $2's options).
+_absim_positionals()
+{
+	local prog=$1 cmd=$2 n=0 skip=0 w valued
+	shift 2
+	# "-j" and "--jobs" of a line "  -j, --jobs N  ..."
+	valued=$("$prog" "$cmd" --help 2>/dev/null |
+		sed -n 's/^  \(-[a-zA-Z]\), \(--[a-z][a-z-]*\) [^ ]\{1,\}  .*/\1 \2/p
+		        s/^  \(--[a-z][a-z-]*\) [^ ]\{1,\}  .*/\1/p' | tr ' ' '\n')
+	for w in "$@"; do
+		if [[ $skip -eq 1 ]]; then
+			skip=0
+		elif [[ $w == -* ]]; then
+			[[ $w != *=* ]] && grep -qx -- "$w" <<< "$valued" && skip=1
+		else
+			n=$((n + 1))
+		fi
+	done
+	echo "$n"
+}
+
 _absim()
 {
 	local prog line word prefix cmd prev i
@@ -104,6 +126,12 @@ _absim()
 			esac
 		elif [[ $word == -* ]]; then
 			cands=($(compgen -W "$(_absim_options "$prog" "$cmd") -h --help" -- "$word"))
+		elif [[ $cmd == test ]] && [[ $(_absim_positionals "$prog" "$cmd" "${words[@]:2}") -eq 0 ]]; then
+			# the procedure: the first word of the usage, "r13h|iso7975"
+			local procs
+			procs=$("$prog" test --help 2>/dev/null |
+				sed -n 's/^usage: absim test \([a-z0-9|]*\) .*/\1/p')
+			cands=($(compgen -W "${procs//|/ }" -- "$word"))
 		elif [[ $cmd != presets ]]; then
 			# a preset: a name found by absim presets, or an .ini file
 			cands=($(compgen -W "$("$prog" presets 2>/dev/null | awk '{ print $1 }')" -- "$word")

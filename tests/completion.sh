@@ -48,7 +48,7 @@ has() {
 	done
 }
 
-has "absim " run tui plot show presets sweep help --help --version
+has "absim " run tui plot show presets sweep test help --help --version
 has "absim pr" presets
 has "absim help s" show
 
@@ -92,7 +92,7 @@ has "absim run default --set solver.wheel=an" analytic
 has "absim run default --set=abs.mode=v" variable
 
 # every option of every command
-for c in run tui plot show presets sweep; do
+for c in run tui plot show presets sweep test; do
 	opts=$("$ABSIM" $c --help | sed -n 's/^  \(-[a-z], \)\{0,1\}\(--[a-z][a-z-]*\).*/\2/p')
 	[[ -n $opts ]] && ok || bad "$c: no options in --help"
 	for o in $opts; do
@@ -112,6 +112,10 @@ has "absim plot default --kind=ti" tire
 has "absim sweep default --design " grid lhs
 has "absim sweep default --vary abs.mo" abs.mode=
 has "absim sweep default --vary=abs.mode=" off fixed variable
+has "absim test " r13h iso7975
+has "absim test r1" r13h
+has "absim test -j 2 --verbose i" iso7975
+has "absim test r13h def" default
 complete_line "absim run default --dt-out "
 [[ ${#COMPREPLY[@]} -eq 0 ]] && ok || bad "--dt-out offers '${COMPREPLY[*]}'"
 

@@ -210,8 +210,8 @@ static void test_key_table(void **state)
 	const char *sec;
 	(void)state;
 	/* every field of absim_params has a key: 1 + 15 + 15 + 1 + 13 + 19 + 25 + 12,
-	 * + 7 [road] + 6 [driver] (issue 12) */
-	assert_int_equal(n, 114);
+	 * + 7 [road] + 6 [driver] (issue 12) + 3 [vehicle] + 1 [brake] for absim test */
+	assert_int_equal(n, 118);
 	for (int i = 0; i < n; i++) {
 		const char *key = preset_key_name(i, &sec);
 		assert_non_null(key);
