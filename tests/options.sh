@@ -12,7 +12,7 @@ case "$ABSIM" in /*) ;; *) ABSIM="$(pwd)/$ABSIM" ;; esac
 cd "$(dirname "$0")/.."
 . "$TESTS/lib/common.sh"
 
-COMMANDS="run tui plot show presets sweep"
+COMMANDS="run tui plot show presets sweep test"
 
 # ---- --help and -h -----------------------------------------------------
 for c in $COMMANDS; do
@@ -40,7 +40,8 @@ plot:--script plot:--set plot:--xrange plot:--yrange
 plot:--x plot:--y plot:--z plot:--by plot:--diff
 sweep:--vary sweep:--cases sweep:--design sweep:--samples sweep:--seed sweep:--jobs
 sweep:--shard sweep:--resume sweep:--keep-runs sweep:--case-timeout sweep:--force
-sweep:--out sweep:--json-lines sweep:--dry-run sweep:--quiet sweep:--set sweep:--merge"
+sweep:--out sweep:--json-lines sweep:--dry-run sweep:--quiet sweep:--set sweep:--merge
+test:--set test:--json test:--verbose test:--jobs test:--out"
 for c in $COMMANDS; do
 	"$ABSIM" $c --help | sed -n 's/^  \(-[a-z], \)\{0,1\}\(--[a-z][a-z-]*\).*/\2/p' > "$T/opts.$c"
 	check "$c: options listed" '[ -s "$T/opts.$c" ]'
@@ -120,6 +121,12 @@ form "sweep --keep-runs" --keep-runs "$T" - -- sweep $D --vary road.mu=0.3
 form "sweep --case-timeout" --case-timeout 30 - -- sweep $D --vary road.mu=0.3
 form "sweep --out" --out "$T/sw.csv" - -- sweep $D --vary road.mu=0.3
 form "sweep --set" --set maneuver.pedal_kgf=40 - -- sweep $D --vary road.mu=0.3
+# test: one stop of iso7975 per ABS mode (deterministic output, no timing)
+I="iso7975 default --set test.stops=1"
+form "test --set" --set test.stops=1 - -- test iso7975 default -j 2
+form "test --json" --json "$T/t.json" "$T/t.json" -- test $I -j 2
+form "test --jobs" --jobs 2 - -- test $I
+form "test --out" --out "$T/t.csv" - -- test $I -j 2
 expect_rc=2 form "sweep --merge (no shard files: refused alike)" --merge "$T/m.csv" - -- sweep
 if command -v gnuplot > /dev/null 2>&1; then
 	form "plot --out" --out "$T/o.txt" "$T/o.txt" -- plot default --kind brake --size 60x20
