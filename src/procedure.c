@@ -1087,11 +1087,11 @@ static const char *verdict_name(int v)
 
 static void print_checks(const checklist *l, FILE *out)
 {
-	fprintf(out, "%-3s %-8s %-4s %-72s %-26s %s\n", "chk", "load", "road", "measured",
+	fprintf(out, "%-3s %-8s %-4s %-72s %-30s %s\n", "chk", "load", "road", "measured",
 	        "limit", "verdict");
 	for (int i = 0; i < l->n; i++) {
 		const check *k = &l->c[i];
-		fprintf(out, "%-3s %-8s %-4s %-72s %-26s %s\n", k->id, k->load, k->road, k->what,
+		fprintf(out, "%-3s %-8s %-4s %-72s %-30s %s\n", k->id, k->load, k->road, k->what,
 		        k->limit[0] ? k->limit : "-", verdict_name(k->verdict));
 	}
 }
@@ -1214,8 +1214,8 @@ static void lock_text(const task_out *o, char *buf, size_t len)
 		         absim_wheel_uc(o->lk.long_wheel), o->lk.long_v_kph, o->lk.long_dur_s,
 		         o->lk.n_long, o->lk.n_long > 1 ? "s" : "", LOCK_SHORT_S);
 	else
-		snprintf(buf, len, "no lock above %.0f km/h (%d short, longest %.2f s)",
-		         LOCK_V_MIN_KPH, o->lk.n_short, o->lk.longest_s);
+		snprintf(buf, len, "no lock (%d short, longest %.2f s)", o->lk.n_short,
+		         o->lk.longest_s);
 }
 
 static void lock_figs(check *k, const task_out *o)
@@ -1304,9 +1304,12 @@ static void r13h_load_checks(const proc_ctx *c, const r13h_index *x, int load, c
 		k->bound = bound ? "upper" : NULL;
 		k->task = x->eps[road];
 		k->run = ke->key_run;
-		snprintf(k->what, sizeof k->what, "epsilon = z_AL/k_M %s %.3f (z_AL %.3f, t_m %.3f s "
-		         "45-15 km/h)%s", bound ? "<=" : "=", eps, ke->z, ke->t_m_s,
-		         bound ? " upper bound" : "");
+		if (bound)
+			snprintf(k->what, sizeof k->what, "epsilon <= %.3f, an upper bound (z_AL %.3f, "
+			         "t_m %.3f s 45-15 km/h)", eps, ke->z, ke->t_m_s);
+		else
+			snprintf(k->what, sizeof k->what, "epsilon = z_AL/k_M = %.3f (z_AL %.3f, t_m %.3f s "
+			         "45-15 km/h)", eps, ke->z, ke->t_m_s);
 		snprintf(k->limit, sizeof k->limit, ">= 0.75");
 		k->verdict = eps >= 0.75 ? V_PASS : V_FAIL;
 		fig(k, "epsilon", eps);
@@ -1321,8 +1324,8 @@ static void r13h_load_checks(const proc_ctx *c, const r13h_index *x, int load, c
 				return;
 			double vk = sp ? v_high_kph(ps) : 40.0;
 			lock_text(o, lt, sizeof lt);
-			snprintf(k->what, sizeof k->what, "sudden full pedal at %.0f km/h: %s", vk, lt);
-			snprintf(k->limit, sizeof k->limit, "no lock > %.1f s above %.0f", LOCK_SHORT_S,
+			snprintf(k->what, sizeof k->what, "full pedal step at %.0f km/h: %s", vk, lt);
+			snprintf(k->limit, sizeof k->limit, "no lock > %.1f s above %.0f km/h", LOCK_SHORT_S,
 			         LOCK_V_MIN_KPH);
 			k->verdict = o->lk.n_long ? V_FAIL : V_PASS;
 			k->value = o->lk.n_long;
@@ -1343,7 +1346,7 @@ static void r13h_load_checks(const proc_ctx *c, const r13h_index *x, int load, c
 		lock_text(o, lt, sizeof lt);
 		snprintf(k->what, sizeof k->what, "crossing at %.1f km/h (%.1f m): %s%s",
 		         o->v_cross_kph, o->boundary_m, lt, placed ? "" : " MISPLACED");
-		snprintf(k->limit, sizeof k->limit, "no lock > %.1f s above %.0f", LOCK_SHORT_S,
+		snprintf(k->limit, sizeof k->limit, "no lock > %.1f s above %.0f km/h", LOCK_SHORT_S,
 		         LOCK_V_MIN_KPH);
 		k->verdict = o->lk.n_long || !placed ? V_FAIL : V_PASS;
 		k->value = o->lk.n_long;
@@ -1361,8 +1364,8 @@ static void r13h_load_checks(const proc_ctx *c, const r13h_index *x, int load, c
 		check *k = add_check(l, "4", ln, "L-H");
 		if (!k)
 			return;
-		snprintf(k->what, sizeof k->what, "crossing at %.1f km/h (%.1f m): decel reaches "
-		         "%.0f%% of %.2f m/s^2 in %.3f s%s", o->v_cross_kph, o->boundary_m,
+		snprintf(k->what, sizeof k->what, "crossing at %.1f km/h (%.1f m): decel at "
+		         "%.0f%% of %.2f m/s^2 after %.3f s%s", o->v_cross_kph, o->boundary_m,
 		         100 * RISE_FRACTION, o->level_mps2, o->rise_s, placed ? "" : " MISPLACED");
 		snprintf(k->limit, sizeof k->limit, "<= %.0f s", RISE_LIMIT_S);
 		k->verdict = placed && o->rise_s <= RISE_LIMIT_S ? V_PASS : V_FAIL;
@@ -1393,7 +1396,7 @@ static void r13h_load_checks(const proc_ctx *c, const r13h_index *x, int load, c
 			return;
 		lock_text(o, lt, sizeof lt);
 		snprintf(k->what, sizeof k->what, "split-mu 50 km/h, driver path: %s", lt);
-		snprintf(k->limit, sizeof k->limit, "no lock > %.1f s above %.0f", LOCK_SHORT_S,
+		snprintf(k->limit, sizeof k->limit, "no lock > %.1f s above %.0f km/h", LOCK_SHORT_S,
 		         LOCK_V_MIN_KPH);
 		k->verdict = o->lk.n_long ? V_FAIL : V_PASS;
 		k->value = o->lk.n_long;
@@ -1406,8 +1409,8 @@ static void r13h_load_checks(const proc_ctx *c, const r13h_index *x, int load, c
 		k = add_check(l, "5", ln, "H|L");
 		if (!k)
 			return;
-		snprintf(k->what, sizeof k->what, "z_MALS = %.3f (t_m %.3f s 45-15 km/h; k_H %.3f, "
-		         "k_L %.3f)%s", o->z, o->t_m_s, kH, kL, bnd ? " limit from a k bound" : "");
+		snprintf(k->what, sizeof k->what, "z_MALS = %.3f (t_m %.3f s; k_H %.3f, k_L %.3f%s)",
+		         o->z, o->t_m_s, kH, kL, bnd ? ", bounds" : "");
 		snprintf(k->limit, sizeof k->limit, ">= %.3f %s", lim,
 		         lim == kL ? "(k_L)" : "(0.75(4k_L+k_H)/5)");
 		k->verdict = o->z >= lim ? V_PASS : V_FAIL;

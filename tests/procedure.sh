@@ -86,7 +86,7 @@ check "check 2 (mu low): epsilon = 0.849 / t_m / k_M from its run" \
 rc=$?
 check "a controller that lets the wheels lock: exit 4 (got $rc)" '[ $rc -eq 4 ]'
 check "... and check 3 says FAIL with the lock" \
-	'grep "^3 .*locked at .* FAIL$" "$T/fail.txt" | grep -q "sudden full pedal at 40 km/h"'
+	'grep "^3 .*locked at .* FAIL$" "$T/fail.txt" | grep -q "full pedal step at 40 km/h"'
 
 # laden and unladen
 "$ABSIM" test r13h default -j2 --set vehicle.mass_unladen_kg=1000 \
