@@ -301,7 +301,7 @@ static int iso_body(table *t, char **body)
 			goto out;
 		}
 	}
-	strbuf_str(&b, "set grid\nset key outside right top\nset xlabel ");
+	strbuf_str(&b, "set grid\nset rmargin at screen 0.62\nset xlabel ");
 	b_quote(&b, xname);
 	strbuf_str(&b, "\n");
 	b_range(&b, "x", rq->xmin, rq->xmax);
@@ -335,10 +335,13 @@ static int iso_body(table *t, char **body)
 		strbuf_str(&b, "set ylabel ");
 		b_quote(&b, ylabels[panel]);
 		strbuf_str(&b, "\n");
-		if (panel == 0)
+		/* one legend, beside the upper panel; both panels keep one width */
+		if (panel == 0) {
 			b_range(&b, "y", rq->ymin, rq->ymax);
-		else
-			strbuf_str(&b, "set autoscale y\n");
+			strbuf_str(&b, "set key outside right top\n");
+		} else {
+			strbuf_str(&b, "set autoscale y\nunset key\n");
+		}
 		strbuf_str(&b, "plot ");
 		for (int g = 0; g < ngroups; g++) {
 			char spec[128];
