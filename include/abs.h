@@ -9,10 +9,12 @@
 #define ABSIM_ABS_H
 
 #include "absim.h"
+#include "abs_ecu.h"
 
 #define ABS_NWHEELS ABSIM_NWHEELS
 
-typedef enum { ABS_OFF = 0, ABS_FIXED = 1, ABS_VARIABLE = 2 } abs_mode;
+typedef enum { ABS_OFF = 0, ABS_FIXED = 1, ABS_VARIABLE = 2, ABS_ADAPTIVE = 3 } abs_mode;
+#define ABS_NMODES 4
 typedef enum { ABS_REF_TRUE = 0, ABS_REF_ESTIMATED = 1 } abs_reference;
 
 /* Valve commands (MODEL.md 7.5). */
@@ -56,6 +58,21 @@ typedef struct {
 	                               denominator; sim copies solver.v_eps_mps */
 	double ref_decel_g;         /* estimated reference: a_ref in g; <= 0 = auto:
 	                               mu_road g (abs.c reference_decel)       */
+	/* EBD (brake.proportioning = ebd; sim copies it into ebd): the rear line
+	 * carries the master-cylinder pressure and the rear valves hold while
+	 * the rear slip exceeds the mean front slip by ebd_margin (every mode) */
+	int ebd;
+	double ebd_margin;          /* abs.ebd_margin                           */
+	double Pk_Pa, alpha_p;      /* the proportioning law, for the adaptive
+	                               ECU's line model; sim copies brake's     */
+	/* sensors */
+	double wheel_teeth;         /* 0 = ideal wheel-speed sensor; else teeth
+	                               per revolution (MODEL.md 7.2 [X])        */
+	int sensor_ax;              /* adaptive: longitudinal accelerometer     */
+	int sensor_pmc;             /* adaptive: master-cylinder pressure sensor */
+	abs_ecu_params ecu;         /* adaptive calibration (abs_ecu.h); its
+	                               period, radius, thresholds shared with
+	                               the keys above are filled per tick      */
 } abs_params;
 
 /* Signals sampled at a tick. */
@@ -67,7 +84,25 @@ typedef struct {
 	double Pw_Pa[ABS_NWHEELS];        /* wheel-cylinder pressures           */
 	double rw_m;                      /* rolling radius                     */
 	double mu_road;                   /* for the automatic a_ref            */
+	double P_mc_Pa;                   /* master-cylinder pressure           */
+	double ax_mps2;                   /* body longitudinal acceleration     */
+	int brake_switch;                 /* pedal pressed                      */
 } abs_sense;
+
+/* The toothed-wheel speed sensor (MODEL.md 7.2 [X]): N teeth per
+ * revolution, the wheel angle integrated trapezoidally between ticks, edge
+ * times interpolated within a tick; the speed reported at a tick is
+ *   omega = (edges since the last edge of the previous tick) dphi / (time
+ *           between those edges),  dphi = 2 pi / N,
+ * and without a new edge min(previous value, dphi / (t - t_last_edge)). */
+typedef struct {
+	double phi_rad[ABS_NWHEELS];      /* integrated wheel angle             */
+	double omega_prev[ABS_NWHEELS];   /* true speed at the last tick        */
+	double n_edge[ABS_NWHEELS];       /* index of the last edge             */
+	double t_edge[ABS_NWHEELS];       /* its time                           */
+	double omega_meas[ABS_NWHEELS];   /* last reported speed                */
+	double t_prev;
+} abs_tooth_sensor;
 
 typedef struct {
 	abs_phase phase[ABS_NWHEELS];
@@ -84,6 +119,8 @@ typedef struct {
 	double lam1_rear;                 /* rear threshold in force            */
 	double zeta_f;                    /* filtered damping ratio (8.1)       */
 	int zeta_init;                    /* 0 until the first update           */
+	abs_ecu_state ecu;                /* adaptive mode: the ECU's memory    */
+	abs_tooth_sensor tooth;           /* wheel_teeth > 0: the sensor's state */
 } abs_state;
 
 /* Start of a run (MODEL.md 14.5): phase 1, APPLY, previous samples omega0,
@@ -103,6 +140,18 @@ unsigned abs_tick(const abs_params *p, abs_state *s, const abs_sense *in);
 void abs_update_threshold(const abs_params *p, abs_state *s, double zeta_pair,
                           int spin, double dt_s);
 
+/* The toothed-wheel sensor: start at time t0 with the wheel speeds omega0;
+ * sample at t > t0 from the true speeds, writing the sensed ones. */
+void abs_tooth_init(const abs_params *p, abs_tooth_sensor *ts, double t0_s,
+                    const double omega0[ABS_NWHEELS]);
+void abs_tooth_sample(const abs_params *p, abs_tooth_sensor *ts, double t_s,
+                      const double omega_true[ABS_NWHEELS], double omega_out[ABS_NWHEELS]);
+
+/* The adaptive ECU's calibration: p->ecu with the shared keys (period,
+ * thresholds a_dec/a_acc, dlam, lam_hi, rec_frac, V_min, P_arm, the
+ * modulator law, proportioning, EBD) filled in, and the rolling radius. */
+void abs_ecu_calibration(const abs_params *p, double rw_m, abs_ecu_params *out);
+
 /* Modulator law (7.3): dPw/dt for a valve command. */
 double abs_modulator_rate(const abs_params *p, abs_valve v, double Pw_Pa,
                           double P_line_Pa);
@@ -112,6 +161,6 @@ double abs_threshold(const abs_params *p, const abs_state *s, int k);
 
 const char *abs_phase_name(abs_phase ph);   /* "build", "slow", "dump", ... */
 const char *abs_valve_name(abs_valve v);
-const char *abs_mode_name(abs_mode m);      /* "off", "fixed", "variable" */
+const char *abs_mode_name(abs_mode m);      /* "off", "fixed", "variable", "adaptive" */
 
 #endif

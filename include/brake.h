@@ -27,7 +27,13 @@ typedef struct {
 	double Por_Pa;      /* rear push-out pressure, Pa                    */
 	double tau_line_s;  /* [X] lag of the wheel pressure behind the line
 	                       pressure without ABS (6.4), s; 0 = none      */
+	int proportioning;  /* brake_proportioning: with BRAKE_PROP_EBD and an
+	                       ABS fitted the rear line carries Pmc and the
+	                       ABS valves govern it (abs.h); brake_chain
+	                       always gives the valve law (no ABS: no change) */
 } brake_params;
+
+typedef enum { BRAKE_PROP_VALVE = 0, BRAKE_PROP_EBD = 1 } brake_proportioning;
 
 typedef struct {
 	double Fbi_N;       /* booster input force (6.2)                     */

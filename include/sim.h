@@ -49,6 +49,10 @@ typedef struct {
 	double lam_ctrl;               /* slip seen by the controller           */
 	double t_lock_s;               /* first lock time (absolute), NaN if none */
 	int lock_passive;              /* the first lock came with the ABS passive */
+	double p_mem_Pa;               /* adaptive ABS: pressure memory (0 before
+	                                  the first cycle); NaN in other modes  */
+	double p_est_Pa;               /* adaptive ABS: the ECU's estimate of p_Pa;
+	                                  NaN in other modes                     */
 } sim_wheel_sample;
 
 typedef struct {
@@ -63,6 +67,9 @@ typedef struct {
 	double slip_thr_front, slip_thr_rear;  /* NaN when ABS off              */
 	int abs_mode;                  /* abs_mode in force                     */
 	double mu_road;
+	double abs_decel_est_mps2;     /* adaptive ABS: estimated deceleration a_est */
+	double abs_decel_thr_mps2;     /* adaptive ABS: -a threshold in force;
+	                                  both NaN in other modes                */
 	double kinetic_energy_J;
 	int braking;                   /* t >= brake onset                       */
 } sim_sample;

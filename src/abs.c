@@ -129,11 +129,91 @@ void abs_init(const abs_params *p, abs_state *s, const double omega0[ABS_NWHEELS
 	                                       : p->slip_threshold_rear;
 	s->zeta_f = NAN;                /* no value before the first update */
 	s->zeta_init = 0;
+	abs_ecu_params c;
+	abs_ecu_calibration(p, 0.0, &c);
+	abs_ecu_init(&c, &s->ecu, omega0, V0_mps);
 }
 
 double abs_threshold(const abs_params *p, const abs_state *s, int k)
 {
+	if (p->mode == ABS_ADAPTIVE)
+		return s->ecu.lam1[k];
 	return k < 2 ? p->slip_threshold_front : s->lam1_rear;
+}
+
+/* Valves that let the pressure rise (EBD may turn them into HOLD). */
+static int valve_raises(abs_valve v)
+{
+	return v == VALVE_APPLY || v == VALVE_FAST || v == VALVE_SLOW;
+}
+
+_Static_assert((int)VALVE_APPLY == ABS_ECU_APPLY && (int)VALVE_FAST == ABS_ECU_FAST &&
+               (int)VALVE_SLOW == ABS_ECU_SLOW && (int)VALVE_HOLD == ABS_ECU_HOLD &&
+               (int)VALVE_DUMP == ABS_ECU_DUMP, "valve numbers of abs.h and abs_ecu.h");
+_Static_assert((int)ABS_PHASE_BUILD == ABS_ECU_PH_BUILD && (int)ABS_PHASE_SLOW == ABS_ECU_PH_STEP &&
+               (int)ABS_PHASE_DUMP == ABS_ECU_PH_DUMP && (int)ABS_PHASE_REACCEL == ABS_ECU_PH_HOLD &&
+               (int)ABS_PHASE_REAPPLY == ABS_ECU_PH_REAPPLY, "phase numbers of abs.h and abs_ecu.h");
+
+void abs_ecu_calibration(const abs_params *p, double rw_m, abs_ecu_params *c)
+{
+	*c = p->ecu;
+	c->period_s = p->period_s;
+	c->rw_m = rw_m;
+	c->V_eps_mps = p->V_eps_mps;
+	c->V_min_mps = p->V_min_mps;
+	c->P_arm_Pa = p->P_arm_Pa;
+	c->tau_h_s = p->tau_h_s;
+	c->R_fast_Paps = p->R_fast_Paps;
+	c->R_slow_Paps = p->R_slow_Paps;
+	c->R_dump_Paps = p->R_dump_Paps;
+	c->Pk_Pa = p->Pk_Pa;
+	c->alpha_p = p->alpha_p;
+	c->ebd = p->ebd;
+	c->ebd_margin = p->ebd_margin;
+	c->lam_front_lo = p->slip_threshold_front;
+	c->lam_rear_lo = p->slip_threshold_rear;
+	c->a_dec_g = p->a_dec_g;
+	c->a_acc_g = p->a_acc_g;
+	c->dlam_trigger = p->dlam_trigger;
+	c->lam_hi = p->lam_hi;
+	c->rec_frac = p->rec_frac;
+}
+
+/* Adaptive mode: the ECU sees only abs_ecu_input; its outputs are mirrored
+ * into the common state for the sample and the events. */
+static unsigned adaptive_tick(const abs_params *p, abs_state *s, const abs_sense *in)
+{
+	abs_ecu_params c;
+	abs_ecu_input e;
+	int k;
+
+	abs_ecu_calibration(p, in->rw_m, &c);
+	e.t_s = in->t_s;
+	for (k = 0; k < ABS_NWHEELS; k++) {
+		e.omega_radps[k] = in->omega_radps[k];
+		e.V_ground_mps[k] = p->reference == ABS_REF_TRUE ? in->V_true_mps[k] : 0.0;
+	}
+	e.have_ground = p->reference == ABS_REF_TRUE;
+	e.brake_switch = in->brake_switch;
+	e.have_pmc = p->sensor_pmc;
+	e.P_mc_Pa = p->sensor_pmc ? in->P_mc_Pa : 0.0;
+	e.have_ax = p->sensor_ax;
+	e.ax_mps2 = p->sensor_ax ? in->ax_mps2 : 0.0;
+	unsigned changed = abs_ecu_tick(&c, &s->ecu, &e);
+	for (k = 0; k < ABS_NWHEELS; k++) {
+		s->phase[k] = (abs_phase)s->ecu.phase[k];
+		s->valve[k] = (abs_valve)s->ecu.valve[k];
+		s->P_dump_Pa[k] = s->ecu.P_mem_Pa[k];
+		s->omega_prev[k] = s->ecu.omega_prev[k];
+		s->cycles[k] = s->ecu.cycles[k];
+		s->passive[k] = s->ecu.passive[k];
+		s->aw_mps2[k] = s->ecu.aw_mps2[k];
+		s->lam[k] = s->ecu.lam[k];
+		s->V_ref_mps[k] = s->ecu.V_ref_mps[k];
+	}
+	s->have_prev = 1;
+	s->V_ref_est_mps = s->ecu.V_ref_est_mps;
+	return changed;
 }
 
 /* One row of the table: the phase after this tick for an active wheel. */
@@ -179,6 +259,9 @@ unsigned abs_tick(const abs_params *p, abs_state *s, const abs_sense *in)
 	double u[ABS_NWHEELS];
 	unsigned changed = 0;
 	int k;
+
+	if (p->mode == ABS_ADAPTIVE)
+		return adaptive_tick(p, s, in);
 
 	/* 1. samples, wheel accelerations, previous samples */
 	for (k = 0; k < ABS_NWHEELS; k++) {
@@ -234,6 +317,11 @@ unsigned abs_tick(const abs_params *p, abs_state *s, const abs_sense *in)
 		}
 		s->phase[k] = ph;
 		v = phase_valve(p, ph);
+		/* EBD: the rear pressure may not rise while the rear slips more
+		 * than the fronts (fronts are processed first) */
+		if (p->ebd && k >= 2 && !s->passive[k] && valve_raises(v) &&
+		    abs_ebd_hold(s->lam[k], s->lam[0], s->lam[1], p->ebd_margin))
+			v = VALVE_HOLD;
 		if (v != s->valve[k])
 			changed |= 1u << k;
 		s->valve[k] = v;
@@ -320,9 +408,60 @@ const char *abs_valve_name(abs_valve v)
 
 const char *abs_mode_name(abs_mode m)
 {
-	static const char *const names[] = { "off", "fixed", "variable" };
+	static const char *const names[] = { "off", "fixed", "variable", "adaptive" };
 
 	if ((unsigned)m < sizeof names / sizeof names[0])
 		return names[m];
 	return "?";
+}
+
+void abs_tooth_init(const abs_params *p, abs_tooth_sensor *ts, double t0_s,
+                    const double omega0[ABS_NWHEELS])
+{
+	double dphi = p->wheel_teeth > 0.0 ? 2.0 * M_PI / p->wheel_teeth : 0.0;
+
+	for (int k = 0; k < ABS_NWHEELS; k++) {
+		ts->phi_rad[k] = 0.0;
+		ts->omega_prev[k] = omega0[k];
+		ts->n_edge[k] = 0.0;
+		/* as if the wheel had turned steadily: an edge one pitch ago */
+		ts->t_edge[k] = omega0[k] > 0.0 ? t0_s - dphi / omega0[k] : t0_s;
+		ts->omega_meas[k] = omega0[k];
+	}
+	ts->t_prev = t0_s;
+}
+
+void abs_tooth_sample(const abs_params *p, abs_tooth_sensor *ts, double t_s,
+                      const double omega_true[ABS_NWHEELS], double omega_out[ABS_NWHEELS])
+{
+	double dt = t_s - ts->t_prev;
+
+	if (!(p->wheel_teeth > 0.0) || !(dt > 0.0)) {
+		for (int k = 0; k < ABS_NWHEELS; k++)
+			omega_out[k] = p->wheel_teeth > 0.0 ? ts->omega_meas[k] : omega_true[k];
+		return;
+	}
+	double dphi = 2.0 * M_PI / p->wheel_teeth;
+	for (int k = 0; k < ABS_NWHEELS; k++) {
+		double w0 = fmax(ts->omega_prev[k], 0.0), w1 = fmax(omega_true[k], 0.0);
+		double phi0 = ts->phi_rad[k], phi1 = phi0 + 0.5 * (w0 + w1) * dt;
+		double n1 = floor(phi1 / dphi);
+
+		if (n1 > ts->n_edge[k] && phi1 > phi0) {
+			/* the last edge in the interval, its time by linear interpolation */
+			double te = ts->t_prev + dt * (n1 * dphi - phi0) / (phi1 - phi0);
+			if (te > ts->t_edge[k])
+				ts->omega_meas[k] = (n1 - ts->n_edge[k]) * dphi / (te - ts->t_edge[k]);
+			ts->n_edge[k] = n1;
+			ts->t_edge[k] = te;
+		} else {
+			double bound = dphi / (t_s - ts->t_edge[k]);
+			if (bound < ts->omega_meas[k])
+				ts->omega_meas[k] = bound;
+		}
+		ts->phi_rad[k] = phi1;
+		ts->omega_prev[k] = omega_true[k];
+		omega_out[k] = ts->omega_meas[k];
+	}
+	ts->t_prev = t_s;
 }

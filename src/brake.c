@@ -49,6 +49,7 @@ void brake_params_default(brake_params *p)
 	p->rdr_m = 0.100;
 	p->Por_Pa = 0.10 * MPA;
 	p->tau_line_s = 0.0;            /* [X] 6.4: off */
+	p->proportioning = BRAKE_PROP_VALVE;
 }
 
 double brake_booster_runout_output(const brake_params *p)

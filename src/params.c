@@ -78,6 +78,14 @@ static void abs_default(abs_params *a)
 	a->sigma_spin = 0.5;            /* 9.3 */
 	a->tau_zeta_s = 0.05;           /* 8.1 */
 	a->ref_decel_g = 0.0;           /* 7.2: 0 = automatic from mu_road */
+	a->ebd = 0;                     /* sim_new sets it from brake.proportioning */
+	a->ebd_margin = 0.01;           /* absim(1) ADAPTIVE ABS, EBD */
+	a->Pk_Pa = 3.0 * MPA;           /* sim_new copies brake.knee_MPa, prop_ratio */
+	a->alpha_p = 0.33;
+	a->wheel_teeth = 0.0;           /* 7.2: ideal sensor */
+	a->sensor_ax = 0;
+	a->sensor_pmc = 1;
+	abs_ecu_params_default(&a->ecu);  /* absim(1) ADAPTIVE ABS */
 	a->V_eps_mps = 0.1;             /* 0.6, 7.2; sim_new sets solver.v_eps_mps */
 }
 

@@ -107,7 +107,8 @@ static const char *const bool_names[] = { "off", "on", NULL };
 static const char *const bool_false[] = { "off", "false", "no", "0", NULL };
 static const char *const bool_true[] = { "on", "true", "yes", "1", NULL };
 static const char *const peak_mode_names[] = { "load", "constant", NULL };
-static const char *const abs_mode_names[] = { "off", "fixed", "variable", NULL };
+static const char *const abs_mode_names[] = { "off", "fixed", "variable", "adaptive", NULL };
+static const char *const proportioning_names[] = { "valve", "ebd", NULL };
 static const char *const abs_ref_names[] = { "true", "estimated", NULL };
 static const char *const phase4_names[] = { "dump", "hold", NULL };
 static const char *const wheel_names[] = { "ida", "analytic", NULL };
@@ -262,10 +263,13 @@ static const key_def key_table[] = {
 	    "rear push-out pressure Por (6.7)"),
 	NUM("brake", "line_lag_s", "s", brake.tau_line_s, 1, GE, 0, LE, 10,
 	    "without ABS: first-order lag of the wheel pressure; 0 = none (6.4)"),
+	ENUMK("brake", "proportioning", brake.proportioning, proportioning_names,
+	      "rear line: valve law (6.6), or ebd: with an ABS, Pmc governed by the rear valves"),
 
 	/* [abs]: MODEL.md 7.2, 7.3, 7.5, 8.2, 9.3 */
 	ENUMK("abs", "mode", abs.mode, abs_mode_names,
-	      "off = conventional brakes, fixed thresholds (7), variable rear (8)"),
+	      "off = conventional brakes, fixed thresholds (7), variable rear (8), "
+	      "adaptive (absim(1) ADAPTIVE ABS)"),
 	ENUMK("abs", "reference", abs.reference, abs_ref_names,
 	      "reference speed: true contact-point speed, or estimated (7.2)"),
 	NUM("abs", "slip_threshold_front", "", abs.slip_threshold_front, 1, GT, 0, LE, 1,
@@ -315,6 +319,56 @@ static const key_def key_table[] = {
 	    "damping-ratio filter time constant tau_zeta (8.1)"),
 	NUM("abs", "ref_decel_g", "g", abs.ref_decel_g, 1, GE, 0, LE, 5,
 	    "estimated reference: a_ref; 0 = mu_road g (7.2)"),
+	NUM("abs", "ebd_margin", "", abs.ebd_margin, 1, GE, 0, LE, 1,
+	    "EBD: rear pressure held while rear slip exceeds mean front slip by this"),
+	NUM("abs", "wheel_teeth", "", abs.wheel_teeth, 1, GE, 0, LE, 1000,
+	    "wheel-speed sensor teeth per revolution; 0 = ideal sensor (7.2)"),
+	BOOLK("abs", "sensor_ax", abs.sensor_ax,
+	      "adaptive: the ECU has a longitudinal accelerometer"),
+	BOOLK("abs", "sensor_pmc", abs.sensor_pmc,
+	      "adaptive: the ECU has a master-cylinder pressure sensor"),
+	NUM("abs", "adaptive_p_line_MPa", "MPa", abs.ecu.P_line_assumed_Pa, MPA, GE, 0, LE, 100,
+	    "adaptive without sensor_pmc: line pressure its model assumes"),
+	NUM("abs", "adaptive_a_lo_g", "g", abs.ecu.a_lo_g, 1, GE, 0, LE, 5,
+	    "adaptive: a_est at which the thresholds take their low values"),
+	NUM("abs", "adaptive_a_hi_g", "g", abs.ecu.a_hi_g, 1, GE, 0, LE, 5,
+	    "adaptive: a_est at which the thresholds take their high values"),
+	NUM("abs", "adaptive_lam_front_hi", "", abs.ecu.lam_front_hi, 1, GT, 0, LE, 1,
+	    "adaptive: front slip threshold at a_hi (slip_threshold_front at a_lo)"),
+	NUM("abs", "adaptive_lam_rear_hi", "", abs.ecu.lam_rear_hi, 1, GT, 0, LE, 1,
+	    "adaptive: rear slip threshold at a_hi (slip_threshold_rear at a_lo)"),
+	NUM("abs", "adaptive_r_step_lo_MPaps", "MPa/s", abs.ecu.R_step_lo_Paps, MPA, GE, 0.01, LE, 1e5,
+	    "adaptive: step build rate at a_lo"),
+	NUM("abs", "adaptive_r_step_hi_MPaps", "MPa/s", abs.ecu.R_step_hi_Paps, MPA, GE, 0.01, LE, 1e5,
+	    "adaptive: step build rate at a_hi"),
+	NUM("abs", "adaptive_a_dec_margin_g", "g", abs.ecu.a_dec_margin_g, 1, GE, 0, LE, 100,
+	    "adaptive: -a threshold = a_est + this"),
+	NUM("abs", "adaptive_kappa", "", abs.ecu.kappa, 1, GE, 0, LE, 1,
+	    "adaptive: fast re-apply up to this fraction of the pressure memory"),
+	NUM("abs", "adaptive_dump_floor", "", abs.ecu.dump_floor, 1, GE, 0, LE, 1,
+	    "adaptive: a dump ends at this fraction of the pressure memory"),
+	NUM("abs", "adaptive_a_ref_margin_g", "g", abs.ecu.a_ref_margin_g, 1, GE, 0, LE, 5,
+	    "adaptive, estimated reference: slope = a_est + this"),
+	NUM("abs", "adaptive_a_ref_min_g", "g", abs.ecu.a_ref_min_g, 1, GE, 0, LE, 5,
+	    "adaptive, estimated reference: least slope"),
+	NUM("abs", "adaptive_a_ref_max_g", "g", abs.ecu.a_ref_max_g, 1, GE, 0, LE, 5,
+	    "adaptive, estimated reference: largest slope"),
+	NUM("abs", "adaptive_tau_a_s", "s", abs.ecu.tau_a_s, 1, GT, 0, LE, 100,
+	    "adaptive: filter time constant of the estimated deceleration"),
+	NUM("abs", "adaptive_t_support_s", "s", abs.ecu.t_support_s, 1, GE, 0, LE, 10,
+	    "adaptive: shortest interval of a reference-slope sample"),
+	BOOLK("abs", "adaptive_select_low", abs.ecu.select_low,
+	      "adaptive: the rear axle takes the lower-pressure command of its two wheels"),
+	BOOLK("abs", "adaptive_gma", abs.ecu.gma,
+	      "adaptive: yaw-moment build-up delay on the front axle"),
+	NUM("abs", "adaptive_gma_margin_MPa", "MPa", abs.ecu.gma_margin_Pa, MPA, GE, 0, LE, 100,
+	    "adaptive: front pressure above the other's memory allowed at once"),
+	NUM("abs", "adaptive_r_gma_MPaps", "MPa/s", abs.ecu.R_gma_Paps, MPA, GE, 0, LE, 1e5,
+	    "adaptive: growth rate of that allowance from the other's first cycle"),
+	BOOLK("abs", "adaptive_memory", abs.ecu.use_memory,
+	      "adaptive: pressure memory (off: re-apply as the fixed mode does)"),
+	BOOLK("abs", "adaptive_adapt", abs.ecu.use_adapt,
+	      "adaptive: thresholds and step rate adapt to a_est (off: the a_lo values)"),
 
 	/* [solver]: MODEL.md 2.1, 2.2, 9.1, 14 */
 	ENUMK("solver", "wheel", solver.wheel, wheel_names,

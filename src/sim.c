@@ -178,6 +178,8 @@ static void line_at(const sim *s, const input_modes *m, double Fp, brake_line *b
 	else if (Fp <= jump)
 		Fp = jump * (1.0 + JUMP_IN_MARGIN) + JUMP_IN_MARGIN;
 	brake_chain(b, Fp, bl);
+	if (s->p.abs.ebd && abs_fitted(s))
+		bl->Plr_Pa = bl->Pmc_Pa;  /* EBD: no mechanical valve, the ABS valves govern */
 }
 
 static double circuit_line(const brake_line *bl, int k)
@@ -702,6 +704,9 @@ static void sense(const sim *s, abs_sense *in)
 	}
 	in->rw_m = s->p.vehicle.rw_m;
 	in->mu_road = s->mp.mu_road;
+	in->P_mc_Pa = bl.Pmc_Pa;
+	in->ax_mps2 = s->y[IX_AX];
+	in->brake_switch = pedal_at(s, &m, s->t) > 0.0;
 }
 
 static void analyse(sim *s)
@@ -735,6 +740,8 @@ static void do_tick(sim *s)
 		modes_at(s, s->t, &s->mode);
 	abs_sense in;
 	sense(s, &in);
+	if (s->p.abs.wheel_teeth > 0.0)
+		abs_tooth_sample(&s->p.abs, &s->abs.tooth, s->t, in.omega_radps, in.omega_radps);
 	unsigned changed = abs_tick(&s->p.abs, &s->abs, &in);
 	if (changed && abs_fitted(s)) {
 		s->stats.valve_restarts++;
@@ -898,6 +905,9 @@ void sim_current_sample(const sim *s, sim_sample *out)
 		w->valve = (int)s->abs.valve[k];
 		w->abs_cycles = s->abs.cycles[k];
 		w->lam_ctrl = s->abs.lam[k];
+		int ad = s->p.abs.mode == ABS_ADAPTIVE;
+		w->p_mem_Pa = ad ? s->abs.ecu.P_mem_Pa[k] : NAN;
+		w->p_est_Pa = ad ? s->abs.ecu.P_est_Pa[k] : NAN;
 		w->t_lock_s = s->t_lock[k];
 		w->lock_passive = s->lock_passive[k];
 	}
@@ -911,6 +921,8 @@ void sim_current_sample(const sim *s, sim_sample *out)
 	                     : s->t_thr == s->t ? s->thr_rear_used
 	                     : abs_threshold(&s->p.abs, &s->abs, W_RL);
 	out->mu_road = s->mp.mu_road;
+	out->abs_decel_est_mps2 = s->p.abs.mode == ABS_ADAPTIVE ? s->abs.ecu.a_est_mps2 : NAN;
+	out->abs_decel_thr_mps2 = s->p.abs.mode == ABS_ADAPTIVE ? s->abs.ecu.a_dec_mps2 : NAN;
 	out->kinetic_energy_J = vehicle_kinetic_energy(&s->p.vehicle, &x);
 	out->braking = m.braking;
 }
@@ -1045,7 +1057,11 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 	s->y[IX_VX] = s->V0;
 	for (int k = 0; k < 4; k++)
 		s->y[IX_W0 + k] = s->V0 / p->vehicle.rw_m;
-	abs_init(&p->abs, &s->abs, s->y + IX_W0, s->V0);
+	s->p.abs.ebd = p->brake.proportioning == BRAKE_PROP_EBD;
+	s->p.abs.Pk_Pa = p->brake.Pk_Pa;
+	s->p.abs.alpha_p = p->brake.alpha_p;
+	abs_init(&s->p.abs, &s->abs, s->y + IX_W0, s->V0);
+	abs_tooth_init(&s->p.abs, &s->abs.tooth, 0.0, s->y + IX_W0);
 
 	/* Absolute tolerances: atol on SI states; pressures in MPa. */
 	for (int i = 0; i < s->n; i++)
@@ -1381,12 +1397,29 @@ void sim_set_abs_mode(sim *s, abs_mode m)
 			c[k] = s->abs.cycles[k];
 		abs_init(&s->p.abs, &s->abs, s->y + IX_W0, hypot(s->y[IX_VX], s->y[IX_VY]));
 		for (int k = 0; k < 4; k++)
-			s->abs.cycles[k] = c[k];
+			s->abs.cycles[k] = s->abs.ecu.cycles[k] = c[k];
+	} else if (m == ABS_ADAPTIVE) {
+		int c[4];
+		for (int k = 0; k < 4; k++)
+			c[k] = s->abs.cycles[k];
+		abs_init(&s->p.abs, &s->abs, s->y + IX_W0, hypot(s->y[IX_VX], s->y[IX_VY]));
+		for (int k = 0; k < 4; k++)
+			s->abs.cycles[k] = s->abs.ecu.cycles[k] = c[k];
 	} else if (m == ABS_FIXED) {
 		s->abs.lam1_rear = s->p.abs.slip_threshold_rear;
 	} else if (m == ABS_VARIABLE) {
 		s->abs.lam1_rear = s->p.abs.slip_threshold_rear_min;
 		s->abs.zeta_init = 0;
+	}
+	if (m == ABS_ADAPTIVE) {
+		/* The ECU starts from the current wheel speeds; with its valves
+		 * open it takes the wheel pressures to be the line pressures. */
+		input_modes md = s->mode;
+		brake_line bl;
+		line_at(s, &md, pedal_at(s, &md, s->t), &bl);
+		for (int k = 0; k < 4; k++)
+			s->abs.ecu.P_est_Pa[k] = s->abs.ecu.valve[k] == VALVE_APPLY
+			                         ? circuit_line(&bl, k) : s->y[IX_PW0 + k];
 	}
 	want_restart(s, RESTART_COLD);
 }

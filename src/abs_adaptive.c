@@ -1,0 +1,420 @@
+/*
+ * abs_adaptive.c - the adaptive ABS controller (abs.mode = adaptive; man
+ * absim(1) ADAPTIVE ABS).  Pure, and on purpose includes only its own
+ * interface header: it can use nothing but abs_ecu_input (what an ECU
+ * measures), its calibration and its own state.
+ *
+ * At a tick t_j (Ts apart), in this order:
+ *
+ * 1. Hydraulic model of its own.  The estimated wheel pressure is advanced
+ *    over [t_{j-1}, t_j] with the valve command of that interval and the
+ *    line pressure the ECU assumed at t_{j-1}, by the modulator law it is
+ *    calibrated with (ten Euler sub-steps):
+ *      dP_est/dt = clamp((P_tgt - P_est)/tau_h, -R_dn, R_up)     (MODEL.md 7.5)
+ *    Line model: front P_lf = P_mc (pressure sensor) or, without it,
+ *    P_line_assumed while the brake switch is closed (0 otherwise); rear
+ *    P_lr = P_lf with EBD, else the proportioning law Pk + alpha_p (P_lf - Pk)
+ *    above the knee.
+ * 2. Wheel accelerations aw_k = rw (omega_k - omega_k,prev)/Ts (7.1).
+ * 3. Reference speed.  With the ground-speed sensor (abs.reference = true):
+ *    V_ref,k = its reading at wheel k.  Otherwise
+ *      V_ref = max(max_k rw omega_k, V_ref,prev - a_ref Ts),
+ *      a_ref = clamp(a_est + a_ref_margin, a_ref_min, a_ref_max)
+ *    and a tick is a support point when a wheel set V_ref.
+ * 4. Estimated deceleration a_est (m/s^2, > 0 braking).  With the
+ *    accelerometer: a_est <- a_est + (Ts/tau_a)(-ax - a_est).  Otherwise
+ *    from the reference slope between support points at least t_support
+ *    apart: slope = (V_sup - V_ref)/(t - t_sup),
+ *      a_est <- a_est + min(1, (t - t_sup)/tau_a) (slope - a_est), >= 0.
+ * 5. Adaptation (use_adapt): with G = clamp((a_est/g - a_lo)/(a_hi - a_lo), 0, 1)
+ *      lam1_f = lam_front_lo + (lam_front_hi - lam_front_lo) G   (rear alike)
+ *      R_step = R_step_lo + (R_step_hi - R_step_lo) G
+ *      a_dec  = a_est + a_dec_margin
+ *    Without adaptation: the _lo values and a_dec = a_dec_g.
+ * 6. Per wheel, lam_k = clamp((V_ref,k - rw omega_k)/max(V_ref,k, V_eps), -1, 1);
+ *      TRIG = (aw <= -a_dec AND lam >= lam1) OR lam >= lam1 + dlam OR lam >= lam_hi
+ *      RECOVERED = lam < rec_frac lam1
+ *    passive (brake switch open, P_mc < P_arm with the sensor, or
+ *    V_ref,k < V_min): phase 1, APPLY.  Otherwise at most one transition:
+ *
+ *  phase      valve           leaves when (in this order)
+ *  1 build    APPLY           TRIG -> 3
+ *  3 dump     DUMP            aw > 0 OR RECOVERED
+ *                             OR (memory: P_est <= dump_floor P_mem AND lam < lam_hi) -> 4
+ *  4 hold     HOLD            aw < 0 AND TRIG -> 3 (the same cycle)
+ *                             RECOVERED OR lam < lam1 -> 5
+ *  5 reapply  FAST            TRIG -> 3
+ *                             memory: P_est >= kappa P_mem; else aw < +a_acc -> 2
+ *  2 step     FAST if P_est < P_goal, else HOLD (P_goal = P_est on entry,
+ *             then + R_step Ts every tick): TRIG -> 3
+ *
+ *    Entry into 3 from 1, 2 or 5 counts a cycle and stores the pressure
+ *    memory P_mem = P_est (use_memory).
+ * 7. Overrides of the valve command, in this order (each only turns a
+ *    pressure rise - APPLY, FAST, SLOW - into HOLD, or, select-low, a
+ *    command into DUMP):
+ *    EBD (ebd), rear wheels: HOLD while lam_r > (lam_fl + lam_fr)/2 + ebd_margin;
+ *    yaw-moment build-up delay (gma), front wheel k, other front j with a
+ *    memory: HOLD while P_est,k >= P_mem,j + gma_margin + R_gma (t - t_mem,j);
+ *    select-low (select_low): each rear gets the lower-pressure command of
+ *    the two (DUMP < HOLD < SLOW < FAST = APPLY).
+ */
+#include <math.h>
+
+#include "abs_ecu.h"
+
+#define ECU_G 9.80665  /* standard gravity, m/s^2 */
+#define HYD_SUBSTEPS 10
+
+static double clampd(double x, double lo, double hi)
+{
+	if (x < lo)
+		return lo;
+	if (x > hi)
+		return hi;
+	return x;
+}
+
+void abs_ecu_params_default(abs_ecu_params *p)
+{
+	p->period_s = 0.005;
+	p->rw_m = 0.288;
+	p->V_eps_mps = 0.1;
+	p->V_min_mps = 1.5;
+	p->P_arm_Pa = 0.05e6;
+	p->tau_h_s = 0.010;
+	p->R_fast_Paps = 100e6;
+	p->R_slow_Paps = 15e6;
+	p->R_dump_Paps = 80e6;
+	p->P_line_assumed_Pa = 12e6;
+	p->Pk_Pa = 3e6;
+	p->alpha_p = 0.33;
+	p->ebd = 0;
+	p->ebd_margin = 0.01;
+	p->a_lo_g = 0.3;
+	p->a_hi_g = 0.9;
+	p->lam_front_lo = 0.08;
+	p->lam_front_hi = 0.14;
+	p->lam_rear_lo = 0.08;
+	p->lam_rear_hi = 0.12;
+	p->R_step_lo_Paps = 5e6;
+	p->R_step_hi_Paps = 30e6;
+	p->a_dec_margin_g = 0.5;
+	p->a_dec_g = 1.0;
+	p->a_acc_g = 0.4;
+	p->dlam_trigger = 0.03;
+	p->lam_hi = 0.30;
+	p->rec_frac = 0.5;
+	p->kappa = 0.85;
+	p->dump_floor = 0.6;
+	p->a_ref_margin_g = 0.05;
+	p->a_ref_min_g = 0.1;
+	p->a_ref_max_g = 1.3;
+	p->tau_a_s = 0.1;
+	p->t_support_s = 0.02;
+	p->select_low = 0;
+	p->gma = 1;
+	p->gma_margin_Pa = 1e6;
+	p->R_gma_Paps = 10e6;
+	p->use_memory = 1;
+	p->use_adapt = 1;
+}
+
+void abs_ecu_init(const abs_ecu_params *p, abs_ecu_state *s,
+                  const double omega0[ABS_ECU_NWHEELS], double V0_mps)
+{
+	for (int k = 0; k < ABS_ECU_NWHEELS; k++) {
+		s->phase[k] = ABS_ECU_PH_BUILD;
+		s->valve[k] = ABS_ECU_APPLY;
+		s->cycles[k] = 0;
+		s->passive[k] = 0;
+		s->omega_prev[k] = omega0[k];
+		s->aw_mps2[k] = 0.0;
+		s->lam[k] = 0.0;
+		s->V_ref_mps[k] = V0_mps;
+		s->P_est_Pa[k] = 0.0;
+		s->P_mem_Pa[k] = 0.0;
+		s->t_mem_s[k] = 0.0;
+		s->P_goal_Pa[k] = 0.0;
+		s->lam1[k] = k < 2 ? p->lam_front_lo : p->lam_rear_lo;
+	}
+	s->have_prev = 0;
+	s->V_ref_est_mps = V0_mps;
+	s->P_line_Pa[0] = s->P_line_Pa[1] = 0.0;
+	s->a_est_mps2 = 0.0;
+	s->t_sup_s = 0.0;
+	s->V_sup_mps = V0_mps;
+	s->have_sup = 0;
+	s->a_dec_mps2 = p->a_dec_g * ECU_G;
+	s->R_step_Paps = p->R_step_lo_Paps;
+	s->t_prev_s = 0.0;
+}
+
+/* The modulator law the ECU is calibrated with. */
+static double hyd_rate(const abs_ecu_params *p, int v, double P, double Pl)
+{
+	double tgt = Pl, up, dn = INFINITY;
+
+	switch (v) {
+	case ABS_ECU_APPLY:
+	case ABS_ECU_FAST:
+		up = p->R_fast_Paps;
+		break;
+	case ABS_ECU_SLOW:
+		up = p->R_slow_Paps;
+		break;
+	case ABS_ECU_HOLD:
+		up = 0.0;
+		break;
+	default:                /* DUMP */
+		tgt = 0.0;
+		up = 0.0;
+		dn = p->R_dump_Paps;
+		break;
+	}
+	return clampd((tgt - P) / p->tau_h_s, -dn, up);
+}
+
+static void line_model(const abs_ecu_params *p, const abs_ecu_input *in, double Pl[2])
+{
+	double Pf = in->have_pmc ? fmax(in->P_mc_Pa, 0.0)
+	                         : (in->brake_switch ? p->P_line_assumed_Pa : 0.0);
+
+	Pl[0] = Pf;
+	if (p->ebd || Pf <= p->Pk_Pa)
+		Pl[1] = Pf;
+	else
+		Pl[1] = p->Pk_Pa + p->alpha_p * (Pf - p->Pk_Pa);
+}
+
+static int raises(int v)
+{
+	return v == ABS_ECU_APPLY || v == ABS_ECU_FAST || v == ABS_ECU_SLOW;
+}
+
+/* Lower-pressure rank for select-low. */
+static int rank(int v)
+{
+	switch (v) {
+	case ABS_ECU_DUMP:
+		return 0;
+	case ABS_ECU_HOLD:
+		return 1;
+	case ABS_ECU_SLOW:
+		return 2;
+	default:
+		return 3;
+	}
+}
+
+static int phase_valve(const abs_ecu_state *s, int k)
+{
+	switch (s->phase[k]) {
+	case ABS_ECU_PH_DUMP:
+		return ABS_ECU_DUMP;
+	case ABS_ECU_PH_HOLD:
+		return ABS_ECU_HOLD;
+	case ABS_ECU_PH_REAPPLY:
+		return ABS_ECU_FAST;
+	case ABS_ECU_PH_STEP:
+		return s->P_est_Pa[k] < s->P_goal_Pa[k] ? ABS_ECU_FAST : ABS_ECU_HOLD;
+	default:
+		return ABS_ECU_APPLY;
+	}
+}
+
+static void advance_pressures(const abs_ecu_params *p, abs_ecu_state *s, double dt)
+{
+	double h = dt / HYD_SUBSTEPS;
+
+	for (int k = 0; k < ABS_ECU_NWHEELS; k++) {
+		double P = s->P_est_Pa[k], Pl = s->P_line_Pa[k < 2 ? 0 : 1];
+
+		for (int i = 0; i < HYD_SUBSTEPS; i++)
+			P += h * hyd_rate(p, s->valve[k], P, Pl);
+		s->P_est_Pa[k] = fmax(P, 0.0);
+	}
+}
+
+static void reference(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_input *in,
+                      const double u[ABS_ECU_NWHEELS])
+{
+	double Ts = p->period_s;
+	int supported;
+
+	if (in->have_ground) {
+		double m = 0.0;
+
+		for (int k = 0; k < ABS_ECU_NWHEELS; k++) {
+			s->V_ref_mps[k] = in->V_ground_mps[k];
+			m += 0.25 * in->V_ground_mps[k];
+		}
+		s->V_ref_est_mps = m;
+		supported = 1;
+	} else {
+		double a_ref = clampd(s->a_est_mps2 + p->a_ref_margin_g * ECU_G,
+		                      p->a_ref_min_g * ECU_G, p->a_ref_max_g * ECU_G);
+		double v = s->V_ref_est_mps - a_ref * Ts, umax = u[0];
+
+		for (int k = 1; k < ABS_ECU_NWHEELS; k++)
+			umax = fmax(umax, u[k]);
+		supported = umax >= v;
+		if (supported)
+			v = umax;
+		s->V_ref_est_mps = v;
+		for (int k = 0; k < ABS_ECU_NWHEELS; k++)
+			s->V_ref_mps[k] = v;
+	}
+
+	if (in->have_ax) {
+		s->a_est_mps2 += fmin(1.0, Ts / p->tau_a_s) * (-in->ax_mps2 - s->a_est_mps2);
+		s->a_est_mps2 = fmax(s->a_est_mps2, 0.0);
+		return;
+	}
+	if (!supported)
+		return;
+	if (!s->have_sup) {
+		s->have_sup = 1;
+		s->t_sup_s = in->t_s;
+		s->V_sup_mps = s->V_ref_est_mps;
+		return;
+	}
+	double dt = in->t_s - s->t_sup_s;
+	if (dt < p->t_support_s)
+		return;
+	double slope = (s->V_sup_mps - s->V_ref_est_mps) / dt;
+	s->a_est_mps2 += fmin(1.0, dt / p->tau_a_s) * (slope - s->a_est_mps2);
+	s->a_est_mps2 = fmax(s->a_est_mps2, 0.0);
+	s->t_sup_s = in->t_s;
+	s->V_sup_mps = s->V_ref_est_mps;
+}
+
+static int next_phase(const abs_ecu_params *p, const abs_ecu_state *s, int k, double lam1)
+{
+	double aw = s->aw_mps2[k], lam = s->lam[k];
+	double P = s->P_est_Pa[k], Pm = s->P_mem_Pa[k];
+	int trig = (aw <= -s->a_dec_mps2 && lam >= lam1) || lam >= lam1 + p->dlam_trigger ||
+	           lam >= p->lam_hi;
+	int recovered = lam < p->rec_frac * lam1;
+
+	switch (s->phase[k]) {
+	case ABS_ECU_PH_DUMP:
+		if (aw > 0.0 || recovered ||
+		    (p->use_memory && P <= p->dump_floor * Pm && lam < p->lam_hi))
+			return ABS_ECU_PH_HOLD;
+		return ABS_ECU_PH_DUMP;
+	case ABS_ECU_PH_HOLD:
+		if (aw < 0.0 && trig)
+			return ABS_ECU_PH_DUMP;
+		if (recovered || lam < lam1)
+			return ABS_ECU_PH_REAPPLY;
+		return ABS_ECU_PH_HOLD;
+	case ABS_ECU_PH_REAPPLY:
+		if (trig)
+			return ABS_ECU_PH_DUMP;
+		if (p->use_memory ? P >= p->kappa * Pm : aw < p->a_acc_g * ECU_G)
+			return ABS_ECU_PH_STEP;
+		return ABS_ECU_PH_REAPPLY;
+	case ABS_ECU_PH_STEP:
+		return trig ? ABS_ECU_PH_DUMP : ABS_ECU_PH_STEP;
+	default:
+		return trig ? ABS_ECU_PH_DUMP : ABS_ECU_PH_BUILD;
+	}
+}
+
+unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_input *in)
+{
+	double Ts = p->period_s, u[ABS_ECU_NWHEELS];
+	int old[ABS_ECU_NWHEELS];
+	unsigned changed = 0;
+	int k;
+
+	/* 1. the hydraulic model over the last interval */
+	if (s->have_prev)
+		advance_pressures(p, s, Ts);
+	line_model(p, in, s->P_line_Pa);
+
+	/* 2. wheel accelerations */
+	for (k = 0; k < ABS_ECU_NWHEELS; k++) {
+		double om = in->omega_radps[k];
+
+		u[k] = p->rw_m * om;
+		s->aw_mps2[k] = s->have_prev ? p->rw_m * (om - s->omega_prev[k]) / Ts : 0.0;
+		s->omega_prev[k] = om;
+		old[k] = s->valve[k];
+	}
+	s->have_prev = 1;
+
+	/* 3, 4. reference speed and estimated deceleration */
+	reference(p, s, in, u);
+
+	/* 5. adaptation */
+	if (p->use_adapt) {
+		double G = p->a_hi_g > p->a_lo_g
+		           ? clampd((s->a_est_mps2 / ECU_G - p->a_lo_g) / (p->a_hi_g - p->a_lo_g), 0, 1)
+		           : (s->a_est_mps2 / ECU_G >= p->a_hi_g ? 1.0 : 0.0);
+
+		for (k = 0; k < ABS_ECU_NWHEELS; k++)
+			s->lam1[k] = k < 2 ? p->lam_front_lo + (p->lam_front_hi - p->lam_front_lo) * G
+			                   : p->lam_rear_lo + (p->lam_rear_hi - p->lam_rear_lo) * G;
+		s->R_step_Paps = p->R_step_lo_Paps + (p->R_step_hi_Paps - p->R_step_lo_Paps) * G;
+		s->a_dec_mps2 = s->a_est_mps2 + p->a_dec_margin_g * ECU_G;
+	} else {
+		for (k = 0; k < ABS_ECU_NWHEELS; k++)
+			s->lam1[k] = k < 2 ? p->lam_front_lo : p->lam_rear_lo;
+		s->R_step_Paps = p->R_step_lo_Paps;
+		s->a_dec_mps2 = p->a_dec_g * ECU_G;
+	}
+
+	/* 6. slips and the phase table */
+	int brake_off = !in->brake_switch || (in->have_pmc && in->P_mc_Pa < p->P_arm_Pa);
+	for (k = 0; k < ABS_ECU_NWHEELS; k++) {
+		double V = s->V_ref_mps[k];
+		int ph;
+
+		s->lam[k] = clampd((V - u[k]) / fmax(V, p->V_eps_mps), -1.0, 1.0);
+		s->passive[k] = brake_off || V < p->V_min_mps;
+		ph = s->passive[k] ? ABS_ECU_PH_BUILD : next_phase(p, s, k, s->lam1[k]);
+		if (ph == ABS_ECU_PH_DUMP && s->phase[k] != ABS_ECU_PH_DUMP &&
+		    s->phase[k] != ABS_ECU_PH_HOLD) {
+			s->cycles[k]++;
+			if (p->use_memory) {
+				if (!(s->P_mem_Pa[k] > 0.0))
+					s->t_mem_s[k] = in->t_s;
+				s->P_mem_Pa[k] = s->P_est_Pa[k];
+			}
+		}
+		if (ph == ABS_ECU_PH_STEP && s->phase[k] != ABS_ECU_PH_STEP)
+			s->P_goal_Pa[k] = s->P_est_Pa[k];
+		else if (ph == ABS_ECU_PH_STEP)
+			s->P_goal_Pa[k] += s->R_step_Paps * Ts;
+		s->phase[k] = ph;
+		s->valve[k] = phase_valve(s, k);
+	}
+
+	/* 7. overrides: EBD, yaw-moment build-up delay, select-low */
+	for (k = 2; k < ABS_ECU_NWHEELS; k++)
+		if (p->ebd && !s->passive[k] && raises(s->valve[k]) &&
+		    abs_ebd_hold(s->lam[k], s->lam[0], s->lam[1], p->ebd_margin))
+			s->valve[k] = ABS_ECU_HOLD;
+	if (p->gma)
+		for (k = 0; k < 2; k++) {
+			int j = 1 - k;
+			if (s->passive[k] || !raises(s->valve[k]) || !(s->P_mem_Pa[j] > 0.0))
+				continue;
+			double cap = s->P_mem_Pa[j] + p->gma_margin_Pa +
+			             p->R_gma_Paps * (in->t_s - s->t_mem_s[j]);
+			if (s->P_est_Pa[k] >= cap)
+				s->valve[k] = ABS_ECU_HOLD;
+		}
+	if (p->select_low && !s->passive[2] && !s->passive[3]) {
+		int v = rank(s->valve[2]) <= rank(s->valve[3]) ? s->valve[2] : s->valve[3];
+		s->valve[2] = s->valve[3] = v;
+	}
+
+	for (k = 0; k < ABS_ECU_NWHEELS; k++)
+		if (s->valve[k] != old[k])
+			changed |= 1u << k;
+	s->t_prev_s = in->t_s;
+	return changed;
+}
