@@ -73,7 +73,10 @@ typedef struct {
 	double a_ref_margin_g;  /* reference slope = a_est + this                */
 	double a_ref_min_g, a_ref_max_g;  /* bounds of the reference slope       */
 	double tau_a_s;         /* filter time constant of a_est                 */
-	double t_support_s;     /* shortest interval of a reference-slope sample */
+	/* the brake-force model a_est comes from without an accelerometer:
+	 * torque per pressure above push-out, front and rear (N m/Pa), the
+	 * push-out pressures, the wheel inertia and the car's mass */
+	double kT_front, kT_rear, Po_front_Pa, Po_rear_Pa, Iw_kgm2, mass_kg;
 	int select_low;         /* 1: the rear axle dumps when either rear does  */
 	int gma;                /* 1: yaw-moment build-up delay on the fronts    */
 	double gma_margin_Pa;   /* front pressure difference allowed at once     */
@@ -101,8 +104,7 @@ typedef struct {
 	double P_goal_Pa[ABS_ECU_NWHEELS];      /* step phase: pressure aimed at */
 	double P_line_Pa[2];                    /* line pressures assumed at the last tick: front, rear */
 	double a_est_mps2;                      /* estimated deceleration (> 0 braking) */
-	double t_sup_s, V_sup_mps;              /* last reference support point  */
-	int have_sup;
+	double a_ref_mps2;                      /* reference slope in force      */
 	double lam1[ABS_ECU_NWHEELS];           /* slip thresholds in force      */
 	double a_dec_mps2;                      /* -a threshold in force         */
 	double R_step_Paps;                     /* step rate in force            */

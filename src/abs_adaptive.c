@@ -97,8 +97,8 @@ void abs_ecu_params_default(abs_ecu_params *p)
 	p->lam_front_hi = 0.14;
 	p->lam_rear_lo = 0.08;
 	p->lam_rear_hi = 0.12;
-	p->R_step_lo_Paps = 5e6;
-	p->R_step_hi_Paps = 30e6;
+	p->R_step_lo_Paps = 3e6;
+	p->R_step_hi_Paps = 10e6;
 	p->a_dec_margin_g = 0.5;
 	p->a_dec_g = 1.0;
 	p->a_acc_g = 0.4;
@@ -106,12 +106,17 @@ void abs_ecu_params_default(abs_ecu_params *p)
 	p->lam_hi = 0.30;
 	p->rec_frac = 0.5;
 	p->kappa = 0.85;
-	p->dump_floor = 0.6;
+	p->dump_floor = 0.8;
 	p->a_ref_margin_g = 0.05;
 	p->a_ref_min_g = 0.1;
 	p->a_ref_max_g = 1.3;
-	p->tau_a_s = 0.1;
-	p->t_support_s = 0.02;
+	p->tau_a_s = 0.05;
+	p->kT_front = 2.290e-3 * 0.76 * 0.105;   /* MODEL.md 6.3, (6.7) */
+	p->kT_rear = 2.394e-4 * 2.0 * 0.100;
+	p->Po_front_Pa = 0.05e6;
+	p->Po_rear_Pa = 0.10e6;
+	p->Iw_kgm2 = 4.07;
+	p->mass_kg = 1300.0;
 	p->select_low = 0;
 	p->gma = 1;
 	p->gma_margin_Pa = 1e6;
@@ -142,9 +147,7 @@ void abs_ecu_init(const abs_ecu_params *p, abs_ecu_state *s,
 	s->V_ref_est_mps = V0_mps;
 	s->P_line_Pa[0] = s->P_line_Pa[1] = 0.0;
 	s->a_est_mps2 = 0.0;
-	s->t_sup_s = 0.0;
-	s->V_sup_mps = V0_mps;
-	s->have_sup = 0;
+	s->a_ref_mps2 = p->a_ref_max_g * ECU_G;
 	s->a_dec_mps2 = p->a_dec_g * ECU_G;
 	s->R_step_Paps = p->R_step_lo_Paps;
 	s->t_prev_s = 0.0;
@@ -207,7 +210,7 @@ static int rank(int v)
 	}
 }
 
-static int phase_valve(const abs_ecu_state *s, int k)
+static int phase_valve(const abs_ecu_params *p, const abs_ecu_state *s, int k)
 {
 	switch (s->phase[k]) {
 	case ABS_ECU_PH_DUMP:
@@ -217,7 +220,9 @@ static int phase_valve(const abs_ecu_state *s, int k)
 	case ABS_ECU_PH_REAPPLY:
 		return ABS_ECU_FAST;
 	case ABS_ECU_PH_STEP:
-		return s->P_est_Pa[k] < s->P_goal_Pa[k] ? ABS_ECU_FAST : ABS_ECU_HOLD;
+		if (!(s->P_est_Pa[k] < s->P_goal_Pa[k]))
+			return ABS_ECU_HOLD;
+		return s->R_step_Paps > p->R_slow_Paps ? ABS_ECU_FAST : ABS_ECU_SLOW;
 	default:
 		return ABS_ECU_APPLY;
 	}
@@ -236,11 +241,32 @@ static void advance_pressures(const abs_ecu_params *p, abs_ecu_state *s, double 
 	}
 }
 
+/* Braking force from the ECU's pressure estimates, per unit mass: each
+ * wheel's road force is (Tb_k + Iw aw_k/rw)/rw (its spin equation with the
+ * wheel acceleration it measures). */
+static double brake_model_decel(const abs_ecu_params *p, const abs_ecu_state *s)
+{
+	double F = 0.0;
+
+	for (int k = 0; k < ABS_ECU_NWHEELS; k++) {
+		double kT = k < 2 ? p->kT_front : p->kT_rear;
+		double Po = k < 2 ? p->Po_front_Pa : p->Po_rear_Pa;
+		double Tb = kT * fmax(s->P_est_Pa[k] - Po, 0.0);
+
+		F += (Tb + p->Iw_kgm2 * s->aw_mps2[k] / p->rw_m) / p->rw_m;
+	}
+	return p->mass_kg > 0.0 ? F / p->mass_kg : 0.0;
+}
+
 static void reference(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_input *in,
                       const double u[ABS_ECU_NWHEELS])
 {
 	double Ts = p->period_s;
-	int supported;
+
+	/* the estimated deceleration: accelerometer, else the brake model */
+	double a_meas = in->have_ax ? -in->ax_mps2 : brake_model_decel(p, s);
+	s->a_est_mps2 += fmin(1.0, Ts / p->tau_a_s) * (a_meas - s->a_est_mps2);
+	s->a_est_mps2 = fmax(s->a_est_mps2, 0.0);
 
 	if (in->have_ground) {
 		double m = 0.0;
@@ -250,43 +276,24 @@ static void reference(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 			m += 0.25 * in->V_ground_mps[k];
 		}
 		s->V_ref_est_mps = m;
-		supported = 1;
-	} else {
-		double a_ref = clampd(s->a_est_mps2 + p->a_ref_margin_g * ECU_G,
-		                      p->a_ref_min_g * ECU_G, p->a_ref_max_g * ECU_G);
-		double v = s->V_ref_est_mps - a_ref * Ts, umax = u[0];
+		return;
+	}
+	int cycled = 0;
+	for (int k = 0; k < ABS_ECU_NWHEELS; k++)
+		cycled |= s->cycles[k] > 0;
+	/* before the first cycle the wheels roll: follow the fastest within the
+	 * largest plausible slope; then the estimated deceleration + margin */
+	double a_ref = !cycled ? p->a_ref_max_g * ECU_G
+	               : clampd(s->a_est_mps2 + p->a_ref_margin_g * ECU_G,
+	                        p->a_ref_min_g * ECU_G, p->a_ref_max_g * ECU_G);
+	double v = s->V_ref_est_mps - a_ref * Ts;
 
-		for (int k = 1; k < ABS_ECU_NWHEELS; k++)
-			umax = fmax(umax, u[k]);
-		supported = umax >= v;
-		if (supported)
-			v = umax;
-		s->V_ref_est_mps = v;
-		for (int k = 0; k < ABS_ECU_NWHEELS; k++)
-			s->V_ref_mps[k] = v;
-	}
-
-	if (in->have_ax) {
-		s->a_est_mps2 += fmin(1.0, Ts / p->tau_a_s) * (-in->ax_mps2 - s->a_est_mps2);
-		s->a_est_mps2 = fmax(s->a_est_mps2, 0.0);
-		return;
-	}
-	if (!supported)
-		return;
-	if (!s->have_sup) {
-		s->have_sup = 1;
-		s->t_sup_s = in->t_s;
-		s->V_sup_mps = s->V_ref_est_mps;
-		return;
-	}
-	double dt = in->t_s - s->t_sup_s;
-	if (dt < p->t_support_s)
-		return;
-	double slope = (s->V_sup_mps - s->V_ref_est_mps) / dt;
-	s->a_est_mps2 += fmin(1.0, dt / p->tau_a_s) * (slope - s->a_est_mps2);
-	s->a_est_mps2 = fmax(s->a_est_mps2, 0.0);
-	s->t_sup_s = in->t_s;
-	s->V_sup_mps = s->V_ref_est_mps;
+	for (int k = 0; k < ABS_ECU_NWHEELS; k++)
+		v = fmax(v, u[k]);
+	s->V_ref_est_mps = v;
+	s->a_ref_mps2 = a_ref;
+	for (int k = 0; k < ABS_ECU_NWHEELS; k++)
+		s->V_ref_mps[k] = v;
 }
 
 static int next_phase(const abs_ecu_params *p, const abs_ecu_state *s, int k, double lam1)
@@ -300,7 +307,8 @@ static int next_phase(const abs_ecu_params *p, const abs_ecu_state *s, int k, do
 	switch (s->phase[k]) {
 	case ABS_ECU_PH_DUMP:
 		if (aw > 0.0 || recovered ||
-		    (p->use_memory && P <= p->dump_floor * Pm && lam < p->lam_hi))
+		    (p->use_memory && P <= p->dump_floor * Pm && lam < lam1 + p->dlam_trigger &&
+		     aw > -s->a_dec_mps2))
 			return ABS_ECU_PH_HOLD;
 		return ABS_ECU_PH_DUMP;
 	case ABS_ECU_PH_HOLD:
@@ -389,7 +397,7 @@ unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 		else if (ph == ABS_ECU_PH_STEP)
 			s->P_goal_Pa[k] += s->R_step_Paps * Ts;
 		s->phase[k] = ph;
-		s->valve[k] = phase_valve(s, k);
+		s->valve[k] = phase_valve(p, s, k);
 	}
 
 	/* 7. overrides: EBD, yaw-moment build-up delay, select-low */

@@ -355,8 +355,6 @@ static const key_def key_table[] = {
 	    "adaptive, estimated reference: largest slope"),
 	NUM("abs", "adaptive_tau_a_s", "s", abs.ecu.tau_a_s, 1, GT, 0, LE, 100,
 	    "adaptive: filter time constant of the estimated deceleration"),
-	NUM("abs", "adaptive_t_support_s", "s", abs.ecu.t_support_s, 1, GE, 0, LE, 10,
-	    "adaptive: shortest interval of a reference-slope sample"),
 	BOOLK("abs", "adaptive_select_low", abs.ecu.select_low,
 	      "adaptive: the rear axle takes the lower-pressure command of its two wheels"),
 	BOOLK("abs", "adaptive_gma", abs.ecu.gma,
