@@ -73,6 +73,9 @@ typedef struct {
 	double a_ref_margin_g;  /* reference slope = a_est + this                */
 	double a_ref_min_g, a_ref_max_g;  /* bounds of the reference slope       */
 	double tau_a_s;         /* filter time constant of a_est                 */
+	double t_unsupported_s; /* estimated reference: no wheel set it for this
+	                           long -> a support pulse on the faster rear     */
+	double t_pulse_max_s;   /* longest support pulse                          */
 	/* the brake-force model a_est comes from without an accelerometer:
 	 * torque per pressure above push-out, front and rear (N m/Pa), the
 	 * push-out pressures, the wheel inertia and the car's mass */
@@ -105,6 +108,10 @@ typedef struct {
 	double P_line_Pa[2];                    /* line pressures assumed at the last tick: front, rear */
 	double a_est_mps2;                      /* estimated deceleration (> 0 braking) */
 	double a_ref_mps2;                      /* reference slope in force      */
+	double t_last_sup_s;                    /* last tick a wheel set V_ref   */
+	int support;                            /* rear wheel in a support pulse, -1 none */
+	double t_pulse_s;                       /* its start                     */
+	int pulse_rose;                         /* its wheel has accelerated     */
 	double lam1[ABS_ECU_NWHEELS];           /* slip thresholds in force      */
 	double a_dec_mps2;                      /* -a threshold in force         */
 	double R_step_Paps;                     /* step rate in force            */

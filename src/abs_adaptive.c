@@ -65,6 +65,9 @@
 
 #define ECU_G 9.80665  /* standard gravity, m/s^2 */
 #define HYD_SUBSTEPS 10
+/* the unsupported time before a support pulse shrinks in proportion to the
+ * reference speed below this (a speed error weighs more in the slip there) */
+#define V_PULSE_MPS 12.0
 
 static double clampd(double x, double lo, double hi)
 {
@@ -111,6 +114,8 @@ void abs_ecu_params_default(abs_ecu_params *p)
 	p->a_ref_min_g = 0.1;
 	p->a_ref_max_g = 1.3;
 	p->tau_a_s = 0.05;
+	p->t_unsupported_s = 1.0;
+	p->t_pulse_max_s = 0.15;
 	p->kT_front = 2.290e-3 * 0.76 * 0.105;   /* MODEL.md 6.3, (6.7) */
 	p->kT_rear = 2.394e-4 * 2.0 * 0.100;
 	p->Po_front_Pa = 0.05e6;
@@ -148,6 +153,10 @@ void abs_ecu_init(const abs_ecu_params *p, abs_ecu_state *s,
 	s->P_line_Pa[0] = s->P_line_Pa[1] = 0.0;
 	s->a_est_mps2 = 0.0;
 	s->a_ref_mps2 = p->a_ref_max_g * ECU_G;
+	s->t_last_sup_s = 0.0;
+	s->support = -1;
+	s->t_pulse_s = 0.0;
+	s->pulse_rose = 0;
 	s->a_dec_mps2 = p->a_dec_g * ECU_G;
 	s->R_step_Paps = p->R_step_lo_Paps;
 	s->t_prev_s = 0.0;
@@ -289,7 +298,10 @@ static void reference(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 	double v = s->V_ref_est_mps - a_ref * Ts;
 
 	for (int k = 0; k < ABS_ECU_NWHEELS; k++)
-		v = fmax(v, u[k]);
+		if (u[k] >= v) {
+			v = u[k];
+			s->t_last_sup_s = in->t_s;
+		}
 	s->V_ref_est_mps = v;
 	s->a_ref_mps2 = a_ref;
 	for (int k = 0; k < ABS_ECU_NWHEELS; k++)
@@ -400,7 +412,43 @@ unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 		s->valve[k] = phase_valve(p, s, k);
 	}
 
-	/* 7. overrides: EBD, yaw-moment build-up delay, select-low */
+	/* 7. support pulse (estimated reference): when no wheel has set the
+	 * reference for t_unsupported, the faster rear wheel is released until
+	 * it has spun up to the car's speed (its acceleration peaked, or it set
+	 * the reference), at most t_pulse_max; then it re-applies (phase 5) */
+	if (!in->have_ground) {
+		if (s->support >= 0) {
+			int w = s->support;
+			if (s->aw_mps2[w] > 0.0)
+				s->pulse_rose = 1;
+			if (s->passive[w] || s->t_last_sup_s >= in->t_s ||
+			    (s->pulse_rose && s->aw_mps2[w] <= 0.0) ||
+			    in->t_s - s->t_pulse_s >= p->t_pulse_max_s) {
+				s->support = -1;
+				if (!s->passive[w]) {
+					s->phase[w] = ABS_ECU_PH_REAPPLY;
+					s->valve[w] = ABS_ECU_FAST;
+				}
+			} else {
+				s->phase[w] = ABS_ECU_PH_HOLD;
+				s->valve[w] = ABS_ECU_DUMP;
+			}
+		} else if (!brake_off && in->t_s - s->t_last_sup_s >=
+		           p->t_unsupported_s * fmin(1.0, s->V_ref_est_mps / V_PULSE_MPS)) {
+			int w = u[3] > u[2] ? 3 : 2;
+			if (!s->passive[w]) {
+				s->support = w;
+				s->t_pulse_s = in->t_s;
+				if (p->use_memory && !(s->P_mem_Pa[w] > 0.0))
+					s->P_mem_Pa[w] = s->P_est_Pa[w];
+				s->pulse_rose = 0;
+				s->phase[w] = ABS_ECU_PH_HOLD;
+				s->valve[w] = ABS_ECU_DUMP;
+			}
+		}
+	}
+
+	/* 8. overrides: EBD, yaw-moment build-up delay, select-low */
 	for (k = 2; k < ABS_ECU_NWHEELS; k++)
 		if (p->ebd && !s->passive[k] && raises(s->valve[k]) &&
 		    abs_ebd_hold(s->lam[k], s->lam[0], s->lam[1], p->ebd_margin))
