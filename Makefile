@@ -8,6 +8,8 @@
 # make bench      speed of the thesis presets (not a test)
 # make bench-callgrind  instruction counts of whole runs (valgrind)
 # make bench-sweep   the 1020-case reference sweep, in-process and per process
+# make bench-abs  the ABS modes side by side (fixed, variable, adaptive; true
+#                 and estimated reference; scripts/bench-abs, needs jq)
 # make install    honours PREFIX, DESTDIR and the directories below
 # make uninstall  removes exactly the files install put there
 # make WERROR=1   warnings are errors (CI: .ci/run, or CI=true in the
@@ -101,7 +103,7 @@ FUZZ_TIME ?= 60
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%) $(FUZZ_NAMES:%=$(BUILD)/test_fuzz_%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: all run check check-unit check-sanitize fuzz bench bench-callgrind bench-sweep install uninstall \
+.PHONY: all run check check-unit check-sanitize fuzz bench bench-callgrind bench-sweep bench-abs install uninstall \
         clean \
         distclean FORCE
 .DEFAULT_GOAL := all
@@ -223,6 +225,10 @@ bench-callgrind: absim
 
 bench-sweep: absim
 	@sh bench/sweep.sh ./absim $(BENCH_JOBS)
+
+# The ABS modes side by side (issue 13): not a test.
+bench-abs: absim
+	@sh scripts/bench-abs ./absim
 
 PRESET_FILES = $(notdir $(wildcard presets/*.ini))
 

@@ -878,7 +878,7 @@ static void draw_help_overlay(const tui_app *a)
 		"+ -        speed factor 0.01x .. 1x .. 50x, max",
 		"Up Down    pedal force +/- 5 kgf",
 		"Left Right steer angle -/+ 0.1 deg",
-		"a          ABS off -> fixed -> variable",
+		"a          ABS off -> fixed -> variable -> adaptive",
 		"m M        road friction mu -/+ 0.05",
 		"r R        restart: preset as loaded / with current inputs",
 		"e          export the run so far as CSV",
@@ -1288,7 +1288,7 @@ static void handle_key(tui_app *a, int ch)
 	case 'a':
 		if (!live_ok(a))
 			break;
-		sim_set_abs_mode(a->s, (abs_mode)(((int)p->abs.mode + 1) % 3));
+		sim_set_abs_mode(a->s, (abs_mode)(((int)p->abs.mode + 1) % ABS_NMODES));
 		set_msg(a, 0, "ABS %s", abs_mode_name(sim_params(a->s)->abs.mode));
 		break;
 	case 'r':
