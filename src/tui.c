@@ -535,6 +535,14 @@ static void draw_vehicle(const tui_app *a)
 	putf(r.y, r.x, r.w, A_NORMAL,
 	     "V %6.1f km/h   vy %+6.2f m/s   r %+7.3f rad/s   ax %+5.2f g   ay %+5.2f g",
 	     c->V_mps * 3.6, c->vy_mps, c->r_radps, c->ax_mps2 / ABSIM_G, c->ay_mps2 / ABSIM_G);
+	if (c->abs_mode == ABS_ADAPTIVE) {
+		/* the adaptive ECU's own estimates (man absim(1) ADAPTIVE ABS) */
+		putf(r.y + 1, r.x, r.w, A_NORMAL,
+		     "ECU a_est %4.2f g  -a %4.2f g  lam1 front %5.3f rear %5.3f  pedal %5.1f kgf",
+		     c->abs_decel_est_mps2 / ABSIM_G, c->abs_decel_thr_mps2 / ABSIM_G,
+		     c->slip_thr_front, c->slip_thr_rear, c->pedal_N / ABSIM_G);
+		return;
+	}
 	putf(r.y + 1, r.x, r.w, A_NORMAL,
 	     "X %7.1f m  Y %+7.1f m  heading %+7.1f deg  delta %+5.2f deg  pedal %5.1f kgf",
 	     c->X_m, c->Y_m, c->psi_rad * 180.0 / M_PI, c->delta_rad * 180.0 / M_PI,
@@ -573,6 +581,9 @@ static void draw_wheel(const tui_app *a, int k)
 	draw_bar(a, r.y + 2, x + 5, bw, w->p_Pa / a->p_scale_Pa, NAN, NAN,
 	         w->p_line_Pa / a->p_scale_Pa);
 	putf(r.y + 2, x + bw + 8, 9, A_NORMAL, "%s MPa", tui_fmt(num, sizeof num, w->p_Pa / 1e6, 5, 2));
+	if (!isnan(w->p_mem_Pa) && iw >= bw + 28)   /* adaptive: pressure memory */
+		putf(r.y + 2, x + bw + 18, iw - bw - 18, A_NORMAL, "mem %s",
+		     tui_fmt(num, sizeof num, w->p_mem_Pa / 1e6, 5, 2));
 
 	putf(r.y + 3, x, iw, A_NORMAL, "Fz %5.0f Fx %+6.0f Fy %+6.0f N", w->Fz_N, w->Fx_N,
 	     w->Fy_N);
