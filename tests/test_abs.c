@@ -151,7 +151,8 @@ static void test_names(void **state)
 	assert_string_equal(abs_mode_name(ABS_OFF), "off");
 	assert_string_equal(abs_mode_name(ABS_FIXED), "fixed");
 	assert_string_equal(abs_mode_name(ABS_VARIABLE), "variable");
-	assert_string_equal(abs_mode_name((abs_mode)3), "?");
+	assert_string_equal(abs_mode_name(ABS_ADAPTIVE), "adaptive");
+	assert_string_equal(abs_mode_name((abs_mode)4), "?");
 }
 
 static void test_init(void **state)
