@@ -315,11 +315,15 @@ s2=$(awk "BEGIN { printf \"%+.2f\", $s0 - 0.1 }")
 T send-keys -t t Left Left
 if wait_for "steer \\$s2 deg" 100; then ok "Left steers back"; else bad "Left: expected $s2" "$scr"; fi
 
-# ABS cycles fixed -> variable -> off -> fixed
+# ABS cycles fixed -> variable -> adaptive -> off -> fixed
 T send-keys -t t a
 if wait_for 'ABS variable' 100; then ok "a: fixed -> variable"; else bad "a: variable" "$scr"; fi
 T send-keys -t t a
-if wait_for 'ABS off' 100; then ok "a: variable -> off"; else bad "a: off" "$scr"; fi
+if wait_for 'ABS adaptive' 100; then ok "a: variable -> adaptive"; else bad "a: adaptive" "$scr"; fi
+steps 1
+if grep -q 'ECU a_est' "$scr"; then ok "adaptive: the ECU's estimates shown"; else bad "adaptive: no ECU line" "$scr"; fi
+T send-keys -t t a
+if wait_for 'ABS off' 100; then ok "a: adaptive -> off"; else bad "a: off" "$scr"; fi
 steps 1
 if [ "$(grep -o 'no ABS' "$scr" | wc -l)" -eq 4 ]; then
 	ok "with ABS off every wheel shows no ABS phase"
