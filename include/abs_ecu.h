@@ -30,6 +30,9 @@ enum {
 	ABS_ECU_PH_HOLD = 4, ABS_ECU_PH_REAPPLY = 5
 };
 
+/* Rear select-low: never, always, or while split mu is detected. */
+enum { ABS_ECU_SL_OFF = 0, ABS_ECU_SL_ON = 1, ABS_ECU_SL_SPLIT = 2 };
+
 /* What the ECU measures at a tick. */
 typedef struct {
 	double t_s;                                /* ECU clock                      */
@@ -80,7 +83,9 @@ typedef struct {
 	 * torque per pressure above push-out, front and rear (N m/Pa), the
 	 * push-out pressures, the wheel inertia and the car's mass */
 	double kT_front, kT_rear, Po_front_Pa, Po_rear_Pa, Iw_kgm2, mass_kg;
-	int select_low;         /* 1: the rear axle dumps when either rear does  */
+	int select_low;         /* ABS_ECU_SL_*: rear axle select-low            */
+	double split_ratio;     /* split mu: front memories differ by this factor */
+	double t_split_s;       /* or one front cycles this long, the other not   */
 	int gma;                /* 1: yaw-moment build-up delay on the fronts    */
 	double gma_margin_Pa;   /* front pressure difference allowed at once     */
 	double R_gma_Paps;      /* and its growth rate from the first cycle      */
@@ -105,11 +110,13 @@ typedef struct {
 	double P_mem_Pa[ABS_ECU_NWHEELS];       /* pressure memory (0 = none yet) */
 	double t_mem_s[ABS_ECU_NWHEELS];        /* time of the first memory      */
 	double P_goal_Pa[ABS_ECU_NWHEELS];      /* step phase: pressure aimed at */
+	int reacc[ABS_ECU_NWHEELS];             /* aw passed +a since the dump    */
 	double P_line_Pa[2];                    /* line pressures assumed at the last tick: front, rear */
 	double a_est_mps2;                      /* estimated deceleration (> 0 braking) */
 	double a_ref_mps2;                      /* reference slope in force      */
 	double t_last_sup_s;                    /* last tick a wheel set V_ref   */
 	int support;                            /* rear wheel in a support pulse, -1 none */
+	int split;                              /* split mu detected             */
 	double t_pulse_s;                       /* its start                     */
 	int pulse_rose;                         /* its wheel has accelerated     */
 	double lam1[ABS_ECU_NWHEELS];           /* slip thresholds in force      */

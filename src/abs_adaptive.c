@@ -42,7 +42,8 @@
  *  3 dump     DUMP            aw > 0 OR RECOVERED
  *                             OR (memory: P_est <= dump_floor P_mem AND lam < lam_hi) -> 4
  *  4 hold     HOLD            aw < 0 AND TRIG -> 3 (the same cycle)
- *                             RECOVERED OR lam < lam1 -> 5
+ *                             RECOVERED OR lam < lam1 OR (aw has reached
+ *                             +a since the dump AND aw < +a) -> 5
  *  5 reapply  FAST            TRIG -> 3
  *                             memory: P_est >= kappa P_mem; else aw < +a_acc -> 2
  *  2 step     FAST if P_est < P_goal, else HOLD (P_goal = P_est on entry,
@@ -122,7 +123,9 @@ void abs_ecu_params_default(abs_ecu_params *p)
 	p->Po_rear_Pa = 0.10e6;
 	p->Iw_kgm2 = 4.07;
 	p->mass_kg = 1300.0;
-	p->select_low = 0;
+	p->select_low = ABS_ECU_SL_SPLIT;
+	p->split_ratio = 1.6;
+	p->t_split_s = 0.2;
 	p->gma = 1;
 	p->gma_margin_Pa = 1e6;
 	p->R_gma_Paps = 10e6;
@@ -146,6 +149,7 @@ void abs_ecu_init(const abs_ecu_params *p, abs_ecu_state *s,
 		s->P_mem_Pa[k] = 0.0;
 		s->t_mem_s[k] = 0.0;
 		s->P_goal_Pa[k] = 0.0;
+		s->reacc[k] = 0;
 		s->lam1[k] = k < 2 ? p->lam_front_lo : p->lam_rear_lo;
 	}
 	s->have_prev = 0;
@@ -155,6 +159,7 @@ void abs_ecu_init(const abs_ecu_params *p, abs_ecu_state *s,
 	s->a_ref_mps2 = p->a_ref_max_g * ECU_G;
 	s->t_last_sup_s = 0.0;
 	s->support = -1;
+	s->split = 0;
 	s->t_pulse_s = 0.0;
 	s->pulse_rose = 0;
 	s->a_dec_mps2 = p->a_dec_g * ECU_G;
@@ -202,21 +207,6 @@ static void line_model(const abs_ecu_params *p, const abs_ecu_input *in, double 
 static int raises(int v)
 {
 	return v == ABS_ECU_APPLY || v == ABS_ECU_FAST || v == ABS_ECU_SLOW;
-}
-
-/* Lower-pressure rank for select-low. */
-static int rank(int v)
-{
-	switch (v) {
-	case ABS_ECU_DUMP:
-		return 0;
-	case ABS_ECU_HOLD:
-		return 1;
-	case ABS_ECU_SLOW:
-		return 2;
-	default:
-		return 3;
-	}
 }
 
 static int phase_valve(const abs_ecu_params *p, const abs_ecu_state *s, int k)
@@ -326,7 +316,7 @@ static int next_phase(const abs_ecu_params *p, const abs_ecu_state *s, int k, do
 	case ABS_ECU_PH_HOLD:
 		if (aw < 0.0 && trig)
 			return ABS_ECU_PH_DUMP;
-		if (recovered || lam < lam1)
+		if (recovered || lam < lam1 || (s->reacc[k] && aw < p->a_acc_g * ECU_G))
 			return ABS_ECU_PH_REAPPLY;
 		return ABS_ECU_PH_HOLD;
 	case ABS_ECU_PH_REAPPLY:
@@ -404,6 +394,11 @@ unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 				s->P_mem_Pa[k] = s->P_est_Pa[k];
 			}
 		}
+		if (ph == ABS_ECU_PH_DUMP && s->phase[k] != ABS_ECU_PH_DUMP)
+			s->reacc[k] = 0;
+		else if ((ph == ABS_ECU_PH_DUMP || ph == ABS_ECU_PH_HOLD) &&
+		         s->aw_mps2[k] >= p->a_acc_g * ECU_G)
+			s->reacc[k] = 1;
 		if (ph == ABS_ECU_PH_STEP && s->phase[k] != ABS_ECU_PH_STEP)
 			s->P_goal_Pa[k] = s->P_est_Pa[k];
 		else if (ph == ABS_ECU_PH_STEP)
@@ -412,10 +407,54 @@ unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 		s->valve[k] = phase_valve(p, s, k);
 	}
 
-	/* 7. support pulse (estimated reference): when no wheel has set the
+	/* 7. overrides: EBD, yaw-moment build-up delay, select-low */
+	for (k = 2; k < ABS_ECU_NWHEELS; k++)
+		if (p->ebd && !s->passive[k] && raises(s->valve[k]) &&
+		    abs_ebd_hold(s->lam[k], s->lam[0], s->lam[1], p->ebd_margin))
+			s->valve[k] = ABS_ECU_HOLD;
+	if (p->gma)
+		for (k = 0; k < 2; k++) {
+			int j = 1 - k;
+			if (s->passive[k] || !raises(s->valve[k]) || !(s->P_mem_Pa[j] > 0.0))
+				continue;
+			double cap = s->P_mem_Pa[j] + p->gma_margin_Pa +
+			             p->R_gma_Paps * (in->t_s - s->t_mem_s[j]);
+			if (s->P_est_Pa[k] >= cap)
+				s->valve[k] = ABS_ECU_HOLD;
+		}
+	/* split mu: the front memories far apart, or one front cycling for
+	 * t_split while the other never has */
+	int split = 0;
+	{
+		double m0 = s->P_mem_Pa[0], m1 = s->P_mem_Pa[1];
+		if (m0 > 0.0 && m1 > 0.0)
+			split = fmax(m0, m1) > p->split_ratio * fmin(m0, m1);
+		else if (m0 > 0.0 || m1 > 0.0)
+			split = in->t_s - (m0 > 0.0 ? s->t_mem_s[0] : s->t_mem_s[1]) >= p->t_split_s;
+	}
+	s->split = split;
+	if ((p->select_low == ABS_ECU_SL_ON || (p->select_low == ABS_ECU_SL_SPLIT && split)) &&
+	    !s->passive[2] && !s->passive[3]) {
+		/* the rear wheel that slips more governs; the other follows its
+		 * estimated pressure (DUMP above it, FAST below, else its command)
+		 * unless it must dump for itself */
+		int m = s->lam[2] >= s->lam[3] ? 2 : 3, o = 5 - m;
+		double dP = 0.5 * p->R_fast_Paps * Ts;
+		if (s->valve[o] != ABS_ECU_DUMP) {
+			if (s->P_est_Pa[o] > s->P_est_Pa[m] + dP)
+				s->valve[o] = ABS_ECU_DUMP;
+			else if (s->P_est_Pa[o] < s->P_est_Pa[m] - dP)
+				s->valve[o] = s->valve[m] == ABS_ECU_DUMP ? ABS_ECU_HOLD : ABS_ECU_FAST;
+			else
+				s->valve[o] = s->valve[m];
+		}
+	}
+
+	/* 8. support pulse (estimated reference): when no wheel has set the
 	 * reference for t_unsupported, the faster rear wheel is released until
 	 * it has spun up to the car's speed (its acceleration peaked, or it set
-	 * the reference), at most t_pulse_max; then it re-applies (phase 5) */
+	 * the reference), at most t_pulse_max; then it re-applies (phase 5); after select-low, which the pulse (a
+	 * measurement, not a lock) does not pass to the other rear */
 	if (!in->have_ground) {
 		if (s->support >= 0) {
 			int w = s->support;
@@ -425,6 +464,7 @@ unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 			    (s->pulse_rose && s->aw_mps2[w] <= 0.0) ||
 			    in->t_s - s->t_pulse_s >= p->t_pulse_max_s) {
 				s->support = -1;
+	s->split = 0;
 				if (!s->passive[w]) {
 					s->phase[w] = ABS_ECU_PH_REAPPLY;
 					s->valve[w] = ABS_ECU_FAST;
@@ -446,26 +486,6 @@ unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 				s->valve[w] = ABS_ECU_DUMP;
 			}
 		}
-	}
-
-	/* 8. overrides: EBD, yaw-moment build-up delay, select-low */
-	for (k = 2; k < ABS_ECU_NWHEELS; k++)
-		if (p->ebd && !s->passive[k] && raises(s->valve[k]) &&
-		    abs_ebd_hold(s->lam[k], s->lam[0], s->lam[1], p->ebd_margin))
-			s->valve[k] = ABS_ECU_HOLD;
-	if (p->gma)
-		for (k = 0; k < 2; k++) {
-			int j = 1 - k;
-			if (s->passive[k] || !raises(s->valve[k]) || !(s->P_mem_Pa[j] > 0.0))
-				continue;
-			double cap = s->P_mem_Pa[j] + p->gma_margin_Pa +
-			             p->R_gma_Paps * (in->t_s - s->t_mem_s[j]);
-			if (s->P_est_Pa[k] >= cap)
-				s->valve[k] = ABS_ECU_HOLD;
-		}
-	if (p->select_low && !s->passive[2] && !s->passive[3]) {
-		int v = rank(s->valve[2]) <= rank(s->valve[3]) ? s->valve[2] : s->valve[3];
-		s->valve[2] = s->valve[3] = v;
 	}
 
 	for (k = 0; k < ABS_ECU_NWHEELS; k++)

@@ -114,6 +114,7 @@ static const char *const bool_true[] = { "on", "true", "yes", "1", NULL };
 static const char *const peak_mode_names[] = { "load", "constant", NULL };
 static const char *const abs_mode_names[] = { "off", "fixed", "variable", "adaptive", NULL };
 static const char *const proportioning_names[] = { "valve", "ebd", NULL };
+static const char *const select_low_names[] = { "off", "on", "split", NULL };
 static const char *const abs_ref_names[] = { "true", "estimated", NULL };
 static const char *const phase4_names[] = { "dump", "hold", NULL };
 static const char *const wheel_names[] = { "ida", "analytic", NULL };
@@ -403,8 +404,12 @@ static const key_def key_table[] = {
 	    "adaptive, estimated reference: no wheel set it this long -> support pulse"),
 	NUM("abs", "adaptive_t_pulse_max_s", "s", abs.ecu.t_pulse_max_s, 1, GE, 0, LE, 10,
 	    "adaptive, estimated reference: longest support pulse"),
-	BOOLK("abs", "adaptive_select_low", abs.ecu.select_low,
-	      "adaptive: the rear axle takes the lower-pressure command of its two wheels"),
+	ENUMK("abs", "adaptive_select_low", abs.ecu.select_low, select_low_names,
+	      "adaptive: rear axle select-low: off, on, or split (while split mu is detected)"),
+	NUM("abs", "adaptive_split_ratio", "", abs.ecu.split_ratio, 1, GE, 1, LE, 100,
+	    "adaptive: split mu when the front pressure memories differ by this factor"),
+	NUM("abs", "adaptive_t_split_s", "s", abs.ecu.t_split_s, 1, GE, 0, LE, 100,
+	    "adaptive: or when one front has cycled this long and the other not"),
 	BOOLK("abs", "adaptive_gma", abs.ecu.gma,
 	      "adaptive: yaw-moment build-up delay on the front axle"),
 	NUM("abs", "adaptive_gma_margin_MPa", "MPa", abs.ecu.gma_margin_Pa, MPA, GE, 0, LE, 100,
