@@ -2,7 +2,9 @@
  * test_abs_adaptive.c - the adaptive ABS mode, EBD and the toothed-wheel
  * sensor (issue 13; man absim(1) ADAPTIVE ABS):
  *   - no wheel lock while the ABS is active on every bundled preset run
- *     with abs.mode = adaptive (EBD on and off, both references);
+ *     with abs.mode = adaptive (EBD on and off, both references), and on
+ *     the roads of absim test r13h (uniform, mu jumps, split mu with the
+ *     path driver; full pedal at 50 and 120 km/h);
  *   - on dry roads the true slip stays below 0.3 after each wheel's first
  *     cycle while the ABS is active (car above V_min + 1 m/s);
  *   - adaptive against fixed on the straight dry stop: decel ratio higher by
@@ -124,6 +126,54 @@ static void test_no_lock_every_preset(void **state)
 	}
 	closedir(d);
 	assert_true(n >= 15);
+}
+
+/* ---- no lock on the r13h roads (absim test r13h's runs) ------------------ */
+
+static void test_no_lock_r13h_roads(void **state)
+{
+	(void)state;
+	static const char *const roads[][4] = {
+		{ "road.mu=0.8", NULL, NULL, NULL },
+		{ "road.mu=0.3", NULL, NULL, NULL },
+		{ "road.mu=0.8", "road.segments=6.5:0.3", "road.segments_from=brake", NULL },
+		{ "road.mu=0.3", "road.segments=15.3:0.8", "road.segments_from=brake", NULL },
+		{ "road.mu=0.8", "road.mu_left=0.8", "road.mu_right=0.3", "driver.mode=path" },
+	};
+	static const char *const speeds[] = { "maneuver.speed_kph=50", "maneuver.speed_kph=120" };
+	static const char *const refs[] = { "abs.reference=true", "abs.reference=estimated" };
+
+	for (size_t i = 0; i < sizeof roads / sizeof roads[0]; i++)
+		for (size_t j = 0; j < 2; j++)
+			for (size_t r = 0; r < 2; r++) {
+				const char *sets[16];
+				int n = 0;
+				/* split mu at 50 km/h only, as r13h check 5 (at 120 km/h
+				 * the path driver loses every mode, fixed included) */
+				if (i == 4 && j == 1)
+					continue;
+				sets[n++] = "abs.mode=adaptive";
+				sets[n++] = "brake.proportioning=ebd";
+				sets[n++] = refs[r];
+				sets[n++] = "maneuver.pedal_kgf=100";
+				sets[n++] = "maneuver.pedal_tau_s=0";
+				sets[n++] = "maneuver.brake_start_s=0.5";
+				sets[n++] = "maneuver.t_end_s=60";
+				sets[n++] = speeds[j];
+				for (int q = 0; q < 4 && roads[i][q]; q++)
+					sets[n++] = roads[i][q];
+				sets[n] = NULL;
+				summary_values v;
+				obs o;
+
+				run_obs("straight-mu09-abs", sets, &v, &o);
+				for (int k = 0; k < 4; k++) {
+					if (o.locked_active[k])
+						fprintf(stderr, "r13h road %zu at %s, %s: wheel %d locked\n",
+						        i, speeds[j], refs[r], k);
+					assert_false(o.locked_active[k]);
+				}
+			}
 }
 
 /* ---- slip on dry after the first cycle ---------------------------------- */
@@ -321,6 +371,7 @@ int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_no_lock_every_preset),
+		cmocka_unit_test(test_no_lock_r13h_roads),
 		cmocka_unit_test(test_dry_slip_below_0p3),
 		cmocka_unit_test(test_adaptive_beats_fixed_dry),
 		cmocka_unit_test(test_ebd_without_abs_changes_nothing),
