@@ -54,6 +54,10 @@ typedef struct {
 	double mu;                     /* friction under the wheel now (road.h) */
 	double t_road_s;               /* its last crossing of a road boundary,
 	                                  NaN if none (absolute time)           */
+	double p_mem_Pa;               /* adaptive ABS: pressure memory (0 before
+	                                  the first cycle); NaN in other modes  */
+	double p_est_Pa;               /* adaptive ABS: the ECU's estimate of p_Pa;
+	                                  NaN in other modes                     */
 } sim_wheel_sample;
 
 typedef struct {
@@ -73,6 +77,9 @@ typedef struct {
 	 * where positions do not count: a road without boundaries, or before
 	 * onset with segments_from = brake. */
 	double road_s_m;
+	double abs_decel_est_mps2;     /* adaptive ABS: estimated deceleration a_est */
+	double abs_decel_thr_mps2;     /* adaptive ABS: -a threshold in force;
+	                                  both NaN in other modes                */
 	double kinetic_energy_J;
 	int braking;                   /* t >= brake onset                       */
 } sim_sample;

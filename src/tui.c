@@ -526,7 +526,7 @@ static void live_abs(tui_app *a)
 
 		if (!targeted(a, j) || r->done)
 			continue;
-		m = (abs_mode)(((int)sim_params(r->s)->abs.mode + 1) % 3);
+		m = (abs_mode)(((int)sim_params(r->s)->abs.mode + 1) % ABS_NMODES);
 		sim_set_abs_mode(r->s, m);
 		tui_run_input(r, "ABS %s", abs_mode_name(m));
 	}
