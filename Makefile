@@ -101,7 +101,7 @@ FUZZ_TIME ?= 60
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%) $(FUZZ_NAMES:%=$(BUILD)/test_fuzz_%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: all run check check-unit check-sanitize fuzz bench bench-callgrind bench-sweep install uninstall \
+.PHONY: all run check check-unit check-sanitize fuzz bench bench-callgrind bench-sweep bench-tui install uninstall \
         clean \
         distclean FORCE
 .DEFAULT_GOAL := all
@@ -226,6 +226,10 @@ bench-callgrind: absim
 
 bench-sweep: absim
 	@sh bench/sweep.sh ./absim $(BENCH_JOBS)
+
+# The dashboard's CPU, frame time, writes and memory at 1x (tmux, strace).
+bench-tui: absim
+	@sh bench/tui.sh ./absim
 
 PRESET_FILES = $(notdir $(wildcard presets/*.ini))
 
