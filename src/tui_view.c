@@ -718,17 +718,16 @@ static void draw_focus(tui_app *a, int j, int k, tui_rect r)
 	double t1, t0, g = ABSIM_G, adec = p->abs.a_dec_g, aacc = p->abs.a_acc_g;
 	double alo = -2.0 * adec, ahi = 2.0 * aacc, plo = 0, phi = run->p_scale_Pa / 1e6;
 	double aw, thr = k < 2 ? c->slip_thr_front : c->slip_thr_rear;
-	double shi = 100 * (isnan(thr) ? 0.1 : 1.5 * thr);
+	double shi = 100 * (isnan(thr) ? 0.1 : 1.5 * thr), slo = isnan(thr) ? 0 : 100 * thr;
+	double pmax = 0.5;
 	char b1[32], b2[32], b3[32], b4[32], ph[32];
 	tui_grid *gs, *ga, *gp;
 
 	if (w < 10 || avail < 6)
 		return;
-	ha = avail / 4 > 2 ? avail / 4 : 2;
-	hp = avail / 4 > 2 ? avail / 4 : 2;
-	hs = avail - ha - hp;
-	if (hs < 2)
-		return;
+	hp = avail >= 14 ? 3 : 2;
+	ha = (avail - hp) / 2;
+	hs = avail - hp - ha;
 	aw = wheel_accel(run, iv, k) / g;
 	wheel_state(run, c, k, ph, sizeof ph);
 	putf(r.y, r.x, r.w, A_BOLD,
@@ -751,25 +750,34 @@ static void draw_focus(tui_app *a, int j, int k, tui_rect r)
 		double sl = 100 * ring_at(run->rg, i)->w[k].slip, av = wheel_accel(run, i, k) / g;
 
 		shi = fmax(shi, fmin(sl, 30));
+		slo = fmin(slo, sl);
+		pmax = fmax(pmax, ring_at(run->rg, i)->w[k].p_Pa / 1e6);
 		if (isfinite(av)) {
 			alo = fmin(alo, fmax(av, -5 * adec));
 			ahi = fmax(ahi, fmin(av, 5 * aacc));
 		}
 	}
+	/* the wheel-cylinder pressure fills its trace (the line pressure,
+	 * higher while the ABS works, is clipped at the top) */
+	phi = 0.5 * ceil(1.2 * pmax / 0.5);
+	/* zoomed on the band: from the lowest slip (or threshold) shown */
 	shi = 5 * ceil(shi / 5);
+	slo = fmax(0, 5 * floor(slo / 5));
+	if (slo >= shi)
+		slo = shi - 5;
 	/* slip and its threshold */
 	m = 0;
 	for (i = i0; i <= iv && i < ring_count(run->rg) && m < a->nscr; i++, m++) {
 		const sim_sample *s = ring_at(run->rg, i);
 
 		a->xs[m] = s->t_s;
-		a->ys[0][m] = clampd(100 * s->w[k].slip, 0, shi);
-		a->ys[1][m] = clampd(100 * (k < 2 ? s->slip_thr_front : s->slip_thr_rear), 0, shi);
+		a->ys[0][m] = clampd(100 * s->w[k].slip, slo, shi);
+		a->ys[1][m] = clampd(100 * (k < 2 ? s->slip_thr_front : s->slip_thr_rear), slo, shi);
 		a->ys[2][m] = clampd(wheel_accel(run, i, k) / g, alo, ahi);
 		a->ys[3][m] = clampd(s->w[k].p_line_Pa / 1e6, plo, phi);
 	}
-	tui_plot_line(gs, a->xs, a->ys[1], m, t0, t1, 0, shi, '-', TUI_CELL_GUIDE);
-	tui_plot_line(gs, a->xs, a->ys[0], m, t0, t1, 0, shi, '*', TUI_CELL_SERIES1);
+	tui_plot_line(gs, a->xs, a->ys[1], m, t0, t1, slo, shi, '-', TUI_CELL_GUIDE);
+	tui_plot_line(gs, a->xs, a->ys[0], m, t0, t1, slo, shi, '*', TUI_CELL_SERIES1);
 	tui_plot_hline(ga, 0.0, alo, ahi, '.', TUI_CELL_GUIDE);
 	tui_plot_hline(ga, -adec, alo, ahi, '-', TUI_CELL_GUIDE);
 	tui_plot_hline(ga, aacc, alo, ahi, '-', TUI_CELL_GUIDE);
@@ -779,7 +787,7 @@ static void draw_focus(tui_app *a, int j, int k, tui_rect r)
 		a->ys[3][i] = clampd(ring_at(run->rg, i0 + i)->w[k].p_Pa / 1e6, plo, phi);
 	tui_plot_line(gp, a->xs, a->ys[3], m, t0, t1, plo, phi, '*', TUI_CELL_SERIES1);
 	y = r.y + 1;
-	trace_labels(y, r.x, hs, "sl%", shi, 0);
+	trace_labels(y, r.x, hs, "sl%", shi, slo);
 	draw_grid(a, gs, y, r.x + lab);
 	y += hs;
 	trace_labels(y, r.x, ha, "aw", ahi, alo);
