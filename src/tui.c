@@ -436,8 +436,9 @@ static void toggle_compare(tui_app *a)
 	}
 	a->target = -1;
 	restart(a, 0);
-	set_msg(a, CP_GREEN, "compare: A ABS %s, B ABS %s; Tab picks what the keys act on",
-	        abs_mode_name(a->run[0].given.abs.mode), abs_mode_name(pb.abs.mode));
+	set_msg(a, CP_GREEN, "compare: A ABS %s, B ABS %s; Tab picks what the keys act on%s",
+	        abs_mode_name(a->run[0].given.abs.mode), abs_mode_name(pb.abs.mode),
+	        a->C.show_p ? "" : " (below 100 columns without wheel pressures)");
 }
 
 static void single_step(tui_app *a)
@@ -1087,6 +1088,8 @@ static int tui_act(tui_app *a)
 	curs_set(0);
 	tui_colors_init(a);
 	tui_relayout(a);
+	if (a->nrun == 2 && !a->C.show_p)
+		set_msg(a, 0, "compare mode below 100 columns: the wheel pressures are left out");
 	loop(a);
 	terminal_restore();
 	if (a->term_lost) {

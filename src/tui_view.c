@@ -1032,7 +1032,7 @@ static const char *const help_keys[] = {
 	"e          export the run(s) so far as CSV",
 	"p l t j    plot phase plane, root locus, time, trajectory",
 	"v          eigenvalue plot: root locus / history",
-	"? F1       help (another key closes it)",
+	"? F1 h     help (another key closes it)     ^L  redraw",
 	"q F10 ^C   quit",
 };
 
