@@ -30,7 +30,7 @@
  * The sample on screen: tui_run_view(&r) - the newest sample, or, when
  * r.view >= 0, ring_at(r.rg, r.view) (replay sets r.view; every draw
  * function of the dashboard shows tui_run_view() and the record up to its
- * time, never the sim itself).
+ * time, never the sim itself); tui_run_verdict(&r) its stability verdict.
  *
  * The event log: r.ev, a bounded list of tui_event (time, wheel, kind,
  * text) in time order; tui_events_at(&r.ev, i), tui_events_count(), and
@@ -44,6 +44,7 @@
 #include "ring.h"
 #include "sim.h"
 #include "summary.h"
+#include "tui_draw.h"
 
 /* At most this many bytes of samples per run (about 17600 samples: 88 s
  * of simulated time at a 5 ms tick); two runs in compare mode. */
@@ -115,6 +116,7 @@ typedef struct {
 	sim_status st;
 	int done;
 	long view;              /* -1 live, else the ring index shown          */
+	tui_verdict verdict;    /* the stability verdict, fed every sample     */
 	double p_scale_Pa;      /* full scale of the pressure bars            */
 } tui_run;
 
@@ -134,5 +136,9 @@ sim_status tui_run_step(tui_run *r);
 void tui_run_input(tui_run *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 const summary_values *tui_run_result(const tui_run *r);
 const sim_sample *tui_run_view(const tui_run *r);
+/* The stability verdict (with hysteresis, tui_draw.h) at the view sample:
+ * the live one, or for a view into the record the verdict replayed over
+ * the kept samples up to it. */
+tui_stab tui_run_verdict(const tui_run *r);
 
 #endif

@@ -327,10 +327,7 @@ static int run_open(tui_app *a, int j, const char *preset, const absim_params *p
                     size_t errlen)
 {
 	tui_run_free(&a->run[j]);
-	if (tui_run_init(&a->run[j], j ? "B" : "A", preset, p, err, errlen) != 0)
-		return -1;
-	tui_verdict_reset(&a->verdict[j]);
-	return 0;
+	return tui_run_init(&a->run[j], j ? "B" : "A", preset, p, err, errlen) != 0 ? -1 : 0;
 }
 
 /* The plot scratch for the larger ring. */
@@ -401,7 +398,6 @@ static void restart(tui_app *a, int keep_inputs)
 			set_msg(a, CP_RED, "restart failed: %s", err);
 			return;
 		}
-		tui_verdict_reset(&a->verdict[j]);
 	}
 	clock_reset(a);
 	set_msg(a, CP_GREEN, keep_inputs ? "restarted with the current inputs" : "restarted");

@@ -36,7 +36,6 @@ typedef struct {
 	tui_run run[2];
 	int nrun;               /* 1, or 2 in compare mode                  */
 	int target;             /* live keys act on: -1 both, 0 A, 1 B      */
-	tui_verdict verdict[2];
 	/* the clock */
 	int paused, speed_idx;
 	double goal_s;          /* simulated time to reach (finite factors) */

@@ -178,6 +178,7 @@ static void run_sink(void *ctx, const sim_sample *smp)
 
 	ring_push(r->rg, smp);
 	tui_events_observe(&r->ev, smp, sim_params(r->s));
+	tui_verdict_update(&r->verdict, &smp->stab, smp->t_stab_s, smp->V_mps);
 	note(r, smp);
 }
 
@@ -217,6 +218,7 @@ int tui_run_restart(tui_run *r, const absim_params *p, char *err, size_t errlen)
 	r->done = 0;
 	r->st = SIM_RUNNING;
 	r->view = -1;
+	tui_verdict_reset(&r->verdict);
 	sim_current_sample(s, &smp);
 	run_recorder(r, &smp);
 	run_sink(r, &smp);
@@ -328,4 +330,20 @@ const sim_sample *tui_run_view(const tui_run *r)
 	if (r->view >= 0 && (size_t)r->view < ring_count(r->rg))
 		return ring_at(r->rg, (size_t)r->view);
 	return &r->cur;
+}
+
+tui_stab tui_run_verdict(const tui_run *r)
+{
+	tui_verdict v;
+	size_t i;
+
+	if (r->view < 0 || (size_t)r->view >= ring_count(r->rg))
+		return r->verdict.shown;
+	tui_verdict_reset(&v);
+	for (i = 0; i <= (size_t)r->view; i++) {
+		const sim_sample *s = ring_at(r->rg, i);
+
+		tui_verdict_update(&v, &s->stab, s->t_stab_s, s->V_mps);
+	}
+	return v.shown;
 }

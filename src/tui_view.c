@@ -310,9 +310,7 @@ static attr_t verdict_attr(const tui_app *a, tui_stab v)
 
 static tui_stab verdict_of(tui_app *a, int j)
 {
-	const sim_sample *c = tui_run_view(&a->run[j]);
-
-	return tui_verdict_update(&a->verdict[j], &c->stab, c->t_stab_s, c->V_mps);
+	return tui_run_verdict(&a->run[j]);
 }
 
 static void draw_eig(tui_app *a)

@@ -132,6 +132,8 @@ static void test_lock_events(void **state)
 	test_load(TEST_PRESET_DIR "/fig3-7.ini", NULL, &p);
 	assert_int_equal(tui_run_init(&r, "B", "fig3-7", &p, err, sizeof err), 0);
 	run_to_end(&r);
+	/* stopped: the verdict is LOW SPEED, not SPIN or UNSTABLE */
+	assert_int_equal(tui_run_verdict(&r), TUI_STAB_LOW_SPEED);
 	e = tui_events_first(&r.ev, 0, TUI_EV_LOCK);
 	assert_non_null(e);
 	for (j = 0; j < ring_count(r.rg) && ring_at(r.rg, j)->w[0].omega_radps > 0.1; j++)
@@ -166,10 +168,15 @@ static void test_inputs_restart_and_bounds(void **state)
 		assert_int_equal(tui_run_step(&r), SIM_RUNNING);
 		assert_close(sim_time(r.s) - t0, p.abs.period_s, 1e-12);
 	}
-	/* view: the recorded sample instead of the newest */
+	/* view: the recorded sample instead of the newest, and its verdict
+	 * replayed over the record: at the newest sample the live one */
 	r.view = 10;
 	assert_close(tui_run_view(&r)->t_s, ring_at(r.rg, 10)->t_s, 0.0);
+	r.view = (long)ring_count(r.rg) - 1;
+	assert_int_equal(tui_run_verdict(&r), r.verdict.shown);
 	r.view = -1;
+	assert_int_equal(tui_run_verdict(&r), r.verdict.shown);
+	assert_int_equal(r.verdict.shown, TUI_STAB_STABLE);
 	assert_true(tui_run_view(&r) == &r.cur);
 	assert_int_equal(tui_run_restart(&r, &r.params0, err, sizeof err), 0);
 	assert_int_equal(ring_count(r.rg), 1);

@@ -637,6 +637,12 @@ if wait_for '^stop dist m ' 600; then
 	else
 		bad "issue14: compare: table layout" "$scr"
 	fi
+	# stopped cars: the verdict LOW SPEED, not a SPIN / UNSTABLE flicker
+	if [ "$(grep -Ec '^[AB] .* LOW SPEED +STOP' "$scr")" -eq 2 ]; then
+		ok "issue14: compare: both stopped cars judged LOW SPEED"
+	else
+		bad "issue14: compare: table layout" "$scr"
+	fi
 else
 	bad "issue14: compare: no result table" "$scr"
 fi
@@ -746,12 +752,33 @@ else
 fi
 T send-keys -t t x
 wait_gone 'reading the screen' 100 >/dev/null
-# at the end: LOW SPEED, not SPIN / UNSTABLE, once the car is slow
+# the result panel at the end of the run, until the restart; after r
+# (the preset's inputs again) its numbers are those of absim run
 T send-keys -t t L Space + + + + + + +
-if wait_for 'result \(= absim run' 600 && T send-keys -t t r && wait_for ' RUN ' 100; then
-	ok "issue14: the result panel until the restart"
+if wait_for 'result \(= absim run' 600; then
+	ok "issue14: the result panel at the end"
 else
 	bad "issue14: result panel" "$scr"
+fi
+T send-keys -t t - - - - - - - r
+if wait_for ' RUN ' 100 && wait_gone 'result \(= absim run' 100; then
+	ok "issue14: the result panel stays until the restart"
+else
+	bad "issue14: result panel after r" "$scr"
+fi
+T send-keys -t t + + + + + + +
+if wait_for 'result \(= absim run' 600; then
+	want=$(awk -v v="$(jval "$work/a.json" stopping_distance_m)" 'BEGIN { printf "%.2f", v }')
+	got=$(sed -n 's/^stop dist m  *\([0-9.]*\).*/\1/p' "$scr")
+	want2=$(awk -v v="$(jval "$work/a.json" stop_time_s)" 'BEGIN { printf "%.3f", v }')
+	got2=$(sed -n 's/^stop time s  *\([0-9.]*\).*/\1/p' "$scr")
+	if [ "$got" = "$want" ] && [ "$got2" = "$want2" ]; then
+		ok "issue14: result panel = absim run --json ($got m, $got2 s)"
+	else
+		bad "issue14: result panel: $got m $got2 s, absim run: $want m $want2 s" "$scr"
+	fi
+else
+	bad "issue14: no result panel after the second run" "$scr"
 fi
 T send-keys -t t q
 wait_dead 100 >/dev/null
