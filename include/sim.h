@@ -69,6 +69,10 @@ typedef struct {
 	double slip_thr_front, slip_thr_rear;  /* NaN when ABS off              */
 	int abs_mode;                  /* abs_mode in force                     */
 	double mu_road;
+	/* The CG's road coordinate (the origin of road.segments_from), m; NaN
+	 * where positions do not count: a road without boundaries, or before
+	 * onset with segments_from = brake. */
+	double road_s_m;
 	double kinetic_energy_J;
 	int braking;                   /* t >= brake onset                       */
 } sim_sample;
@@ -98,7 +102,8 @@ void sim_free(sim *s);                  /* sim_free(NULL) is a no-op */
  * reuses that trim.  The trim inputs are the parameters with what the trim
  * never sees set aside: the brake onset and t_end (the trim runs to
  * trim_time_s without braking), the pedal (zero before onset) and the ABS
- * mode (the trim runs without ABS); every other field must be bitwise
+ * mode (the trim runs without ABS), and the [driver] keys (the driver acts
+ * from onset only); every other field must be bitwise
  * equal, so a reused trim is exactly the one sim_new would compute, its
  * iteration count included (tests/test_sim.c holds both equal).
  * sim_new_memo(p, NULL, ...) is sim_new(p, ...). */
