@@ -103,7 +103,7 @@ FUZZ_TIME ?= 60
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%) $(FUZZ_NAMES:%=$(BUILD)/test_fuzz_%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: all run check check-unit check-sanitize fuzz bench bench-callgrind bench-sweep bench-abs install uninstall \
+.PHONY: all run check check-unit check-sanitize fuzz bench bench-callgrind bench-sweep bench-abs bench-tui install uninstall \
         clean \
         distclean FORCE
 .DEFAULT_GOAL := all
@@ -234,6 +234,10 @@ bench-sweep: absim
 # The ABS modes side by side (issue 13): not a test.
 bench-abs: absim
 	@sh scripts/bench-abs ./absim
+
+# The dashboard's CPU, frame time, writes and memory at 1x (tmux, strace).
+bench-tui: absim
+	@sh bench/tui.sh ./absim
 
 PRESET_FILES = $(notdir $(wildcard presets/*.ini))
 
