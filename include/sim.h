@@ -195,6 +195,7 @@ sim *sim_branch(const sim_snapshot *snap, char *err, size_t errlen);
 sim_snapring *sim_snapring_new(int capacity, double interval_s);  /* NULL: bad args, OOM */
 void sim_snapring_free(sim_snapring *r);                          /* NULL is a no-op */
 void sim_set_snapring(sim *s, sim_snapring *r);  /* takes one at once; NULL detaches */
+sim_snapring *sim_get_snapring(const sim *s);    /* the one attached, NULL if none */
 int sim_snapring_push(sim_snapring *r, const sim *s);    /* index of the new one */
 const sim_snapshot *sim_snapring_at(const sim_snapring *r, double t_s); /* latest <= t */
 const sim_snapshot *sim_snapring_get(const sim_snapring *r, int i);    /* oldest first */

@@ -1840,6 +1840,11 @@ static void snapring_auto(sim *s)
 	snapring_add(r, s, 0);
 }
 
+sim_snapring *sim_get_snapring(const sim *s)
+{
+	return s->ring;
+}
+
 void sim_set_snapring(sim *s, sim_snapring *r)
 {
 	s->ring = r;
