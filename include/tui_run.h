@@ -61,18 +61,20 @@ typedef enum {
 	TUI_EV_PASSIVE,     /* the ABS of a wheel turns passive (P_arm, V_min) */
 	TUI_EV_INPUT,       /* a live input change (pedal, mu, steer, ABS)     */
 	TUI_EV_END,         /* the run stopped, reached t_end or failed        */
+	TUI_EV_PLOT,        /* a plot written (its PNG's absolute path)        */
 	TUI_EV_KINDS
 } tui_event_kind;
 
 #define TUI_EV_LOCK_RADPS 0.1
 #define TUI_EV_RELEASE_RADPS 0.5
 #define TUI_EV_MAX 4096      /* entries kept (the newest)                */
+#define TUI_EV_TEXT 160      /* room for a plot's absolute path          */
 
 typedef struct {
 	double t_s;
 	int wheel;              /* 0..3 (absim_wheel order), -1: the run     */
 	tui_event_kind kind;
-	char text[40];          /* "dump", "pedal 35 kgf", ...               */
+	char text[TUI_EV_TEXT]; /* "dump", "pedal 35 kgf", "plot slip /..."   */
 } tui_event;
 
 typedef struct {

@@ -44,6 +44,7 @@
 #include "runtable.h"
 #include "sim.h"
 #include "tui_app.h"
+#include "tui_replay.h"
 #include <term.h>         /* setupterm, tigetstr: the TERM check */
 
 #define ADVANCE_BUDGET_S 0.020   /* simulation work per pass, wall seconds */
@@ -52,7 +53,7 @@
 #define STEER_STEP_DEG 0.1
 #define MU_STEP 0.05
 
-enum { OPT_SET = 1, OPT_COMPARE, OPT_COMPARE_ABS };
+enum { OPT_SET = 1, OPT_COMPARE, OPT_COMPARE_ABS, OPT_PLOTS };
 
 static const opts_spec tui_opts[] = {
 	{ "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE",
@@ -61,11 +62,14 @@ static const opts_spec tui_opts[] = {
 	  "compare mode: run PRESET (A) and preset OTHER (B) side by side" },
 	{ "compare-abs", 0, OPTS_FLAG, OPT_COMPARE_ABS, NULL,
 	  "compare mode: PRESET (A) against itself with ABS off, or fixed (B)" },
+	{ "plots", 0, OPTS_VALUE, OPT_PLOTS, "sixel|text|png|window",
+	  "plot keys: picture in the terminal (sixel, text), the PNG only, or a window" },
 	OPTS_END_TABLE
 };
 
 const opts_command cli_tui_command = {
-	"tui", "[PRESET] [--compare OTHER | --compare-abs] [--set SECTION.KEY=VALUE]...",
+	"tui", "[PRESET] [--compare OTHER | --compare-abs] [--plots sixel|text|png|window]\n"
+	"[--set SECTION.KEY=VALUE]...",
 	"The live dashboard of PRESET (default: default) on the terminal.", tui_opts
 };
 
@@ -538,6 +542,10 @@ static void start_plot(tui_app *a, plot_kind kind);
 
 static void handle_key(tui_app *a, int ch)
 {
+	if (tui_replay_key(a, ch)) {     /* replay, branch, plots (tui_replay.c) */
+		a->dirty = 1;
+		return;
+	}
 	if (a->help && ch != KEY_RESIZE && ch != 'q' && ch != KEY_F(10)) {
 		/* ? turns the page, any other key closes the help */
 		a->help = (ch == '?' && a->help == 1) ? 2 : 0;
@@ -914,6 +922,7 @@ static void loop(tui_app *a)
 		int idle, ch, moved = 0;
 
 		reap_plots(a);
+		tui_replay_poll(a);
 		if (!a->paused && !all_done(a))
 			moved = advance(a);
 		idle = a->paused || all_done(a);
@@ -1002,6 +1011,12 @@ static int tui_parse(int argc, char **argv, tui_args *ta)
 			ta->compare = val;
 		else if (c == OPT_COMPARE_ABS)
 			ta->compare_abs = 1;
+		else if (c == OPT_PLOTS) {
+			if (tui_replay_option(val) != 0) {
+				cli_error("--plots %s: expected sixel, text, png or window", val);
+				return EXIT_USAGE;
+			}
+		}
 		else
 			ta->sets[ta->nsets++] = val;
 	}
@@ -1061,6 +1076,7 @@ static int tui_act(tui_app *a)
 	setlocale(LC_CTYPE, "");
 	atexit(restore_at_exit);
 	stderr_redirect();
+	tui_replay_probe();         /* the DA1 query, before curses */
 	tui_screen = newterm(NULL, stdout, stdin);
 	if (!tui_screen) {
 		terminal_restore();
@@ -1111,6 +1127,7 @@ static void tui_free(tui_app *a)
 	free(a->xs);
 	for (k = 0; k < 4; k++)
 		free(a->ys[k]);
+	tui_replay_free();
 	tui_run_free(&a->run[0]);
 	tui_run_free(&a->run[1]);
 	free(a);

@@ -80,7 +80,8 @@ const tui_event *tui_events_first(const tui_events *ev, int wheel, tui_event_kin
 const char *tui_event_kind_name(tui_event_kind k)
 {
 	static const char *const names[TUI_EV_KINDS] = {
-		"brake", "dump", "hold", "reapply", "lock", "release", "passive", "input", "end"
+		"brake", "dump", "hold", "reapply", "lock", "release", "passive", "input", "end",
+		"plot"
 	};
 
 	return (int)k >= 0 && k < TUI_EV_KINDS ? names[k] : "?";

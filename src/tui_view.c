@@ -13,6 +13,7 @@
 
 #include "abs.h"
 #include "tui_app.h"
+#include "tui_replay.h"
 
 /* ---- colours and attributes -------------------------------------------- */
 
@@ -208,7 +209,7 @@ static void draw_status(tui_app *a)
 	st.preset = r->preset;
 	st.t_s = view_t(r);
 	st.speed = tui_speed_label(a->speed_idx);
-	st.state = run_state(a, r);
+	st.state = tui_replay_state(a) ? tui_replay_state(a) : run_state(a, r);
 	st.mu = p->mu;
 	st.pedal_kgf = p->maneuver.pedal_kgf;
 	st.steer_deg = tui_steer_now_deg(r->s);
@@ -876,12 +877,14 @@ static void draw_cstatus(const tui_app *a)
 	if (a->C.cols >= 100)
 		snprintf(line, sizeof line, "compare  t=%7.3f s  %-5s  %-5s  mu %.2f  pedal %3.0f kgf  "
 		         "steer %+.2f deg  keys: %s (Tab)", t, tui_speed_label(a->speed_idx),
-		         state_run ? (a->paused ? "PAUSE" : "RUN") : "STOP", p->mu,
+		         tui_replay_state(a) ? tui_replay_state(a)
+		         : state_run ? (a->paused ? "PAUSE" : "RUN") : "STOP", p->mu,
 		         p->maneuver.pedal_kgf, tui_steer_now_deg(r->s), keys);
 	else
 		snprintf(line, sizeof line, "compare t=%6.3fs %-5s %-5s mu=%.2f pedal=%.0fkgf "
 		         "steer=%+.2fdeg keys=%s", t, tui_speed_label(a->speed_idx),
-		         state_run ? (a->paused ? "PAUSE" : "RUN") : "STOP", p->mu,
+		         tui_replay_state(a) ? tui_replay_state(a)
+		         : state_run ? (a->paused ? "PAUSE" : "RUN") : "STOP", p->mu,
 		         p->maneuver.pedal_kgf, tui_steer_now_deg(r->s), keys);
 	attrset(at);
 	mvhline(0, 0, ' ' | at, a->C.cols);
@@ -992,7 +995,8 @@ static void draw_help_line(const tui_app *a, tui_rect r)
 		{ "?", "Help" }, { "q", "Quit" }, { "Spc", "Pause" }, { "n", "Step" },
 		{ "+-", "Speed" }, { "Up/Dn", "Pedal" }, { "Lt/Rt", "Steer" }, { "a", "ABS" },
 		{ "m/M", "Mu" }, { "r", "Restart" }, { "c", "Compare" }, { "Tab", "Keys" },
-		{ "1-4/w", "Focus" }, { "L", "Log" }, { "e", "CSV" }, { "p/l/t/j", "Plot" },
+		{ "1-4/w", "Focus" }, { "L", "Log" }, { "e", "CSV" }, { "p/l/t/j/s", "Plot" },
+		{ ",.[]", "Replay" }, { "b", "Branch" },
 	};
 	int n = (int)(sizeof items / sizeof items[0]), ok[32], ol[32], i;
 	attr_t key = a->color ? pair_attr(a, CP_KEY) : A_REVERSE;
@@ -1022,7 +1026,8 @@ static const char *const help_keys[] = {
 	"1-4 w 0    wheel focus FL FR RL RR, w next wheel, 0 off",
 	"L          event log (dump, hold, reapply, lock, inputs)",
 	"e          export the run(s) so far as CSV",
-	"p l t j    plot phase plane, root locus, time, trajectory",
+	"p l t j s  plot phase, root locus, time, path, slip on screen (Esc)",
+	", . < > [ ] Home End  replay; b branches there (arrows m M a: inputs)",
 	"v          eigenvalue plot: root locus / history",
 	"? F1       help (another key closes it)",
 	"q F10 ^C   quit",
@@ -1147,10 +1152,12 @@ void tui_draw(tui_app *a)
 			draw_single(a);
 		draw_msg(a, a->L.msg);
 		draw_help_line(a, a->L.help);
+		tui_replay_draw(a);
 		if (a->help)
 			draw_help_overlay(a);
 	}
 	refresh();
+	tui_replay_after_refresh(a);
 	a->draw_ms += 0.1 * (1e3 * (tui_now_s() - t0) - a->draw_ms);
 	a->dirty = 0;
 }

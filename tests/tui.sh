@@ -373,9 +373,11 @@ else
 	bad "p: no plot message" "$scr"
 fi
 if command -v gnuplot >/dev/null 2>&1; then
-	if wait_for 'plot phase: wrote absim-default-phase-[0-9-]+\.png' 300; then
-		f=$(sed -n 's/.*plot phase: wrote \(absim-default-phase-[0-9-]*\.png\).*/\1/p' "$scr" | head -n 1)
-		if [ -s "$work/$f" ] && [ "$(head -c 4 "$work/$f" | tail -c 3)" = PNG ]; then
+	# issue 15: an absolute name, and (no DISPLAY) the plot on screen,
+	# which Esc closes
+	if wait_for 'plot phase: wrote /[^ ]*/absim-default-phase-[0-9-]+\.png' 300; then
+		f=$(sed -n 's/.*plot phase: wrote \(\/[^ ]*\/absim-default-phase-[0-9-]*\.png\).*/\1/p' "$scr" | head -n 1)
+		if [ -s "$f" ] && [ "$(head -c 4 "$f" | tail -c 3)" = PNG ] && [ "$(dirname "$f")" -ef "$work" ]; then
 			ok "the plot is written as a PNG ($f)"
 		else
 			bad "plot file '$f'" "$scr"
@@ -383,6 +385,8 @@ if command -v gnuplot >/dev/null 2>&1; then
 	else
 		bad "p: no plot written" "$scr"
 	fi
+	T send-keys -t t Escape
+	wait_gone '^ plot phase \(text; Esc closes\)' 100 >/dev/null
 else
 	if wait_for 'plot phase: failed' 300; then ok "p without gnuplot: reported"; else bad "p without gnuplot" "$scr"; fi
 fi
