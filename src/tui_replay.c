@@ -320,7 +320,14 @@ static int branch_run(tui_app *a, int j, double t, char *err, size_t errlen)
 	r->done = 0;
 	r->st = SIM_RUNNING;
 	r->view = -1;
-	tui_verdict_reset(&a->verdict[j]);
+	/* the verdict as it stood at the branch instant: replayed over what
+	 * the ring kept (hysteresis state included) */
+	tui_verdict_reset(&r->verdict);
+	for (i = 0; i < ring_count(r->rg); i++) {
+		const sim_sample *k = ring_at(r->rg, i);
+
+		tui_verdict_update(&r->verdict, &k->stab, k->t_stab_s, k->V_mps);
+	}
 	return 0;
 }
 

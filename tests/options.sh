@@ -35,7 +35,7 @@ done
 # every option of every command is in the top-level help, and each has a
 # case below (a new option without one fails here)
 CASES="run:--set run:--csv run:--json run:--dt-out run:--quiet show:--set presets:--keys
-tui:--set tui:--compare tui:--compare-abs plot:--from plot:--kind plot:--label plot:--out plot:--size plot:--term
+tui:--set tui:--compare tui:--compare-abs tui:--plots plot:--from plot:--kind plot:--label plot:--out plot:--size plot:--term
 plot:--script plot:--set plot:--xrange plot:--yrange
 plot:--x plot:--y plot:--z plot:--by plot:--diff
 sweep:--vary sweep:--cases sweep:--design sweep:--samples sweep:--seed sweep:--jobs
@@ -90,6 +90,10 @@ check "tui --compare-abs parses (the error is the terminal)" 'grep -q "needs a t
 check "tui --compare-abs=1: exit 2" '[ $? -eq 2 ] && grep -q -- "--compare-abs takes no value" "$T/err"'
 "$ABSIM" tui fig3-7-abs --compare-abs --compare fig3-7 < /dev/null 2> "$T/err"
 check "tui --compare with --compare-abs: exit 2" '[ $? -eq 2 ] && grep -q "exclude each other" "$T/err"'
+"$ABSIM" tui fig3-7-abs --plots=text < /dev/null 2> "$T/err"
+check "tui --plots=text parses (the error is the terminal)" 'grep -q "needs a terminal" "$T/err"'
+"$ABSIM" tui fig3-7-abs --plots=jpeg < /dev/null 2> "$T/err"
+check "tui --plots=jpeg: exit 2, named" '[ $? -eq 2 ] && grep -q -- "--plots" "$T/err"'
 "$ABSIM" run default --csv "$T/from.csv" --dt-out 0.1 --quiet
 P="--script $T/p.gp"
 form "plot --kind" --kind slip "$T/p.gp" -- plot default $P
