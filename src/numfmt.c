@@ -192,5 +192,12 @@ int numfmt_shortest(char *buf, double x)
 		else
 			lo = mid + 1;
 	}
-	return snprintf(buf, NUMFMT_BUFSZ, "%.*g", hi, x);
+	int n = snprintf(buf, NUMFMT_BUFSZ, "%.*g", hi, x);
+	/* %g writes a whole number with trailing zeros (50, 1200) as 5e+01,
+	 * 1.2e+03: below 1e16 write its digits instead (exactly the same
+	 * value, since such a double is a whole number) */
+	const char *e = strchr(buf, 'e');
+	if (e && e[1] == '+' && atoi(e + 2) < NUMFMT_WHOLE_EXP)
+		n = snprintf(buf, NUMFMT_BUFSZ, "%.0f", x);
+	return n;
 }

@@ -186,8 +186,12 @@ static int shortest_linear(char *buf, double x)
 {
 	for (int p = 1; p <= 17; p++) {
 		int n = snprintf(buf, NUMFMT_BUFSZ, "%.*g", p, x);
-		if (strtod(buf, NULL) == x)
+		if (strtod(buf, NULL) == x) {
+			const char *e = strchr(buf, 'e');
+			if (e && e[1] == '+' && atoi(e + 2) < 16)   /* a whole number */
+				n = snprintf(buf, NUMFMT_BUFSZ, "%.0f", x);
 			return n;
+		}
 	}
 	return -1;
 }
@@ -226,6 +230,16 @@ static void test_shortest(void **state)
 	assert_string_equal(b, "0.1");
 	numfmt_shortest(b, NAN);
 	assert_string_equal(b, "null");
+	numfmt_shortest(b, 50.0);               /* not 5e+01 */
+	assert_string_equal(b, "50");
+	numfmt_shortest(b, -1200.0);
+	assert_string_equal(b, "-1200");
+	numfmt_shortest(b, 1e15);
+	assert_string_equal(b, "1000000000000000");
+	numfmt_shortest(b, 1e16);
+	assert_string_equal(b, "1e+16");
+	numfmt_shortest(b, 1e-5);
+	assert_string_equal(b, "1e-05");
 }
 
 static int report(void **state)
