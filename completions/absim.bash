@@ -121,12 +121,13 @@ _absim()
 				;;
 			*)
 				# a value of a few words, as the usage shows it:
-				# "--kind phase|rootlocus|...", "--design grid|lhs"
+				# "--kind phase|rootlocus|...", "--design grid|lhs", and
+				# every usage line's own "--kind sweep", "--kind iso7975"
 				local w
 				w=$("$prog" "$cmd" --help 2>/dev/null |
-					grep -o -- "$opt [a-z][a-z0-9]*\(|[a-z][a-z0-9]*\)\{1,\}" | head -n 1)
-				w=${w#"$opt "}
-				[[ -n $w ]] && cands=($(compgen -P "$pre" -W "${w//|/ }" -- "$val"))
+					grep -o -- "$opt [a-z][a-z0-9]*\(|[a-z][a-z0-9]*\)*" |
+					sed "s/^$opt //" | tr '|' ' ')
+				[[ -n $w ]] && cands=($(compgen -P "$pre" -W "$w" -- "$val"))
 				;;
 			esac
 		elif [[ $word == -* ]]; then

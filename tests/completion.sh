@@ -110,7 +110,7 @@ done
 while read -r name _; do
 	has "absim run ${name%?}" "$name"
 done < <("$ABSIM" presets)
-has "absim plot default --kind " phase rootlocus time slip path tire brake
+has "absim plot default --kind " phase rootlocus time slip path tire brake sweep heatmap iso7975
 has "absim plot default --kind=ti" tire
 has "absim sweep default --design " grid lhs
 has "absim sweep default --vary abs.mo" abs.mode=
