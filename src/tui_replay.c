@@ -320,7 +320,14 @@ static int branch_run(tui_app *a, int j, double t, char *err, size_t errlen)
 	r->done = 0;
 	r->st = SIM_RUNNING;
 	r->view = -1;
-	tui_verdict_reset(&a->verdict[j]);
+	/* the stability verdict (fed every sample, tui_run.h) replayed over
+	 * the record as it now is */
+	tui_verdict_reset(&r->verdict);
+	for (i = 0; i < ring_count(r->rg); i++) {
+		const sim_sample *s = ring_at(r->rg, i);
+
+		tui_verdict_update(&r->verdict, &s->stab, s->t_stab_s, s->V_mps);
+	}
 	return 0;
 }
 
