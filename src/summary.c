@@ -548,6 +548,14 @@ void summary_write_text(const summary *m, FILE *f)
 	        m->preset, p->mu, p->maneuver.speed_kph, p->maneuver.pedal_kgf,
 	        p->maneuver.steer_deg, abs_mode_name(p->abs.mode),
 	        p->solver.wheel == WHEEL_IDA ? "IDA" : "analytic wheels");
+	if (!v->road_uniform) {
+		fputs("  road not uniform: mean mu under", f);
+		for (int k = 0; k < ABSIM_NWHEELS; k++) {
+			fprintf(f, " %s ", absim_wheel_uc(k));
+			tnum(f, 2, v->mu_wheel_mean[k]);
+		}
+		fputs(" (onset to the end; the ideal decel is for these)\n", f);
+	}
 	if (v->stopped)
 		fprintf(f, "  stopped %.3f s after brake onset in %.2f m\n", v->stop_time_s,
 		        v->stopping_distance_m);
