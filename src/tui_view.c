@@ -977,6 +977,27 @@ static void draw_compare(tui_app *a)
 
 /* ---- the common rows ----------------------------------------------------- */
 
+/* On a non-uniform road (issue 12), the friction under each wheel of run
+ * A and the road ahead of its front wheels; 0 on a uniform road. */
+static int draw_road(const tui_app *a, tui_rect r)
+{
+	const tui_run *run = &a->run[0];
+	const sim_sample *c = tui_run_view(run);
+	const absim_params *p = sim_params(run->s);
+	double mu[4];
+	char line[256];
+	road rd;
+
+	road_init(&rd, p);
+	if (road_is_uniform(&rd) && rd.side[ROAD_LEFT].base == p->mu)
+		return 0;
+	for (int k = 0; k < 4; k++)
+		mu[k] = c->w[k].mu;
+	tui_road_line(line, sizeof line, r.w, mu, &rd, c->road_s_m + p->vehicle.a_m);
+	put(r.y, r.x, r.w, A_NORMAL, line);
+	return 1;
+}
+
 static void draw_msg(const tui_app *a, tui_rect r)
 {
 	int running = 0, i;
@@ -985,6 +1006,8 @@ static void draw_msg(const tui_app *a, tui_rect r)
 		running += a->plots[i].pid > 0;
 	if (a->msg[0] && tui_now_s() < a->msg_until)
 		put(r.y, r.x, r.w, pair_attr(a, a->msg_pair) | A_BOLD, a->msg);
+	else if (!a->run[0].done && draw_road(a, r))
+		;                       /* the road row */
 	else if (a->nrun == 1 && a->run[0].done)
 		putf(r.y, r.x, r.w, A_BOLD, "%s at t=%.3f s; r restarts", end_word(&a->run[0]),
 		     sim_time(a->run[0].s));
