@@ -76,6 +76,8 @@ typedef struct {
 	double a_ref_margin_g;  /* reference slope = a_est + this                */
 	double a_ref_min_g, a_ref_max_g;  /* bounds of the reference slope       */
 	double tau_a_s;         /* filter time constant of a_est                 */
+	double t_step_ramp_s;   /* step phase: the rate grows by R_step every this
+	                           long without a lock; 0 = constant rate        */
 	double t_unsupported_s; /* estimated reference: no wheel set it for this
 	                           long -> a support pulse on the faster rear     */
 	double t_pulse_max_s;   /* longest support pulse                          */
@@ -111,6 +113,7 @@ typedef struct {
 	double t_mem_s[ABS_ECU_NWHEELS];        /* time of the first memory      */
 	double P_goal_Pa[ABS_ECU_NWHEELS];      /* step phase: pressure aimed at */
 	int reacc[ABS_ECU_NWHEELS];             /* aw passed +a since the dump    */
+	double t_step_s[ABS_ECU_NWHEELS];       /* entry into the step phase      */
 	double P_line_Pa[2];                    /* line pressures assumed at the last tick: front, rear */
 	double a_est_mps2;                      /* estimated deceleration (> 0 braking) */
 	double a_ref_mps2;                      /* reference slope in force      */

@@ -47,7 +47,9 @@
  *  5 reapply  FAST            TRIG -> 3
  *                             memory: P_est >= kappa P_mem; else aw < +a_acc -> 2
  *  2 step     FAST if P_est < P_goal, else HOLD (P_goal = P_est on entry,
- *             then + R_step Ts every tick): TRIG -> 3
+ *             then + (1 + t_step/t_step_ramp) R_step Ts every tick, t_step
+ *             the time in the phase; SLOW instead of FAST when
+ *             R_step <= R_slow): TRIG -> 3
  *
  *    Entry into 3 from 1, 2 or 5 counts a cycle and stores the pressure
  *    memory P_mem = P_est (use_memory).
@@ -115,6 +117,7 @@ void abs_ecu_params_default(abs_ecu_params *p)
 	p->a_ref_min_g = 0.1;
 	p->a_ref_max_g = 1.3;
 	p->tau_a_s = 0.05;
+	p->t_step_ramp_s = 0.2;
 	p->t_unsupported_s = 1.0;
 	p->t_pulse_max_s = 0.15;
 	p->kT_front = 2.290e-3 * 0.76 * 0.105;   /* MODEL.md 6.3, (6.7) */
@@ -150,6 +153,7 @@ void abs_ecu_init(const abs_ecu_params *p, abs_ecu_state *s,
 		s->t_mem_s[k] = 0.0;
 		s->P_goal_Pa[k] = 0.0;
 		s->reacc[k] = 0;
+		s->t_step_s[k] = 0.0;
 		s->lam1[k] = k < 2 ? p->lam_front_lo : p->lam_rear_lo;
 	}
 	s->have_prev = 0;
@@ -399,10 +403,16 @@ unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 		else if ((ph == ABS_ECU_PH_DUMP || ph == ABS_ECU_PH_HOLD) &&
 		         s->aw_mps2[k] >= p->a_acc_g * ECU_G)
 			s->reacc[k] = 1;
-		if (ph == ABS_ECU_PH_STEP && s->phase[k] != ABS_ECU_PH_STEP)
+		if (ph == ABS_ECU_PH_STEP && s->phase[k] != ABS_ECU_PH_STEP) {
 			s->P_goal_Pa[k] = s->P_est_Pa[k];
-		else if (ph == ABS_ECU_PH_STEP)
-			s->P_goal_Pa[k] += s->R_step_Paps * Ts;
+			s->t_step_s[k] = in->t_s;
+		} else if (ph == ABS_ECU_PH_STEP) {
+			/* the longer the wheel takes the steps without locking, the
+			 * faster they come (the road may have become better) */
+			double f = p->t_step_ramp_s > 0.0
+			           ? 1.0 + (in->t_s - s->t_step_s[k]) / p->t_step_ramp_s : 1.0;
+			s->P_goal_Pa[k] += f * s->R_step_Paps * Ts;
+		}
 		s->phase[k] = ph;
 		s->valve[k] = phase_valve(p, s, k);
 	}

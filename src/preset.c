@@ -386,6 +386,8 @@ static const key_def key_table[] = {
 	    "adaptive: step build rate at a_lo"),
 	NUM("abs", "adaptive_r_step_hi_MPaps", "MPa/s", abs.ecu.R_step_hi_Paps, MPA, GE, 0.01, LE, 1e5,
 	    "adaptive: step build rate at a_hi"),
+	NUM("abs", "adaptive_t_step_ramp_s", "s", abs.ecu.t_step_ramp_s, 1, GE, 0, LE, 100,
+	    "adaptive: the step rate grows by R_step every this long without a lock; 0 = constant"),
 	NUM("abs", "adaptive_a_dec_margin_g", "g", abs.ecu.a_dec_margin_g, 1, GE, 0, LE, 100,
 	    "adaptive: -a threshold = a_est + this"),
 	NUM("abs", "adaptive_kappa", "", abs.ecu.kappa, 1, GE, 0, LE, 1,

@@ -211,8 +211,8 @@ static void test_key_table(void **state)
 	(void)state;
 	/* every field of absim_params has a key: 1 + 15 + 15 + 1 + 13 + 19 + 25 + 12,
 	 * + 7 [road] + 6 [driver] + 4 procedure keys (issue 12), + 1 [brake]
-	 * proportioning and 28 [abs] adaptive, EBD and sensor keys (issue 13) */
-	assert_int_equal(n, 147);
+	 * proportioning and 29 [abs] adaptive, EBD and sensor keys (issue 13) */
+	assert_int_equal(n, 148);
 	for (int i = 0; i < n; i++) {
 		const char *key = preset_key_name(i, &sec);
 		assert_non_null(key);
