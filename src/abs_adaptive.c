@@ -53,14 +53,17 @@
  *
  *    Entry into 3 from 1, 2 or 5 counts a cycle and stores the pressure
  *    memory P_mem = P_est (use_memory).
- * 7. Overrides of the valve command, in this order (each only turns a
- *    pressure rise - APPLY, FAST, SLOW - into HOLD, or, select-low, a
- *    command into DUMP):
+ * 7. Overrides of the valve command, in this order:
  *    EBD (ebd), rear wheels: HOLD while lam_r > (lam_fl + lam_fr)/2 + ebd_margin;
+ *    while split mu is detected (front memories apart by more than
+ *    split_ratio, or one front cycling for t_split and the other not):
  *    yaw-moment build-up delay (gma), front wheel k, other front j with a
- *    memory: HOLD while P_est,k >= P_mem,j + gma_margin + R_gma (t - t_mem,j);
- *    select-low (select_low): each rear gets the lower-pressure command of
- *    the two (DUMP < HOLD < SLOW < FAST = APPLY).
+ *    memory, P_cap = P_mem,j + gma_margin + R_gma (t - t_mem,j): HOLD at
+ *    P_cap, DUMP above P_cap + R_fast Ts;
+ *    select-low (select_low on, or split while split mu is detected): the
+ *    rear wheel with the larger slip governs, the other follows its
+ *    estimated pressure (DUMP above, FAST below, else the same command)
+ *    unless it dumps for itself.
  */
 #include <math.h>
 
@@ -130,8 +133,8 @@ void abs_ecu_params_default(abs_ecu_params *p)
 	p->split_ratio = 1.6;
 	p->t_split_s = 0.2;
 	p->gma = 1;
-	p->gma_margin_Pa = 1e6;
-	p->R_gma_Paps = 10e6;
+	p->gma_margin_Pa = 0.5e6;
+	p->R_gma_Paps = 0.5e6;
 	p->use_memory = 1;
 	p->use_adapt = 1;
 }
@@ -422,16 +425,6 @@ unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 		if (p->ebd && !s->passive[k] && raises(s->valve[k]) &&
 		    abs_ebd_hold(s->lam[k], s->lam[0], s->lam[1], p->ebd_margin))
 			s->valve[k] = ABS_ECU_HOLD;
-	if (p->gma)
-		for (k = 0; k < 2; k++) {
-			int j = 1 - k;
-			if (s->passive[k] || !raises(s->valve[k]) || !(s->P_mem_Pa[j] > 0.0))
-				continue;
-			double cap = s->P_mem_Pa[j] + p->gma_margin_Pa +
-			             p->R_gma_Paps * (in->t_s - s->t_mem_s[j]);
-			if (s->P_est_Pa[k] >= cap)
-				s->valve[k] = ABS_ECU_HOLD;
-		}
 	/* split mu: the front memories far apart, or one front cycling for
 	 * t_split while the other never has */
 	int split = 0;
@@ -443,6 +436,19 @@ unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 			split = in->t_s - (m0 > 0.0 ? s->t_mem_s[0] : s->t_mem_s[1]) >= p->t_split_s;
 	}
 	s->split = split;
+	if (p->gma && split)
+		for (k = 0; k < 2; k++) {
+			int j = 1 - k;
+			if (s->passive[k] || s->valve[k] == ABS_ECU_DUMP || !(s->P_mem_Pa[j] > 0.0))
+				continue;
+			double cap = s->P_mem_Pa[j] + p->gma_margin_Pa +
+			             p->R_gma_Paps * (in->t_s - s->t_mem_s[j]);
+			/* above the allowance by more than a fast step: lower it */
+			if (s->P_est_Pa[k] >= cap + p->R_fast_Paps * Ts)
+				s->valve[k] = ABS_ECU_DUMP;
+			else if (s->P_est_Pa[k] >= cap && raises(s->valve[k]))
+				s->valve[k] = ABS_ECU_HOLD;
+		}
 	if ((p->select_low == ABS_ECU_SL_ON || (p->select_low == ABS_ECU_SL_SPLIT && split)) &&
 	    !s->passive[2] && !s->passive[3]) {
 		/* the rear wheel that slips more governs; the other follows its
