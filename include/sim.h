@@ -73,13 +73,13 @@ typedef struct {
 	double slip_thr_front, slip_thr_rear;  /* NaN when ABS off              */
 	int abs_mode;                  /* abs_mode in force                     */
 	double mu_road;
-	double abs_decel_est_mps2;     /* adaptive ABS: estimated deceleration a_est */
-	double abs_decel_thr_mps2;     /* adaptive ABS: -a threshold in force;
-	                                  both NaN in other modes                */
 	/* The CG's road coordinate (the origin of road.segments_from), m; NaN
 	 * where positions do not count: a road without boundaries, or before
 	 * onset with segments_from = brake. */
 	double road_s_m;
+	double abs_decel_est_mps2;     /* adaptive ABS: estimated deceleration a_est */
+	double abs_decel_thr_mps2;     /* adaptive ABS: -a threshold in force;
+	                                  both NaN in other modes                */
 	double kinetic_energy_J;
 	int braking;                   /* t >= brake onset                       */
 } sim_sample;
@@ -207,6 +207,7 @@ sim *sim_branch(const sim_snapshot *snap, char *err, size_t errlen);
 sim_snapring *sim_snapring_new(int capacity, double interval_s);  /* NULL: bad args, OOM */
 void sim_snapring_free(sim_snapring *r);                          /* NULL is a no-op */
 void sim_set_snapring(sim *s, sim_snapring *r);  /* takes one at once; NULL detaches */
+sim_snapring *sim_get_snapring(const sim *s);    /* the one attached, NULL if none */
 int sim_snapring_push(sim_snapring *r, const sim *s);    /* index of the new one */
 const sim_snapshot *sim_snapring_at(const sim_snapring *r, double t_s); /* latest <= t */
 const sim_snapshot *sim_snapring_get(const sim_snapring *r, int i);    /* oldest first */

@@ -30,7 +30,7 @@
  * The sample on screen: tui_run_view(&r) - the newest sample, or, when
  * r.view >= 0, ring_at(r.rg, r.view) (replay sets r.view; every draw
  * function of the dashboard shows tui_run_view() and the record up to its
- * time, never the sim itself).
+ * time, never the sim itself); tui_run_verdict(&r) its stability verdict.
  *
  * The event log: r.ev, a bounded list of tui_event (time, wheel, kind,
  * text) in time order; tui_events_at(&r.ev, i), tui_events_count(), and
@@ -44,6 +44,7 @@
 #include "ring.h"
 #include "sim.h"
 #include "summary.h"
+#include "tui_draw.h"
 
 /* At most this many bytes of samples per run (about 17600 samples: 88 s
  * of simulated time at a 5 ms tick); two runs in compare mode. */
@@ -61,18 +62,20 @@ typedef enum {
 	TUI_EV_PASSIVE,     /* the ABS of a wheel turns passive (P_arm, V_min) */
 	TUI_EV_INPUT,       /* a live input change (pedal, mu, steer, ABS)     */
 	TUI_EV_END,         /* the run stopped, reached t_end or failed        */
+	TUI_EV_PLOT,        /* a plot written (its PNG's absolute path)        */
 	TUI_EV_KINDS
 } tui_event_kind;
 
 #define TUI_EV_LOCK_RADPS 0.1
 #define TUI_EV_RELEASE_RADPS 0.5
 #define TUI_EV_MAX 4096      /* entries kept (the newest)                */
+#define TUI_EV_TEXT 160      /* room for a plot's absolute path          */
 
 typedef struct {
 	double t_s;
 	int wheel;              /* 0..3 (absim_wheel order), -1: the run     */
 	tui_event_kind kind;
-	char text[40];          /* "dump", "pedal 35 kgf", ...               */
+	char text[TUI_EV_TEXT]; /* "dump", "pedal 35 kgf", "plot slip /..."   */
 } tui_event;
 
 typedef struct {
@@ -115,6 +118,7 @@ typedef struct {
 	sim_status st;
 	int done;
 	long view;              /* -1 live, else the ring index shown          */
+	tui_verdict verdict;    /* the stability verdict, fed every sample     */
 	double p_scale_Pa;      /* full scale of the pressure bars            */
 } tui_run;
 
@@ -134,5 +138,9 @@ sim_status tui_run_step(tui_run *r);
 void tui_run_input(tui_run *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 const summary_values *tui_run_result(const tui_run *r);
 const sim_sample *tui_run_view(const tui_run *r);
+/* The stability verdict (with hysteresis, tui_draw.h) at the view sample:
+ * the live one, or for a view into the record the verdict replayed over
+ * the kept samples up to it. */
+tui_stab tui_run_verdict(const tui_run *r);
 
 #endif

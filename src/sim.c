@@ -1189,9 +1189,9 @@ void sim_current_sample(const sim *s, sim_sample *out)
 	                     : s->t_thr == s->t ? s->thr_rear_used
 	                     : abs_threshold(&s->p.abs, &s->abs, W_RL);
 	out->mu_road = s->mp.mu_road;
+	out->road_s_m = s->ix_s >= 0 && s->road_live ? y[s->ix_s] - s->s_origin : NAN;
 	out->abs_decel_est_mps2 = s->p.abs.mode == ABS_ADAPTIVE ? s->abs.ecu.a_est_mps2 : NAN;
 	out->abs_decel_thr_mps2 = s->p.abs.mode == ABS_ADAPTIVE ? s->abs.ecu.a_dec_mps2 : NAN;
-	out->road_s_m = s->ix_s >= 0 && s->road_live ? y[s->ix_s] - s->s_origin : NAN;
 	out->kinetic_energy_J = vehicle_kinetic_energy(&s->p.vehicle, &x);
 	out->braking = m.braking;
 }
@@ -1976,6 +1976,11 @@ static void snapring_auto(sim *s)
 	if (s->dae && !s->need_restart && s->t < r->next_t + 0.5 * r->interval_s - T_SAME_S)
 		return;
 	snapring_add(r, s, 0);
+}
+
+sim_snapring *sim_get_snapring(const sim *s)
+{
+	return s->ring;
 }
 
 void sim_set_snapring(sim *s, sim_snapring *r)

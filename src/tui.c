@@ -44,6 +44,7 @@
 #include "runtable.h"
 #include "sim.h"
 #include "tui_app.h"
+#include "tui_replay.h"
 #include <term.h>         /* setupterm, tigetstr: the TERM check */
 
 #define ADVANCE_BUDGET_S 0.020   /* simulation work per pass, wall seconds */
@@ -52,7 +53,7 @@
 #define STEER_STEP_DEG 0.1
 #define MU_STEP 0.05
 
-enum { OPT_SET = 1, OPT_COMPARE, OPT_COMPARE_ABS };
+enum { OPT_SET = 1, OPT_COMPARE, OPT_COMPARE_ABS, OPT_PLOTS };
 
 static const opts_spec tui_opts[] = {
 	{ "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE",
@@ -61,11 +62,14 @@ static const opts_spec tui_opts[] = {
 	  "compare mode: run PRESET (A) and preset OTHER (B) side by side" },
 	{ "compare-abs", 0, OPTS_FLAG, OPT_COMPARE_ABS, NULL,
 	  "compare mode: PRESET (A) against itself with ABS off, or fixed (B)" },
+	{ "plots", 0, OPTS_VALUE, OPT_PLOTS, "sixel|text|png|window",
+	  "plot keys: picture in the terminal (sixel, text), the PNG only, or a window" },
 	OPTS_END_TABLE
 };
 
 const opts_command cli_tui_command = {
-	"tui", "[PRESET] [--compare OTHER | --compare-abs] [--set SECTION.KEY=VALUE]...",
+	"tui", "[PRESET] [--compare OTHER | --compare-abs] [--plots sixel|text|png|window]\n"
+	"[--set SECTION.KEY=VALUE]...",
 	"The live dashboard of PRESET (default: default) on the terminal.", tui_opts
 };
 
@@ -327,10 +331,7 @@ static int run_open(tui_app *a, int j, const char *preset, const absim_params *p
                     size_t errlen)
 {
 	tui_run_free(&a->run[j]);
-	if (tui_run_init(&a->run[j], j ? "B" : "A", preset, p, err, errlen) != 0)
-		return -1;
-	tui_verdict_reset(&a->verdict[j]);
-	return 0;
+	return tui_run_init(&a->run[j], j ? "B" : "A", preset, p, err, errlen) != 0 ? -1 : 0;
 }
 
 /* The plot scratch for the larger ring. */
@@ -401,7 +402,6 @@ static void restart(tui_app *a, int keep_inputs)
 			set_msg(a, CP_RED, "restart failed: %s", err);
 			return;
 		}
-		tui_verdict_reset(&a->verdict[j]);
 	}
 	clock_reset(a);
 	set_msg(a, CP_GREEN, keep_inputs ? "restarted with the current inputs" : "restarted");
@@ -436,8 +436,9 @@ static void toggle_compare(tui_app *a)
 	}
 	a->target = -1;
 	restart(a, 0);
-	set_msg(a, CP_GREEN, "compare: A ABS %s, B ABS %s; Tab picks what the keys act on",
-	        abs_mode_name(a->run[0].given.abs.mode), abs_mode_name(pb.abs.mode));
+	set_msg(a, CP_GREEN, "compare: A ABS %s, B ABS %s; Tab picks what the keys act on%s",
+	        abs_mode_name(a->run[0].given.abs.mode), abs_mode_name(pb.abs.mode),
+	        a->C.show_p ? "" : " (below 100 columns without wheel pressures)");
 }
 
 static void single_step(tui_app *a)
@@ -538,6 +539,10 @@ static void start_plot(tui_app *a, plot_kind kind);
 
 static void handle_key(tui_app *a, int ch)
 {
+	if (tui_replay_key(a, ch)) {     /* replay, branch, plots (tui_replay.c) */
+		a->dirty = 1;
+		return;
+	}
 	if (a->help && ch != KEY_RESIZE && ch != 'q' && ch != KEY_F(10)) {
 		/* ? turns the page, any other key closes the help */
 		a->help = (ch == '?' && a->help == 1) ? 2 : 0;
@@ -914,6 +919,7 @@ static void loop(tui_app *a)
 		int idle, ch, moved = 0;
 
 		reap_plots(a);
+		tui_replay_poll(a);
 		if (!a->paused && !all_done(a))
 			moved = advance(a);
 		idle = a->paused || all_done(a);
@@ -1002,6 +1008,12 @@ static int tui_parse(int argc, char **argv, tui_args *ta)
 			ta->compare = val;
 		else if (c == OPT_COMPARE_ABS)
 			ta->compare_abs = 1;
+		else if (c == OPT_PLOTS) {
+			if (tui_replay_option(val) != 0) {
+				cli_error("--plots %s: expected sixel, text, png or window", val);
+				return EXIT_USAGE;
+			}
+		}
 		else
 			ta->sets[ta->nsets++] = val;
 	}
@@ -1061,6 +1073,7 @@ static int tui_act(tui_app *a)
 	setlocale(LC_CTYPE, "");
 	atexit(restore_at_exit);
 	stderr_redirect();
+	tui_replay_probe();         /* the DA1 query, before curses */
 	tui_screen = newterm(NULL, stdout, stdin);
 	if (!tui_screen) {
 		terminal_restore();
@@ -1087,6 +1100,8 @@ static int tui_act(tui_app *a)
 	curs_set(0);
 	tui_colors_init(a);
 	tui_relayout(a);
+	if (a->nrun == 2 && !a->C.show_p)
+		set_msg(a, 0, "compare mode below 100 columns: the wheel pressures are left out");
 	loop(a);
 	terminal_restore();
 	if (a->term_lost) {
@@ -1111,6 +1126,7 @@ static void tui_free(tui_app *a)
 	free(a->xs);
 	for (k = 0; k < 4; k++)
 		free(a->ys[k]);
+	tui_replay_free();
 	tui_run_free(&a->run[0]);
 	tui_run_free(&a->run[1]);
 	free(a);

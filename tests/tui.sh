@@ -377,9 +377,11 @@ else
 	bad "p: no plot message" "$scr"
 fi
 if command -v gnuplot >/dev/null 2>&1; then
-	if wait_for 'plot phase: wrote absim-default-phase-[0-9-]+\.png' 300; then
-		f=$(sed -n 's/.*plot phase: wrote \(absim-default-phase-[0-9-]*\.png\).*/\1/p' "$scr" | head -n 1)
-		if [ -s "$work/$f" ] && [ "$(head -c 4 "$work/$f" | tail -c 3)" = PNG ]; then
+	# issue 15: an absolute name, and (no DISPLAY) the plot on screen,
+	# which Esc closes
+	if wait_for 'plot phase: wrote /[^ ]*/absim-default-phase-[0-9-]+\.png' 300; then
+		f=$(sed -n 's/.*plot phase: wrote \(\/[^ ]*\/absim-default-phase-[0-9-]*\.png\).*/\1/p' "$scr" | head -n 1)
+		if [ -s "$f" ] && [ "$(head -c 4 "$f" | tail -c 3)" = PNG ] && [ "$(dirname "$f")" -ef "$work" ]; then
 			ok "the plot is written as a PNG ($f)"
 		else
 			bad "plot file '$f'" "$scr"
@@ -387,6 +389,8 @@ if command -v gnuplot >/dev/null 2>&1; then
 	else
 		bad "p: no plot written" "$scr"
 	fi
+	T send-keys -t t Escape
+	wait_gone '^ plot phase \(text; Esc closes\)' 100 >/dev/null
 else
 	if wait_for 'plot phase: failed' 300; then ok "p without gnuplot: reported"; else bad "p without gnuplot" "$scr"; fi
 fi
@@ -641,6 +645,12 @@ if wait_for '^stop dist m ' 600; then
 	else
 		bad "issue14: compare: table layout" "$scr"
 	fi
+	# stopped cars: the verdict LOW SPEED, not a SPIN / UNSTABLE flicker
+	if [ "$(grep -Ec '^[AB] .* LOW SPEED +STOP' "$scr")" -eq 2 ]; then
+		ok "issue14: compare: both stopped cars judged LOW SPEED"
+	else
+		bad "issue14: compare: table layout" "$scr"
+	fi
 else
 	bad "issue14: compare: no result table" "$scr"
 fi
@@ -750,12 +760,33 @@ else
 fi
 T send-keys -t t x
 wait_gone 'reading the screen' 100 >/dev/null
-# at the end: LOW SPEED, not SPIN / UNSTABLE, once the car is slow
+# the result panel at the end of the run, until the restart; after r
+# (the preset's inputs again) its numbers are those of absim run
 T send-keys -t t L Space + + + + + + +
-if wait_for 'result \(= absim run' 600 && T send-keys -t t r && wait_for ' RUN ' 100; then
-	ok "issue14: the result panel until the restart"
+if wait_for 'result \(= absim run' 600; then
+	ok "issue14: the result panel at the end"
 else
 	bad "issue14: result panel" "$scr"
+fi
+T send-keys -t t - - - - - - - r
+if wait_for ' RUN ' 100 && wait_gone 'result \(= absim run' 100; then
+	ok "issue14: the result panel stays until the restart"
+else
+	bad "issue14: result panel after r" "$scr"
+fi
+T send-keys -t t + + + + + + +
+if wait_for 'result \(= absim run' 600; then
+	want=$(awk -v v="$(jval "$work/a.json" stopping_distance_m)" 'BEGIN { printf "%.2f", v }')
+	got=$(sed -n 's/^stop dist m  *\([0-9.]*\).*/\1/p' "$scr")
+	want2=$(awk -v v="$(jval "$work/a.json" stop_time_s)" 'BEGIN { printf "%.3f", v }')
+	got2=$(sed -n 's/^stop time s  *\([0-9.]*\).*/\1/p' "$scr")
+	if [ "$got" = "$want" ] && [ "$got2" = "$want2" ]; then
+		ok "issue14: result panel = absim run --json ($got m, $got2 s)"
+	else
+		bad "issue14: result panel: $got m $got2 s, absim run: $want m $want2 s" "$scr"
+	fi
+else
+	bad "issue14: no result panel after the second run" "$scr"
 fi
 T send-keys -t t q
 wait_dead 100 >/dev/null
