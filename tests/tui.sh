@@ -90,9 +90,15 @@ cap() { T capture-pane -p -t t >"$scr" 2>/dev/null; }
 cap_e() { T capture-pane -p -e -t t 2>/dev/null; }
 fmt() { T display-message -p -t t "$1" 2>/dev/null; }
 
-# wait_for ERE [TENTHS]: poll the screen until a line matches (default 20 s).
+# Every wait is an upper bound (a pass returns at once): scaled for a
+# loaded machine, and more under the sanitizers (check-sanitize sets
+# ASAN_OPTIONS), which run the dashboard several times slower.
+if [ -n "${ASAN_OPTIONS:-}" ]; then WAIT_SCALE=6; else WAIT_SCALE=3; fi
+
+# wait_for ERE [TENTHS]: poll the screen until a line matches (default 20 s,
+# times WAIT_SCALE).
 wait_for() {
-	n=${2:-200}
+	n=$((${2:-200} * WAIT_SCALE))
 	while [ "$n" -gt 0 ]; do
 		cap
 		grep -Eq -- "$1" "$scr" && return 0
@@ -104,7 +110,7 @@ wait_for() {
 
 # wait_gone ERE [TENTHS]
 wait_gone() {
-	n=${2:-200}
+	n=$((${2:-200} * WAIT_SCALE))
 	while [ "$n" -gt 0 ]; do
 		cap
 		grep -Eq -- "$1" "$scr" || return 0
