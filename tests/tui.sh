@@ -760,5 +760,184 @@ fi
 T send-keys -t t q
 wait_dead 100 >/dev/null
 
+# ---- issue 15: replay, branch, plots inside the terminal ------------------
+"$ABSIM" run "$PRESETS/fig3-7-abs.ini" --csv "$work/r15.csv" --dt-out 0.005 --json "$work/r15.json" -q
+# column of a CSV field by name
+csv_col() { head -n 1 "$work/r15.csv" | tr ',' '\n' | grep -nx "$1" | cut -d: -f1; }
+c_t=$(csv_col t_s)
+c_ph=$(csv_col phase_fl)
+c_sl=$(csv_col slip_fl)
+dump_t=$(awk -F, -v c=$c_ph -v ct=$c_t 'NR > 1 && $c == 3 { printf "%.3f", $ct; exit }' "$work/r15.csv")
+dump_slip=$(awk -F, -v c=$c_ph -v cs=$c_sl 'NR > 1 && $c == 3 { printf "%.1f", 100 * $cs; exit }' "$work/r15.csv")
+# to_first_dump: Home, then ] until the message names the first FL dump
+to_first_dump() {
+	T send-keys -t t Home
+	wait_for ' REPLAY ' 100 >/dev/null || return 1
+	i=0
+	while [ $i -lt 10 ]; do
+		T send-keys -t t ']'
+		sleep 0.2
+		cap
+		grep -q 'event [0-9.]* s FL dump' "$scr" && return 0
+		i=$((i + 1))
+	done
+	return 1
+}
+fl_slip() { cap; sed -n 's/^FL  slip *\([0-9.]*\)%.*/\1/p' "$scr" | head -n 1; }
+
+start 100 30 DISPLAY= "$ABSIM" tui "$PRESETS/fig3-7-abs.ini" || { bad "tmux"; exit 1; }
+T send-keys -t t + + + + + + +
+wait_for 'stopped at t=' 600 >/dev/null
+T send-keys -t t 1
+if to_first_dump && [ "$(sim_t)" = "$dump_t" ] && [ "$(fl_slip)" = "$dump_slip" ] &&
+   grep -q "^fig3-7-abs *t= *$dump_t s .* REPLAY " "$scr"; then
+	ok "issue15: ] scrubs to the first FL dump: t=$dump_t s and slip $dump_slip % as the CSV"
+else
+	bad "issue15: replay to the first dump (CSV: t=$dump_t slip $dump_slip; screen t=$(sim_t) slip $(fl_slip))" "$scr"
+fi
+# , and . : one recorded tick back and on, the CSV's row there
+prev_t=$(awk "BEGIN { printf \"%.3f\", $dump_t - 0.005 }")
+prev_slip=$(awk -F, -v ct=$c_t -v cs=$c_sl -v t=$prev_t 'NR > 1 && sprintf("%.3f", $ct) == t { printf "%.1f", 100 * $cs; exit }' "$work/r15.csv")
+T send-keys -t t ','
+if wait_for "t= *$prev_t s" 100 && [ "$(fl_slip)" = "$prev_slip" ]; then
+	T send-keys -t t '.'
+	if wait_for "t= *$dump_t s" 100; then ok "issue15: , and . step one tick ($prev_t s, slip $prev_slip %)"
+	else bad "issue15: ." "$scr"; fi
+else
+	bad "issue15: , (want t=$prev_t slip $prev_slip)" "$scr"
+fi
+# branch there with the pedal released, slowly, then 0.5 s (100 ticks) on
+T send-keys -t t - - - - - - - - - - - - -
+fl0=$(sed -n 's/^FL *\([0-9.]*\) km\/h.*/\1/p' "$scr" | head -n 1)
+T send-keys -t t Down Down Down Down Down Down
+wait_for 'branch input: pedal 0 kgf' 100 >/dev/null
+T send-keys -t t b
+if wait_for "branched at t=$dump_t s with new inputs" 100; then
+	T send-keys -t t Space
+	wait_for ' PAUSE ' 100 >/dev/null
+	# the newest entries of the log: the branch and its input
+	T send-keys -t t 0 L
+	if wait_for " $dump_t -- branch at $dump_t s" 100 && grep -q " $dump_t -- pedal 0 kgf" "$scr"; then
+		ok "issue15: the branch and its input in the event log"
+	else
+		bad "issue15: branch in the log" "$scr"
+	fi
+	T send-keys -t t L
+	wait_for 'Eigenvalues' 100 >/dev/null
+	t_b=$(sim_t)
+	n100=$(awk "BEGIN { print int((($dump_t + 0.5) - $t_b) / 0.005 + 0.5) }")
+	steps "$n100" >/dev/null
+	cap
+	slips=$(grep -Eo 'slip \[[^]]*\] +-?[0-9.]+%' "$scr" | sed 's/.*\] *//; s/%//')
+	fl1=$(sed -n 's/^FL *\([0-9.]*\) km\/h.*/\1/p' "$scr" | head -n 1)
+	nsl=$(printf '%s\n' "$slips" | grep -c .)
+	big=$(printf '%s\n' "$slips" | awk '$1 > 2.0 || $1 < -2.0' | head -n 1)
+	if [ "$(sim_t)" = "$(awk "BEGIN { printf \"%.3f\", $dump_t + 0.5 }")" ] && [ "$nsl" -eq 4 ] &&
+	   [ -z "$big" ] && ! grep -q LOCKED "$scr" && is_true "$fl1 > $fl0"; then
+		ok "issue15: branch with the pedal released: 0.5 s later no wheel locked, slips $(echo $slips), FL $fl0 -> $fl1 km/h"
+	else
+		bad "issue15: branch, pedal released (t=$(sim_t), slips $(echo $slips), FL $fl0 -> $fl1)" "$scr"
+	fi
+else
+	bad "issue15: b (pedal released)" "$scr"
+fi
+# branch with nothing changed: the stop of the original run
+want_d=$(sed -n 's/.*"stopping_distance_m": *\([-0-9.e+]*\).*/\1/p' "$work/r15.json" | head -n 1)
+want_d=$(awk "BEGIN { printf \"%.2f\", $want_d }")
+T send-keys -t t r
+wait_for ' PAUSE ' 100 >/dev/null     # r keeps the run paused
+T send-keys -t t + + + + + + + + + + + + + Space
+wait_for 'stopped at t=' 600 >/dev/null
+# at 1x, so that the message stays while the branch runs
+if to_first_dump && T send-keys -t t - - - - - - b && wait_for "branched at t=$dump_t s" 100 &&
+   T send-keys -t t + + + + + + && wait_for 'stopped at t=' 600; then
+	got_d=$(sed -n 's/^stop dist m *\([0-9.]*\).*/\1/p' "$scr" | head -n 1)
+	if [ "$got_d" = "$want_d" ]; then
+		ok "issue15: branch unchanged at the first dump: stop distance $got_d m = absim run --json"
+	else
+		bad "issue15: branch unchanged: stop distance $got_d, JSON $want_d" "$scr"
+	fi
+else
+	bad "issue15: branch unchanged" "$scr"
+fi
+# the slip plot: on screen (no DISPLAY: gnuplot's text), Esc closes it,
+# the PNG at its absolute path, in the event log; twice within a second:
+# two files
+if command -v gnuplot >/dev/null 2>&1; then
+	T send-keys -t t s
+	if wait_for 'Wheel slips in the ABS band' 300 && wait_for 'plot slip: wrote /' 300; then
+		png=$(sed -n 's/.*plot slip: wrote \(\/[^ ]*\.png\).*/\1/p' "$scr" | head -n 1)
+		if [ -s "$png" ] && [ "$(head -c 4 "$png" | tail -c 3)" = PNG ] && grep -q '^ plot slip (text; Esc closes) /' "$scr"; then
+			ok "issue15: s draws the slip plot on screen and writes $png"
+		else
+			bad "issue15: s: PNG '$png'" "$scr"
+		fi
+		T send-keys -t t Escape
+		if wait_gone 'Wheel slips in the ABS band' 100; then ok "issue15: Esc closes the plot"; else bad "issue15: Esc" "$scr"; fi
+		T send-keys -t t L
+		if wait_for ' -- plot slip /' 100; then ok "issue15: the PNG's path is in the event log"; else bad "issue15: plot in the log" "$scr"; fi
+		T send-keys -t t L
+		n0=$(ls "$work"/absim-fig3-7-abs-slip-*.png | wc -l)
+		T send-keys -t t s s
+		i=0
+		while [ $i -lt 100 ] && [ "$(ls "$work"/absim-fig3-7-abs-slip-*.png | wc -l)" -lt $((n0 + 2)) ]; do
+			sleep 0.1
+			i=$((i + 1))
+		done
+		if [ "$(ls "$work"/absim-fig3-7-abs-slip-*.png | wc -l)" -eq $((n0 + 2)) ]; then
+			ok "issue15: s twice within a second: two PNG files"
+		else
+			bad "issue15: s s: $(ls "$work"/absim-fig3-7-abs-slip-*.png)" "$scr"
+		fi
+		wait_for 'Wheel slips in the ABS band' 300 >/dev/null
+		T send-keys -t t Escape
+	else
+		bad "issue15: s: no plot on screen" "$scr"
+	fi
+fi
+T send-keys -t t q
+wait_dead 100 >/dev/null
+
+# compare mode: the plot overlays both runs; replay and branch both
+if command -v gnuplot >/dev/null 2>&1; then
+	start 100 30 DISPLAY= "$ABSIM" tui "$PRESETS/fig3-7-abs.ini" --compare "$PRESETS/fig3-7.ini" || { bad "tmux"; exit 1; }
+	T send-keys -t t + + + + + + +
+	wait_for 'A stopped at t=.*B stopped at t=' 600 >/dev/null
+	T send-keys -t t j
+	if wait_for 'plot path: wrote /[^ ]*absim-fig3-7-abs-A-fig3-7-B-path-' 300 &&
+	   grep -q 'A: fig3-7-abs (ABS fixed)' "$scr" && grep -q 'B: fig3-7 (ABS off)' "$scr"; then
+		ok "issue15: compare: the path plot overlays A and B"
+	else
+		bad "issue15: compare plot" "$scr"
+	fi
+	T send-keys -t t Escape
+	wait_gone 'Trajectory and the initial circle' 100 >/dev/null
+	T send-keys -t t Home ']' ']' b
+	if wait_for 'branched at t=[0-9.]* s \(both runs\)' 100; then ok "issue15: compare: b branches both runs"; else bad "issue15: compare branch" "$scr"; fi
+	T send-keys -t t q
+	wait_dead 100 >/dev/null
+fi
+
+# --plots: png writes the file only; a bad value is refused.  tmux 3.3a
+# answers the DA1 query without sixel, so the default draws text (above);
+# sixel itself cannot be seen here (tests/test_termq.c asks a fake
+# terminal; tests/test_plot.c checks the sixel bytes).
+start 100 30 DISPLAY= "$ABSIM" tui "$PRESETS/fig3-7-abs.ini" --plots png || { bad "tmux"; exit 1; }
+wait_for 't= +[1-9]' 300 >/dev/null
+T send-keys -t t s
+if wait_for 'plot slip: wrote /' 300 && ! grep -q 'Wheel slips in the ABS band' "$scr"; then
+	ok "issue15: --plots png: the PNG, no overlay"
+else
+	bad "issue15: --plots png" "$scr"
+fi
+T send-keys -t t q
+wait_dead 100 >/dev/null
+out=$(script -qc "$ABSIM tui --plots jpeg" /dev/null 2>&1 </dev/null)
+if printf '%s\n' "$out" | grep -q -- '--plots jpeg: expected sixel, text, png or window'; then
+	ok "issue15: --plots with a bad value: the message"
+else
+	bad "issue15: --plots jpeg: $out"
+fi
+
 echo "tui: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
