@@ -27,8 +27,14 @@ typedef struct {
 	double Por_Pa;      /* rear push-out pressure, Pa                    */
 	double tau_line_s;  /* [X] lag of the wheel pressure behind the line
 	                       pressure without ABS (6.4), s; 0 = none      */
+	int proportioning;  /* brake_proportioning: with BRAKE_PROP_EBD and an
+	                       ABS fitted the rear line carries Pmc and the
+	                       ABS valves govern it (abs.h); brake_chain
+	                       always gives the valve law (no ABS: no change) */
 	int axles;          /* brake_axles: which brakes act (a test rig)    */
 } brake_params;
+
+typedef enum { BRAKE_PROP_VALVE = 0, BRAKE_PROP_EBD = 1 } brake_proportioning;
 
 /* brake.axles: the brakes of the other axle give no torque (the pressure
  * chain is unchanged), as on the rig of R13-H Annex 6 Appendix 2. */

@@ -110,6 +110,17 @@ struct sim {
 	int road_live;           /* positions count: from the start, or after onset */
 	double s_origin;         /* s at the road's distance 0                 */
 	double t_road[4];        /* last boundary crossing per wheel, NaN none */
+
+	/* The path driver (driver.mode = path), sampled at the ABS ticks: from
+	 * brake onset the hand wheel moves linearly over each tick from
+	 * drv_hw0 (at drv_t0) to drv_hw1 (at drv_t0 + Ts), deg. */
+	int drv_on;
+	double drv_t0, drv_hw0, drv_hw1;
+	double drv_delta0;       /* road-wheel angle at onset, rad             */
+	double drv_X0, drv_Y0;   /* the path: a point of it (the CG at onset),  */
+	double drv_chi0;         /* its direction there (the course angle),     */
+	double drv_kappa;        /* curvature r/V at onset, > 0 to the right;   */
+	double drv_cx, drv_cy;   /* the circle's centre (kappa != 0)            */
 	double slip[4];          /* analytic variant: the slip states         */
 
 	int need_restart;        /* 0 none, RESTART_WARM, RESTART_COLD        */
@@ -190,6 +201,11 @@ static double steer_at(const sim *s, const input_modes *m, double t)
 {
 	if (s->steer_live)
 		return s->steer_live_rad;
+	if (s->drv_on) {
+		double f = (t - s->drv_t0) / s->Ts;
+		double hw = s->drv_hw0 + (s->drv_hw1 - s->drv_hw0) * fmin(fmax(f, 0.0), 1.0);
+		return hw / s->p.driver.steering_ratio * (M_PI / 180.0);
+	}
 	if (m->ramp_on)
 		return s->delta_max_rad * t / s->p.maneuver.steer_ramp_s;
 	return s->delta_max_rad;
@@ -211,6 +227,8 @@ static void line_at(const sim *s, const input_modes *m, double Fp, brake_line *b
 	else if (Fp <= jump)
 		Fp = jump * (1.0 + JUMP_IN_MARGIN) + JUMP_IN_MARGIN;
 	brake_chain(b, Fp, bl);
+	if (s->p.abs.ebd && abs_fitted(s))
+		bl->Plr_Pa = bl->Pmc_Pa;  /* EBD: no mechanical valve, the ABS valves govern */
 }
 
 static double circuit_line(const brake_line *bl, int k)
@@ -437,7 +455,10 @@ static int jacobian(double t, double cj, const double *y, const double *yp,
 	const int full[] = { IX_VX, IX_VY, IX_R, IX_AX, IX_AY, s->ix_s };
 	for (size_t c = 0; c < sizeof full / sizeof full[0]; c++) {
 		int j = full[c];
-		if ((j == IX_AY && !HAS_AY(s)) || j < 0 || (j == s->ix_s && !s->road_ramp))
+		/* (without lateral load transfer s sits where ay would) */
+		if (j < 0 || (j == s->ix_s ? !s->road_ramp : j == IX_AY && !HAS_AY(s)))
+			continue;
+		if (c > 0 && full[c - 1] == j)
 			continue;
 		double h = sq * fmax(fabs(y[j]), 1.0);
 		yy[j] = y[j] + h;
@@ -627,6 +648,70 @@ static void record_lock(sim *s, int k, double t)
 	                     reference_speed(s, k) < s->p.abs.V_min_mps;
 }
 
+/* ---- the path driver ---------------------------------------------------- */
+
+#define DRV_KAPPA_LINE 1e-6  /* 1/m: a straight line below this curvature */
+#define DRV_LOCK_DEG 40.0    /* largest road-wheel angle the driver asks for */
+
+/* Lateral offset of the preview point (X, Y) + L (cos psi, sin psi) from
+ * where it would be on the path with the car on it and headed along it,
+ * > 0 to the right (man absim-preset.5 [driver]). */
+static double driver_offset(const sim *s, double L)
+{
+	double X = s->y[IX_X], Y = s->y[IX_Y], psi = s->y[IX_PSI];
+	double px = X + L * cos(psi), py = Y + L * sin(psi);
+
+	if (fabs(s->drv_kappa) < DRV_KAPPA_LINE)
+		return (px - s->drv_X0) * -sin(s->drv_chi0) + (py - s->drv_Y0) * cos(s->drv_chi0);
+	double R = 1.0 / fabs(s->drv_kappa);
+	double dist = hypot(px - s->drv_cx, py - s->drv_cy);
+	double on = sqrt(R * R + L * L);
+	return s->drv_kappa > 0.0 ? on - dist : dist - on;
+}
+
+/* The driver's work at a tick (IDA: at every tick from onset; the steer
+ * is continuous, so the restart there is warm). */
+static void driver_tick(sim *s)
+{
+	const driver_params *d = &s->p.driver;
+	const double deg = 180.0 / M_PI;
+
+	if (d->mode != DRIVER_PATH || s->steer_live || s->t < s->t_b - T_SAME_S)
+		return;
+	double hw_now = steer_at(s, &s->mode, s->t) * d->steering_ratio * deg;
+	if (!s->drv_on) {
+		/* the path the car is on at onset */
+		double V = hypot(s->y[IX_VX], s->y[IX_VY]);
+		s->drv_delta0 = steer_at(s, &s->mode, s->t);
+		s->drv_X0 = s->y[IX_X];
+		s->drv_Y0 = s->y[IX_Y];
+		s->drv_chi0 = s->y[IX_PSI] + atan2(s->y[IX_VY], s->y[IX_VX]);
+		s->drv_kappa = V > 0.0 ? s->y[IX_R] / V : 0.0;
+		if (fabs(s->drv_kappa) >= DRV_KAPPA_LINE) {
+			s->drv_cx = s->drv_X0 - sin(s->drv_chi0) / s->drv_kappa;
+			s->drv_cy = s->drv_Y0 + cos(s->drv_chi0) / s->drv_kappa;
+		}
+		s->drv_on = 1;
+	}
+	double V = hypot(s->y[IX_VX], s->y[IX_VY]);
+	double L = fmax(V * d->preview_s, d->preview_min_m);
+	double e = driver_offset(s, L);
+	double wb = s->p.vehicle.a_m + s->p.vehicle.b_m;
+	double hw_d = (s->drv_delta0 - 2.0 * wb * e / (L * L)) * d->steering_ratio * deg;
+	double hw_next = d->lag_s > 0.0 ? hw_d + (hw_now - hw_d) * exp(-s->Ts / d->lag_s) : hw_d;
+	double step = d->hw_rate_degps * s->Ts;
+	hw_next = fmin(fmax(hw_next, hw_now - step), hw_now + step);
+	/* the steering lock: a road-wheel angle of at most 40 deg */
+	double lock = DRV_LOCK_DEG * d->steering_ratio;
+	hw_next = fmin(fmax(hw_next, -lock), lock);
+	s->drv_t0 = s->t;
+	s->drv_hw0 = hw_now;
+	s->drv_hw1 = hw_next;
+	s->eval_cached = 0;
+	if (s->p.solver.wheel == WHEEL_IDA)
+		want_restart(s, RESTART_WARM);
+}
+
 /* ---- the analytic variant (MODEL.md 14.2) ------------------------------ */
 
 /* Body derivatives with the slips held; fills details of the stage. */
@@ -799,6 +884,8 @@ static int ida_advance(sim *s, double t1)
 		 * the first output time asked for; aiming at the next tick makes
 		 * the step sequence independent of dt_out and the same with and
 		 * without the ABS while no valve can switch. */
+		if (s->drv_on)
+			tstop = fmin(tstop, t1);  /* the steer's slope changes at the tick */
 		double tout = fmin(t1, tstop);
 		if (s->ida_fresh)
 			tout = fmin(tout, (floor(s->t / s->Ts + TICK_ROUND) + 1.0) * s->Ts);
@@ -862,6 +949,9 @@ static void sense(const sim *s, abs_sense *in)
 	}
 	in->rw_m = s->p.vehicle.rw_m;
 	in->mu_road = s->mp.mu_road;
+	in->P_mc_Pa = bl.Pmc_Pa;
+	in->ax_mps2 = s->y[IX_AX];
+	in->brake_switch = pedal_at(s, &m, s->t) > 0.0;
 }
 
 static void analyse(sim *s)
@@ -899,7 +989,10 @@ static void do_tick(sim *s)
 		modes_at(s, s->t, &s->mode);
 	abs_sense in;
 	sense(s, &in);
+	if (s->p.abs.wheel_teeth > 0.0)
+		abs_tooth_sample(&s->p.abs, &s->abs.tooth, s->t, in.omega_radps, in.omega_radps);
 	unsigned changed = abs_tick(&s->p.abs, &s->abs, &in);
+	driver_tick(s);
 	if (changed && abs_fitted(s)) {
 		s->stats.valve_restarts++;
 		if (s->p.solver.wheel == WHEEL_IDA)
@@ -922,7 +1015,9 @@ static long next_tick(const sim *s)
 {
 	long j = s->tick + 1;
 
-	if (abs_fitted(s) || s->p.solver.wheel != WHEEL_IDA)
+	int driver = s->p.driver.mode == DRIVER_PATH && !s->steer_live;
+	if (abs_fitted(s) || s->p.solver.wheel != WHEEL_IDA ||
+	    (driver && (double)j * s->Ts >= s->t_b - T_SAME_S))
 		return j;
 	/* The next multiple of n_out or (with the analysis) of n_stab, but not
 	 * past the end of the run: computed, not searched tick by tick. */
@@ -934,6 +1029,12 @@ static long next_tick(const sim *s)
 	}
 	if (jn > s->n_run)
 		jn = s->n_run;
+	if (driver) {
+		/* the path driver starts at the first tick at or after onset */
+		double jb = ceil(s->t_b / s->Ts - TICK_ROUND);
+		if ((double)jn > jb)
+			jn = (long)jb;
+	}
 	return jn > j ? jn : j;
 }
 
@@ -1070,6 +1171,9 @@ void sim_current_sample(const sim *s, sim_sample *out)
 		w->valve = (int)s->abs.valve[k];
 		w->abs_cycles = s->abs.cycles[k];
 		w->lam_ctrl = s->abs.lam[k];
+		int ad = s->p.abs.mode == ABS_ADAPTIVE;
+		w->p_mem_Pa = ad ? s->abs.ecu.P_mem_Pa[k] : NAN;
+		w->p_est_Pa = ad ? s->abs.ecu.P_est_Pa[k] : NAN;
 		w->t_lock_s = s->t_lock[k];
 		w->lock_passive = s->lock_passive[k];
 		w->mu = vehicle_wheel_mu(mp, k);
@@ -1085,6 +1189,9 @@ void sim_current_sample(const sim *s, sim_sample *out)
 	                     : s->t_thr == s->t ? s->thr_rear_used
 	                     : abs_threshold(&s->p.abs, &s->abs, W_RL);
 	out->mu_road = s->mp.mu_road;
+	out->road_s_m = s->ix_s >= 0 && s->road_live ? y[s->ix_s] - s->s_origin : NAN;
+	out->abs_decel_est_mps2 = s->p.abs.mode == ABS_ADAPTIVE ? s->abs.ecu.a_est_mps2 : NAN;
+	out->abs_decel_thr_mps2 = s->p.abs.mode == ABS_ADAPTIVE ? s->abs.ecu.a_dec_mps2 : NAN;
 	out->kinetic_energy_J = vehicle_kinetic_energy(&s->p.vehicle, &x);
 	out->braking = m.braking;
 }
@@ -1228,7 +1335,18 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 	s->y[IX_VX] = s->V0;
 	for (int k = 0; k < 4; k++)
 		s->y[IX_W0 + k] = s->V0 / p->vehicle.rw_m;
-	abs_init(&p->abs, &s->abs, s->y + IX_W0, s->V0);
+	s->p.abs.ebd = p->brake.proportioning == BRAKE_PROP_EBD;
+	s->p.abs.Pk_Pa = p->brake.Pk_Pa;
+	s->p.abs.alpha_p = p->brake.alpha_p;
+	/* the adaptive ECU's calibration: the car's brake gains, wheel inertia, mass */
+	s->p.abs.ecu.kT_front = p->brake.Awf_m2 * p->brake.BFf * p->brake.rdf_m;
+	s->p.abs.ecu.kT_rear = p->brake.Awr_m2 * p->brake.BFr * p->brake.rdr_m;
+	s->p.abs.ecu.Po_front_Pa = p->brake.Pof_Pa;
+	s->p.abs.ecu.Po_rear_Pa = p->brake.Por_Pa;
+	s->p.abs.ecu.Iw_kgm2 = p->vehicle.Iw_kgm2;
+	s->p.abs.ecu.mass_kg = p->vehicle.mass_kg;
+	abs_init(&s->p.abs, &s->abs, s->y + IX_W0, s->V0);
+	abs_tooth_init(&s->p.abs, &s->abs.tooth, 0.0, s->y + IX_W0);
 	road_locate(s);  /* s = 0: the wheels at their offsets (from the start) */
 
 	/* Absolute tolerances: atol on SI states; pressures in MPa. */
@@ -1367,6 +1485,9 @@ static void trim_key(const absim_params *p, absim_params *k)
 	k->maneuver.pedal_kgf = 0.0;
 	k->maneuver.pedal_tau_s = 0.0;
 	k->abs.mode = ABS_OFF;
+	/* the path driver acts from brake onset only; the steering ratio
+	 * scales an output */
+	memset(&k->driver, 0, sizeof k->driver);
 }
 
 sim_trim_memo *sim_trim_memo_new(void)
@@ -1573,12 +1694,29 @@ void sim_set_abs_mode(sim *s, abs_mode m)
 			c[k] = s->abs.cycles[k];
 		abs_init(&s->p.abs, &s->abs, s->y + IX_W0, hypot(s->y[IX_VX], s->y[IX_VY]));
 		for (int k = 0; k < 4; k++)
-			s->abs.cycles[k] = c[k];
+			s->abs.cycles[k] = s->abs.ecu.cycles[k] = c[k];
+	} else if (m == ABS_ADAPTIVE) {
+		int c[4];
+		for (int k = 0; k < 4; k++)
+			c[k] = s->abs.cycles[k];
+		abs_init(&s->p.abs, &s->abs, s->y + IX_W0, hypot(s->y[IX_VX], s->y[IX_VY]));
+		for (int k = 0; k < 4; k++)
+			s->abs.cycles[k] = s->abs.ecu.cycles[k] = c[k];
 	} else if (m == ABS_FIXED) {
 		s->abs.lam1_rear = s->p.abs.slip_threshold_rear;
 	} else if (m == ABS_VARIABLE) {
 		s->abs.lam1_rear = s->p.abs.slip_threshold_rear_min;
 		s->abs.zeta_init = 0;
+	}
+	if (m == ABS_ADAPTIVE) {
+		/* The ECU starts from the current wheel speeds; with its valves
+		 * open it takes the wheel pressures to be the line pressures. */
+		input_modes md = s->mode;
+		brake_line bl;
+		line_at(s, &md, pedal_at(s, &md, s->t), &bl);
+		for (int k = 0; k < 4; k++)
+			s->abs.ecu.P_est_Pa[k] = s->abs.ecu.valve[k] == VALVE_APPLY
+			                         ? circuit_line(&bl, k) : s->y[IX_PW0 + k];
 	}
 	want_restart(s, RESTART_COLD);
 }

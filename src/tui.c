@@ -331,10 +331,7 @@ static int run_open(tui_app *a, int j, const char *preset, const absim_params *p
                     size_t errlen)
 {
 	tui_run_free(&a->run[j]);
-	if (tui_run_init(&a->run[j], j ? "B" : "A", preset, p, err, errlen) != 0)
-		return -1;
-	tui_verdict_reset(&a->verdict[j]);
-	return 0;
+	return tui_run_init(&a->run[j], j ? "B" : "A", preset, p, err, errlen) != 0 ? -1 : 0;
 }
 
 /* The plot scratch for the larger ring. */
@@ -405,7 +402,6 @@ static void restart(tui_app *a, int keep_inputs)
 			set_msg(a, CP_RED, "restart failed: %s", err);
 			return;
 		}
-		tui_verdict_reset(&a->verdict[j]);
 	}
 	clock_reset(a);
 	set_msg(a, CP_GREEN, keep_inputs ? "restarted with the current inputs" : "restarted");
@@ -440,8 +436,9 @@ static void toggle_compare(tui_app *a)
 	}
 	a->target = -1;
 	restart(a, 0);
-	set_msg(a, CP_GREEN, "compare: A ABS %s, B ABS %s; Tab picks what the keys act on",
-	        abs_mode_name(a->run[0].given.abs.mode), abs_mode_name(pb.abs.mode));
+	set_msg(a, CP_GREEN, "compare: A ABS %s, B ABS %s; Tab picks what the keys act on%s",
+	        abs_mode_name(a->run[0].given.abs.mode), abs_mode_name(pb.abs.mode),
+	        a->C.show_p ? "" : " (below 100 columns without wheel pressures)");
 }
 
 static void single_step(tui_app *a)
@@ -530,7 +527,7 @@ static void live_abs(tui_app *a)
 
 		if (!targeted(a, j) || r->done)
 			continue;
-		m = (abs_mode)(((int)sim_params(r->s)->abs.mode + 1) % 3);
+		m = (abs_mode)(((int)sim_params(r->s)->abs.mode + 1) % ABS_NMODES);
 		sim_set_abs_mode(r->s, m);
 		tui_run_input(r, "ABS %s", abs_mode_name(m));
 	}
@@ -1103,6 +1100,8 @@ static int tui_act(tui_app *a)
 	curs_set(0);
 	tui_colors_init(a);
 	tui_relayout(a);
+	if (a->nrun == 2 && !a->C.show_p)
+		set_msg(a, 0, "compare mode below 100 columns: the wheel pressures are left out");
 	loop(a);
 	terminal_restore();
 	if (a->term_lost) {

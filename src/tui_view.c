@@ -229,6 +229,14 @@ static void draw_vehicle(const tui_app *a)
 	putf(r.y, r.x, r.w, A_NORMAL,
 	     "V %6.1f km/h   vy %+6.2f m/s   r %+7.3f rad/s   ax %+5.2f g   ay %+5.2f g",
 	     c->V_mps * 3.6, c->vy_mps, c->r_radps, c->ax_mps2 / ABSIM_G, c->ay_mps2 / ABSIM_G);
+	if (c->abs_mode == ABS_ADAPTIVE) {
+		/* the adaptive ECU's own estimates (man absim(1) ADAPTIVE ABS) */
+		putf(r.y + 1, r.x, r.w, A_NORMAL,
+		     "ECU a_est %4.2f g  -a %4.2f g  lam1 front %5.3f rear %5.3f  pedal %5.1f kgf",
+		     c->abs_decel_est_mps2 / ABSIM_G, c->abs_decel_thr_mps2 / ABSIM_G,
+		     c->slip_thr_front, c->slip_thr_rear, c->pedal_N / ABSIM_G);
+		return;
+	}
 	putf(r.y + 1, r.x, r.w, A_NORMAL,
 	     "X %7.1f m  Y %+7.1f m  heading %+7.1f deg  delta %+5.2f deg  pedal %5.1f kgf",
 	     c->X_m, c->Y_m, c->psi_rad * 180.0 / M_PI, c->delta_rad * 180.0 / M_PI,
@@ -269,6 +277,9 @@ static void draw_wheel(const tui_app *a, int k)
 	draw_bar(a, r.y + 2, x + 5, bw, w->p_Pa / run->p_scale_Pa, NAN, NAN,
 	         w->p_line_Pa / run->p_scale_Pa);
 	putf(r.y + 2, x + bw + 8, 9, A_NORMAL, "%s MPa", tui_fmt(num, sizeof num, w->p_Pa / 1e6, 5, 2));
+	if (!isnan(w->p_mem_Pa) && iw >= bw + 28)   /* adaptive: pressure memory */
+		putf(r.y + 2, x + bw + 18, iw - bw - 18, A_NORMAL, "mem %s",
+		     tui_fmt(num, sizeof num, w->p_mem_Pa / 1e6, 5, 2));
 
 	putf(r.y + 3, x, iw, A_NORMAL, "Fz %5.0f Fx %+6.0f Fy %+6.0f N", w->Fz_N, w->Fx_N,
 	     w->Fy_N);
@@ -311,9 +322,7 @@ static attr_t verdict_attr(const tui_app *a, tui_stab v)
 
 static tui_stab verdict_of(tui_app *a, int j)
 {
-	const sim_sample *c = tui_run_view(&a->run[j]);
-
-	return tui_verdict_update(&a->verdict[j], &c->stab, c->t_stab_s, c->V_mps);
+	return tui_run_verdict(&a->run[j]);
 }
 
 static void draw_eig(tui_app *a)
@@ -719,17 +728,16 @@ static void draw_focus(tui_app *a, int j, int k, tui_rect r)
 	double t1, t0, g = ABSIM_G, adec = p->abs.a_dec_g, aacc = p->abs.a_acc_g;
 	double alo = -2.0 * adec, ahi = 2.0 * aacc, plo = 0, phi = run->p_scale_Pa / 1e6;
 	double aw, thr = k < 2 ? c->slip_thr_front : c->slip_thr_rear;
-	double shi = 100 * (isnan(thr) ? 0.1 : 1.5 * thr);
+	double shi = 100 * (isnan(thr) ? 0.1 : 1.5 * thr), slo = isnan(thr) ? 0 : 100 * thr;
+	double pmax = 0.5;
 	char b1[32], b2[32], b3[32], b4[32], ph[32];
 	tui_grid *gs, *ga, *gp;
 
 	if (w < 10 || avail < 6)
 		return;
-	ha = avail / 4 > 2 ? avail / 4 : 2;
-	hp = avail / 4 > 2 ? avail / 4 : 2;
-	hs = avail - ha - hp;
-	if (hs < 2)
-		return;
+	hp = avail >= 14 ? 3 : 2;
+	ha = (avail - hp) / 2;
+	hs = avail - hp - ha;
 	aw = wheel_accel(run, iv, k) / g;
 	wheel_state(run, c, k, ph, sizeof ph);
 	putf(r.y, r.x, r.w, A_BOLD,
@@ -752,25 +760,34 @@ static void draw_focus(tui_app *a, int j, int k, tui_rect r)
 		double sl = 100 * ring_at(run->rg, i)->w[k].slip, av = wheel_accel(run, i, k) / g;
 
 		shi = fmax(shi, fmin(sl, 30));
+		slo = fmin(slo, sl);
+		pmax = fmax(pmax, ring_at(run->rg, i)->w[k].p_Pa / 1e6);
 		if (isfinite(av)) {
 			alo = fmin(alo, fmax(av, -5 * adec));
 			ahi = fmax(ahi, fmin(av, 5 * aacc));
 		}
 	}
+	/* the wheel-cylinder pressure fills its trace (the line pressure,
+	 * higher while the ABS works, is clipped at the top) */
+	phi = 0.5 * ceil(1.2 * pmax / 0.5);
+	/* zoomed on the band: from the lowest slip (or threshold) shown */
 	shi = 5 * ceil(shi / 5);
+	slo = fmax(0, 5 * floor(slo / 5));
+	if (slo >= shi)
+		slo = shi - 5;
 	/* slip and its threshold */
 	m = 0;
 	for (i = i0; i <= iv && i < ring_count(run->rg) && m < a->nscr; i++, m++) {
 		const sim_sample *s = ring_at(run->rg, i);
 
 		a->xs[m] = s->t_s;
-		a->ys[0][m] = clampd(100 * s->w[k].slip, 0, shi);
-		a->ys[1][m] = clampd(100 * (k < 2 ? s->slip_thr_front : s->slip_thr_rear), 0, shi);
+		a->ys[0][m] = clampd(100 * s->w[k].slip, slo, shi);
+		a->ys[1][m] = clampd(100 * (k < 2 ? s->slip_thr_front : s->slip_thr_rear), slo, shi);
 		a->ys[2][m] = clampd(wheel_accel(run, i, k) / g, alo, ahi);
 		a->ys[3][m] = clampd(s->w[k].p_line_Pa / 1e6, plo, phi);
 	}
-	tui_plot_line(gs, a->xs, a->ys[1], m, t0, t1, 0, shi, '-', TUI_CELL_GUIDE);
-	tui_plot_line(gs, a->xs, a->ys[0], m, t0, t1, 0, shi, '*', TUI_CELL_SERIES1);
+	tui_plot_line(gs, a->xs, a->ys[1], m, t0, t1, slo, shi, '-', TUI_CELL_GUIDE);
+	tui_plot_line(gs, a->xs, a->ys[0], m, t0, t1, slo, shi, '*', TUI_CELL_SERIES1);
 	tui_plot_hline(ga, 0.0, alo, ahi, '.', TUI_CELL_GUIDE);
 	tui_plot_hline(ga, -adec, alo, ahi, '-', TUI_CELL_GUIDE);
 	tui_plot_hline(ga, aacc, alo, ahi, '-', TUI_CELL_GUIDE);
@@ -780,7 +797,7 @@ static void draw_focus(tui_app *a, int j, int k, tui_rect r)
 		a->ys[3][i] = clampd(ring_at(run->rg, i0 + i)->w[k].p_Pa / 1e6, plo, phi);
 	tui_plot_line(gp, a->xs, a->ys[3], m, t0, t1, plo, phi, '*', TUI_CELL_SERIES1);
 	y = r.y + 1;
-	trace_labels(y, r.x, hs, "sl%", shi, 0);
+	trace_labels(y, r.x, hs, "sl%", shi, slo);
 	draw_grid(a, gs, y, r.x + lab);
 	y += hs;
 	trace_labels(y, r.x, ha, "aw", ahi, alo);
@@ -969,6 +986,27 @@ static void draw_compare(tui_app *a)
 
 /* ---- the common rows ----------------------------------------------------- */
 
+/* On a non-uniform road (issue 12), the friction under each wheel of run
+ * A and the road ahead of its front wheels; 0 on a uniform road. */
+static int draw_road(const tui_app *a, tui_rect r)
+{
+	const tui_run *run = &a->run[0];
+	const sim_sample *c = tui_run_view(run);
+	const absim_params *p = sim_params(run->s);
+	double mu[4];
+	char line[256];
+	road rd;
+
+	road_init(&rd, p);
+	if (road_is_uniform(&rd) && rd.side[ROAD_LEFT].base == p->mu)
+		return 0;
+	for (int k = 0; k < 4; k++)
+		mu[k] = c->w[k].mu;
+	tui_road_line(line, sizeof line, r.w, mu, &rd, c->road_s_m + p->vehicle.a_m);
+	put(r.y, r.x, r.w, A_NORMAL, line);
+	return 1;
+}
+
 static void draw_msg(const tui_app *a, tui_rect r)
 {
 	int running = 0, i;
@@ -977,6 +1015,8 @@ static void draw_msg(const tui_app *a, tui_rect r)
 		running += a->plots[i].pid > 0;
 	if (a->msg[0] && tui_now_s() < a->msg_until)
 		put(r.y, r.x, r.w, pair_attr(a, a->msg_pair) | A_BOLD, a->msg);
+	else if (!a->run[0].done && draw_road(a, r))
+		;                       /* the road row */
 	else if (a->nrun == 1 && a->run[0].done)
 		putf(r.y, r.x, r.w, A_BOLD, "%s at t=%.3f s; r restarts", end_word(&a->run[0]),
 		     sim_time(a->run[0].s));
@@ -1018,7 +1058,7 @@ static const char *const help_keys[] = {
 	"+ -        speed factor 0.01x .. 1x .. 50x, max",
 	"Up Down    pedal force +/- 5 kgf",
 	"Left Right steer angle -/+ 0.1 deg",
-	"a          ABS off -> fixed -> variable",
+	"a          ABS off -> fixed -> variable -> adaptive",
 	"m M        road friction mu -/+ 0.05",
 	"r R        restart: preset as loaded / with current inputs",
 	"c          compare with ABS off (or fixed) / back to one run",
@@ -1029,7 +1069,7 @@ static const char *const help_keys[] = {
 	"p l t j s  plot phase, root locus, time, path, slip on screen (Esc)",
 	", . < > [ ] Home End  replay; b branches there (arrows m M a: inputs)",
 	"v          eigenvalue plot: root locus / history",
-	"? F1       help (another key closes it)",
+	"? F1 h     help (another key closes it)     ^L  redraw",
 	"q F10 ^C   quit",
 };
 
