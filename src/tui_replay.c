@@ -267,6 +267,7 @@ static void rerec_sink(void *ctx, const sim_sample *smp)
 
 	ring_push(c->r->rg, smp);
 	tui_events_observe(&c->r->ev, smp, sim_params(c->r->s));
+	tui_verdict_update(&c->r->verdict, &smp->stab, smp->t_stab_s, smp->V_mps);
 	rerec_events(c, smp->t_s);
 	c->r->cur = *smp;
 }
@@ -297,12 +298,16 @@ static int branch_run(tui_app *a, int j, double t, char *err, size_t errlen)
 	keep = ring_find_time(r->rg, ts + T_SAME);
 	ring_truncate(r->rg, keep);
 	tui_events_clear(&r->ev);
+	tui_verdict_reset(&r->verdict);
 	c.r = r;
 	c.old = old;
 	c.oi = 0;
 	for (i = 0; i < keep; i++) {
-		tui_events_observe(&r->ev, ring_at(r->rg, i), sim_params(r->s));
-		rerec_events(&c, ring_at(r->rg, i)->t_s);
+		const sim_sample *smp = ring_at(r->rg, i);
+
+		tui_events_observe(&r->ev, smp, sim_params(r->s));
+		tui_verdict_update(&r->verdict, &smp->stab, smp->t_stab_s, smp->V_mps);
+		rerec_events(&c, smp->t_s);
 	}
 	summary_free(r->sum);
 	r->sum = m;
@@ -320,7 +325,6 @@ static int branch_run(tui_app *a, int j, double t, char *err, size_t errlen)
 	r->done = 0;
 	r->st = SIM_RUNNING;
 	r->view = -1;
-	tui_verdict_reset(&a->verdict[j]);
 	return 0;
 }
 
@@ -459,7 +463,7 @@ static int branch_input_key(tui_app *a, int ch)
 		tui_set_msg(a, 0, "branch input: mu %.2f (b branches)", R.mu);
 		return 1;
 	case 'a':
-		R.abs = (abs_mode)(((int)R.abs + 1) % 3);
+		R.abs = (abs_mode)(((int)R.abs + 1) % ABS_NMODES);
 		R.set_abs = 1;
 		tui_set_msg(a, 0, "branch input: ABS %s (b branches)", abs_mode_name(R.abs));
 		return 1;

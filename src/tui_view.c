@@ -956,7 +956,8 @@ static void draw_cwheel(const tui_app *a, int j, int k)
 
 static void draw_compare(tui_app *a)
 {
-	int j, k, done = a->run[0].done && a->run[1].done;
+	/* replaying: the panels of the scrubbed instant, not the result */
+	int j, k, done = a->run[0].done && a->run[1].done && !tui_replay_state(a);
 	tui_rect left = a->C.left, right = a->C.right;
 
 	draw_cstatus(a);
@@ -1161,7 +1162,7 @@ static void draw_single(tui_app *a)
 	}
 	left = a->L.eig;
 	left.h += a->L.eigplot.h;
-	if (a->run[0].done) {
+	if (a->run[0].done && !tui_replay_state(a)) {
 		draw_result(a, left);
 	} else {
 		draw_eig(a);

@@ -35,7 +35,7 @@ done
 # every option of every command is in the top-level help, and each has a
 # case below (a new option without one fails here)
 CASES="run:--set run:--csv run:--json run:--dt-out run:--quiet show:--set presets:--keys
-tui:--set tui:--compare tui:--compare-abs plot:--from plot:--kind plot:--label plot:--out plot:--size plot:--term
+tui:--set tui:--compare tui:--compare-abs tui:--plots plot:--from plot:--kind plot:--label plot:--out plot:--size plot:--term
 plot:--script plot:--set plot:--xrange plot:--yrange
 plot:--x plot:--y plot:--z plot:--by plot:--diff
 sweep:--vary sweep:--cases sweep:--design sweep:--samples sweep:--seed sweep:--jobs
@@ -84,6 +84,9 @@ expect_rc=2 form "tui --set (no terminal: parsed, then refused)" --set road.mu=0
 "$ABSIM" tui default --set=road.mu=0.5 < /dev/null 2> "$T/err"
 check "tui --set=VALUE parses (the error is the terminal)" 'grep -q "needs a terminal" "$T/err"'
 expect_rc=2 form "tui --compare (no terminal: parsed, then refused)" --compare fig3-7 - -- tui fig3-7-abs
+expect_rc=2 form "tui --plots (no terminal: parsed, then refused)" --plots text - -- tui fig3-7-abs
+"$ABSIM" tui fig3-7-abs --plots gif < /dev/null 2> "$T/err"
+check "tui --plots gif: exit 2, the values named" '[ $? -eq 2 ] && grep -q -- "--plots gif: expected sixel, text, png or window" "$T/err"'
 "$ABSIM" tui fig3-7-abs --compare-abs < /dev/null 2> "$T/err"
 check "tui --compare-abs parses (the error is the terminal)" 'grep -q "needs a terminal" "$T/err"'
 "$ABSIM" tui fig3-7-abs --compare-abs=1 2> "$T/err"
