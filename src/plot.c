@@ -1103,12 +1103,48 @@ static int slip_lt(int k, int j)
 	return 1 + 3 * k + j;
 }
 
+/* The height of the slip plot's legend (a fraction of the page): its
+ * entries laid out in as many columns as fit across the page, a row each
+ * (the dumb terminal's rows are characters, long labels of two runs take
+ * several). */
+static double slip_legend_height(ctx *c, const char *const *cols, int *idx)
+{
+	size_t maxlen = 0;
+	int k, w, nent = 0, fit, rows;
+	double h;
+
+	for (k = 0; k < c->rq->nsrc; k++) {
+		const runtable *t = c->rq->src[k].table;
+		double ph = 0.0;
+		need_cols(c, k, cols, 11, idx);
+		for (w = 0; w < 4; w++)
+			ph = fmax(ph, max_of(t, idx[5 + w]));
+		nent += 1 + (finite_pairs(t, idx[0], idx[9]) + finite_pairs(t, idx[0], idx[10]) > 0) +
+		        (ph > 0.0);
+		/* "label: ABS phase (right axis)" is the longest entry */
+		maxlen = fmax(maxlen, strlen(c->rq->src[k].label) + (c->rq->nsrc > 1 ? 24 : 22));
+	}
+	if (c->tc->cls == TC_DUMB) {
+		fit = (int)((c->tc->w - 4) / (maxlen + 8));
+		fit = fit < 1 ? 1 : fit;
+		rows = (nent + fit - 1) / fit;
+		h = (rows + 1.0) / c->tc->h;
+	} else {
+		fit = (int)((c->tc->w - 40) / (6.5 * maxlen + 60));
+		fit = fit < 1 ? 1 : fit;
+		rows = (nent + fit - 1) / fit;
+		h = (16.0 * rows + 14.0) / c->tc->h;
+	}
+	return fmax(0.06, fmin(0.35, h));
+}
+
 static int kind_slip(ctx *c)
 {
 	const char *cols[11];
 	char names[8][24];
 	plotcmd pc;
 	int k, w, idx[11], rc;
+	double legend;
 
 	cols[0] = "t_s";
 	for (w = 0; w < 4; w++) {
@@ -1155,6 +1191,7 @@ static int kind_slip(ctx *c)
 	}
 	sb_puts(c->b, "set grid\nset y2range [-6:5.5]\n"
 	        "set y2tics 0,1,5 nomirror\nset ytics nomirror\nunset key\n");
+	legend = slip_legend_height(c, cols, idx);
 	if (isfinite(c->rq->ymin) || isfinite(c->rq->ymax))
 		user_yrange(c);
 	else
@@ -1162,7 +1199,9 @@ static int kind_slip(ctx *c)
 	user_xrange(c);
 	for (w = 0; w < 4; w++) {
 		static const double x0[2] = { 0.09, 0.57 }, x1[2] = { 0.45, 0.93 };
-		static const double y0[2] = { 0.6, 0.2 }, y1[2] = { 0.88, 0.49 };
+		double hrow = 0.5 * (0.88 - (legend + 0.11) - 0.11);
+		double y0[2] = { legend + 0.22 + hrow, legend + 0.11 };
+		double y1[2] = { 0.88, legend + 0.11 + hrow };
 		int col = w % 2, row = w / 2;
 		sb_printf(c->b, "set lmargin at screen %.3f\nset rmargin at screen %.3f\n"
 		          "set bmargin at screen %.3f\nset tmargin at screen %.3f\n",
@@ -1201,9 +1240,9 @@ static int kind_slip(ctx *c)
 		pc_end(&pc);
 	}
 	/* The legend: a plot of nothing across the bottom of the page. */
-	sb_puts(c->b, "set lmargin at screen 0.02\nset rmargin at screen 0.98\n"
-	        "set bmargin at screen 0.0\nset tmargin at screen 0.08\n"
-	        "unset title\nunset xlabel\nunset border\nunset tics\nunset grid\n"
+	sb_printf(c->b, "set lmargin at screen 0.02\nset rmargin at screen 0.98\n"
+	        "set bmargin at screen 0.0\nset tmargin at screen %.3f\n", legend);
+	sb_puts(c->b, "unset title\nunset xlabel\nunset border\nunset tics\nunset grid\n"
 	        "set xrange [0:1]\nset yrange [0:1]\nunset y2tics\n");
 	unset_ylabels(c);
 	sb_printf(c->b, "set key center center horizontal samplen 2%s\n",
