@@ -771,8 +771,44 @@ static void reap(tui_app *a)
 
 /* ---- keys --------------------------------------------------------------- */
 
+/* A reply to the DA1 query that came after its timeout (a slow link):
+ * ESC [ ? digits and ; c, read as keys.  Swallowed (its sixel answer
+ * taken) so that its characters do not act as keys; anything else read
+ * while looking is given back.  1 when it was one. */
+static int late_da1(void)
+{
+	int got[32], n = 0, c, done = 0;
+	char buf[40];
+
+	nodelay(stdscr, TRUE);
+	while (n < (int)(sizeof got / sizeof got[0]) && (c = getch()) != ERR) {
+		got[n++] = c;
+		if ((n == 1 && c != '[') || (n == 2 && c != '?') ||
+		    (n > 2 && c != ';' && c != 'c' && (c < '0' || c > '9')))
+			break;
+		if (c == 'c') {
+			done = 1;
+			break;
+		}
+	}
+	nodelay(stdscr, FALSE);
+	if (done) {
+		buf[0] = '\033';
+		for (int i = 0; i < n && i < 38; i++)
+			buf[i + 1] = (char)got[i];
+		if (plot_da1_has_sixel(buf, (size_t)n + 1) == 1)
+			R.sixel = 1;
+		return 1;
+	}
+	while (n > 0)
+		ungetch(got[--n]);
+	return 0;
+}
+
 int tui_replay_key(tui_app *a, int ch)
 {
+	if (ch == 27 && late_da1())
+		return 1;
 	if (R.ovl) {
 		if (ch == 27) {
 			overlay_close(a);

@@ -961,6 +961,18 @@ if wait_for 'plot slip: wrote /' 300 && ! grep -q 'Wheel slips in the ABS band' 
 else
 	bad "issue15: --plots png" "$scr"
 fi
+# a reply to the DA1 query that comes late (a slow link) is not taken for
+# keys: ESC [ ? 1 ; 2 c would otherwise be Esc, [ (replay), ? (help), 1
+# (focus), 2, c (compare)
+T send-keys -t t -l "$(printf '\033[?1;2c')"
+sleep 0.5
+cap
+if ! grep -q 'absim tui - keys' "$scr" && ! grep -q ' REPLAY ' "$scr" && ! grep -q '^B ' "$scr" &&
+   ! grep -q '^FL  slip ' "$scr"; then
+	ok "issue15: a late DA1 reply is swallowed, not read as keys"
+else
+	bad "issue15: late DA1 reply" "$scr"
+fi
 T send-keys -t t q
 wait_dead 100 >/dev/null
 out=$(script -qc "$ABSIM tui --plots jpeg" /dev/null 2>&1 </dev/null)
