@@ -93,6 +93,10 @@ check "tui --compare-abs parses (the error is the terminal)" 'grep -q "needs a t
 check "tui --compare-abs=1: exit 2" '[ $? -eq 2 ] && grep -q -- "--compare-abs takes no value" "$T/err"'
 "$ABSIM" tui fig3-7-abs --compare-abs --compare fig3-7 < /dev/null 2> "$T/err"
 check "tui --compare with --compare-abs: exit 2" '[ $? -eq 2 ] && grep -q "exclude each other" "$T/err"'
+"$ABSIM" tui fig3-7-abs --plots=text < /dev/null 2> "$T/err"
+check "tui --plots=text parses (the error is the terminal)" 'grep -q "needs a terminal" "$T/err"'
+"$ABSIM" tui fig3-7-abs --plots=jpeg < /dev/null 2> "$T/err"
+check "tui --plots=jpeg: exit 2, named" '[ $? -eq 2 ] && grep -q -- "--plots" "$T/err"'
 "$ABSIM" run default --csv "$T/from.csv" --dt-out 0.1 --quiet
 P="--script $T/p.gp"
 form "plot --kind" --kind slip "$T/p.gp" -- plot default $P
