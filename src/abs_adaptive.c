@@ -47,18 +47,23 @@
  *  5 reapply  FAST            TRIG -> 3
  *                             memory: P_est >= kappa P_mem; else aw < +a_acc -> 2
  *  2 step     FAST if P_est < P_goal, else HOLD (P_goal = P_est on entry,
- *             then + R_step Ts every tick): TRIG -> 3
+ *             then + (1 + t_step/t_step_ramp) R_step Ts every tick, t_step
+ *             the time in the phase; SLOW instead of FAST when
+ *             R_step <= R_slow): TRIG -> 3
  *
  *    Entry into 3 from 1, 2 or 5 counts a cycle and stores the pressure
  *    memory P_mem = P_est (use_memory).
- * 7. Overrides of the valve command, in this order (each only turns a
- *    pressure rise - APPLY, FAST, SLOW - into HOLD, or, select-low, a
- *    command into DUMP):
+ * 7. Overrides of the valve command, in this order:
  *    EBD (ebd), rear wheels: HOLD while lam_r > (lam_fl + lam_fr)/2 + ebd_margin;
+ *    while split mu is detected (front memories apart by more than
+ *    split_ratio, or one front cycling for t_split and the other not):
  *    yaw-moment build-up delay (gma), front wheel k, other front j with a
- *    memory: HOLD while P_est,k >= P_mem,j + gma_margin + R_gma (t - t_mem,j);
- *    select-low (select_low): each rear gets the lower-pressure command of
- *    the two (DUMP < HOLD < SLOW < FAST = APPLY).
+ *    memory, P_cap = P_mem,j + gma_margin + R_gma (t - t_mem,j): HOLD at
+ *    P_cap, DUMP above P_cap + R_fast Ts;
+ *    select-low (select_low on, or split while split mu is detected): the
+ *    rear wheel with the larger slip governs, the other follows its
+ *    estimated pressure (DUMP above, FAST below, else the same command)
+ *    unless it dumps for itself.
  */
 #include <math.h>
 
@@ -115,6 +120,7 @@ void abs_ecu_params_default(abs_ecu_params *p)
 	p->a_ref_min_g = 0.1;
 	p->a_ref_max_g = 1.3;
 	p->tau_a_s = 0.05;
+	p->t_step_ramp_s = 0.2;
 	p->t_unsupported_s = 1.0;
 	p->t_pulse_max_s = 0.15;
 	p->kT_front = 2.290e-3 * 0.76 * 0.105;   /* MODEL.md 6.3, (6.7) */
@@ -127,8 +133,8 @@ void abs_ecu_params_default(abs_ecu_params *p)
 	p->split_ratio = 1.6;
 	p->t_split_s = 0.2;
 	p->gma = 1;
-	p->gma_margin_Pa = 1e6;
-	p->R_gma_Paps = 10e6;
+	p->gma_margin_Pa = 0.5e6;
+	p->R_gma_Paps = 0.5e6;
 	p->use_memory = 1;
 	p->use_adapt = 1;
 }
@@ -150,6 +156,7 @@ void abs_ecu_init(const abs_ecu_params *p, abs_ecu_state *s,
 		s->t_mem_s[k] = 0.0;
 		s->P_goal_Pa[k] = 0.0;
 		s->reacc[k] = 0;
+		s->t_step_s[k] = 0.0;
 		s->lam1[k] = k < 2 ? p->lam_front_lo : p->lam_rear_lo;
 	}
 	s->have_prev = 0;
@@ -399,10 +406,16 @@ unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 		else if ((ph == ABS_ECU_PH_DUMP || ph == ABS_ECU_PH_HOLD) &&
 		         s->aw_mps2[k] >= p->a_acc_g * ECU_G)
 			s->reacc[k] = 1;
-		if (ph == ABS_ECU_PH_STEP && s->phase[k] != ABS_ECU_PH_STEP)
+		if (ph == ABS_ECU_PH_STEP && s->phase[k] != ABS_ECU_PH_STEP) {
 			s->P_goal_Pa[k] = s->P_est_Pa[k];
-		else if (ph == ABS_ECU_PH_STEP)
-			s->P_goal_Pa[k] += s->R_step_Paps * Ts;
+			s->t_step_s[k] = in->t_s;
+		} else if (ph == ABS_ECU_PH_STEP) {
+			/* the longer the wheel takes the steps without locking, the
+			 * faster they come (the road may have become better) */
+			double f = p->t_step_ramp_s > 0.0
+			           ? 1.0 + (in->t_s - s->t_step_s[k]) / p->t_step_ramp_s : 1.0;
+			s->P_goal_Pa[k] += f * s->R_step_Paps * Ts;
+		}
 		s->phase[k] = ph;
 		s->valve[k] = phase_valve(p, s, k);
 	}
@@ -412,16 +425,6 @@ unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 		if (p->ebd && !s->passive[k] && raises(s->valve[k]) &&
 		    abs_ebd_hold(s->lam[k], s->lam[0], s->lam[1], p->ebd_margin))
 			s->valve[k] = ABS_ECU_HOLD;
-	if (p->gma)
-		for (k = 0; k < 2; k++) {
-			int j = 1 - k;
-			if (s->passive[k] || !raises(s->valve[k]) || !(s->P_mem_Pa[j] > 0.0))
-				continue;
-			double cap = s->P_mem_Pa[j] + p->gma_margin_Pa +
-			             p->R_gma_Paps * (in->t_s - s->t_mem_s[j]);
-			if (s->P_est_Pa[k] >= cap)
-				s->valve[k] = ABS_ECU_HOLD;
-		}
 	/* split mu: the front memories far apart, or one front cycling for
 	 * t_split while the other never has */
 	int split = 0;
@@ -433,6 +436,19 @@ unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 			split = in->t_s - (m0 > 0.0 ? s->t_mem_s[0] : s->t_mem_s[1]) >= p->t_split_s;
 	}
 	s->split = split;
+	if (p->gma && split)
+		for (k = 0; k < 2; k++) {
+			int j = 1 - k;
+			if (s->passive[k] || s->valve[k] == ABS_ECU_DUMP || !(s->P_mem_Pa[j] > 0.0))
+				continue;
+			double cap = s->P_mem_Pa[j] + p->gma_margin_Pa +
+			             p->R_gma_Paps * (in->t_s - s->t_mem_s[j]);
+			/* above the allowance by more than a fast step: lower it */
+			if (s->P_est_Pa[k] >= cap + p->R_fast_Paps * Ts)
+				s->valve[k] = ABS_ECU_DUMP;
+			else if (s->P_est_Pa[k] >= cap && raises(s->valve[k]))
+				s->valve[k] = ABS_ECU_HOLD;
+		}
 	if ((p->select_low == ABS_ECU_SL_ON || (p->select_low == ABS_ECU_SL_SPLIT && split)) &&
 	    !s->passive[2] && !s->passive[3]) {
 		/* the rear wheel that slips more governs; the other follows its
