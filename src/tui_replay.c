@@ -267,6 +267,7 @@ static void rerec_sink(void *ctx, const sim_sample *smp)
 
 	ring_push(c->r->rg, smp);
 	tui_events_observe(&c->r->ev, smp, sim_params(c->r->s));
+	tui_verdict_update(&c->r->verdict, &smp->stab, smp->t_stab_s, smp->V_mps);
 	rerec_events(c, smp->t_s);
 	c->r->cur = *smp;
 }
@@ -297,12 +298,16 @@ static int branch_run(tui_app *a, int j, double t, char *err, size_t errlen)
 	keep = ring_find_time(r->rg, ts + T_SAME);
 	ring_truncate(r->rg, keep);
 	tui_events_clear(&r->ev);
+	tui_verdict_reset(&r->verdict);
 	c.r = r;
 	c.old = old;
 	c.oi = 0;
 	for (i = 0; i < keep; i++) {
-		tui_events_observe(&r->ev, ring_at(r->rg, i), sim_params(r->s));
-		rerec_events(&c, ring_at(r->rg, i)->t_s);
+		const sim_sample *smp = ring_at(r->rg, i);
+
+		tui_events_observe(&r->ev, smp, sim_params(r->s));
+		tui_verdict_update(&r->verdict, &smp->stab, smp->t_stab_s, smp->V_mps);
+		rerec_events(&c, smp->t_s);
 	}
 	summary_free(r->sum);
 	r->sum = m;
@@ -320,14 +325,6 @@ static int branch_run(tui_app *a, int j, double t, char *err, size_t errlen)
 	r->done = 0;
 	r->st = SIM_RUNNING;
 	r->view = -1;
-	/* the verdict as it stood at the branch instant: replayed over what
-	 * the ring kept (hysteresis state included) */
-	tui_verdict_reset(&r->verdict);
-	for (i = 0; i < ring_count(r->rg); i++) {
-		const sim_sample *k = ring_at(r->rg, i);
-
-		tui_verdict_update(&r->verdict, &k->stab, k->t_stab_s, k->V_mps);
-	}
 	return 0;
 }
 
@@ -466,7 +463,7 @@ static int branch_input_key(tui_app *a, int ch)
 		tui_set_msg(a, 0, "branch input: mu %.2f (b branches)", R.mu);
 		return 1;
 	case 'a':
-		R.abs = (abs_mode)(((int)R.abs + 1) % 3);
+		R.abs = (abs_mode)(((int)R.abs + 1) % ABS_NMODES);
 		R.set_abs = 1;
 		tui_set_msg(a, 0, "branch input: ABS %s (b branches)", abs_mode_name(R.abs));
 		return 1;
@@ -774,8 +771,44 @@ static void reap(tui_app *a)
 
 /* ---- keys --------------------------------------------------------------- */
 
+/* A reply to the DA1 query that came after its timeout (a slow link):
+ * ESC [ ? digits and ; c, read as keys.  Swallowed (its sixel answer
+ * taken) so that its characters do not act as keys; anything else read
+ * while looking is given back.  1 when it was one. */
+static int late_da1(void)
+{
+	int got[32], n = 0, c, done = 0;
+	char buf[40];
+
+	nodelay(stdscr, TRUE);
+	while (n < (int)(sizeof got / sizeof got[0]) && (c = getch()) != ERR) {
+		got[n++] = c;
+		if ((n == 1 && c != '[') || (n == 2 && c != '?') ||
+		    (n > 2 && c != ';' && c != 'c' && (c < '0' || c > '9')))
+			break;
+		if (c == 'c') {
+			done = 1;
+			break;
+		}
+	}
+	nodelay(stdscr, FALSE);
+	if (done) {
+		buf[0] = '\033';
+		for (int i = 0; i < n && i < 38; i++)
+			buf[i + 1] = (char)got[i];
+		if (plot_da1_has_sixel(buf, (size_t)n + 1) == 1)
+			R.sixel = 1;
+		return 1;
+	}
+	while (n > 0)
+		ungetch(got[--n]);
+	return 0;
+}
+
 int tui_replay_key(tui_app *a, int ch)
 {
+	if (ch == 27 && late_da1())
+		return 1;
 	if (R.ovl) {
 		if (ch == 27) {
 			overlay_close(a);

@@ -84,6 +84,9 @@ expect_rc=2 form "tui --set (no terminal: parsed, then refused)" --set road.mu=0
 "$ABSIM" tui default --set=road.mu=0.5 < /dev/null 2> "$T/err"
 check "tui --set=VALUE parses (the error is the terminal)" 'grep -q "needs a terminal" "$T/err"'
 expect_rc=2 form "tui --compare (no terminal: parsed, then refused)" --compare fig3-7 - -- tui fig3-7-abs
+expect_rc=2 form "tui --plots (no terminal: parsed, then refused)" --plots text - -- tui fig3-7-abs
+"$ABSIM" tui fig3-7-abs --plots gif < /dev/null 2> "$T/err"
+check "tui --plots gif: exit 2, the values named" '[ $? -eq 2 ] && grep -q -- "--plots gif: expected sixel, text, png or window" "$T/err"'
 "$ABSIM" tui fig3-7-abs --compare-abs < /dev/null 2> "$T/err"
 check "tui --compare-abs parses (the error is the terminal)" 'grep -q "needs a terminal" "$T/err"'
 "$ABSIM" tui fig3-7-abs --compare-abs=1 2> "$T/err"
