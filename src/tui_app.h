@@ -19,7 +19,8 @@
 
 #define MAX_PLOTS 4
 #define STRIP_S_PER_COL 0.2      /* strip chart: simulated seconds a column */
-#define FOCUS_S_PER_COL 0.01     /* focus traces: 2 ticks of 5 ms a column  */
+#define FOCUS_S_PER_COL 0.01     /* focus traces: at least 2 ticks of 5 ms a column */
+#define FOCUS_MIN_S 1.0          /* focus traces: at least this much history  */
 
 enum {
 	CP_STATUS = 1, CP_GREEN, CP_YELLOW, CP_RED, CP_CYAN, CP_MAGENTA, CP_BLUE,

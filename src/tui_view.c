@@ -713,9 +713,20 @@ static void trace_labels(int y, int x, int h, const char *name, double hi, doubl
 		put(y + h - 1, x, 7, A_NORMAL, tui_fmt_sig(b, sizeof b, lo, 7, 2));
 }
 
-/* Stacked traces of wheel k of run j over the last FOCUS_S_PER_COL x width
+/* Seconds a focus column covers: a whole number of controller ticks, at
+ * least FOCUS_S_PER_COL (2 ticks), and enough for the w columns to show at
+ * least FOCUS_MIN_S of the wheel's history (1.08 s at 80 columns, 1.38 s
+ * at 100, 3 ticks a column; 2 ticks from 200 columns on). */
+static double focus_s_per_col(double tick_s, int w)
+{
+	double n = fmax(round(FOCUS_S_PER_COL / tick_s), ceil(FOCUS_MIN_S / (w * tick_s)));
+
+	return fmax(n, 1.0) * tick_s;
+}
+
+/* Stacked traces of wheel k of run j over the last focus_s_per_col x width
  * seconds: slip with its threshold, wheel acceleration with -a / +a,
- * pressures, valve command and phase, one column per 2 ticks. */
+ * pressures, valve command and phase, one column per 2 or 3 ticks. */
 static void draw_focus(tui_app *a, int j, int k, tui_rect r)
 {
 	static const char valve_ch[5] = { 'A', 'F', 'S', 'H', 'D' };
@@ -729,7 +740,7 @@ static void draw_focus(tui_app *a, int j, int k, tui_rect r)
 	double alo = -2.0 * adec, ahi = 2.0 * aacc, plo = 0, phi = run->p_scale_Pa / 1e6;
 	double aw, thr = k < 2 ? c->slip_thr_front : c->slip_thr_rear;
 	double shi = 100 * (isnan(thr) ? 0.1 : 1.5 * thr), slo = isnan(thr) ? 0 : 100 * thr;
-	double pmax = 0.5;
+	double pmax = 0.5, spc;
 	char b1[32], b2[32], b3[32], b4[32], ph[32];
 	tui_grid *gs, *ga, *gp;
 
@@ -746,8 +757,9 @@ static void draw_focus(tui_app *a, int j, int k, tui_rect r)
 	     tui_fmt(b1, sizeof b1, 100 * c->w[k].slip, 5, 1),
 	     tui_fmt(b2, sizeof b2, 100 * thr, 4, 1), tui_fmt(b3, sizeof b3, aw, 5, 2), adec,
 	     aacc, tui_fmt(b4, sizeof b4, c->w[k].p_Pa / 1e6, 4, 2), ph);
+	spc = focus_s_per_col(p->solver.dt_out_s, w);
 	t1 = c->t_s;
-	t0 = t1 - FOCUS_S_PER_COL * w;
+	t0 = t1 - spc * w;
 	i0 = ring_find_time(run->rg, t0);
 	gs = grid_fit(&a->g_focus[0], w, hs);
 	ga = grid_fit(&a->g_focus[1], w, ha);
@@ -808,10 +820,10 @@ static void draw_focus(tui_app *a, int j, int k, tui_rect r)
 	y += hp;
 	put(y, r.x, lab, A_BOLD, "valve");
 	put(y + 1, r.x, lab, A_BOLD, "phase");
-	/* one column per FOCUS_S_PER_COL: the valve and phase that matter */
+	/* one column per spc seconds: the valve and phase that matter */
 	i = i0;
 	for (col = 0; col < w; col++) {
-		double ce = t0 + (col + 1) * FOCUS_S_PER_COL;
+		double ce = t0 + (col + 1) * spc;
 		int vals[64], phs[64];
 		size_t n = 0;
 
