@@ -19,5 +19,9 @@ typedef struct {
 void strbuf_add(strbuf *b, const char *s, size_t n);
 void strbuf_str(strbuf *b, const char *s);
 void strbuf_free(strbuf *b);      /* back to the zeroed state */
+/* s as one word for a POSIX shell: as it is when it holds nothing the
+ * shell would act on, else in single quotes ('\'' for a quote).  With
+ * one_line, a newline becomes a space (for a header line of a table). */
+void strbuf_shell_word(strbuf *b, const char *s, int one_line);
 
 #endif

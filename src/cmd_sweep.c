@@ -644,24 +644,6 @@ static void on_done(void *ctx, long id, const char *data, size_t len, int died)
 
 /* ---- header lines ----------------------------------------------------- */
 
-static void shell_word(strbuf *b, const char *s)
-{
-	if (*s && !strpbrk(s, " \t\n'\"\\$`*?[]{}()<>|&;#~!")) {
-		strbuf_str(b, s);
-		return;
-	}
-	strbuf_add(b, "'", 1);
-	for (; *s; s++) {
-		if (*s == '\'')
-			strbuf_str(b, "'\\''");
-		else if (*s == '\n')
-			strbuf_add(b, " ", 1);
-		else
-			strbuf_add(b, s, 1);
-	}
-	strbuf_add(b, "'", 1);
-}
-
 /* The sweep's canonical command: what defines its cases, not how it ran
  * (-j, --shard, --out, --resume, --quiet are left out), so that shards and
  * an unsharded run write the same line. */
@@ -670,18 +652,18 @@ static char *canonical_command(const sweep *w)
 	strbuf b = { 0 };
 	char num[32];
 	strbuf_str(&b, "absim sweep ");
-	shell_word(&b, w->preset_arg);
+	strbuf_shell_word(&b, w->preset_arg, 1);
 	for (int i = 0; i < w->nsets; i++) {
 		strbuf_str(&b, " --set ");
-		shell_word(&b, w->sets[i]);
+		strbuf_shell_word(&b, w->sets[i], 1);
 	}
 	for (int i = 0; i < w->nvaries; i++) {
 		strbuf_str(&b, " --vary ");
-		shell_word(&b, w->varies[i]);
+		strbuf_shell_word(&b, w->varies[i], 1);
 	}
 	if (w->cases) {
 		strbuf_str(&b, " --cases ");
-		shell_word(&b, w->cases);
+		strbuf_shell_word(&b, w->cases, 1);
 	} else {
 		strbuf_str(&b, w->kind == DESIGN_LHS ? " --design lhs" : " --design grid");
 	}
@@ -1570,10 +1552,10 @@ int cmd_sweep(int argc, char **argv)
 			char num[48];
 			snprintf(num, sizeof num, "%ld: absim run ", id);
 			strbuf_str(&b, num);
-			shell_word(&b, w.preset_arg);
+			strbuf_shell_word(&b, w.preset_arg, 1);
 			for (int i = 0; i < w.nsets; i++) {
 				strbuf_str(&b, " --set ");
-				shell_word(&b, w.sets[i]);
+				strbuf_shell_word(&b, w.sets[i], 1);
 			}
 			for (int k = 0; k < design_nkeys(w.d); k++) {
 				strbuf as = { 0 };
@@ -1581,7 +1563,7 @@ int cmd_sweep(int argc, char **argv)
 				strbuf_str(&as, "=");
 				strbuf_str(&as, design_value(w.d, id, k, val, sizeof val));
 				strbuf_str(&b, " --set ");
-				shell_word(&b, as.s ? as.s : "");
+				strbuf_shell_word(&b, as.s ? as.s : "", 1);
 				free(as.s);
 			}
 			puts(b.s ? b.s : "");

@@ -44,22 +44,6 @@ const opts_command cli_test_command = {
 	test_opts
 };
 
-static void shell_word(strbuf *b, const char *s)
-{
-	if (*s && !strpbrk(s, " \t\n'\"\\$`*?[]{}()<>|&;#~!")) {
-		strbuf_str(b, s);
-		return;
-	}
-	strbuf_add(b, "'", 1);
-	for (; *s; s++) {
-		if (*s == '\'')
-			strbuf_str(b, "'\\''");
-		else
-			strbuf_add(b, s, 1);
-	}
-	strbuf_add(b, "'", 1);
-}
-
 int cmd_test(int argc, char **argv)
 {
 	opts_parser op;
@@ -167,10 +151,10 @@ int cmd_test(int argc, char **argv)
 	strbuf_str(&cmdline, "absim test ");
 	strbuf_str(&cmdline, proc);
 	strbuf_str(&cmdline, " ");
-	shell_word(&cmdline, preset);
+	strbuf_shell_word(&cmdline, preset, 0);
 	for (int i = 0; i < nsets; i++) {
 		strbuf_str(&cmdline, " --set ");
-		shell_word(&cmdline, sets[i]);
+		strbuf_shell_word(&cmdline, sets[i], 0);
 	}
 	ps->preset_arg = preset;
 	ps->preset_name = name;

@@ -411,33 +411,17 @@ typedef struct {
 	int *died;
 } proc_ctx;
 
-static void shell_word(strbuf *b, const char *s)
-{
-	if (*s && !strpbrk(s, " \t\n'\"\\$`*?[]{}()<>|&;#~!")) {
-		strbuf_str(b, s);
-		return;
-	}
-	strbuf_add(b, "'", 1);
-	for (; *s; s++) {
-		if (*s == '\'')
-			strbuf_str(b, "'\\''");
-		else
-			strbuf_add(b, s, 1);
-	}
-	strbuf_add(b, "'", 1);
-}
-
 static void command_line(const proc_ctx *c, const run_spec *rs, strbuf *b)
 {
 	strbuf_str(b, "absim run ");
-	shell_word(b, c->ps->preset_arg);
+	strbuf_shell_word(b, c->ps->preset_arg, 0);
 	for (int i = 0; i < c->ps->nuser; i++) {
 		strbuf_str(b, " --set ");
-		shell_word(b, c->ps->user_sets[i]);
+		strbuf_shell_word(b, c->ps->user_sets[i], 0);
 	}
 	for (int i = 0; i < rs->n; i++) {
 		strbuf_str(b, " --set ");
-		shell_word(b, rs->set[i]);
+		strbuf_shell_word(b, rs->set[i], 0);
 	}
 	strbuf_str(b, "\n");
 }

@@ -35,3 +35,21 @@ void strbuf_free(strbuf *b)
 	b->len = b->cap = 0;
 	b->oom = 0;
 }
+
+void strbuf_shell_word(strbuf *b, const char *s, int one_line)
+{
+	if (*s && !strpbrk(s, " \t\n'\"\\$`*?[]{}()<>|&;#~!")) {
+		strbuf_str(b, s);
+		return;
+	}
+	strbuf_add(b, "'", 1);
+	for (; *s; s++) {
+		if (*s == '\'')
+			strbuf_str(b, "'\\''");
+		else if (*s == '\n' && one_line)
+			strbuf_add(b, " ", 1);
+		else
+			strbuf_add(b, s, 1);
+	}
+	strbuf_add(b, "'", 1);
+}
