@@ -102,7 +102,8 @@ int main(int argc, char **argv)
 		outfile_checked_stdout();
 	}
 	int rc = dispatch(argc, argv);
-	if (outfile_close_stdio() != 0 && rc == 0)
+	/* a lost summary wins over absim test's failed check (status 4) */
+	if (outfile_close_stdio() != 0 && (rc == 0 || rc == EXIT_FAIL))
 		rc = EXIT_IO;
 
 	return rc;

@@ -223,6 +223,16 @@ else
 	echo "FAIL - finding6: the JSON depends on --dt-out"
 fi
 
+# today's audit (issues 12-15): status 3 for a lost summary wins over
+# absim test's failed check (4); r13h fails on default (hand-wheel checks)
+(cd "$cwd" && exec timeout 60 "$ABSIM" test r13h "$D" -j 2) >/dev/full 2>"$work/err" </dev/null
+rc=$?
+if [ "$rc" = 3 ] && grep -q '^absim: standard output: No space left on device' "$work/err"; then
+	pass=$((pass + 1)); echo "ok - audit2: absim test r13h > /dev/full is status 3, not 4"
+else
+	bad "audit2: absim test r13h > /dev/full: status $rc, want 3"
+fi
+
 echo "hostile: outcomes: $n_ran ran, $n_simfail simulation failed (ended), $n_refused refused with FILE:LINE or the option, $n_readerr unreadable, $n_noline CSV tables refused by name (no line)"
 echo "hostile: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
