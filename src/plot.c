@@ -39,6 +39,7 @@
 #include "cleanup.h"
 #include "outfile.h"
 #include "params.h"
+#include "numfmt.h"
 #include "plot.h"
 
 #define PLOT_USAGE EXIT_USAGE
@@ -401,17 +402,23 @@ static void main_title(ctx *c, const char *title, int multiplot, const char *lay
 	}
 }
 
+/* The ends exactly as given (shortest round trip): "%.10g" printed
+ * --yrange 1:1.000000000000001 as [1:1], an empty range gnuplot refused. */
 static void range_cmd(sbuf *b, const char *axis, double lo, double hi)
 {
+	char num[NUMFMT_BUFSZ];
+
 	sb_printf(b, "set %srange [", axis);
-	if (isfinite(lo))
-		sb_printf(b, "%.10g", lo);
-	else
+	if (isfinite(lo)) {
+		numfmt_shortest(num, lo);
+		sb_puts(b, num);
+	} else
 		sb_puts(b, "*");
 	sb_puts(b, ":");
-	if (isfinite(hi))
-		sb_printf(b, "%.10g", hi);
-	else
+	if (isfinite(hi)) {
+		numfmt_shortest(num, hi);
+		sb_puts(b, num);
+	} else
 		sb_puts(b, "*");
 	sb_puts(b, "]\n");
 }
@@ -1752,12 +1759,24 @@ static int check_request(const plot_request *rq, char *err, size_t errlen)
 			return PLOT_USAGE;
 		}
 	}
-	if (isfinite(rq->xmin) && isfinite(rq->xmax) && !(rq->xmin < rq->xmax)) {
-		snprintf(err, errlen, "--xrange: the low end must be below the high end");
+	if (isfinite(rq->xmin) && isfinite(rq->xmax) &&
+	    (!(rq->xmin < rq->xmax) || !isfinite(rq->xmax - rq->xmin))) {
+		char lo[NUMFMT_BUFSZ], hi[NUMFMT_BUFSZ];
+		numfmt_shortest(lo, rq->xmin);
+		numfmt_shortest(hi, rq->xmax);
+		snprintf(err, errlen, "--xrange %s:%s: %s", lo, hi,
+		         rq->xmin < rq->xmax ? "the span overflows"
+		                              : "the low end must be below the high end");
 		return PLOT_USAGE;
 	}
-	if (isfinite(rq->ymin) && isfinite(rq->ymax) && !(rq->ymin < rq->ymax)) {
-		snprintf(err, errlen, "--yrange: the low end must be below the high end");
+	if (isfinite(rq->ymin) && isfinite(rq->ymax) &&
+	    (!(rq->ymin < rq->ymax) || !isfinite(rq->ymax - rq->ymin))) {
+		char lo[NUMFMT_BUFSZ], hi[NUMFMT_BUFSZ];
+		numfmt_shortest(lo, rq->ymin);
+		numfmt_shortest(hi, rq->ymax);
+		snprintf(err, errlen, "--yrange %s:%s: %s", lo, hi,
+		         rq->ymin < rq->ymax ? "the span overflows"
+		                              : "the low end must be below the high end");
 		return PLOT_USAGE;
 	}
 	return 0;

@@ -233,6 +233,14 @@ else
 	bad "audit2: absim test r13h > /dev/full: status $rc, want 3"
 fi
 
+# --yrange: a span past DBL_MAX was passed to gnuplot (warnings, exit 0);
+# an end close to the other was rounded by "%.10g" into an empty range
+# that gnuplot refused (exit 3)
+"$ABSIM" run "$D" -q --csv "$gen/run.csv" || bad "audit2: absim run --csv"
+expect "audit2: --yrange -1e308:1e308 refused (span overflows)" 2 "absim: --yrange -1e+308:1e+308: the span overflows" -- plot --kind slip --from "$gen/run.csv" --term dumb --yrange -1e308:1e308
+expect "audit2: --xrange 1:1 refused with its value" 2 "absim: --xrange 1:1: the low end must be below the high end" -- plot --kind time --from "$gen/run.csv" --term dumb --xrange 1:1
+expect "audit2: --yrange 1:1.000000000000001 reaches gnuplot unrounded" 0 "" -- plot --kind time --from "$gen/run.csv" --term dumb --yrange 1:1.000000000000001
+
 echo "hostile: outcomes: $n_ran ran, $n_simfail simulation failed (ended), $n_refused refused with FILE:LINE or the option, $n_readerr unreadable, $n_noline CSV tables refused by name (no line)"
 echo "hostile: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -550,7 +550,25 @@ static void test_request_errors(void **state)
 	assert_int_equal(plot_write_script(&rq, f, err, sizeof err), 0);
 	rq.ymax = -1;
 	assert_int_equal(plot_write_script(&rq, f, err, sizeof err), 2);
-	assert_string_equal(err, "--yrange: the low end must be below the high end");
+	assert_string_equal(err, "--yrange 0:-1: the low end must be below the high end");
+	/* a span past DBL_MAX: gnuplot only warned ("y axis range undefined") */
+	rq.ymin = -1e308;
+	rq.ymax = 1e308;
+	assert_int_equal(plot_write_script(&rq, f, err, sizeof err), 2);
+	assert_string_equal(err, "--yrange -1e+308:1e+308: the span overflows");
+	/* the ends as given: "%.10g" printed 1:1.000000000000001 as [1:1] */
+	rq.ymin = 1;
+	rq.ymax = 1.000000000000001;
+	{
+		char *buf = NULL;
+		size_t len = 0;
+		FILE *g = open_memstream(&buf, &len);
+		assert_non_null(g);
+		assert_int_equal(plot_write_script(&rq, g, err, sizeof err), 0);
+		fclose(g);
+		assert_non_null(strstr(buf, "set yrange [1:1.000000000000001]"));
+		free(buf);
+	}
 	assert_int_equal(plot_kind_needs_run(PLOT_BRAKE), 0);
 	fclose(f);
 }
