@@ -45,6 +45,7 @@
 #define JUMP_RUNUP_KPH 10.0         /* mu-jump: brake this much above      */
 #define JUMP_TOL_KPH 2.0            /* crossing within this of the speed   */
 #define JUMP_LH_KPH 50.0
+#define R13H_V_MAX_MIN_KPH 50.0     /* 0.8 v_max >= 40 km/h, v_max >= 50   */
 #define RISE_FRACTION 0.9           /* low-high: 90 % of the high level    */
 #define RISE_WINDOW_S 0.1           /* trailing mean of the deceleration   */
 #define RISE_LIMIT_S 1.0
@@ -1454,6 +1455,20 @@ int proc_run_r13h(const proc_setup *ps, FILE *out)
 		fprintf(stderr, "absim: test r13h: vehicle.mass_unladen_kg = %g is more than "
 		        "vehicle.mass_kg = %g (the laden mass)\n", ps->base.vehicle.mass_unladen_kg,
 		        ps->base.vehicle.mass_kg);
+		return EXIT_USAGE;
+	}
+	/* the fixed-speed runs are at 40 and 50 km/h and the high speed is
+	 * 0.8 v_max: below 50 km/h the high-speed checks ran at a speed where
+	 * no lock can count (15 km/h) and passed for nothing */
+	if (ps->base.vehicle.v_max_kph < R13H_V_MAX_MIN_KPH) {
+		fprintf(stderr, "absim: test r13h: vehicle.v_max_kph = %g: the procedure drives at "
+		        "40 and 50 km/h and at 0.8 v_max, so v_max must be at least %g km/h\n",
+		        ps->base.vehicle.v_max_kph, R13H_V_MAX_MIN_KPH);
+		return EXIT_USAGE;
+	}
+	if (!(ps->mu_low < ps->mu_high)) {
+		fprintf(stderr, "absim: test r13h: test.mu_low = %g must be below test.mu_high = %g\n",
+		        ps->mu_low, ps->mu_high);
 		return EXIT_USAGE;
 	}
 	memset(&c, 0, sizeof c);

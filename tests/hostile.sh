@@ -241,6 +241,12 @@ expect "audit2: --yrange -1e308:1e308 refused (span overflows)" 2 "absim: --yran
 expect "audit2: --xrange 1:1 refused with its value" 2 "absim: --xrange 1:1: the low end must be below the high end" -- plot --kind time --from "$gen/run.csv" --term dumb --xrange 1:1
 expect "audit2: --yrange 1:1.000000000000001 reaches gnuplot unrounded" 0 "" -- plot --kind time --from "$gen/run.csv" --term dumb --yrange 1:1.000000000000001
 
+# r13h: v_max 15 km/h ran the "high-speed" lock checks at 12 km/h, where no
+# lock can count (15 km/h), and passed them; mu_low above mu_high ran
+expect "audit2: r13h refuses v_max 15 km/h" 2 "absim: test r13h: vehicle.v_max_kph = 15: " -- test r13h "$D" --set vehicle.v_max_kph=15
+expect "audit2: r13h refuses v_max 1 km/h (was exit 1 from a derived run)" 2 "absim: test r13h: vehicle.v_max_kph = 1: " -- test r13h "$D" --set vehicle.v_max_kph=1
+expect "audit2: r13h refuses test.mu_low >= test.mu_high" 2 "absim: test r13h: test.mu_low = 2 must be below test.mu_high = 0.01" -- test r13h "$D" --set test.mu_low=2 --set test.mu_high=0.01
+
 echo "hostile: outcomes: $n_ran ran, $n_simfail simulation failed (ended), $n_refused refused with FILE:LINE or the option, $n_readerr unreadable, $n_noline CSV tables refused by name (no line)"
 echo "hostile: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
