@@ -1094,8 +1094,15 @@ static sim_status advance_tick(sim *s)
 		return finish(s, SIM_STOPPED);
 	}
 	if (s->y[IX_VX] <= 0.0) {
-		set_err(s, "vx fell to %.4g m/s at t = %.6f s before the stop criterion",
-		        s->y[IX_VX], s->t);
+		/* V >= |vx|: with V still above V_stop the car slides sideways
+		 * or backwards, a sideslip of 90 deg or more: it spun (else it
+		 * came to rest before the stop criterion applied, e.g. rolling
+		 * resistance before brake onset) */
+		double V = hypot(s->y[IX_VX], s->y[IX_VY]);
+		set_err(s, "vx fell to %.4g m/s at t = %.6f s before the stop criterion "
+		        "(speed %.3g m/s, sideslip %.0f deg%s)", s->y[IX_VX], s->t, V,
+		        atan2(s->y[IX_VY], s->y[IX_VX]) * 180.0 / M_PI,
+		        V >= s->p.maneuver.V_stop_mps ? ": the car spun" : "");
 		return finish(s, SIM_ERR_REVERSE);
 	}
 	s->tick = jn;

@@ -247,6 +247,20 @@ expect "audit2: r13h refuses v_max 15 km/h" 2 "absim: test r13h: vehicle.v_max_k
 expect "audit2: r13h refuses v_max 1 km/h (was exit 1 from a derived run)" 2 "absim: test r13h: vehicle.v_max_kph = 1: " -- test r13h "$D" --set vehicle.v_max_kph=1
 expect "audit2: r13h refuses test.mu_low >= test.mu_high" 2 "absim: test r13h: test.mu_low = 2 must be below test.mu_high = 0.01" -- test r13h "$D" --set test.mu_low=2 --set test.mu_high=0.01
 
+# "vehicle reversed before stopping" on split-mu (r13h's split run with
+# test.mu_low=0.1 and solver.wheel=analytic, or this 0.01 | 2 road) is a
+# spin, not a solver fault: the message says so (sideslip past 90 deg);
+# a car that rolls to rest before brake onset is not called a spin
+expect "audit2: a spin on split-mu is reported as one" 1 "absim: default: simulation failed: vehicle reversed before stopping: " -- run "$D" -q --set road.mu_left=0.01 --set road.mu_right=2
+(cd "$cwd" && "$ABSIM" run "$D" -q --set road.mu_left=0.01 --set road.mu_right=2) 2>&1 | grep -q 'sideslip -\{0,1\}[0-9]* deg: the car spun)' &&
+	(cd "$cwd" && "$ABSIM" run "$D" -q --set maneuver.radius_m=0 --set vehicle.c_rr=0.5 \
+		--set maneuver.brake_start_s=10 --set maneuver.t_end_s=20) 2>&1 | grep -q 'sideslip -\{0,1\}[0-9]* deg)$'
+if [ $? = 0 ]; then
+	pass=$((pass + 1)); echo "ok - audit2: the reversal message tells a spin from a roll to rest"
+else
+	bad "audit2: the reversal message does not tell a spin (sideslip, speed)"
+fi
+
 echo "hostile: outcomes: $n_ran ran, $n_simfail simulation failed (ended), $n_refused refused with FILE:LINE or the option, $n_readerr unreadable, $n_noline CSV tables refused by name (no line)"
 echo "hostile: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
