@@ -53,6 +53,7 @@ typedef struct {
  * arc length travelled by the CG, from the start or from brake onset; a
  * wheel at longitudinal offset d from the CG is at s + d. */
 #define ROAD_SEG_MAX 16         /* boundaries per list (fits a 200-byte line) */
+#define ROAD_TRANSITION_MIN_M 1e-3 /* road.transition_m: 0 or at least this */
 typedef struct {
 	int n;                  /* 0 = not given                                */
 	double s_m[ROAD_SEG_MAX];   /* boundaries, >= 0, strictly increasing    */

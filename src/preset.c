@@ -1429,6 +1429,13 @@ int preset_validate_origin(const absim_params *p, const preset_origin *o, char *
 		         "the lock threshold (MODEL.md 2.1)", s->omega_eps_radps,
 		         s->omega_lock_radps);
 	}
+	/* A ramp shorter than 1 mm is a step that IDA cannot follow (the
+	 * friction changes within ~1e-11 s: error test failures with 1e-5 m,
+	 * a ramp end equal to its start with 1e-300 m): 0 is the step. */
+	if (p->road.transition_m > 0.0 && p->road.transition_m < ROAD_TRANSITION_MIN_M)
+		return vfail(o, err, errlen, (const char *const[]){ "road.transition_m", NULL },
+		             "road.transition_m = %g: a ramp is at least %g m long (0 = a step)",
+		             p->road.transition_m, ROAD_TRANSITION_MIN_M);
 	/* A ramp after a boundary must end before the next boundary. */
 	if (p->road.transition_m > 0.0) {
 		static const char *const names[3] = {
@@ -1441,7 +1448,7 @@ int preset_validate_origin(const absim_params *p, const preset_origin *o, char *
 					return vfail(o, err, errlen,
 					             (const char *const[]){ "road.transition_m", names[l], NULL },
 					             "road.transition_m = %g is not shorter than the "
-					             "%g m between boundaries %g and %g of %s",
+					             "%g m between boundaries %.12g and %.12g of %s",
 					             p->road.transition_m,
 					             lists[l]->s_m[i] - lists[l]->s_m[i - 1],
 					             lists[l]->s_m[i - 1], lists[l]->s_m[i], names[l]);

@@ -105,7 +105,14 @@ double road_zone_mu(const road *r, int side, int zone, double x)
 		if (zone % 2 == 0)
 			return s->mu[i];
 		double from = i == 0 ? s->base : s->mu[i - 1];
-		return from + (s->mu[i] - from) * (x - s->s_m[i]) / r->transition_m;
+		/* the ramp's fraction held to [0, 1]: a wheel a little past the
+		 * ramp's end before its crossing is handled (the root's
+		 * tolerance; a ramp shorter than the spacing of doubles at S_i,
+		 * where S_i + T == S_i) met a line extrapolated to any friction,
+		 * negative or huge, and IDA failed */
+		double f = (x - s->s_m[i]) / r->transition_m;
+		f = f > 0.0 ? (f < 1.0 ? f : 1.0) : 0.0;
+		return from + (s->mu[i] - from) * f;
 	}
 	return s->mu[zone - 1];
 }

@@ -261,6 +261,17 @@ else
 	bad "audit2: the reversal message does not tell a spin (sideslip, speed)"
 fi
 
+# road.transition_m: 1e-7 and 1e-5 m failed in IDA (error test at h ~1e-11
+# s), 1e-300 m made a ramp end equal to its start (S + T == S); shorter
+# than 1 mm is refused; 1 mm runs with both wheel variants
+expect "audit2: road.transition_m 1e-7 refused" 2 "absim: --set road.transition_m=1e-7: road.transition_m = 1e-07: a ramp is at least 0.001 m long" -- run "$D" -q --set "road.segments=0:0.8 5:0.2" --set road.transition_m=1e-7
+expect "audit2: road.transition_m 1e-300 refused" 2 "absim: --set road.transition_m=1e-300: " -- run "$D" -q --set "road.segments=0:0.8 5:0.2" --set road.transition_m=1e-300
+printf '[road]\nsegments = 0:0.8 5:0.2\ntransition_m = 1e-5\n' >"$gen/ramp.ini"
+expect "audit2: road.transition_m 1e-5 refused with FILE:LINE" 2 "absim: $gen/ramp.ini:3: road.transition_m = 1e-05: " -- run "$gen/ramp.ini" -q
+for w in ida analytic; do
+	expect "audit2: a 1 mm ramp on seven boundaries runs ($w)" 0 "" -- run "$D" -q --set solver.wheel=$w --set maneuver.radius_m=0 --set maneuver.speed_kph=300 --set "road.segments=0:0.8 5:0.2 10:0.8 15:0.2 20:0.8 30:0.1 40:1.2" --set road.transition_m=1e-3
+done
+
 echo "hostile: outcomes: $n_ran ran, $n_simfail simulation failed (ended), $n_refused refused with FILE:LINE or the option, $n_readerr unreadable, $n_noline CSV tables refused by name (no line)"
 echo "hostile: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
