@@ -1429,6 +1429,12 @@ int preset_validate_origin(const absim_params *p, const preset_origin *o, char *
 		         "the lock threshold (MODEL.md 2.1)", s->omega_eps_radps,
 		         s->omega_lock_radps);
 	}
+	/* A tone wheel has a whole number of teeth: 0.5 or 1e-300 teeth gave
+	 * an edge every 720 deg or never, a sensor frozen at the first speed. */
+	if (a->wheel_teeth != 0.0 && (a->wheel_teeth < 1.0 || a->wheel_teeth != floor(a->wheel_teeth)))
+		return vfail(o, err, errlen, (const char *const[]){ "abs.wheel_teeth", NULL },
+		             "abs.wheel_teeth = %g: a whole number of teeth from 1 to 1000 "
+		             "(0 = the ideal sensor)", a->wheel_teeth);
 	/* A ramp shorter than 1 mm is a step that IDA cannot follow (the
 	 * friction changes within ~1e-11 s: error test failures with 1e-5 m,
 	 * a ramp end equal to its start with 1e-300 m): 0 is the step. */

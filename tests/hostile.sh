@@ -272,6 +272,12 @@ for w in ida analytic; do
 	expect "audit2: a 1 mm ramp on seven boundaries runs ($w)" 0 "" -- run "$D" -q --set solver.wheel=$w --set maneuver.radius_m=0 --set maneuver.speed_kph=300 --set "road.segments=0:0.8 5:0.2 10:0.8 15:0.2 20:0.8 30:0.1 40:1.2" --set road.transition_m=1e-3
 done
 
+# abs.wheel_teeth: 0.5 or 1e-300 teeth ran with a sensor frozen at its
+# first reading (no edge in a run): a whole number is required
+expect "audit2: abs.wheel_teeth 1e-300 refused" 2 "absim: --set abs.wheel_teeth=1e-300: abs.wheel_teeth = 1e-300: a whole number of teeth" -- run "$D" -q --set abs.wheel_teeth=1e-300
+expect "audit2: abs.wheel_teeth 1.5 refused" 2 "absim: --set abs.wheel_teeth=1.5: " -- run "$D" -q --set abs.wheel_teeth=1.5
+expect "audit2: abs.wheel_teeth 1 runs" 0 "" -- run "$D" -q --set abs.wheel_teeth=1 --set abs.mode=adaptive
+
 echo "hostile: outcomes: $n_ran ran, $n_simfail simulation failed (ended), $n_refused refused with FILE:LINE or the option, $n_readerr unreadable, $n_noline CSV tables refused by name (no line)"
 echo "hostile: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
