@@ -251,6 +251,14 @@ static int plot_option(plot_args *a, int c, const char *val)
 			          x ? "xrange" : "yrange", val);
 			return EXIT_USAGE;
 		}
+		/* here for every kind (the sweep kinds passed 1:0 and a span
+		 * past DBL_MAX to gnuplot) */
+		double lo = x ? rq->xmin : rq->ymin, hi = x ? rq->xmax : rq->ymax;
+		if (isfinite(lo) && isfinite(hi) && (!(lo < hi) || !isfinite(hi - lo))) {
+			cli_error("--%s %s: %s", x ? "xrange" : "yrange", val,
+			          lo < hi ? "the span overflows" : "the low end must be below the high end");
+			return EXIT_USAGE;
+		}
 		break;
 	}
 	case OPT_SWX: a->sp.x = val; a->sweep_opts = 1; break;

@@ -45,11 +45,16 @@ static void b_range(strbuf *b, const char *axis, double lo, double hi)
 	strbuf_str(b, "set ");
 	strbuf_str(b, axis);
 	strbuf_str(b, "range [");
-	if (!isnan(lo))
-		b_num(b, lo);
+	char n[NUMFMT_BUFSZ];  /* the ends exactly (9 digits made 1:1.000000000000001 empty) */
+	if (!isnan(lo)) {
+		numfmt_shortest(n, lo);
+		strbuf_str(b, n);
+	}
 	strbuf_str(b, ":");
-	if (!isnan(hi))
-		b_num(b, hi);
+	if (!isnan(hi)) {
+		numfmt_shortest(n, hi);
+		strbuf_str(b, n);
+	}
 	strbuf_str(b, "]\n");
 }
 
@@ -256,6 +261,7 @@ static int iso_body(table *t, char **body)
 	strbuf b = { 0 };
 	char **groups = NULL;
 	int *grp = NULL, ngroups = 0;
+	long nok = 0;
 
 	if ((rc = table_load(t)) != 0)
 		return rc;
@@ -300,6 +306,13 @@ static int iso_body(table *t, char **body)
 			          t->lineno[i], c[cp]);
 			goto out;
 		}
+		nok += strcmp(c[t->status_col], "ok") == 0 && number(c[cx], &x) == 0;
+	}
+	if (nok == 0) {
+		/* gnuplot's "x range is invalid" (exit 3) otherwise */
+		rc = fail(t, 2, "%s: no case to plot (no row with status ok and a number in %s)",
+		          rq->path, xname);
+		goto out;
 	}
 	strbuf_str(&b, "set grid\nset rmargin at screen 0.62\nset xlabel ");
 	b_quote(&b, xname);

@@ -237,7 +237,7 @@ fi
 # an end close to the other was rounded by "%.10g" into an empty range
 # that gnuplot refused (exit 3)
 "$ABSIM" run "$D" -q --csv "$gen/run.csv" || bad "audit2: absim run --csv"
-expect "audit2: --yrange -1e308:1e308 refused (span overflows)" 2 "absim: --yrange -1e+308:1e+308: the span overflows" -- plot --kind slip --from "$gen/run.csv" --term dumb --yrange -1e308:1e308
+expect "audit2: --yrange -1e308:1e308 refused (span overflows)" 2 "absim: --yrange -1e308:1e308: the span overflows" -- plot --kind slip --from "$gen/run.csv" --term dumb --yrange -1e308:1e308
 expect "audit2: --xrange 1:1 refused with its value" 2 "absim: --xrange 1:1: the low end must be below the high end" -- plot --kind time --from "$gen/run.csv" --term dumb --xrange 1:1
 expect "audit2: --yrange 1:1.000000000000001 reaches gnuplot unrounded" 0 "" -- plot --kind time --from "$gen/run.csv" --term dumb --yrange 1:1.000000000000001
 
@@ -277,6 +277,18 @@ done
 expect "audit2: abs.wheel_teeth 1e-300 refused" 2 "absim: --set abs.wheel_teeth=1e-300: abs.wheel_teeth = 1e-300: a whole number of teeth" -- run "$D" -q --set abs.wheel_teeth=1e-300
 expect "audit2: abs.wheel_teeth 1.5 refused" 2 "absim: --set abs.wheel_teeth=1.5: " -- run "$D" -q --set abs.wheel_teeth=1.5
 expect "audit2: abs.wheel_teeth 1 runs" 0 "" -- run "$D" -q --set abs.wheel_teeth=1 --set abs.mode=adaptive
+
+# plot --kind iso7975: a table where no case ran went to gnuplot ("x range
+# is invalid", exit 3); the sweep kinds passed --yrange 1:0 and spans past
+# DBL_MAX to gnuplot, and rounded the ends to 9 digits
+(cd "$cwd" && "$ABSIM" test iso7975 "$D" --set test.stops=1 --out "$gen/iso.csv" >/dev/null) ||
+	bad "audit2: absim test iso7975 --out"
+awk -F, 'BEGIN { OFS = "," } /^#/ || /^id,/ { print; next } { $6 = "failed"; print }' \
+	"$gen/iso.csv" >"$gen/iso-failed.csv"
+expect "audit2: plot --kind iso7975 of a table where no case ran" 2 "absim: $gen/iso-failed.csv: no case to plot" -- plot --kind iso7975 --from "$gen/iso-failed.csv" --term dumb
+expect "audit2: plot --kind iso7975 --yrange 1:0 refused" 2 "absim: --yrange 1:0: the low end must be below the high end" -- plot --kind iso7975 --from "$gen/iso.csv" --term dumb --yrange 1:0
+expect "audit2: plot --kind iso7975 --xrange -1e308:1e308 refused" 2 "absim: --xrange -1e308:1e308: the span overflows" -- plot --kind iso7975 --from "$gen/iso.csv" --term dumb --xrange -1e308:1e308
+expect "audit2: plot --kind iso7975 --yrange 1:1.000000000000001 unrounded" 0 "" -- plot --kind iso7975 --from "$gen/iso.csv" --term dumb --yrange 1:1.000000000000001
 
 echo "hostile: outcomes: $n_ran ran, $n_simfail simulation failed (ended), $n_refused refused with FILE:LINE or the option, $n_readerr unreadable, $n_noline CSV tables refused by name (no line)"
 echo "hostile: $pass passed, $fail failed"
