@@ -21,11 +21,11 @@
  *      V_ref = max(max_k rw omega_k, V_ref,prev - a_ref Ts),
  *      a_ref = clamp(a_est + a_ref_margin, a_ref_min, a_ref_max)
  *    and a tick is a support point when a wheel set V_ref.
- * 4. Estimated deceleration a_est (m/s^2, > 0 braking).  With the
- *    accelerometer: a_est <- a_est + (Ts/tau_a)(-ax - a_est).  Otherwise
- *    from the reference slope between support points at least t_support
- *    apart: slope = (V_sup - V_ref)/(t - t_sup),
- *      a_est <- a_est + min(1, (t - t_sup)/tau_a) (slope - a_est), >= 0.
+ * 4. Estimated deceleration a_est (m/s^2, > 0 braking), every tick:
+ *      a_est <- max(a_est + min(1, Ts/tau_a) (a_meas - a_est), 0)
+ *    with a_meas = -ax from the accelerometer; without it the braking
+ *    force its own pressure estimates imply (brake_model_decel),
+ *      a_meas = sum_k (kT_k max(P_est,k - Po_k, 0) + Iw aw_k/rw) / (rw m).
  * 5. Adaptation (use_adapt): with G = clamp((a_est/g - a_lo)/(a_hi - a_lo), 0, 1)
  *      lam1_f = lam_front_lo + (lam_front_hi - lam_front_lo) G   (rear alike)
  *      R_step = R_step_lo + (R_step_hi - R_step_lo) G
