@@ -223,6 +223,61 @@ else
 	echo "FAIL - finding6: the JSON depends on --dt-out"
 fi
 
+# today's audit (issues 12-15): status 3 for a lost summary wins over
+# absim test's failed check (4); r13h fails on default (hand-wheel checks)
+(cd "$cwd" && exec timeout 60 "$ABSIM" test r13h "$D" -j 2) >/dev/full 2>"$work/err" </dev/null
+rc=$?
+if [ "$rc" = 3 ] && grep -q '^absim: standard output: No space left on device' "$work/err"; then
+	pass=$((pass + 1)); echo "ok - audit2: absim test r13h > /dev/full is status 3, not 4"
+else
+	bad "audit2: absim test r13h > /dev/full: status $rc, want 3"
+fi
+
+# --yrange: a span past DBL_MAX was passed to gnuplot (warnings, exit 0);
+# an end close to the other was rounded by "%.10g" into an empty range
+# that gnuplot refused (exit 3)
+"$ABSIM" run "$D" -q --csv "$gen/run.csv" || bad "audit2: absim run --csv"
+expect "audit2: --yrange -1e308:1e308 refused (span overflows)" 2 "absim: --yrange -1e+308:1e+308: the span overflows" -- plot --kind slip --from "$gen/run.csv" --term dumb --yrange -1e308:1e308
+expect "audit2: --xrange 1:1 refused with its value" 2 "absim: --xrange 1:1: the low end must be below the high end" -- plot --kind time --from "$gen/run.csv" --term dumb --xrange 1:1
+expect "audit2: --yrange 1:1.000000000000001 reaches gnuplot unrounded" 0 "" -- plot --kind time --from "$gen/run.csv" --term dumb --yrange 1:1.000000000000001
+
+# r13h: v_max 15 km/h ran the "high-speed" lock checks at 12 km/h, where no
+# lock can count (15 km/h), and passed them; mu_low above mu_high ran
+expect "audit2: r13h refuses v_max 15 km/h" 2 "absim: test r13h: vehicle.v_max_kph = 15: " -- test r13h "$D" --set vehicle.v_max_kph=15
+expect "audit2: r13h refuses v_max 1 km/h (was exit 1 from a derived run)" 2 "absim: test r13h: vehicle.v_max_kph = 1: " -- test r13h "$D" --set vehicle.v_max_kph=1
+expect "audit2: r13h refuses test.mu_low >= test.mu_high" 2 "absim: test r13h: test.mu_low = 2 must be below test.mu_high = 0.01" -- test r13h "$D" --set test.mu_low=2 --set test.mu_high=0.01
+
+# "vehicle reversed before stopping" on split-mu (r13h's split run with
+# test.mu_low=0.1 and solver.wheel=analytic, or this 0.01 | 2 road) is a
+# spin, not a solver fault: the message says so (sideslip past 90 deg);
+# a car that rolls to rest before brake onset is not called a spin
+expect "audit2: a spin on split-mu is reported as one" 1 "absim: default: simulation failed: vehicle reversed before stopping: " -- run "$D" -q --set road.mu_left=0.01 --set road.mu_right=2
+(cd "$cwd" && "$ABSIM" run "$D" -q --set road.mu_left=0.01 --set road.mu_right=2) 2>&1 | grep -q 'sideslip -\{0,1\}[0-9]* deg: the car spun)' &&
+	(cd "$cwd" && "$ABSIM" run "$D" -q --set maneuver.radius_m=0 --set vehicle.c_rr=0.5 \
+		--set maneuver.brake_start_s=10 --set maneuver.t_end_s=20) 2>&1 | grep -q 'sideslip -\{0,1\}[0-9]* deg)$'
+if [ $? = 0 ]; then
+	pass=$((pass + 1)); echo "ok - audit2: the reversal message tells a spin from a roll to rest"
+else
+	bad "audit2: the reversal message does not tell a spin (sideslip, speed)"
+fi
+
+# road.transition_m: 1e-7 and 1e-5 m failed in IDA (error test at h ~1e-11
+# s), 1e-300 m made a ramp end equal to its start (S + T == S); shorter
+# than 1 mm is refused; 1 mm runs with both wheel variants
+expect "audit2: road.transition_m 1e-7 refused" 2 "absim: --set road.transition_m=1e-7: road.transition_m = 1e-07: a ramp is at least 0.001 m long" -- run "$D" -q --set "road.segments=0:0.8 5:0.2" --set road.transition_m=1e-7
+expect "audit2: road.transition_m 1e-300 refused" 2 "absim: --set road.transition_m=1e-300: " -- run "$D" -q --set "road.segments=0:0.8 5:0.2" --set road.transition_m=1e-300
+printf '[road]\nsegments = 0:0.8 5:0.2\ntransition_m = 1e-5\n' >"$gen/ramp.ini"
+expect "audit2: road.transition_m 1e-5 refused with FILE:LINE" 2 "absim: $gen/ramp.ini:3: road.transition_m = 1e-05: " -- run "$gen/ramp.ini" -q
+for w in ida analytic; do
+	expect "audit2: a 1 mm ramp on seven boundaries runs ($w)" 0 "" -- run "$D" -q --set solver.wheel=$w --set maneuver.radius_m=0 --set maneuver.speed_kph=300 --set "road.segments=0:0.8 5:0.2 10:0.8 15:0.2 20:0.8 30:0.1 40:1.2" --set road.transition_m=1e-3
+done
+
+# abs.wheel_teeth: 0.5 or 1e-300 teeth ran with a sensor frozen at its
+# first reading (no edge in a run): a whole number is required
+expect "audit2: abs.wheel_teeth 1e-300 refused" 2 "absim: --set abs.wheel_teeth=1e-300: abs.wheel_teeth = 1e-300: a whole number of teeth" -- run "$D" -q --set abs.wheel_teeth=1e-300
+expect "audit2: abs.wheel_teeth 1.5 refused" 2 "absim: --set abs.wheel_teeth=1.5: " -- run "$D" -q --set abs.wheel_teeth=1.5
+expect "audit2: abs.wheel_teeth 1 runs" 0 "" -- run "$D" -q --set abs.wheel_teeth=1 --set abs.mode=adaptive
+
 echo "hostile: outcomes: $n_ran ran, $n_simfail simulation failed (ended), $n_refused refused with FILE:LINE or the option, $n_readerr unreadable, $n_noline CSV tables refused by name (no line)"
 echo "hostile: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
