@@ -1466,6 +1466,15 @@ int proc_run_r13h(const proc_setup *ps, FILE *out)
 		        ps->base.vehicle.v_max_kph, R13H_V_MAX_MIN_KPH);
 		return EXIT_USAGE;
 	}
+	/* t_m is timed down to 15 km/h (z_AL 45-15, k 40-20) and locks count
+	 * above 15 km/h: a stop criterion at or above it made every k, z and
+	 * epsilon nan (maneuver.v_stop_mps = 10) and the checks FAIL on nan */
+	if (!(ps->base.maneuver.V_stop_mps < LOCK_V_MIN_KPH * KPH)) {
+		fprintf(stderr, "absim: test r13h: maneuver.v_stop_mps = %g: the procedure measures "
+		        "down to %g km/h (%.4g m/s), so the stop criterion must be below that\n",
+		        ps->base.maneuver.V_stop_mps, LOCK_V_MIN_KPH, LOCK_V_MIN_KPH * KPH);
+		return EXIT_USAGE;
+	}
 	if (!(ps->mu_low < ps->mu_high)) {
 		fprintf(stderr, "absim: test r13h: test.mu_low = %g must be below test.mu_high = %g\n",
 		        ps->mu_low, ps->mu_high);

@@ -290,6 +290,10 @@ expect "audit2: plot --kind iso7975 --yrange 1:0 refused" 2 "absim: --yrange 1:0
 expect "audit2: plot --kind iso7975 --xrange -1e308:1e308 refused" 2 "absim: --xrange -1e308:1e308: the span overflows" -- plot --kind iso7975 --from "$gen/iso.csv" --term dumb --xrange -1e308:1e308
 expect "audit2: plot --kind iso7975 --yrange 1:1.000000000000001 unrounded" 0 "" -- plot --kind iso7975 --from "$gen/iso.csv" --term dumb --yrange 1:1.000000000000001
 
+# r13h with maneuver.v_stop_mps = 10 (36 km/h): every k, z and epsilon was
+# nan and the checks FAILed on nan; refused (times are taken to 15 km/h)
+expect "audit2: r13h refuses a stop criterion above 15 km/h" 2 "absim: test r13h: maneuver.v_stop_mps = 10: " -- test r13h "$D" --set maneuver.v_stop_mps=10
+
 echo "hostile: outcomes: $n_ran ran, $n_simfail simulation failed (ended), $n_refused refused with FILE:LINE or the option, $n_readerr unreadable, $n_noline CSV tables refused by name (no line)"
 echo "hostile: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
