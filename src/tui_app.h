@@ -1,7 +1,8 @@
 /*
  * tui_app.h - private to the dashboard (src/tui.c: terminal, loop, keys,
- * export, plots; src/tui_view.c: drawing).  The only two files that
- * include <curses.h>.
+ * export, plots; src/tui_view.c: drawing; src/tui_replay.c: replay, branch,
+ * the plot overlay).  The only files that include <curses.h>, and the only
+ * ones the Makefile compiles with curses' flags.
  *
  * The app holds one run (tui_run.h) or two in compare mode, on one clock.
  * Everything drawn comes from tui_run_view() of each run and its record
