@@ -465,56 +465,49 @@ static void single_step(tui_app *a)
 	a->dirty = 1;
 }
 
-/* A live change to every targeted run that is still going. */
-static void live_pedal(tui_app *a, double dv)
+/* A live change of one input, by dv from each run's current value, to every
+ * targeted run that is still going; clamped to the key's range. */
+typedef enum { LIVE_PEDAL, LIVE_STEER, LIVE_MU } live_input_kind;
+
+static void live_input(tui_app *a, live_input_kind kind, double dv)
 {
+	static const struct {
+		const char *sec, *key;
+	} in[] = {
+		[LIVE_PEDAL] = { "maneuver", "pedal_kgf" },
+		[LIVE_STEER] = { "maneuver", "steer_deg" },
+		[LIVE_MU] = { "road", "mu" },
+	};
+	char text[48] = "";
 	double v = 0;
 	int j;
 
 	for (j = 0; j < a->nrun; j++) {
 		tui_run *r = &a->run[j];
+		double now;
 
 		if (!targeted(a, j) || r->done)
 			continue;
-		v = clamp_to_key(sim_params(r->s)->maneuver.pedal_kgf + dv, "maneuver", "pedal_kgf");
-		sim_set_pedal_kgf(r->s, v);
-		tui_run_input(r, "pedal %.0f kgf", v);
+		now = kind == LIVE_PEDAL ? sim_params(r->s)->maneuver.pedal_kgf
+		    : kind == LIVE_STEER ? tui_steer_now_deg(r->s) : sim_params(r->s)->mu;
+		v = clamp_to_key(now + dv, in[kind].sec, in[kind].key);
+		switch (kind) {
+		case LIVE_PEDAL:
+			sim_set_pedal_kgf(r->s, v);
+			snprintf(text, sizeof text, "pedal %.0f kgf", v);
+			break;
+		case LIVE_STEER:
+			sim_set_steer_deg(r->s, v);
+			snprintf(text, sizeof text, "steer %+.2f deg", v);
+			break;
+		case LIVE_MU:
+			sim_set_mu(r->s, v);
+			snprintf(text, sizeof text, "mu %.2f", v);
+			break;
+		}
+		tui_run_input(r, "%s", text);
 	}
-	set_msg(a, 0, "pedal %.0f kgf", v);
-}
-
-static void live_steer(tui_app *a, double dv)
-{
-	double v = 0;
-	int j;
-
-	for (j = 0; j < a->nrun; j++) {
-		tui_run *r = &a->run[j];
-
-		if (!targeted(a, j) || r->done)
-			continue;
-		v = clamp_to_key(tui_steer_now_deg(r->s) + dv, "maneuver", "steer_deg");
-		sim_set_steer_deg(r->s, v);
-		tui_run_input(r, "steer %+.2f deg", v);
-	}
-	set_msg(a, 0, "steer %+.2f deg", v);
-}
-
-static void live_mu(tui_app *a, double dv)
-{
-	double v = 0;
-	int j;
-
-	for (j = 0; j < a->nrun; j++) {
-		tui_run *r = &a->run[j];
-
-		if (!targeted(a, j) || r->done)
-			continue;
-		v = clamp_to_key(sim_params(r->s)->mu + dv, "road", "mu");
-		sim_set_mu(r->s, v);
-		tui_run_input(r, "mu %.2f", v);
-	}
-	set_msg(a, 0, "mu %.2f", v);
+	set_msg(a, 0, "%s", *text ? text : "no run is going: r restarts");
 }
 
 static void live_abs(tui_app *a)
@@ -583,17 +576,17 @@ static void handle_key(tui_app *a, int ch)
 	case KEY_UP:
 	case KEY_DOWN:
 		if (live_ok(a))
-			live_pedal(a, ch == KEY_UP ? PEDAL_STEP_KGF : -PEDAL_STEP_KGF);
+			live_input(a, LIVE_PEDAL, ch == KEY_UP ? PEDAL_STEP_KGF : -PEDAL_STEP_KGF);
 		break;
 	case KEY_LEFT:
 	case KEY_RIGHT:
 		if (live_ok(a))
-			live_steer(a, ch == KEY_RIGHT ? STEER_STEP_DEG : -STEER_STEP_DEG);
+			live_input(a, LIVE_STEER, ch == KEY_RIGHT ? STEER_STEP_DEG : -STEER_STEP_DEG);
 		break;
 	case 'm':
 	case 'M':
 		if (live_ok(a))
-			live_mu(a, ch == 'M' ? MU_STEP : -MU_STEP);
+			live_input(a, LIVE_MU, ch == 'M' ? MU_STEP : -MU_STEP);
 		break;
 	case 'a':
 		if (live_ok(a))
