@@ -103,8 +103,7 @@ typedef struct {
 	int script_only;             /* 1: write script_path, start no gnuplot   */
 	int quiet;                   /* 1: do not copy gnuplot's stderr to ours  */
 	double xmin, xmax;           /* NaN: the kind's own x range              */
-	double ymin, ymax;           /* NaN: the kind's own y range (phase,
-	                                rootlocus, path only)                    */
+	double ymin, ymax;           /* NaN: the kind's own y range             */
 	double tire_Fz_N;            /* PLOT_TIRE load, NaN: 3825 N (MODEL.md S0) */
 	double tire_mu;              /* PLOT_TIRE road friction, NaN: 0.85 (S0)  */
 	/* A body prepared elsewhere (sweepplot.h: data blocks and plot
@@ -113,6 +112,11 @@ typedef struct {
 	const char *body;
 	const char *body_name;
 } plot_request;
+
+/* Why an axis range lo:hi (NaN: that end open) cannot be drawn, or NULL
+ * when it can: the low end not below the high end, or a span past
+ * DBL_MAX (gnuplot only warns of it). */
+const char *plot_range_error(double lo, double hi);
 
 /* Defaults: PLOT_PHASE, no sources, NULL paths, sizes 0, NaN ranges. */
 void plot_request_init(plot_request *rq);

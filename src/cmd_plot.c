@@ -253,10 +253,10 @@ static int plot_option(plot_args *a, int c, const char *val)
 		}
 		/* here for every kind (the sweep kinds passed 1:0 and a span
 		 * past DBL_MAX to gnuplot) */
-		double lo = x ? rq->xmin : rq->ymin, hi = x ? rq->xmax : rq->ymax;
-		if (isfinite(lo) && isfinite(hi) && (!(lo < hi) || !isfinite(hi - lo))) {
-			cli_error("--%s %s: %s", x ? "xrange" : "yrange", val,
-			          lo < hi ? "the span overflows" : "the low end must be below the high end");
+		const char *why = x ? plot_range_error(rq->xmin, rq->xmax)
+		                    : plot_range_error(rq->ymin, rq->ymax);
+		if (why) {
+			cli_error("--%s %s: %s", x ? "xrange" : "yrange", val, why);
 			return EXIT_USAGE;
 		}
 		break;

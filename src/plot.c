@@ -1740,6 +1740,17 @@ static int kind_brake(ctx *c)
 /* ------------------------------------------------------------------ */
 /* The whole script.                                                    */
 
+const char *plot_range_error(double lo, double hi)
+{
+	if (!isfinite(lo) || !isfinite(hi))
+		return NULL;
+	if (!(lo < hi))
+		return "the low end must be below the high end";
+	if (!isfinite(hi - lo))
+		return "the span overflows";
+	return NULL;
+}
+
 static int check_request(const plot_request *rq, char *err, size_t errlen)
 {
 	int k;
@@ -1759,25 +1770,17 @@ static int check_request(const plot_request *rq, char *err, size_t errlen)
 			return PLOT_USAGE;
 		}
 	}
-	if (isfinite(rq->xmin) && isfinite(rq->xmax) &&
-	    (!(rq->xmin < rq->xmax) || !isfinite(rq->xmax - rq->xmin))) {
-		char lo[NUMFMT_BUFSZ], hi[NUMFMT_BUFSZ];
-		numfmt_shortest(lo, rq->xmin);
-		numfmt_shortest(hi, rq->xmax);
-		snprintf(err, errlen, "--xrange %s:%s: %s", lo, hi,
-		         rq->xmin < rq->xmax ? "the span overflows"
-		                              : "the low end must be below the high end");
-		return PLOT_USAGE;
-	}
-	if (isfinite(rq->ymin) && isfinite(rq->ymax) &&
-	    (!(rq->ymin < rq->ymax) || !isfinite(rq->ymax - rq->ymin))) {
-		char lo[NUMFMT_BUFSZ], hi[NUMFMT_BUFSZ];
-		numfmt_shortest(lo, rq->ymin);
-		numfmt_shortest(hi, rq->ymax);
-		snprintf(err, errlen, "--yrange %s:%s: %s", lo, hi,
-		         rq->ymin < rq->ymax ? "the span overflows"
-		                              : "the low end must be below the high end");
-		return PLOT_USAGE;
+	for (k = 0; k < 2; k++) {
+		double lo = k ? rq->ymin : rq->xmin, hi = k ? rq->ymax : rq->xmax;
+		const char *why = plot_range_error(lo, hi);
+
+		if (why) {
+			char l[NUMFMT_BUFSZ], h[NUMFMT_BUFSZ];
+			numfmt_shortest(l, lo);
+			numfmt_shortest(h, hi);
+			snprintf(err, errlen, "--%crange %s:%s: %s", k ? 'y' : 'x', l, h, why);
+			return PLOT_USAGE;
+		}
 	}
 	return 0;
 }
