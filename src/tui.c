@@ -1,14 +1,15 @@
 /*
  * tui.c - `absim tui`: the live dashboard: terminal, options, the loop,
- * keys, export and plots (drawing is tui_view.c; both include <curses.h>
- * through tui_app.h, no other file does).  Each run is a tui_run
+ * keys and export (drawing is tui_view.c; replay, branch and the plots are
+ * tui_replay.c; they include <curses.h> through tui_app.h).  Each run is a tui_run
  * (tui_run.h): the sim driven through the sim_* API of sim.h alone, every
  * sample recorded in a ring, the metrics fed as `absim run` feeds them, the
  * event log; compare mode holds two on one clock.  The layout, bars,
  * numbers and text plots come from the curses-free tui_draw.h.
  *
  * The event loop (one pass per key or per frame):
- *   1. reap finished plot children, take note of a signal flag;
+ *   1. reap finished plot children (tui_replay_poll), take note of a
+ *      signal flag;
  *   2. when running: move the simulated time on by wall clock x speed
  *      factor, every run to the same target time (lockstep), at most
  *      ADVANCE_BUDGET_S of work per pass;
@@ -18,7 +19,7 @@
  *      one key.
  * Signal handlers only set flags.  stderr goes to an unlinked temporary
  * file while curses is up and is replayed after endwin().  Plots run in a
- * forked child (plot.h) that reports back through a pipe.
+ * forked child (tui_replay.c, plot.h) that reports back through a pipe.
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -31,17 +32,14 @@
 #include <string.h>
 #include <poll.h>
 #include <sys/types.h>
-#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
 #include "outfile.h"
-#include "plot.h"
 #include "record.h"
 #include "preset.h"
 #include "ring.h"
-#include "runtable.h"
 #include "sim.h"
 #include "tui_app.h"
 #include "tui_replay.h"
@@ -528,7 +526,6 @@ static void live_abs(tui_app *a)
 }
 
 static void export_csv(tui_app *a);
-static void start_plot(tui_app *a, plot_kind kind);
 
 static void handle_key(tui_app *a, int ch)
 {
@@ -628,18 +625,6 @@ static void handle_key(tui_app *a, int ch)
 	case 'e':
 		export_csv(a);
 		break;
-	case 'p':
-		start_plot(a, PLOT_PHASE);
-		break;
-	case 'l':
-		start_plot(a, PLOT_ROOTLOCUS);
-		break;
-	case 't':
-		start_plot(a, PLOT_TIME);
-		break;
-	case 'j':
-		start_plot(a, PLOT_PATH);
-		break;
 	case 'v':
 		a->eig_history = !a->eig_history;
 		break;
@@ -734,138 +719,6 @@ static void export_csv(tui_app *a)
 		set_msg(a, CP_GREEN, "exported %zu rows to %s", rows[0], path[0]);
 }
 
-/* In the child: the run so far as a table, drawn by plot_render; reports
- * one line through wfd and ends with _exit (no atexit handler, no stdio
- * flush: the terminal stays the parent's). */
-static void plot_child_main(const tui_run *r, plot_kind kind, const char *path, int wfd)
-	__attribute__((noreturn));
-static void plot_child_main(const tui_run *r, plot_kind kind, const char *path, int wfd)
-{
-	char err[1024], row[RECORD_CSV_ROW_BUFSZ], res[1200], term[64];
-	size_t i, n = ring_count(r->rg);
-	runtable *t;
-	plot_request rq;
-	plot_source src;
-	int rc, devnull, window;
-
-	signal(SIGINT, SIG_DFL);
-	signal(SIGTERM, SIG_DFL);
-	signal(SIGHUP, SIG_DFL);
-	signal(SIGQUIT, SIG_DFL);
-	setpgid(0, 0);              /* out of the terminal's foreground group */
-	if (saved_stderr >= 0)
-		close(saved_stderr);
-	if (err_fd >= 0)
-		close(err_fd);
-	devnull = open("/dev/null", O_RDWR);
-	if (devnull >= 0) {
-		dup2(devnull, STDIN_FILENO);
-		dup2(devnull, STDOUT_FILENO);
-		dup2(devnull, STDERR_FILENO);
-		if (devnull > STDERR_FILENO)
-			close(devnull);
-	}
-	t = runtable_new(record_csv_header(), err, sizeof err);
-	rc = t ? 0 : EXIT_IO;
-	for (i = 0; t && i < n && rc == 0; i++) {
-		if (record_csv_row(ring_at(r->rg, i), row, sizeof row) < 0 ||
-		    runtable_append(t, row, err, sizeof err) != 0) {
-			snprintf(err, sizeof err, "the run could not be tabled");
-			rc = EXIT_IO;
-		}
-	}
-	window = 0;
-	if (rc == 0) {
-		plot_request_init(&rq);
-		src.table = t;
-		src.params = sim_params(r->s);
-		src.label = r->preset;
-		rq.kind = kind;
-		rq.src = &src;
-		rq.nsrc = 1;
-		rq.quiet = 1;
-		window = plot_window_available(term, sizeof term);
-		rq.out_path = window ? NULL : path;
-		rc = plot_render(&rq, err, sizeof err);
-	}
-	if (rc == 0)
-		snprintf(res, sizeof res, "%s%s", window ? "window " : "wrote ", window ? term : path);
-	else
-		snprintf(res, sizeof res, "failed: %s", err);
-	if (write(wfd, res, strlen(res)) < 0)
-		rc = EXIT_IO;
-	close(wfd);
-	runtable_free(t);
-	_exit(rc);
-}
-
-/* A plot of the run the keys act on (A when both). */
-static void start_plot(tui_app *a, plot_kind kind)
-{
-	const tui_run *r = &a->run[a->target == 1 ? 1 : 0];
-	char path[512];
-	int fds[2], slot;
-	pid_t pid;
-
-	for (slot = 0; slot < MAX_PLOTS && a->plots[slot].pid > 0; slot++)
-		;
-	if (slot == MAX_PLOTS) {
-		set_msg(a, CP_YELLOW, "plot: %d plots are still being drawn", MAX_PLOTS);
-		return;
-	}
-	if (ring_count(r->rg) < 2) {
-		set_msg(a, CP_YELLOW, "plot: nothing to plot yet");
-		return;
-	}
-	out_name(r, plot_kind_name(kind), "png", path, sizeof path);
-	if (pipe(fds) != 0) {
-		set_msg(a, CP_RED, "plot: pipe: %s", strerror(errno));
-		return;
-	}
-	fflush(NULL);
-	pid = fork();
-	if (pid < 0) {
-		close(fds[0]);
-		close(fds[1]);
-		set_msg(a, CP_RED, "plot: fork: %s", strerror(errno));
-		return;
-	}
-	if (pid == 0) {
-		close(fds[0]);
-		plot_child_main(r, kind, path, fds[1]);
-	}
-	close(fds[1]);
-	fcntl(fds[0], F_SETFL, O_NONBLOCK);
-	a->plots[slot].pid = pid;
-	a->plots[slot].fd = fds[0];
-	snprintf(a->plots[slot].kind, sizeof a->plots[slot].kind, "%s", plot_kind_name(kind));
-	set_msg(a, CP_CYAN, "plot %s: drawing the run so far (t=%.2f s)...", plot_kind_name(kind),
-	        tui_run_view(r)->t_s);
-}
-
-static void reap_plots(tui_app *a)
-{
-	int i;
-
-	for (i = 0; i < MAX_PLOTS; i++) {
-		plot_child *c = &a->plots[i];
-		char res[1200];
-		ssize_t n;
-		int status;
-
-		if (c->pid <= 0 || waitpid(c->pid, &status, WNOHANG) != c->pid)
-			continue;
-		n = read(c->fd, res, sizeof res - 1);
-		res[n > 0 ? n : 0] = '\0';
-		close(c->fd);
-		c->pid = 0;
-		if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
-			set_msg(a, CP_GREEN, "plot %s: %s", c->kind, res[0] ? res : "done");
-		else
-			set_msg(a, CP_RED, "plot %s: %s", c->kind, res[0] ? res : "failed");
-	}
-}
-
 /* ---- the loop ---------------------------------------------------------- */
 
 /* getch() gives ERR on a timeout and also when read() returns 0 or fails
@@ -911,7 +764,6 @@ static void loop(tui_app *a)
 		double t0 = now_s(), t1;
 		int idle, ch, moved = 0;
 
-		reap_plots(a);
 		tui_replay_poll(a);
 		if (!a->paused && !all_done(a))
 			moved = advance(a);
@@ -1106,11 +958,8 @@ static int tui_act(tui_app *a)
 
 static void tui_free(tui_app *a)
 {
-	int i, k;
+	int k;
 
-	for (i = 0; i < MAX_PLOTS; i++)
-		if (a->plots[i].pid > 0)
-			close(a->plots[i].fd);   /* the children finish on their own */
 	tui_grid_free(a->g_eig);
 	for (k = 0; k < 2; k++)
 		tui_grid_free(a->g_strip[k]);

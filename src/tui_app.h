@@ -29,12 +29,6 @@ enum {
 };
 
 typedef struct {
-	pid_t pid;
-	int fd;                 /* read end of the child's result pipe */
-	char kind[16];
-} plot_child;
-
-typedef struct {
 	tui_run run[2];
 	int nrun;               /* 1, or 2 in compare mode                  */
 	int target;             /* live keys act on: -1 both, 0 A, 1 B      */
@@ -63,7 +57,6 @@ typedef struct {
 	/* frame statistics (exponential averages, ms) */
 	double sim_ms, draw_ms, frame_ms, frame_ms_max;
 	long frames;
-	plot_child plots[MAX_PLOTS];
 	int quit;
 	int term_lost;          /* the terminal went away (EOF, EIO)        */
 } tui_app;

@@ -939,6 +939,15 @@ void tui_replay_after_refresh(tui_app *a)
 	R.ovl_drawn = 1;
 }
 
+int tui_replay_plots_running(void)
+{
+	int n = 0;
+
+	for (int i = 0; i < MAX_PLOTS; i++)
+		n += R.child[i].pid > 0;
+	return n;
+}
+
 void tui_replay_free(void)
 {
 	for (int j = 0; j < 2; j++) {

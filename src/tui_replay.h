@@ -45,5 +45,7 @@ const char *tui_replay_state(const tui_app *a);
 void tui_replay_draw(tui_app *a);
 void tui_replay_after_refresh(tui_app *a);
 void tui_replay_free(void);
+/* Plot children still drawing (the status line's "plotting N"). */
+int tui_replay_plots_running(void);
 
 #endif

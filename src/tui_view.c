@@ -1022,10 +1022,7 @@ static int draw_road(const tui_app *a, tui_rect r)
 
 static void draw_msg(const tui_app *a, tui_rect r)
 {
-	int running = 0, i;
-
-	for (i = 0; i < MAX_PLOTS; i++)
-		running += a->plots[i].pid > 0;
+	int running = tui_replay_plots_running();
 	if (a->msg[0] && tui_now_s() < a->msg_until)
 		put(r.y, r.x, r.w, pair_attr(a, a->msg_pair) | A_BOLD, a->msg);
 	else if (!a->run[0].done && draw_road(a, r))
