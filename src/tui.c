@@ -941,7 +941,7 @@ static int tui_act(tui_app *a)
 	nonl();
 	intrflush(stdscr, FALSE);
 	keypad(stdscr, TRUE);
-	set_escdelay(25);
+	set_escdelay(TUI_ESCDELAY_MS);
 	curs_set(0);
 	tui_colors_init(a);
 	tui_relayout(a);

@@ -19,6 +19,11 @@
 #include "tui_run.h"
 
 #define MAX_PLOTS 4
+/* How long ncurses waits for the rest of a key's escape sequence before an
+ * Esc counts alone: prompt for Esc (closes a plot), long enough for a
+ * loaded machine or an SSH link; a sequence split past it is swallowed
+ * (tui_replay.c late_csi). */
+#define TUI_ESCDELAY_MS 100
 #define STRIP_S_PER_COL 0.2      /* strip chart: simulated seconds a column */
 #define FOCUS_S_PER_COL 0.01     /* focus traces: at least 2 ticks of 5 ms a column */
 #define FOCUS_MIN_S 1.0          /* focus traces: at least this much history  */

@@ -771,33 +771,39 @@ static void reap(tui_app *a)
 
 /* ---- keys --------------------------------------------------------------- */
 
-/* A reply to the DA1 query that came after its timeout (a slow link):
- * ESC [ ? digits and ; c, read as keys.  Swallowed (its sixel answer
- * taken) so that its characters do not act as keys; anything else read
- * while looking is given back.  1 when it was one. */
-static int late_da1(void)
+/* An Esc that ncurses returned alone although a control sequence followed
+ * it: a DA1 reply that came after its timeout (a slow link), or a key's
+ * sequence split by a loaded machine or link beyond the escape delay
+ * (F10 is ESC [ 2 1 ~).  Either is read to its final byte and swallowed,
+ * so that its characters never act as keys ('[' is a replay key); a DA1
+ * reply gives its sixel answer.  Anything that is not ESC [ ... is given
+ * back.  1 when a sequence was swallowed. */
+static int late_csi(void)
 {
-	int got[32], n = 0, c, done = 0;
+	int got[32], n = 0, c, final = 0;
 	char buf[40];
 
 	nodelay(stdscr, TRUE);
 	while (n < (int)(sizeof got / sizeof got[0]) && (c = getch()) != ERR) {
 		got[n++] = c;
-		if ((n == 1 && c != '[') || (n == 2 && c != '?') ||
-		    (n > 2 && c != ';' && c != 'c' && (c < '0' || c > '9')))
+		if (n == 1 && c != '[')
 			break;
-		if (c == 'c') {
-			done = 1;
+		if (n > 1 && c >= 0x40 && c <= 0x7e) {    /* ECMA-48 final byte */
+			final = c;
 			break;
 		}
+		if (n > 1 && !(c >= 0x20 && c <= 0x3f))  /* not a CSI byte */
+			break;
 	}
 	nodelay(stdscr, FALSE);
-	if (done) {
-		buf[0] = '\033';
-		for (int i = 0; i < n && i < 38; i++)
-			buf[i + 1] = (char)got[i];
-		if (plot_da1_has_sixel(buf, (size_t)n + 1) == 1)
-			R.sixel = 1;
+	if (final) {
+		if (final == 'c' && n > 2 && got[1] == '?') {
+			buf[0] = '\033';
+			for (int i = 0; i < n && i < 38; i++)
+				buf[i + 1] = (char)got[i];
+			if (plot_da1_has_sixel(buf, (size_t)n + 1) == 1)
+				R.sixel = 1;
+		}
 		return 1;
 	}
 	while (n > 0)
@@ -807,7 +813,7 @@ static int late_da1(void)
 
 int tui_replay_key(tui_app *a, int ch)
 {
-	if (ch == 27 && late_da1())
+	if (ch == 27 && late_csi())
 		return 1;
 	if (R.ovl) {
 		if (ch == 27) {
