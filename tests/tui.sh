@@ -123,7 +123,7 @@ wait_gone() {
 # wait_dead [TENTHS]: until absim has exited and the pane is dead;
 # then $estatus is absim's exit status
 wait_dead() {
-	n=${1:-200}
+	n=$((${1:-200} * WAIT_SCALE))
 	estatus=
 	while [ "$n" -gt 0 ]; do
 		if [ -f "$work/status" ] && [ "$(fmt '#{pane_dead}')" = 1 ]; then
