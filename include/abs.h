@@ -1,5 +1,5 @@
 /*
- * abs.h - the per-wheel phase-logic ABS controller (MODEL.md section 7), the
+ * abs.h - the per-wheel phase-logic ABS controller (doc/model.md section 7), the
  * hydraulic modulator law (7.5) and the improved, eigenvalue-driven rear
  * slip threshold (section 8).  Pure: the controller is a state machine over
  * a plain state struct that the caller owns; abs_tick() is called once per
@@ -17,12 +17,12 @@ typedef enum { ABS_OFF = 0, ABS_FIXED = 1, ABS_VARIABLE = 2, ABS_ADAPTIVE = 3 } 
 #define ABS_NMODES 4
 typedef enum { ABS_REF_TRUE = 0, ABS_REF_ESTIMATED = 1 } abs_reference;
 
-/* Valve commands (MODEL.md 7.5). */
+/* Valve commands (doc/model.md 7.5). */
 typedef enum {
 	VALVE_APPLY = 0, VALVE_FAST = 1, VALVE_SLOW = 2, VALVE_HOLD = 3, VALVE_DUMP = 4
 } abs_valve;
 
-/* Phases (MODEL.md 7.4): 0 no ABS, 1 build/passive, 2 slow build,
+/* Phases (doc/model.md 7.4): 0 no ABS, 1 build/passive, 2 slow build,
  * 3 reduction, 4 re-acceleration, 5 fast re-apply. */
 typedef enum {
 	ABS_PHASE_NONE = 0, ABS_PHASE_BUILD = 1, ABS_PHASE_SLOW = 2,
@@ -67,7 +67,7 @@ typedef struct {
 	                               ECU's line model; sim copies brake's     */
 	/* sensors */
 	double wheel_teeth;         /* 0 = ideal wheel-speed sensor; else teeth
-	                               per revolution (MODEL.md 7.2 [X])        */
+	                               per revolution (doc/model.md 7.2 [X])        */
 	int sensor_ax;              /* adaptive: longitudinal accelerometer     */
 	int sensor_pmc;             /* adaptive: master-cylinder pressure sensor */
 	abs_ecu_params ecu;         /* adaptive calibration (abs_ecu.h); its
@@ -89,7 +89,7 @@ typedef struct {
 	int brake_switch;                 /* pedal pressed                      */
 } abs_sense;
 
-/* The toothed-wheel speed sensor (MODEL.md 7.2 [X]): N teeth per
+/* The toothed-wheel speed sensor (doc/model.md 7.2 [X]): N teeth per
  * revolution, the wheel angle integrated trapezoidally between ticks, edge
  * times interpolated within a tick; the speed reported at a tick is
  *   omega = (edges since the last edge of the previous tick) dphi / (time
@@ -123,13 +123,13 @@ typedef struct {
 	abs_tooth_sensor tooth;           /* wheel_teeth > 0: the sensor's state */
 } abs_state;
 
-/* Start of a run (MODEL.md 14.5): phase 1, APPLY, previous samples omega0,
+/* Start of a run (doc/model.md 14.5): phase 1, APPLY, previous samples omega0,
  * rear threshold lam_r,min (variable) or lam1_r (fixed); V0 starts the
  * estimated reference. */
 void abs_init(const abs_params *p, abs_state *s, const double omega0[ABS_NWHEELS],
               double V0_mps);
 
-/* One controller tick (MODEL.md 7.4, order of work).  Does nothing to the
+/* One controller tick (doc/model.md 7.4, order of work).  Does nothing to the
  * phases when mode is ABS_OFF (phase stays 0).  Returns a bit mask of the
  * wheels whose valve command changed. */
 unsigned abs_tick(const abs_params *p, abs_state *s, const abs_sense *in);

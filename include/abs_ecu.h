@@ -17,7 +17,7 @@
 
 #define ABS_ECU_NWHEELS 4
 
-/* Valve commands, the same numbers as abs_valve of abs.h (MODEL.md 7.5). */
+/* Valve commands, the same numbers as abs_valve of abs.h (doc/model.md 7.5). */
 enum {
 	ABS_ECU_APPLY = 0, ABS_ECU_FAST = 1, ABS_ECU_SLOW = 2, ABS_ECU_HOLD = 3,
 	ABS_ECU_DUMP = 4

@@ -6,10 +6,10 @@
 #ifndef ABSIM_ABSIM_H
 #define ABSIM_ABSIM_H
 
-/* Wheels in the order FL, FR, RL, RR (MODEL.md 0.4). */
+/* Wheels in the order FL, FR, RL, RR (doc/model.md 0.4). */
 #define ABSIM_NWHEELS 4
 
-/* Standard gravity, m/s^2 (MODEL.md 0.2); also 1 kgf = 9.80665 N. */
+/* Standard gravity, m/s^2 (doc/model.md 0.2); also 1 kgf = 9.80665 N. */
 #define ABSIM_G_MPS2 9.80665
 
 #ifndef M_PI
@@ -20,7 +20,7 @@
  * unstable times of the summary and the dashboard's stability line. */
 #define ABSIM_UNSTABLE_RE_PER_S 1e-3
 
-/* Process exit statuses (INTERFACE.md). */
+/* Process exit statuses (doc/interface.md). */
 enum { EXIT_SIM = 1, EXIT_USAGE = 2, EXIT_IO = 3,
        EXIT_FAIL = 4 /* absim test: a check failed (1-3 win over it) */ };
 

@@ -1,5 +1,5 @@
 /*
- * brake.h - the hydraulic brake chain (MODEL.md section 6): pedal first-order
+ * brake.h - the hydraulic brake chain (doc/model.md section 6): pedal first-order
  * rise, pedal linkage, vacuum booster, master cylinder, proportioning valve,
  * wheel-cylinder torque.  Pure functions, SI units.
  */
@@ -48,7 +48,7 @@ typedef struct {
 	double Plr_Pa;      /* rear line pressure (6.6)                      */
 } brake_line;
 
-/* The default parameter set of MODEL.md 6.3. */
+/* The default parameter set of doc/model.md 6.3. */
 void brake_params_default(brake_params *p);
 
 /* Booster output at run-out, Fbu (6.4). */
@@ -62,7 +62,7 @@ void brake_chain(const brake_params *p, double Fp_N, brake_line *out);
 double brake_torque(const brake_params *p, int front, double Pw_Pa);
 
 /* Pedal force at which the booster input reaches the drag force Fbd: below
- * it the line pressure is zero, at it the pressure jumps (MODEL.md 14.4). */
+ * it the line pressure is zero, at it the pressure jumps (doc/model.md 14.4). */
 double brake_pedal_jump_in_N(const brake_params *p);
 
 /*

@@ -24,7 +24,7 @@ double charts_tire_mu0(const tire_params *t, double Fz_N, double mu_road);
 void charts_tire_curve(const tire_params *t, double Fz_N, double mu_road, double alpha_rad,
                        int n, charts_tire_point *out);
 
-/* The brake characteristic (MODEL.md 6): front and rear brake torque of
+/* The brake characteristic (doc/model.md 6): front and rear brake torque of
  * one wheel at a steady pedal force. */
 typedef struct {
 	double pedal_N;
@@ -36,7 +36,7 @@ void charts_brake_point_at(const brake_params *b, double pedal_N, charts_brake_p
 double charts_brake_jump_in_N(const brake_params *b);
 
 /* Straight-line deceleration with every wheel at the peak of its braking
- * force at the loads this deceleration produces (INTERFACE.md's
+ * force at the loads this deceleration produces (doc/interface.md's
  * ideal_decel_mps2), m/s^2, on the uniform road p->mu. */
 double charts_ideal_decel(const absim_params *p);
 /* The same with friction mu[k] under wheel k (FL, FR, RL, RR): the ideal

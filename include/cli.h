@@ -18,7 +18,7 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* Resolve and load PRESET, apply the --set assignments in order, validate.
  * On error prints the message and returns EXIT_USAGE, for bad preset
  * content, a bad --set and a preset file that cannot be read alike
- * (INTERFACE.md: exit 2 is "usage or preset error"); 0 on success.  name_out (may be
+ * (doc/interface.md: exit 2 is "usage or preset error"); 0 on success.  name_out (may be
  * NULL) gets the preset's name (file name without .ini). */
 int cli_load_params(const char *preset, const char *const *sets, int nsets,
                     absim_params *p, char *name_out, size_t namelen);

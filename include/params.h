@@ -25,7 +25,7 @@ typedef struct {
 	double pedal_kgf;       /* Fp_max in kgf                               */
 	double pedal_tau_s;     /* Tc                                          */
 	double t_end_s;         /* end of the run if the car has not stopped   */
-	double trim_time_s;     /* t_trim of MODEL.md 12.2 (2.5 s)             */
+	double trim_time_s;     /* t_trim of doc/model.md 12.2 (2.5 s)             */
 	double speed_kp;        /* Kp of (14.1), N m s/m                       */
 	double speed_ki;        /* Ki of (14.1), N m/m                         */
 	double V_stop_mps;      /* stop criterion                              */
@@ -72,7 +72,7 @@ typedef struct {
 	double transition_m;    /* linear ramp after each boundary; 0 = a step  */
 } road_params;
 
-/* [driver]: open = the open-loop steer of MODEL.md 12.1 (ramp, then held);
+/* [driver]: open = the open-loop steer of doc/model.md 12.1 (ramp, then held);
  * path = a preview driver from brake onset holding the path the car is on
  * then (man absim-preset.5 [driver]). */
 typedef enum { DRIVER_OPEN = 0, DRIVER_PATH = 1 } driver_mode;
@@ -100,7 +100,7 @@ typedef struct {
 	solver_params solver;
 } absim_params;
 
-/* MODEL.md defaults for every field. */
+/* doc/model.md defaults for every field. */
 void params_default(absim_params *p);
 
 #endif

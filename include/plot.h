@@ -104,7 +104,7 @@ typedef struct {
 	int quiet;                   /* 1: do not copy gnuplot's stderr to ours  */
 	double xmin, xmax;           /* NaN: the kind's own x range              */
 	double ymin, ymax;           /* NaN: the kind's own y range             */
-	double tire_Fz_N;            /* PLOT_TIRE load, NaN: 3825 N (MODEL.md S0) */
+	double tire_Fz_N;            /* PLOT_TIRE load, NaN: 3825 N (doc/model.md S0) */
 	double tire_mu;              /* PLOT_TIRE road friction, NaN: 0.85 (S0)  */
 	/* A body prepared elsewhere (sweepplot.h: data blocks and plot
 	 * commands, no terminal or output line): when set, kind and sources

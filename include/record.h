@@ -1,5 +1,5 @@
 /*
- * record.h - turning samples into the CSV time history of INTERFACE.md, and
+ * record.h - turning samples into the CSV time history of doc/interface.md, and
  * the run summary (JSON and human text) computed from the sample stream.
  */
 #ifndef ABSIM_RECORD_H
@@ -17,7 +17,7 @@
  * bytes plus its separator, then the line ending and the NUL. */
 #define RECORD_CSV_ROW_BUFSZ (RECORD_CSV_COLUMNS * NUMFMT_BUFSZ + 2)
 
-/* The header row: INTERFACE.md's columns, then those of issue 12 (mu_fl ..
+/* The header row: doc/interface.md's columns, then those of issue 12 (mu_fl ..
  * mu_rr, steer_hw_deg), no newline. */
 const char *record_csv_header(void);
 /* Number of CSV columns. */

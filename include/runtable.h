@@ -1,6 +1,6 @@
 /*
  * runtable.h - an in-memory table of a run: the column names of a CSV time
- * history (INTERFACE.md) and its rows as doubles, NaN for empty fields.
+ * history (doc/interface.md) and its rows as doubles, NaN for empty fields.
  *
  * The text is RFC 4180 as `absim run --csv` writes it: one header row, comma
  * separated, no comment lines; CRLF or LF line ends; a field may be quoted

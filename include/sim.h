@@ -33,7 +33,7 @@ typedef enum {
 	SIM_END = 2,         /* final sample at t_end                           */
 	SIM_ERR_SOLVER = -1, /* the solver failed: see sim_error()              */
 	SIM_ERR_NONFINITE = -2, /* a state became NaN or infinite               */
-	SIM_ERR_REVERSE = -3 /* vx <= 0 before the stop criterion (MODEL.md 3)  */
+	SIM_ERR_REVERSE = -3 /* vx <= 0 before the stop criterion (doc/model.md 3)  */
 } sim_status;
 
 typedef struct {
@@ -92,14 +92,14 @@ typedef struct {
 	long err_test_fails;     /* IDA local error test failures             */
 	long conv_fails;         /* IDA nonlinear convergence failures        */
 	long restarts;           /* solver restarts (discontinuities, valves);
-	                            JSON solver.reinits (INTERFACE.md)       */
+	                            JSON solver.reinits (doc/interface.md)       */
 	long valve_restarts;     /* of which for an ABS valve change          */
 	long trim_iterations;    /* secant iterations of the steer trim       */
 	double wall_s;           /* wall time spent in sim_new + sim_step     */
 } sim_stats;
 
 /* Create a run.  Trims the steer angle when maneuver.steer_deg is NaN and
- * radius_m > 0 (MODEL.md 12.2).  Returns NULL with a message in err on
+ * radius_m > 0 (doc/model.md 12.2).  Returns NULL with a message in err on
  * failure (bad parameters, solver failure in the trim). */
 sim *sim_new(const absim_params *p, char *err, size_t errlen);
 void sim_free(sim *s);                  /* sim_free(NULL) is a no-op */
@@ -132,7 +132,7 @@ sim_status sim_step(sim *s, sim_sample *out);
 typedef void (*sim_sink_fn)(void *ctx, const sim_sample *smp);
 sim_status sim_advance(sim *s, double t_target_s, sim_sink_fn sink, void *ctx);
 
-/* The run's recording grid (MODEL.md 13.2's "output grid"): from now on
+/* The run's recording grid (doc/model.md 13.2's "output grid"): from now on
  * fn(ctx, sample) is called for the sample at every solver.stab_dt_s (the
  * analysis grid, whatever dt_out is) and for the final sample (stop or
  * t_end); not for the current sample.  Metrics computed from these samples

@@ -1,5 +1,5 @@
 /*
- * stability.h - instantaneous stability of the body (MODEL.md section 9):
+ * stability.h - instantaneous stability of the body (doc/model.md section 9):
  * the 3x3 Jacobian of (dvx, dvy, dr) by central differences with slips (or
  * wheel speeds) and loads frozen, eigenvalues by LAPACKE_dgeev, damping
  * ratios, and the lateral-yaw pair with its spin flag.
@@ -34,7 +34,7 @@ int stability_analyze(const model_params *p, const vehicle_input *in,
                       const double slip[4], jac_freeze freeze, double sigma_spin,
                       stability_result *out);
 
-/* The Jacobian by the central differences of MODEL.md (9.1), row-major.
+/* The Jacobian by the central differences of doc/model.md (9.1), row-major.
  * stability_analyze uses it with jac_freeze = omega; with slips frozen it
  * uses the chain-rule form of vehicle.h, checked against this one. */
 void stability_jacobian_cd(const model_params *p, const vehicle_input *in,

@@ -1,5 +1,5 @@
 /*
- * summary.h - the run metrics of MODEL.md 13.2 and INTERFACE.md's JSON
+ * summary.h - the run metrics of doc/model.md 13.2 and doc/interface.md's JSON
  * summary, computed from the stream of samples.
  *
  * Call order: summary_new, summary_add for every sample in time order

@@ -1,11 +1,11 @@
 /*
- * tire.h - the STI composite-slip tire model (MODEL.md section 5).
+ * tire.h - the STI composite-slip tire model (doc/model.md section 5).
  *
  * Pure: tire_forces() has no memory and no side effects.  Inputs and outputs
  * are SI (N, rad); the published coefficients inside tire_params are in the
- * US units of MODEL.md 5.3 (lbf, in, psi), converted inside tire.c only.
+ * US units of doc/model.md 5.3 (lbf, in, psi), converted inside tire.c only.
  *
- * Sign conventions (MODEL.md 5.2): F_B > 0 brakes (slip s > 0 gives F_B > 0),
+ * Sign conventions (doc/model.md 5.2): F_B > 0 brakes (slip s > 0 gives F_B > 0),
  * F_L > 0 pushes toward the wheel's right for alpha > 0.  The vehicle maps
  * them as Fc = -F_B, Fs = +F_L.
  */
@@ -47,7 +47,7 @@ typedef struct {
 	double FL_N;      /* lateral force, N, > 0 toward +y for alpha > 0    */
 } tire_output;
 
-/* Number of bundled tire types and their parameter sets (MODEL.md 5.5). */
+/* Number of bundled tire types and their parameter sets (doc/model.md 5.5). */
 int tire_type_count(void);
 const tire_params *tire_type_at(int i);
 /* Copy the named set into *out; returns 0, or -1 for an unknown name.
@@ -58,14 +58,14 @@ int tire_params_by_name(const char *name, tire_params *out);
 /* Saturation function f(sigma) (5.11). */
 double tire_saturation(double sigma);
 
-/* Forces of one tire, two-pass evaluation of MODEL.md 5.7. */
+/* Forces of one tire, two-pass evaluation of doc/model.md 5.7. */
 void tire_forces(const tire_params *p, const tire_input *in, tire_output *out);
 
 /* Peak friction on the simulated road, mu_0 (5.6), at load Fz_N. */
 double tire_mu0(const tire_params *p, double Fz_N, double mu_road);
 
 /* Largest F_B/Fz over s in [0, 1] at alpha = 0, load Fz_N: the peak
- * braking-force coefficient (MODEL.md 5.6).  *s_peak (may be NULL) gets the
+ * braking-force coefficient (doc/model.md 5.6).  *s_peak (may be NULL) gets the
  * slip where it occurs.  Golden-section refinement of a 0.001 grid. */
 double tire_peak_brake_coeff(const tire_params *p, double Fz_N, double mu_road,
                              double *s_peak);

@@ -166,8 +166,8 @@ int tui_status_line(char *buf, size_t len, int width, const tui_status *st);
 typedef enum {
 	TUI_STAB_UNKNOWN = 0,   /* no analysis yet (NaN)                      */
 	TUI_STAB_STABLE,        /* pair well in the left half plane           */
-	TUI_STAB_SPIN,          /* spin flag of MODEL.md 9.3, pair not yet > 0 */
-	TUI_STAB_UNSTABLE,      /* pair real part > 1e-3 1/s (MODEL.md 9.2)   */
+	TUI_STAB_SPIN,          /* spin flag of doc/model.md 9.3, pair not yet > 0 */
+	TUI_STAB_UNSTABLE,      /* pair real part > 1e-3 1/s (doc/model.md 9.2)   */
 	TUI_STAB_LOW_SPEED      /* V below TUI_STAB_V_MIN_MPS: not judged     */
 } tui_stab;
 
@@ -191,7 +191,7 @@ tui_stab tui_verdict_update(tui_verdict *v, const stability_result *st, double t
 
 /* Judged by the lateral-yaw pair and the spin flag only (the near-zero
  * speed mode is ignored: it sits slightly positive through most of a
- * braked run, MODEL.md 13.1). */
+ * braked run, doc/model.md 13.1). */
 tui_stab tui_stability(const stability_result *st);
 /* "STABLE", "SPIN", "UNSTABLE", "LOW SPEED", "--" */
 const char *tui_stab_label(tui_stab v);

@@ -57,7 +57,7 @@ typedef enum {
 	TUI_EV_DUMP,        /* a wheel enters phase 3 (pressure reduction)     */
 	TUI_EV_HOLD,        /* a wheel enters phase 4 (re-acceleration, hold)  */
 	TUI_EV_REAPPLY,     /* a wheel enters phase 5 (fast re-apply)          */
-	TUI_EV_LOCK,        /* omega falls to <= 0.1 rad/s (MODEL.md's lock)   */
+	TUI_EV_LOCK,        /* omega falls to <= 0.1 rad/s (doc/model.md's lock)   */
 	TUI_EV_RELEASE,     /* a locked wheel turns again (omega > 0.5 rad/s)  */
 	TUI_EV_PASSIVE,     /* the ABS of a wheel turns passive (P_arm, V_min) */
 	TUI_EV_INPUT,       /* a live input change (pedal, mu, steer, ABS)     */

@@ -1,8 +1,8 @@
 /*
- * vehicle.h - the 7-DOF body and wheel model (MODEL.md sections 1-4, 10).
+ * vehicle.h - the 7-DOF body and wheel model (doc/model.md sections 1-4, 10).
  *
  * Body axes at the CG: x forward, y right, z down; yaw rate r > 0 turns
- * right.  Wheels in the order FL, FR, RL, RR (MODEL.md 0.4).  All SI.
+ * right.  Wheels in the order FL, FR, RL, RR (doc/model.md 0.4).  All SI.
  * Pure functions over plain structs: no globals, no I/O.
  */
 #ifndef ABSIM_VEHICLE_H
@@ -83,7 +83,7 @@ typedef struct {
 /* The friction under wheel k: mu_wheel[k] or mu_road. */
 double vehicle_wheel_mu(const model_params *p, int k);
 
-/* Geometry: contact point of wheel k in body axes (MODEL.md 0.4). */
+/* Geometry: contact point of wheel k in body axes (doc/model.md 0.4). */
 void vehicle_wheel_position(const vehicle_params *p, int k, double *x_m, double *y_m);
 
 /* Normal loads (4.1) (and (4.3) when lat_load_transfer), floored at Fz_min. */
@@ -106,7 +106,7 @@ int vehicle_eval_consistent(const model_params *p, const vehicle_input *in,
 
 /* Body rates f(vx, vy, r) = (dvx, dvy, dr) with the slip ratios (when
  * slip != NULL) or else the wheel speeds omega, and the loads Fz, frozen:
- * the function linearised by the stability analysis (MODEL.md 9.1). */
+ * the function linearised by the stability analysis (doc/model.md 9.1). */
 void vehicle_body_rates_frozen(const model_params *p, const vehicle_input *in,
                                const double xb[3], const double *slip,
                                const double *omega, const double Fz_N[NWHEELS],
@@ -116,14 +116,14 @@ void vehicle_body_rates_frozen(const model_params *p, const vehicle_input *in,
  * row-major J[3 i + j] = d f_i / d x_j, x = (vx, vy, r): the kinematic chain
  * x -> alpha_k (3.1)-(3.4) analytically, the tire's dF/dalpha by a central
  * difference in alpha alone (step 1e-6 rad), so that each tire is evaluated
- * twice instead of six times.  MODEL.md 9.1 accepts it when it agrees with
+ * twice instead of six times.  doc/model.md 9.1 accepts it when it agrees with
  * (9.1) to 1e-4 of max|J| (tested). */
 void vehicle_body_jacobian_slip_frozen(const model_params *p, const vehicle_input *in,
                                        const double xb[3], const double slip[NWHEELS],
                                        const double Fz_N[NWHEELS], double J[9]);
 
 /* vehicle_eval_consistent with the slip ratios given instead of computed
- * from the wheel speeds: the analytic wheel variant (MODEL.md 14.2) holds
+ * from the wheel speeds: the analytic wheel variant (doc/model.md 14.2) holds
  * the slips over a macro step.  x->omega_radps then only enters the lock
  * regularisation (unused there: omega_eps = 0). */
 int vehicle_eval_slip_consistent(const model_params *p, const vehicle_input *in,
@@ -143,7 +143,7 @@ void vehicle_wheel_forces_at(const model_params *p, double delta_rad,
 double vehicle_heading_speed(const vehicle_params *p, int k, double vx,
                              double vy, double r, double delta_rad);
 
-/* Linearised closed-form slip update over dt_s (MODEL.md 2.2, (2.4)-(2.6)):
+/* Linearised closed-form slip update over dt_s (doc/model.md 2.2, (2.4)-(2.6)):
  * from slip s0 with load Fz_N, slip angle alpha_rad, brake and drive torque,
  * heading speed V_mps and its rate dVdt (pass 0 to hold V constant).
  * Returns the new slip, clamped to [-1, 1]. */

@@ -1,5 +1,5 @@
 /*
- * abs.c - per-wheel phase-logic ABS controller (MODEL.md 7), modulator law
+ * abs.c - per-wheel phase-logic ABS controller (doc/model.md 7), modulator law
  * (7.5) and variable rear slip threshold (8.2).  Pure: no I/O, no globals.
  *
  * Signals at a tick t_j (7.2), for every wheel k:
@@ -61,7 +61,7 @@
 
 #include "abs.h"
 
-#define ABS_G_MPS2 ABSIM_G_MPS2  /* g of MODEL.md 0.2, also for the G thresholds */
+#define ABS_G_MPS2 ABSIM_G_MPS2  /* g of doc/model.md 0.2, also for the G thresholds */
 
 static double clampd(double x, double lo, double hi)
 {
@@ -92,12 +92,12 @@ static abs_valve phase_valve(const abs_params *p, abs_phase ph)
 
 /*
  * a_ref of the estimated reference speed (7.2), m/s^2.  The automatic value
- * is mu_road g, the most the car can decelerate on that road.  MODEL.md 7.2
+ * is mu_road g, the most the car can decelerate on that road.  doc/model.md 7.2
  * suggests 0.5 g below mu 0.5 and 1 g above; on mu 0.3 that is more than the
  * car achieves (about 0.31 g), so once all four wheels slip the estimate
  * falls below the true speed, the controller sees too little slip and the
  * wheels lock at about 6 m/s.  Its rule stays available through
- * abs.ref_decel_g.  Like MODEL.md's rule, this one assumes the road's
+ * abs.ref_decel_g.  Like doc/model.md's rule, this one assumes the road's
  * friction level is known (a real ECU would adapt a_ref).
  */
 static double ref_decel(const abs_params *p, double mu_road)

@@ -10,7 +10,7 @@
  *    over [t_{j-1}, t_j] with the valve command of that interval and the
  *    line pressure the ECU assumed at t_{j-1}, by the modulator law it is
  *    calibrated with (ten Euler sub-steps):
- *      dP_est/dt = clamp((P_tgt - P_est)/tau_h, -R_dn, R_up)     (MODEL.md 7.5)
+ *      dP_est/dt = clamp((P_tgt - P_est)/tau_h, -R_dn, R_up)     (doc/model.md 7.5)
  *    Line model: front P_lf = P_mc (pressure sensor) or, without it,
  *    P_line_assumed while the brake switch is closed (0 otherwise); rear
  *    P_lr = P_lf with EBD, else the proportioning law Pk + alpha_p (P_lf - Pk)
@@ -123,7 +123,7 @@ void abs_ecu_params_default(abs_ecu_params *p)
 	p->t_step_ramp_s = 0.2;
 	p->t_unsupported_s = 1.0;
 	p->t_pulse_max_s = 0.15;
-	p->kT_front = 2.290e-3 * 0.76 * 0.105;   /* MODEL.md 6.3, (6.7) */
+	p->kT_front = 2.290e-3 * 0.76 * 0.105;   /* doc/model.md 6.3, (6.7) */
 	p->kT_rear = 2.394e-4 * 2.0 * 0.100;
 	p->Po_front_Pa = 0.05e6;
 	p->Po_rear_Pa = 0.10e6;

@@ -1,5 +1,5 @@
 /*
- * brake.c - the hydraulic brake chain (MODEL.md section 6).
+ * brake.c - the hydraulic brake chain (doc/model.md section 6).
  *
  * Equations implemented (all SI):
  *   (6.1) Fp(t)  = Fp_max (1 - exp(-(t - t_b)/Tc)) for t >= t_b, 0 before;
@@ -17,7 +17,7 @@
  *
  * Signs: every force, pressure and torque is >= 0 for a pedal force >= 0;
  * the brake torque opposes the wheel spin (that sign is applied by the
- * wheel equation, MODEL.md 2.1, not here).  The booster output jumps from 0
+ * wheel equation, doc/model.md 2.1, not here).  The booster output jumps from 0
  * to Fbj when Fbi passes Fbd, i.e. at Fp = Fbd/(lp eta_p): the only
  * discontinuity of the static chain.
  */
@@ -27,7 +27,7 @@
 
 #define MPA 1e6
 
-/* MODEL.md 6.3. */
+/* doc/model.md 6.3. */
 void brake_params_default(brake_params *p)
 {
 	p->lp = 4.0;

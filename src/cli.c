@@ -79,7 +79,7 @@ int cli_load_params(const char *preset, const char *const *sets, int nsets,
 	return cli_load_params_opts(preset, sets, nsets, NULL, NULL, 0, p, name_out, namelen);
 }
 
-/* The option tables (opts.h).  The synopses are those of INTERFACE.md. */
+/* The option tables (opts.h).  The synopses are those of doc/interface.md. */
 enum { OPT_SET = 1, OPT_CSV, OPT_JSON, OPT_DT_OUT, OPT_QUIET, OPT_KEYS };
 
 #define SET_OPTION { "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE", \

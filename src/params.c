@@ -1,6 +1,6 @@
 /*
  * params.c - the default parameter set of a run: every field of absim_params
- * at its MODEL.md value.  Sections: vehicle 11 and 4 (h, Fz_min, chi_f),
+ * at its doc/model.md value.  Sections: vehicle 11 and 4 (h, Fz_min, chi_f),
  * tire 5.5, road 12.3, brake 6.3 (brake.c), ABS 7.2, 7.3, 7.5, 8.2 and 9.3,
  * manoeuvre 12.1, 12.2, 14.3 and 14.5, solver 2.1, 2.2, 9.1, 14.2 and 14.5.
  * The struct is zeroed first so that padding and string tails are defined
@@ -34,7 +34,7 @@ static void vehicle_default(vehicle_params *v)
 	v->rho_air_kgm3 = 1.2;
 	v->mass_unladen_kg = NAN;       /* absim test: not given, laden only */
 	v->cg_height_unladen_m = NAN;   /* not given: cg_height_m */
-	v->v_max_kph = 180.0;           /* absim test: not in MODEL.md; a small
+	v->v_max_kph = 180.0;           /* absim test: not in doc/model.md; a small
 	                                   car's top speed (0.8 v_max > 120) */
 }
 
@@ -96,7 +96,7 @@ static void abs_default(abs_params *a)
 static void solver_default(solver_params *s)
 {
 	s->wheel = WHEEL_IDA;
-	/* README "Speed": within 0.05 of MODEL.md 12.4's tolerances of rtol
+	/* README "Speed": within 0.05 of doc/model.md 12.4's tolerances of rtol
 	 * 1e-9 on every preset and 24 varied cases; halving them moves the
 	 * stopping distance by at most 0.04 % (14.4: < 0.1 %). */
 	s->rtol = 1e-5;

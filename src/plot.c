@@ -10,10 +10,10 @@
  *
  * Formulas drawn here, besides the columns of the run:
  *   speed V = sqrt(vx^2 + vy^2); wheel equivalent speed rw omega_k;
- *   initial circle (MODEL.md 13.2): at the brake onset row, R_b = V_0/r_0,
+ *   initial circle (doc/model.md 13.2): at the brake onset row, R_b = V_0/r_0,
  *   chi_0 = psi + atan2(vy, vx), centre C = (X - R_b sin chi_0,
  *   Y + R_b cos chi_0), radius |R_b|;
- *   damping ratio 0.5 lines of the root locus (MODEL.md 9.4):
+ *   damping ratio 0.5 lines of the root locus (doc/model.md 9.4):
  *   Im = +/- tan(60 deg) |Re|, Re < 0;
  *   tire curves (S0): F_B/(mu_0 Fz), F_L/(mu_0 Fz) with mu_0 from (5.6);
  *   brake characteristic (S1): (6.2)-(6.7) with Pw = line pressure,
@@ -46,7 +46,7 @@
 #define PLOT_IO EXIT_IO
 
 #define TIRE_CURVE_POINTS 401        /* slip -1 .. 1 by 0.005 */
-#define S0_FZ_N 3825.0              /* MODEL.md 12.3, S0 */
+#define S0_FZ_N 3825.0              /* doc/model.md 12.3, S0 */
 #define S0_MU 0.85
 #define DUMB_W 100
 #define DUMB_H 35
@@ -554,7 +554,7 @@ static void pc_end(plotcmd *pc)
 }
 
 /* ------------------------------------------------------------------ */
-/* phase: yaw acceleration against yaw rate (MODEL.md 9.4).             */
+/* phase: yaw acceleration against yaw rate (doc/model.md 9.4).             */
 
 /* Title of the onset marker of source k: named for one source; with
  * several the plot title says what the dots are. */
@@ -725,7 +725,7 @@ static int kind_rootlocus(ctx *c)
 					tmax = ts;
 				/* The window follows the data while the car still
 				 * moves (V >= 2 m/s): below that the eigenvalues
-				 * grow like 1/V (MODEL.md 12.4). */
+				 * grow like 1/V (doc/model.md 12.4). */
 				if (!(V < 2.0)) {
 					if (re < remin)
 						remin = re;
@@ -1287,7 +1287,7 @@ static int kind_slip(ctx *c)
 }
 
 /* ------------------------------------------------------------------ */
-/* path: trajectory and the initial circle (MODEL.md 13.2).             */
+/* path: trajectory and the initial circle (doc/model.md 13.2).             */
 
 /* State at the brake onset row: X, Y, V, r, chi.  0 if there is none. */
 static int path_onset(const runtable *t, const int idx[6], double o[5])
@@ -1603,7 +1603,7 @@ static int kind_tire(ctx *c)
 		if (panel == 0) {
 			panel_title(c, "(a) braking force");
 			key_inside(c, "bottom right");
-			/* The band of MODEL.md S0 (thesis Fig. 2-9). */
+			/* The band of doc/model.md S0 (thesis Fig. 2-9). */
 			sb_puts(c->b, "set object 1 rect from 0.08, graph 0 to 0.30, graph 1 "
 			        "fc rgb '#e8e8e8' fs solid 1.0 noborder behind\n");
 			ylabel(c, "F_B/(mu_0 Fz) (-)", 0);

@@ -135,37 +135,37 @@ static const key_def key_table[] = {
 	  .size = sizeof(((absim_params *)0)->description), .maxlen = DESC_MAX, .scale = 1,
 	  .doc = "one line: what the preset reproduces (shown by absim presets)" },
 
-	/* [vehicle]: MODEL.md 11, 4, 1 */
+	/* [vehicle]: doc/model.md 11, 4, 1 */
 	NUM("vehicle", "mass_kg", "kg", vehicle.mass_kg, 1, GE, 50, LE, 5000,
-	    "vehicle mass m, whole car (MODEL.md 11)"),
+	    "vehicle mass m, whole car (doc/model.md 11)"),
 	NUM("vehicle", "cg_height_m", "m", vehicle.cg_height_m, 1, GE, 0, LE, 2,
-	    "CG height h, longitudinal load transfer (MODEL.md 4)"),
+	    "CG height h, longitudinal load transfer (doc/model.md 4)"),
 	NUM("vehicle", "yaw_inertia_kgm2", "kg m^2", vehicle.Iz_kgm2, 1, GE, 1, LE, 1e6,
-	    "yaw moment of inertia Iz about the CG (MODEL.md 11)"),
+	    "yaw moment of inertia Iz about the CG (doc/model.md 11)"),
 	NUM("vehicle", "a_m", "m", vehicle.a_m, 1, GE, 0.05, LE, 10,
-	    "CG to front axle a (MODEL.md 11)"),
+	    "CG to front axle a (doc/model.md 11)"),
 	NUM("vehicle", "b_m", "m", vehicle.b_m, 1, GE, 0.05, LE, 10,
-	    "CG to rear axle b (MODEL.md 11)"),
+	    "CG to rear axle b (doc/model.md 11)"),
 	NUM("vehicle", "track_front_m", "m", vehicle.track_front_m, 1, GE, 0.1, LE, 5,
-	    "front track Tf (MODEL.md 11; 1.43 is realistic)"),
+	    "front track Tf (doc/model.md 11; 1.43 is realistic)"),
 	NUM("vehicle", "track_rear_m", "m", vehicle.track_rear_m, 1, GE, 0.1, LE, 5,
-	    "rear track Tr (MODEL.md 11)"),
+	    "rear track Tr (doc/model.md 11)"),
 	NUM("vehicle", "wheel_inertia_kgm2", "kg m^2", vehicle.Iw_kgm2, 1, GE, 0.01, LE, 100,
-	    "spin inertia Iw of one wheel (MODEL.md 11)"),
+	    "spin inertia Iw of one wheel (doc/model.md 11)"),
 	NUM("vehicle", "rolling_radius_m", "m", vehicle.rw_m, 1, GE, 0.05, LE, 2,
-	    "tire rolling radius rw (MODEL.md 11)"),
+	    "tire rolling radius rw (doc/model.md 11)"),
 	NUM("vehicle", "fz_min_N", "N", vehicle.Fz_min_N, 1, GE, 0, LE, 10000,
-	    "floor of each normal load (MODEL.md 4)"),
+	    "floor of each normal load (doc/model.md 4)"),
 	BOOLK("vehicle", "lat_load_transfer", vehicle.lat_load_transfer,
 	      "lateral load transfer (4.3), extension; off = thesis model"),
 	NUM("vehicle", "roll_share_front", "", vehicle.roll_share_front, 1, GE, 0, LE, 1,
 	    "front roll stiffness share chi_f of (4.3)"),
 	NUM("vehicle", "c_rr", "", vehicle.c_rr, 1, GE, 0, LE, 0.5,
-	    "rolling resistance coefficient, extension (MODEL.md 1)"),
+	    "rolling resistance coefficient, extension (doc/model.md 1)"),
 	NUM("vehicle", "cda_m2", "m^2", vehicle.CdA_m2, 1, GE, 0, LE, 20,
-	    "drag area Cd A, extension (MODEL.md 1)"),
+	    "drag area Cd A, extension (doc/model.md 1)"),
 	NUM("vehicle", "rho_air_kgm3", "kg/m^3", vehicle.rho_air_kgm3, 1, GE, 0, LE, 10,
-	    "air density for the drag force (MODEL.md 1)"),
+	    "air density for the drag force (doc/model.md 1)"),
 	NUM("vehicle", "mass_unladen_kg", "kg", vehicle.mass_unladen_kg, 1, GE, 50, LE, 5000,
 	    "absim test: unladen mass; empty = not given (laden runs only)"),
 	NUM("vehicle", "cg_height_unladen_m", "m", vehicle.cg_height_unladen_m, 1, GE, 0, LE, 2,
@@ -173,19 +173,19 @@ static const key_def key_table[] = {
 	NUM("vehicle", "v_max_kph", "km/h", vehicle.v_max_kph, 1, GT, 0, LE, 500,
 	    "absim test: maximum design speed v_max (r13h runs at 0.8 v_max, <= 120)"),
 
-	/* [tire]: MODEL.md 5.5, 5.6; coefficients in the model's US units */
+	/* [tire]: doc/model.md 5.5, 5.6; coefficients in the model's US units */
 	{ .section = "tire", .key = "type", .type = K_TIRE, .unit = "", .scale = 1,
 	  .off = offsetof(absim_params, tire_type),
 	  .size = sizeof(((absim_params *)0)->tire_type),
-	  .doc = "tire set of MODEL.md 5.5 on all wheels; loads its coefficients" },
+	  .doc = "tire set of doc/model.md 5.5 on all wheels; loads its coefficients" },
 	ENUMK("tire", "peak_mode", tire.peak_mode, peak_mode_names,
 	      "peak friction: load = mu_p(Fz) mu/mu_nom (5.6), constant = mu"),
 	NUM("tire", "width_in", "in", tire.Tw_in, 1, GE, 1, LE, 50,
-	    "tire width Tw (MODEL.md 5.5)"),
+	    "tire width Tw (doc/model.md 5.5)"),
 	NUM("tire", "pressure_psi", "psi", tire.Tp_psi, 1, GE, 0, LE, 200,
-	    "inflation pressure Tp (MODEL.md 5.5)"),
+	    "inflation pressure Tp (doc/model.md 5.5)"),
 	NUM("tire", "design_load_lbf", "lbf", tire.FzT_lbf, 1, GE, 10, LE, 100000,
-	    "design load FzT (MODEL.md 5.5)"),
+	    "design load FzT (doc/model.md 5.5)"),
 	NUM("tire", "a0_lbf_per_rad", "lbf/rad", tire.A0, 1, GE, 0, LE, 1e6,
 	    "cornering stiffness coefficient A0 (5.4)"),
 	NUM("tire", "a1_per_rad", "1/rad", tire.A1, 1, GE, -1e4, LE, 1e4,
@@ -209,7 +209,7 @@ static const key_def key_table[] = {
 
 	/* [road] */
 	NUM("road", "mu", "", mu, 1, GE, 0.01, LE, 2,
-	    "road friction level mu_road (MODEL.md 5.6)"),
+	    "road friction level mu_road (doc/model.md 5.6)"),
 	NUM("road", "mu_left", "", road.mu_left, 1, GE, 0.01, LE, 2,
 	    "friction under the left wheels; empty = road.mu"),
 	NUM("road", "mu_right", "", road.mu_right, 1, GE, 0.01, LE, 2,
@@ -225,9 +225,9 @@ static const key_def key_table[] = {
 	NUM("road", "transition_m", "m", road.transition_m, 1, GE, 0, LE, 1000,
 	    "linear change of mu over this distance after a boundary; 0 = a step"),
 
-	/* [maneuver]: MODEL.md 12.1, 12.2, 14.3, 14.5 */
+	/* [maneuver]: doc/model.md 12.1, 12.2, 14.3, 14.5 */
 	NUM("maneuver", "speed_kph", "km/h", maneuver.speed_kph, 1, GE, 1, LE, 300,
-	    "initial speed V_0, straight line, steady (MODEL.md 12.1)"),
+	    "initial speed V_0, straight line, steady (doc/model.md 12.1)"),
 	NUM("maneuver", "radius_m", "m", maneuver.radius_m, 1, GE, 0, LE, 100000,
 	    "target steady-turn radius for the steer trim; 0 = straight (12.2)"),
 	NUM("maneuver", "steer_deg", "deg", maneuver.steer_deg, 1, GE, -45, LE, 45,
@@ -235,15 +235,15 @@ static const key_def key_table[] = {
 	NUM("maneuver", "lat_accel_mps2", "m/s^2", maneuver.lat_accel_mps2, 1, GT, 0, LE, 30,
 	    "trim target ay_0 (radius V_0^2/ay_0) instead of radius_m; empty = radius_m (12.2)"),
 	NUM("maneuver", "steer_ramp_s", "s", maneuver.steer_ramp_s, 1, GE, 0, LE, 3600,
-	    "steer ramp time t_str from t = 0 (MODEL.md 12.1)"),
+	    "steer ramp time t_str from t = 0 (doc/model.md 12.1)"),
 	NUM("maneuver", "brake_start_s", "s", maneuver.brake_start_s, 1, GE, 0, LT, 3600,
-	    "brake onset t_b (MODEL.md 12.1)"),
+	    "brake onset t_b (doc/model.md 12.1)"),
 	NUM("maneuver", "pedal_kgf", "kgf", maneuver.pedal_kgf, 1, GE, 0, LE, 200,
-	    "driver pedal force Fp_max, 1 kgf = 9.80665 N (MODEL.md 6.1)"),
+	    "driver pedal force Fp_max, 1 kgf = 9.80665 N (doc/model.md 6.1)"),
 	NUM("maneuver", "pedal_tau_s", "s", maneuver.pedal_tau_s, 1, GE, 0, LE, 60,
 	    "time constant Tc of the pedal force rise; 0 = step (6.1)"),
 	NUM("maneuver", "t_end_s", "s", maneuver.t_end_s, 1, GT, 0, LE, 3600,
-	    "end of the run if the car has not stopped (MODEL.md 14.5)"),
+	    "end of the run if the car has not stopped (doc/model.md 14.5)"),
 	NUM("maneuver", "trim_time_s", "s", maneuver.trim_time_s, 1, GE, 0.1, LE, 60,
 	    "t_trim: the steer trim compares the yaw rate here (12.2)"),
 	NUM("maneuver", "speed_kp", "N m s/m", maneuver.speed_kp, 1, GE, 0, LE, 1e6,
@@ -251,13 +251,13 @@ static const key_def key_table[] = {
 	NUM("maneuver", "speed_ki", "N m/m", maneuver.speed_ki, 1, GE, 0, LE, 1e6,
 	    "Ki of the speed-holding PI controller (14.1)"),
 	NUM("maneuver", "v_stop_mps", "m/s", maneuver.V_stop_mps, 1, GE, 0.01, LE, 10,
-	    "stop criterion V < V_stop after brake onset (MODEL.md 3)"),
+	    "stop criterion V < V_stop after brake onset (doc/model.md 3)"),
 
 	/* [driver] */
 	ENUMK("driver", "mode", driver.mode, driver_mode_names,
 	      "open = open-loop steer (12.1); path = preview driver from brake onset"),
 	NUM("driver", "steering_ratio", "", driver.steering_ratio, 1, GE, 1, LE, 100,
-	    "hand-wheel angle per road-wheel angle (MODEL.md 11)"),
+	    "hand-wheel angle per road-wheel angle (doc/model.md 11)"),
 	NUM("driver", "preview_s", "s", driver.preview_s, 1, GT, 0, LE, 10,
 	    "path driver: preview time T_p, preview distance V T_p"),
 	NUM("driver", "preview_min_m", "m", driver.preview_min_m, 1, GT, 0, LE, 1000,
@@ -267,7 +267,7 @@ static const key_def key_table[] = {
 	NUM("driver", "hw_rate_degps", "deg/s", driver.hw_rate_degps, 1, GT, 0, LE, 1e5,
 	    "path driver: hand-wheel rate limit"),
 
-	/* [brake]: MODEL.md 6.2, 6.3 */
+	/* [brake]: doc/model.md 6.2, 6.3 */
 	NUM("brake", "lp", "", brake.lp, 1, GT, 0, LE, 100,
 	    "pedal lever ratio lp (6.2)"),
 	NUM("brake", "eta_p", "", brake.eta_p, 1, GT, 0, LE, 1,
@@ -311,14 +311,14 @@ static const key_def key_table[] = {
 	ENUMK("brake", "axles", brake.axles, axles_names,
 	      "test rig: only these brakes act (both, front, rear); absim test r13h"),
 
-	/* [abs]: MODEL.md 7.2, 7.3, 7.5, 8.2, 9.3 */
+	/* [abs]: doc/model.md 7.2, 7.3, 7.5, 8.2, 9.3 */
 	ENUMK("abs", "mode", abs.mode, abs_mode_names,
 	      "off = conventional brakes, fixed thresholds (7), variable rear (8), "
 	      "adaptive (absim(1) ADAPTIVE ABS)"),
 	ENUMK("abs", "reference", abs.reference, abs_ref_names,
 	      "reference speed: true contact-point speed, or estimated (7.2)"),
 	NUM("abs", "slip_threshold_front", "", abs.slip_threshold_front, 1, GT, 0, LE, 1,
-	    "lam1_f, front slip threshold (MODEL.md 7.3)"),
+	    "lam1_f, front slip threshold (doc/model.md 7.3)"),
 	NUM("abs", "slip_threshold_rear", "", abs.slip_threshold_rear, 1, GT, 0, LE, 1,
 	    "lam1_r, rear slip threshold in fixed mode (7.3)"),
 	NUM("abs", "slip_threshold_rear_min", "", abs.slip_threshold_rear_min, 1, GT, 0, LE, 1,
@@ -326,16 +326,16 @@ static const key_def key_table[] = {
 	NUM("abs", "slip_threshold_rear_max", "", abs.slip_threshold_rear_max, 1, GT, 0, LE, 1,
 	    "lam_r,max, variable rear threshold upper bound (8.2)"),
 	NUM("abs", "period_s", "s", abs.period_s, 1, GE, 0.0001, LE, 0.1,
-	    "controller sample period Ts (MODEL.md 7.2)"),
+	    "controller sample period Ts (doc/model.md 7.2)"),
 	NUM("abs", "decel_threshold_g", "g", abs.a_dec_g, 1, GT, 0, LE, 100,
-	    "wheel deceleration threshold -a (MODEL.md 7.3)"),
+	    "wheel deceleration threshold -a (doc/model.md 7.3)"),
 	NUM("abs", "accel_threshold_g", "g", abs.a_acc_g, 1, GT, 0, LE, 100,
-	    "wheel acceleration threshold +a (MODEL.md 7.3)"),
+	    "wheel acceleration threshold +a (doc/model.md 7.3)"),
 	NUM("abs", "slip_trigger_margin", "", abs.dlam_trigger, 1, GE, 0, LE, 1,
 	    "margin dlam_s of the slip-only dump trigger above lam1 (7.3); "
 	    "alias dlam_s"),
 	NUM("abs", "lam_hi", "", abs.lam_hi, 1, GT, 0, LE, 1,
-	    "absolute slip limit (MODEL.md 7.3)"),
+	    "absolute slip limit (doc/model.md 7.3)"),
 	NUM("abs", "kappa5", "", abs.kappa5, 1, GE, 0, LE, 1,
 	    "fast re-apply target, fraction of P_dump (7.3, 7.4)"),
 	NUM("abs", "rec_frac", "", abs.rec_frac, 1, GE, 0, LE, 1,
@@ -345,7 +345,7 @@ static const key_def key_table[] = {
 	NUM("abs", "p_arm_MPa", "MPa", abs.P_arm_Pa, MPA, GE, 0, LE, 100,
 	    "ABS passive below this line pressure P_arm (7.3)"),
 	ENUMK("abs", "phase4", abs.phase4_hold, phase4_names,
-	      "valve of phase 4: dump (thesis) or hold (MODEL.md 7.3)"),
+	      "valve of phase 4: dump (thesis) or hold (doc/model.md 7.3)"),
 	NUM("abs", "tau_h_s", "s", abs.tau_h_s, 1, GE, 0.0001, LE, 10,
 	    "modulator lag tau_h (7.5)"),
 	NUM("abs", "r_fast_MPaps", "MPa/s", abs.R_fast_Paps, MPA, GE, 0.01, LE, 1e5,
@@ -423,7 +423,7 @@ static const key_def key_table[] = {
 	BOOLK("abs", "adaptive_adapt", abs.ecu.use_adapt,
 	      "adaptive: thresholds and step rate adapt to a_est (off: the a_lo values)"),
 
-	/* [solver]: MODEL.md 2.1, 2.2, 9.1, 14 */
+	/* [solver]: doc/model.md 2.1, 2.2, 9.1, 14 */
 	ENUMK("solver", "wheel", solver.wheel, wheel_names,
 	      "ida: fully coupled DAE; analytic: thesis slip update (14.2)"),
 	NUM("solver", "rtol", "", solver.rtol, 1, GE, RTOL_MIN, LE, 0.01,
@@ -437,9 +437,9 @@ static const key_def key_table[] = {
 	NUM("solver", "h_analytic_s", "s", solver.h_analytic_s, 1, GE, 1e-05, LE, 0.01,
 	    "macro step h_a of the analytic wheel variant (14.2)"),
 	BOOLK("solver", "wheel_dvdt", solver.wheel_dvdt,
-	      "analytic variant keeps the dV/dt terms (MODEL.md 2.2)"),
+	      "analytic variant keeps the dV/dt terms (doc/model.md 2.2)"),
 	NUM("solver", "v_eps_mps", "m/s", solver.V_eps_mps, 1, GE, 0.0001, LE, 10,
-	    "low-speed regularisation V_eps (MODEL.md 3)"),
+	    "low-speed regularisation V_eps (doc/model.md 3)"),
 	NUM("solver", "omega_eps_radps", "rad/s", solver.omega_eps_radps, 1, GE, 0, LE, 10,
 	    "lock regularisation of the brake torque, 0 = none (2.1)"),
 	NUM("solver", "omega_lock_radps", "rad/s", solver.omega_lock_radps, 1, GE, 0.0001, LE, 100,
@@ -447,7 +447,7 @@ static const key_def key_table[] = {
 	NUM("solver", "max_step_s", "s", solver.max_step_s, 1, GE, 0, LE, 3600,
 	    "largest integrator step; 0 = no limit"),
 	ENUMK("solver", "jac_freeze", solver.jac, jac_names,
-	      "what the stability Jacobian holds frozen (MODEL.md 9.1)"),
+	      "what the stability Jacobian holds frozen (doc/model.md 9.1)"),
 };
 
 #define NKEYS ((int)(sizeof key_table / sizeof key_table[0]))
@@ -1396,7 +1396,7 @@ int preset_validate_origin(const absim_params *p, const preset_origin *o, char *
 		         "maneuver.brake_start_s = %g", m->t_end_s, m->brake_start_s);
 	}
 	/* A steady turn needs ay = V0^2/R0; the tires give at most about mu g
-	 * (their peak lateral coefficient is within 10 % of mu, MODEL.md 5.6). */
+	 * (their peak lateral coefficient is within 10 % of mu, doc/model.md 5.6). */
 	if (isnan(m->steer_deg) && !isnan(m->lat_accel_mps2) &&
 	    m->lat_accel_mps2 > 1.1 * p->mu * ABSIM_G) {
 		return vfail(o, err, errlen, (const char *const[]){ "maneuver.lat_accel_mps2", "road.mu", NULL },
@@ -1426,7 +1426,7 @@ int preset_validate_origin(const absim_params *p, const preset_origin *o, char *
 		return vfail(o, err, errlen, (const char *const[]){ "solver.omega_eps_radps", "solver.omega_lock_radps", NULL },
 		             "solver.omega_eps_radps = %g exceeds "
 		         "solver.omega_lock_radps = %g: a locked wheel would creep above "
-		         "the lock threshold (MODEL.md 2.1)", s->omega_eps_radps,
+		         "the lock threshold (doc/model.md 2.1)", s->omega_eps_radps,
 		         s->omega_lock_radps);
 	}
 	/* A tone wheel has a whole number of teeth: 0.5 or 1e-300 teeth gave

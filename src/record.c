@@ -1,5 +1,5 @@
 /*
- * record.c - the CSV time history of INTERFACE.md: header and rows.
+ * record.c - the CSV time history of doc/interface.md: header and rows.
  * RFC 4180, no spaces, SI units, NaN as an empty field.
  */
 #include <math.h>
@@ -9,7 +9,7 @@
 #include "numfmt.h"
 #include "record.h"
 
-#define CSV_EOL "\n"             /* the line ending of INTERFACE.md's CSV */
+#define CSV_EOL "\n"             /* the line ending of doc/interface.md's CSV */
 
 static const char header[] =
 	"t_s,vx_mps,vy_mps,r_radps,rdot_radps2,ax_mps2,ay_mps2,"

@@ -2,25 +2,25 @@
  * sim.c - owns one run: state, inputs, integrator, ABS controller,
  * stability analysis, events.  The stepping API is in sim.h.
  *
- * State vector (MODEL.md 0.5), the same for both integrators:
+ * State vector (doc/model.md 0.5), the same for both integrators:
  *   0 vx  1 vy  2 r  3 X  4 Y  5 psi  6..9 omega_FL..RR  10 z
  *   11..14 Pw_FL..RR  15 ax  [16 ay, with lateral load transfer]
  * Pw is differential while the ABS is fitted (modulator law (7.3)) and
- * algebraic (Pw = line pressure, MODEL.md 6.4) while it is off; ax (and ay)
+ * algebraic (Pw = line pressure, doc/model.md 6.4) while it is off; ax (and ay)
  * are the algebraic variables of the load-transfer loop (4.2).
  *
  * Time is organised on the controller grid t_j = j Ts (Ts = abs.period_s):
  * at every tick the ABS runs (if fitted); the stability analysis and the
  * variable rear threshold run every stab_dt, where the recorder (the metrics'
  * grid, sim_set_recorder) gets a sample too; a sample is produced every
- * dt_out (MODEL.md 14.1 order of work).  Tick ratios are whole numbers
+ * dt_out (doc/model.md 14.1 order of work).  Tick ratios are whole numbers
  * checked before any integer conversion and clamped to the run's length.  Between ticks the IDA variant
  * integrates with a stop time at the next tick and restarts only at input
  * corners (steer ramp end, brake onset, booster jump-in), at ABS valve
- * changes, at recorded wheel locks and after live changes (MODEL.md 14.4).
+ * changes, at recorded wheel locks and after live changes (doc/model.md 14.4).
  * The inputs that switch there are held in mode flags that change only at
  * those restarts, so no residual evaluation straddles a corner.  The
- * analytic variant (MODEL.md 14.2) advances the body with RK4 over 1 ms
+ * analytic variant (doc/model.md 14.2) advances the body with RK4 over 1 ms
  * macro steps with the slips held, then updates each slip in closed form.
  */
 #include <math.h>
@@ -101,7 +101,7 @@ struct sim {
 	 * zone (IDA), or at a macro step (analytic variant).  The CG's arc
 	 * length s is the differential state ix_s, ds/dt = hypot(vx, vy), on a
 	 * road with boundaries only (-1 otherwise: uniform and split-mu roads
-	 * keep the state vector of MODEL.md 0.5). */
+	 * keep the state vector of doc/model.md 0.5). */
 	road road;
 	int ix_s;
 	int nroots;
@@ -181,7 +181,7 @@ static int abs_fitted(const sim *s)
 }
 
 /* Pw is a state of its own with the ABS fitted (modulator) or with the
- * optional line-pressure lag (MODEL.md 6.4 [X]); else it is the line pressure. */
+ * optional line-pressure lag (doc/model.md 6.4 [X]); else it is the line pressure. */
 static int pw_dynamic(const sim *s)
 {
 	return abs_fitted(s) || s->p.brake.tau_line_s > 0.0;
@@ -355,7 +355,7 @@ static const model_params *model_at(const sim *s, const double *y, model_params 
 
 /* ---- the DAE ---------------------------------------------------------- */
 
-/* Rates of the differential states (MODEL.md 1, 2.1, 7.5, 10, 14.3) from a
+/* Rates of the differential states (doc/model.md 1, 2.1, 7.5, 10, 14.3) from a
  * model evaluation o at state y under modes m; Pw only where it is a state.
  * Shared by the DAE residual and the analytic variant's RK4. */
 static void state_rates(const sim *s, const input_modes *m, const double *y,
@@ -712,7 +712,7 @@ static void driver_tick(sim *s)
 		want_restart(s, RESTART_WARM);
 }
 
-/* ---- the analytic variant (MODEL.md 14.2) ------------------------------ */
+/* ---- the analytic variant (doc/model.md 14.2) ------------------------------ */
 
 /* Body derivatives with the slips held; fills details of the stage. */
 static void rk4_deriv(sim *s, double t, const double *y, double *dy, double *ax_guess,
@@ -804,7 +804,7 @@ static int analytic_step(sim *s, double h)
 		}
 	}
 	if (!pw_dynamic(s)) {
-		/* No unit fitted: Pw is the line pressure (MODEL.md 6.4). */
+		/* No unit fitted: Pw is the line pressure (doc/model.md 6.4). */
 		inputs io1;
 		inputs_at(s, &m1, s->t, s->y, &io1);
 		for (int k = 0; k < 4; k++)
@@ -836,7 +836,7 @@ static int finite_state(const sim *s)
 
 /* With the ABS fitted: the first tick after s->tick at which a valve may
  * change.  A wheel whose line pressure is below P_arm at a tick is passive
- * there and its valve APPLY (MODEL.md 7.4); so while every valve is APPLY
+ * there and its valve APPLY (doc/model.md 7.4); so while every valve is APPLY
  * and every line pressure stays below P_arm (before brake onset, after a
  * release, a light pedal) no tick can change a valve, and IDA need not stop
  * at those ticks: they are read from its dense output, as without the ABS.
@@ -991,7 +991,7 @@ static void analyse(sim *s)
 		                     s->p.solver.stab_dt_s);
 }
 
-/* Work at tick j (MODEL.md 14.1 steps 1 and 3). */
+/* Work at tick j (doc/model.md 14.1 steps 1 and 3). */
 static void do_tick(sim *s)
 {
 	if (s->p.solver.wheel != WHEEL_IDA)
@@ -1200,7 +1200,7 @@ void sim_current_sample(const sim *s, sim_sample *out)
 	out->abs_mode = (int)s->p.abs.mode;
 	out->slip_thr_front = abs_fitted(s) ? abs_threshold(&s->p.abs, &s->abs, W_FL) : NAN;
 	/* In force at this instant: at an analysis instant the one the ABS used
-	 * there, not the update that acts from the next tick on (MODEL.md 14.1). */
+	 * there, not the update that acts from the next tick on (doc/model.md 14.1). */
 	out->slip_thr_rear = !abs_fitted(s) ? NAN
 	                     : s->t_thr == s->t ? s->thr_rear_used
 	                     : abs_threshold(&s->p.abs, &s->abs, W_RL);
@@ -1393,7 +1393,7 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 			return NULL;
 		}
 	}
-	/* Tick 0 (MODEL.md 14.1: ABS tick and analysis on the state at t = 0). */
+	/* Tick 0 (doc/model.md 14.1: ABS tick and analysis on the state at t = 0). */
 	s->tick = 0;
 	do_tick(s);
 	if (s->need_restart && restart(s, 0) != 0) {
@@ -1441,7 +1441,7 @@ static int trim_probe(const absim_params *p, double delta, double *r_out, long *
 
 #define TRIM_MAX_STEER_RAD 0.7  /* 40 deg */
 
-/* Secant on the steer angle to the target radius (MODEL.md 12.2). */
+/* Secant on the steer angle to the target radius (doc/model.md 12.2). */
 static int trim_steer(const absim_params *p, double *delta_out, long *iters,
                       char *err, size_t errlen)
 {

@@ -1,5 +1,5 @@
 /*
- * stability.c - instantaneous stability of the body (MODEL.md section 9).
+ * stability.c - instantaneous stability of the body (doc/model.md section 9).
  *
  *   (9.1)  J[:, j] = (f(x_b + h_j e_j) - f(x_b - h_j e_j)) / (2 h_j),
  *          x_b = (vx, vy, r), h = (1e-4 m/s, 1e-4 m/s, 1e-5 rad/s), with the

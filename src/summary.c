@@ -1,6 +1,6 @@
 /*
- * summary.c - braking-in-a-turn metrics (MODEL.md 13.2, after ISO 7975) and
- * the JSON / text summaries of INTERFACE.md.
+ * summary.c - braking-in-a-turn metrics (doc/model.md 13.2, after ISO 7975) and
+ * the JSON / text summaries of doc/interface.md.
  *
  * Reference values at brake onset t0 = t_b: V0, r0, ay0; initial circle of
  * radius R_b = V0/r0 (signed) through the onset point with course angle

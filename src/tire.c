@@ -1,7 +1,7 @@
 /*
- * tire.c - the STI composite-slip tire model (MODEL.md section 5).
+ * tire.c - the STI composite-slip tire model (doc/model.md section 5).
  *
- * Equations implemented (numbers of MODEL.md 5.4; US units inside, 5.3):
+ * Equations implemented (numbers of doc/model.md 5.4; US units inside, 5.3):
  *   Fz_lb   = Fz / 4.4482216152605
  *   (5.2)  ap0     = 0.0768 sqrt(Fz_lb FzT) / (Tw (Tp + 5))            [ft]
  *   (5.3)  ap      = ap0 (1 - Ka F_B,lb / Fz_lb)  (F_B of the previous pass)
@@ -43,7 +43,7 @@
 
 #include "tire.h"
 
-#define LBF_N 4.4482216152605       /* 1 lbf in N (MODEL.md 0.2) */
+#define LBF_N 4.4482216152605       /* 1 lbf in N (doc/model.md 0.2) */
 #define TIRE_PI 3.14159265358979323846
 #define ALPHA_MAX_RAD 1.4           /* slip-angle clamp (5.4)    */
 #define S_PRIME_MAX 0.999           /* s' guard of (5.10)        */
@@ -54,7 +54,7 @@
 #define SAT_C3 0.57
 #define SAT_C4 0.32
 
-/* MODEL.md 5.5, thesis Table A-3 (camber A3, A4 and aligning K1 unused).
+/* doc/model.md 5.5, thesis Table A-3 (camber A3, A4 and aligning K1 unused).
  * The default tire, P185/70 R13, comes first. */
 static const tire_params tire_types[] = {
 	{

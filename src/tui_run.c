@@ -87,7 +87,7 @@ const char *tui_event_kind_name(tui_event_kind k)
 	return (int)k >= 0 && k < TUI_EV_KINDS ? names[k] : "?";
 }
 
-/* A wheel is passive (MODEL.md 7.3) while its line pressure is below P_arm
+/* A wheel is passive (doc/model.md 7.3) while its line pressure is below P_arm
  * or the speed below V_min; here judged by the true contact-point speed. */
 static int wheel_passive(const sim_wheel_sample *w, const absim_params *p)
 {

@@ -1,5 +1,5 @@
 /*
- * vehicle.c - the 7-DOF model function (MODEL.md sections 1-4, 2.2, 10).
+ * vehicle.c - the 7-DOF model function (doc/model.md sections 1-4, 2.2, 10).
  *
  * Body axes at the CG, x forward, y right, z down; r > 0 turns right.
  * Wheels FL, FR, RL, RR at (x_k, y_k) = (+a, -Tf/2), (+a, +Tf/2),

@@ -2,7 +2,7 @@
 # man_keys.sh - man/absim-preset.5 documents exactly the keys of the preset
 # key table, each in its section, with the default that the program uses.
 # The table is read from `$ABSIM show` of an empty preset (every key at its
-# default, MODEL.md values); the man page from its ".SS [section]" headers
+# default, doc/model.md values); the man page from its ".SS [section]" headers
 # and ".TP / .B key" entries, whose text carries "default: VALUE".
 : "${ABSIM:?ABSIM must point at the absim binary}"
 man=man/absim-preset.5

@@ -25,7 +25,7 @@ fail() {
 	echo "FAIL: $*" >&2
 }
 
-# Two runs of the thesis manoeuvre on mu = 0.3 (MODEL.md S5), without and
+# Two runs of the thesis manoeuvre on mu = 0.3 (doc/model.md S5), without and
 # with ABS.  Presets written here so the test does not depend on which
 # bundled presets exist.
 cat >"$T/s5.ini" <<'EOF'

@@ -1,5 +1,5 @@
 /*
- * test_abs.c - the ABS controller of MODEL.md 7 and 8.2 driven by scripted
+ * test_abs.c - the ABS controller of doc/model.md 7 and 8.2 driven by scripted
  * wheel-speed sequences: no vehicle model, the test feeds omega, V_true,
  * P_line and Pw tick by tick and checks the phase path, the valve
  * commands, the stored P_dump, the cycle counts, the reference speed, the
@@ -25,7 +25,7 @@ typedef struct {
 	abs_sense in;
 } rig;
 
-/* MODEL.md 7.3, 7.5, 8.2 defaults (params_default lives in another module). */
+/* doc/model.md 7.3, 7.5, 8.2 defaults (params_default lives in another module). */
 static void params_model(abs_params *p)
 {
 	memset(p, 0, sizeof *p);

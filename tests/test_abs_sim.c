@@ -1,12 +1,12 @@
 /*
- * test_abs_sim.c - behaviour of whole runs with ABS (MODEL.md 7, 8, 12.4):
+ * test_abs_sim.c - behaviour of whole runs with ABS (doc/model.md 7, 8, 12.4):
  * the ABS rows of the guidance table, no lock while the ABS is active, the
  * slip held below lam_hi after the first cycle, straight-line stops against
  * the ideal deceleration, the improved ABS of section 8 (cases of thesis
  * Fig. 3-11), the estimated reference speed, the thresholds and phases in
  * the samples and the CSV, and the eigenvalue guidance with ABS.
  *
- * Tolerances are those MODEL.md 12.4 states for a conforming implementation
+ * Tolerances are those doc/model.md 12.4 states for a conforming implementation
  * with ABS: stop time, distance, mean deceleration and MFDD +/- 5 %, yaw-rate
  * ratios +/- 0.08, path deviations +/- 0.2 m, eigenvalue-derived values as
  * in test_sim.c.  Informative figures (slip bands, cycle rates, solver
@@ -27,7 +27,7 @@
 typedef struct {
 	/* configuration */
 	double tb, dt_out, lam_hi, V_min, P_arm, omega_lock;
-	/* slip band (MODEL.md 12.4: t >= t_b + 0.3 s, V >= 3 m/s) */
+	/* slip band (doc/model.md 12.4: t >= t_b + 0.3 s, V >= 3 m/s) */
 	double band_lo[4], band_hi[4];
 	/* slip above lam_hi after the wheel's first cycle, ABS active */
 	int run_len[4];            /* current run of samples above lam_hi     */
@@ -69,7 +69,7 @@ static void obs_init(obs *o, const absim_params *p)
 	o->max_re_early = -INFINITY;
 }
 
-/* The ABS of wheel k acts (MODEL.md 7.4): line pressure at least P_arm and
+/* The ABS of wheel k acts (doc/model.md 7.4): line pressure at least P_arm and
  * reference speed (true speed, the default reference) at least V_abs_min. */
 static int abs_active(const obs *o, const sim_sample *s, int k)
 {
@@ -198,7 +198,7 @@ static void print_informative(const char *what, const summary_values *v, const o
 		              o->t_max_run[k], o->V_lock[k]);
 }
 
-/* ---- the guidance rows of MODEL.md 12.4 with ABS ------------------------- */
+/* ---- the guidance rows of doc/model.md 12.4 with ABS ------------------------- */
 
 typedef struct {
 	double stop_time, dist, mean_decel, mfdd, r_ratio, dev1, dev_stop;
@@ -369,7 +369,7 @@ static void test_S3_locks_and_slip_limit(void **st)
 	}
 }
 
-/* ---- straight-line stops (MODEL.md 12.4) --------------------------------- */
+/* ---- straight-line stops (doc/model.md 12.4) --------------------------------- */
 
 typedef struct {
 	double max_abs_r, max_abs_Y;
@@ -382,7 +382,7 @@ static void straight_watch(void *ctx, const sim_sample *s)
 	c->max_abs_Y = fmax(c->max_abs_Y, fabs(s->Y_m));
 }
 
-/* MODEL.md 12.4 guidance for straight-line ABS stops at 30 and 50 kgf (the
+/* doc/model.md 12.4 guidance for straight-line ABS stops at 30 and 50 kgf (the
  * ranges span the two pedal forces): mu 0.3 MFDD 3.06-3.07, mean 2.98-2.99,
  * 32.0-32.2 m; mu 0.9 MFDD 6.93-7.08, mean 6.6-6.9, 14.2-14.9 m.  Each run
  * within 5 % of the range. */
@@ -479,7 +479,7 @@ static void test_improved_abs_case_c_best(void **st)
 	assert_true(c.mean_zeta_pair_3s > b.mean_zeta_pair_3s);
 }
 
-/* ---- estimated reference speed (MODEL.md 7.2 [X]) ------------------------ */
+/* ---- estimated reference speed (doc/model.md 7.2 [X]) ------------------------ */
 
 typedef struct {
 	const char *preset;
@@ -510,7 +510,7 @@ static void check_estimated(const char *preset, const char *const *sets, double 
 	              e.abs_cycles[0], e.abs_cycles[1], e.abs_cycles[2], e.abs_cycles[3],
 	              first_lock_speed(&oe), first_lock_speed(&ot));
 	assert_true(e.stopped);
-	/* no lock while active (MODEL.md 13.2: V_ref >= V_abs_min) */
+	/* no lock while active (doc/model.md 13.2: V_ref >= V_abs_min) */
 	for (int k = 0; k < 4; k++)
 		assert_true(isnan(e.lock_time_s[k]));
 	assert_true(fabs(rel) <= margin);
@@ -529,7 +529,7 @@ static void check_estimated(const char *preset, const char *const *sets, double 
  * active down to about the true speed at which it goes passive with the
  * true reference: no wheel locks above 2 m/s.
  *
- * With MODEL.md 7.2's rule (0.5 g when mu < 0.5, abs.ref_decel_g = 0.5) the
+ * With doc/model.md 7.2's rule (0.5 g when mu < 0.5, abs.ref_decel_g = 0.5) the
  * estimate falls faster than the car (0.31 g) whenever all four wheels
  * slip, as they do at 50 kgf on mu 0.3: the true slips drift far above
  * what the controller sees and the ABS goes passive (V_ref < 1.5 m/s) at a
@@ -755,7 +755,7 @@ static void test_thresholds_and_phases_in_output(void **st)
 	assert_true(c.seen_rmax - c.seen_rmin > 0.005);
 }
 
-/* ---- eigenvalues with ABS (MODEL.md 12.4) -------------------------------- */
+/* ---- eigenvalues with ABS (doc/model.md 12.4) -------------------------------- */
 
 static void test_eigenvalues_with_abs(void **st)
 {
@@ -815,7 +815,7 @@ typedef struct {
 	double front, rear, rmin, rmax;
 } abs_preset;
 
-/* The keys INTERFACE.md requires in a preset, as section.key. */
+/* The keys doc/interface.md requires in a preset, as section.key. */
 static const char *const iface_keys[] = {
 	"preset.description", "vehicle.mass_kg", "vehicle.cg_height_m", "tire.type",
 	"road.mu", "maneuver.speed_kph", "maneuver.radius_m", "maneuver.steer_deg",

@@ -1,5 +1,5 @@
 /*
- * test_brake.c - the brake chain and the pedal input against MODEL.md
+ * test_brake.c - the brake chain and the pedal input against doc/model.md
  * section 6 and 14.4.
  *
  * The table of 6.3 prints pressures to 0.001 MPa, torques to 1 N m and
@@ -71,7 +71,7 @@ static void test_defaults(void **state)
 	assert_close(2.0 * sqrt(p.Awf_m2 / 3.14159265358979323846) * 1000.0, 54.0, 0.05);
 }
 
-/* The static characteristic of MODEL.md 6.3 (per wheel). */
+/* The static characteristic of doc/model.md 6.3 (per wheel). */
 static void test_table(void **state)
 {
 	(void)state;
@@ -259,7 +259,7 @@ static void test_pedal_force(void **state)
 	assert_close(pedal_force(&step, 5.0), 300.0, 0.0);
 }
 
-/* Jump-in instants of MODEL.md 14.4: t_b - Tc ln(1 - Fbd/(lp eta_p Fp_max)),
+/* Jump-in instants of doc/model.md 14.4: t_b - Tc ln(1 - Fbd/(lp eta_p Fp_max)),
  * 19.9 ms, 6.3 ms and 3.7 ms after t_b for 10, 30, 50 kgf. */
 static void test_jump_in_instants(void **state)
 {

@@ -1,10 +1,10 @@
 /*
  * test_plot.c - the run table parser (runtable.h) and the plot scripts and
  * rendering of plot.h, on a real run of the bundled preset fig3-7
- * (MODEL.md S5) and on the tire and brake models.
+ * (doc/model.md S5) and on the tire and brake models.
  *
  * The data blocks of the scripts are read back and checked against the
- * formulas they draw: the initial circle of MODEL.md 13.2, the zeta = 0.5
+ * formulas they draw: the initial circle of doc/model.md 13.2, the zeta = 0.5
  * lines of 9.4, the tire peaks of 5.8 (S0) and the brake chain of 6.2 (S1).
  */
 #include <errno.h>
@@ -277,7 +277,7 @@ static void test_path_circle(void **state)
 	vy = runtable_get(t, (size_t)on, runtable_col(t, "vy_mps"));
 	r0 = runtable_get(t, (size_t)on, runtable_col(t, "r_radps"));
 	psi = runtable_get(t, (size_t)on, runtable_col(t, "psi_rad"));
-	/* MODEL.md 13.2. */
+	/* doc/model.md 13.2. */
 	V0 = hypot(vx, vy);
 	chi = psi + atan2(vy, vx);
 	Rb = V0 / r0;
@@ -337,7 +337,7 @@ static void test_phase_data(void **state)
 	n = read_block(s, "$S1_onset", v, 2000);
 	assert_int_equal(n, 1);
 	assert_rel(v[0][0], runtable_get(t, (size_t)on, cr), 1e-9);
-	/* r is on x (MODEL.md 9.4). */
+	/* r is on x (doc/model.md 9.4). */
 	assert_non_null(strstr(s, "set xlabel 'yaw rate r (rad/s)'"));
 	assert_non_null(strstr(s, "$S1_phase using 1:3 with lines lw 1.5 lc rgb '#1f77b4' title 'S5'"));
 	assert_non_null(strstr(s, "title 'before brake onset'"));
@@ -403,7 +403,7 @@ static void test_time_rw(void **state)
 	assert_rel(v[0][2], v[0][1], 1e-3);
 	free(s);
 
-	/* Without parameters (a CSV): rw = 0.288 m (MODEL.md 11). */
+	/* Without parameters (a CSV): rw = 0.288 m (doc/model.md 11). */
 	src.params = NULL;
 	s = script_of(&rq);
 	read_block(s, "$S1_time", v, 2000);
@@ -413,7 +413,7 @@ static void test_time_rw(void **state)
 
 static void test_tire_peaks(void **state)
 {
-	/* MODEL.md 5.8: alpha 0, 5, 20 deg at 3825 N, mu 0.85: peak F_B/Fz
+	/* doc/model.md 5.8: alpha 0, 5, 20 deg at 3825 N, mu 0.85: peak F_B/Fz
 	 * 0.881 at s 0.116, 0.831 at 0.172, 0.696 at 0.575. */
 	static const struct { int block; double peak, s; } want[] = {
 		{ 1, 0.881, 0.116 }, { 3, 0.831, 0.172 }, { 5, 0.696, 0.575 }

@@ -87,12 +87,12 @@ static void test_defaults(void **state)
 	assert_string_equal(p.description, "");
 	assert_string_equal(p.tire_type, "P185/70R13");
 	assert_string_equal(p.tire.name, "P185/70R13");
-	assert_close(p.tire.A0, 1068.0, 0);          /* MODEL.md 5.5 */
+	assert_close(p.tire.A0, 1068.0, 0);          /* doc/model.md 5.5 */
 	assert_close(p.tire.B1, -1.69e-4, 0);
 	assert_int_equal(p.tire.peak_mode, TIRE_PEAK_LOAD);
 	assert_close(p.mu, 0.3, 0);
 
-	/* MODEL.md 11, 4 */
+	/* doc/model.md 11, 4 */
 	assert_close(p.vehicle.mass_kg, 1300, 0);
 	assert_close(p.vehicle.Iz_kgm2, 1627, 0);
 	assert_close(p.vehicle.a_m, 1.0, 0);
@@ -109,7 +109,7 @@ static void test_defaults(void **state)
 	assert_close(p.vehicle.CdA_m2, 0, 0);
 	assert_close(p.vehicle.rho_air_kgm3, 1.2, 0);
 
-	/* MODEL.md 12, 14.3, 14.5 */
+	/* doc/model.md 12, 14.3, 14.5 */
 	assert_close(p.maneuver.speed_kph, 50, 0);
 	assert_close(p.maneuver.radius_m, 100, 0);
 	assert_true(isnan(p.maneuver.steer_deg));
@@ -125,12 +125,12 @@ static void test_defaults(void **state)
 	assert_close(p.maneuver.speed_ki, 1500, 0);
 	assert_close(p.maneuver.V_stop_mps, 0.5, 0);
 
-	/* MODEL.md 6.3 through brake_params_default */
+	/* doc/model.md 6.3 through brake_params_default */
 	assert_close(p.brake.lp, 4.0, 0);
 	assert_close(p.brake.Pk_Pa, 3.0e6, 0);
 	assert_close(p.brake.Por_Pa, 0.10e6, 0);
 
-	/* MODEL.md 7.2, 7.3, 7.5, 8.2, 9.3 */
+	/* doc/model.md 7.2, 7.3, 7.5, 8.2, 9.3 */
 	assert_int_equal(p.abs.mode, ABS_OFF);
 	assert_int_equal(p.abs.reference, ABS_REF_TRUE);
 	assert_close(p.abs.period_s, 0.005, 0);
@@ -180,7 +180,7 @@ static void test_defaults(void **state)
 
 /* ---- the key table ---------------------------------------------------- */
 
-/* Every key INTERFACE.md names. */
+/* Every key doc/interface.md names. */
 static const char *const interface_keys[] = {
 	"preset.description", "vehicle.mass_kg", "vehicle.cg_height_m", "tire.type",
 	"road.mu", "maneuver.speed_kph", "maneuver.radius_m", "maneuver.steer_deg",
@@ -227,7 +227,7 @@ static void test_key_table(void **state)
 	assert_null(preset_key_name(-1, NULL));
 	for (int i = 0; i < N_IFACE; i++) {
 		if (!table_has(interface_keys[i]))
-			fail_msg("INTERFACE.md key %s missing from the table", interface_keys[i]);
+			fail_msg("doc/interface.md key %s missing from the table", interface_keys[i]);
 	}
 }
 
@@ -239,7 +239,7 @@ typedef struct {
 	const char *fig;       /* must appear in the description */
 } preset_expect;
 
-/* MODEL.md 12.3, conventional brakes */
+/* doc/model.md 12.3, conventional brakes */
 static const preset_expect expected[] = {
 	{ "default", 0.3, 100, 30, "3-7" },
 	{ "fig3-2", 0.3, 100, 10, "3-2" },
@@ -620,7 +620,7 @@ static void test_validate(void **state)
 	               "brake.booster_runout_N = 1000 must exceed brake.booster_drag_N = 1000");
 	expect_invalid("solver.omega_eps_radps=0.2",
 	               "solver.omega_eps_radps = 0.2 exceeds solver.omega_lock_radps = 0.1: "
-	               "a locked wheel would creep above the lock threshold (MODEL.md 2.1)");
+	               "a locked wheel would creep above the lock threshold (doc/model.md 2.1)");
 	{
 		absim_params p;
 		char err[512];

@@ -1,10 +1,10 @@
 /*
  * test_sim.c - behaviour of whole runs without ABS: the steady turn, the
- * invariants under braking, the thesis scenarios of MODEL.md 12.4 with the
+ * invariants under braking, the thesis scenarios of doc/model.md 12.4 with the
  * guidance values of its table, trimmed steer angles (12.2), eigenvalues,
  * agreement of the two wheel integrators and convergence in the tolerances.
  *
- * Tolerances are those MODEL.md 12.4 states for a conforming implementation
+ * Tolerances are those doc/model.md 12.4 states for a conforming implementation
  * (lock times +/- 0.02 s, stop time, distance, decelerations +/- 1 %,
  * yaw-rate ratio +/- 0.02, path deviations +/- 0.1 m, eigenvalues +/- 0.05).
  */
@@ -203,7 +203,7 @@ static void lock_watch(void *ctx, const sim_sample *s, const sim *sm)
 }
 
 /* A locked wheel stays locked while the brake holds it (the friction-like
- * regularisation of MODEL.md 2.1 lets it creep below omega_eps), never
+ * regularisation of doc/model.md 2.1 lets it creep below omega_eps), never
  * turns backward, and never chatters across the lock threshold. */
 static void test_locked_wheels_stay_locked(void **st)
 {
@@ -221,7 +221,7 @@ static void test_locked_wheels_stay_locked(void **st)
 		}
 }
 
-/* ---- the thesis scenarios without ABS (MODEL.md 12.4) ------------------ */
+/* ---- the thesis scenarios without ABS (doc/model.md 12.4) ------------------ */
 
 typedef struct {
 	double front_lock, rl_lock, rr_lock;  /* NaN = none */
@@ -480,7 +480,7 @@ static void test_jacobian_freeze_omega(void **st)
 	assert_close(e->re[2], -12.6, 0.1);
 }
 
-/* ---- steer trim (MODEL.md 12.2) ----------------------------------------- */
+/* ---- steer trim (doc/model.md 12.2) ----------------------------------------- */
 
 static double trimmed(const char *preset)
 {
@@ -502,7 +502,7 @@ static void test_trimmed_steer_angles(void **st)
 	assert_rel(trimmed("fig3-9"), 4.2300, 0.005);
 }
 
-/* A target lateral acceleration (MODEL.md 12.2 alternative) trims to the
+/* A target lateral acceleration (doc/model.md 12.2 alternative) trims to the
  * radius V_0^2/ay_0: the same angle as giving that radius. */
 static void test_trim_to_lateral_acceleration(void **st)
 {
@@ -600,7 +600,7 @@ static void test_trim_memo(void **st)
 	sim_trim_memo_free(NULL);
 }
 
-/* ---- line-pressure lag (MODEL.md 6.4 [X]) --------------------------------- */
+/* ---- line-pressure lag (doc/model.md 6.4 [X]) --------------------------------- */
 
 typedef struct {
 	double tau, tb, Pw_pred, worst;
@@ -656,7 +656,7 @@ static void test_line_pressure_lag(void **st)
 
 /* ---- numerics ------------------------------------------------------------ */
 
-/* The analytic wheel variant (MODEL.md 14.2) and IDA agree: lock times
+/* The analytic wheel variant (doc/model.md 14.2) and IDA agree: lock times
  * within 0.01 s (guidance: the analytic update reproduces direct
  * integration within 0.005 s), stop time and distance within 0.5 %. */
 static void test_integrators_agree(void **st)
@@ -717,7 +717,7 @@ static void keep_last(void *ctx, const sim_sample *s, const sim *sm)
 	((last_ctx *)ctx)->last = *s;
 }
 
-/* The run ends at the stop with a final sample there (MODEL.md 13.2). */
+/* The run ends at the stop with a final sample there (doc/model.md 13.2). */
 static void test_final_sample_at_stop(void **st)
 {
 	(void)st;

@@ -390,7 +390,7 @@ static void test_road_ahead(void **st)
 	const char *sets[] = { "road.segments_from=brake", "road.segments=0:0.8 15:0.3",
 	                       "road.mu_left=0.8", NULL };
 	/* the passive locks at the end of an ABS stop follow the cycle's
-	 * phase there: MODEL.md 12.4's lock-time tolerance, 0.02 s */
+	 * phase there: doc/model.md 12.4's lock-time tolerance, 0.02 s */
 	check_branch("fig3-7-abs", sets, 3.0, NULL, 0.02, 0.02, 0.01);
 }
 

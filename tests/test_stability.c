@@ -1,5 +1,5 @@
 /*
- * test_stability.c - MODEL.md section 9: the eigenvalue analysis of known
+ * test_stability.c - doc/model.md section 9: the eigenvalue analysis of known
  * matrices (sorting, damping ratios, the lateral-yaw pair and its spin flag
  * of 9.3), and the chain-rule Jacobian against the central differences of
  * (9.1) on every output state of real runs (9.1's acceptance: 1e-4 of

@@ -1,5 +1,5 @@
 /*
- * test_summary.c - the metrics of MODEL.md 13.2 against hand-computed values
+ * test_summary.c - the metrics of doc/model.md 13.2 against hand-computed values
  * on synthetic sample streams with known answers: a car that keeps to its
  * circle while it slows at a constant rate, one that drifts out, and
  * eigenvalue histories with known unstable times.
@@ -102,7 +102,7 @@ static void test_constant_deceleration_on_the_circle(void **state)
 	 * speed is linear in time, the trapezoid path length exact). */
 	assert_close(v->mean_decel_mps2, DECEL, 1e-9);
 	/* MFDD: the crossing path lengths are interpolated linearly between
-	 * samples (MODEL.md 13.2) while s(t) is quadratic: error below
+	 * samples (doc/model.md 13.2) while s(t) is quadratic: error below
 	 * a dt^2/8 per crossing over some 30 m, about 1e-6 relative. */
 	assert_close(v->mfdd_mps2, DECEL, 1e-5);
 	assert_close(v->stopping_distance_m, (V0 * V0 - 0.25) / (2 * DECEL), 1e-9);
@@ -191,7 +191,7 @@ static void test_unstable_times_and_damping(void **state)
 	summary_free(m);
 }
 
-/* Ideal deceleration: the fixed point of INTERFACE.md, MODEL.md guidance
+/* Ideal deceleration: the fixed point of doc/interface.md, doc/model.md guidance
  * 3.14 m/s^2 on mu 0.3 and 9.03 m/s^2 on mu 0.9. */
 static void test_ideal_deceleration(void **state)
 {

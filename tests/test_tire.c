@@ -1,7 +1,7 @@
 /*
- * test_tire.c - the STI tire model against MODEL.md 5.5, 5.6 and 5.8.
+ * test_tire.c - the STI tire model against doc/model.md 5.5, 5.6 and 5.8.
  *
- * The sanity values of MODEL.md 5.8 are printed to 6-7 significant digits
+ * The sanity values of doc/model.md 5.8 are printed to 6-7 significant digits
  * (forces to 0.01 N): they are tested at 1e-5 relative or 0.01 N.  The
  * peaks of 5.6 are printed to 3 digits: +/-0.001.
  */
@@ -33,7 +33,7 @@ static tire_output eval(const tire_params *p, double Fz, double alpha_deg,
 }
 
 /* Peak of F_B/Fz over s = 0, 0.001, ..., 1 at a given slip angle: the scan
- * that MODEL.md 5.6 / 5.8 describe, done here independently of
+ * that doc/model.md 5.6 / 5.8 describe, done here independently of
  * tire_peak_brake_coeff(). */
 static double scan_peak_brake(const tire_params *p, double Fz, double alpha_deg,
                               double mu, double *s_at)
@@ -174,7 +174,7 @@ static void test_saturation(void **state)
 	}
 	assert_close(fmax, 0.99907, 5e-6);
 	assert_close(smax, 2.1, 0.05);
-	/* MODEL.md 5.4 says "a minimum of 0.98504 near sigma = 7": 0.98504 is
+	/* doc/model.md 5.4 says "a minimum of 0.98504 near sigma = 7": 0.98504 is
 	 * f(7); the minimum itself is 0.985013 at sigma = 6.644 (recomputed
 	 * from (5.11)). */
 	assert_close(tire_saturation(7.0), 0.98504, 5e-6);

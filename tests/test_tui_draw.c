@@ -377,7 +377,7 @@ static void test_stability_glance(void **state)
 	assert_int_equal(tui_stability(&st), TUI_STAB_SPIN);
 	st.pair_re_max = 0.05;
 	assert_int_equal(tui_stability(&st), TUI_STAB_UNSTABLE);
-	/* "zero" is |Re| < 1e-3 (MODEL.md 9.2) */
+	/* "zero" is |Re| < 1e-3 (doc/model.md 9.2) */
 	st.pair_re_max = 0.0009;
 	assert_int_equal(tui_stability(&st), TUI_STAB_SPIN);
 	assert_string_equal(tui_stab_label(TUI_STAB_UNSTABLE), "UNSTABLE");
