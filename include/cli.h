@@ -12,24 +12,6 @@
 
 #include "absim.h"      /* EXIT_SIM, EXIT_USAGE, EXIT_IO */
 
-/* Print "absim: " + message to stderr. */
-void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-
-/* Resolve and load PRESET, apply the --set assignments in order, validate.
- * On error prints the message and returns EXIT_USAGE, for bad preset
- * content, a bad --set and a preset file that cannot be read alike
- * (doc/interface.md: exit 2 is "usage or preset error"); 0 on success.  name_out (may be
- * NULL) gets the preset's name (file name without .ini). */
-int cli_load_params(const char *preset, const char *const *sets, int nsets,
-                    absim_params *p, char *name_out, size_t namelen);
-/* The same, then the overrides of named options (opt_sets[i], an assignment
- * "section.key=value" given as option opt_names[i], e.g. --dt-out), whose
- * errors name the option.  Every error names FILE:LINE of the key it
- * blames, or the --set / option that set it. */
-int cli_load_params_opts(const char *preset, const char *const *sets, int nsets,
-                         const char *const *opt_sets, const char *const *opt_names,
-                         int nopts, absim_params *p, char *name_out, size_t namelen);
-
 /* The option tables of the commands (opts.h), for their parsers and the
  * top-level help. */
 extern const opts_command cli_run_command, cli_show_command, cli_presets_command,

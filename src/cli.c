@@ -1,6 +1,5 @@
 /*
- * cli.c - the headless front end: absim run, show, presets, and the
- * parameter loading shared by every command.
+ * cli.c - the headless front end: absim run, show, presets.
  */
 #include <errno.h>
 #include <math.h>
@@ -17,67 +16,8 @@
 #include "sim.h"
 #include "summary.h"
 #include "tire.h"
-
-void cli_error(const char *fmt, ...)
-{
-	va_list ap;
-
-	fputs("absim: ", stderr);
-	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
-	va_end(ap);
-	fputc('\n', stderr);
-}
-
-static void preset_name_of(const char *path, char *out, size_t len)
-{
-	const char *b = strrchr(path, '/');
-	b = b ? b + 1 : path;
-	snprintf(out, len, "%s", b);
-	size_t n = strlen(out);
-	if (n > 4 && strcmp(out + n - 4, ".ini") == 0)
-		out[n - 4] = 0;
-}
-
-int cli_load_params_opts(const char *preset, const char *const *sets, int nsets,
-                         const char *const *opt_sets, const char *const *opt_names,
-                         int nopts, absim_params *p, char *name_out, size_t namelen)
-{
-	char path[4096], err[1024];
-	preset_origin *o = malloc(sizeof *o);
-	int rc = EXIT_USAGE;
-
-	if (!o) {
-		cli_error("out of memory");
-		return EXIT_SIM;
-	}
-	if (preset_resolve(preset, path, sizeof path, err, sizeof err) != 0)
-		goto fail;
-	if (preset_load_origin(path, p, o, err, sizeof err) != 0)
-		goto fail;
-	for (int i = 0; i < nsets; i++)
-		if (preset_apply_override(p, sets[i], NULL, o, err, sizeof err) != 0)
-			goto fail;
-	for (int i = 0; i < nopts; i++)
-		if (preset_apply_override(p, opt_sets[i], opt_names[i], o, err, sizeof err) != 0)
-			goto fail;
-	if (preset_validate_origin(p, o, err, sizeof err) != 0)
-		goto fail;
-	if (name_out)
-		preset_name_of(path, name_out, namelen);
-	free(o);
-	return 0;
-fail:
-	cli_error("%s", err);
-	free(o);
-	return rc;
-}
-
-int cli_load_params(const char *preset, const char *const *sets, int nsets,
-                    absim_params *p, char *name_out, size_t namelen)
-{
-	return cli_load_params_opts(preset, sets, nsets, NULL, NULL, 0, p, name_out, namelen);
-}
+#include "params_load.h"
+#include "report.h"
 
 /* The option tables (opts.h).  The synopses are those of doc/interface.md. */
 enum { OPT_SET = 1, OPT_CSV, OPT_JSON, OPT_DT_OUT, OPT_QUIET, OPT_KEYS };
@@ -155,11 +95,11 @@ static int parse_common(const opts_command *cmd, common_args *ca, int argc, char
 		}
 	}
 	if (extra) {
-		cli_error("%s: more than one preset ('%s' and '%s')", cmd->name, ca->preset, extra);
+		report_error("%s: more than one preset ('%s' and '%s')", cmd->name, ca->preset, extra);
 		return OPTS_ERROR;
 	}
 	if (!ca->preset) {
-		cli_error("%s: no preset given", cmd->name);
+		report_error("%s: no preset given", cmd->name);
 		opts_usage(stderr, cmd);
 		return OPTS_ERROR;
 	}
@@ -223,17 +163,17 @@ static int run_parse(int argc, char **argv, common_args *ca, run_args *ra, char 
 		return rc;
 	if (csv && json && outfile_same(csv, json)) {
 		if (outfile_is_stdout(csv) && outfile_is_stdout(json))
-			cli_error("run: --csv %s and --json %s cannot both write to standard output",
+			report_error("run: --csv %s and --json %s cannot both write to standard output",
 			          csv, json);
 		else
-			cli_error("run: --csv %s and --json %s name the same file", csv, json);
+			report_error("run: --csv %s and --json %s name the same file", csv, json);
 		return EXIT_USAGE;
 	}
 	if (dtout) {
 		char *end;
 		double v = strtod(dtout, &end);
 		if (end == dtout || *end || !(v > 0) || !isfinite(v)) {
-			cli_error("--dt-out %s: not a positive number of seconds", dtout);
+			report_error("--dt-out %s: not a positive number of seconds", dtout);
 			return EXIT_USAGE;
 		}
 		snprintf(dtset, dtlen, "solver.dt_out_s=%s", dtout);
@@ -249,7 +189,7 @@ static int run_open(run_ctx *c, outfile **jf, const run_args *ra)
 	if (ra->csv) {
 		c->csv = outfile_open(ra->csv, err, sizeof err);
 		if (!c->csv) {
-			cli_error("%s", err);
+			report_error("%s", err);
 			return EXIT_IO;
 		}
 		record_csv_write_header(outfile_stream(c->csv));
@@ -257,7 +197,7 @@ static int run_open(run_ctx *c, outfile **jf, const run_args *ra)
 	if (ra->json) {
 		*jf = outfile_open(ra->json, err, sizeof err);
 		if (!*jf) {
-			cli_error("%s", err);
+			report_error("%s", err);
 			return EXIT_IO;
 		}
 	}
@@ -285,7 +225,7 @@ static int run_commit(outfile **o)
 
 	*o = NULL;
 	if (f && outfile_commit(f, err, sizeof err) != 0) {
-		cli_error("%s", err);
+		report_error("%s", err);
 		return EXIT_IO;
 	}
 	return 0;
@@ -304,11 +244,11 @@ static int run_report(run_ctx *c, outfile **jf, sim *s, sim_status st, const cha
 		return EXIT_IO;
 	}
 	if (c->io_error) {
-		cli_error("%s: cannot record the run (out of memory)", name);
+		report_error("%s: cannot record the run (out of memory)", name);
 		return EXIT_IO;
 	}
 	if (st < 0) {
-		cli_error("%s: simulation failed: %s: %s", name, sim_strerror(st), sim_error(s));
+		report_error("%s: simulation failed: %s: %s", name, sim_strerror(st), sim_error(s));
 		return EXIT_SIM;
 	}
 	sim_get_stats(s, &stats);
@@ -332,13 +272,13 @@ static int run_act(const absim_params *p, const char *name, const run_args *ra)
 	int rc;
 
 	if (!c.sum) {
-		cli_error("out of memory");
+		report_error("out of memory");
 		rc = EXIT_SIM;
 		goto out;
 	}
 	s = sim_new(p, err, sizeof err);
 	if (!s) {
-		cli_error("%s: simulation failed: %s", name, err);
+		report_error("%s: simulation failed: %s", name, err);
 		rc = EXIT_SIM;
 		goto out;
 	}
@@ -367,7 +307,7 @@ int cmd_run(int argc, char **argv)
 	rc = run_parse(argc, argv, &ca, &ra, dtset, sizeof dtset);
 	if (rc < 0) {
 		const char *opt_sets[] = { dtset }, *opt_names[] = { "--dt-out" };
-		rc = cli_load_params_opts(ca.preset, ca.sets, ca.nsets, opt_sets, opt_names,
+		rc = params_load_opts(ca.preset, ca.sets, ca.nsets, opt_sets, opt_names,
 		                          ra.dtout ? 1 : 0, &p, name, sizeof name);
 		if (rc == 0)
 			rc = run_act(&p, name, &ra);
@@ -388,7 +328,7 @@ int cmd_show(int argc, char **argv)
 	if (rc >= 0)
 		goto out;
 	absim_params p;
-	rc = cli_load_params(ca.preset, ca.sets, ca.nsets, &p, NULL, 0);
+	rc = params_load(ca.preset, ca.sets, ca.nsets, &p, NULL, 0);
 	if (rc == 0) {
 		preset_show(stdout, &p);        /* checked at exit (outfile_close_stdio) */
 	}
@@ -437,7 +377,7 @@ int cmd_presets(int argc, char **argv)
 			keys = 1;
 	}
 	if (extra) {
-		cli_error("presets: takes no argument ('%s')", extra);
+		report_error("presets: takes no argument ('%s')", extra);
 		opts_usage(stderr, &cli_presets_command);
 		return EXIT_USAGE;
 	}
@@ -446,7 +386,7 @@ int cmd_presets(int argc, char **argv)
 		return 0;
 	}
 	if (preset_list(stdout, err, sizeof err) != 0) {
-		cli_error("%s", err);
+		report_error("%s", err);
 		return EXIT_IO;
 	}
 	return 0;

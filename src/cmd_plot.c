@@ -25,6 +25,8 @@
 #include "runtable.h"
 #include "sim.h"
 #include "sweepplot.h"
+#include "params_load.h"
+#include "report.h"
 
 enum {
 	OPT_FROM = 1, OPT_KIND, OPT_LABEL, OPT_OUT, OPT_SIZE, OPT_TERM, OPT_SCRIPT, OPT_SET,
@@ -227,7 +229,7 @@ static int plot_option(plot_args *a, int c, const char *val)
 			a->sp.heatmap = val[0] == 'h';
 			a->sp.iso7975 = val[0] == 'i';
 		} else if (plot_kind_parse(val, &rq->kind) != 0) {
-			cli_error("--kind %s: unknown (phase, rootlocus, time, slip, path, "
+			report_error("--kind %s: unknown (phase, rootlocus, time, slip, path, "
 			          "tire, brake, sweep, heatmap or iso7975)", val);
 			return EXIT_USAGE;
 		}
@@ -236,7 +238,7 @@ static int plot_option(plot_args *a, int c, const char *val)
 	case OPT_OUT: rq->out_path = val; break;
 	case OPT_SIZE:
 		if (parse_size(val, &rq->width, &rq->height) != 0) {
-			cli_error("--size %s: expected WxH, e.g. 1000x700", val);
+			report_error("--size %s: expected WxH, e.g. 1000x700", val);
 			return EXIT_USAGE;
 		}
 		break;
@@ -247,7 +249,7 @@ static int plot_option(plot_args *a, int c, const char *val)
 	case OPT_YRANGE: {
 		int x = c == OPT_XRANGE;
 		if (parse_range(val, x ? &rq->xmin : &rq->ymin, x ? &rq->xmax : &rq->ymax) != 0) {
-			cli_error("--%s %s: expected LO:HI (either may be empty)",
+			report_error("--%s %s: expected LO:HI (either may be empty)",
 			          x ? "xrange" : "yrange", val);
 			return EXIT_USAGE;
 		}
@@ -256,7 +258,7 @@ static int plot_option(plot_args *a, int c, const char *val)
 		const char *why = x ? plot_range_error(rq->xmin, rq->xmax)
 		                    : plot_range_error(rq->ymin, rq->ymax);
 		if (why) {
-			cli_error("--%s %s: %s", x ? "xrange" : "yrange", val, why);
+			report_error("--%s %s: %s", x ? "xrange" : "yrange", val, why);
 			return EXIT_USAGE;
 		}
 		break;
@@ -276,27 +278,27 @@ static int plot_check(const plot_args *a)
 	const plot_request *rq = &a->rq;
 
 	if (a->sweep_opts && !a->sweep_kind) {
-		cli_error("plot: --x, --y, --z, --by and --diff belong to --kind sweep and heatmap");
+		report_error("plot: --x, --y, --z, --by and --diff belong to --kind sweep and heatmap");
 		return EXIT_USAGE;
 	}
 	if (!a->have_kind || a->nsrc == 0) {
-		cli_error(!a->have_kind ? "plot: --kind is required"
+		report_error(!a->have_kind ? "plot: --kind is required"
 		                        : "plot: nothing to plot: give a PRESET or --from RUN.csv");
 		opts_usage(stderr, &cli_plot_command);
 		return EXIT_USAGE;
 	}
 	if (a->nlabels > a->nsrc) {
-		cli_error("plot: %d --label for %d source%s (one label per source, in order)",
+		report_error("plot: %d --label for %d source%s (one label per source, in order)",
 		          a->nlabels, a->nsrc, a->nsrc == 1 ? "" : "s");
 		return EXIT_USAGE;
 	}
 	if (rq->out_path && rq->script_path && outfile_same(rq->out_path, rq->script_path)) {
-		cli_error("plot: --out %s and --script %s name the same file", rq->out_path,
+		report_error("plot: --out %s and --script %s name the same file", rq->out_path,
 		          rq->script_path);
 		return EXIT_USAGE;
 	}
 	if (rq->out_path && strcmp(rq->out_path, "-") == 0) {
-		cli_error("--out -: give a file name; without --out a dumb-terminal plot goes "
+		report_error("--out -: give a file name; without --out a dumb-terminal plot goes "
 		          "to standard output");
 		return EXIT_USAGE;
 	}
@@ -331,7 +333,7 @@ static int plot_sweep_body(plot_args *a, char **body)
 	int rc;
 
 	if (a->nsrc != 1 || !a->src[0].is_csv || a->nsets || a->nlabels) {
-		cli_error("plot --kind %s: one --from RESULTS.csv of absim sweep (no preset, "
+		report_error("plot --kind %s: one --from RESULTS.csv of absim sweep (no preset, "
 		          "--set or --label)", a->sp.iso7975 ? "iso7975" : a->sp.heatmap ? "heatmap" : "sweep");
 		return EXIT_USAGE;
 	}
@@ -343,7 +345,7 @@ static int plot_sweep_body(plot_args *a, char **body)
 	a->rq.xmin = a->rq.xmax = a->rq.ymin = a->rq.ymax = NAN;
 	rc = sweepplot_body(&a->sp, body, err, sizeof err);
 	if (rc) {
-		cli_error("%s", err);
+		report_error("%s", err);
 		return rc;
 	}
 	a->rq.body = *body;
@@ -359,7 +361,7 @@ static int load_csv_source(plot_args *a, source *s, absim_params *defaults, int 
 	int k, io = 0;
 
 	if (!plot_kind_needs_run(a->rq.kind)) {
-		cli_error("--kind %s draws a preset's parameters; --from %s has none",
+		report_error("--kind %s draws a preset's parameters; --from %s has none",
 		          plot_kind_name(a->rq.kind), s->arg);
 		return EXIT_USAGE;
 	}
@@ -368,7 +370,7 @@ static int load_csv_source(plot_args *a, source *s, absim_params *defaults, int 
 		params_default(defaults);
 		for (k = 0; k < a->nsets; k++) {
 			if (preset_apply_set(defaults, a->sets[k], err, sizeof err) != 0) {
-				cli_error("%s", err);
+				report_error("%s", err);
 				return EXIT_USAGE;
 			}
 		}
@@ -378,7 +380,7 @@ static int load_csv_source(plot_args *a, source *s, absim_params *defaults, int 
 	s->have_params = 1;
 	s->table = runtable_load(s->arg, &io, err, sizeof err);
 	if (!s->table) {
-		cli_error("%s", err);
+		report_error("%s", err);
 		return io ? EXIT_IO : EXIT_USAGE;
 	}
 	return 0;
@@ -398,7 +400,7 @@ static int plot_load(plot_args *a)
 				return rc;
 			continue;
 		}
-		rc = cli_load_params(s->arg, a->sets, a->nsets, &s->params, s->name,
+		rc = params_load(s->arg, a->sets, a->nsets, &s->params, s->name,
 		                     sizeof s->name);
 		if (rc)
 			return rc;
@@ -406,7 +408,7 @@ static int plot_load(plot_args *a)
 		if (plot_kind_needs_run(a->rq.kind)) {
 			rc = run_preset(s, err, sizeof err);
 			if (rc) {
-				cli_error("%s", err);
+				report_error("%s", err);
 				return rc;
 			}
 		}
@@ -441,9 +443,9 @@ static int plot_draw(plot_request *rq)
 	rc = plot_render(rq, err, sizeof err);
 	rq->term = NULL;        /* win ends here */
 	if (rc)
-		cli_error("%s", err);
+		report_error("%s", err);
 	else if (rq->out_path && fflush(stdout) != 0) {
-		cli_error("standard output: %s", strerror(errno));
+		report_error("standard output: %s", strerror(errno));
 		rc = EXIT_IO;
 	}
 	return rc;
@@ -462,7 +464,7 @@ int cmd_plot(int argc, char **argv)
 	a.sets = calloc((size_t)argc + 1, sizeof *a.sets);
 	a.labels = calloc((size_t)argc + 1, sizeof *a.labels);
 	if (!a.src || !a.sets || !a.labels) {
-		cli_error("out of memory");
+		report_error("out of memory");
 		rc = EXIT_IO;
 		goto out;
 	}
@@ -474,7 +476,7 @@ int cmd_plot(int argc, char **argv)
 	} else if ((rc = plot_load(&a)) == 0) {
 		ps = calloc((size_t)a.nsrc, sizeof *ps);
 		if (!ps) {
-			cli_error("out of memory");
+			report_error("out of memory");
 			rc = EXIT_IO;
 			goto out;
 		}

@@ -49,6 +49,7 @@
 #include "record.h"
 #include "sim.h"
 #include "summary.h"
+#include "report.h"
 
 #ifndef ABSIM_VERSION
 #define ABSIM_VERSION "dev"
@@ -873,7 +874,7 @@ static int journal_open(sweep *w)
 	if (w->resume) {
 		FILE *f = fopen(path, "r");
 		if (!f && errno != ENOENT) {
-			cli_error("%s: %s", path, strerror(errno));
+			report_error("%s: %s", path, strerror(errno));
 			return EXIT_IO;
 		}
 		if (f) {
@@ -886,7 +887,7 @@ static int journal_open(sweep *w)
 				if (first) {
 					first = 0;
 					if (strcmp(line, hdr) != 0) {
-						cli_error("%s: the journal of another sweep (its first line "
+						report_error("%s: the journal of another sweep (its first line "
 						          "differs from '%.*s'); remove it or change --out",
 						          path, (int)strlen(hdr) - 1, hdr);
 						free(line);
@@ -920,7 +921,7 @@ static int journal_open(sweep *w)
 			if (!first) {
 				w->journal_fd = open(path, O_RDWR | O_APPEND);
 				if (w->journal_fd < 0 || ftruncate(w->journal_fd, keep) != 0) {
-					cli_error("%s: %s", path, strerror(errno));
+					report_error("%s: %s", path, strerror(errno));
 					return EXIT_IO;
 				}
 				w->journal_size = keep;
@@ -931,12 +932,12 @@ static int journal_open(sweep *w)
 	w->journal_fd = open(path, O_RDWR | O_APPEND | O_CREAT | O_TRUNC, 0666);
 	w->journal_size = 0;
 	if (w->journal_fd < 0) {
-		cli_error("%s: %s", path, strerror(errno));
+		report_error("%s: %s", path, strerror(errno));
 		return EXIT_IO;
 	}
 	journal_append(w, hdr);
 	if (w->io_error) {
-		cli_error("%s", w->io_msg);
+		report_error("%s", w->io_msg);
 		return EXIT_IO;
 	}
 	return 0;
@@ -957,7 +958,7 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 	w.out = out;
 	w.json_lines = json_lines;
 	if (nshards < 1) {
-		cli_error("sweep --merge %s: no shard files given", out);
+		report_error("sweep --merge %s: no shard files given", out);
 		return EXIT_USAGE;
 	}
 	for (int s = 0; s < nshards; s++) {
@@ -970,14 +971,14 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 		long count = -1;
 		strbuf comments = { 0 };
 		if (!f) {
-			cli_error("%s: %s", shards[s], strerror(errno));
+			report_error("%s: %s", shards[s], strerror(errno));
 			rc = EXIT_IO;
 			goto out;
 		}
 		while ((n = getline(&line, &cap, f)) >= 0) {
 			lineno++;
 			if (n == 0 || line[n - 1] != '\n') {
-				cli_error("%s:%d: incomplete last line", shards[s], lineno);
+				report_error("%s:%d: incomplete last line", shards[s], lineno);
 				rc = EXIT_USAGE;
 				break;
 			}
@@ -992,7 +993,7 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 			if (in_hdr) {
 				in_hdr = 0;
 				if (!*fp || count < 0 || k < 0 || kn < 1 || k >= kn) {
-					cli_error("%s:%d: not a shard file of absim sweep --shard "
+					report_error("%s:%d: not a shard file of absim sweep --shard "
 					          "(no '# fingerprint:', '# cases:' or '# shard: K/N' line)",
 					          shards[s], lineno);
 					rc = EXIT_USAGE;
@@ -1009,7 +1010,7 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 					owner = calloc((size_t)(count ? count : 1), sizeof *owner);
 					shard_seen = calloc((size_t)kn, sizeof *shard_seen);
 					if (!first_hdr || !w.rows || !owner || !shard_seen) {
-						cli_error("%s", strerror(ENOMEM));
+						report_error("%s", strerror(ENOMEM));
 						rc = EXIT_IO;
 						break;
 					}
@@ -1021,14 +1022,14 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 					free(hc);
 				} else {
 					if (strcmp(fp, w.fp_text) != 0) {
-						cli_error("%s: fingerprint %s differs from %s's %s: shards of "
+						report_error("%s: fingerprint %s differs from %s's %s: shards of "
 						          "different sweeps cannot be merged", shards[s], fp,
 						          shards[0], w.fp_text);
 						rc = EXIT_USAGE;
 						break;
 					}
 					if (kn != shard_n || count != w.count || strcmp(line, first_hdr) != 0) {
-						cli_error("%s: shard %d/%d of %ld cases does not match %s "
+						report_error("%s: shard %d/%d of %ld cases does not match %s "
 						          "(shards of %d)", shards[s], k, kn, count, shards[0],
 						          shard_n);
 						rc = EXIT_USAGE;
@@ -1036,7 +1037,7 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 					}
 				}
 				if (shard_seen[k]) {
-					cli_error("%s: shard %d/%d given twice (also %s)", shards[s], k, kn,
+					report_error("%s: shard %d/%d given twice (also %s)", shards[s], k, kn,
 					          shards[shard_seen[k] - 1]);
 					rc = EXIT_USAGE;
 					break;
@@ -1047,18 +1048,18 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 			char *end;
 			long id = strtol(line, &end, 10);
 			if (end == line || *end != ',' || id < 0 || id >= w.count || id % kn != k) {
-				cli_error("%s:%d: not a row of shard %d/%d (id)", shards[s], lineno, k, kn);
+				report_error("%s:%d: not a row of shard %d/%d (id)", shards[s], lineno, k, kn);
 				rc = EXIT_USAGE;
 				break;
 			}
 			if (w.rows[id]) {
-				cli_error("%s:%d: case %ld is also in %s", shards[s], lineno, id,
+				report_error("%s:%d: case %ld is also in %s", shards[s], lineno, id,
 				          owner[id]);
 				rc = EXIT_USAGE;
 				break;
 			}
 			if (!(w.rows[id] = strdup(line))) {
-				cli_error("%s", strerror(ENOMEM));
+				report_error("%s", strerror(ENOMEM));
 				rc = EXIT_IO;
 				break;
 			}
@@ -1066,11 +1067,11 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 			w.ndone++;
 		}
 		if (!rc && ferror(f)) {
-			cli_error("%s: %s", shards[s], strerror(errno));
+			report_error("%s: %s", shards[s], strerror(errno));
 			rc = EXIT_IO;
 		}
 		if (!rc && in_hdr) {
-			cli_error("%s: no header row", shards[s]);
+			report_error("%s: no header row", shards[s]);
 			rc = EXIT_USAGE;
 		}
 		free(comments.s);
@@ -1081,14 +1082,14 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 	}
 	for (int k = 0; k < shard_n; k++)
 		if (!shard_seen[k]) {
-			cli_error("sweep --merge: shard %d/%d is missing (cases %d, %d, ... of %ld)",
+			report_error("sweep --merge: shard %d/%d is missing (cases %d, %d, ... of %ld)",
 			          k, shard_n, k, k + shard_n, w.count);
 			rc = EXIT_USAGE;
 			goto out;
 		}
 	for (long id = 0; id < w.count; id++)
 		if (!w.rows[id]) {
-			cli_error("sweep --merge: case %ld is in no shard file", id);
+			report_error("sweep --merge: case %ld is in no shard file", id);
 			rc = EXIT_USAGE;
 			goto out;
 		}
@@ -1097,7 +1098,7 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 		outfile *o = outfile_open(out, err, sizeof err);
 		long bad = 0;
 		if (!o) {
-			cli_error("%s", err);
+			report_error("%s", err);
 			rc = EXIT_IO;
 			goto out;
 		}
@@ -1145,7 +1146,7 @@ static int cmd_merge(const char *out, char **shards, int nshards, int json_lines
 			free(copy);
 		}
 		if (outfile_commit(o, err, sizeof err) != 0) {
-			cli_error("%s", err);
+			report_error("%s", err);
 			rc = EXIT_IO;
 			goto out;
 		}
@@ -1229,7 +1230,7 @@ static int usage_error(const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(msg, sizeof msg, fmt, ap);
 	va_end(ap);
-	cli_error("sweep: %s", msg);
+	report_error("sweep: %s", msg);
 	fputs("'absim sweep --help' lists the options.\n", stderr);
 	return EXIT_USAGE;
 }
@@ -1280,7 +1281,7 @@ int cmd_sweep(int argc, char **argv)
 	w.varies = calloc((size_t)argc + 1, sizeof *w.varies);
 	positional = calloc((size_t)argc + 1, sizeof *positional);
 	if (!w.sets || !w.varies || !positional) {
-		cli_error("%s", strerror(ENOMEM));
+		report_error("%s", strerror(ENOMEM));
 		rc = EXIT_IO;
 		goto out;
 	}
@@ -1419,13 +1420,13 @@ int cmd_sweep(int argc, char **argv)
 	if (preset_resolve(w.preset_arg, w.preset_path, sizeof w.preset_path, err,
 	                   sizeof err) != 0 ||
 	    preset_load(w.preset_path, &w.base, err, sizeof err) != 0) {
-		cli_error("%s", err);
+		report_error("%s", err);
 		rc = EXIT_USAGE;
 		goto out;
 	}
 	for (int i = 0; i < w.nsets; i++)
 		if (preset_apply_set(&w.base, w.sets[i], err, sizeof err) != 0) {
-			cli_error("%s", err);
+			report_error("%s", err);
 			rc = EXIT_USAGE;
 			goto out;
 		}
@@ -1433,7 +1434,7 @@ int cmd_sweep(int argc, char **argv)
 
 	w.d = design_new(&w.base);
 	if (!w.d) {
-		cli_error("%s", strerror(ENOMEM));
+		report_error("%s", strerror(ENOMEM));
 		rc = EXIT_IO;
 		goto out;
 	}
@@ -1444,14 +1445,14 @@ int cmd_sweep(int argc, char **argv)
 			char sk[256];
 			set_key(w.sets[j], sk, sizeof sk);
 			if (strcmp(sk, key) == 0) {
-				cli_error("--vary %s: %s is also fixed by --set %s", w.varies[i], key,
+				report_error("--vary %s: %s is also fixed by --set %s", w.varies[i], key,
 				          w.sets[j]);
 				rc = EXIT_USAGE;
 				goto out;
 			}
 		}
 		if (design_add_vary(w.d, w.varies[i], err, sizeof err) != 0) {
-			cli_error("%s", err);
+			report_error("%s", err);
 			rc = EXIT_USAGE;
 			goto out;
 		}
@@ -1459,7 +1460,7 @@ int cmd_sweep(int argc, char **argv)
 	if (w.cases) {
 		int r = design_load_cases(w.d, w.cases, err, sizeof err);
 		if (r != 0) {
-			cli_error("%s", err);
+			report_error("%s", err);
 			rc = r == -1 ? EXIT_IO : EXIT_USAGE;
 			goto out;
 		}
@@ -1468,7 +1469,7 @@ int cmd_sweep(int argc, char **argv)
 				char sk[256];
 				set_key(w.sets[j], sk, sizeof sk);
 				if (strcmp(sk, design_key(w.d, k)) == 0) {
-					cli_error("%s: column %s is also fixed by --set %s", w.cases, sk,
+					report_error("%s: column %s is also fixed by --set %s", w.cases, sk,
 					          w.sets[j]);
 					rc = EXIT_USAGE;
 					goto out;
@@ -1476,7 +1477,7 @@ int cmd_sweep(int argc, char **argv)
 			}
 	}
 	if (design_expand(w.d, w.kind, w.samples, w.seed, w.force, err, sizeof err) != 0) {
-		cli_error("%s", err);
+		report_error("%s", err);
 		rc = EXIT_USAGE;
 		goto out;
 	}
@@ -1487,7 +1488,7 @@ int cmd_sweep(int argc, char **argv)
 		uint64_t h = DESIGN_FNV_INIT;
 		h = design_fnv1a(h, "absim " ABSIM_VERSION, strlen("absim " ABSIM_VERSION) + 1);
 		if (read_file_hash(w.preset_path, &h) != 0) {
-			cli_error("%s: %s", w.preset_path, strerror(errno));
+			report_error("%s: %s", w.preset_path, strerror(errno));
 			rc = EXIT_IO;
 			goto out;
 		}
@@ -1498,7 +1499,7 @@ int cmd_sweep(int argc, char **argv)
 		snprintf(w.fp_text, sizeof w.fp_text, "%016llx", (unsigned long long)h);
 	}
 	if (!(w.command = canonical_command(&w))) {
-		cli_error("%s", strerror(ENOMEM));
+		report_error("%s", strerror(ENOMEM));
 		rc = EXIT_IO;
 		goto out;
 	}
@@ -1512,7 +1513,7 @@ int cmd_sweep(int argc, char **argv)
 		if (!m || !f) {
 			summary_free(m);
 			free(f);
-			cli_error("%s", strerror(ENOMEM));
+			report_error("%s", strerror(ENOMEM));
 			rc = EXIT_IO;
 			goto out;
 		}
@@ -1522,7 +1523,7 @@ int cmd_sweep(int argc, char **argv)
 		if (bad) {
 			flat_clear(f);
 			free(f);
-			cli_error("sweep: internal error: cannot read the JSON summary");
+			report_error("sweep: internal error: cannot read the JSON summary");
 			rc = EXIT_IO;
 			goto out;
 		}
@@ -1573,7 +1574,7 @@ int cmd_sweep(int argc, char **argv)
 		if (w.nmine > shown)
 			printf("... %ld more\n", w.nmine - shown);
 		if (fflush(stdout) != 0 || ferror(stdout)) {
-			cli_error("standard output: %s", strerror(errno));
+			report_error("standard output: %s", strerror(errno));
 			rc = EXIT_IO;
 		}
 		goto out;
@@ -1582,7 +1583,7 @@ int cmd_sweep(int argc, char **argv)
 	if (w.keep_runs) {
 		struct stat st;
 		if (stat(w.keep_runs, &st) != 0 || !S_ISDIR(st.st_mode)) {
-			cli_error("--keep-runs %s: %s", w.keep_runs,
+			report_error("--keep-runs %s: %s", w.keep_runs,
 			          errno && stat(w.keep_runs, &st) != 0 ? strerror(errno) :
 			          "not a directory");
 			rc = EXIT_IO;
@@ -1597,7 +1598,7 @@ int cmd_sweep(int argc, char **argv)
 		for (long id = 0; id < w.count; id++)
 			w.row_off[id] = -1;
 	if (!w.row_off || !w.row_len || !ids) {
-		cli_error("%s", strerror(ENOMEM));
+		report_error("%s", strerror(ENOMEM));
 		rc = EXIT_IO;
 		goto out;
 	}
@@ -1649,7 +1650,7 @@ int cmd_sweep(int argc, char **argv)
 		int sig = stop_signal;
 		if (!w.quiet && w.tty)
 			fputc('\n', stderr);
-		cli_error("sweep: stopped by signal %d; %ld of %ld cases in %s.journal "
+		report_error("sweep: stopped by signal %d; %ld of %ld cases in %s.journal "
 		          "(--resume continues)", sig, w.ndone, w.nmine, w.out);
 		close(w.journal_fd);
 		w.journal_fd = -1;
@@ -1660,18 +1661,18 @@ int cmd_sweep(int argc, char **argv)
 		goto out;
 	}
 	if (pr < 0) {
-		cli_error("sweep: %s", err);
+		report_error("sweep: %s", err);
 		rc = EXIT_IO;
 		goto out;
 	}
 	progress(&w, 1);
 	if (w.io_error) {
-		cli_error("%s", w.io_msg);
+		report_error("%s", w.io_msg);
 		rc = EXIT_IO;
 		goto out;
 	}
 	if (write_output(&w, err, sizeof err) != 0) {
-		cli_error("%s", err);
+		report_error("%s", err);
 		rc = EXIT_IO;
 		goto out;
 	}

@@ -19,6 +19,8 @@
 #include "outfile.h"
 #include "procedure.h"
 #include "strbuf.h"
+#include "params_load.h"
+#include "report.h"
 
 enum { OPT_SET = 1, OPT_JSON, OPT_VERBOSE, OPT_JOBS, OPT_OUT };
 
@@ -56,7 +58,7 @@ int cmd_test(int argc, char **argv)
 	strbuf cmdline = { 0 };
 
 	if (!sets || !user || !ps) {
-		cli_error("out of memory");
+		report_error("out of memory");
 		rc = EXIT_SIM;
 		goto out;
 	}
@@ -94,7 +96,7 @@ int cmd_test(int argc, char **argv)
 			errno = 0;
 			long j = strtol(val, &end, 10);
 			if (end == val || *end || errno || j < 1 || j > 1024) {
-				cli_error("test: -j %s: a number of workers from 1 to 1024", val);
+				report_error("test: -j %s: a number of workers from 1 to 1024", val);
 				goto out;
 			}
 			ps->jobs = (int)j;
@@ -105,7 +107,7 @@ int cmd_test(int argc, char **argv)
 		}
 	}
 	if (!proc) {
-		cli_error("test: no procedure given (r13h or iso7975)");
+		report_error("test: no procedure given (r13h or iso7975)");
 		opts_usage(stderr, &cli_test_command);
 		goto out;
 	}
@@ -113,39 +115,39 @@ int cmd_test(int argc, char **argv)
 	for (int i = 0; proc_names[i]; i++)
 		known |= strcmp(proc, proc_names[i]) == 0;
 	if (!known) {
-		cli_error("test: unknown procedure '%s' (r13h or iso7975)", proc);
+		report_error("test: unknown procedure '%s' (r13h or iso7975)", proc);
 		goto out;
 	}
 	if (extra) {
-		cli_error("test: more than one preset ('%s' and '%s')", preset, extra);
+		report_error("test: more than one preset ('%s' and '%s')", preset, extra);
 		goto out;
 	}
 	if (!preset)
 		preset = "default";
 	if (ps->csv_path && strcmp(proc, "iso7975") != 0) {
-		cli_error("test: --out belongs to iso7975 (r13h writes its figures with --json)");
+		report_error("test: --out belongs to iso7975 (r13h writes its figures with --json)");
 		goto out;
 	}
 	if (ps->csv_path && outfile_is_stdout(ps->csv_path)) {
-		cli_error("test: --out -: the series goes to a file");
+		report_error("test: --out -: the series goes to a file");
 		goto out;
 	}
 	if (ps->csv_path && ps->json_path && outfile_same(ps->csv_path, ps->json_path)) {
-		cli_error("test: --out %s and --json %s name the same file", ps->csv_path,
+		report_error("test: --out %s and --json %s name the same file", ps->csv_path,
 		          ps->json_path);
 		goto out;
 	}
 	for (int i = 0; i < nsets; i++) {
 		if (strncmp(sets[i], "test.", 5) == 0) {
 			if (proc_setup_key(ps, sets[i], err, sizeof err) != 0) {
-				cli_error("%s", err);
+				report_error("%s", err);
 				goto out;
 			}
 		} else {
 			user[nuser++] = sets[i];
 		}
 	}
-	rc = cli_load_params(preset, user, nuser, &ps->base, name, sizeof name);
+	rc = params_load(preset, user, nuser, &ps->base, name, sizeof name);
 	if (rc != 0)
 		goto out;
 	strbuf_str(&cmdline, "absim test ");

@@ -43,6 +43,8 @@
 #include "sim.h"
 #include "tui_app.h"
 #include "tui_replay.h"
+#include "params_load.h"
+#include "report.h"
 #include <term.h>         /* setupterm, tigetstr: the TERM check */
 
 #define ADVANCE_BUDGET_S 0.020   /* simulation work per pass, wall seconds */
@@ -810,11 +812,11 @@ static int terminal_usable(void)
 	int err = 0, ok;
 
 	if (!term || !*term) {
-		cli_error("tui: TERM is not set; use 'absim run PRESET' for headless runs");
+		report_error("tui: TERM is not set; use 'absim run PRESET' for headless runs");
 		return -1;
 	}
 	if (setupterm(term, STDOUT_FILENO, &err) != OK) {
-		cli_error("tui: terminal type '%s' is %s; use 'absim run PRESET' for headless runs",
+		report_error("tui: terminal type '%s' is %s; use 'absim run PRESET' for headless runs",
 		          term, err == 0 ? "unknown (no terminfo entry)" : "unusable");
 		return -1;
 	}
@@ -825,7 +827,7 @@ static int terminal_usable(void)
 	}
 	del_curterm(cur_term);
 	if (!ok) {
-		cli_error("tui: terminal type '%s' cannot move the cursor (a dumb terminal); use "
+		report_error("tui: terminal type '%s' cannot move the cursor (a dumb terminal); use "
 		          "'absim run PRESET' for headless runs", term);
 		return -1;
 	}
@@ -855,7 +857,7 @@ static int tui_parse(int argc, char **argv, tui_args *ta)
 			ta->compare_abs = 1;
 		else if (c == OPT_PLOTS) {
 			if (tui_replay_option(val) != 0) {
-				cli_error("--plots %s: expected sixel, text, png or window", val);
+				report_error("--plots %s: expected sixel, text, png or window", val);
 				return EXIT_USAGE;
 			}
 		}
@@ -863,17 +865,17 @@ static int tui_parse(int argc, char **argv, tui_args *ta)
 			ta->sets[ta->nsets++] = val;
 	}
 	if (extra) {
-		cli_error("tui: more than one preset ('%s' and '%s')", ta->preset, extra);
+		report_error("tui: more than one preset ('%s' and '%s')", ta->preset, extra);
 		return EXIT_USAGE;
 	}
 	if (ta->compare && ta->compare_abs) {
-		cli_error("tui: --compare and --compare-abs exclude each other");
+		report_error("tui: --compare and --compare-abs exclude each other");
 		return EXIT_USAGE;
 	}
 	if (!ta->preset)
 		ta->preset = "default";
 	if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
-		cli_error("tui needs a terminal (%s is not a tty); use 'absim run PRESET' for "
+		report_error("tui needs a terminal (%s is not a tty); use 'absim run PRESET' for "
 		          "headless runs", !isatty(STDIN_FILENO) ? "stdin" : "stdout");
 		return EXIT_USAGE;
 	}
@@ -896,16 +898,16 @@ static int tui_load(tui_app *a, const char *preset, const absim_params *pa, cons
 	a->nrun = pb ? 2 : 1;
 	if (run_open(a, 0, preset, pa, err, sizeof err) != 0 ||
 	    (pb && run_open(a, 1, other, pb, err, sizeof err) != 0)) {
-		cli_error("%s: simulation failed: %s", a->run[0].s ? other : preset, err);
+		report_error("%s: simulation failed: %s", a->run[0].s ? other : preset, err);
 		return EXIT_SIM;
 	}
 	if (scratch_fit(a) != 0) {
-		cli_error("out of memory");
+		report_error("out of memory");
 		return EXIT_SIM;
 	}
 	clock_reset(a);
 	if (install_signals() != 0) {
-		cli_error("sigaction: %s", strerror(errno));
+		report_error("sigaction: %s", strerror(errno));
 		return EXIT_SIM;
 	}
 	return 0;
@@ -922,7 +924,7 @@ static int tui_act(tui_app *a)
 	tui_screen = newterm(NULL, stdout, stdin);
 	if (!tui_screen) {
 		terminal_restore();
-		cli_error("cannot start curses on terminal type '%s'",
+		report_error("cannot start curses on terminal type '%s'",
 		          getenv("TERM") ? getenv("TERM") : "(unset)");
 		return EXIT_USAGE;
 	}
@@ -950,7 +952,7 @@ static int tui_act(tui_app *a)
 	loop(a);
 	terminal_restore();
 	if (a->term_lost) {
-		cli_error("the terminal went away (end of input)");
+		report_error("the terminal went away (end of input)");
 		return EXIT_IO;
 	}
 	return 0;
@@ -984,7 +986,7 @@ int cmd_tui(int argc, char **argv)
 
 	ta.sets = calloc((size_t)argc + 1, sizeof *ta.sets);
 	if (!ta.sets) {
-		cli_error("out of memory");
+		report_error("out of memory");
 		return EXIT_SIM;
 	}
 	rc = tui_parse(argc, argv, &ta);
@@ -992,9 +994,9 @@ int cmd_tui(int argc, char **argv)
 		free(ta.sets);
 		return rc;
 	}
-	rc = cli_load_params(ta.preset, ta.sets, ta.nsets, &pa, name, sizeof name);
+	rc = params_load(ta.preset, ta.sets, ta.nsets, &pa, name, sizeof name);
 	if (rc == 0 && ta.compare)
-		rc = cli_load_params(ta.compare, ta.sets, ta.nsets, &pb, other, sizeof other);
+		rc = params_load(ta.compare, ta.sets, ta.nsets, &pb, other, sizeof other);
 	if (rc == 0 && ta.compare_abs) {
 		compare_abs_params(&pa, &pb);
 		snprintf(other, sizeof other, "%s", name);
@@ -1004,7 +1006,7 @@ int cmd_tui(int argc, char **argv)
 		return rc;
 	a = calloc(1, sizeof *a);
 	if (!a) {
-		cli_error("out of memory");
+		report_error("out of memory");
 		return EXIT_SIM;
 	}
 	rc = tui_load(a, name, &pa, other, ta.compare || ta.compare_abs ? &pb : NULL);

@@ -24,6 +24,7 @@
 #include "sim.h"
 #include "tire.h"
 #include "vehicle.h"
+#include "params_load.h"
 
 #define PRESET TEST_PRESET_DIR "/fig3-7.ini"
 
@@ -131,7 +132,7 @@ static runtable *run_table(const char *preset, absim_params *p)
 	runtable *t;
 	sim *s;
 
-	assert_int_equal(cli_load_params(preset, NULL, 0, p, NULL, 0), 0);
+	assert_int_equal(params_load(preset, NULL, 0, p, NULL, 0), 0);
 	t = runtable_new(record_csv_header(), err, sizeof err);
 	assert_non_null(t);
 	s = sim_new(p, err, sizeof err);
