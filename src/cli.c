@@ -12,8 +12,7 @@
 #include "opts.h"
 #include "outfile.h"
 #include "preset.h"
-#include "record.h"
-#include "sim.h"
+#include "run.h"
 #include "summary.h"
 #include "tire.h"
 #include "params_load.h"
@@ -130,27 +129,6 @@ static int run_take(void *ctx, int id, const char *val)
 	}
 }
 
-typedef struct {
-	outfile *csv;
-	summary *sum;
-	int io_error;
-	int write_failed;       /* the CSV stream has an error: stop, commit says why */
-} run_ctx;
-
-/* One output row; nonzero stops the run (summary_run). */
-static int run_sample(void *ctx, const sim_sample *s)
-{
-	run_ctx *c = ctx;
-
-	if (c->csv) {
-		if (record_csv_write_row(outfile_stream(c->csv), s) != 0)
-			c->io_error = 1;
-		if (ferror(outfile_stream(c->csv)))
-			c->write_failed = 1;
-	}
-	return c->io_error || c->write_failed;
-}
-
 /* Parse: the options and the checks that need no file.  An exit status,
  * or -1 to go on; dtset gets --dt-out as a preset assignment. */
 static int run_parse(int argc, char **argv, common_args *ca, run_args *ra, char *dtset,
@@ -164,7 +142,7 @@ static int run_parse(int argc, char **argv, common_args *ca, run_args *ra, char 
 	if (csv && json && outfile_same(csv, json)) {
 		if (outfile_is_stdout(csv) && outfile_is_stdout(json))
 			report_error("run: --csv %s and --json %s cannot both write to standard output",
-			          csv, json);
+			             csv, json);
 		else
 			report_error("run: --csv %s and --json %s name the same file", csv, json);
 		return EXIT_USAGE;
@@ -181,40 +159,20 @@ static int run_parse(int argc, char **argv, common_args *ca, run_args *ra, char 
 	return -1;
 }
 
-/* Open --csv (with its header) and --json; 0 or EXIT_IO. */
-static int run_open(run_ctx *c, outfile **jf, const run_args *ra)
+/* Open --csv and --json; 0 or EXIT_IO. */
+static int run_open(outfile **cf, outfile **jf, const run_args *ra)
 {
 	char err[1024];
 
-	if (ra->csv) {
-		c->csv = outfile_open(ra->csv, err, sizeof err);
-		if (!c->csv) {
-			report_error("%s", err);
-			return EXIT_IO;
-		}
-		record_csv_write_header(outfile_stream(c->csv));
+	if (ra->csv && !(*cf = outfile_open(ra->csv, err, sizeof err))) {
+		report_error("%s", err);
+		return EXIT_IO;
 	}
-	if (ra->json) {
-		*jf = outfile_open(ra->json, err, sizeof err);
-		if (!*jf) {
-			report_error("%s", err);
-			return EXIT_IO;
-		}
+	if (ra->json && !(*jf = outfile_open(ra->json, err, sizeof err))) {
+		report_error("%s", err);
+		return EXIT_IO;
 	}
 	return 0;
-}
-
-/* The run: the first sample, then sim_step until the end or a failure. */
-/* The metrics come from the run's recording grid, not from the rows
- * --dt-out prints (issue 8 finding 6): summary_run keeps the two apart. */
-static sim_status run_loop(sim *s, run_ctx *c)
-{
-	int oom;
-	sim_status st = summary_run(c->sum, s, run_sample, c, &oom);
-
-	if (oom)
-		c->io_error = 1;
-	return st;
 }
 
 /* Commit *o (taken: *o becomes NULL); 0 or EXIT_IO with the message. */
@@ -231,65 +189,52 @@ static int run_commit(outfile **o)
 	return 0;
 }
 
-/* After the loop: the failures, else the summary into --json, the files
- * committed and the text summary. */
-static int run_report(run_ctx *c, outfile **jf, sim *s, sim_status st, const char *name,
-                      const absim_params *given, const run_args *ra)
+/* After the run: its failure, else the summary into --json, the files
+ * committed and the text summary.  A CSV stream with a write error is
+ * reported by committing it (outfile names the file and the errno). */
+static int run_report(run *r, outfile **cf, outfile **jf, const run_args *ra)
 {
 	FILE *human = outfile_is_stdout(ra->csv) || outfile_is_stdout(ra->json) ? stderr : stdout;
-	sim_stats stats;
+	int rc = run_status(r);
 
-	if (c->write_failed) {
-		run_commit(&c->csv);
-		return EXIT_IO;
+	if (rc) {
+		if (*cf && ferror(outfile_stream(*cf)) && run_commit(cf))
+			return EXIT_IO;
+		report_error("%s: %s", run_name(r), run_error(r));
+		return rc;
 	}
-	if (c->io_error) {
-		report_error("%s: cannot record the run (out of memory)", name);
-		return EXIT_IO;
-	}
-	if (st < 0) {
-		report_error("%s: simulation failed: %s: %s", name, sim_strerror(st), sim_error(s));
-		return EXIT_SIM;
-	}
-	sim_get_stats(s, &stats);
-	summary_finish(c->sum, sim_params(s), name, st, &stats, given);
 	if (*jf)
-		summary_write_json(c->sum, outfile_stream(*jf));
-	if (run_commit(&c->csv) || run_commit(jf))
+		summary_write_json(run_summary(r), outfile_stream(*jf));
+	if (run_commit(cf) || run_commit(jf))
 		return EXIT_IO;
 	if (!ra->quiet)
-		summary_write_text(c->sum, human);
+		summary_write_text(run_summary(r), human);
 	return 0;
 }
 
-/* Act: run p, write what the options ask for. */
+/* Act: run p through the pipeline, write what the options ask for. */
 static int run_act(const absim_params *p, const char *name, const run_args *ra)
 {
-	char err[1024];
-	run_ctx c = { NULL, summary_new(), 0, 0 };
-	outfile *jf = NULL;
-	sim *s = NULL;
-	int rc;
+	outfile *cf = NULL, *jf = NULL;
+	run *r = NULL;
+	int rc = run_open(&cf, &jf, ra);
 
-	if (!c.sum) {
-		report_error("out of memory");
-		rc = EXIT_SIM;
-		goto out;
+	if (rc == 0) {
+		run_desc d = { .params = p, .name = name };
+		run_sinks k = { .csv = cf ? outfile_stream(cf) : NULL };
+
+		r = run_new(&d, &k);
+		if (!r) {
+			report_error("out of memory");
+			rc = EXIT_SIM;
+		} else {
+			run_to_end(r);
+			rc = run_report(r, &cf, &jf, ra);
+		}
 	}
-	s = sim_new(p, err, sizeof err);
-	if (!s) {
-		report_error("%s: simulation failed: %s", name, err);
-		rc = EXIT_SIM;
-		goto out;
-	}
-	rc = run_open(&c, &jf, ra);
-	if (rc == 0)
-		rc = run_report(&c, &jf, s, run_loop(s, &c), name, p, ra);
-out:
-	sim_free(s);
-	outfile_abort(c.csv);
+	run_free(r);
+	outfile_abort(cf);
 	outfile_abort(jf);
-	summary_free(c.sum);
 	return rc;
 }
 
