@@ -41,7 +41,7 @@ CURSES_LIBS   := $(shell $(PKG_CONFIG) --libs ncursesw 2>/dev/null || echo -lncu
 # are installed (liblapacke-dev, liblapack-dev, libblas-dev, libinih-dev ship
 # them): the shared liblapacke and liblapack alone carry 4,100 of the 5,150
 # symbol relocations that the dynamic loader resolves at every start, and
-# absim needs only dgeev of them (README, "Speed": process start 4.5 M to
+# absim needs only dgeev of them (doc/performance.md: process start 4.5 M to
 # 0.7 M instructions).  The Fortran runtime stays shared (libgfortran.so.5,
 # which liblapack3 needs anyway: no gfortran package is needed).
 # STATIC_DEPS=0, or setting LAPACKE_LIBS or INIH_LIBS, links the shared ones.
@@ -56,8 +56,8 @@ ifeq ($(origin INIH_LIBS),undefined)
 INIH_LIBS    := $(or $(INIH_A),$(shell $(PKG_CONFIG) --libs inih 2>/dev/null || echo -linih))
 endif
 CMOCKA_LIBS   := $(shell $(PKG_CONFIG) --libs cmocka 2>/dev/null || echo -lcmocka)
-# SUNDIALS: Debian 12's libsundials is compiled at -O0 (README,
-# "Dependencies").  When scripts/install-deps has fetched Debian's source into
+# SUNDIALS: Debian 12's libsundials is compiled at -O0 (doc/build.md,
+# "SUNDIALS").  When scripts/install-deps has fetched Debian's source into
 # deps/sundials-src, make builds IDA, the serial N_Vector and the dense
 # matrix and linear solver from it once (-O2, static, PIC) into
 # deps/sundials, which make clean and the sanitizer build reuse and only

@@ -96,7 +96,7 @@ static void abs_default(abs_params *a)
 static void solver_default(solver_params *s)
 {
 	s->wheel = WHEEL_IDA;
-	/* README "Speed": within 0.05 of doc/model.md 12.4's tolerances of rtol
+	/* doc/performance.md, "Tolerances": within 0.05 of doc/model.md 12.4's tolerances of rtol
 	 * 1e-9 on every preset and 24 varied cases; halving them moves the
 	 * stopping distance by at most 0.04 % (14.4: < 0.1 %). */
 	s->rtol = 1e-5;
