@@ -16,14 +16,21 @@
 #                 environment); a user's plain make only warns
 
 # The GNU directory variables: DATADIR is the share root (/usr/share), the
-# presets go to $(DATADIR)/absim/presets.  The program looks there at run
-# time, then relative to itself (BINDIR/../share/absim/presets), so a
-# DESTDIR-staged tree finds its presets too.
+# presets go to $(DATADIR)/absim/presets; the library to LIBDIR, its
+# headers to INCLUDEDIR/absim, absim.pc and absim-controller.pc to
+# PKGCONFIGDIR.  No directory is compiled in: the program and the library
+# find the presets relative to their own location (BINDIR/../share,
+# LIBDIR/../share, LIBDIR/../../share for a multiarch LIBDIR), so a
+# DESTDIR-staged or relocated tree finds its presets and installing to
+# another PREFIX rebuilds nothing.  DATADIR is therefore BINDIR/../share.
 PREFIX   ?= /usr/local
 BINDIR   ?= $(PREFIX)/bin
 DATADIR  ?= $(PREFIX)/share
 PRESETDIR ?= $(DATADIR)/absim/presets
 MANDIR   ?= $(DATADIR)/man
+LIBDIR   ?= $(PREFIX)/lib
+INCLUDEDIR ?= $(PREFIX)/include
+PKGCONFIGDIR ?= $(LIBDIR)/pkgconfig
 BASHCOMPDIR ?= $(DATADIR)/bash-completion/completions
 PKG_CONFIG ?= pkg-config
 INSTALL  ?= install
@@ -91,10 +98,22 @@ VERSION  = 1.0.0
 LIBS     = $(SUNDIALS_LIBS) $(LAPACKE_LIBS) $(INIH_LIBS) $(CURSES_LIBS) -lm
 
 BUILD   ?= build
+# The shared library's ABI number (its SONAME libabsim.so.1): it changes
+# only when a public function changes or goes; additions keep it.
+SOVERSION = 1
+LIB_CFLAGS = -fPIC -fvisibility=hidden
+SO_LIBS  = $(SUNDIALS_LIBS) $(shell $(PKG_CONFIG) --libs lapacke 2>/dev/null || echo -llapacke) \
+           -llapack $(shell $(PKG_CONFIG) --libs inih 2>/dev/null || echo -linih) -lm
 BENCH_REPS ?= 10
 SRC      = $(wildcard src/*.c)
 CORE_SRC = $(filter-out src/main.c,$(SRC))
 CORE_OBJ = $(CORE_SRC:src/%.c=$(BUILD)/%.o)
+# The front ends, in the static archive (the program and the tests) but
+# not in the shared library.
+FRONT_SRC = src/cli.c $(wildcard src/cmd_*.c src/tui*.c src/sweep*.c) src/plot.c src/replay.c \
+            src/design.c src/runtable.c src/pool.c src/opts.c src/termq.c src/procedure.c \
+            src/cleanup.c src/outfile.c
+LIB_OBJ  = $(filter-out $(FRONT_SRC:src/%.c=$(BUILD)/%.o),$(CORE_OBJ))
 TEST_SRC = $(wildcard tests/test_*.c)
 # The fuzz harnesses of tests/fuzz/, replayed on their corpus by make check
 # (tests/fuzz/replay.c's main, no clang needed) as build/test_fuzz_NAME.
@@ -119,9 +138,9 @@ FORCE:
 $(BUILD)/flags.stamp: FORCE | $(BUILD)
 	$(call stamp,$@,'$(CC)' '$(CFLAGS)' '$(CPPFLAGS)' '$(WARNINGS)' '$(LDFLAGS)' '$(CURSES_CFLAGS)' '$(LIBS)')
 $(BUILD)/paths.stamp: FORCE | $(BUILD)
-	$(call stamp,$@,'$(PRESETDIR)' '$(VERSION)')
+	$(call stamp,$@,'$(VERSION)')
 
-all: absim
+all: absim $(BUILD)/libabsim.so
 
 # copied beside, then renamed: a running ./absim (a dashboard, a bench)
 # keeps its file and never makes the build fail with "Text file busy"
@@ -148,13 +167,30 @@ $(BUILD)/libabsim.a: $(CORE_OBJ)
 	rm -f $@
 	$(AR) rcs $@ $^
 
+# libabsim.so.1: the objects of the run pipeline and the model (no front
+# end: LIB_OBJ), every symbol hidden but the public API of absim/absim.h
+# (-fvisibility=hidden on every object, src/libabsim.map names absim_*).
+# SUNDIALS is linked in from its static PIC build (deps/sundials) when
+# make built one, the other libraries shared: Debian's static LAPACK and
+# libinih archives are not PIC.
+$(BUILD)/libabsim.so.$(SOVERSION): $(LIB_OBJ) src/libabsim.map $(SUNDIALS_STAMP)
+	$(CC) -shared -Wl,-soname,libabsim.so.$(SOVERSION) -Wl,--version-script=src/libabsim.map \
+	  -Wl,--no-undefined $(CFLAGS) $(LDFLAGS) -o $@ $(LIB_OBJ) $(SO_LIBS)
+$(BUILD)/libabsim.so: $(BUILD)/libabsim.so.$(SOVERSION)
+	ln -sf libabsim.so.$(SOVERSION) $@
+# The installed static twin: the same objects as the shared library (the
+# build's own libabsim.a also holds the front ends, for ./absim and the
+# tests).
+$(BUILD)/libabsim-pub.a: $(LIB_OBJ)
+	rm -f $@
+	$(AR) rcs $@ $^
+
 $(BUILD)/%.o: src/%.c $(BUILD)/flags.stamp | $(BUILD) $(SUNDIALS_STAMP)
-	$(CC) $(ABSIM_CPPFLAGS) $(OBJ_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -MMD -MP -c -o $@ $<
+	$(CC) $(ABSIM_CPPFLAGS) $(OBJ_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(LIB_CFLAGS) $(CFLAGS) -MMD -MP -c -o $@ $<
 
 $(BUILD)/tui.o $(BUILD)/tui_view.o $(BUILD)/tui_replay.o: OBJ_CPPFLAGS = $(CURSES_CFLAGS)
-$(BUILD)/presetdir.o: OBJ_CPPFLAGS = -DABSIM_PRESET_DIR='"$(PRESETDIR)"'
-$(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/procedure.o: OBJ_CPPFLAGS = -DABSIM_VERSION='"$(VERSION)"'
-$(BUILD)/presetdir.o $(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/procedure.o: $(BUILD)/paths.stamp
+$(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/procedure.o $(BUILD)/libabsim.o: OBJ_CPPFLAGS = -DABSIM_VERSION='"$(VERSION)"'
+$(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/procedure.o $(BUILD)/libabsim.o: $(BUILD)/paths.stamp
 $(BUILD)/main.o: $(BUILD)/sundials_build.h
 
 $(BUILD)/testutil.o: tests/testutil.c $(BUILD)/flags.stamp | $(BUILD)
@@ -241,14 +277,28 @@ bench-tui: absim
 
 PRESET_FILES = $(notdir $(wildcard presets/*.ini))
 
-install: $(BUILD)/absim
+# The pkg-config files, for the directories of this install (written at
+# install time: the objects do not depend on PREFIX, so installing to
+# another PREFIX rebuilds nothing).
+PC_SED = -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' \
+         -e 's|@VERSION@|$(VERSION)|' -e 's|@SUNDIALS_PRIVATE@|$(SUNDIALS_NAMES:%=-l%)|'
+LIB_HEADERS = include/absim/absim.h include/absim/controller.h
+
+install: $(BUILD)/absim $(BUILD)/libabsim.so $(BUILD)/libabsim-pub.a
 	$(INSTALL) -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(PRESETDIR) $(DESTDIR)$(MANDIR)/man1 \
-	  $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(BASHCOMPDIR)
+	  $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(BASHCOMPDIR) $(DESTDIR)$(LIBDIR) \
+	  $(DESTDIR)$(INCLUDEDIR)/absim $(DESTDIR)$(PKGCONFIGDIR)
 	$(INSTALL) -m 755 $(BUILD)/absim $(DESTDIR)$(BINDIR)/absim
 	$(INSTALL) -m 644 $(addprefix presets/,$(PRESET_FILES)) $(DESTDIR)$(PRESETDIR)/
 	$(INSTALL) -m 644 man/absim.1 $(DESTDIR)$(MANDIR)/man1/absim.1
 	$(INSTALL) -m 644 man/absim-preset.5 $(DESTDIR)$(MANDIR)/man5/absim-preset.5
 	$(INSTALL) -m 644 completions/absim.bash $(DESTDIR)$(BASHCOMPDIR)/absim
+	$(INSTALL) -m 644 $(BUILD)/libabsim.so.$(SOVERSION) $(DESTDIR)$(LIBDIR)/libabsim.so.$(SOVERSION)
+	ln -sf libabsim.so.$(SOVERSION) $(DESTDIR)$(LIBDIR)/libabsim.so
+	$(INSTALL) -m 644 $(BUILD)/libabsim-pub.a $(DESTDIR)$(LIBDIR)/libabsim.a
+	$(INSTALL) -m 644 $(LIB_HEADERS) $(DESTDIR)$(INCLUDEDIR)/absim/
+	sed $(PC_SED) pkgconfig/absim.pc.in > $(DESTDIR)$(PKGCONFIGDIR)/absim.pc
+	sed $(PC_SED) pkgconfig/absim-controller.pc.in > $(DESTDIR)$(PKGCONFIGDIR)/absim-controller.pc
 
 # Only the files install wrote; the preset directory and absim's own
 # share directory go only when that leaves them empty.
@@ -258,6 +308,10 @@ uninstall:
 	rm -f $(addprefix $(DESTDIR)$(PRESETDIR)/,$(PRESET_FILES))
 	rmdir $(DESTDIR)$(PRESETDIR) 2>/dev/null || true
 	rmdir $(DESTDIR)$(DATADIR)/absim 2>/dev/null || true
+	rm -f $(DESTDIR)$(LIBDIR)/libabsim.so.$(SOVERSION) $(DESTDIR)$(LIBDIR)/libabsim.so \
+	  $(DESTDIR)$(LIBDIR)/libabsim.a $(addprefix $(DESTDIR)$(INCLUDEDIR)/absim/,$(notdir $(LIB_HEADERS))) \
+	  $(DESTDIR)$(PKGCONFIGDIR)/absim.pc $(DESTDIR)$(PKGCONFIGDIR)/absim-controller.pc
+	rmdir $(DESTDIR)$(INCLUDEDIR)/absim 2>/dev/null || true
 
 clean:
 	rm -rf $(BUILD) build build-san build-fuzz absim

@@ -25,5 +25,10 @@ int params_load(const char *preset, const char *const *sets, int nsets,
 int params_load_opts(const char *preset, const char *const *sets, int nsets,
                      const char *const *opt_sets, const char *const *opt_names,
                      int nopts, absim_params *p, char *name_out, size_t namelen);
+/* The same without printing: the message goes into err (libabsim);
+ * EXIT_USAGE, or EXIT_SIM when out of memory. */
+int params_load_msg(const char *preset, const char *const *sets, int nsets,
+                    const char *const *opt_sets, const char *const *opt_names, int nopts,
+                    absim_params *p, char *name_out, size_t namelen, char *err, size_t errlen);
 
 #endif

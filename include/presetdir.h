@@ -4,26 +4,34 @@
  *   2. $XDG_DATA_HOME/absim/presets, or ~/.local/share/absim/presets when
  *      XDG_DATA_HOME is unset, empty or relative (XDG Base Directory
  *      specification)                              ("user")
- *   3. the installed directory ABSIM_PRESET_DIR ($(DATADIR)/absim/presets,
- *      given by the Makefile), then the same layout relative to the
- *      running program, DIR_OF_EXE/../share/absim/presets, so that a
- *      staged install (DESTDIR) or a relocated tree finds its presets
+ *   3. the installed presets, found relative to the running program and
+ *      to the library that holds this code (libabsim.so.1 in a program
+ *      that loaded it, such as python3 through the binding; the program
+ *      itself when absim is linked statically): BINDIR/../share/absim/presets,
+ *      LIBDIR/../share/absim/presets and, for a multiarch LIBDIR such as
+ *      /usr/lib/x86_64-linux-gnu, LIBDIR/../../share/absim/presets.  No
+ *      directory is compiled in, so installing to another PREFIX or DESTDIR
+ *      rebuilds nothing and a staged or relocated tree finds its own
  *                                                  ("installed")
- * Directories that do not exist are still listed (the lookup just finds
- * nothing there); the relative fallback is listed only when it exists and
- * is not the compiled-in directory.
+ *   4. a checkout's presets/: beside the program (./absim) or above the
+ *      library (build/libabsim.so.1), so that a checkout's binary run from
+ *      another directory finds them                ("bundled")
+ * Paths are resolved (realpath); a directory already listed is not listed
+ * again.  Of 3 and 4 only those that exist are listed, except that when no
+ * installed directory exists, BINDIR/../share/absim/presets is listed as
+ * the place it would be (for the messages).
  */
 #ifndef ABSIM_PRESETDIR_H
 #define ABSIM_PRESETDIR_H
 
 #include <stddef.h>
 
-#define PRESETDIR_MAX 4
+#define PRESETDIR_MAX 8
 #define PRESETDIR_PATH 4096
 
 typedef struct {
 	char path[PRESETDIR_PATH];
-	const char *origin;     /* "local", "user" or "installed" */
+	const char *origin;     /* "local", "user", "installed" or "bundled" */
 } presetdir;
 
 /* Fill dirs[] in lookup order; returns how many (<= PRESETDIR_MAX). */

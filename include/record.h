@@ -26,6 +26,10 @@ int record_csv_columns(void);
  * fit (never with RECORD_CSV_ROW_BUFSZ bytes).  Non-existent values (NaN)
  * are empty fields. */
 int record_csv_row(const sim_sample *s, char *buf, size_t len);
+/* The row's values in column order into out[RECORD_CSV_COLUMNS] (NaN
+ * where the row has an empty field); returns RECORD_CSV_COLUMNS.  The
+ * CSV row is these numbers printed (numfmt_g, 9 significant digits). */
+int record_values(const sim_sample *s, double *out);
 
 /* The CSV writer of every CSV time history (run, sweep --keep-runs, the
  * dashboard export): the header or one row, each ended by the CSV's line

@@ -20,37 +20,48 @@ static void preset_name_of(const char *path, char *out, size_t len)
 		out[n - 4] = 0;
 }
 
-int params_load_opts(const char *preset, const char *const *sets, int nsets,
-                     const char *const *opt_sets, const char *const *opt_names,
-                     int nopts, absim_params *p, char *name_out, size_t namelen)
+int params_load_msg(const char *preset, const char *const *sets, int nsets,
+                    const char *const *opt_sets, const char *const *opt_names, int nopts,
+                    absim_params *p, char *name_out, size_t namelen, char *err, size_t errlen)
 {
-	char path[4096], err[1024];
+	char path[4096];
 	preset_origin *o = malloc(sizeof *o);
 	int rc = EXIT_USAGE;
 
 	if (!o) {
-		report_error("out of memory");
+		snprintf(err, errlen, "out of memory");
 		return EXIT_SIM;
 	}
-	if (preset_resolve(preset, path, sizeof path, err, sizeof err) != 0)
-		goto fail;
-	if (preset_load_origin(path, p, o, err, sizeof err) != 0)
-		goto fail;
+	if (preset_resolve(preset, path, sizeof path, err, errlen) != 0)
+		goto out;
+	if (preset_load_origin(path, p, o, err, errlen) != 0)
+		goto out;
 	for (int i = 0; i < nsets; i++)
-		if (preset_apply_override(p, sets[i], NULL, o, err, sizeof err) != 0)
-			goto fail;
+		if (preset_apply_override(p, sets[i], NULL, o, err, errlen) != 0)
+			goto out;
 	for (int i = 0; i < nopts; i++)
-		if (preset_apply_override(p, opt_sets[i], opt_names[i], o, err, sizeof err) != 0)
-			goto fail;
-	if (preset_validate_origin(p, o, err, sizeof err) != 0)
-		goto fail;
+		if (preset_apply_override(p, opt_sets[i], opt_names[i], o, err, errlen) != 0)
+			goto out;
+	if (preset_validate_origin(p, o, err, errlen) != 0)
+		goto out;
 	if (name_out)
 		preset_name_of(path, name_out, namelen);
+	rc = 0;
+out:
 	free(o);
-	return 0;
-fail:
-	report_error("%s", err);
-	free(o);
+	return rc;
+}
+
+int params_load_opts(const char *preset, const char *const *sets, int nsets,
+                     const char *const *opt_sets, const char *const *opt_names,
+                     int nopts, absim_params *p, char *name_out, size_t namelen)
+{
+	char err[1024];
+	int rc = params_load_msg(preset, sets, nsets, opt_sets, opt_names, nopts, p, name_out,
+	                         namelen, err, sizeof err);
+
+	if (rc)
+		report_error("%s", err);
 	return rc;
 }
 

@@ -71,37 +71,48 @@ static void put_num(row *r, double v, int first)
 	r->pos = (size_t)(p - r->buf);
 }
 
-int record_csv_row(const sim_sample *s, char *buf, size_t len)
+int record_values(const sim_sample *s, double *out)
 {
-	row r = { buf, len, 0, 0 };
 	const stability_result *e = &s->stab;
+	int n = 0;
 
-	if (len == 0)
-		return -1;
-	buf[0] = 0;
-	put_num(&r, s->t_s, 1);
+	out[n++] = s->t_s;
 	double body[] = { s->vx_mps, s->vy_mps, s->r_radps, s->rdot_radps2, s->ax_mps2,
 	                  s->ay_mps2, s->X_m, s->Y_m, s->psi_rad, s->delta_rad, s->pedal_N };
 	for (size_t i = 0; i < sizeof body / sizeof body[0]; i++)
-		put_num(&r, body[i], 0);
+		out[n++] = body[i];
 	for (int k = 0; k < 4; k++) {
 		const sim_wheel_sample *w = &s->w[k];
 		double wv[] = { w->omega_radps, w->slip, w->alpha_rad, w->Fx_N, w->Fy_N,
 		                w->Fz_N, w->p_Pa, w->Tb_Nm, (double)w->phase };
 		for (size_t i = 0; i < sizeof wv / sizeof wv[0]; i++)
-			put_num(&r, wv[i], 0);
+			out[n++] = wv[i];
 	}
 	for (int i = 0; i < 3; i++) {
-		put_num(&r, e->re[i], 0);
-		put_num(&r, e->im[i], 0);
+		out[n++] = e->re[i];
+		out[n++] = e->im[i];
 	}
-	put_num(&r, e->zeta_min, 0);
-	put_num(&r, e->zeta_pair, 0);
-	put_num(&r, s->slip_thr_front, 0);
-	put_num(&r, s->slip_thr_rear, 0);
+	out[n++] = e->zeta_min;
+	out[n++] = e->zeta_pair;
+	out[n++] = s->slip_thr_front;
+	out[n++] = s->slip_thr_rear;
 	for (int k = 0; k < 4; k++)
-		put_num(&r, s->w[k].mu, 0);
-	put_num(&r, s->steer_hw_deg, 0);
+		out[n++] = s->w[k].mu;
+	out[n++] = s->steer_hw_deg;
+	return n;
+}
+
+int record_csv_row(const sim_sample *s, char *buf, size_t len)
+{
+	row r = { buf, len, 0, 0 };
+	double v[RECORD_CSV_COLUMNS];
+	int n = record_values(s, v);
+
+	if (len == 0)
+		return -1;
+	buf[0] = 0;
+	for (int i = 0; i < n; i++)
+		put_num(&r, v[i], i == 0);
 	return r.overflow ? -1 : (int)r.pos;
 }
 
