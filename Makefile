@@ -153,8 +153,8 @@ $(BUILD)/%.o: src/%.c $(BUILD)/flags.stamp | $(BUILD) $(SUNDIALS_STAMP)
 
 $(BUILD)/tui.o $(BUILD)/tui_view.o $(BUILD)/tui_replay.o: OBJ_CPPFLAGS = $(CURSES_CFLAGS)
 $(BUILD)/presetdir.o: OBJ_CPPFLAGS = -DABSIM_PRESET_DIR='"$(PRESETDIR)"'
-$(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/procedure.o: OBJ_CPPFLAGS = -DABSIM_VERSION='"$(VERSION)"'
-$(BUILD)/presetdir.o $(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/procedure.o: $(BUILD)/paths.stamp
+$(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/proc_iso7975.o: OBJ_CPPFLAGS = -DABSIM_VERSION='"$(VERSION)"'
+$(BUILD)/presetdir.o $(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/proc_iso7975.o: $(BUILD)/paths.stamp
 $(BUILD)/main.o: $(BUILD)/sundials_build.h
 
 $(BUILD)/testutil.o: tests/testutil.c $(BUILD)/flags.stamp | $(BUILD)

@@ -14,7 +14,8 @@
  * boundary), are tasks run on -j fork workers (pool.h).
  *
  * Call order: proc_setup_init, fill in the command line's fields, load
- * base, then proc_run_r13h or proc_run_iso7975 once.
+ * base, then the run of one proc_type (the table below) once.  The
+ * framework the procedure files share is proc_impl.h.
  */
 #ifndef ABSIM_PROCEDURE_H
 #define ABSIM_PROCEDURE_H
@@ -79,6 +80,10 @@ double proc_dist_at_speed(const proc_trace *tr, double V_mps);  /* trapezoid to 
 /* t(v_hi) to t(v_lo), km/h; NaN when either is missing. */
 double proc_time_between_kph(const proc_trace *tr, double v_hi_kph, double v_lo_kph);
 
+/* Time and speed where the arc length from brake onset first reaches
+ * s_rel_m; NaN when it never does. */
+void proc_at_distance(const proc_trace *tr, double s_rel_m, double *t, double *V);
+
 /* Wheel locks: a wheel is locked at a sample where omega <= omega_lock.  A
  * lock episode is a run of locked samples; it counts against the check
  * (a "long" lock) when the vehicle speed at its start is above v_min and it
@@ -122,13 +127,40 @@ int proc_setup_key(proc_setup *ps, const char *assignment, char *err, size_t err
 /* The procedure keys' names and defaults, for the usage and the man page. */
 extern const char *const proc_key_names[];
 
-/* Run it: the check lines on out, the JSON and CSV files.  Returns the exit
+/* ---- the type table ------------------------------------------------------ */
+
+/* A procedure: one row of the table, one file (proc_NAME.c defines
+ * proc_type_NAME).  run prints the check lines on out and writes the JSON
+ * (and the series, where flags has PROC_SERIES); it returns the exit
  * status: 0 every check passes, 4 one fails (EXIT_FAIL), 1 a run failed,
  * 2 a run's parameters were refused, 3 an output could not be written. */
-int proc_run_r13h(const proc_setup *ps, FILE *out);
-int proc_run_iso7975(const proc_setup *ps, FILE *out);
+enum { PROC_SERIES = 1 };           /* takes --out FILE.csv              */
 
-/* "r13h", "iso7975", NULL */
-extern const char *const proc_names[];
+typedef struct proc_type {
+	const char *name;               /* the command line's word          */
+	const char *title;              /* what it tests, a few words       */
+	const char *keys;               /* the test.* keys it reads         */
+	unsigned flags;
+	int (*run)(const proc_setup *ps, FILE *out);
+} proc_type;
+
+/* The table: a new procedure is one more NEXT(name) here and its file.
+ * FIRST/NEXT let the usage line be built from it at compile time. */
+#define ABSIM_PROCEDURES(FIRST, NEXT) FIRST(r13h) NEXT(iso7975)
+
+#define PROC_DECLARE_(n) extern const proc_type proc_type_##n;
+ABSIM_PROCEDURES(PROC_DECLARE_, PROC_DECLARE_)
+#undef PROC_DECLARE_
+/* "r13h|iso7975" */
+#define PROC_NAME_FIRST_(n) #n
+#define PROC_NAME_NEXT_(n) "|" #n
+#define PROC_NAMES_ALT ABSIM_PROCEDURES(PROC_NAME_FIRST_, PROC_NAME_NEXT_)
+
+/* The rows in table order, NULL-terminated. */
+extern const proc_type *const proc_types[];
+/* The procedure of that name; NULL. */
+const proc_type *proc_find(const char *name);
+/* "r13h or iso7975" (flag 0: every row; else the rows with that flag). */
+void proc_list_names(char *buf, size_t len, unsigned flag, const char *conj);
 
 #endif

@@ -1,6 +1,6 @@
 /*
- * cmd_test.c - absim test PROCEDURE [PRESET]: a test procedure (r13h,
- * iso7975; procedure.h) over the preset's vehicle, one line per check.
+ * cmd_test.c - absim test PROCEDURE [PRESET]: a test procedure (one row of
+ * procedure.h's table) over the preset's vehicle, one line per check.
  *
  * The --set assignments go to the preset as for `absim run`, except those
  * of the procedure's own section, test.KEY=VALUE (test.pedal_full_kgf,
@@ -36,7 +36,7 @@ static const opts_spec test_opts[] = {
 };
 
 const opts_command cli_test_command = {
-	"test", "r13h|iso7975 [PRESET] [--set SECTION.KEY=VALUE]... [--json FILE|-]\n"
+	"test", PROC_NAMES_ALT " [PRESET] [--set SECTION.KEY=VALUE]... [--json FILE|-]\n"
 	"[--verbose] [-j N] [--out FILE.csv]",
 	"Run a test procedure on PRESET (default: default) and print a verdict per check; "
 	"procedure keys: --set test.pedal_full_kgf=KGF (100), test.mu_high=MU (0.8), "
@@ -44,41 +44,35 @@ const opts_command cli_test_command = {
 	test_opts
 };
 
-int cmd_test(int argc, char **argv)
+/* The command line: the positional words and the --set assignments. */
+typedef struct {
+	const char *proc, *preset, *extra;
+	const char **sets;
+	int nsets;
+} test_args;
+
+/* Walk the options into a and ps: 0, 1 (--help: exit 0), or -1 (exit 2). */
+static int parse_args(int argc, char **argv, test_args *a, proc_setup *ps)
 {
 	opts_parser op;
-	const char *val, *proc = NULL, *preset = NULL, *extra = NULL;
-	const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-	const char **user = calloc((size_t)argc + 1, sizeof *user);
-	proc_setup *ps = malloc(sizeof *ps);
-	int nsets = 0, nuser = 0, c, rc = EXIT_USAGE;
-	char err[1024], name[256];
-	strbuf cmdline = { 0 };
+	const char *val;
+	int c;
 
-	if (!sets || !user || !ps) {
-		cli_error("out of memory");
-		rc = EXIT_SIM;
-		goto out;
-	}
-	proc_setup_init(ps);
 	opts_init(&op, &cli_test_command, argc, argv);
 	while ((c = opts_next(&op, &val)) != OPTS_DONE) {
 		switch (c) {
 		case OPTS_HELP:
-			rc = 0;
-			goto out;
-		case OPTS_ERROR:
-			goto out;
+			return 1;
 		case OPTS_POSITIONAL:
-			if (!proc)
-				proc = val;
-			else if (!preset)
-				preset = val;
-			else if (!extra)
-				extra = val;
+			if (!a->proc)
+				a->proc = val;
+			else if (!a->preset)
+				a->preset = val;
+			else if (!a->extra)
+				a->extra = val;
 			break;
 		case OPT_SET:
-			sets[nsets++] = val;
+			a->sets[a->nsets++] = val;
 			break;
 		case OPT_JSON:
 			ps->json_path = val;
@@ -95,81 +89,121 @@ int cmd_test(int argc, char **argv)
 			long j = strtol(val, &end, 10);
 			if (end == val || *end || errno || j < 1 || j > 1024) {
 				cli_error("test: -j %s: a number of workers from 1 to 1024", val);
-				goto out;
+				return -1;
 			}
 			ps->jobs = (int)j;
 			break;
 		}
 		default:
-			goto out;
+			return -1;
 		}
 	}
-	if (!proc) {
-		cli_error("test: no procedure given (r13h or iso7975)");
+	return 0;
+}
+
+/* The procedure, the preset and the outputs make sense together: the
+ * procedure's row, or NULL (message printed). */
+static const proc_type *check_args(test_args *a, const proc_setup *ps)
+{
+	char names[256];
+	proc_list_names(names, sizeof names, 0, " or ");
+	if (!a->proc) {
+		cli_error("test: no procedure given (%s)", names);
 		opts_usage(stderr, &cli_test_command);
-		goto out;
+		return NULL;
 	}
-	int known = 0;
-	for (int i = 0; proc_names[i]; i++)
-		known |= strcmp(proc, proc_names[i]) == 0;
-	if (!known) {
-		cli_error("test: unknown procedure '%s' (r13h or iso7975)", proc);
-		goto out;
+	const proc_type *pt = proc_find(a->proc);
+	if (!pt) {
+		cli_error("test: unknown procedure '%s' (%s)", a->proc, names);
+		return NULL;
 	}
-	if (extra) {
-		cli_error("test: more than one preset ('%s' and '%s')", preset, extra);
-		goto out;
+	if (a->extra) {
+		cli_error("test: more than one preset ('%s' and '%s')", a->preset, a->extra);
+		return NULL;
 	}
-	if (!preset)
-		preset = "default";
-	if (ps->csv_path && strcmp(proc, "iso7975") != 0) {
-		cli_error("test: --out belongs to iso7975 (r13h writes its figures with --json)");
-		goto out;
+	if (!a->preset)
+		a->preset = "default";
+	if (ps->csv_path && !(pt->flags & PROC_SERIES)) {
+		proc_list_names(names, sizeof names, PROC_SERIES, " and ");
+		cli_error("test: --out belongs to %s (%s writes its figures with --json)", names,
+		          pt->name);
+		return NULL;
 	}
 	if (ps->csv_path && outfile_is_stdout(ps->csv_path)) {
 		cli_error("test: --out -: the series goes to a file");
-		goto out;
+		return NULL;
 	}
 	if (ps->csv_path && ps->json_path && outfile_same(ps->csv_path, ps->json_path)) {
 		cli_error("test: --out %s and --json %s name the same file", ps->csv_path,
 		          ps->json_path);
-		goto out;
+		return NULL;
 	}
-	for (int i = 0; i < nsets; i++) {
-		if (strncmp(sets[i], "test.", 5) == 0) {
-			if (proc_setup_key(ps, sets[i], err, sizeof err) != 0) {
+	return pt;
+}
+
+/* The procedure keys into ps, the others into user (preset overrides). */
+static int split_sets(const test_args *a, proc_setup *ps, const char **user, int *nuser)
+{
+	char err[1024];
+	for (int i = 0; i < a->nsets; i++) {
+		if (strncmp(a->sets[i], "test.", 5) == 0) {
+			if (proc_setup_key(ps, a->sets[i], err, sizeof err) != 0) {
 				cli_error("%s", err);
-				goto out;
+				return -1;
 			}
 		} else {
-			user[nuser++] = sets[i];
+			user[(*nuser)++] = a->sets[i];
 		}
 	}
-	rc = cli_load_params(preset, user, nuser, &ps->base, name, sizeof name);
+	return 0;
+}
+
+int cmd_test(int argc, char **argv)
+{
+	test_args a = { 0 };
+	const char **user = calloc((size_t)argc + 1, sizeof *user);
+	proc_setup *ps = malloc(sizeof *ps);
+	int nuser = 0, rc = EXIT_USAGE;
+	char name[256];
+	strbuf cmdline = { 0 };
+	const proc_type *pt;
+
+	a.sets = calloc((size_t)argc + 1, sizeof *a.sets);
+	if (!a.sets || !user || !ps) {
+		cli_error("out of memory");
+		rc = EXIT_SIM;
+		goto out;
+	}
+	proc_setup_init(ps);
+	int pr = parse_args(argc, argv, &a, ps);
+	if (pr != 0) {
+		rc = pr > 0 ? 0 : EXIT_USAGE;
+		goto out;
+	}
+	if (!(pt = check_args(&a, ps)) || split_sets(&a, ps, user, &nuser) != 0)
+		goto out;
+	rc = cli_load_params(a.preset, user, nuser, &ps->base, name, sizeof name);
 	if (rc != 0)
 		goto out;
 	strbuf_str(&cmdline, "absim test ");
-	strbuf_str(&cmdline, proc);
+	strbuf_str(&cmdline, pt->name);
 	strbuf_str(&cmdline, " ");
-	strbuf_shell_word(&cmdline, preset, 0);
-	for (int i = 0; i < nsets; i++) {
+	strbuf_shell_word(&cmdline, a.preset, 0);
+	for (int i = 0; i < a.nsets; i++) {
 		strbuf_str(&cmdline, " --set ");
-		strbuf_shell_word(&cmdline, sets[i], 0);
+		strbuf_shell_word(&cmdline, a.sets[i], 0);
 	}
-	ps->preset_arg = preset;
+	ps->preset_arg = a.preset;
 	ps->preset_name = name;
 	ps->user_sets = user;
 	ps->nuser = nuser;
 	ps->command_line = cmdline.s;
 	/* the check lines go to stderr when the JSON takes standard output */
 	FILE *human = ps->json_path && outfile_is_stdout(ps->json_path) ? stderr : stdout;
-	if (strcmp(proc, "r13h") == 0)
-		rc = proc_run_r13h(ps, human);
-	else
-		rc = proc_run_iso7975(ps, human);
+	rc = pt->run(ps, human);
 out:
 	free(cmdline.s);
-	free(sets);
+	free(a.sets);
 	free(user);
 	free(ps);
 	return rc;

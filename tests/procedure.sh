@@ -118,6 +118,17 @@ check "-j 0: exit 2" '[ $? -eq 2 ]'
 "$ABSIM" test r13h default -j2 --json /nonexistent-dir/x.json > /dev/null 2>&1
 check "--json into a missing directory: exit 3" '[ $? -eq 3 ]'
 
+# the procedures come from one table: the usage line, the error messages
+# and the man page's synopsis list the same names
+procs=$("$ABSIM" test --help | sed -n 's/^usage: absim test \([a-z0-9|]*\) .*/\1/p')
+check "the usage lists the procedures ($procs)" '[ -n "$procs" ] && case "$procs" in *"|"*) true ;; *) false ;; esac'
+"$ABSIM" test nope > /dev/null 2> "$T/err"
+check "the unknown-procedure message lists each of them" \
+	'(IFS="|"; for p in $procs; do grep -q "$p" "$T/err" || exit 1; done)'
+syn=$(grep -m1 '^\\fBabsim test ' "$TESTS/../man/absim.1" | sed 's/\\f[BIR]//g')
+check "absim(1)'s synopsis lists the same procedures ($syn)" \
+	'case "$syn" in "absim test $procs "*) true ;; *) false ;; esac'
+
 # iso7975: the table, the series file, its plot
 "$ABSIM" test iso7975 default -j2 --set test.stops=4 --out "$T/iso.csv" --json "$T/iso.json" \
 	> "$T/iso.txt" 2> "$T/err"

@@ -1,0 +1,171 @@
+/*
+ * proc_impl.h - the framework the procedures are written on (procedure.c),
+ * seen only by the procedure files (proc_r13h.c, proc_iso7975.c, ...).
+ *
+ * A procedure builds a list of tasks (task_def: the function that runs it
+ * and its parameters), hands them to proc_run_tasks, which runs each on a
+ * fork worker (pool.h) and gathers their task_out records and command
+ * lines, then turns the records into checks (checklist) and reports them
+ * with proc_report (the table, the summary line, the JSON, the exit status).
+ * A task runs its simulations through proc_do_run, one run_spec each: the
+ * preset, the user's --set assignments, then the spec's, applied textually,
+ * so the --verbose line `absim run PRESET --set ...` reproduces the run.
+ */
+#ifndef ABSIM_PROC_IMPL_H
+#define ABSIM_PROC_IMPL_H
+
+#include <stdio.h>
+
+#include "charts.h"
+#include "procedure.h"
+#include "strbuf.h"
+#include "summary.h"
+
+#define KPH (1.0 / 3.6)             /* m/s per km/h */
+#define PROC_T_END_S 60.0           /* every procedure run's length after onset */
+
+/* ---- a run's assignments ------------------------------------------------ */
+
+#define RUN_MAX_SETS 32
+#define SET_LEN 192
+
+typedef struct {
+	char set[RUN_MAX_SETS][SET_LEN];
+	int n;
+} run_spec;
+
+void spec_add(run_spec *rs, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* key=number, the fewest digits that read back exactly. */
+void spec_num(run_spec *rs, const char *key, double x);
+/* The fewest digits that read back as exactly x, without an exponent where
+ * none is needed ("60", not "6e+01"); the C locale. */
+void proc_num_text(char *buf, size_t len, double x);
+
+/* ---- tasks ---------------------------------------------------------------- */
+
+/* What a task sends back (then its command lines, one a line): plain bytes,
+ * the same binary on both sides of the pipe. */
+typedef struct {
+	int status;                 /* 0, EXIT_SIM, EXIT_USAGE               */
+	char msg[700];
+	int nruns, key_run;         /* key_run: the run the figures are from;
+	                               -1 until set: then the last run       */
+	/* k */
+	double pedal_kgf;
+	int lockable;
+	double t_m_s, z;
+	/* locks of the key run */
+	proc_locks lk;
+	double first_lock_t_s[4];   /* sim's lock times after onset; NaN     */
+	int first_lock_passive[4];
+	/* mu-jump */
+	double boundary_m, v_cross_kph, t_cross_s;
+	double rise_s, level_mps2, yaw_peak_radps;
+	/* split-mu */
+	double hw_2s_deg, hw_all_deg;
+	/* the key run's summary */
+	summary_values sv;
+	double wall_s;
+} task_out;
+
+typedef struct proc_ctx proc_ctx;
+typedef struct task_def task_def;
+
+/* A task: 0, or -1 with o->status and o->msg set. */
+typedef int (*task_fn)(proc_ctx *c, const task_def *t, task_out *o, strbuf *lines);
+
+struct task_def {
+	task_fn fn;
+	int variant;                /* the task's own switch (r13h: high-low) */
+	int load;                   /* 0 laden, 1 unladen                    */
+	int road;                   /* 0 high, 1 low                         */
+	int axle;                   /* 0 front, 1 rear                       */
+	double v_kph;               /* the speed                             */
+	int abs_on;
+	double radius_m, pedal_kgf; /* iso7975 (radius 0: the preset's turn) */
+	int point;                  /* iso7975: index of the test point      */
+};
+
+struct proc_ctx {
+	const proc_type *type;
+	const proc_setup *ps;
+	const task_def *tasks;
+	long ntasks;
+	const char *abs_on;         /* the mode name of "ABS on"             */
+	absim_params defaults;
+	sim_trim_memo *trim;
+	charts_memo *ideal;
+	/* parent: the results */
+	task_out *out;
+	char **lines;
+	int *died;
+};
+
+typedef struct {
+	summary_values sv;
+	proc_trace tr;
+	absim_params p;             /* as running                           */
+	double t_lock[4];
+	int lock_passive[4];
+} run_result;
+
+/* One run: 0, or -1 with o->status and o->msg set.  Its command line goes
+ * into lines; rr->tr must be empty (proc_trace_clear). */
+int proc_do_run(proc_ctx *c, const run_spec *rs, run_result *rr, task_out *o, strbuf *lines);
+
+/* c->type, ps, tasks and ntasks set: run every task (c->out, c->lines).
+ * 0, or the exit status of the first failure (its message printed). */
+int proc_run_tasks(proc_ctx *c);
+void proc_free_tasks(proc_ctx *c);
+/* Line i (0-based) of task id's command lines, into b (no newline). */
+void proc_run_line(const proc_ctx *c, long id, int i, strbuf *b);
+/* Every task's command lines, in task order. */
+void proc_print_runs(const proc_ctx *c, FILE *out);
+
+/* ---- checks --------------------------------------------------------------- */
+
+enum { V_INFO = 0, V_PASS = 1, V_FAIL = 2 };
+#define MAX_FIGS 12
+
+typedef struct {
+	char id[8];
+	const char *load, *road;
+	char what[200];
+	char limit[64];
+	int verdict;
+	const char *bound;          /* NULL, "lower", "upper"                  */
+	double value;
+	int nfig;
+	const char *fig_name[MAX_FIGS];
+	double fig[MAX_FIGS];
+	long task;                  /* the run the figures are from; -1 none   */
+	int run;
+} check;
+
+typedef struct {
+	check *c;
+	int n, cap;
+	int oom;
+} checklist;
+
+/* A new check (figures empty, value NaN, no run); NULL when out of memory
+ * (l->oom set). */
+check *proc_add_check(checklist *l, const char *id, const char *load, const char *road);
+void proc_fig(check *k, const char *name, double v);
+/* The figures are those of task id's key run. */
+void proc_check_run(check *k, const proc_ctx *c, long id);
+
+/* JSON pieces for a procedure's extra member. */
+void proc_jstr(FILE *f, const char *s);
+void proc_jnum(FILE *f, double x);
+
+/* The report of a procedure with checks: with --verbose the runs, then
+ * header (one line), the table, "NAME: VERDICT (n passed, n failed)", the
+ * JSON when asked for.  The exit status: 0, EXIT_FAIL, EXIT_IO. */
+int proc_report(const proc_ctx *c, const checklist *l, const char *header, FILE *out);
+/* The JSON file alone: verdict V_INFO/V_PASS/V_FAIL, extra (NULL: none) a
+ * member named extra_key after the checks. */
+int proc_write_json(const proc_ctx *c, const checklist *l, int verdict, const char *extra_key,
+                    void (*extra)(const proc_ctx *, FILE *));
+
+#endif

@@ -1,0 +1,779 @@
+/*
+ * proc_r13h.c - absim test r13h: the ABS tests of UN ECE Regulation 13-H,
+ * Annex 6 (and the adhesion-utilisation method of its Appendix 2), in
+ * absim's words; each check: man absim(1), PROCEDURES.  The framework it is
+ * written on: proc_impl.h.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "absim.h"
+#include "preset.h"
+#include "proc_impl.h"
+
+/* The procedure's fixed choices (man absim(1), PROCEDURES). */
+#define BRAKE_AT_S 0.5              /* brake onset on the straight         */
+#define BISECT_ITER 9               /* pedal bisection: 200 kgf / 2^9      */
+#define LOCK_V_MIN_KPH 15.0         /* ABS wheels must not lock above      */
+#define LOCK_SHORT_S 0.1            /* shorter locks are allowed           */
+#define K_LOCK_V_MIN_KPH 20.0       /* k runs: a lock above this counts    */
+#define JUMP_RUNUP_KPH 10.0         /* mu-jump: brake this much above      */
+#define JUMP_TOL_KPH 2.0            /* crossing within this of the speed   */
+#define JUMP_LH_KPH 50.0
+#define R13H_V_MAX_MIN_KPH 50.0     /* 0.8 v_max >= 40 km/h, v_max >= 50   */
+#define RISE_FRACTION 0.9           /* low-high: 90 % of the high level    */
+#define RISE_WINDOW_S 0.1           /* trailing mean of the deceleration   */
+#define RISE_LIMIT_S 1.0
+#define HW_2S_LIMIT_DEG 120.0
+#define HW_ALL_LIMIT_DEG 240.0
+
+static int run_r13h(const proc_setup *ps, FILE *out);
+
+const proc_type proc_type_r13h = {
+	.name = "r13h",
+	.title = "the ABS tests of UN ECE R13-H Annex 6",
+	.keys = "test.pedal_full_kgf, test.mu_high, test.mu_low",
+	.flags = 0,
+	.run = run_r13h,
+};
+
+/* ---- formulas ----------------------------------------------------------- */
+
+/* ---- formulas ----------------------------------------------------------- */
+
+void r13h_vehicle_of(const vehicle_params *v, r13h_vehicle *out)
+{
+	out->P_kg = v->mass_kg;
+	out->g = ABSIM_G;
+	out->E_m = v->a_m + v->b_m;
+	out->h_m = v->cg_height_m;
+	out->Ff_N = v->mass_kg * ABSIM_G * v->b_m / out->E_m;
+	out->Fr_N = v->mass_kg * ABSIM_G * v->a_m / out->E_m;
+}
+
+double r13h_k_front(const r13h_vehicle *v, double z)
+{
+	double zPg = z * v->P_kg * v->g;
+	return (zPg - 0.015 * v->Fr_N) / (v->Ff_N + v->h_m / v->E_m * zPg);
+}
+
+double r13h_k_rear(const r13h_vehicle *v, double z)
+{
+	double zPg = z * v->P_kg * v->g;
+	return (zPg - 0.010 * v->Ff_N) / (v->Fr_N - v->h_m / v->E_m * zPg);
+}
+
+double r13h_k_M(const r13h_vehicle *v, double kf, double kr, double z_AL)
+{
+	double dF = v->h_m / v->E_m * z_AL * v->P_kg * v->g;
+	return (kf * (v->Ff_N + dF) + kr * (v->Fr_N - dF)) / (v->P_kg * v->g);
+}
+
+/* ---- the tasks ---------------------------------------------------------- */
+
+/* The sets every r13h run starts with: a straight road of uniform mu,
+ * braking at BRAKE_AT_S, the open driver, both axles braked, the load. */
+static void spec_r13h(const proc_ctx *c, run_spec *rs, int load, double mu)
+{
+	const absim_params *b = &c->ps->base, *d = &c->defaults;
+
+	spec_add(rs, "maneuver.radius_m=0");
+	if (!isnan(b->maneuver.steer_deg))
+		spec_add(rs, "maneuver.steer_deg=");
+	if (!isnan(b->maneuver.lat_accel_mps2))
+		spec_add(rs, "maneuver.lat_accel_mps2=");
+	spec_num(rs, "maneuver.brake_start_s", BRAKE_AT_S);
+	spec_num(rs, "maneuver.t_end_s", PROC_T_END_S);
+	spec_num(rs, "road.mu", mu);
+	if (!(isnan(b->road.mu_left) && isnan(d->road.mu_left)) && !(b->road.mu_left == d->road.mu_left))
+		spec_add(rs, "road.mu_left=");
+	if (!(isnan(b->road.mu_right) && isnan(d->road.mu_right)) && !(b->road.mu_right == d->road.mu_right))
+		spec_add(rs, "road.mu_right=");
+	if (b->road.both.n)
+		spec_add(rs, "road.segments=");
+	if (b->road.left.n)
+		spec_add(rs, "road.segments_left=");
+	if (b->road.right.n)
+		spec_add(rs, "road.segments_right=");
+	if (b->road.transition_m != d->road.transition_m)
+		spec_add(rs, "road.transition_m=");
+	if (b->driver.mode != DRIVER_OPEN)
+		spec_add(rs, "driver.mode=open");
+	if (b->brake.axles != BRAKE_AXLES_BOTH)
+		spec_add(rs, "brake.axles=both");
+	if (load) {
+		const vehicle_params *v = &b->vehicle;
+		double h = isnan(v->cg_height_unladen_m) ? v->cg_height_m : v->cg_height_unladen_m;
+		spec_num(rs, "vehicle.mass_kg", v->mass_unladen_kg);
+		if (h != v->cg_height_m)
+			spec_num(rs, "vehicle.cg_height_m", h);
+		spec_num(rs, "vehicle.yaw_inertia_kgm2", v->Iz_kgm2 * v->mass_unladen_kg / v->mass_kg);
+	}
+}
+
+static double mu_of(const proc_setup *ps, int road)
+{
+	return road ? ps->mu_low : ps->mu_high;
+}
+
+static double v_high_kph(const proc_setup *ps)
+{
+	double v = 0.8 * ps->base.vehicle.v_max_kph;
+	return v < 120.0 ? v : 120.0;
+}
+
+static void take_locks(task_out *o, const run_result *rr, double v_min_kph, double short_s,
+                       unsigned mask)
+{
+	proc_lock_scan(&rr->tr, rr->p.solver.omega_lock_radps, v_min_kph * KPH, short_s, mask,
+	               &o->lk);
+	for (int k = 0; k < 4; k++) {
+		o->first_lock_t_s[k] = rr->t_lock[k];
+		o->first_lock_passive[k] = rr->lock_passive[k];
+	}
+	o->sv = rr->sv;
+}
+
+/* Check 1: the pedal bisected for the highest rate without lock. */
+static int task_k(proc_ctx *c, const task_def *t, task_out *o, strbuf *lines)
+{
+	double lo = 0.0, hi, pmin;
+	unsigned mask = t->axle ? 0xCu : 0x3u;
+	run_result rr, best;
+	int have_best = 0, best_run = -1;
+
+	if (preset_key_limits("maneuver", "pedal_kgf", &pmin, &hi) != 0)
+		hi = 200.0;
+	memset(&rr, 0, sizeof rr);
+	memset(&best, 0, sizeof best);
+	proc_trace_clear(&rr.tr);
+	proc_trace_clear(&best.tr);
+	for (int it = -1; it < BISECT_ITER; it++) {
+		double pedal = it < 0 ? hi : 0.5 * (lo + hi);
+		run_spec rs = { .n = 0 };
+		spec_r13h(c, &rs, t->load, mu_of(c->ps, t->road));
+		spec_add(&rs, "abs.mode=off");
+		spec_add(&rs, "brake.axles=%s", t->axle ? "rear" : "front");
+		spec_num(&rs, "maneuver.speed_kph", 50.0);
+		spec_num(&rs, "maneuver.pedal_kgf", pedal);
+		proc_trace_clear(&rr.tr);
+		if (proc_do_run(c, &rs, &rr, o, lines) != 0)
+			goto fail;
+		proc_locks lk;
+		proc_lock_scan(&rr.tr, rr.p.solver.omega_lock_radps, K_LOCK_V_MIN_KPH * KPH, 0.0,
+		               mask, &lk);
+		int locked = lk.n_long > 0;
+		if (it < 0) {
+			o->lockable = locked;
+			if (!locked) {
+				o->pedal_kgf = pedal;
+				best_run = o->nruns - 1;
+				proc_trace_clear(&best.tr);
+				best = rr;
+				memset(&rr.tr, 0, sizeof rr.tr);
+				have_best = 1;
+				break;
+			}
+			continue;
+		}
+		if (locked) {
+			hi = pedal;
+		} else {
+			lo = pedal;
+			o->pedal_kgf = pedal;
+			best_run = o->nruns - 1;
+			proc_trace_clear(&best.tr);
+			best = rr;
+			memset(&rr.tr, 0, sizeof rr.tr);
+			proc_trace_clear(&rr.tr);
+			have_best = 1;
+		}
+	}
+	o->key_run = 0;
+	if (!have_best) {
+		o->pedal_kgf = NAN;
+		o->t_m_s = o->z = NAN;
+	} else {
+		o->key_run = best_run;
+		o->t_m_s = proc_time_between_kph(&best.tr, 40.0, 20.0);
+		o->z = R13H_C_40_20 / o->t_m_s;
+		o->sv = best.sv;
+	}
+	proc_trace_clear(&rr.tr);
+	proc_trace_clear(&best.tr);
+	return 0;
+fail:
+	proc_trace_clear(&rr.tr);
+	proc_trace_clear(&best.tr);
+	return -1;
+}
+
+/* A single ABS run at full pedal: check 2 (sudden = 0: the preset's pedal
+ * rise), 3 and the others (sudden = 1: a step). */
+static void spec_abs_stop(const proc_ctx *c, run_spec *rs, int load, double mu, double v_kph,
+                          int sudden)
+{
+	spec_r13h(c, rs, load, mu);
+	spec_add(rs, "abs.mode=%s", c->abs_on);
+	spec_num(rs, "maneuver.speed_kph", v_kph);
+	spec_num(rs, "maneuver.pedal_kgf", c->ps->pedal_full_kgf);
+	if (sudden)
+		spec_num(rs, "maneuver.pedal_tau_s", 0.0);
+}
+
+static int task_eps(proc_ctx *c, const task_def *t, task_out *o, strbuf *lines)
+{
+	run_spec rs = { .n = 0 };
+	run_result rr;
+	memset(&rr, 0, sizeof rr);
+	proc_trace_clear(&rr.tr);
+	spec_abs_stop(c, &rs, t->load, mu_of(c->ps, t->road), 55.0, 0);
+	if (proc_do_run(c, &rs, &rr, o, lines) != 0) {
+		proc_trace_clear(&rr.tr);
+		return -1;
+	}
+	o->t_m_s = proc_time_between_kph(&rr.tr, 45.0, 15.0);
+	o->z = R13H_C_45_15 / o->t_m_s;
+	take_locks(o, &rr, LOCK_V_MIN_KPH, LOCK_SHORT_S, 0xFu);
+	proc_trace_clear(&rr.tr);
+	return 0;
+}
+
+static int task_lock(proc_ctx *c, const task_def *t, task_out *o, strbuf *lines)
+{
+	run_spec rs = { .n = 0 };
+	run_result rr;
+	memset(&rr, 0, sizeof rr);
+	proc_trace_clear(&rr.tr);
+	spec_abs_stop(c, &rs, t->load, mu_of(c->ps, t->road), t->v_kph, 1);
+	if (proc_do_run(c, &rs, &rr, o, lines) != 0) {
+		proc_trace_clear(&rr.tr);
+		return -1;
+	}
+	take_locks(o, &rr, LOCK_V_MIN_KPH, LOCK_SHORT_S, 0xFu);
+	proc_trace_clear(&rr.tr);
+	return 0;
+}
+
+/* Check 4: a preliminary stop on the first surface finds where the car is
+ * at the crossing speed; the boundary goes there plus a (the front axle
+ * crosses first), measured from brake onset. */
+static int task_jump(proc_ctx *c, const task_def *t, task_out *o, strbuf *lines)
+{
+	int hl = t->variant;
+	double mu1 = hl ? c->ps->mu_high : c->ps->mu_low, mu2 = hl ? c->ps->mu_low : c->ps->mu_high;
+	double v = hl ? t->v_kph : JUMP_LH_KPH, v0 = v + JUMP_RUNUP_KPH;
+	double a_m = c->ps->base.vehicle.a_m;
+	run_spec rs = { .n = 0 };
+	run_result rr;
+	char seg[96], n1[40], n2[40];
+	int rc = -1;
+
+	memset(&rr, 0, sizeof rr);
+	proc_trace_clear(&rr.tr);
+	spec_abs_stop(c, &rs, t->load, mu1, v0, 1);
+	if (proc_do_run(c, &rs, &rr, o, lines) != 0)
+		goto out;
+	double s_v = proc_dist_at_speed(&rr.tr, v * KPH);
+	if (isnan(s_v)) {
+		o->status = EXIT_SIM;
+		snprintf(o->msg, sizeof o->msg, "the preliminary run never slowed to %g km/h", v);
+		goto out;
+	}
+	o->boundary_m = s_v + a_m;
+	if (!hl) {
+		/* the high-mu level: the same stop on the second surface alone */
+		run_spec ref = { .n = 0 };
+		proc_trace_clear(&rr.tr);
+		spec_abs_stop(c, &ref, t->load, mu2, v, 1);
+		if (proc_do_run(c, &ref, &rr, o, lines) != 0)
+			goto out;
+		o->level_mps2 = (45.0 - 15.0) * KPH / proc_time_between_kph(&rr.tr, 45.0, 15.0);
+	}
+	proc_num_text(n1, sizeof n1, o->boundary_m);
+	proc_num_text(n2, sizeof n2, mu2);
+	snprintf(seg, sizeof seg, "road.segments=%s:%s", n1, n2);
+	spec_add(&rs, "%s", seg);
+	spec_add(&rs, "road.segments_from=brake");
+	proc_trace_clear(&rr.tr);
+	if (proc_do_run(c, &rs, &rr, o, lines) != 0)
+		goto out;
+	o->key_run = o->nruns - 1;
+	take_locks(o, &rr, LOCK_V_MIN_KPH, LOCK_SHORT_S, 0xFu);
+	proc_at_distance(&rr.tr, o->boundary_m - a_m, &o->t_cross_s, &o->v_cross_kph);
+	o->v_cross_kph /= KPH;
+	/* the friction the front left wheel reports must change there */
+	for (size_t i = 1; i < rr.tr.n; i++)
+		if (rr.tr.p[i].mu[0] != rr.tr.p[0].mu[0]) {
+			if (!(rr.tr.p[i].t >= o->t_cross_s && rr.tr.p[i - 1].t < o->t_cross_s + 1e-9)) {
+				o->status = EXIT_SIM;
+				snprintf(o->msg, sizeof o->msg, "the front wheel saw the new friction "
+				         "at %.4f s, the crossing was computed at %.4f s", rr.tr.p[i].t,
+				         o->t_cross_s);
+				goto out;
+			}
+			break;
+		}
+	o->t_cross_s -= rr.tr.t_b;
+	o->rise_s = NAN;
+	o->yaw_peak_radps = 0.0;
+	for (size_t i = 0; i < rr.tr.n; i++) {
+		const proc_point *q = &rr.tr.p[i];
+		if (!q->braking || q->t - rr.tr.t_b < o->t_cross_s)
+			continue;
+		if (fabs(q->r) > o->yaw_peak_radps)
+			o->yaw_peak_radps = fabs(q->r);
+		if (hl || !isnan(o->rise_s))
+			continue;
+		double sum = 0.0;
+		int n = 0;
+		for (size_t j = i + 1; j-- > 0 && rr.tr.p[j].t > q->t - RISE_WINDOW_S - 1e-9;) {
+			sum += -rr.tr.p[j].ax;
+			n++;
+		}
+		if (n > 0 && sum / n >= RISE_FRACTION * o->level_mps2)
+			o->rise_s = q->t - rr.tr.t_b - o->t_cross_s;
+	}
+	rc = 0;
+out:
+	proc_trace_clear(&rr.tr);
+	return rc;
+}
+
+static int task_split(proc_ctx *c, const task_def *t, task_out *o, strbuf *lines)
+{
+	run_spec rs = { .n = 0 };
+	run_result rr;
+	memset(&rr, 0, sizeof rr);
+	proc_trace_clear(&rr.tr);
+	spec_abs_stop(c, &rs, t->load, c->ps->mu_high, 50.0, 1);
+	spec_num(&rs, "road.mu_left", c->ps->mu_high);
+	spec_num(&rs, "road.mu_right", c->ps->mu_low);
+	spec_add(&rs, "driver.mode=path");
+	if (proc_do_run(c, &rs, &rr, o, lines) != 0) {
+		proc_trace_clear(&rr.tr);
+		return -1;
+	}
+	take_locks(o, &rr, LOCK_V_MIN_KPH, LOCK_SHORT_S, 0xFu);
+	o->t_m_s = proc_time_between_kph(&rr.tr, 45.0, 15.0);
+	o->z = R13H_C_45_15 / o->t_m_s;
+	double hw0 = NAN;
+	o->hw_2s_deg = o->hw_all_deg = 0.0;
+	for (size_t i = 0; i < rr.tr.n; i++) {
+		const proc_point *q = &rr.tr.p[i];
+		if (!q->braking)
+			continue;
+		if (isnan(hw0))
+			hw0 = q->hw_deg;
+		double d = fabs(q->hw_deg - hw0);
+		if (d > o->hw_all_deg)
+			o->hw_all_deg = d;
+		if (q->t - rr.tr.t_b <= 2.0 + 1e-9 && d > o->hw_2s_deg)
+			o->hw_2s_deg = d;
+	}
+	proc_trace_clear(&rr.tr);
+	return 0;
+}
+static const char *const load_names[] = { "laden", "unladen" };
+static const char *const road_names[] = { "H", "L" };
+
+/* Task indices of one load (nspeeds = 2: 40 km/h and the high speed). */
+typedef struct {
+	long k[2][2];       /* [road][axle] */
+	long eps[2];
+	long lock[2][2];    /* [road][speed] */
+	long hl[2];         /* [speed] */
+	long lh, split;
+} r13h_index;
+
+static void lock_text(const task_out *o, char *buf, size_t len)
+{
+	if (o->lk.n_long)
+		snprintf(buf, len, "%s locked at %.1f km/h for %.2f s (%d lock%s > %.1f s)",
+		         absim_wheel_uc(o->lk.long_wheel), o->lk.long_v_kph, o->lk.long_dur_s,
+		         o->lk.n_long, o->lk.n_long > 1 ? "s" : "", LOCK_SHORT_S);
+	else
+		snprintf(buf, len, "no lock (%d short, longest %.2f s)", o->lk.n_short,
+		         o->lk.longest_s);
+}
+
+static void lock_figs(check *k, const task_out *o)
+{
+	proc_fig(k, "long_locks", o->lk.n_long);
+	proc_fig(k, "short_locks", o->lk.n_short);
+	proc_fig(k, "longest_lock_s", o->lk.longest_s);
+	proc_fig(k, "first_long_lock_kph", o->lk.long_v_kph);
+	proc_fig(k, "first_long_lock_t_s", o->lk.long_t_s);
+	proc_fig(k, "first_long_lock_dur_s", o->lk.long_dur_s);
+	for (int w = 0; w < 4; w++) {
+		static const char *const nm[4] = {
+			"sim_first_lock_fl_s", "sim_first_lock_fr_s", "sim_first_lock_rl_s",
+			"sim_first_lock_rr_s"
+		};
+		proc_fig(k, nm[w], o->first_lock_t_s[w]);
+	}
+}
+
+/* The vehicle of a load: the laden preset, or its unladen mass and CG. */
+static void load_vehicle(const proc_setup *ps, int load, r13h_vehicle *rv)
+{
+	vehicle_params v = ps->base.vehicle;
+	if (load) {
+		if (!isnan(v.cg_height_unladen_m))
+			v.cg_height_m = v.cg_height_unladen_m;
+		v.mass_kg = v.mass_unladen_kg;
+	}
+	r13h_vehicle_of(&v, rv);
+}
+
+/* Check 1 on one road: k_f, k_r and k_M; *kM and *bound (k_M a lower bound
+ * where an axle did not lock) for checks 2 and 5. */
+static void checks_k(const proc_ctx *c, const r13h_index *x, int load, int road,
+                     const r13h_vehicle *rv, checklist *l, double *kM_out, int *bound_out)
+{
+	const char *ln = load_names[load], *rn = road_names[road];
+	const task_out *ke = &c->out[x->eps[road]];
+	double k_ax[2];
+	int bound = 0;
+
+	for (int axle = 0; axle < 2; axle++) {
+		const task_out *o = &c->out[x->k[road][axle]];
+		check *k = proc_add_check(l, "1", ln, rn);
+		if (!k)
+			return;
+		k_ax[axle] = axle ? r13h_k_rear(rv, o->z) : r13h_k_front(rv, o->z);
+		k->value = k_ax[axle];
+		proc_check_run(k, c, x->k[road][axle]);
+		if (!o->lockable) {
+			bound = 1;
+			k->bound = "lower";
+			snprintf(k->what, sizeof k->what, "k_%s >= %.3f: no lock within %.0f kgf "
+			         "(z_m %.3f, t_m %.3f s)", axle ? "r" : "f", k_ax[axle],
+			         o->pedal_kgf, o->z, o->t_m_s);
+		} else {
+			snprintf(k->what, sizeof k->what, "k_%s = %.3f (z_m %.3f at %.1f kgf, "
+			         "t_m %.3f s 40-20 km/h)", axle ? "r" : "f", k_ax[axle], o->z,
+			         o->pedal_kgf, o->t_m_s);
+		}
+		proc_fig(k, "k", k_ax[axle]);
+		proc_fig(k, "z_m", o->z);
+		proc_fig(k, "t_m_s", o->t_m_s);
+		proc_fig(k, "pedal_kgf", o->pedal_kgf);
+		proc_fig(k, "lock_reached", o->lockable);
+	}
+	double kM = r13h_k_M(rv, k_ax[0], k_ax[1], ke->z);
+	*kM_out = kM;
+	*bound_out = bound;
+	check *k = proc_add_check(l, "1", ln, rn);
+	if (!k)
+		return;
+	k->value = kM;
+	k->bound = bound ? "lower" : NULL;
+	snprintf(k->what, sizeof k->what, "k_M %s %.3f (k_f F_fdyn + k_r F_rdyn)/(P g), "
+	         "z_AL %.3f", bound ? ">=" : "=", kM, ke->z);
+	proc_fig(k, "k_M", kM);
+	proc_fig(k, "k_f", k_ax[0]);
+	proc_fig(k, "k_r", k_ax[1]);
+	proc_fig(k, "z_AL", ke->z);
+}
+
+/* Check 2 on one road: epsilon = z_AL / k_M. */
+static void check_eps(const proc_ctx *c, const r13h_index *x, int load, int road, double kM,
+                      int bound, checklist *l)
+{
+	const task_out *ke = &c->out[x->eps[road]];
+	double eps = ke->z / kM;
+	check *k = proc_add_check(l, "2", load_names[load], road_names[road]);
+	if (!k)
+		return;
+	k->value = eps;
+	k->bound = bound ? "upper" : NULL;
+	proc_check_run(k, c, x->eps[road]);
+	if (bound)
+		snprintf(k->what, sizeof k->what, "epsilon <= %.3f, an upper bound (z_AL %.3f, "
+		         "t_m %.3f s 45-15 km/h)", eps, ke->z, ke->t_m_s);
+	else
+		snprintf(k->what, sizeof k->what, "epsilon = z_AL/k_M = %.3f (z_AL %.3f, t_m %.3f s "
+		         "45-15 km/h)", eps, ke->z, ke->t_m_s);
+	snprintf(k->limit, sizeof k->limit, ">= 0.75");
+	k->verdict = eps >= 0.75 ? V_PASS : V_FAIL;
+	proc_fig(k, "epsilon", eps);
+	proc_fig(k, "z_AL", ke->z);
+	proc_fig(k, "t_m_s", ke->t_m_s);
+	proc_fig(k, "k_M", kM);
+}
+
+/* A check that no wheel locks in task id's key run. */
+static check *lock_check(const proc_ctx *c, long id, const char *chk, const char *load,
+                         const char *road, const char *what, checklist *l)
+{
+	const task_out *o = &c->out[id];
+	char lt[120];
+	check *k = proc_add_check(l, chk, load, road);
+	if (!k)
+		return NULL;
+	lock_text(o, lt, sizeof lt);
+	snprintf(k->what, sizeof k->what, "%.60s: %s", what, lt);
+	snprintf(k->limit, sizeof k->limit, "no lock > %.1f s above %.0f km/h", LOCK_SHORT_S,
+	         LOCK_V_MIN_KPH);
+	k->verdict = o->lk.n_long ? V_FAIL : V_PASS;
+	k->value = o->lk.n_long;
+	proc_check_run(k, c, id);
+	return k;
+}
+
+/* Check 3 on one road: a full pedal step at 40 km/h and the high speed. */
+static void checks_lock(const proc_ctx *c, const r13h_index *x, int load, int road,
+                        checklist *l)
+{
+	for (int sp = 0; sp < 2; sp++) {
+		double vk = sp ? v_high_kph(c->ps) : 40.0;
+		char what[64];
+		snprintf(what, sizeof what, "full pedal step at %.0f km/h", vk);
+		check *k = lock_check(c, x->lock[road][sp], "3", load_names[load], road_names[road],
+		                      what, l);
+		if (!k)
+			return;
+		proc_fig(k, "speed_kph", vk);
+		lock_figs(k, &c->out[x->lock[road][sp]]);
+	}
+}
+
+/* Check 4: high to low at both speeds. */
+static void checks_jump_hl(const proc_ctx *c, const r13h_index *x, int load, checklist *l)
+{
+	char lt[160];
+	for (int sp = 0; sp < 2; sp++) {
+		const task_out *o = &c->out[x->hl[sp]];
+		double vk = sp ? v_high_kph(c->ps) : 40.0;
+		int placed = fabs(o->v_cross_kph - vk) <= JUMP_TOL_KPH;
+		check *k = proc_add_check(l, "4", load_names[load], "H-L");
+		if (!k)
+			return;
+		lock_text(o, lt, sizeof lt);
+		snprintf(k->what, sizeof k->what, "crossing at %.1f km/h (%.1f m): %s%s",
+		         o->v_cross_kph, o->boundary_m, lt, placed ? "" : " MISPLACED");
+		snprintf(k->limit, sizeof k->limit, "no lock > %.1f s above %.0f km/h", LOCK_SHORT_S,
+		         LOCK_V_MIN_KPH);
+		k->verdict = o->lk.n_long || !placed ? V_FAIL : V_PASS;
+		k->value = o->lk.n_long;
+		proc_check_run(k, c, x->hl[sp]);
+		proc_fig(k, "target_kph", vk);
+		proc_fig(k, "crossing_kph", o->v_cross_kph);
+		proc_fig(k, "crossing_t_s", o->t_cross_s);
+		proc_fig(k, "boundary_m", o->boundary_m);
+		lock_figs(k, o);
+	}
+}
+
+/* Check 4: low to high, the rise of the deceleration and the yaw rate. */
+static void checks_jump_lh(const proc_ctx *c, const r13h_index *x, int load, checklist *l)
+{
+	const task_out *o = &c->out[x->lh];
+	int placed = fabs(o->v_cross_kph - JUMP_LH_KPH) <= JUMP_TOL_KPH;
+	check *k = proc_add_check(l, "4", load_names[load], "L-H");
+	if (!k)
+		return;
+	snprintf(k->what, sizeof k->what, "crossing at %.1f km/h (%.1f m): decel at "
+	         "%.0f%% of %.2f m/s^2 after %.3f s%s", o->v_cross_kph, o->boundary_m,
+	         100 * RISE_FRACTION, o->level_mps2, o->rise_s, placed ? "" : " MISPLACED");
+	snprintf(k->limit, sizeof k->limit, "<= %.0f s", RISE_LIMIT_S);
+	k->verdict = placed && o->rise_s <= RISE_LIMIT_S ? V_PASS : V_FAIL;
+	k->value = o->rise_s;
+	proc_check_run(k, c, x->lh);
+	proc_fig(k, "rise_s", o->rise_s);
+	proc_fig(k, "level_mps2", o->level_mps2);
+	proc_fig(k, "crossing_kph", o->v_cross_kph);
+	proc_fig(k, "crossing_t_s", o->t_cross_s);
+	proc_fig(k, "boundary_m", o->boundary_m);
+	proc_fig(k, "yaw_rate_peak_radps", o->yaw_peak_radps);
+	k = proc_add_check(l, "4", load_names[load], "L-H");
+	if (!k)
+		return;
+	snprintf(k->what, sizeof k->what, "yaw-rate peak after the crossing %.4f rad/s "
+	         "(%.2f deg/s)", o->yaw_peak_radps, o->yaw_peak_radps * 180.0 / M_PI);
+	k->value = o->yaw_peak_radps;
+	proc_check_run(k, c, x->lh);
+	proc_fig(k, "yaw_rate_peak_radps", o->yaw_peak_radps);
+}
+
+/* A hand-wheel correction against its limit. */
+static check *hw_check(const proc_ctx *c, long id, const char *load, const char *what,
+                       double deg, double limit, checklist *l)
+{
+	check *k = proc_add_check(l, "5", load, "H|L");
+	if (!k)
+		return NULL;
+	snprintf(k->what, sizeof k->what, "%s %.1f deg", what, deg);
+	snprintf(k->limit, sizeof k->limit, "<= %.0f deg", limit);
+	k->verdict = deg <= limit ? V_PASS : V_FAIL;
+	k->value = deg;
+	proc_check_run(k, c, id);
+	return k;
+}
+
+/* Check 5: split mu, no lock, z_MALS against k_H and k_L, the steering. */
+static void checks_split(const proc_ctx *c, const r13h_index *x, int load, const double kM[2],
+                         const int kM_bound[2], checklist *l)
+{
+	const char *ln = load_names[load];
+	const task_out *o = &c->out[x->split];
+	check *k = lock_check(c, x->split, "5", ln, "H|L", "split-mu 50 km/h, driver path", l);
+	if (!k)
+		return;
+	lock_figs(k, o);
+	double kH = kM[0], kL = kM[1];
+	double lim = fmax(0.75 * (4 * kL + kH) / 5.0, kL);
+	int bnd = kM_bound[0] || kM_bound[1];
+	k = proc_add_check(l, "5", ln, "H|L");
+	if (!k)
+		return;
+	snprintf(k->what, sizeof k->what, "z_MALS = %.3f (t_m %.3f s; k_H %.3f, k_L %.3f%s)",
+	         o->z, o->t_m_s, kH, kL, bnd ? ", bounds" : "");
+	snprintf(k->limit, sizeof k->limit, ">= %.3f %s", lim,
+	         lim == kL ? "(k_L)" : "(0.75(4k_L+k_H)/5)");
+	k->verdict = o->z >= lim ? V_PASS : V_FAIL;
+	k->value = o->z;
+	k->bound = bnd ? "limit_lower" : NULL;
+	proc_check_run(k, c, x->split);
+	proc_fig(k, "z_MALS", o->z);
+	proc_fig(k, "t_m_s", o->t_m_s);
+	proc_fig(k, "k_H", kH);
+	proc_fig(k, "k_L", kL);
+	proc_fig(k, "limit", lim);
+	k = hw_check(c, x->split, ln, "hand-wheel correction in the first 2 s", o->hw_2s_deg,
+	             HW_2S_LIMIT_DEG, l);
+	if (k)
+		proc_fig(k, "hw_correction_2s_deg", o->hw_2s_deg);
+	k = hw_check(c, x->split, ln, "hand-wheel correction over the stop", o->hw_all_deg,
+	             HW_ALL_LIMIT_DEG, l);
+	if (k)
+		proc_fig(k, "hw_correction_deg", o->hw_all_deg);
+}
+
+static void r13h_load_checks(const proc_ctx *c, const r13h_index *x, int load, checklist *l)
+{
+	r13h_vehicle rv;
+	double kM[2];
+	int kb[2];
+
+	load_vehicle(c->ps, load, &rv);
+	for (int road = 0; road < 2; road++) {
+		checks_k(c, x, load, road, &rv, l, &kM[road], &kb[road]);
+		check_eps(c, x, load, road, kM[road], kb[road], l);
+		checks_lock(c, x, load, road, l);
+	}
+	checks_jump_hl(c, x, load, l);
+	checks_jump_lh(c, x, load, l);
+	checks_split(c, x, load, kM, kb, l);
+}
+
+/* The preset's figures the procedure depends on; 0, or EXIT_USAGE with the
+ * message printed. */
+static int r13h_refuse(const proc_setup *ps, int nloads)
+{
+	if (nloads == 2 && ps->base.vehicle.mass_unladen_kg > ps->base.vehicle.mass_kg) {
+		fprintf(stderr, "absim: test r13h: vehicle.mass_unladen_kg = %g is more than "
+		        "vehicle.mass_kg = %g (the laden mass)\n", ps->base.vehicle.mass_unladen_kg,
+		        ps->base.vehicle.mass_kg);
+		return EXIT_USAGE;
+	}
+	/* the fixed-speed runs are at 40 and 50 km/h and the high speed is
+	 * 0.8 v_max: below 50 km/h the high-speed checks ran at a speed where
+	 * no lock can count (15 km/h) and passed for nothing */
+	if (ps->base.vehicle.v_max_kph < R13H_V_MAX_MIN_KPH) {
+		fprintf(stderr, "absim: test r13h: vehicle.v_max_kph = %g: the procedure drives at "
+		        "40 and 50 km/h and at 0.8 v_max, so v_max must be at least %g km/h\n",
+		        ps->base.vehicle.v_max_kph, R13H_V_MAX_MIN_KPH);
+		return EXIT_USAGE;
+	}
+	/* t_m is timed down to 15 km/h (z_AL 45-15, k 40-20) and locks count
+	 * above 15 km/h: a stop criterion at or above it made every k, z and
+	 * epsilon nan (maneuver.v_stop_mps = 10) and the checks FAIL on nan */
+	if (!(ps->base.maneuver.V_stop_mps < LOCK_V_MIN_KPH * KPH)) {
+		fprintf(stderr, "absim: test r13h: maneuver.v_stop_mps = %g: the procedure measures "
+		        "down to %g km/h (%.4g m/s), so the stop criterion must be below that\n",
+		        ps->base.maneuver.V_stop_mps, LOCK_V_MIN_KPH, LOCK_V_MIN_KPH * KPH);
+		return EXIT_USAGE;
+	}
+	if (!(ps->mu_low < ps->mu_high)) {
+		fprintf(stderr, "absim: test r13h: test.mu_low = %g must be below test.mu_high = %g\n",
+		        ps->mu_low, ps->mu_high);
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
+/* The tasks of one load, their indices in x; the next free index. */
+static long r13h_tasks(const proc_setup *ps, int load, task_def *tasks, long n, r13h_index *x)
+{
+	for (int road = 0; road < 2; road++) {
+		for (int axle = 0; axle < 2; axle++) {
+			x->k[road][axle] = n;
+			tasks[n++] = (task_def){ .fn = task_k, .load = load, .road = road, .axle = axle };
+		}
+		x->eps[road] = n;
+		tasks[n++] = (task_def){ .fn = task_eps, .load = load, .road = road };
+		for (int sp = 0; sp < 2; sp++) {
+			x->lock[road][sp] = n;
+			tasks[n++] = (task_def){ .fn = task_lock, .load = load, .road = road,
+			                         .v_kph = sp ? v_high_kph(ps) : 40.0 };
+		}
+	}
+	for (int sp = 0; sp < 2; sp++) {
+		x->hl[sp] = n;
+		tasks[n++] = (task_def){ .fn = task_jump, .variant = 1, .load = load,
+		                         .v_kph = sp ? v_high_kph(ps) : 40.0 };
+	}
+	x->lh = n;
+	tasks[n++] = (task_def){ .fn = task_jump, .variant = 0, .load = load };
+	x->split = n;
+	tasks[n++] = (task_def){ .fn = task_split, .load = load };
+	return n;
+}
+
+static int run_r13h(const proc_setup *ps, FILE *out)
+{
+	proc_ctx c;
+	task_def tasks[64];
+	r13h_index ix[2];
+	long n = 0;
+	int nloads = isnan(ps->base.vehicle.mass_unladen_kg) ? 1 : 2;
+	checklist l = { 0 };
+	int rc = r13h_refuse(ps, nloads);
+
+	if (rc != 0)
+		return rc;
+	memset(&c, 0, sizeof c);
+	memset(tasks, 0, sizeof tasks);
+	c.type = &proc_type_r13h;
+	c.ps = ps;
+	for (int load = 0; load < nloads; load++)
+		n = r13h_tasks(ps, load, tasks, n, &ix[load]);
+	c.tasks = tasks;
+	c.ntasks = n;
+	rc = proc_run_tasks(&c);
+	if (rc == 0) {
+		for (int load = 0; load < nloads; load++)
+			r13h_load_checks(&c, &ix[load], load, &l);
+		if (l.oom) {
+			fprintf(stderr, "absim: test: out of memory\n");
+			rc = EXIT_SIM;
+		}
+	}
+	if (rc == 0) {
+		const vehicle_params *v = &ps->base.vehicle;
+		char head[400];
+		int w = snprintf(head, sizeof head, "r13h on %s: ABS %s, full pedal %g kgf, mu %g / %g, "
+		                 "v_max %g km/h, laden %g kg", ps->preset_name, c.abs_on,
+		                 ps->pedal_full_kgf, ps->mu_high, ps->mu_low, v->v_max_kph, v->mass_kg);
+		if (nloads == 2 && w > 0 && (size_t)w < sizeof head)
+			snprintf(head + w, sizeof head - (size_t)w, ", unladen %g kg", v->mass_unladen_kg);
+		rc = proc_report(&c, &l, head, out);
+	}
+	free(l.c);
+	proc_free_tasks(&c);
+	return rc;
+}
