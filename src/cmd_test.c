@@ -19,6 +19,8 @@
 #include "outfile.h"
 #include "procedure.h"
 #include "strbuf.h"
+#include "params_load.h"
+#include "report.h"
 
 enum { OPT_SET = 1, OPT_JSON, OPT_VERBOSE, OPT_JOBS, OPT_OUT };
 
@@ -88,7 +90,7 @@ static int parse_args(int argc, char **argv, test_args *a, proc_setup *ps)
 			errno = 0;
 			long j = strtol(val, &end, 10);
 			if (end == val || *end || errno || j < 1 || j > 1024) {
-				cli_error("test: -j %s: a number of workers from 1 to 1024", val);
+				report_error("test: -j %s: a number of workers from 1 to 1024", val);
 				return -1;
 			}
 			ps->jobs = (int)j;
@@ -108,33 +110,33 @@ static const proc_type *check_args(test_args *a, const proc_setup *ps)
 	char names[256];
 	proc_list_names(names, sizeof names, 0, " or ");
 	if (!a->proc) {
-		cli_error("test: no procedure given (%s)", names);
+		report_error("test: no procedure given (%s)", names);
 		opts_usage(stderr, &cli_test_command);
 		return NULL;
 	}
 	const proc_type *pt = proc_find(a->proc);
 	if (!pt) {
-		cli_error("test: unknown procedure '%s' (%s)", a->proc, names);
+		report_error("test: unknown procedure '%s' (%s)", a->proc, names);
 		return NULL;
 	}
 	if (a->extra) {
-		cli_error("test: more than one preset ('%s' and '%s')", a->preset, a->extra);
+		report_error("test: more than one preset ('%s' and '%s')", a->preset, a->extra);
 		return NULL;
 	}
 	if (!a->preset)
 		a->preset = "default";
 	if (ps->csv_path && !(pt->flags & PROC_SERIES)) {
 		proc_list_names(names, sizeof names, PROC_SERIES, " and ");
-		cli_error("test: --out belongs to %s (%s writes its figures with --json)", names,
+		report_error("test: --out belongs to %s (%s writes its figures with --json)", names,
 		          pt->name);
 		return NULL;
 	}
 	if (ps->csv_path && outfile_is_stdout(ps->csv_path)) {
-		cli_error("test: --out -: the series goes to a file");
+		report_error("test: --out -: the series goes to a file");
 		return NULL;
 	}
 	if (ps->csv_path && ps->json_path && outfile_same(ps->csv_path, ps->json_path)) {
-		cli_error("test: --out %s and --json %s name the same file", ps->csv_path,
+		report_error("test: --out %s and --json %s name the same file", ps->csv_path,
 		          ps->json_path);
 		return NULL;
 	}
@@ -148,7 +150,7 @@ static int split_sets(const test_args *a, proc_setup *ps, const char **user, int
 	for (int i = 0; i < a->nsets; i++) {
 		if (strncmp(a->sets[i], "test.", 5) == 0) {
 			if (proc_setup_key(ps, a->sets[i], err, sizeof err) != 0) {
-				cli_error("%s", err);
+				report_error("%s", err);
 				return -1;
 			}
 		} else {
@@ -170,7 +172,7 @@ int cmd_test(int argc, char **argv)
 
 	a.sets = calloc((size_t)argc + 1, sizeof *a.sets);
 	if (!a.sets || !user || !ps) {
-		cli_error("out of memory");
+		report_error("out of memory");
 		rc = EXIT_SIM;
 		goto out;
 	}
@@ -182,7 +184,7 @@ int cmd_test(int argc, char **argv)
 	}
 	if (!(pt = check_args(&a, ps)) || split_sets(&a, ps, user, &nuser) != 0)
 		goto out;
-	rc = cli_load_params(a.preset, user, nuser, &ps->base, name, sizeof name);
+	rc = params_load(a.preset, user, nuser, &ps->base, name, sizeof name);
 	if (rc != 0)
 		goto out;
 	strbuf_str(&cmdline, "absim test ");
