@@ -160,7 +160,7 @@ void sim_set_abs_mode(sim *s, abs_mode m);
  * state y, y', the ABS controller, the inputs and their ramps (pedal
  * profile, steer, the live changes made so far), the events (locks, the
  * stop), the stability analysis, the position on the recording grid and
- * the statistics.  It is a copy of the sim's value (sim.c keeps no heap
+ * the statistics.  It is a copy of the sim's value (struct sim keeps no heap
  * pointer in it besides the solver, the recorder and the ring, which the
  * restored run keeps its own of).  sim_snapshot_bytes() bytes each, about
  * 7 kB (7040 bytes on x86-64 with the road segments of params.h).

@@ -519,7 +519,7 @@ static void test_trim_to_lateral_acceleration(void **st)
 	sim_free(s);
 }
 
-/* The analytic wheel variant trims with the IDA probe (src/sim.c
+/* The analytic wheel variant trims with the IDA probe (src/sim_trim.c
  * trim_probe): the same angle as the IDA variant, and its own run meets the
  * trim's tolerance, |r(t_trim) - V_0/R_0| < 1e-4 rad/s, on both roads. */
 static void test_analytic_trim_meets_tolerance(void **st)
