@@ -111,7 +111,7 @@ CORE_OBJ = $(CORE_SRC:src/%.c=$(BUILD)/%.o)
 # The front ends, in the static archive (the program and the tests) but
 # not in the shared library.
 FRONT_SRC = src/cli.c $(wildcard src/cmd_*.c src/tui*.c src/sweep*.c) src/plot.c src/replay.c \
-            src/design.c src/runtable.c src/pool.c src/opts.c src/termq.c src/procedure.c \
+            src/design.c src/runtable.c src/pool.c src/opts.c src/termq.c $(wildcard src/proc*.c) \
             src/cleanup.c src/outfile.c
 LIB_OBJ  = $(filter-out $(FRONT_SRC:src/%.c=$(BUILD)/%.o),$(CORE_OBJ))
 TEST_SRC = $(wildcard tests/test_*.c)
@@ -189,8 +189,8 @@ $(BUILD)/%.o: src/%.c $(BUILD)/flags.stamp | $(BUILD) $(SUNDIALS_STAMP)
 	$(CC) $(ABSIM_CPPFLAGS) $(OBJ_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(LIB_CFLAGS) $(CFLAGS) -MMD -MP -c -o $@ $<
 
 $(BUILD)/tui.o $(BUILD)/tui_view.o $(BUILD)/tui_replay.o: OBJ_CPPFLAGS = $(CURSES_CFLAGS)
-$(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/procedure.o $(BUILD)/libabsim.o: OBJ_CPPFLAGS = -DABSIM_VERSION='"$(VERSION)"'
-$(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/procedure.o $(BUILD)/libabsim.o: $(BUILD)/paths.stamp
+$(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/proc_iso7975.o $(BUILD)/libabsim.o: OBJ_CPPFLAGS = -DABSIM_VERSION='"$(VERSION)"'
+$(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/proc_iso7975.o $(BUILD)/libabsim.o: $(BUILD)/paths.stamp
 $(BUILD)/main.o: $(BUILD)/sundials_build.h
 
 $(BUILD)/testutil.o: tests/testutil.c $(BUILD)/flags.stamp | $(BUILD)
