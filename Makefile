@@ -217,7 +217,7 @@ run: absim
 
 # The whole suite: unit and behaviour tests, then the CLI and dashboard
 # tests that drive ./absim.  tests/run prints one closing summary line.
-check: absim $(TEST_BIN)
+check: absim $(BUILD)/libabsim.so $(TEST_BIN)
 	@sh tests/run $(BUILD) ./absim
 
 check-unit: $(TEST_BIN)
