@@ -62,9 +62,10 @@ for a in "$@"; do
 done
 
 if [ -n "$hosts" ]; then
-	# one shard per host at a time; the shard file comes back, is removed there
+	# one shard per host at a time; the shard file and its metadata sidecar
+	# come back, and are removed there
 	(cd "$dir" && seq 0 $((n - 1)) | parallel --sshlogin "$hosts" --jobs 1 --halt now,fail=1 \
-		--return "shard-{}.csv" --cleanup \
+		--return "shard-{}.csv" --return "shard-{}.csv.meta.json" --cleanup \
 		"$absim sweep $args --shard {}/$n --out shard-{}.csv --quiet || [ \$? -eq 1 ]")
 else
 	seq 0 $((n - 1)) | parallel --jobs "$cpus" --halt now,fail=1 \

@@ -94,7 +94,10 @@ uint64_t design_hash(const design *d, uint64_t h);
 
 /* Split one CSV line (RFC 4180 quoting, no embedded newline) in place
  * into at most max fields.  Returns the field count, max + 1 when there
- * are more, or -1 for bad quoting. */
+ * are more, DESIGN_CSV_OPEN_QUOTE when a quoted field is still open at
+ * the end of the line (a field with a newline in it), or -1 for other
+ * bad quoting. */
+#define DESIGN_CSV_OPEN_QUOTE (-3)
 int design_csv_split(char *line, char **fields, int max);
 
 /* The generator, exposed for the tests. */

@@ -49,12 +49,15 @@
 #include "record.h"
 #include "sim.h"
 #include "summary.h"
+#include "sweep_lock.h"
+#include "sweep_merge.h"
+#include "sweep_out.h"
+#include "linereader.h"
 
 #ifndef ABSIM_VERSION
 #define ABSIM_VERSION "dev"
 #endif
 
-#define MAX_COLS 256
 #define DEFAULT_CASE_TIMEOUT_S 60.0
 #define DRY_RUN_SHOW 10
 
@@ -62,35 +65,12 @@
 /* ---- CSV fields ------------------------------------------------------- */
 
 
-/* One CSV field, quoted when it has to be (or always). */
-static void sb_field(strbuf *b, const char *s, int first, int always_quote)
-{
-	int q = always_quote || strpbrk(s, ",\"\r\n") != NULL ||
-	        (*s && (s[0] == ' ' || s[strlen(s) - 1] == ' '));
-	if (!first)
-		strbuf_add(b, ",", 1);
-	if (!q) {
-		strbuf_str(b, s);
-		return;
-	}
-	strbuf_add(b, "\"", 1);
-	for (; *s; s++) {
-		if (*s == '"')
-			strbuf_add(b, "\"\"", 2);
-		else if (*s == '\n' || *s == '\r')
-			strbuf_add(b, " ", 1);
-		else
-			strbuf_add(b, s, 1);
-	}
-	strbuf_add(b, "\"", 1);
-}
-
 /* ---- the JSON summary, flattened -------------------------------------- */
 
 typedef struct {
 	int n;
-	char name[MAX_COLS][96];
-	char *val[MAX_COLS];
+	char name[SWEEP_MAX_COLS][96];
+	char *val[SWEEP_MAX_COLS];
 } flat;
 
 static void flat_clear(flat *f)
@@ -143,7 +123,7 @@ static int flat_push(flat *f, const char *prefix, const char *key, const char *v
                      size_t vlen)
 {
 	char name[96];
-	if (f->n == MAX_COLS)
+	if (f->n == SWEEP_MAX_COLS)
 		return -1;
 	snprintf(name, sizeof name, "%s%s%s", prefix, *prefix ? "." : "", key);
 	if (strcmp(name, "status") == 0)
@@ -262,7 +242,7 @@ typedef struct {
 	char fp_text[17];
 	char *command;
 	int nmetrics;
-	char metric[MAX_COLS][96];
+	char metric[SWEEP_MAX_COLS][96];
 	int ncols;                   /* of a row */
 	/* results */
 	long count;
@@ -456,15 +436,15 @@ static char *make_row(const sweep *w, long id, const char *status, const char *m
 	strbuf b = { 0 };
 	char num[NUMFMT_BUFSZ], val[1024];
 	snprintf(num, sizeof num, "%ld", id);
-	sb_field(&b, num, 1, 0);
+	sweep_csv_field(&b, num, 1, 0);
 	for (int k = 0; k < design_nkeys(w->d); k++)
-		sb_field(&b, design_value(w->d, id, k, val, sizeof val), 0, 0);
-	sb_field(&b, status, 0, 0);
-	sb_field(&b, msg, 0, 1);
+		sweep_csv_field(&b, design_value(w->d, id, k, val, sizeof val), 0, 0);
+	sweep_csv_field(&b, status, 0, 0);
+	sweep_csv_field(&b, msg, 0, 1);
 	for (int i = 0; i < w->nmetrics; i++)
-		sb_field(&b, f && f->n == w->nmetrics ? f->val[i] : "", 0, 0);
+		sweep_csv_field(&b, f && f->n == w->nmetrics ? f->val[i] : "", 0, 0);
 	numfmt_g(num, wall_s, 6);
-	sb_field(&b, isfinite(wall_s) ? num : "", 0, 0);
+	sweep_csv_field(&b, isfinite(wall_s) ? num : "", 0, 0);
 	strbuf_add(&b, "\n", 1);
 	if (b.oom) {
 		free(b.s);
@@ -493,23 +473,10 @@ static int worker_case(void *ctx, long id, char **out, size_t *len)
 	return 0;
 }
 
-/* Field i of a row (a copy of line is split). */
-static int split_row(const char *line, char **copy, char **fields, int max)
-{
-	size_t n = strlen(line);
-	*copy = malloc(n + 1);
-	if (!*copy)
-		return -1;
-	memcpy(*copy, line, n + 1);
-	if (n && (*copy)[n - 1] == '\n')
-		(*copy)[n - 1] = '\0';
-	return design_csv_split(*copy, fields, max);
-}
-
 static void count_status(sweep *w, const char *row)
 {
-	char *copy, *f[MAX_COLS + 8];
-	int n = split_row(row, &copy, f, MAX_COLS + 8);
+	char *copy, *f[SWEEP_MAX_FIELDS];
+	int n = sweep_split_row(row, &copy, f, SWEEP_MAX_FIELDS);
 	int k = 1 + design_nkeys(w->d);
 	if (n > k) {
 		if (strcmp(f[k], "failed") == 0)
@@ -678,181 +645,81 @@ static char *canonical_command(const sweep *w)
 
 static void header_row(const sweep *w, strbuf *b)
 {
-	sb_field(b, "id", 1, 0);
+	sweep_csv_field(b, "id", 1, 0);
 	for (int k = 0; k < design_nkeys(w->d); k++)
-		sb_field(b, design_key(w->d, k), 0, 0);
-	sb_field(b, "status", 0, 0);
-	sb_field(b, "message", 0, 0);
+		sweep_csv_field(b, design_key(w->d, k), 0, 0);
+	sweep_csv_field(b, "status", 0, 0);
+	sweep_csv_field(b, "message", 0, 0);
 	for (int i = 0; i < w->nmetrics; i++)
-		sb_field(b, w->metric[i], 0, 0);
-	sb_field(b, "wall_s", 0, 0);
+		sweep_csv_field(b, w->metric[i], 0, 0);
+	sweep_csv_field(b, "wall_s", 0, 0);
 	strbuf_add(b, "\n", 1);
 }
 
-static void comment_lines(const sweep *w, strbuf *b, int shard_line)
+/* The sidecar OUT.meta.json: what defines the sweep (sweep_out.h). */
+static int write_meta(const sweep *w, char *err, size_t errlen)
 {
-	char line[256];
-	snprintf(line, sizeof line, "# absim %s sweep\n# command: ", ABSIM_VERSION);
-	strbuf_str(b, line);
-	strbuf_str(b, w->command);
-	snprintf(line, sizeof line, "\n# fingerprint: %s\n# cases: %ld\n", w->fp_text, w->count);
-	strbuf_str(b, line);
-	if (shard_line && w->shard_n) {
-		snprintf(line, sizeof line, "# shard: %d/%d\n", w->shard_k, w->shard_n);
-		strbuf_str(b, line);
-	}
+	sweep_meta m;
+	memset(&m, 0, sizeof m);
+	snprintf(m.version, sizeof m.version, "%s", ABSIM_VERSION);
+	m.command = w->command;
+	snprintf(m.fingerprint, sizeof m.fingerprint, "%s", w->fp_text);
+	m.cases = w->count;
+	m.shard_k = w->shard_k;
+	m.shard_n = w->shard_n;
+	m.json_lines = w->json_lines;
+	return sweep_meta_write(w->out, &m, err, errlen);
 }
 
-/* ---- JSON lines ------------------------------------------------------- */
-
-static int json_number(const char *s)
-{
-	const char *p = s;
-	if (*p == '-')
-		p++;
-	if (*p == '0')
-		p++;
-	else if (*p >= '1' && *p <= '9')
-		while (*p >= '0' && *p <= '9')
-			p++;
-	else
-		return 0;
-	if (*p == '.') {
-		p++;
-		if (!(*p >= '0' && *p <= '9'))
-			return 0;
-		while (*p >= '0' && *p <= '9')
-			p++;
-	}
-	if (*p == 'e' || *p == 'E') {
-		p++;
-		if (*p == '+' || *p == '-')
-			p++;
-		if (!(*p >= '0' && *p <= '9'))
-			return 0;
-		while (*p >= '0' && *p <= '9')
-			p++;
-	}
-	return *p == '\0';
-}
-
-static void json_str(strbuf *b, const char *s)
-{
-	char u[8];
-	strbuf_add(b, "\"", 1);
-	for (; *s; s++) {
-		if (*s == '"' || *s == '\\') {
-			strbuf_add(b, "\\", 1);
-			strbuf_add(b, s, 1);
-		} else if ((unsigned char)*s < 0x20) {
-			snprintf(u, sizeof u, "\\u%04x", (unsigned char)*s);
-			strbuf_str(b, u);
-		} else {
-			strbuf_add(b, s, 1);
-		}
-	}
-	strbuf_add(b, "\"", 1);
-}
-
-/* A row as one JSON object: numbers as numbers, empty fields null, true
- * and false as booleans, the rest strings. */
-static void json_row(strbuf *b, char **names, int n, const char *row)
-{
-	char *copy, *f[MAX_COLS + 8];
-	int nf = split_row(row, &copy, f, MAX_COLS + 8);
-	strbuf_add(b, "{", 1);
-	for (int i = 0; i < n && i < nf; i++) {
-		if (i)
-			strbuf_add(b, ", ", 2);
-		json_str(b, names[i]);
-		strbuf_add(b, ": ", 2);
-		if (*f[i] == '\0')
-			strbuf_str(b, "null");
-		else if (json_number(f[i]) || strcmp(f[i], "true") == 0 ||
-		         strcmp(f[i], "false") == 0)
-			strbuf_str(b, f[i]);
-		else
-			json_str(b, f[i]);
-	}
-	strbuf_str(b, "}\n");
-	free(copy);
-}
-
-/* ---- output ----------------------------------------------------------- */
-
-/* Write the rows we own (all of them, or a shard's) to w->out. */
+/* Write the rows we own (all of them, or a shard's) to w->out: the CSV
+ * header line and rows, or one JSON object a case; then the sidecar. */
 static int write_output(sweep *w, char *err, size_t errlen)
 {
 	strbuf b = { 0 }, hdr = { 0 };
-	char *rbuf = NULL;
+	char *rbuf = NULL, *hcopy = NULL, *names[SWEEP_MAX_FIELDS];
 	size_t rcap = 0;
-	int rerr = 0;
+	int rerr = 0, nn = 0;
 	outfile *o = outfile_open(w->out, err, errlen);
 	if (!o)
 		return -1;
 	header_row(w, &hdr);
 	if (w->json_lines) {
-		char *names[MAX_COLS + 8];
-		int nn = 0;
-		char *hcopy;
 		hdr.s[hdr.len - 1] = '\0';
 		hcopy = strdup(hdr.s);
-		nn = hcopy ? design_csv_split(hcopy, names, MAX_COLS + 8) : -1;
-		strbuf_str(&b, "{\"absim\": ");
-		json_str(&b, ABSIM_VERSION);
-		strbuf_str(&b, ", \"command\": ");
-		json_str(&b, w->command);
-		strbuf_str(&b, ", \"fingerprint\": ");
-		json_str(&b, w->fp_text);
-		char num[32];
-		snprintf(num, sizeof num, "%ld", w->count);
-		strbuf_str(&b, ", \"cases\": ");
-		strbuf_str(&b, num);
-		strbuf_str(&b, "}\n");
-		fputs(b.s ? b.s : "", outfile_stream(o));
-		for (long id = 0; id < w->count && nn > 0; id++) {
-			if (w->row_off[id] < 0)
-				continue;
-			if (!journal_row(w, id, &rbuf, &rcap)) {
-				rerr = errno ? errno : EIO;
-				break;
-			}
-			b.len = 0;
-			json_row(&b, names, nn, rbuf);
-			fputs(b.s, outfile_stream(o));
-		}
-		free(hcopy);
+		nn = hcopy ? design_csv_split(hcopy, names, SWEEP_MAX_FIELDS) : -1;
+		rerr = nn > 0 ? 0 : ENOMEM;
 	} else {
-		comment_lines(w, &b, 1);
-		fputs(b.s, outfile_stream(o));
 		fputs(hdr.s, outfile_stream(o));
-		for (long id = 0; id < w->count; id++) {
-			if (w->row_off[id] < 0)
-				continue;
-			if (!journal_row(w, id, &rbuf, &rcap)) {
-				rerr = errno ? errno : EIO;
-				break;
-			}
+	}
+	for (long id = 0; id < w->count && !rerr; id++) {
+		if (w->row_off[id] < 0)
+			continue;
+		if (!journal_row(w, id, &rbuf, &rcap)) {
+			rerr = errno ? errno : EIO;
+			break;
+		}
+		if (w->json_lines) {
+			b.len = 0;
+			sweep_json_row(&b, names, nn, rbuf);
+			fputs(b.s, outfile_stream(o));
+		} else {
 			fputs(rbuf, outfile_stream(o));
 		}
 	}
 	free(rbuf);
-	if (rerr) {
-		outfile_abort(o);
-		free(b.s);
-		free(hdr.s);
-		snprintf(err, errlen, "%s.journal: %s", w->out, strerror(rerr));
-		return -1;
-	}
+	free(hcopy);
 	int oom = b.oom || hdr.oom;
 	free(b.s);
 	free(hdr.s);
-	if (oom) {
+	if (rerr || oom) {
 		outfile_abort(o);
-		snprintf(err, errlen, "%s: %s", w->out, strerror(ENOMEM));
+		snprintf(err, errlen, "%s%s: %s", w->out, oom ? "" : ".journal",
+		         strerror(oom ? ENOMEM : rerr));
 		return -1;
 	}
-	return outfile_commit(o, err, errlen);
+	if (outfile_commit(o, err, errlen) != 0)
+		return -1;
+	return write_meta(w, err, errlen);
 }
 
 /* ---- the journal ------------------------------------------------------ */
@@ -863,72 +730,77 @@ static void journal_header(const sweep *w, char *buf, size_t len)
 	         w->fp_text, w->count, w->shard_k, w->shard_n, w->ncols);
 }
 
-/* Open OUT.journal: fresh, or (resume) keep its complete rows of this
- * sweep.  Returns 0, 2 (not this sweep's journal), 3 (I/O). */
+/* Read the journal's complete rows of this sweep (resume); the offset
+ * after the last one kept into *keep.  A row that is not one of ours (a
+ * torn or zero-filled tail after a crash, an id twice) ends what is kept.
+ * Returns 0, or an exit status. */
+static int journal_read(sweep *w, const char *path, const char *hdr, off_t *keep)
+{
+	linereader r;
+	char *line;
+	size_t n;
+	int got;
+	if (lr_open(&r, path, LR_ROW_MAX, UINT64_MAX) != 0)
+		return errno == ENOENT ? 0 : (cli_error("%s", r.err), EXIT_IO);
+	r.nul_ok = 1;
+	got = lr_next(&r, &line, &n);
+	if (got > 0 && (!r.newline || strncmp(line, hdr, n) != 0 || hdr[n] != '\n')) {
+		cli_error("%s: the journal of another sweep (its first line differs from "
+		          "'%.*s'); remove it or change --out", path, (int)strlen(hdr) - 1, hdr);
+		lr_close(&r);
+		return EXIT_USAGE;
+	}
+	if (got > 0)
+		*keep = (off_t)r.offset;
+	while (got > 0 && (got = lr_next(&r, &line, &n)) > 0 && r.newline && !r.cr &&
+	       !memchr(line, '\0', n)) {
+		char *copy, *fl[SWEEP_MAX_FIELDS], *end;
+		int nf = sweep_split_row(line, &copy, fl, SWEEP_MAX_FIELDS);
+		long id = nf == w->ncols ? strtol(fl[0], &end, 10) : -1;
+		int ours = nf == w->ncols && !*end && id >= 0 && id < w->count && mine(w, id) &&
+		           w->row_off[id] < 0;
+		free(copy);
+		if (!ours)
+			break;
+		line[n] = '\n';
+		w->row_off[id] = (int64_t)r.line_off;
+		w->row_len[id] = (uint32_t)(n + 1);
+		w->ndone++;
+		count_status(w, line);
+		*keep = (off_t)r.offset;
+	}
+	int bad = got < 0 && r.failed && (r.io || strstr(r.err, "line longer than"));
+	if (bad)
+		cli_error("%s", r.err);
+	got = r.io;
+	lr_close(&r);
+	return bad ? (got ? EXIT_IO : EXIT_USAGE) : 0;
+}
+
+/* Open OUT.journal (the output's lock is held): fresh, or (resume) keep
+ * its complete rows of this sweep.  Returns 0, 2 (not this sweep's
+ * journal), 3 (I/O). */
 static int journal_open(sweep *w)
 {
 	char path[4200], hdr[256];
+	off_t keep = -1;
 	snprintf(path, sizeof path, "%s.journal", w->out);
 	journal_header(w, hdr, sizeof hdr);
 	if (w->resume) {
-		FILE *f = fopen(path, "r");
-		if (!f && errno != ENOENT) {
-			cli_error("%s: %s", path, strerror(errno));
-			return EXIT_IO;
-		}
-		if (f) {
-			char *line = NULL;
-			size_t cap = 0;
-			ssize_t n;
-			off_t keep = 0;
-			int first = 1;
-			while ((n = getline(&line, &cap, f)) >= 0) {
-				if (first) {
-					first = 0;
-					if (strcmp(line, hdr) != 0) {
-						cli_error("%s: the journal of another sweep (its first line "
-						          "differs from '%.*s'); remove it or change --out",
-						          path, (int)strlen(hdr) - 1, hdr);
-						free(line);
-						fclose(f);
-						return EXIT_USAGE;
-					}
-					keep = n;
-					continue;
-				}
-				if (line[n - 1] != '\n')
-					break;                  /* torn last line */
-				char *copy, *fl[MAX_COLS + 8];
-				int nf = split_row(line, &copy, fl, MAX_COLS + 8);
-				char *end;
-				long id = nf == w->ncols ? strtol(fl[0], &end, 10) : -1;
-				if (nf != w->ncols || *end || id < 0 || id >= w->count || !mine(w, id)) {
-					free(copy);
-					break;                  /* not a row of ours: stop here */
-				}
-				free(copy);
-				if (w->row_off[id] < 0) {
-					w->row_off[id] = keep;
-					w->row_len[id] = (uint32_t)n;
-					w->ndone++;
-					count_status(w, line);
-				}
-				keep += n;
+		int rc = journal_read(w, path, hdr, &keep);
+		if (rc)
+			return rc;
+		if (keep >= 0) {
+			w->journal_fd = open(path, O_RDWR | O_APPEND | O_CLOEXEC);
+			if (w->journal_fd < 0 || ftruncate(w->journal_fd, keep) != 0) {
+				cli_error("%s: %s", path, strerror(errno));
+				return EXIT_IO;
 			}
-			free(line);
-			fclose(f);
-			if (!first) {
-				w->journal_fd = open(path, O_RDWR | O_APPEND);
-				if (w->journal_fd < 0 || ftruncate(w->journal_fd, keep) != 0) {
-					cli_error("%s: %s", path, strerror(errno));
-					return EXIT_IO;
-				}
-				w->journal_size = keep;
-				return 0;
-			}
+			w->journal_size = keep;
+			return 0;
 		}
 	}
-	w->journal_fd = open(path, O_RDWR | O_APPEND | O_CREAT | O_TRUNC, 0666);
+	w->journal_fd = open(path, O_RDWR | O_APPEND | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
 	w->journal_size = 0;
 	if (w->journal_fd < 0) {
 		cli_error("%s: %s", path, strerror(errno));
@@ -940,227 +812,6 @@ static int journal_open(sweep *w)
 		return EXIT_IO;
 	}
 	return 0;
-}
-
-/* ---- merge ------------------------------------------------------------ */
-
-static int cmd_merge(const char *out, char **shards, int nshards, int json_lines)
-{
-	sweep w;
-	int rc = 0;
-	char *first_hdr = NULL, *first_comments = NULL;
-	char **owner = NULL;
-	int *shard_seen = NULL, shard_n = 0;
-	char err[1200];
-
-	memset(&w, 0, sizeof w);
-	w.out = out;
-	w.json_lines = json_lines;
-	if (nshards < 1) {
-		cli_error("sweep --merge %s: no shard files given", out);
-		return EXIT_USAGE;
-	}
-	for (int s = 0; s < nshards; s++) {
-		FILE *f = fopen(shards[s], "r");
-		char *line = NULL;
-		size_t cap = 0;
-		ssize_t n;
-		int lineno = 0, k = -1, kn = 0, in_hdr = 1;
-		char fp[64] = "";
-		long count = -1;
-		strbuf comments = { 0 };
-		if (!f) {
-			cli_error("%s: %s", shards[s], strerror(errno));
-			rc = EXIT_IO;
-			goto out;
-		}
-		while ((n = getline(&line, &cap, f)) >= 0) {
-			lineno++;
-			if (n == 0 || line[n - 1] != '\n') {
-				cli_error("%s:%d: incomplete last line", shards[s], lineno);
-				rc = EXIT_USAGE;
-				break;
-			}
-			if (in_hdr && line[0] == '#') {
-				if (sscanf(line, "# shard: %d/%d", &k, &kn) == 2)
-					continue;             /* not part of the merged file */
-				sscanf(line, "# fingerprint: %63s", fp);
-				sscanf(line, "# cases: %ld", &count);
-				strbuf_str(&comments, line);
-				continue;
-			}
-			if (in_hdr) {
-				in_hdr = 0;
-				if (!*fp || count < 0 || k < 0 || kn < 1 || k >= kn) {
-					cli_error("%s:%d: not a shard file of absim sweep --shard "
-					          "(no '# fingerprint:', '# cases:' or '# shard: K/N' line)",
-					          shards[s], lineno);
-					rc = EXIT_USAGE;
-					break;
-				}
-				if (s == 0) {
-					first_hdr = strdup(line);
-					first_comments = comments.s;
-					comments.s = NULL;
-					snprintf(w.fp_text, sizeof w.fp_text, "%.16s", fp);
-					w.count = count;
-					shard_n = kn;
-					w.rows = calloc((size_t)(count ? count : 1), sizeof *w.rows);
-					owner = calloc((size_t)(count ? count : 1), sizeof *owner);
-					shard_seen = calloc((size_t)kn, sizeof *shard_seen);
-					if (!first_hdr || !w.rows || !owner || !shard_seen) {
-						cli_error("%s", strerror(ENOMEM));
-						rc = EXIT_IO;
-						break;
-					}
-					char *hc = strdup(line), *fl[MAX_COLS + 8];
-					int nf = hc ? design_csv_split(hc, fl, MAX_COLS + 8) : -1;
-					for (int i = 0; i < nf; i++)
-						if (strcmp(fl[i], "status") == 0 || strcmp(fl[i], "status\n") == 0)
-							w.ncols = i;      /* index of status */
-					free(hc);
-				} else {
-					if (strcmp(fp, w.fp_text) != 0) {
-						cli_error("%s: fingerprint %s differs from %s's %s: shards of "
-						          "different sweeps cannot be merged", shards[s], fp,
-						          shards[0], w.fp_text);
-						rc = EXIT_USAGE;
-						break;
-					}
-					if (kn != shard_n || count != w.count || strcmp(line, first_hdr) != 0) {
-						cli_error("%s: shard %d/%d of %ld cases does not match %s "
-						          "(shards of %d)", shards[s], k, kn, count, shards[0],
-						          shard_n);
-						rc = EXIT_USAGE;
-						break;
-					}
-				}
-				if (shard_seen[k]) {
-					cli_error("%s: shard %d/%d given twice (also %s)", shards[s], k, kn,
-					          shards[shard_seen[k] - 1]);
-					rc = EXIT_USAGE;
-					break;
-				}
-				shard_seen[k] = s + 1;
-				continue;
-			}
-			char *end;
-			long id = strtol(line, &end, 10);
-			if (end == line || *end != ',' || id < 0 || id >= w.count || id % kn != k) {
-				cli_error("%s:%d: not a row of shard %d/%d (id)", shards[s], lineno, k, kn);
-				rc = EXIT_USAGE;
-				break;
-			}
-			if (w.rows[id]) {
-				cli_error("%s:%d: case %ld is also in %s", shards[s], lineno, id,
-				          owner[id]);
-				rc = EXIT_USAGE;
-				break;
-			}
-			if (!(w.rows[id] = strdup(line))) {
-				cli_error("%s", strerror(ENOMEM));
-				rc = EXIT_IO;
-				break;
-			}
-			owner[id] = shards[s];
-			w.ndone++;
-		}
-		if (!rc && ferror(f)) {
-			cli_error("%s: %s", shards[s], strerror(errno));
-			rc = EXIT_IO;
-		}
-		if (!rc && in_hdr) {
-			cli_error("%s: no header row", shards[s]);
-			rc = EXIT_USAGE;
-		}
-		free(comments.s);
-		free(line);
-		fclose(f);
-		if (rc)
-			goto out;
-	}
-	for (int k = 0; k < shard_n; k++)
-		if (!shard_seen[k]) {
-			cli_error("sweep --merge: shard %d/%d is missing (cases %d, %d, ... of %ld)",
-			          k, shard_n, k, k + shard_n, w.count);
-			rc = EXIT_USAGE;
-			goto out;
-		}
-	for (long id = 0; id < w.count; id++)
-		if (!w.rows[id]) {
-			cli_error("sweep --merge: case %ld is in no shard file", id);
-			rc = EXIT_USAGE;
-			goto out;
-		}
-	/* the merged file: the shards' comments and header, every row */
-	{
-		outfile *o = outfile_open(out, err, sizeof err);
-		long bad = 0;
-		if (!o) {
-			cli_error("%s", err);
-			rc = EXIT_IO;
-			goto out;
-		}
-		if (json_lines) {
-			strbuf b = { 0 };
-			char *hc = strdup(first_hdr), *names[MAX_COLS + 8];
-			hc[strlen(hc) - 1] = '\0';
-			int nn = design_csv_split(hc, names, MAX_COLS + 8);
-			char *cmd = strstr(first_comments, "# command: ");
-			char *cmd_end = cmd ? strchr(cmd, '\n') : NULL;
-			strbuf_str(&b, "{\"absim\": ");
-			json_str(&b, ABSIM_VERSION);
-			strbuf_str(&b, ", \"command\": ");
-			if (cmd && cmd_end) {
-				*cmd_end = '\0';
-				json_str(&b, cmd + 11);
-				*cmd_end = '\n';
-			} else {
-				json_str(&b, "");
-			}
-			strbuf_str(&b, ", \"fingerprint\": ");
-			json_str(&b, w.fp_text);
-			char num[32];
-			snprintf(num, sizeof num, ", \"cases\": %ld}\n", w.count);
-			strbuf_str(&b, num);
-			fputs(b.s, outfile_stream(o));
-			for (long id = 0; id < w.count; id++) {
-				b.len = 0;
-				json_row(&b, names, nn, w.rows[id]);
-				fputs(b.s, outfile_stream(o));
-			}
-			free(b.s);
-			free(hc);
-		} else {
-			fputs(first_comments, outfile_stream(o));
-			fputs(first_hdr, outfile_stream(o));
-			for (long id = 0; id < w.count; id++)
-				fputs(w.rows[id], outfile_stream(o));
-		}
-		for (long id = 0; id < w.count; id++) {
-			char *copy, *fl[MAX_COLS + 8];
-			int nf = split_row(w.rows[id], &copy, fl, MAX_COLS + 8);
-			if (w.ncols > 0 && nf > w.ncols && strcmp(fl[w.ncols], "ok") != 0)
-				bad++;
-			free(copy);
-		}
-		if (outfile_commit(o, err, sizeof err) != 0) {
-			cli_error("%s", err);
-			rc = EXIT_IO;
-			goto out;
-		}
-		rc = bad ? 1 : 0;
-	}
-out:
-	if (w.rows)
-		for (long id = 0; id < w.count; id++)
-			free(w.rows[id]);
-	free(w.rows);
-	free(owner);
-	free(shard_seen);
-	free(first_hdr);
-	free(first_comments);
-	return rc;
 }
 
 /* ---- options ---------------------------------------------------------- */
@@ -1267,7 +918,7 @@ int cmd_sweep(int argc, char **argv)
 	sweep w;
 	const char *merge_out = NULL;
 	char err[1200];
-	int rc = 0, c;
+	int rc = 0, c, lock_fd = -1;
 	long *ids = NULL;
 	char **positional = NULL;
 	int npos = 0;
@@ -1373,7 +1024,12 @@ int cmd_sweep(int argc, char **argv)
 			                 "(and --json-lines, --quiet)");
 			goto out;
 		}
-		rc = cmd_merge(merge_out, positional, npos, w.json_lines);
+		lock_fd = sweep_lock(merge_out, &rc);
+		if (lock_fd >= 0) {
+			rc = sweep_merge(merge_out, ABSIM_VERSION, positional, npos, w.json_lines);
+			sweep_unlock(merge_out, lock_fd);
+			lock_fd = -1;
+		}
 		goto out;
 	}
 	if (npos == 0) {
@@ -1601,6 +1257,10 @@ int cmd_sweep(int argc, char **argv)
 		rc = EXIT_IO;
 		goto out;
 	}
+	/* one writer per output: locked before anything is truncated */
+	lock_fd = sweep_lock(w.out, &rc);
+	if (lock_fd < 0)
+		goto out;
 	rc = journal_open(&w);
 	if (rc)
 		goto out;
@@ -1653,6 +1313,8 @@ int cmd_sweep(int argc, char **argv)
 		          "(--resume continues)", sig, w.ndone, w.nmine, w.out);
 		close(w.journal_fd);
 		w.journal_fd = -1;
+		sweep_unlock(w.out, lock_fd);
+		lock_fd = -1;
 		raise(sig);             /* the handler in force again: cleanup.h's */
 		signal(sig, SIG_DFL);
 		raise(sig);
@@ -1696,6 +1358,7 @@ int cmd_sweep(int argc, char **argv)
 out:
 	if (w.journal_fd >= 0)
 		close(w.journal_fd);
+	sweep_unlock(w.out, lock_fd);
 	free(w.row_off);
 	free(w.row_len);
 	free(ids);

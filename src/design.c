@@ -8,17 +8,24 @@
  */
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "design.h"
+#include "linereader.h"
 #include "numfmt.h"
 #include "preset.h"
 
 #define HARD_CAP 1000000000L    /* even with force: ids stay well inside long */
 #define KEY_MAX 128
+/* Values of a --cases column already checked: short values repeat (a
+ * column of two-byte values has at most a hundred), and checking one is
+ * the costly part of reading a row. */
+#define VC_SLOTS 1024
+#define VC_LEN 24
 
 typedef struct {
 	char key[KEY_MAX];          /* "section.key"                          */
@@ -44,12 +51,16 @@ struct design {
 	long ncombo;
 	double *lhs;                       /* samples x nrange              */
 	/* cases file */
-	char *cases_text;
-	size_t cases_len;
+	int have_cases;                    /* a --cases file was given      */
+	char *cases_text;                  /* its bytes, for the fingerprint */
+	size_t cases_len, cases_cap;
 	int ncols;
 	char (*cols)[KEY_MAX];
 	long nrows;
-	char **cells;                      /* nrows x ncols                 */
+	char *arena;                       /* nrows x ncols cells (cell())  */
+	size_t arena_len, arena_cap;
+	uint32_t *row_at;                  /* see ROW_STRIDE                */
+	char (*vcache)[VC_LEN];            /* ncols x VC_SLOTS checked values */
 };
 
 static void set_err(char *err, size_t len, const char *fmt, ...)
@@ -145,7 +156,7 @@ uint64_t design_hash(const design *d, uint64_t h)
 		snprintf(buf, sizeof buf, "%ld %llu", d->samples, (unsigned long long)d->seed);
 		h = hash_str(h, buf);
 	}
-	if (d->cases_text)
+	if (d->have_cases)
 		h = design_fnv1a(h, d->cases_text, d->cases_len);
 	return h;
 }
@@ -170,10 +181,9 @@ void design_free(design *d)
 		free(d->v[k].vals);
 		free(d->v[k].arg);
 	}
-	if (d->cells)
-		for (long i = 0; i < d->nrows * d->ncols; i++)
-			free(d->cells[i]);
-	free(d->cells);
+	free(d->arena);
+	free(d->row_at);
+	free(d->vcache);
 	free(d->cols);
 	free(d->cases_text);
 	free(d->lhs);
@@ -409,7 +419,7 @@ int design_csv_split(char *line, char **f, int max)
 			r++;
 			for (;;) {
 				if (*r == '\0')
-					return -1;
+					return DESIGN_CSV_OPEN_QUOTE;
 				if (*r == '"') {
 					if (r[1] == '"') {
 						*w++ = '"';
@@ -440,142 +450,201 @@ int design_csv_split(char *line, char **f, int max)
 	}
 }
 
-int design_load_cases(design *d, const char *path, char *err, size_t errlen)
-{
-	FILE *f = fopen(path, "r");
-	char *line = NULL, *fields[DESIGN_MAX_VARIES + 2], msg[1024];
-	size_t cap = 0, tcap = 0;
-	ssize_t n;
-	int lineno = 0, rc = -2;
-	long rowcap = 0;
+/* The cells are kept NUL-terminated in one arena, row after row; every
+ * ROW_STRIDE-th row's offset is indexed, so the index stays small
+ * whatever the row count (at most LR_CASES_FILE / 2 rows). */
+#define ROW_STRIDE 16
 
-	if (!f) {
-		set_err(err, errlen, "%s: %s", path, strerror(errno));
-		return -1;
+static int arena_add(design *d, const char *s)
+{
+	size_t n = strlen(s) + 1;
+	if (d->arena_len + n > d->arena_cap) {
+		size_t nc = 2 * (d->arena_cap + n);
+		char *a = realloc(d->arena, nc);
+		if (!a)
+			return -1;
+		d->arena = a;
+		d->arena_cap = nc;
 	}
-	if (d->cases_text) {
-		set_err(err, errlen, "%s: only one --cases file", path);
-		fclose(f);
+	memcpy(d->arena + d->arena_len, s, n);
+	d->arena_len += n;
+	return 0;
+}
+
+static const char *cell(const design *d, long row, int k)
+{
+	const char *p = d->arena + d->row_at[row / ROW_STRIDE];
+	for (long skip = (row % ROW_STRIDE) * d->ncols + k; skip > 0; skip--)
+		p += strlen(p) + 1;
+	return p;
+}
+
+/* The header: section.key names, each a key of the preset, none twice. */
+static int cases_header(design *d, char **fields, int nf, const char *path, long lineno,
+                        char *err, size_t errlen)
+{
+	char msg[1024];
+	if (nf > DESIGN_MAX_VARIES) {
+		set_err(err, errlen, "%s:%ld: more than %d columns", path, lineno, DESIGN_MAX_VARIES);
 		return -2;
 	}
-	while ((n = getline(&line, &cap, f)) >= 0) {
-		lineno++;
-		if ((size_t)n != strlen(line)) {
-			set_err(err, errlen, "%s:%d: NUL character in line", path, lineno);
-			goto out;
+	d->cols = calloc((size_t)nf, sizeof *d->cols);
+	if (!d->cols) {
+		set_err(err, errlen, "%s: %s", path, strerror(ENOMEM));
+		return -1;
+	}
+	for (int k = 0; k < nf; k++) {
+		char *name = trim(fields[k]);
+		if (!strchr(name, '.') || strlen(name) >= KEY_MAX) {
+			set_err(err, errlen, "%s:%ld: column %d: '%s' is not a section.key name", path,
+			        lineno, k + 1, name);
+			return -2;
 		}
-		/* keep the bytes for the fingerprint */
-		if (d->cases_len + (size_t)n + 1 > tcap) {
-			size_t nc = 2 * (tcap + (size_t)n + 1);
-			char *t = realloc(d->cases_text, nc);
-			if (!t)
-				goto nomem;
-			d->cases_text = t;
-			tcap = nc;
+		if (check_value(d, name, "", msg, sizeof msg) != 0) {
+			set_err(err, errlen, "%s:%ld: column %d: %s", path, lineno, k + 1, msg);
+			return -2;
 		}
-		memcpy(d->cases_text + d->cases_len, line, (size_t)n);
-		d->cases_len += (size_t)n;
-		if (n > 0 && line[n - 1] == '\n')
-			line[--n] = '\0';
-		if (n > 0 && line[n - 1] == '\r')
-			line[--n] = '\0';
+		for (int j = 0; j < k; j++)
+			if (strcmp(d->cols[j], name) == 0) {
+				set_err(err, errlen, "%s:%ld: column %d: %s repeats column %d", path,
+				        lineno, k + 1, name, j + 1);
+				return -2;
+			}
+		snprintf(d->cols[k], KEY_MAX, "%s", name);
+	}
+	d->ncols = nf;
+	d->vcache = calloc((size_t)nf * VC_SLOTS, sizeof *d->vcache);  /* none: no cache */
+	return 0;
+}
+
+/* A case row: every value checked, then kept in the arena. */
+static int cases_row(design *d, char **fields, int nf, const char *path, long lineno,
+                     char *err, size_t errlen)
+{
+	char msg[1024];
+	if (nf != d->ncols) {
+		set_err(err, errlen, "%s:%ld: %d fields, the header has %d", path, lineno, nf,
+		        d->ncols);
+		return -2;
+	}
+	if (d->nrows >= HARD_CAP) {
+		set_err(err, errlen, "%s:%ld: more than %ld cases", path, lineno, HARD_CAP);
+		return -2;
+	}
+	for (int k = 0; k < nf; k++) {
+		fields[k] = trim(fields[k]);
+		char *slot = NULL;
+		size_t vl = strlen(fields[k]);
+		if (d->vcache && vl < VC_LEN) {
+			uint64_t h = design_fnv1a(1469598103934665603ULL, fields[k], vl);
+			slot = d->vcache[(size_t)k * VC_SLOTS + h % VC_SLOTS];
+			if (slot[0] == '\1' && strcmp(slot + 1, fields[k]) == 0)
+				continue;
+		}
+		if (check_value(d, d->cols[k], fields[k], msg, sizeof msg) != 0) {
+			set_err(err, errlen, "%s:%ld: %s", path, lineno, msg);
+			return -2;
+		}
+		if (slot && vl + 1 < VC_LEN) {
+			slot[0] = '\1';
+			memcpy(slot + 1, fields[k], vl + 1);
+		}
+	}
+	if (d->nrows % ROW_STRIDE == 0) {
+		uint32_t *ix = realloc(d->row_at, (size_t)(d->nrows / ROW_STRIDE + 1) * sizeof *ix);
+		if (!ix)
+			goto nomem;
+		d->row_at = ix;
+		d->row_at[d->nrows / ROW_STRIDE] = (uint32_t)d->arena_len;
+	}
+	for (int k = 0; k < nf; k++)
+		if (arena_add(d, fields[k]) != 0)
+			goto nomem;
+	d->nrows++;
+	return 0;
+nomem:
+	set_err(err, errlen, "%s: %s", path, strerror(ENOMEM));
+	return -1;
+}
+
+/* Keep a line's bytes as they were in the file, for the fingerprint. */
+static int keep_text(design *d, const linereader *r, const char *line, size_t n)
+{
+	size_t add = n + (size_t)r->cr + (size_t)r->newline;
+	if (d->cases_len + add > d->cases_cap) {
+		size_t nc = 2 * (d->cases_cap + add);
+		char *t = realloc(d->cases_text, nc);
+		if (!t)
+			return -1;
+		d->cases_text = t;
+		d->cases_cap = nc;
+	}
+	memcpy(d->cases_text + d->cases_len, line, n);
+	d->cases_len += n;
+	if (r->cr)
+		d->cases_text[d->cases_len++] = '\r';
+	if (r->newline)
+		d->cases_text[d->cases_len++] = '\n';
+	return 0;
+}
+
+int design_load_cases(design *d, const char *path, char *err, size_t errlen)
+{
+	linereader r;
+	char *line, *fields[DESIGN_MAX_VARIES + 2];
+	size_t n;
+	int got, rc = 0;
+
+	if (d->have_cases) {
+		set_err(err, errlen, "%s: only one --cases file", path);
+		return -2;
+	}
+	d->have_cases = 1;
+	if (lr_open(&r, path, LR_ROW_MAX, LR_CASES_FILE) != 0) {
+		set_err(err, errlen, "%s", r.err);
+		return -1;
+	}
+	while (rc == 0 && (got = lr_next(&r, &line, &n)) > 0) {
+		if (keep_text(d, &r, line, n) != 0) {
+			set_err(err, errlen, "%s: %s", path, strerror(ENOMEM));
+			rc = -1;
+			break;
+		}
+		/* a UTF-8 byte-order mark (a spreadsheet's "CSV UTF-8") is skipped */
+		if (r.lineno == 1 && strncmp(line, "\xEF\xBB\xBF", 3) == 0)
+			line += 3;
 		char *s = trim(line);
 		if (*s == '\0' || *s == '#')
 			continue;
 		int nf = design_csv_split(s, fields, DESIGN_MAX_VARIES);
-		if (nf < 0) {
-			set_err(err, errlen, "%s:%d: bad quoting", path, lineno);
-			goto out;
+		if (nf == DESIGN_CSV_OPEN_QUOTE) {
+			set_err(err, errlen, "%s:%ld: a quoted field runs past the end of the line "
+			        "(fields with newlines are not read: no key's value holds one)",
+			        path, r.lineno);
+			rc = -2;
+		} else if (nf < 0) {
+			set_err(err, errlen, "%s:%ld: bad quoting", path, r.lineno);
+			rc = -2;
+		} else if (!d->cols) {
+			rc = cases_header(d, fields, nf, path, r.lineno, err, errlen);
+		} else {
+			rc = cases_row(d, fields, nf, path, r.lineno, err, errlen);
 		}
-		if (!d->cols) {
-			if (nf > DESIGN_MAX_VARIES) {
-				set_err(err, errlen, "%s:%d: more than %d columns", path, lineno,
-				        DESIGN_MAX_VARIES);
-				goto out;
-			}
-			d->cols = calloc((size_t)nf, sizeof *d->cols);
-			if (!d->cols)
-				goto nomem;
-			for (int k = 0; k < nf; k++) {
-				char *name = trim(fields[k]);
-				if (!strchr(name, '.') || strlen(name) >= KEY_MAX) {
-					set_err(err, errlen, "%s:%d: column %d: '%s' is not a "
-					        "section.key name", path, lineno, k + 1, name);
-					goto out;
-				}
-				if (check_value(d, name, "", msg, sizeof msg) != 0) {
-					set_err(err, errlen, "%s:%d: column %d: %s", path, lineno, k + 1,
-					        msg);
-					goto out;
-				}
-				for (int j = 0; j < k; j++)
-					if (strcmp(d->cols[j], name) == 0) {
-						set_err(err, errlen, "%s:%d: column %d: %s repeats column %d",
-						        path, lineno, k + 1, name, j + 1);
-						goto out;
-					}
-				snprintf(d->cols[k], KEY_MAX, "%s", name);
-			}
-			d->ncols = nf;
-			continue;
-		}
-		if (nf != d->ncols) {
-			set_err(err, errlen, "%s:%d: %d fields, the header has %d", path, lineno,
-			        nf > d->ncols ? nf : nf, d->ncols);
-			goto out;
-		}
-		if (d->nrows >= HARD_CAP) {
-			set_err(err, errlen, "%s:%d: more than %ld cases", path, lineno, HARD_CAP);
-			goto out;
-		}
-		if (d->nrows == rowcap) {
-			long nc = rowcap ? 2 * rowcap : 64;
-			char **c = realloc(d->cells, (size_t)(nc * d->ncols) * sizeof *c);
-			if (!c)
-				goto nomem;
-			d->cells = c;
-			rowcap = nc;
-		}
-		for (int k = 0; k < nf; k++) {
-			char *val = trim(fields[k]);
-			if (check_value(d, d->cols[k], val, msg, sizeof msg) != 0) {
-				for (int j = 0; j < k; j++)
-					free(d->cells[d->nrows * d->ncols + j]);
-				set_err(err, errlen, "%s:%d: %s", path, lineno, msg);
-				goto out;
-			}
-			if (!(d->cells[d->nrows * d->ncols + k] = strdup(val))) {
-				for (int j = 0; j < k; j++)
-					free(d->cells[d->nrows * d->ncols + j]);
-				goto nomem;
-			}
-		}
-		d->nrows++;
 	}
-	if (ferror(f)) {
-		set_err(err, errlen, "%s: %s", path, strerror(errno ? errno : EIO));
-		rc = -1;
-		goto out;
+	if (rc == 0 && got < 0) {
+		set_err(err, errlen, "%s", r.err);
+		rc = r.io ? -1 : -2;
 	}
-	if (!d->cols) {
-		set_err(err, errlen, "%s:%d: no header line (section.key names)", path,
-		        lineno ? lineno : 1);
-		goto out;
+	if (rc == 0 && !d->cols) {
+		set_err(err, errlen, "%s:%ld: no header line (section.key names)", path,
+		        r.lineno ? r.lineno : 1);
+		rc = -2;
 	}
-	if (d->nrows == 0) {
-		set_err(err, errlen, "%s:%d: no cases after the header", path, lineno);
-		goto out;
+	if (rc == 0 && d->nrows == 0) {
+		set_err(err, errlen, "%s:%ld: no cases after the header", path, r.lineno);
+		rc = -2;
 	}
-	rc = 0;
-	goto out;
-nomem:
-	set_err(err, errlen, "%s: %s", path, strerror(ENOMEM));
-	rc = -1;
-out:
-	if (rc != 0 && !d->cases_text)
-		d->cases_text = malloc(1);   /* remember that a file was given */
-	free(line);
-	fclose(f);
+	lr_close(&r);
 	return rc;
 }
 
@@ -599,7 +668,7 @@ int design_expand(design *d, design_kind kind, long samples, uint64_t seed, int 
 	d->kind = kind;
 	d->samples = samples;
 	d->seed = seed;
-	if (d->cases_text && d->nv > 0) {
+	if (d->have_cases && d->nv > 0) {
 		set_err(err, errlen, "--cases and --vary cannot be combined (put the varied "
 		        "keys in the file's columns)");
 		return -2;
@@ -756,7 +825,7 @@ const char *design_value(const design *d, long id, int k, char *buf, size_t len)
 	if (id < 0 || id >= design_count(d) || k < 0 || k >= design_nkeys(d))
 		return buf;
 	if (d->kind == DESIGN_CASES) {
-		snprintf(buf, len, "%s", d->cells[id * d->ncols + k]);
+		snprintf(buf, len, "%s", cell(d, id, k));
 	} else if (d->kind == DESIGN_LHS && d->range_of[k] >= 0) {
 		numfmt_g(num, design_lhs_number(d, id, k), NUMFMT_CSV_SIG);
 		snprintf(buf, len, "%s", num);

@@ -19,17 +19,17 @@ V="--vary road.mu=0.3:0.9:3 --vary abs.mode=off,fixed --vary maneuver.pedal_kgf=
 check "sweep exit 0" '[ $? -eq 0 ]'
 check "--quiet: nothing on stderr" '[ ! -s "$T/err" ]'
 check "journal removed at the end" '[ ! -e "$T/j1.csv.journal" ]'
-check "comment lines" 'head -n 1 "$T/j1.csv" | grep -q "^# absim [0-9].* sweep$" &&
-	sed -n 2p "$T/j1.csv" | grep -q "^# command: absim sweep default --vary road.mu=0.3:0.9:3" &&
-	sed -n 3p "$T/j1.csv" | grep -q "^# fingerprint: [0-9a-f]\{16\}$" &&
-	sed -n 4p "$T/j1.csv" | grep -q "^# cases: 12$"'
-check "header row" 'sed -n 5p "$T/j1.csv" | grep -q "^id,road.mu,abs.mode,maneuver.pedal_kgf,status,message,preset,.*,lock_time_s.fl,.*,solver.steps,.*,wall_s$"'
-check "12 rows, sorted by id, all ok" '[ "$(sed 1,5d "$T/j1.csv" | cut -d, -f1 | tr "\n" " ")" = "0 1 2 3 4 5 6 7 8 9 10 11 " ] &&
-	[ "$(sed 1,5d "$T/j1.csv" | cut -d, -f5 | sort -u)" = "ok" ]'
-check "grid order: first --vary slowest" '[ "$(sed -n 6p "$T/j1.csv" | cut -d, -f1-4)" = "0,0.3,off,20" ] &&
-	[ "$(sed -n 7p "$T/j1.csv" | cut -d, -f1-4)" = "1,0.3,off,40" ] &&
-	[ "$(sed -n 8p "$T/j1.csv" | cut -d, -f1-4)" = "2,0.3,fixed,20" ] &&
-	[ "$(sed -n 17p "$T/j1.csv" | cut -d, -f1-4)" = "11,0.9,fixed,40" ]'
+check "no comment lines: the metadata is in the sidecar" '! grep -q "^#" "$T/j1.csv" &&
+	grep -q "\"command\": \"absim sweep default --vary road.mu=0.3:0.9:3" "$T/j1.csv.meta.json" &&
+	grep -q "\"fingerprint\": \"[0-9a-f]\{16\}\"" "$T/j1.csv.meta.json" &&
+	grep -q "\"cases\": 12, \"shard\": null" "$T/j1.csv.meta.json"'
+check "header row" 'sed -n 1p "$T/j1.csv" | grep -q "^id,road.mu,abs.mode,maneuver.pedal_kgf,status,message,preset,.*,lock_time_s.fl,.*,solver.steps,.*,wall_s$"'
+check "12 rows, sorted by id, all ok" '[ "$(sed 1d "$T/j1.csv" | cut -d, -f1 | tr "\n" " ")" = "0 1 2 3 4 5 6 7 8 9 10 11 " ] &&
+	[ "$(sed 1d "$T/j1.csv" | cut -d, -f5 | sort -u)" = "ok" ]'
+check "grid order: first --vary slowest" '[ "$(sed -n 2p "$T/j1.csv" | cut -d, -f1-4)" = "0,0.3,off,20" ] &&
+	[ "$(sed -n 3p "$T/j1.csv" | cut -d, -f1-4)" = "1,0.3,off,40" ] &&
+	[ "$(sed -n 4p "$T/j1.csv" | cut -d, -f1-4)" = "2,0.3,fixed,20" ] &&
+	[ "$(sed -n 13p "$T/j1.csv" | cut -d, -f1-4)" = "11,0.9,fixed,40" ]'
 
 "$ABSIM" sweep default $V --out "$T/j4.csv" -j 4 2> "$T/err4"
 check "-j 4 exit 0" '[ $? -eq 0 ]'
@@ -85,8 +85,8 @@ for k in 0 1 2; do
 	"$ABSIM" sweep default $V --shard $k/3 --out "$T/s$k.csv" -q
 	check "shard $k/3 exit 0" '[ $? -eq 0 ]'
 done
-check "shard files carry their shard and only its ids" 'grep -q "^# shard: 1/3$" "$T/s1.csv" &&
-	[ "$(sed 1,6d "$T/s1.csv" | cut -d, -f1 | tr "\n" " ")" = "1 4 7 10 " ]'
+check "shard files carry their shard and only its ids" 'grep -q "\"shard\": \"1/3\"" "$T/s1.csv.meta.json" &&
+	[ "$(sed 1d "$T/s1.csv" | cut -d, -f1 | tr "\n" " ")" = "1 4 7 10 " ]'
 "$ABSIM" sweep --merge "$T/m.csv" "$T/s2.csv" "$T/s0.csv" "$T/s1.csv"
 check "merge exit 0" '[ $? -eq 0 ]'
 check "merged shards equal the unsharded run" 'same "$T/m.csv" "$T/j1.csv"'
@@ -159,12 +159,13 @@ check "--keep-runs: no temporary files left" '[ "$(ls -A "$T/runs" | tr "\n" " "
 
 # JSON lines, --cases, LHS, dry run
 "$ABSIM" sweep default --vary road.mu=0.3,0.9 --out "$T/r.jsonl" --json-lines -q
-check "--json-lines: a header object and one object per case" '[ "$(wc -l < "$T/r.jsonl")" -eq 3 ] &&
-	head -n 1 "$T/r.jsonl" | grep -q "\"fingerprint\"" && sed -n 3p "$T/r.jsonl" | grep -q "^{\"id\": 1, \"road.mu\": 0.9, \"status\": \"ok\""'
+check "--json-lines: one object per case, no header record" '[ "$(wc -l < "$T/r.jsonl")" -eq 2 ] &&
+	grep -q "\"fingerprint\"" "$T/r.jsonl.meta.json" && grep -q "\"format\": \"json-lines\"" "$T/r.jsonl.meta.json" &&
+	sed -n 2p "$T/r.jsonl" | grep -q "^{\"id\": 1, \"road.mu\": 0.9, \"status\": \"ok\""'
 printf 'road.mu,abs.mode\n0.9,fixed\n# a comment\n0.3,off\n' > "$T/cases.csv"
 "$ABSIM" sweep default --cases "$T/cases.csv" --out "$T/c.csv" -q
-check "--cases: one case per row" '[ $? -eq 0 ] && [ "$(sed 1,5d "$T/c.csv" | cut -d, -f1-4 | tr "\n" " ")" = "0,0.9,fixed,ok 1,0.3,off,ok " ]'
-check "--cases row equals the grid row" '[ "$(grep "^1,0.3,off,ok" "$T/c.csv" | cut -d, -f5- | sed "s/,[^,]*$//")" = "$(grep "^0,0.3,off,20,ok" "$T/j1.csv" >/dev/null; "$ABSIM" sweep default --vary road.mu=0.3 --vary abs.mode=off --out "$T/g1.csv" -q; sed -n 6p "$T/g1.csv" | cut -d, -f5- | sed "s/,[^,]*$//")" ]'
+check "--cases: one case per row" '[ $? -eq 0 ] && [ "$(sed 1d "$T/c.csv" | cut -d, -f1-4 | tr "\n" " ")" = "0,0.9,fixed,ok 1,0.3,off,ok " ]'
+check "--cases row equals the grid row" '[ "$(grep "^1,0.3,off,ok" "$T/c.csv" | cut -d, -f5- | sed "s/,[^,]*$//")" = "$(grep "^0,0.3,off,20,ok" "$T/j1.csv" >/dev/null; "$ABSIM" sweep default --vary road.mu=0.3 --vary abs.mode=off --out "$T/g1.csv" -q; sed -n 2p "$T/g1.csv" | cut -d, -f5- | sed "s/,[^,]*$//")" ]'
 printf 'road.mu,road.mu_peek\n0.3,1\n' > "$T/badcases.csv"
 "$ABSIM" sweep default --cases "$T/badcases.csv" --out "$T/c2.csv" 2> "$T/err"
 check "--cases bad header: exit 2 with FILE:LINE" '[ $? -eq 2 ] && grep -q "badcases.csv:1: column 2: unknown key .mu_peek." "$T/err"'
