@@ -49,6 +49,7 @@
 #include "record.h"
 #include "sim.h"
 #include "summary.h"
+#include "sweep_journal.h"
 #include "sweep_lock.h"
 #include "sweep_merge.h"
 #include "sweep_out.h"
@@ -730,51 +731,24 @@ static void journal_header(const sweep *w, char *buf, size_t len)
 	         w->fp_text, w->count, w->shard_k, w->shard_n, w->ncols);
 }
 
-/* Read the journal's complete rows of this sweep (resume); the offset
- * after the last one kept into *keep.  A row that is not one of ours (a
- * torn or zero-filled tail after a crash, an id twice) ends what is kept.
- * Returns 0, or an exit status. */
-static int journal_read(sweep *w, const char *path, const char *hdr, off_t *keep)
+/* A journal row of this sweep not yet kept: taken (1), or the end of
+ * what is kept (0). */
+static int take_journal_row(void *ctx, const char *line, size_t n, uint64_t off)
 {
-	linereader r;
-	char *line;
-	size_t n;
-	int got;
-	if (lr_open(&r, path, LR_ROW_MAX, UINT64_MAX) != 0)
-		return errno == ENOENT ? 0 : (cli_error("%s", r.err), EXIT_IO);
-	r.nul_ok = 1;
-	got = lr_next(&r, &line, &n);
-	if (got > 0 && (!r.newline || strncmp(line, hdr, n) != 0 || hdr[n] != '\n')) {
-		cli_error("%s: the journal of another sweep (its first line differs from "
-		          "'%.*s'); remove it or change --out", path, (int)strlen(hdr) - 1, hdr);
-		lr_close(&r);
-		return EXIT_USAGE;
-	}
-	if (got > 0)
-		*keep = (off_t)r.offset;
-	while (got > 0 && (got = lr_next(&r, &line, &n)) > 0 && r.newline && !r.cr &&
-	       !memchr(line, '\0', n)) {
-		char *copy, *fl[SWEEP_MAX_FIELDS], *end;
-		int nf = sweep_split_row(line, &copy, fl, SWEEP_MAX_FIELDS);
-		long id = nf == w->ncols ? strtol(fl[0], &end, 10) : -1;
-		int ours = nf == w->ncols && !*end && id >= 0 && id < w->count && mine(w, id) &&
-		           w->row_off[id] < 0;
-		free(copy);
-		if (!ours)
-			break;
-		line[n] = '\n';
-		w->row_off[id] = (int64_t)r.line_off;
-		w->row_len[id] = (uint32_t)(n + 1);
-		w->ndone++;
-		count_status(w, line);
-		*keep = (off_t)r.offset;
-	}
-	int bad = got < 0 && r.failed && (r.io || strstr(r.err, "line longer than"));
-	if (bad)
-		cli_error("%s", r.err);
-	got = r.io;
-	lr_close(&r);
-	return bad ? (got ? EXIT_IO : EXIT_USAGE) : 0;
+	sweep *w = ctx;
+	char *copy, *fl[SWEEP_MAX_FIELDS], *end;
+	int nf = sweep_split_row(line, &copy, fl, SWEEP_MAX_FIELDS);
+	long id = nf == w->ncols ? strtol(fl[0], &end, 10) : -1;
+	int ours = nf == w->ncols && !*end && id >= 0 && id < w->count && mine(w, id) &&
+	           w->row_off[id] < 0;
+	free(copy);
+	if (!ours)
+		return 0;
+	w->row_off[id] = (int64_t)off;
+	w->row_len[id] = (uint32_t)(n + 1);
+	w->ndone++;
+	count_status(w, line);
+	return 1;
 }
 
 /* Open OUT.journal (the output's lock is held): fresh, or (resume) keep
@@ -787,9 +761,12 @@ static int journal_open(sweep *w)
 	snprintf(path, sizeof path, "%s.journal", w->out);
 	journal_header(w, hdr, sizeof hdr);
 	if (w->resume) {
-		int rc = journal_read(w, path, hdr, &keep);
-		if (rc)
+		char err[4400];
+		int rc = journal_scan(path, hdr, take_journal_row, w, &keep, err, sizeof err);
+		if (rc) {
+			cli_error("%s", err);
 			return rc;
+		}
 		if (keep >= 0) {
 			w->journal_fd = open(path, O_RDWR | O_APPEND | O_CLOEXEC);
 			if (w->journal_fd < 0 || ftruncate(w->journal_fd, keep) != 0) {
@@ -1119,23 +1096,25 @@ int cmd_sweep(int argc, char **argv)
 			rc = r == -1 ? EXIT_IO : EXIT_USAGE;
 			goto out;
 		}
-		for (int k = 0; k < design_nkeys(w.d); k++)
-			for (int j = 0; j < w.nsets; j++) {
-				char sk[256];
-				set_key(w.sets[j], sk, sizeof sk);
-				if (strcmp(sk, design_key(w.d, k)) == 0) {
-					cli_error("%s: column %s is also fixed by --set %s", w.cases, sk,
-					          w.sets[j]);
-					rc = EXIT_USAGE;
-					goto out;
-				}
-			}
 	}
 	if (design_expand(w.d, w.kind, w.samples, w.seed, w.force, err, sizeof err) != 0) {
 		cli_error("%s", err);
 		rc = EXIT_USAGE;
 		goto out;
 	}
+	/* a key is fixed (--set) or varied (a --cases column), never both; the
+	 * columns are the design's keys once it is expanded */
+	for (int k = 0; w.cases && k < design_nkeys(w.d); k++)
+		for (int j = 0; j < w.nsets; j++) {
+			char sk[256];
+			set_key(w.sets[j], sk, sizeof sk);
+			if (strcmp(sk, design_key(w.d, k)) == 0) {
+				cli_error("%s: column %s is also fixed by --set %s", w.cases, sk,
+				          w.sets[j]);
+				rc = EXIT_USAGE;
+				goto out;
+			}
+		}
 	w.count = design_count(w.d);
 
 	/* fingerprint: version, preset file, fixed sets, the design */

@@ -5,11 +5,13 @@
  */
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
+#include "linereader.h"
 #include "runtable.h"
 
 struct runtable {
@@ -257,16 +259,72 @@ int runtable_append(runtable *t, const char *line, char *err, size_t errlen)
 	return rc;
 }
 
+/* The lines of a table, one at a time: comment lines ('#' first) are
+ * skipped wherever they are, a UTF-8 byte-order mark before the header
+ * too; empty lines are tolerated only at the end. */
+typedef struct {
+	runtable *t;
+	const char *source;
+	long empty_at;          /* the first empty line after the header, or 0 */
+	size_t cells_max;       /* numbers the table may hold */
+} feeder;
+
+static int feed(feeder *f, char *line, long lineno, char *err, size_t errlen)
+{
+	char msg[256];
+	if (lineno == 1 && strncmp(line, "\xEF\xBB\xBF", 3) == 0)
+		line += 3;
+	strip_eol(line);
+	if (line[0] == '#')
+		return 0;
+	if (!f->t) {
+		f->t = runtable_new(line, msg, sizeof msg);
+		if (!f->t) {
+			snprintf(err, errlen, "%s:%ld: %s", f->source, lineno, msg);
+			return -1;
+		}
+		return 0;
+	}
+	if (line[0] == '\0') {
+		if (!f->empty_at)
+			f->empty_at = lineno;
+		return 0;
+	}
+	if (f->empty_at) {
+		snprintf(err, errlen, "%s:%ld: empty line", f->source, f->empty_at);
+		return -1;
+	}
+	if ((f->t->nrows + 1) * (size_t)f->t->ncols > f->cells_max) {
+		snprintf(err, errlen, "%s:%ld: more than %zu numbers (the limit of a table)",
+		         f->source, lineno, f->cells_max);
+		return -1;
+	}
+	if (append_locked(f->t, line, msg, sizeof msg) != 0) {
+		snprintf(err, errlen, "%s:%ld: %s", f->source, lineno, msg);
+		return -1;
+	}
+	return 0;
+}
+
+static runtable *fed(feeder *f, char *err, size_t errlen)
+{
+	if (!f->t)
+		snprintf(err, errlen, "%s:1: empty file (no header row)", f->source);
+	return f->t;
+}
+
+/* What a table holds: 2^24 numbers (128 MiB), an hour's run of 45
+ * columns at 10 ms; the text read is bounded by the line reader. */
+#define RUNTABLE_MAX_CELLS ((size_t)1 << 24)
+
 runtable *runtable_parse(const char *text, size_t len, const char *source,
                          char *err, size_t errlen)
 {
-	runtable *t = NULL;
-	char *line = NULL, msg[256];
+	feeder f = { NULL, source ? source : "<csv>", 0, RUNTABLE_MAX_CELLS };
+	char *line = NULL;
 	size_t pos = 0, cap = 0;
 	long lineno = 0;
 
-	if (!source)
-		source = "<csv>";
 	while (pos < len) {
 		size_t e = pos, n;
 		while (e < len && text[e] != '\n')
@@ -276,7 +334,7 @@ runtable *runtable_parse(const char *text, size_t len, const char *source,
 		if (n + 1 > cap) {
 			char *nl2 = realloc(line, n + 1);
 			if (!nl2) {
-				snprintf(err, errlen, "%s: out of memory", source);
+				snprintf(err, errlen, "%s: out of memory", f.source);
 				goto fail;
 			}
 			line = nl2;
@@ -286,114 +344,55 @@ runtable *runtable_parse(const char *text, size_t len, const char *source,
 		line[n] = '\0';
 		pos = e < len ? e + 1 : e;
 		if (memchr(line, '\0', n)) {
-			snprintf(err, errlen, "%s:%ld: NUL byte in the text", source, lineno);
+			snprintf(err, errlen, "%s:%ld: NUL byte in the text", f.source, lineno);
 			goto fail;
 		}
-		strip_eol(line);
-		if (!t) {
-			/* A UTF-8 byte-order mark (spreadsheets write one) is skipped. */
-			if (lineno == 1 && strncmp(line, "\xEF\xBB\xBF", 3) == 0)
-				memmove(line, line + 3, strlen(line + 3) + 1);
-			t = runtable_new(line, msg, sizeof msg);
-			if (!t) {
-				snprintf(err, errlen, "%s:%ld: %s", source, lineno, msg);
-				goto fail;
-			}
-			continue;
-		}
-		if (line[0] == '\0') {
-			/* Only a final empty line (the file's last newline) or blank
-			 * lines at the end are tolerated. */
-			size_t k = pos;
-			while (k < len && (text[k] == '\n' || text[k] == '\r'))
-				k++;
-			if (k == len)
-				break;
-			snprintf(err, errlen, "%s:%ld: empty line", source, lineno);
+		if (feed(&f, line, lineno, err, errlen) != 0)
 			goto fail;
-		}
-		if (append_locked(t, line, msg, sizeof msg) != 0) {
-			snprintf(err, errlen, "%s:%ld: %s", source, lineno, msg);
-			goto fail;
-		}
-	}
-	if (!t) {
-		snprintf(err, errlen, "%s:1: empty file (no header row)", source);
-		goto fail;
 	}
 	free(line);
-	return t;
+	return fed(&f, err, errlen);
 fail:
 	free(line);
-	runtable_free(t);
+	runtable_free(f.t);
 	return NULL;
 }
 
-#define RUNTABLE_MAX_FILE ((size_t)1 << 30)     /* 1 GiB: an hour's run at 10 ms */
-#define RUNTABLE_MAX_STREAM ((size_t)64 << 20)  /* 64 MiB from a pipe or device */
+#define RUNTABLE_MAX_FILE ((uint64_t)1 << 30)     /* 1 GiB: an hour's run at 10 ms */
+#define RUNTABLE_MAX_STREAM ((uint64_t)64 << 20)  /* 64 MiB from a pipe or device */
 
 runtable *runtable_load(const char *path, int *io_error, char *err, size_t errlen)
 {
-	FILE *f;
-	char *text = NULL;
-	size_t len = 0, cap = 0;
-	runtable *t;
+	linereader r;
+	struct stat st;
+	feeder f = { NULL, path, 0, RUNTABLE_MAX_CELLS };
+	char *line;
+	size_t n;
+	int got;
 
 	if (io_error)
 		*io_error = 1;
-	f = fopen(path, "rb");
-	if (!f) {
-		snprintf(err, errlen, "%s: %s", path, strerror(errno));
+	if (lr_open(&r, path, LR_TABLE_LINE, 0) != 0) {
+		snprintf(err, errlen, "%s", r.err);
 		return NULL;
 	}
 	/* A size limit, tighter for what is not a regular file (a FIFO, a
-	 * device such as /dev/zero): the text is read into memory. */
-	struct stat st;
-	size_t limit = fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode)
-	               ? RUNTABLE_MAX_FILE : RUNTABLE_MAX_STREAM;
-	for (;;) {
-		size_t got;
-		if (len > limit) {
-			long lines = 1;
-			for (size_t i = 0; i < limit; i++)
-				lines += text[i] == '\n';
-			snprintf(err, errlen, "%s:%ld: longer than %zu bytes (the limit of %s)", path,
-			         lines, limit, limit == RUNTABLE_MAX_FILE ? "a file" : "a pipe or device");
-			free(text);
-			fclose(f);
-			if (io_error)
-				*io_error = 0;
-			return NULL;
-		}
-		if (cap - len < 65536) {
-			size_t ncap = cap ? 2 * cap : 262144;
-			char *nt = realloc(text, ncap);
-			if (!nt) {
-				snprintf(err, errlen, "%s: out of memory", path);
-				free(text);
-				fclose(f);
-				return NULL;
-			}
-			text = nt;
-			cap = ncap;
-		}
-		got = fread(text + len, 1, cap - len < limit + 1 - len ? cap - len : limit + 1 - len, f);
-		len += got;
-		if (got == 0)
+	 * device such as /dev/zero). */
+	r.max_file = fstat(r.fd, &st) == 0 && S_ISREG(st.st_mode) ? RUNTABLE_MAX_FILE
+	             : RUNTABLE_MAX_STREAM;
+	while ((got = lr_next(&r, &line, &n)) > 0)
+		if (feed(&f, line, r.lineno, err, errlen) != 0)
 			break;
-	}
-	if (ferror(f)) {
-		snprintf(err, errlen, "%s: %s", path, strerror(errno ? errno : EIO));
-		free(text);
-		fclose(f);
+	if (got < 0)
+		snprintf(err, errlen, "%s", r.err);
+	if (io_error)
+		*io_error = got < 0 && r.io;
+	lr_close(&r);
+	if (got != 0) {
+		runtable_free(f.t);
 		return NULL;
 	}
-	fclose(f);
-	if (io_error)
-		*io_error = 0;
-	t = runtable_parse(text, len, path, err, errlen);
-	free(text);
-	return t;
+	return fed(&f, err, errlen);
 }
 
 void runtable_free(runtable *t)
