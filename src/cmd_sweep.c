@@ -47,6 +47,7 @@
 #include "pool.h"
 #include "preset.h"
 #include "record.h"
+#include "report.h"
 #include "sim.h"
 #include "summary.h"
 #include "sweep_journal.h"
@@ -764,13 +765,13 @@ static int journal_open(sweep *w)
 		char err[4400];
 		int rc = journal_scan(path, hdr, take_journal_row, w, &keep, err, sizeof err);
 		if (rc) {
-			cli_error("%s", err);
+			report_error("%s", err);
 			return rc;
 		}
 		if (keep >= 0) {
 			w->journal_fd = open(path, O_RDWR | O_APPEND | O_CLOEXEC);
 			if (w->journal_fd < 0 || ftruncate(w->journal_fd, keep) != 0) {
-				cli_error("%s: %s", path, strerror(errno));
+				report_error("%s: %s", path, strerror(errno));
 				return EXIT_IO;
 			}
 			w->journal_size = keep;
@@ -780,12 +781,12 @@ static int journal_open(sweep *w)
 	w->journal_fd = open(path, O_RDWR | O_APPEND | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
 	w->journal_size = 0;
 	if (w->journal_fd < 0) {
-		cli_error("%s: %s", path, strerror(errno));
+		report_error("%s: %s", path, strerror(errno));
 		return EXIT_IO;
 	}
 	journal_append(w, hdr);
 	if (w->io_error) {
-		cli_error("%s", w->io_msg);
+		report_error("%s", w->io_msg);
 		return EXIT_IO;
 	}
 	return 0;
@@ -857,7 +858,7 @@ static int usage_error(const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(msg, sizeof msg, fmt, ap);
 	va_end(ap);
-	cli_error("sweep: %s", msg);
+	report_error("sweep: %s", msg);
 	fputs("'absim sweep --help' lists the options.\n", stderr);
 	return EXIT_USAGE;
 }
@@ -908,7 +909,7 @@ int cmd_sweep(int argc, char **argv)
 	w.varies = calloc((size_t)argc + 1, sizeof *w.varies);
 	positional = calloc((size_t)argc + 1, sizeof *positional);
 	if (!w.sets || !w.varies || !positional) {
-		cli_error("%s", strerror(ENOMEM));
+		report_error("%s", strerror(ENOMEM));
 		rc = EXIT_IO;
 		goto out;
 	}
@@ -1052,13 +1053,13 @@ int cmd_sweep(int argc, char **argv)
 	if (preset_resolve(w.preset_arg, w.preset_path, sizeof w.preset_path, err,
 	                   sizeof err) != 0 ||
 	    preset_load(w.preset_path, &w.base, err, sizeof err) != 0) {
-		cli_error("%s", err);
+		report_error("%s", err);
 		rc = EXIT_USAGE;
 		goto out;
 	}
 	for (int i = 0; i < w.nsets; i++)
 		if (preset_apply_set(&w.base, w.sets[i], err, sizeof err) != 0) {
-			cli_error("%s", err);
+			report_error("%s", err);
 			rc = EXIT_USAGE;
 			goto out;
 		}
@@ -1066,7 +1067,7 @@ int cmd_sweep(int argc, char **argv)
 
 	w.d = design_new(&w.base);
 	if (!w.d) {
-		cli_error("%s", strerror(ENOMEM));
+		report_error("%s", strerror(ENOMEM));
 		rc = EXIT_IO;
 		goto out;
 	}
@@ -1077,14 +1078,14 @@ int cmd_sweep(int argc, char **argv)
 			char sk[256];
 			set_key(w.sets[j], sk, sizeof sk);
 			if (strcmp(sk, key) == 0) {
-				cli_error("--vary %s: %s is also fixed by --set %s", w.varies[i], key,
+				report_error("--vary %s: %s is also fixed by --set %s", w.varies[i], key,
 				          w.sets[j]);
 				rc = EXIT_USAGE;
 				goto out;
 			}
 		}
 		if (design_add_vary(w.d, w.varies[i], err, sizeof err) != 0) {
-			cli_error("%s", err);
+			report_error("%s", err);
 			rc = EXIT_USAGE;
 			goto out;
 		}
@@ -1092,13 +1093,13 @@ int cmd_sweep(int argc, char **argv)
 	if (w.cases) {
 		int r = design_load_cases(w.d, w.cases, err, sizeof err);
 		if (r != 0) {
-			cli_error("%s", err);
+			report_error("%s", err);
 			rc = r == -1 ? EXIT_IO : EXIT_USAGE;
 			goto out;
 		}
 	}
 	if (design_expand(w.d, w.kind, w.samples, w.seed, w.force, err, sizeof err) != 0) {
-		cli_error("%s", err);
+		report_error("%s", err);
 		rc = EXIT_USAGE;
 		goto out;
 	}
@@ -1109,7 +1110,7 @@ int cmd_sweep(int argc, char **argv)
 			char sk[256];
 			set_key(w.sets[j], sk, sizeof sk);
 			if (strcmp(sk, design_key(w.d, k)) == 0) {
-				cli_error("%s: column %s is also fixed by --set %s", w.cases, sk,
+				report_error("%s: column %s is also fixed by --set %s", w.cases, sk,
 				          w.sets[j]);
 				rc = EXIT_USAGE;
 				goto out;
@@ -1122,7 +1123,7 @@ int cmd_sweep(int argc, char **argv)
 		uint64_t h = DESIGN_FNV_INIT;
 		h = design_fnv1a(h, "absim " ABSIM_VERSION, strlen("absim " ABSIM_VERSION) + 1);
 		if (read_file_hash(w.preset_path, &h) != 0) {
-			cli_error("%s: %s", w.preset_path, strerror(errno));
+			report_error("%s: %s", w.preset_path, strerror(errno));
 			rc = EXIT_IO;
 			goto out;
 		}
@@ -1133,7 +1134,7 @@ int cmd_sweep(int argc, char **argv)
 		snprintf(w.fp_text, sizeof w.fp_text, "%016llx", (unsigned long long)h);
 	}
 	if (!(w.command = canonical_command(&w))) {
-		cli_error("%s", strerror(ENOMEM));
+		report_error("%s", strerror(ENOMEM));
 		rc = EXIT_IO;
 		goto out;
 	}
@@ -1147,7 +1148,7 @@ int cmd_sweep(int argc, char **argv)
 		if (!m || !f) {
 			summary_free(m);
 			free(f);
-			cli_error("%s", strerror(ENOMEM));
+			report_error("%s", strerror(ENOMEM));
 			rc = EXIT_IO;
 			goto out;
 		}
@@ -1157,7 +1158,7 @@ int cmd_sweep(int argc, char **argv)
 		if (bad) {
 			flat_clear(f);
 			free(f);
-			cli_error("sweep: internal error: cannot read the JSON summary");
+			report_error("sweep: internal error: cannot read the JSON summary");
 			rc = EXIT_IO;
 			goto out;
 		}
@@ -1208,7 +1209,7 @@ int cmd_sweep(int argc, char **argv)
 		if (w.nmine > shown)
 			printf("... %ld more\n", w.nmine - shown);
 		if (fflush(stdout) != 0 || ferror(stdout)) {
-			cli_error("standard output: %s", strerror(errno));
+			report_error("standard output: %s", strerror(errno));
 			rc = EXIT_IO;
 		}
 		goto out;
@@ -1217,7 +1218,7 @@ int cmd_sweep(int argc, char **argv)
 	if (w.keep_runs) {
 		struct stat st;
 		if (stat(w.keep_runs, &st) != 0 || !S_ISDIR(st.st_mode)) {
-			cli_error("--keep-runs %s: %s", w.keep_runs,
+			report_error("--keep-runs %s: %s", w.keep_runs,
 			          errno && stat(w.keep_runs, &st) != 0 ? strerror(errno) :
 			          "not a directory");
 			rc = EXIT_IO;
@@ -1232,7 +1233,7 @@ int cmd_sweep(int argc, char **argv)
 		for (long id = 0; id < w.count; id++)
 			w.row_off[id] = -1;
 	if (!w.row_off || !w.row_len || !ids) {
-		cli_error("%s", strerror(ENOMEM));
+		report_error("%s", strerror(ENOMEM));
 		rc = EXIT_IO;
 		goto out;
 	}
@@ -1288,7 +1289,7 @@ int cmd_sweep(int argc, char **argv)
 		int sig = stop_signal;
 		if (!w.quiet && w.tty)
 			fputc('\n', stderr);
-		cli_error("sweep: stopped by signal %d; %ld of %ld cases in %s.journal "
+		report_error("sweep: stopped by signal %d; %ld of %ld cases in %s.journal "
 		          "(--resume continues)", sig, w.ndone, w.nmine, w.out);
 		close(w.journal_fd);
 		w.journal_fd = -1;
@@ -1301,18 +1302,18 @@ int cmd_sweep(int argc, char **argv)
 		goto out;
 	}
 	if (pr < 0) {
-		cli_error("sweep: %s", err);
+		report_error("sweep: %s", err);
 		rc = EXIT_IO;
 		goto out;
 	}
 	progress(&w, 1);
 	if (w.io_error) {
-		cli_error("%s", w.io_msg);
+		report_error("%s", w.io_msg);
 		rc = EXIT_IO;
 		goto out;
 	}
 	if (write_output(&w, err, sizeof err) != 0) {
-		cli_error("%s", err);
+		report_error("%s", err);
 		rc = EXIT_IO;
 		goto out;
 	}

@@ -6,7 +6,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "cli.h"
+#include "absim.h"      /* EXIT_USAGE, EXIT_IO */
 #include "linereader.h"
 #include "sweep_journal.h"
 

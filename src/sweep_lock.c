@@ -9,7 +9,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "cli.h"
+#include "absim.h"      /* EXIT_USAGE, EXIT_IO */
+#include "report.h"
 #include "sweep_lock.h"
 
 static void lock_path(const char *out, char *buf, size_t len)
@@ -44,7 +45,7 @@ int sweep_lock(const char *out, int *rc)
 		struct stat a, b;
 		int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
 		if (fd < 0) {
-			cli_error("%s: %s", path, strerror(errno));
+			report_error("%s: %s", path, strerror(errno));
 			*rc = EXIT_IO;
 			return -1;
 		}
@@ -54,12 +55,12 @@ int sweep_lock(const char *out, int *rc)
 			if (e == EACCES || e == EAGAIN) {
 				long p = holder(fd);
 				if (p)
-					cli_error("%s: in use by another absim sweep (pid %ld)", out, p);
+					report_error("%s: in use by another absim sweep (pid %ld)", out, p);
 				else
-					cli_error("%s: in use by another absim sweep (pid unknown)", out);
+					report_error("%s: in use by another absim sweep (pid unknown)", out);
 				*rc = EXIT_USAGE;
 			} else {
-				cli_error("%s: cannot lock: %s", path, strerror(e));
+				report_error("%s: cannot lock: %s", path, strerror(e));
 				*rc = EXIT_IO;
 			}
 			close(fd);
@@ -72,14 +73,14 @@ int sweep_lock(const char *out, int *rc)
 		}
 		int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
 		if (ftruncate(fd, 0) != 0 || pwrite(fd, pid, (size_t)n, 0) != n) {
-			cli_error("%s: %s", path, strerror(errno));
+			report_error("%s: %s", path, strerror(errno));
 			close(fd);
 			*rc = EXIT_IO;
 			return -1;
 		}
 		return fd;
 	}
-	cli_error("%s: cannot lock: it keeps being replaced", path);
+	report_error("%s: cannot lock: it keeps being replaced", path);
 	*rc = EXIT_IO;
 	return -1;
 }

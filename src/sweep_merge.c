@@ -17,10 +17,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
+#include "absim.h"      /* EXIT_USAGE, EXIT_IO */
 #include "design.h"
 #include "linereader.h"
 #include "outfile.h"
+#include "report.h"
 #include "sweep_merge.h"
 #include "sweep_out.h"
 
@@ -53,35 +54,35 @@ static int shard_open(shard_in *s, const char *path)
 	s->r.fd = -1;
 	meta = sweep_meta_read(path, &s->m, err, sizeof err);
 	if (meta < 0) {
-		cli_error("%s", err);
+		report_error("%s", err);
 		return meta == -1 ? EXIT_IO : EXIT_USAGE;
 	}
 	if (!meta)
 		s->m.cases = -1;
 	if (lr_open(&s->r, path, LR_ROW_MAX, UINT64_MAX) != 0) {
-		cli_error("%s", s->r.err);
+		report_error("%s", s->r.err);
 		return EXIT_IO;
 	}
 	while ((got = lr_next(&s->r, &line, &n)) > 0 && line[0] == '#')
 		if (!meta)
 			sweep_meta_comment(line, &s->m);   /* the previous format */
 	if (got < 0) {
-		cli_error("%s", s->r.err);
+		report_error("%s", s->r.err);
 		return s->r.io ? EXIT_IO : EXIT_USAGE;
 	}
 	if (got == 0) {
-		cli_error("%s: no header row", path);
+		report_error("%s: no header row", path);
 		return EXIT_USAGE;
 	}
 	if (!*s->m.fingerprint || s->m.cases < 0 || s->m.shard_n < 1 || s->m.shard_k < 0 ||
 	    s->m.shard_k >= s->m.shard_n) {
-		cli_error("%s:%ld: not a shard file of absim sweep --shard (no %s.meta.json "
+		report_error("%s:%ld: not a shard file of absim sweep --shard (no %s.meta.json "
 		          "with its shard, nor '# fingerprint:', '# cases:' or '# shard: K/N' "
 		          "lines)", path, s->r.lineno, path);
 		return EXIT_USAGE;
 	}
 	if (!(s->header = strdup(line))) {
-		cli_error("%s", strerror(ENOMEM));
+		report_error("%s", strerror(ENOMEM));
 		return EXIT_IO;
 	}
 	s->nfields = count_fields(line);
@@ -96,20 +97,20 @@ static int shards_match(shard_in *sh, int n, shard_in **by)
 	for (int s = 0; s < n; s++) {
 		const sweep_meta *m = &sh[s].m;
 		if (strcmp(m->fingerprint, m0->fingerprint) != 0) {
-			cli_error("%s: fingerprint %s differs from %s's %s: shards of different "
+			report_error("%s: fingerprint %s differs from %s's %s: shards of different "
 			          "sweeps cannot be merged", sh[s].path, m->fingerprint, sh[0].path,
 			          m0->fingerprint);
 			return EXIT_USAGE;
 		}
 		if (m->shard_n != m0->shard_n || m->cases != m0->cases ||
 		    strcmp(sh[s].header, sh[0].header) != 0) {
-			cli_error("%s: shard %d/%d of %ld cases does not match %s (shards of %d)",
+			report_error("%s: shard %d/%d of %ld cases does not match %s (shards of %d)",
 			          sh[s].path, m->shard_k, m->shard_n, m->cases, sh[0].path,
 			          m0->shard_n);
 			return EXIT_USAGE;
 		}
 		if (by[m->shard_k]) {
-			cli_error("%s: shard %d/%d given twice (also %s)", sh[s].path, m->shard_k,
+			report_error("%s: shard %d/%d given twice (also %s)", sh[s].path, m->shard_k,
 			          m->shard_n, by[m->shard_k]->path);
 			return EXIT_USAGE;
 		}
@@ -117,7 +118,7 @@ static int shards_match(shard_in *sh, int n, shard_in **by)
 	}
 	for (int k = 0; k < m0->shard_n; k++)
 		if (!by[k]) {
-			cli_error("sweep --merge: shard %d/%d is missing (cases %d, %d, ... of %ld)",
+			report_error("sweep --merge: shard %d/%d is missing (cases %d, %d, ... of %ld)",
 			          k, m0->shard_n, k, k + m0->shard_n, m0->cases);
 			return EXIT_USAGE;
 		}
@@ -132,21 +133,21 @@ static int take_row(shard_in *s, long id, int status_at, char **row, long *bad)
 	size_t n;
 	int got = lr_next(&s->r, &line, &n);
 	if (got < 0) {
-		cli_error("%s", s->r.err);
+		report_error("%s", s->r.err);
 		return s->r.io ? EXIT_IO : EXIT_USAGE;
 	}
 	if (got == 0) {
-		cli_error("sweep --merge: case %ld is in no shard file (%s ends at line %ld)", id,
+		report_error("sweep --merge: case %ld is in no shard file (%s ends at line %ld)", id,
 		          s->path, s->r.lineno);
 		return EXIT_USAGE;
 	}
 	if (!s->r.newline) {
-		cli_error("%s:%ld: incomplete last line", s->path, s->r.lineno);
+		report_error("%s:%ld: incomplete last line", s->path, s->r.lineno);
 		return EXIT_USAGE;
 	}
 	long got_id = strtol(line, &end, 10);
 	if (end == line || *end != ',' || got_id != id) {
-		cli_error("%s:%ld: not the row of case %ld (shard %d/%d holds its ids in "
+		report_error("%s:%ld: not the row of case %ld (shard %d/%d holds its ids in "
 		          "increasing order, each once)", s->path, s->r.lineno, id, s->m.shard_k,
 		          s->m.shard_n);
 		return EXIT_USAGE;
@@ -155,7 +156,7 @@ static int take_row(shard_in *s, long id, int status_at, char **row, long *bad)
 	int nf = sweep_split_row(line, &copy, f, SWEEP_MAX_FIELDS);
 	if (nf != s->nfields) {
 		free(copy);
-		cli_error("%s:%ld: %d fields, the header has %d", s->path, s->r.lineno,
+		report_error("%s:%ld: %d fields, the header has %d", s->path, s->r.lineno,
 		          nf < 0 ? 0 : nf, s->nfields);
 		return EXIT_USAGE;
 	}
@@ -176,7 +177,7 @@ static int write_rows(shard_in **by, const sweep_meta *m, FILE *o, int json_line
 	int rc = 0;
 	if (nn < 1 || nn > SWEEP_MAX_FIELDS) {
 		free(hc);
-		cli_error("%s:%ld: bad header row", by[0]->path, by[0]->r.lineno);
+		report_error("%s:%ld: bad header row", by[0]->path, by[0]->r.lineno);
 		return hc ? EXIT_USAGE : EXIT_IO;
 	}
 	for (int i = 0; i < nn; i++)
@@ -192,7 +193,7 @@ static int write_rows(shard_in **by, const sweep_meta *m, FILE *o, int json_line
 			b.len = 0;
 			sweep_json_row(&b, names, nn, row);
 			if (b.oom) {
-				cli_error("%s", strerror(ENOMEM));
+				report_error("%s", strerror(ENOMEM));
 				rc = EXIT_IO;
 			} else {
 				fputs(b.s, o);
@@ -206,7 +207,7 @@ static int write_rows(shard_in **by, const sweep_meta *m, FILE *o, int json_line
 		size_t n;
 		int got = lr_next(&by[k]->r, &line, &n);
 		if (got != 0) {
-			cli_error("%s:%ld: %s", by[k]->path, by[k]->r.lineno + (got < 0),
+			report_error("%s:%ld: %s", by[k]->path, by[k]->r.lineno + (got < 0),
 			          got < 0 ? by[k]->r.err : "a row past the shard's last case");
 			rc = got < 0 && by[k]->r.io ? EXIT_IO : EXIT_USAGE;
 		}
@@ -227,24 +228,24 @@ int sweep_merge(const char *out, const char *version, char **shards, int nshards
 	outfile *o = NULL;
 
 	if (nshards < 1) {
-		cli_error("sweep --merge %s: no shard files given", out);
+		report_error("sweep --merge %s: no shard files given", out);
 		return EXIT_USAGE;
 	}
 	sh = calloc((size_t)nshards, sizeof *sh);
 	if (!sh) {
-		cli_error("%s", strerror(ENOMEM));
+		report_error("%s", strerror(ENOMEM));
 		return EXIT_IO;
 	}
 	for (; opened < nshards && rc == 0; opened++)
 		rc = shard_open(&sh[opened], shards[opened]);
 	if (rc == 0 && !(by = calloc((size_t)sh[0].m.shard_n, sizeof *by))) {
-		cli_error("%s", strerror(ENOMEM));
+		report_error("%s", strerror(ENOMEM));
 		rc = EXIT_IO;
 	}
 	if (rc == 0)
 		rc = shards_match(sh, nshards, by);
 	if (rc == 0 && !(o = outfile_open(out, err, sizeof err))) {
-		cli_error("%s", err);
+		report_error("%s", err);
 		rc = EXIT_IO;
 	}
 	if (rc == 0)
@@ -252,7 +253,7 @@ int sweep_merge(const char *out, const char *version, char **shards, int nshards
 	if (o && rc != 0)
 		outfile_abort(o);
 	if (rc == 0 && outfile_commit(o, err, sizeof err) != 0) {
-		cli_error("%s", err);
+		report_error("%s", err);
 		rc = EXIT_IO;
 	}
 	if (rc == 0) {
@@ -261,7 +262,7 @@ int sweep_merge(const char *out, const char *version, char **shards, int nshards
 		m.shard_k = m.shard_n = 0;
 		m.json_lines = json_lines;
 		if (sweep_meta_write(out, &m, err, sizeof err) != 0) {
-			cli_error("%s", err);
+			report_error("%s", err);
 			rc = EXIT_IO;
 		}
 	}
