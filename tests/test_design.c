@@ -317,7 +317,10 @@ static void test_cases(void **state)
 	cases_error("road.mu,abs.mode\n0.3,off\n0.4\n", "3: 1 fields, the header has 2");
 	cases_error("road.mu,abs.mode\n0.3,off\n# x\n0.4,fast\n",
 	            "4: abs.mode=fast: ");  /* the preset layer's reason follows */
-	cases_error("road.mu\n\"0.3\n", "2: bad quoting");
+	cases_error("road.mu\n\"0.3\n", "2: a quoted field runs past the end of the line");
+	cases_error("road.mu\n\"0.3\"x\n", "2: bad quoting");
+	cases_error("road.mu\n0\"3\n", "2: bad quoting");
+	cases_error("road.mu,abs.mode\n0.3\n", "2: 1 fields, the header has 2");
 	cases_error("road.mu\n", "1: no cases after the header");
 	cases_error("# only\n", "1: no header line (section.key names)");
 
