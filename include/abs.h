@@ -10,11 +10,17 @@
 
 #include "absim.h"
 #include "abs_ecu.h"
+#include "absim/controller.h"
 
 #define ABS_NWHEELS ABSIM_NWHEELS
 
-typedef enum { ABS_OFF = 0, ABS_FIXED = 1, ABS_VARIABLE = 2, ABS_ADAPTIVE = 3 } abs_mode;
-#define ABS_NMODES 4
+/* abs.mode: the rows of the controller table (abs_ctrl.h), in its order. */
+typedef enum {
+	ABS_OFF = 0, ABS_FIXED = 1, ABS_VARIABLE = 2, ABS_ADAPTIVE = 3, ABS_PLUGIN = 4
+} abs_mode;
+#define ABS_NMODES 5
+#define ABS_PLUGIN_PATH_MAX 512   /* abs.plugin, resolved                  */
+#define ABS_PLUGIN_ARGS_MAX 256   /* abs.plugin_args                       */
 typedef enum { ABS_REF_TRUE = 0, ABS_REF_ESTIMATED = 1 } abs_reference;
 
 /* Valve commands (doc/model.md 7.5). */
@@ -73,21 +79,23 @@ typedef struct {
 	abs_ecu_params ecu;         /* adaptive calibration (abs_ecu.h); its
 	                               period, radius, thresholds shared with
 	                               the keys above are filled per tick      */
+	double rw_m;                /* rolling radius; sim copies vehicle.rw_m */
+	double analysis_dt_s;       /* stability-analysis interval; sim copies
+	                               solver.stab_dt_s                         */
+	/* abs.mode = plugin (man absim-controller.3): the shared object (a
+	 * relative path given in a preset file is resolved against that file's
+	 * directory when it is read), its argument string, whether it gets the
+	 * truth record, and the file that named it ("" for the command line:
+	 * a plugin named by a file needs --allow-plugins) */
+	char plugin[ABS_PLUGIN_PATH_MAX];
+	char plugin_args[ABS_PLUGIN_ARGS_MAX];
+	int plugin_truth;
+	char plugin_from[ABS_PLUGIN_PATH_MAX];
 } abs_params;
 
-/* Signals sampled at a tick. */
-typedef struct {
-	double t_s;
-	double omega_radps[ABS_NWHEELS];  /* wheel speeds                       */
-	double V_true_mps[ABS_NWHEELS];   /* true contact-point speeds (3.2)    */
-	double P_line_Pa[ABS_NWHEELS];    /* line pressure of each wheel's circuit */
-	double Pw_Pa[ABS_NWHEELS];        /* wheel-cylinder pressures           */
-	double rw_m;                      /* rolling radius                     */
-	double mu_road;                   /* for the automatic a_ref            */
-	double P_mc_Pa;                   /* master-cylinder pressure           */
-	double ax_mps2;                   /* body longitudinal acceleration     */
-	int brake_switch;                 /* pedal pressed                      */
-} abs_sense;
+/* A tick's inputs are the two records of include/absim/controller.h:
+ * absim_sensors (what an ECU measures) and absim_truth (what only the
+ * simulation knows); the built-in controllers read exactly those. */
 
 /* The toothed-wheel speed sensor (doc/model.md 7.2 [X]): N teeth per
  * revolution, the wheel angle integrated trapezoidally between ticks, edge
@@ -121,6 +129,10 @@ typedef struct {
 	int zeta_init;                    /* 0 until the first update           */
 	abs_ecu_state ecu;                /* adaptive mode: the ECU's memory    */
 	abs_tooth_sensor tooth;           /* wheel_teeth > 0: the sensor's state */
+	/* abs.mode = plugin: its named signals at the last tick (NaN: none)
+	 * and the index of its "threshold" signal (-1: none) */
+	double sig[ABS_NWHEELS][ABSIM_CTRL_MAX_SIGNALS];
+	int sig_threshold;
 } abs_state;
 
 /* Start of a run (doc/model.md 14.5): phase 1, APPLY, previous samples omega0,
@@ -132,11 +144,19 @@ void abs_init(const abs_params *p, abs_state *s, const double omega0[ABS_NWHEELS
 /* One controller tick (doc/model.md 7.4, order of work).  Does nothing to the
  * phases when mode is ABS_OFF (phase stays 0).  Returns a bit mask of the
  * wheels whose valve command changed. */
-unsigned abs_tick(const abs_params *p, abs_state *s, const abs_sense *in);
+unsigned abs_tick(const abs_params *p, abs_state *s, const absim_sensors *in,
+                  const absim_truth *tr);
+
+/* 1 when abs_tick reads the truth record with these keys: the true
+ * reference (abs.reference = true), the automatic reference slope from the
+ * road's mu (abs.ref_decel_g = 0); the variable threshold's damping ratio
+ * comes through abs_update_threshold. */
+int abs_thesis_truth(const abs_params *p);
 
 /* Improved ABS (8.1)-(8.3): update the rear threshold from the lateral-yaw
  * damping ratio zeta_pair (NaN is ignored) and the spin flag; dt_s is the
- * update interval (10 ms).  No effect unless mode is ABS_VARIABLE. */
+ * update interval (10 ms).  No effect unless mode is ABS_VARIABLE (the
+ * variable controller's analysis hook, ctrl_variable.c). */
 void abs_update_threshold(const abs_params *p, abs_state *s, double zeta_pair,
                           int spin, double dt_s);
 

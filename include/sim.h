@@ -33,7 +33,9 @@ typedef enum {
 	SIM_END = 2,         /* final sample at t_end                           */
 	SIM_ERR_SOLVER = -1, /* the solver failed: see sim_error()              */
 	SIM_ERR_NONFINITE = -2, /* a state became NaN or infinite               */
-	SIM_ERR_REVERSE = -3 /* vx <= 0 before the stop criterion (doc/model.md 3)  */
+	SIM_ERR_REVERSE = -3, /* vx <= 0 before the stop criterion (doc/model.md 3) */
+	SIM_ERR_CONTROLLER = -4 /* the ABS controller failed (a plugin's tick or
+	                           output): see sim_error()                     */
 } sim_status;
 
 typedef struct {
@@ -49,6 +51,7 @@ typedef struct {
 	int valve;                     /* abs_valve in force                    */
 	int abs_cycles;                /* entries into phase 3 so far           */
 	double lam_ctrl;               /* slip seen by the controller           */
+	int role;                      /* the role of phase (ABSIM_ROLE_*)      */
 	double t_lock_s;               /* first lock time (absolute), NaN if none */
 	int lock_passive;              /* the first lock came with the ABS passive */
 	double mu;                     /* friction under the wheel now (road.h) */
@@ -152,7 +155,17 @@ const char *sim_strerror(sim_status st);
 void sim_set_pedal_kgf(sim *s, double kgf);   /* new first-order rise from now */
 void sim_set_steer_deg(sim *s, double deg);   /* step to the new road-wheel angle */
 void sim_set_mu(sim *s, double mu);
-void sim_set_abs_mode(sim *s, abs_mode m);
+/* The controller from now on (the dashboard's `a`): 0, or -1 when it could
+ * not start (a plugin's create failed: the mode stays, sim_error says why);
+ * abs.mode = plugin only with a plugin given. */
+int sim_set_abs_mode(sim *s, abs_mode m);
+/* The descriptor of the controller in force: its name, phase names and
+ * roles, signal names (include/absim/controller.h). */
+const absim_controller *sim_controller(const sim *s);
+/* The controller's name for a status line: the abs.mode value, or the
+ * plugin's own name; and the name of its phase ph ("?" outside). */
+const char *sim_abs_label(const sim *s);
+const char *sim_phase_name(const sim *s, int ph);
 
 /* ---- snapshots: go back to an instant and run on from there ----------
  *

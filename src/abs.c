@@ -34,9 +34,13 @@
  *
  * On every entry into phase 3: P_dump,k = Pw_k(t_j) and cycles[k] += 1.
  * Phase 0 ("none") is the phase with ABS off: abs_init() sets it when the
- * mode is ABS_OFF and abs_tick() then leaves phases and valves alone.
- * The previous wheel-speed sample is stored at every tick, passive ticks
- * and ABS_OFF included.
+ * mode is ABS_OFF and abs_tick() then leaves phases, valves, slips and the
+ * reference alone (it reads no truth then).  The previous wheel-speed
+ * sample is stored at every tick, passive ticks and ABS_OFF included.
+ *
+ * Inputs: the wheel speeds, line and wheel-cylinder pressures of the
+ * sensors record; the truth record for the true reference speeds and, for
+ * the automatic a_ref, the road's nominal mu (abs_thesis_truth says when).
  *
  * Modulator (7.3): dPw/dt = clamp((P_tgt - Pw)/tau_h, -R_dn, R_up)
  *   APPLY, FAST: P_tgt = P_line, R_up = R_fast, R_dn = inf
@@ -136,9 +140,12 @@ void abs_init(const abs_params *p, abs_state *s, const double omega0[ABS_NWHEELS
 
 double abs_threshold(const abs_params *p, const abs_state *s, int k)
 {
-	if (p->mode == ABS_ADAPTIVE)
-		return s->ecu.lam1[k];
 	return k < 2 ? p->slip_threshold_front : s->lam1_rear;
+}
+
+int abs_thesis_truth(const abs_params *p)
+{
+	return p->reference == ABS_REF_TRUE || !(p->ref_decel_g > 0.0);
 }
 
 /* Valves that let the pressure rise (EBD may turn them into HOLD). */
@@ -153,68 +160,6 @@ _Static_assert((int)VALVE_APPLY == ABS_ECU_APPLY && (int)VALVE_FAST == ABS_ECU_F
 _Static_assert((int)ABS_PHASE_BUILD == ABS_ECU_PH_BUILD && (int)ABS_PHASE_SLOW == ABS_ECU_PH_STEP &&
                (int)ABS_PHASE_DUMP == ABS_ECU_PH_DUMP && (int)ABS_PHASE_REACCEL == ABS_ECU_PH_HOLD &&
                (int)ABS_PHASE_REAPPLY == ABS_ECU_PH_REAPPLY, "phase numbers of abs.h and abs_ecu.h");
-
-void abs_ecu_calibration(const abs_params *p, double rw_m, abs_ecu_params *c)
-{
-	*c = p->ecu;
-	c->period_s = p->period_s;
-	c->rw_m = rw_m;
-	c->V_eps_mps = p->V_eps_mps;
-	c->V_min_mps = p->V_min_mps;
-	c->P_arm_Pa = p->P_arm_Pa;
-	c->tau_h_s = p->tau_h_s;
-	c->R_fast_Paps = p->R_fast_Paps;
-	c->R_slow_Paps = p->R_slow_Paps;
-	c->R_dump_Paps = p->R_dump_Paps;
-	c->Pk_Pa = p->Pk_Pa;
-	c->alpha_p = p->alpha_p;
-	c->ebd = p->ebd;
-	c->ebd_margin = p->ebd_margin;
-	c->lam_front_lo = p->slip_threshold_front;
-	c->lam_rear_lo = p->slip_threshold_rear;
-	c->a_dec_g = p->a_dec_g;
-	c->a_acc_g = p->a_acc_g;
-	c->dlam_trigger = p->dlam_trigger;
-	c->lam_hi = p->lam_hi;
-	c->rec_frac = p->rec_frac;
-}
-
-/* Adaptive mode: the ECU sees only abs_ecu_input; its outputs are mirrored
- * into the common state for the sample and the events. */
-static unsigned adaptive_tick(const abs_params *p, abs_state *s, const abs_sense *in)
-{
-	abs_ecu_params c;
-	abs_ecu_input e;
-	int k;
-
-	abs_ecu_calibration(p, in->rw_m, &c);
-	e.t_s = in->t_s;
-	for (k = 0; k < ABS_NWHEELS; k++) {
-		e.omega_radps[k] = in->omega_radps[k];
-		e.V_ground_mps[k] = p->reference == ABS_REF_TRUE ? in->V_true_mps[k] : 0.0;
-	}
-	e.have_ground = p->reference == ABS_REF_TRUE;
-	e.brake_switch = in->brake_switch;
-	e.have_pmc = p->sensor_pmc;
-	e.P_mc_Pa = p->sensor_pmc ? in->P_mc_Pa : 0.0;
-	e.have_ax = p->sensor_ax;
-	e.ax_mps2 = p->sensor_ax ? in->ax_mps2 : 0.0;
-	unsigned changed = abs_ecu_tick(&c, &s->ecu, &e);
-	for (k = 0; k < ABS_NWHEELS; k++) {
-		s->phase[k] = (abs_phase)s->ecu.phase[k];
-		s->valve[k] = (abs_valve)s->ecu.valve[k];
-		s->P_dump_Pa[k] = s->ecu.P_mem_Pa[k];
-		s->omega_prev[k] = s->ecu.omega_prev[k];
-		s->cycles[k] = s->ecu.cycles[k];
-		s->passive[k] = s->ecu.passive[k];
-		s->aw_mps2[k] = s->ecu.aw_mps2[k];
-		s->lam[k] = s->ecu.lam[k];
-		s->V_ref_mps[k] = s->ecu.V_ref_mps[k];
-	}
-	s->have_prev = 1;
-	s->V_ref_est_mps = s->ecu.V_ref_est_mps;
-	return changed;
-}
 
 /* One row of the table: the phase after this tick for an active wheel. */
 static abs_phase next_phase(const abs_params *p, abs_phase ph, double aw, double lam,
@@ -252,16 +197,69 @@ static abs_phase next_phase(const abs_params *p, abs_phase ph, double aw, double
 	}
 }
 
-unsigned abs_tick(const abs_params *p, abs_state *s, const abs_sense *in)
+/* Reference speeds (7.2): the true ones from the truth record, or the
+ * estimate from the circumferential speeds u. */
+static void reference_speeds(const abs_params *p, abs_state *s, const absim_truth *tr,
+                             const double u[ABS_NWHEELS])
+{
+	int k;
+
+	if (p->reference == ABS_REF_ESTIMATED) {
+		double v = s->V_ref_est_mps -
+		           ref_decel(p, p->ref_decel_g > 0.0 ? 0.0 : tr->mu_nominal) * p->period_s;
+
+		for (k = 0; k < ABS_NWHEELS; k++)
+			if (u[k] > v)
+				v = u[k];
+		s->V_ref_est_mps = v;
+		for (k = 0; k < ABS_NWHEELS; k++)
+			s->V_ref_mps[k] = v;
+	} else {
+		for (k = 0; k < ABS_NWHEELS; k++)
+			s->V_ref_mps[k] = tr->V_ref_mps[k];
+	}
+}
+
+/* Steps 3 and 4 of a tick for wheel k: the phase and valve now in force;
+ * 1 when the valve command changed. */
+static int wheel_step(const abs_params *p, abs_state *s, const absim_sensors *in, int k)
+{
+	double V = s->V_ref_mps[k];
+	abs_phase ph;
+	abs_valve v;
+
+	s->passive[k] = in->P_line_Pa[k] < p->P_arm_Pa || V < p->V_min_mps;
+	if (s->passive[k])
+		ph = ABS_PHASE_BUILD;
+	else
+		ph = next_phase(p, s->phase[k], s->aw_mps2[k], s->lam[k],
+		                abs_threshold(p, s, k), in->Pw_Pa[k], s->P_dump_Pa[k]);
+
+	/* entry into phase 3; the valve of the phase now in force */
+	if (ph == ABS_PHASE_DUMP && s->phase[k] != ABS_PHASE_DUMP) {
+		s->P_dump_Pa[k] = in->Pw_Pa[k];
+		s->cycles[k]++;
+	}
+	s->phase[k] = ph;
+	v = phase_valve(p, ph);
+	/* EBD: the rear pressure may not rise while the rear slips more than
+	 * the fronts (fronts are processed first) */
+	if (p->ebd && k >= 2 && !s->passive[k] && valve_raises(v) &&
+	    abs_ebd_hold(s->lam[k], s->lam[0], s->lam[1], p->ebd_margin))
+		v = VALVE_HOLD;
+	int changed = v != s->valve[k];
+	s->valve[k] = v;
+	return changed;
+}
+
+unsigned abs_tick(const abs_params *p, abs_state *s, const absim_sensors *in,
+                  const absim_truth *tr)
 {
 	double Ts = p->period_s;
-	double rw = in->rw_m;
+	double rw = p->rw_m;
 	double u[ABS_NWHEELS];
 	unsigned changed = 0;
 	int k;
-
-	if (p->mode == ABS_ADAPTIVE)
-		return adaptive_tick(p, s, in);
 
 	/* 1. samples, wheel accelerations, previous samples */
 	for (k = 0; k < ABS_NWHEELS; k++) {
@@ -272,59 +270,20 @@ unsigned abs_tick(const abs_params *p, abs_state *s, const abs_sense *in)
 		s->omega_prev[k] = om;
 	}
 	s->have_prev = 1;
-
-	/* reference speeds */
-	if (p->reference == ABS_REF_ESTIMATED) {
-		double v = s->V_ref_est_mps - ref_decel(p, in->mu_road) * Ts;
-
+	if (p->mode == ABS_OFF) {
 		for (k = 0; k < ABS_NWHEELS; k++)
-			if (u[k] > v)
-				v = u[k];
-		s->V_ref_est_mps = v;
-		for (k = 0; k < ABS_NWHEELS; k++)
-			s->V_ref_mps[k] = v;
-	} else {
-		for (k = 0; k < ABS_NWHEELS; k++)
-			s->V_ref_mps[k] = in->V_true_mps[k];
+			s->passive[k] = 0;
+		return 0;
 	}
 
+	reference_speeds(p, s, tr, u);
 	for (k = 0; k < ABS_NWHEELS; k++) {
 		double V = s->V_ref_mps[k];
-		double lam1 = abs_threshold(p, s, k);
-		abs_phase ph;
-		abs_valve v;
 
 		/* 2. controller slip */
 		s->lam[k] = clampd((V - u[k]) / fmax(V, p->V_eps_mps), -1.0, 1.0);
-
-		if (p->mode == ABS_OFF) {
-			s->passive[k] = 0;
-			continue;
-		}
-
-		/* 3. passive condition, then the row of the current phase */
-		s->passive[k] = in->P_line_Pa[k] < p->P_arm_Pa || V < p->V_min_mps;
-		if (s->passive[k])
-			ph = ABS_PHASE_BUILD;
-		else
-			ph = next_phase(p, s->phase[k], s->aw_mps2[k], s->lam[k], lam1,
-			                in->Pw_Pa[k], s->P_dump_Pa[k]);
-
-		/* 4. entry into phase 3; the valve of the phase now in force */
-		if (ph == ABS_PHASE_DUMP && s->phase[k] != ABS_PHASE_DUMP) {
-			s->P_dump_Pa[k] = in->Pw_Pa[k];
-			s->cycles[k]++;
-		}
-		s->phase[k] = ph;
-		v = phase_valve(p, ph);
-		/* EBD: the rear pressure may not rise while the rear slips more
-		 * than the fronts (fronts are processed first) */
-		if (p->ebd && k >= 2 && !s->passive[k] && valve_raises(v) &&
-		    abs_ebd_hold(s->lam[k], s->lam[0], s->lam[1], p->ebd_margin))
-			v = VALVE_HOLD;
-		if (v != s->valve[k])
+		if (wheel_step(p, s, in, k))
 			changed |= 1u << k;
-		s->valve[k] = v;
 	}
 	return changed;
 }
@@ -408,7 +367,7 @@ const char *abs_valve_name(abs_valve v)
 
 const char *abs_mode_name(abs_mode m)
 {
-	static const char *const names[] = { "off", "fixed", "variable", "adaptive" };
+	static const char *const names[] = { "off", "fixed", "variable", "adaptive", "plugin" };
 
 	if ((unsigned)m < sizeof names / sizeof names[0])
 		return names[m];

@@ -104,6 +104,9 @@ typedef struct {
 	  .off = offsetof(absim_params, f) + \
 	  0 * sizeof(char[_Generic(((absim_params *)0)->f, road_segments: 1, default: -1)]), \
 	  .scale = 1, .lo = 0.01, .lo_b = GE, .hi = 2, .hi_b = LE, .doc = d }
+#define STRK(sec, k, f, d) \
+	{ .section = sec, .key = k, .type = K_STRING, .unit = "", .off = offsetof(absim_params, f), \
+	  .size = sizeof(((absim_params *)0)->f), .scale = 1, .doc = d }
 #define BOOLK(sec, k, f, d) \
 	{ .section = sec, .key = k, .type = K_BOOL, .unit = "", .off = FIELD_INT(f), \
 	  .scale = 1, .names = bool_names, .doc = d }
@@ -112,7 +115,8 @@ static const char *const bool_names[] = { "off", "on", NULL };
 static const char *const bool_false[] = { "off", "false", "no", "0", NULL };
 static const char *const bool_true[] = { "on", "true", "yes", "1", NULL };
 static const char *const peak_mode_names[] = { "load", "constant", NULL };
-static const char *const abs_mode_names[] = { "off", "fixed", "variable", "adaptive", NULL };
+static const char *const abs_mode_names[] = { "off", "fixed", "variable", "adaptive",
+                                              "plugin", NULL };
 static const char *const proportioning_names[] = { "valve", "ebd", NULL };
 static const char *const select_low_names[] = { "off", "on", "split", NULL };
 static const char *const abs_ref_names[] = { "true", "estimated", NULL };
@@ -422,6 +426,13 @@ static const key_def key_table[] = {
 	      "adaptive: pressure memory (off: re-apply as the fixed mode does)"),
 	BOOLK("abs", "adaptive_adapt", abs.ecu.use_adapt,
 	      "adaptive: thresholds and step rate adapt to a_est (off: the a_lo values)"),
+	STRK("abs", "plugin", abs.plugin,
+	     "plugin: the controller's shared object (absim-controller(3)); relative to "
+	     "the preset file's directory (to the current one for --set)"),
+	STRK("abs", "plugin_args", abs.plugin_args,
+	     "plugin: the argument string its create() gets"),
+	BOOLK("abs", "plugin_truth", abs.plugin_truth,
+	      "plugin: give it the truth record (true slip, reference, road mu, analysis)"),
 
 	/* [solver]: doc/model.md 2.1, 2.2, 9.1, 14 */
 	ENUMK("solver", "wheel", solver.wheel, wheel_names,
@@ -1113,6 +1124,32 @@ static char *ctx_reader(char *str, int num, void *stream)
 	return c->err_line ? NULL : str;
 }
 
+/* abs.plugin read from the file at path: a relative path is taken from
+ * that file's directory, and the file is noted as the one that names it
+ * (such a plugin needs --allow-plugins). */
+static int plugin_from_file(absim_params *p, const char *path, char *msg, size_t len)
+{
+	abs_params *a = &p->abs;
+	const char *slash = strrchr(path, '/');
+	char buf[sizeof a->plugin];
+
+	if (a->plugin[0] && a->plugin[0] != '/' && slash) {
+		int n = snprintf(buf, sizeof buf, "%.*s/%s", (int)(slash - path), path, a->plugin);
+		if (n < 0 || (size_t)n >= sizeof buf) {
+			snprintf(msg, len, "the path from the preset's directory is longer than "
+			         "%zu characters", sizeof buf - 1);
+			return -1;
+		}
+		memcpy(a->plugin, buf, sizeof buf);
+	}
+	if (strlen(path) >= sizeof a->plugin_from) {
+		snprintf(msg, len, "the preset's path is too long to name the plugin's origin");
+		return -1;
+	}
+	snprintf(a->plugin_from, sizeof a->plugin_from, "%s", path);
+	return 0;
+}
+
 static int ctx_handler(void *user, const char *section, const char *name,
                        const char *value)
 {
@@ -1143,6 +1180,11 @@ static int ctx_handler(void *user, const char *section, const char *name,
 	}
 	c->given_line[k] = line;
 	if (key_apply(c->p, k, value, 0, c->given_line, msg, sizeof msg) != 0) {
+		fail(c, line, "%s.%s: %s", section, name, msg);
+		return 0;
+	}
+	if (key_table[k].off == offsetof(absim_params, abs.plugin) &&
+	    plugin_from_file(c->p, c->path, msg, sizeof msg) != 0) {
 		fail(c, line, "%s.%s: %s", section, name, msg);
 		return 0;
 	}
@@ -1269,6 +1311,8 @@ static int apply_override(absim_params *p, const char *assignment, const char *o
 		return -2;
 	}
 	free(value);
+	if (key_table[k].off == offsetof(absim_params, abs.plugin))
+		p->abs.plugin_from[0] = '\0';    /* named on the command line */
 	if (o) {
 		o->set[k] = assignment;
 		o->option[k] = option;

@@ -30,7 +30,9 @@
 #include <string.h>
 #include <time.h>
 
+#include "abs_ctrl.h"
 #include "dae.h"
+#include "plugin.h"
 #include "road.h"
 #include "sim.h"
 
@@ -144,7 +146,7 @@ struct sim {
 	sim_sample rec;
 	int rec_valid;
 
-	/* POINTER MEMBERS: these four and no others.  A snapshot
+	/* POINTER MEMBERS: these five and no others.  A snapshot
 	 * (sim_snapshot_take) is a copy of this whole struct value, so every
 	 * plain field added above is captured without further code; restore
 	 * keeps the target's values of these four (its own solver, recorder
@@ -156,6 +158,7 @@ struct sim {
 	sim_sink_fn rec_fn;
 	void *rec_ctx;
 	sim_snapring *ring;      /* automatic snapshots (sim_set_snapring)    */
+	abs_plugin *plug;        /* abs.plugin given: the plugin's instance   */
 };
 
 static double now_s(void)
@@ -178,6 +181,32 @@ static void set_err(sim *s, const char *fmt, ...)
 static int abs_fitted(const sim *s)
 {
 	return s->p.abs.mode != ABS_OFF;
+}
+
+/* The controller in force, as the table's functions take it. */
+static abs_ctrl ctrl_of(sim *s)
+{
+	abs_ctrl c = { &s->p.abs, &s->abs, s->plug, s->err, sizeof s->err };
+	return c;
+}
+
+static const abs_ctrl_type *ctrl_type(const sim *s)
+{
+	return abs_ctrl_of(s->p.abs.mode);
+}
+
+/* A read-only view for the functions that take a const abs_ctrl (the
+ * descriptor, the threshold): nothing is written through it. */
+static abs_ctrl ctrl_view(const sim *s)
+{
+	abs_ctrl c = { &s->p.abs, (abs_state *)&s->abs, s->plug, NULL, 0 };
+	return c;
+}
+
+static double ctrl_threshold(const sim *s, int k)
+{
+	abs_ctrl c = ctrl_view(s);
+	return ctrl_type(s)->threshold(&c, k);
 }
 
 /* Pw is a state of its own with the ABS fitted (modulator) or with the
@@ -631,21 +660,15 @@ static double next_corner(const sim *s, double t)
 
 /* ---- events ------------------------------------------------------------ */
 
-static double reference_speed(const sim *s, int k)
-{
-	if (s->p.abs.reference == ABS_REF_ESTIMATED)
-		return s->abs.V_ref_est_mps;
-	return vehicle_heading_speed(&s->p.vehicle, k, s->y[IX_VX], s->y[IX_VY],
-	                             s->y[IX_R], steer_at(s, &s->mode, s->t));
-}
-
 static void record_lock(sim *s, int k, double t)
 {
 	if (!isnan(s->t_lock[k]))
 		return;
 	s->t_lock[k] = t;
+	abs_ctrl c = ctrl_view(s);
 	s->lock_passive[k] = abs_fitted(s) &&
-	                     reference_speed(s, k) < s->p.abs.V_min_mps;
+	                     abs_ctrl_role(abs_ctrl_desc(&c), (int)s->abs.phase[k]) ==
+	                     ABSIM_ROLE_PASSIVE;
 }
 
 /* ---- the path driver ---------------------------------------------------- */
@@ -941,26 +964,41 @@ static int ida_advance(sim *s, double t1)
 	return 0;
 }
 
-static void sense(const sim *s, abs_sense *in)
+/* The two input records of a tick (include/absim/controller.h): what an
+ * ECU measures, and what only the simulation knows. */
+static void sense(sim *s, absim_sensors *in, absim_truth *tr)
 {
 	input_modes m = s->mode;
 	brake_line bl;
+	model_params tmp;
 
 	in->t_s = s->t;
 	line_at(s, &m, pedal_at(s, &m, s->t), &bl);
 	double d = steer_at(s, &m, s->t);
+	const model_params *mp = model_at(s, s->y, &tmp);
 	for (int k = 0; k < 4; k++) {
 		in->omega_radps[k] = s->y[IX_W0 + k];
-		in->V_true_mps[k] = vehicle_heading_speed(&s->p.vehicle, k, s->y[IX_VX],
-		                                          s->y[IX_VY], s->y[IX_R], d);
 		in->P_line_Pa[k] = circuit_line(&bl, k);
 		in->Pw_Pa[k] = s->y[IX_PW0 + k];
+		tr->V_ref_mps[k] = vehicle_heading_speed(&s->p.vehicle, k, s->y[IX_VX],
+		                                         s->y[IX_VY], s->y[IX_R], d);
+		double u = s->p.vehicle.rw_m * s->y[IX_W0 + k];
+		tr->slip[k] = (tr->V_ref_mps[k] - u) / fmax(tr->V_ref_mps[k], s->p.solver.V_eps_mps);
+		tr->mu_road[k] = vehicle_wheel_mu(mp, k);
 	}
-	in->rw_m = s->p.vehicle.rw_m;
-	in->mu_road = s->mp.mu_road;
 	in->P_mc_Pa = bl.Pmc_Pa;
 	in->ax_mps2 = s->y[IX_AX];
+	in->ay_mps2 = HAS_AY(s) ? s->y[IX_AY] : 0.0;
 	in->brake_switch = pedal_at(s, &m, s->t) > 0.0;
+	tr->mu_nominal = s->mp.mu_road;
+	tr->t_analysis_s = s->t_stab;
+	tr->zeta_pair = s->stab.zeta_pair;
+	tr->spin = s->stab.spin;
+	for (int i = 0; i < 3; i++) {
+		tr->eig_re[i] = s->stab.re[i];
+		tr->eig_im[i] = s->stab.im[i];
+	}
+	tr->t_brake_s = s->t_b;
 }
 
 static void analyse(sim *s)
@@ -984,23 +1022,34 @@ static void analyse(sim *s)
 	stability_analyze(mp, &io.in, &x, o.Fz_N, o.slip, s->p.solver.jac,
 	                  s->p.abs.sigma_spin, &s->stab);
 	s->t_stab = s->t;
-	s->thr_rear_used = abs_threshold(&s->p.abs, &s->abs, W_RL);
+	s->thr_rear_used = abs_fitted(s) ? ctrl_threshold(s, W_RL) : NAN;
 	s->t_thr = s->t;
-	if (s->p.abs.mode == ABS_VARIABLE && s->t >= s->t_b - T_SAME_S)
-		abs_update_threshold(&s->p.abs, &s->abs, s->stab.zeta_pair, s->stab.spin,
-		                     s->p.solver.stab_dt_s);
+	const abs_ctrl_type *ct = ctrl_type(s);
+	if (ct->analysed && s->t >= s->t_b - T_SAME_S) {
+		abs_ctrl c = ctrl_of(s);
+		absim_sensors in;
+		absim_truth tr;
+		sense(s, &in, &tr);
+		ct->analysed(&c, &tr);
+	}
 }
 
-/* Work at tick j (doc/model.md 14.1 steps 1 and 3). */
-static void do_tick(sim *s)
+/* Work at tick j (doc/model.md 14.1 steps 1 and 3); 0, or -1 when the
+ * controller failed (its message in s->err). */
+static int do_tick(sim *s)
 {
 	if (s->p.solver.wheel != WHEEL_IDA)
 		modes_at(s, s->t, &s->mode);
-	abs_sense in;
-	sense(s, &in);
+	absim_sensors in;
+	absim_truth tr;
+	sense(s, &in, &tr);
 	if (s->p.abs.wheel_teeth > 0.0)
 		abs_tooth_sample(&s->p.abs, &s->abs.tooth, s->t, in.omega_radps, in.omega_radps);
-	unsigned changed = abs_tick(&s->p.abs, &s->abs, &in);
+	const abs_ctrl_type *ct = ctrl_type(s);
+	abs_ctrl c = ctrl_of(s);
+	unsigned changed = 0;
+	if (ct->tick(&c, &in, ct->truth(&s->p.abs) ? &tr : NULL, &changed) != 0)
+		return -1;
 	driver_tick(s);
 	if (changed && abs_fitted(s)) {
 		s->stats.valve_restarts++;
@@ -1009,6 +1058,7 @@ static void do_tick(sim *s)
 	}
 	if (!s->no_stability && s->tick % s->n_stab == 0)
 		analyse(s);
+	return 0;
 }
 
 static sim_status finish(sim *s, sim_status st)
@@ -1121,7 +1171,8 @@ static sim_status advance_tick(sim *s)
 		record(s);
 		return finish(s, SIM_END);
 	}
-	do_tick(s);
+	if (do_tick(s) != 0)
+		return finish(s, SIM_ERR_CONTROLLER);
 	if (s->tick % s->n_stab == 0)
 		record(s);
 	if (s->ring)
@@ -1138,6 +1189,9 @@ void sim_current_sample(const sim *s, sim_sample *out)
 	const double *y = s->y;
 	model_params tmp;
 	const model_params *mp = model_at(s, y, &tmp);
+	abs_ctrl c = ctrl_view(s);
+	const abs_ctrl_type *ct = ctrl_type(s);
+	const absim_controller *desc = abs_ctrl_desc(&c);
 
 	if (s->p.solver.wheel == WHEEL_IDA)
 		m = s->mode;
@@ -1184,6 +1238,7 @@ void sim_current_sample(const sim *s, sim_sample *out)
 		w->Tb_Nm = s->p.solver.wheel == WHEEL_IDA ? o.Tb_eff_Nm[k] : io.in.Tb_Nm[k];
 		w->Td_Nm = io.in.Td_Nm[k];
 		w->phase = abs_fitted(s) ? (int)s->abs.phase[k] : 0;
+		w->role = abs_ctrl_role(desc, w->phase);
 		w->valve = (int)s->abs.valve[k];
 		w->abs_cycles = s->abs.cycles[k];
 		w->lam_ctrl = s->abs.lam[k];
@@ -1198,12 +1253,12 @@ void sim_current_sample(const sim *s, sim_sample *out)
 	out->stab = s->stab;
 	out->t_stab_s = s->t_stab;
 	out->abs_mode = (int)s->p.abs.mode;
-	out->slip_thr_front = abs_fitted(s) ? abs_threshold(&s->p.abs, &s->abs, W_FL) : NAN;
+	out->slip_thr_front = abs_fitted(s) ? ct->threshold(&c, W_FL) : NAN;
 	/* In force at this instant: at an analysis instant the one the ABS used
 	 * there, not the update that acts from the next tick on (doc/model.md 14.1). */
 	out->slip_thr_rear = !abs_fitted(s) ? NAN
 	                     : s->t_thr == s->t ? s->thr_rear_used
-	                     : abs_threshold(&s->p.abs, &s->abs, W_RL);
+	                     : ct->threshold(&c, W_RL);
 	out->mu_road = s->mp.mu_road;
 	out->road_s_m = s->ix_s >= 0 && s->road_live ? y[s->ix_s] - s->s_origin : NAN;
 	out->abs_decel_est_mps2 = s->p.abs.mode == ABS_ADAPTIVE ? s->abs.ecu.a_est_mps2 : NAN;
@@ -1361,7 +1416,24 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 	s->p.abs.ecu.Po_rear_Pa = p->brake.Por_Pa;
 	s->p.abs.ecu.Iw_kgm2 = p->vehicle.Iw_kgm2;
 	s->p.abs.ecu.mass_kg = p->vehicle.mass_kg;
-	abs_init(&s->p.abs, &s->abs, s->y + IX_W0, s->V0);
+	s->p.abs.rw_m = p->vehicle.rw_m;
+	s->p.abs.analysis_dt_s = p->solver.stab_dt_s;
+	if (p->abs.plugin[0]) {
+		s->plug = plugin_new(&s->p.abs, err, errlen);
+		if (!s->plug) {
+			free(s);
+			return NULL;
+		}
+	}
+	abs_ctrl c = ctrl_of(s);
+	if (!ctrl_type(s)->init || ctrl_type(s)->init(&c, s->y + IX_W0, s->V0) != 0 ||
+	    (s->p.abs.mode == ABS_PLUGIN && !s->plug)) {
+		snprintf(err, errlen, "%s", s->p.abs.mode == ABS_PLUGIN && !s->plug
+		         ? "abs.mode = plugin needs abs.plugin = PATH" : s->err);
+		plugin_free(s->plug);
+		free(s);
+		return NULL;
+	}
 	abs_tooth_init(&s->p.abs, &s->abs.tooth, 0.0, s->y + IX_W0);
 	road_locate(s);  /* s = 0: the wheels at their offsets (from the start) */
 
@@ -1395,8 +1467,7 @@ static sim *sim_create(const absim_params *p, double delta_rad, int no_stability
 	}
 	/* Tick 0 (doc/model.md 14.1: ABS tick and analysis on the state at t = 0). */
 	s->tick = 0;
-	do_tick(s);
-	if (s->need_restart && restart(s, 0) != 0) {
+	if (do_tick(s) != 0 || (s->need_restart && restart(s, 0) != 0)) {
 		snprintf(err, errlen, "%s", s->err);
 		sim_free(s);
 		return NULL;
@@ -1581,6 +1652,7 @@ void sim_free(sim *s)
 	if (!s)
 		return;
 	dae_free(s->dae);
+	plugin_free(s->plug);
 	free(s);
 }
 
@@ -1643,6 +1715,7 @@ const char *sim_strerror(sim_status st)
 	case SIM_ERR_SOLVER: return "solver failure";
 	case SIM_ERR_NONFINITE: return "non-finite state";
 	case SIM_ERR_REVERSE: return "vehicle reversed before stopping";
+	case SIM_ERR_CONTROLLER: return "the ABS controller failed";
 	}
 	return "unknown status";
 }
@@ -1695,46 +1768,55 @@ void sim_set_mu(sim *s, double mu)
 	want_restart(s, RESTART_COLD);
 }
 
-void sim_set_abs_mode(sim *s, abs_mode m)
+int sim_set_abs_mode(sim *s, abs_mode m)
 {
 	s->eval_cached = 0;
-	if (s->done || m == s->p.abs.mode)
-		return;
-	int was_fitted = abs_fitted(s);
+	const abs_ctrl_type *to = abs_ctrl_of(m);
+	if (s->done || m == s->p.abs.mode || !to || (to->needs_plugin && !s->plug))
+		return 0;
+	abs_mode from = s->p.abs.mode;
+	abs_switch w;
+	input_modes md = s->mode;
+	brake_line bl;
+	line_at(s, &md, pedal_at(s, &md, s->t), &bl);
+	for (int k = 0; k < 4; k++) {
+		w.omega_radps[k] = s->y[IX_W0 + k];
+		w.P_line_Pa[k] = circuit_line(&bl, k);
+		w.Pw_Pa[k] = s->y[IX_PW0 + k];
+	}
+	w.V0_mps = hypot(s->y[IX_VX], s->y[IX_VY]);
 	s->p.abs.mode = m;
-	if (!was_fitted) {
-		/* The unit is switched in: phases start over from the current
-		 * wheel speeds; Pw starts at the line pressure (already in y). */
-		int c[4];
-		for (int k = 0; k < 4; k++)
-			c[k] = s->abs.cycles[k];
-		abs_init(&s->p.abs, &s->abs, s->y + IX_W0, hypot(s->y[IX_VX], s->y[IX_VY]));
-		for (int k = 0; k < 4; k++)
-			s->abs.cycles[k] = s->abs.ecu.cycles[k] = c[k];
-	} else if (m == ABS_ADAPTIVE) {
-		int c[4];
-		for (int k = 0; k < 4; k++)
-			c[k] = s->abs.cycles[k];
-		abs_init(&s->p.abs, &s->abs, s->y + IX_W0, hypot(s->y[IX_VX], s->y[IX_VY]));
-		for (int k = 0; k < 4; k++)
-			s->abs.cycles[k] = s->abs.ecu.cycles[k] = c[k];
-	} else if (m == ABS_FIXED) {
-		s->abs.lam1_rear = s->p.abs.slip_threshold_rear;
-	} else if (m == ABS_VARIABLE) {
-		s->abs.lam1_rear = s->p.abs.slip_threshold_rear_min;
-		s->abs.zeta_init = 0;
-	}
-	if (m == ABS_ADAPTIVE) {
-		/* The ECU starts from the current wheel speeds; with its valves
-		 * open it takes the wheel pressures to be the line pressures. */
-		input_modes md = s->mode;
-		brake_line bl;
-		line_at(s, &md, pedal_at(s, &md, s->t), &bl);
-		for (int k = 0; k < 4; k++)
-			s->abs.ecu.P_est_Pa[k] = s->abs.ecu.valve[k] == VALVE_APPLY
-			                         ? circuit_line(&bl, k) : s->y[IX_PW0 + k];
-	}
+	abs_ctrl c = ctrl_of(s);
+	/* the row carries over what the controllers share, or starts over */
+	int rc = to->switch_in(&c, from, &w);
 	want_restart(s, RESTART_COLD);
+	if (rc != 0) {
+		s->p.abs.mode = from;
+		return -1;
+	}
+	return 0;
+}
+
+const absim_controller *sim_controller(const sim *s)
+{
+	abs_ctrl c = ctrl_view(s);
+	return abs_ctrl_desc(&c);
+}
+
+const char *sim_abs_label(const sim *s)
+{
+	if (s->p.abs.mode == ABS_PLUGIN)
+		return sim_controller(s)->name;
+	return abs_mode_name(s->p.abs.mode);
+}
+
+const char *sim_phase_name(const sim *s, int ph)
+{
+	const absim_controller *d = sim_controller(s);
+
+	if (ph == 0)
+		return "none";
+	return ph > 0 && ph < d->nphases ? d->phase_names[ph] : "?";
 }
 
 /* ---- snapshots (sim.h) ------------------------------------------------- */

@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "abs_ctrl.h"
 #include "absim.h"
 #include "charts.h"
 #include "numfmt.h"
@@ -145,7 +146,8 @@ int summary_add(summary *m, const sim_sample *s)
 		m->lock_passive[k] = s->w[k].lock_passive;
 		m->cycles[k] = s->w[k].abs_cycles;
 		if (s->braking) {
-			if (s->w[k].phase > 1 && dt > 0)
+			int role = s->w[k].role;
+			if (role != ABSIM_ROLE_OFF && role != ABSIM_ROLE_PASSIVE && dt > 0)
 				m->abs_active_time[k] += dt;
 			if (s->w[k].slip > m->max_slip[k])
 				m->max_slip[k] = s->w[k].slip;
@@ -474,6 +476,9 @@ void summary_write_json(const summary *m, FILE *f)
 	jstr(f, "preset", m->preset);
 	jstr(f, "abs_mode", abs_mode_name(p->abs.mode));
 	jstr(f, "abs_reference", p->abs.reference == ABS_REF_ESTIMATED ? "estimated" : "true");
+	jstr(f, "truth", abs_ctrl_truth(&p->abs) ? "on" : "off");
+	if (p->abs.mode == ABS_PLUGIN)
+		jstr(f, "abs_plugin", p->abs.plugin);
 	jstr(f, "wheel_integrator", p->solver.wheel == WHEEL_IDA ? "ida" : "analytic");
 	jstr(f, "status", sim_strerror(m->status));
 	jkey(f, "mu", p->mu, 1);
@@ -548,6 +553,10 @@ void summary_write_text(const summary *m, FILE *f)
 	        m->preset, p->mu, p->maneuver.speed_kph, p->maneuver.pedal_kgf,
 	        p->maneuver.steer_deg, abs_mode_name(p->abs.mode),
 	        p->solver.wheel == WHEEL_IDA ? "IDA" : "analytic wheels");
+	fprintf(f, "  truth: %s", abs_ctrl_truth(&p->abs) ? "on" : "off");
+	if (p->abs.mode == ABS_PLUGIN)
+		fprintf(f, " (plugin %s)", p->abs.plugin);
+	fputc('\n', f);
 	if (!v->road_uniform) {
 		fputs("  road not uniform: mean mu under", f);
 		for (int k = 0; k < ABSIM_NWHEELS; k++) {

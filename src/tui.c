@@ -35,6 +35,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "abs_ctrl.h"
 #include "cli.h"
 #include "outfile.h"
 #include "record.h"
@@ -518,9 +519,13 @@ static void live_abs(tui_app *a)
 
 		if (!targeted(a, j) || r->done)
 			continue;
-		m = (abs_mode)(((int)sim_params(r->s)->abs.mode + 1) % ABS_NMODES);
-		sim_set_abs_mode(r->s, m);
-		tui_run_input(r, "ABS %s", abs_mode_name(m));
+		const absim_params *p = sim_params(r->s);
+		m = abs_ctrl_next(p->abs.mode, p->abs.plugin[0] != '\0');
+		if (sim_set_abs_mode(r->s, m) != 0) {
+			set_msg(a, 1, "ABS %s: %s", abs_mode_name(m), sim_error(r->s));
+			return;
+		}
+		tui_run_input(r, "ABS %s", sim_abs_label(r->s));
 	}
 	set_msg(a, 0, "ABS %s", abs_mode_name(m));
 }

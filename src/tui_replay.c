@@ -46,6 +46,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "abs_ctrl.h"
 #include "cleanup.h"
 #include "plot.h"
 #include "preset.h"
@@ -463,7 +464,7 @@ static int branch_input_key(tui_app *a, int ch)
 		tui_set_msg(a, 0, "branch input: mu %.2f (b branches)", R.mu);
 		return 1;
 	case 'a':
-		R.abs = (abs_mode)(((int)R.abs + 1) % ABS_NMODES);
+		R.abs = abs_ctrl_next(R.abs, a->run[0].given.abs.plugin[0] != '\0');
 		R.set_abs = 1;
 		tui_set_msg(a, 0, "branch input: ABS %s (b branches)", abs_mode_name(R.abs));
 		return 1;

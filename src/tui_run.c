@@ -116,12 +116,17 @@ void tui_events_observe(tui_events *ev, const sim_sample *smp, const absim_param
 		int ph = w->phase, pas;
 
 		if (ph != ev->phase[k]) {
-			if (ph == ABS_PHASE_DUMP)
-				tui_events_add(ev, smp->t_s, k, TUI_EV_DUMP, "dump (3)");
-			else if (ph == ABS_PHASE_REACCEL)
-				tui_events_add(ev, smp->t_s, k, TUI_EV_HOLD, "hold (4)");
-			else if (ph == ABS_PHASE_REAPPLY)
-				tui_events_add(ev, smp->t_s, k, TUI_EV_REAPPLY, "reapply (5)");
+			/* by the phase's role, so for every controller */
+			char txt[32];
+			int role = w->role;
+			tui_event_kind kind = role == ABSIM_ROLE_DUMP ? TUI_EV_DUMP
+			                      : role == ABSIM_ROLE_REAPPLY ? TUI_EV_REAPPLY
+			                                                   : TUI_EV_HOLD;
+			snprintf(txt, sizeof txt, "%s (%d)", role == ABSIM_ROLE_DUMP ? "dump"
+			         : role == ABSIM_ROLE_REAPPLY ? "reapply" : "hold", ph);
+			if (role == ABSIM_ROLE_DUMP || role == ABSIM_ROLE_REAPPLY ||
+			    role == ABSIM_ROLE_HOLD || role == ABSIM_ROLE_REACCEL)
+				tui_events_add(ev, smp->t_s, k, kind, txt);
 			ev->phase[k] = ph;
 		}
 		if (!ev->locked[k] && w->omega_radps <= TUI_EV_LOCK_RADPS) {

@@ -192,7 +192,7 @@ static int wheel_state(const tui_run *r, const sim_sample *c, int k, char *buf, 
 	if (!c->braking || w->p_line_Pa < p->abs.P_arm_Pa || w->V_mps < p->abs.V_min_mps)
 		snprintf(buf, len, "%d passive", w->phase);
 	else
-		snprintf(buf, len, "%d %s", w->phase, abs_phase_name((abs_phase)w->phase));
+		snprintf(buf, len, "%d %s", w->phase, sim_phase_name(r->s, w->phase));
 	return w->phase;
 }
 
@@ -213,7 +213,7 @@ static void draw_status(tui_app *a)
 	st.mu = p->mu;
 	st.pedal_kgf = p->maneuver.pedal_kgf;
 	st.steer_deg = tui_steer_now_deg(r->s);
-	st.abs_mode = abs_mode_name(p->abs.mode);
+	st.abs_mode = sim_abs_label(r->s);
 	tui_status_line(line, sizeof line, a->L.cols, &st);
 	attrset(at);
 	mvhline(0, 0, ' ' | at, a->L.cols);
@@ -935,7 +935,7 @@ static void draw_chead(tui_app *a, int j)
 	x = h.x + 2;
 	putf(h.y, x, h.w - 2, A_NORMAL,
 	     "%s ABS %-8s t=%6.3fs V %5.1f km/h r %+6.3f", pre,
-	     abs_mode_name(sim_params(r->s)->abs.mode), c->t_s, c->V_mps * 3.6, c->r_radps);
+	     sim_abs_label(r->s), c->t_s, c->V_mps * 3.6, c->r_radps);
 	x += 61;
 	put(h.y, x, h.w - x, verdict_attr(a, v), tui_stab_label(v));
 	x += 10;

@@ -29,7 +29,7 @@ compare() {
 	}
 	# JSON tokens of file f into tok[], count returned; the value after
 	# a timing key becomes "(timing)".
-	function jsontok(f, tok,   line, n, t, skip) {
+	function jsontok(f, tok,   line, n, t, skip, skiptruth) {
 		n = 0; skip = 0
 		while ((getline line < f) > 0) {
 			while (line != "") {
@@ -39,6 +39,10 @@ compare() {
 					t = substr(line, 1, RLENGTH); line = substr(line, RLENGTH + 1)
 				}
 				if (t == ":" || t == ",") continue
+				# "truth" (on|off) came after the references were
+				# made: its key and value are not compared
+				if (t == "\"truth\"") { skiptruth = 1; continue }
+				if (skiptruth) { skiptruth = 0; continue }
 				if (skip && t != "") { t = "(timing)"; skip = 0 }
 				if (t == "\"wall_s\"") skip = 1
 				tok[++n] = t

@@ -22,7 +22,8 @@
 typedef struct {
 	abs_params p;
 	abs_state s;
-	abs_sense in;
+	absim_sensors in;
+	absim_truth tr;
 } rig;
 
 /* doc/model.md 7.3, 7.5, 8.2 defaults (params_default lives in another module). */
@@ -62,7 +63,7 @@ static void set_V(rig *r, double V)
 	int k;
 
 	for (k = 0; k < ABS_NWHEELS; k++)
-		r->in.V_true_mps[k] = V;
+		r->tr.V_ref_mps[k] = V;
 }
 
 /* Parameters already in r->p; every wheel rolls at V, line 5 MPa, Pw 2 MPa. */
@@ -79,8 +80,8 @@ static void rig_start(rig *r, double V)
 	}
 	set_V(r, V);
 	r->in.t_s = 0.0;
-	r->in.rw_m = RW;
-	r->in.mu_road = 0.3;
+	r->p.rw_m = RW;
+	r->tr.mu_nominal = 0.3;
 	abs_init(&r->p, &r->s, omega0, V);
 }
 
@@ -99,7 +100,7 @@ static unsigned rig_tick(rig *r, const double u[ABS_NWHEELS])
 
 	for (k = 0; k < ABS_NWHEELS; k++)
 		r->in.omega_radps[k] = u[k] / RW;
-	m = abs_tick(&r->p, &r->s, &r->in);
+	m = abs_tick(&r->p, &r->s, &r->in, &r->tr);
 	r->in.t_s += TS;
 	return m;
 }
@@ -111,7 +112,7 @@ static unsigned rig_tick1(rig *r, int k, double u)
 	int i;
 
 	for (i = 0; i < ABS_NWHEELS; i++)
-		uu[i] = r->in.V_true_mps[i];
+		uu[i] = r->tr.V_ref_mps[i];
 	uu[k] = u;
 	return rig_tick(r, uu);
 }
@@ -120,7 +121,7 @@ static unsigned rig_tick1(rig *r, int k, double u)
  * 0.12 m/s per tick (-2.45 g) until it enters phase 3; returns its u. */
 static double drive_to_dump(rig *r, int k)
 {
-	double u = r->in.V_true_mps[k];
+	double u = r->tr.V_ref_mps[k];
 	int i;
 
 	rig_tick1(r, k, u);
@@ -152,7 +153,8 @@ static void test_names(void **state)
 	assert_string_equal(abs_mode_name(ABS_FIXED), "fixed");
 	assert_string_equal(abs_mode_name(ABS_VARIABLE), "variable");
 	assert_string_equal(abs_mode_name(ABS_ADAPTIVE), "adaptive");
-	assert_string_equal(abs_mode_name((abs_mode)4), "?");
+	assert_string_equal(abs_mode_name(ABS_PLUGIN), "plugin");
+	assert_string_equal(abs_mode_name((abs_mode)5), "?");
 }
 
 static void test_init(void **state)
@@ -215,10 +217,10 @@ static void test_slip_true_reference(void **state)
 
 	(void)state;
 	rig_new(&r, ABS_FIXED, 10.0);
-	r.in.V_true_mps[0] = 10.0;
-	r.in.V_true_mps[1] = 8.0;
-	r.in.V_true_mps[2] = 0.05;
-	r.in.V_true_mps[3] = 12.0;
+	r.tr.V_ref_mps[0] = 10.0;
+	r.tr.V_ref_mps[1] = 8.0;
+	r.tr.V_ref_mps[2] = 0.05;
+	r.tr.V_ref_mps[3] = 12.0;
 	rig_tick(&r, u);
 	assert_close(r.s.V_ref_mps[0], 10.0, 0.0);
 	assert_close(r.s.V_ref_mps[1], 8.0, 0.0);
@@ -754,7 +756,9 @@ static void test_abs_off(void **state)
 			assert_close(r.s.omega_prev[k], u[k] / RW, 1e-12);
 		}
 	}
-	assert_close(r.s.lam[3], 1.0, 1e-12);
+	/* off reads no truth record: the controller slip stays as abs_init
+	 * left it */
+	assert_close(r.s.lam[3], 0.0, 0.0);
 }
 
 /* Estimated reference: falls at a_ref with locked wheels. */
@@ -776,7 +780,7 @@ static void test_reference_estimated_locked(void **state)
 		r.p.reference = ABS_REF_ESTIMATED;
 		r.p.ref_decel_g = cases[c].ref_g;
 		rig_start(&r, 20.0);
-		r.in.mu_road = cases[c].mu;
+		r.tr.mu_nominal = cases[c].mu;
 		set_V(&r, 100.0);               /* ignored by the estimate */
 		for (i = 1; i <= 100; i++) {
 			rig_tick(&r, locked);

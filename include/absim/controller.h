@@ -50,21 +50,30 @@ enum absim_valve {
 };
 #define ABSIM_NVALVES 5
 
-/* The role of a phase.  Metrics (abs_cycles: entries into a DUMP-role
- * phase from another role; lock_after_passive: a lock while in a
- * PASSIVE-role phase), the event log, the dashboard and lesson triggers
- * ("the first dump") use roles, never phase numbers, so they hold for every
- * controller.  Phase index 0 is reserved for "no ABS" (role OFF); a
- * controller's own phases are 1 .. nphases-1. */
+/* The role of a phase.  Metrics, the event log, the dashboard and lesson
+ * triggers ("the first dump") use roles, never phase numbers, so they hold
+ * for every controller:
+ *   abs_cycles          entries into a DUMP-role phase from a phase whose
+ *                       role is neither DUMP nor HOLD (a HOLD inside a
+ *                       cycle followed by a DUMP continues that cycle);
+ *   abs_cycle_rate_hz   cycles per second of braking in a phase whose role
+ *                       is neither OFF nor PASSIVE;
+ *   lock_after_passive  the wheel locked while in a PASSIVE-role phase.
+ * Phase index 0 is reserved for "no ABS" (role OFF); a controller's own
+ * phases are 1 .. nphases-1. */
 enum absim_phase_role {
 	ABSIM_ROLE_OFF = 0,      /* no ABS action (the controller is off)     */
-	ABSIM_ROLE_PASSIVE = 1,  /* armed, following the driver (build)       */
+	ABSIM_ROLE_PASSIVE = 1,  /* armed or standing aside, the driver's
+	                            pressure passes (build)                  */
 	ABSIM_ROLE_APPLY = 2,    /* pressure (re)built, slowly or in steps    */
-	ABSIM_ROLE_HOLD = 3,     /* pressure held                             */
+	ABSIM_ROLE_HOLD = 3,     /* pressure held within a cycle              */
 	ABSIM_ROLE_DUMP = 4,     /* pressure released                         */
-	ABSIM_ROLE_REAPPLY = 5   /* fast re-apply after a dump                */
+	ABSIM_ROLE_REAPPLY = 5,  /* fast re-apply after a dump                */
+	ABSIM_ROLE_REACCEL = 6   /* the wheel re-accelerates after a dump
+	                            (pressure held or still released); a dump
+	                            from here starts a new cycle              */
 };
-#define ABSIM_NROLES 6
+#define ABSIM_NROLES 7
 
 /* What an ECU measures at a tick (copied fresh every tick). */
 typedef struct {
@@ -102,6 +111,9 @@ typedef struct {
 	double zeta_pair;
 	int spin;
 	double eig_re[3], eig_im[3];
+	double t_brake_s;                       /* brake onset: the pedal starts
+	                                           to move (its first movement
+	                                           may fall between ticks)       */
 } absim_truth;
 
 /* Calibration: the constants an ECU is programmed with, filled from the
@@ -137,6 +149,8 @@ typedef struct {
 	double kT_front, kT_rear;   /* brake torque per pressure, N m/Pa          */
 	double Po_front_Pa, Po_rear_Pa;  /* push-out pressures                    */
 	double wheel_teeth;         /* 0: ideal wheel-speed sensor                */
+	double analysis_period_s;   /* interval of the stability analysis
+	                               [solver.stab_dt_s]                         */
 } absim_calibration;
 
 /* What tick() returns for each wheel. */

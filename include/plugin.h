@@ -1,0 +1,64 @@
+/*
+ * plugin.h - controllers brought as shared objects (abs.mode = plugin; man
+ * absim-controller(3)).  The loader opens abs.plugin with dlopen(3), asks
+ * its entry symbol for ABSIM_CONTROLLER_ABI and checks the descriptor; an
+ * instance is the descriptor with its state for one run.  A plugin stays
+ * loaded until the process ends (its phase names label recorded samples).
+ *
+ * A plugin runs in absim's process.  While absim is inside one of its
+ * functions a crash (SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT) ends absim
+ * with "plugin NAME crashed (SIG...) at t = T s", exit 1, after the crash
+ * hook (the dashboard restores the terminal) and the removal of every
+ * temporary output file (cleanup.h); a sweep's or a procedure's worker
+ * process dies that way and its case fails.  An embedding (libabsim,
+ * Python) gets no such guard: the crash is the host's.
+ */
+#ifndef ABSIM_PLUGIN_H
+#define ABSIM_PLUGIN_H
+
+#include <stddef.h>
+
+#include "abs.h"
+#include "absim/controller.h"
+
+typedef struct abs_plugin abs_plugin;
+
+/* The descriptor of the plugin at path, loaded once per path and checked:
+ * NULL with a message naming the path (missing file, not a shared object,
+ * no entry symbol, ABI mismatch naming both versions, a malformed
+ * descriptor), which is exit 2. */
+const absim_controller *plugin_load(const char *path, char *err, size_t errlen);
+
+/* The path dlopen is given for abs.plugin: "./" before a name without a
+ * slash (dlopen would search the library path). */
+void plugin_path(const char *given, char *out, size_t outlen);
+
+/* A new instance for a run with calibration p (create() called with
+ * p->plugin_args): NULL with the message on failure (exit 2). */
+abs_plugin *plugin_new(const abs_params *p, char *err, size_t errlen);
+void plugin_free(abs_plugin *pl);
+/* The instance starts over: free() then create() (the live switch). */
+int plugin_restart(abs_plugin *pl, const abs_params *p, char *err, size_t errlen);
+const absim_controller *plugin_desc(const abs_plugin *pl);
+
+/* One tick: the outputs checked (valve 0..4, phase 1..nphases-1, signals
+ * finite or NaN); 0, or -1 with "plugin NAME: ..." naming the wheel and the
+ * time (the run fails, exit 1). */
+int plugin_tick(abs_plugin *pl, const absim_sensors *in, const absim_truth *tr,
+                absim_ctrl_output *out, char *err, size_t errlen);
+
+/* The instance's state for a snapshot: its size (0: the plugin does not
+ * allow snapshots) and a copy out or in. */
+size_t plugin_state_bytes(const abs_plugin *pl);
+void plugin_state_save(const abs_plugin *pl, void *buf);
+void plugin_state_load(abs_plugin *pl, const void *buf);
+
+/* The calibration record of include/absim/controller.h from the run's
+ * abs parameters (the sim fills the car's fields into p). */
+void plugin_calibration(const abs_params *p, absim_calibration *c);
+
+/* Called from the crash handler before absim ends (async-signal-safe
+ * code only): the dashboard restores the terminal there. */
+void plugin_set_crash_hook(void (*fn)(void));
+
+#endif

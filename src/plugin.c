@@ -1,0 +1,434 @@
+/*
+ * plugin.c - the loader and the guard of controller plugins (plugin.h).
+ *
+ * Loading: dlopen(RTLD_NOW | RTLD_LOCAL), dlsym(ABSIM_CONTROLLER_ENTRY),
+ * entry(ABSIM_CONTROLLER_ABI); the descriptor must carry that ABI number,
+ * a name, 2 .. ABSIM_CTRL_MAX_PHASES phases with names and roles (phase 0
+ * role OFF, the others not), at most ABSIM_CTRL_MAX_SIGNALS named signals,
+ * and create, tick and free.  Loaded plugins are kept in a small table for
+ * the life of the process and never closed.
+ *
+ * Every call into a plugin runs inside the guard: the plugin's name and the
+ * simulated time are noted in plain static variables, so that the handler
+ * of a fatal signal can name them with write(2) alone; it then calls the
+ * crash hook, removes the registered temporary files and _exit(1)s.  The
+ * handler runs on an alternate stack, so that a plugin's stack overflow is
+ * reported too.  Outside a plugin call the signal takes its default action.
+ */
+#define _XOPEN_SOURCE 700  /* sigaltstack, SA_ONSTACK */
+#include <dlfcn.h>
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cleanup.h"
+#include "plugin.h"
+
+#define MAX_LOADED 8
+
+struct abs_plugin {
+	const absim_controller *d;
+	void *state;
+	int truth;               /* abs.plugin_truth: tick() gets the record    */
+};
+
+static struct {
+	char path[ABS_PLUGIN_PATH_MAX + 2];
+	const absim_controller *d;
+} loaded[MAX_LOADED];
+static int nloaded;
+
+/* ---- the guard ---------------------------------------------------------- */
+
+static const char *volatile guard_name;  /* non-NULL inside a plugin call  */
+static volatile double guard_t;
+static void (*crash_hook)(void);
+static int guard_installed;
+static const int fatal[] = { SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT };
+
+void plugin_set_crash_hook(void (*fn)(void))
+{
+	crash_hook = fn;
+}
+
+static void put(const char *s)
+{
+	size_t n = strlen(s);
+
+	while (n > 0) {
+		ssize_t w = write(2, s, n);
+		if (w <= 0)
+			return;
+		s += w;
+		n -= (size_t)w;
+	}
+}
+
+/* t in seconds with four decimals, by integer arithmetic only. */
+static void put_time(double t)
+{
+	char buf[32];
+	int i = sizeof buf - 1;
+
+	buf[i] = '\0';
+	if (!(t >= 0.0 && t < 1e9)) {
+		put("?");
+		return;
+	}
+	unsigned long v = (unsigned long)(t * 1e4 + 0.5);
+	for (int d = 0; d < 4; d++) {
+		buf[--i] = (char)('0' + v % 10);
+		v /= 10;
+	}
+	buf[--i] = '.';
+	do {
+		buf[--i] = (char)('0' + v % 10);
+		v /= 10;
+	} while (v > 0);
+	put(buf + i);
+}
+
+static const char *sig_name(int sig)
+{
+	switch (sig) {
+	case SIGSEGV: return "SIGSEGV";
+	case SIGBUS: return "SIGBUS";
+	case SIGFPE: return "SIGFPE";
+	case SIGILL: return "SIGILL";
+	case SIGABRT: return "SIGABRT";
+	}
+	return "a fatal signal";
+}
+
+static void on_fatal(int sig)
+{
+	const char *name = guard_name;
+
+	if (!name) {
+		signal(sig, SIG_DFL);
+		raise(sig);
+		return;
+	}
+	if (crash_hook)
+		crash_hook();
+	put("absim: plugin ");
+	put(name);
+	put(" crashed (");
+	put(sig_name(sig));
+	put(") at t = ");
+	put_time(guard_t);
+	put(" s\n");
+	cleanup_remove_all();
+	_exit(1);
+}
+
+static void guard_install(void)
+{
+	static char altstack[64 * 1024];
+	stack_t ss = { .ss_sp = altstack, .ss_size = sizeof altstack, .ss_flags = 0 };
+	struct sigaction sa;
+
+	if (guard_installed)
+		return;
+	guard_installed = 1;
+	sigaltstack(&ss, NULL);
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = on_fatal;
+	sa.sa_flags = SA_ONSTACK | SA_NODEFER;
+	sigemptyset(&sa.sa_mask);
+	for (size_t i = 0; i < sizeof fatal / sizeof fatal[0]; i++)
+		sigaction(fatal[i], &sa, NULL);
+}
+
+#define GUARD_ENTER(d, t) (guard_t = (t), guard_name = (d)->name)
+#define GUARD_LEAVE() (guard_name = NULL)
+
+/* ---- loading ------------------------------------------------------------ */
+
+void plugin_path(const char *given, char *out, size_t outlen)
+{
+	snprintf(out, outlen, "%s%s", strchr(given, '/') ? "" : "./", given);
+}
+
+static int desc_ok(const absim_controller *d, const char *path, char *err, size_t errlen)
+{
+	const char *why = NULL;
+
+	if (!d->name || !*d->name)
+		why = "no name";
+	else if (d->nphases < 2 || d->nphases > ABSIM_CTRL_MAX_PHASES)
+		why = "nphases outside 2 .. ABSIM_CTRL_MAX_PHASES";
+	else if (!d->phase_names || !d->phase_roles)
+		why = "no phase names or roles";
+	else if (d->nsignals < 0 || d->nsignals > ABSIM_CTRL_MAX_SIGNALS ||
+	         (d->nsignals > 0 && !d->signal_names))
+		why = "nsignals outside 0 .. ABSIM_CTRL_MAX_SIGNALS or no signal names";
+	else if (!d->create || !d->tick || !d->free)
+		why = "create, tick or free missing";
+	for (int i = 0; !why && i < d->nphases; i++) {
+		int r = d->phase_roles[i];
+		if (!d->phase_names[i])
+			why = "a phase without a name";
+		else if (r < 0 || r >= ABSIM_NROLES || (i == 0) != (r == ABSIM_ROLE_OFF))
+			why = "phase roles: phase 0 must be OFF, the others a role other than OFF";
+	}
+	for (int i = 0; !why && i < d->nsignals; i++)
+		if (!d->signal_names[i])
+			why = "a signal without a name";
+	if (why) {
+		snprintf(err, errlen, "%s: the controller descriptor is malformed: %s", path, why);
+		return -1;
+	}
+	return 0;
+}
+
+static const absim_controller *open_plugin(const char *path, char *err, size_t errlen)
+{
+	struct stat st;
+
+	if (stat(path, &st) != 0) {
+		snprintf(err, errlen, "%s: %s", path, strerror(errno));
+		return NULL;
+	}
+	void *h = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+	if (!h) {
+		const char *m = dlerror();
+		snprintf(err, errlen, "%s: not a loadable shared object: %s", path,
+		         m ? m : "dlopen failed");
+		return NULL;
+	}
+	absim_controller_entry_fn entry;
+	void *sym = dlsym(h, ABSIM_CONTROLLER_ENTRY);
+	if (!sym) {
+		snprintf(err, errlen, "%s: no entry symbol %s (a controller plugin exports "
+		         "it; man absim-controller(3))", path, ABSIM_CONTROLLER_ENTRY);
+		dlclose(h);
+		return NULL;
+	}
+	memcpy(&entry, &sym, sizeof entry);
+	guard_install();
+	guard_t = NAN;
+	guard_name = path;
+	const absim_controller *d = entry(ABSIM_CONTROLLER_ABI);
+	GUARD_LEAVE();
+	if (!d) {
+		snprintf(err, errlen, "%s: %s(%d) returned no descriptor: the plugin does not "
+		         "speak controller ABI %d", path, ABSIM_CONTROLLER_ENTRY,
+		         ABSIM_CONTROLLER_ABI, ABSIM_CONTROLLER_ABI);
+		return NULL;
+	}
+	if (d->abi != ABSIM_CONTROLLER_ABI) {
+		snprintf(err, errlen, "%s: the plugin speaks controller ABI %d, this absim "
+		         "speaks ABI %d (rebuild it against this absim's absim/controller.h)",
+		         path, d->abi, ABSIM_CONTROLLER_ABI);
+		return NULL;
+	}
+	if (desc_ok(d, path, err, errlen) != 0)
+		return NULL;
+	return d;
+}
+
+const absim_controller *plugin_load(const char *given, char *err, size_t errlen)
+{
+	char path[ABS_PLUGIN_PATH_MAX + 2];
+
+	if (!*given) {
+		snprintf(err, errlen, "abs.mode = plugin needs abs.plugin = PATH");
+		return NULL;
+	}
+	plugin_path(given, path, sizeof path);
+	for (int i = 0; i < nloaded; i++)
+		if (strcmp(loaded[i].path, path) == 0)
+			return loaded[i].d;
+	if (nloaded == MAX_LOADED) {
+		snprintf(err, errlen, "%s: more than %d plugins in one process", path, MAX_LOADED);
+		return NULL;
+	}
+	const absim_controller *d = open_plugin(path, err, errlen);
+	if (!d)
+		return NULL;
+	snprintf(loaded[nloaded].path, sizeof loaded[nloaded].path, "%s", path);
+	loaded[nloaded++].d = d;
+	return d;
+}
+
+/* ---- instances ---------------------------------------------------------- */
+
+void plugin_calibration(const abs_params *p, absim_calibration *c)
+{
+	memset(c, 0, sizeof *c);
+	c->period_s = p->period_s;
+	c->rw_m = p->rw_m;
+	c->g_mps2 = ABSIM_G_MPS2;
+	c->V_eps_mps = p->V_eps_mps;
+	c->V_min_mps = p->V_min_mps;
+	c->P_arm_Pa = p->P_arm_Pa;
+	c->a_dec_g = p->a_dec_g;
+	c->a_acc_g = p->a_acc_g;
+	c->slip_threshold_front = p->slip_threshold_front;
+	c->slip_threshold_rear = p->slip_threshold_rear;
+	c->slip_threshold_rear_min = p->slip_threshold_rear_min;
+	c->slip_threshold_rear_max = p->slip_threshold_rear_max;
+	c->slip_trigger_margin = p->dlam_trigger;
+	c->lam_hi = p->lam_hi;
+	c->kappa5 = p->kappa5;
+	c->rec_frac = p->rec_frac;
+	c->phase4_hold = p->phase4_hold;
+	c->reference_true = p->reference == ABS_REF_TRUE;
+	c->ref_decel_g = p->ref_decel_g;
+	c->zeta_lo = p->zeta_lo;
+	c->zeta_hi = p->zeta_hi;
+	c->tau_zeta_s = p->tau_zeta_s;
+	c->ebd = p->ebd;
+	c->ebd_margin = p->ebd_margin;
+	c->tau_h_s = p->tau_h_s;
+	c->R_fast_Paps = p->R_fast_Paps;
+	c->R_slow_Paps = p->R_slow_Paps;
+	c->R_dump_Paps = p->R_dump_Paps;
+	c->Pk_Pa = p->Pk_Pa;
+	c->alpha_p = p->alpha_p;
+	c->mass_kg = p->ecu.mass_kg;
+	c->Iw_kgm2 = p->ecu.Iw_kgm2;
+	c->kT_front = p->ecu.kT_front;
+	c->kT_rear = p->ecu.kT_rear;
+	c->Po_front_Pa = p->ecu.Po_front_Pa;
+	c->Po_rear_Pa = p->ecu.Po_rear_Pa;
+	c->wheel_teeth = p->wheel_teeth;
+	c->analysis_period_s = p->analysis_dt_s;
+}
+
+abs_plugin *plugin_new(const abs_params *p, char *err, size_t errlen)
+{
+	const absim_controller *d = plugin_load(p->plugin, err, errlen);
+	absim_calibration cal;
+	char args[ABS_PLUGIN_ARGS_MAX];
+	char msg[256] = "";
+
+	if (!d)
+		return NULL;
+	abs_plugin *pl = calloc(1, sizeof *pl);
+	if (!pl) {
+		snprintf(err, errlen, "%s", strerror(ENOMEM));
+		return NULL;
+	}
+	plugin_calibration(p, &cal);
+	snprintf(args, sizeof args, "%s", p->plugin_args);
+	GUARD_ENTER(d, 0.0);
+	pl->state = d->create(&cal, args, msg, sizeof msg);
+	GUARD_LEAVE();
+	if (!pl->state) {
+		msg[sizeof msg - 1] = '\0';
+		snprintf(err, errlen, "plugin %s: create failed: %s", d->name,
+		         *msg ? msg : "(no message)");
+		free(pl);
+		return NULL;
+	}
+	pl->d = d;
+	pl->truth = p->plugin_truth;
+	return pl;
+}
+
+int plugin_restart(abs_plugin *pl, const abs_params *p, char *err, size_t errlen)
+{
+	abs_plugin *n = plugin_new(p, err, errlen);
+
+	if (!n)
+		return -1;
+	GUARD_ENTER(pl->d, guard_t);
+	pl->d->free(pl->state);
+	GUARD_LEAVE();
+	*pl = *n;
+	free(n);
+	return 0;
+}
+
+void plugin_free(abs_plugin *pl)
+{
+	if (!pl)
+		return;
+	GUARD_ENTER(pl->d, guard_t);
+	pl->d->free(pl->state);
+	GUARD_LEAVE();
+	free(pl);
+}
+
+const absim_controller *plugin_desc(const abs_plugin *pl)
+{
+	return pl->d;
+}
+
+static const char *const wheel_name[] = { "FL", "FR", "RL", "RR" };
+
+static int check_output(const abs_plugin *pl, const absim_ctrl_output *o, double t,
+                        char *err, size_t errlen)
+{
+	for (int k = 0; k < ABSIM_NWHEELS_CTRL; k++) {
+		if (o->valve[k] < 0 || o->valve[k] >= ABSIM_NVALVES) {
+			snprintf(err, errlen, "plugin %s: wheel %s at t = %.4f s: valve command %d "
+			         "is not one of 0 .. %d", pl->d->name, wheel_name[k], t,
+			         o->valve[k], ABSIM_NVALVES - 1);
+			return -1;
+		}
+		if (o->phase[k] < 1 || o->phase[k] >= pl->d->nphases) {
+			snprintf(err, errlen, "plugin %s: wheel %s at t = %.4f s: phase %d is not "
+			         "one of 1 .. %d", pl->d->name, wheel_name[k], t, o->phase[k],
+			         pl->d->nphases - 1);
+			return -1;
+		}
+		for (int i = 0; i < pl->d->nsignals; i++)
+			if (isinf(o->signal[k][i])) {
+				snprintf(err, errlen, "plugin %s: wheel %s at t = %.4f s: signal %s "
+				         "is infinite (NaN means none)", pl->d->name, wheel_name[k],
+				         t, pl->d->signal_names[i]);
+				return -1;
+			}
+	}
+	return 0;
+}
+
+int plugin_tick(abs_plugin *pl, const absim_sensors *in, const absim_truth *tr,
+                absim_ctrl_output *out, char *err, size_t errlen)
+{
+	absim_sensors ic = *in;
+	absim_truth tc;
+	char msg[256] = "";
+
+	if (pl->truth)
+		tc = *tr;
+	for (int k = 0; k < ABSIM_NWHEELS_CTRL; k++) {
+		out->valve[k] = -1;
+		out->phase[k] = -1;
+		for (int i = 0; i < ABSIM_CTRL_MAX_SIGNALS; i++)
+			out->signal[k][i] = NAN;
+	}
+	GUARD_ENTER(pl->d, in->t_s);
+	int rc = pl->d->tick(pl->state, &ic, pl->truth ? &tc : NULL, out, msg, sizeof msg);
+	GUARD_LEAVE();
+	if (rc != 0) {
+		msg[sizeof msg - 1] = '\0';
+		snprintf(err, errlen, "plugin %s: at t = %.4f s: %s", pl->d->name, in->t_s,
+		         *msg ? msg : "tick failed (no message)");
+		return -1;
+	}
+	return check_output(pl, out, in->t_s, err, errlen);
+}
+
+size_t plugin_state_bytes(const abs_plugin *pl)
+{
+	return pl->d->state_bytes;
+}
+
+void plugin_state_save(const abs_plugin *pl, void *buf)
+{
+	memcpy(buf, pl->state, pl->d->state_bytes);
+}
+
+void plugin_state_load(abs_plugin *pl, const void *buf)
+{
+	memcpy(pl->state, buf, pl->d->state_bytes);
+}
