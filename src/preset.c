@@ -1183,7 +1183,7 @@ static int ctx_handler(void *user, const char *section, const char *name,
 		fail(c, line, "%s.%s: %s", section, name, msg);
 		return 0;
 	}
-	if (key_table[k].off == offsetof(absim_params, abs.plugin) &&
+	if (key_table[k].off == offsetof(absim_params, abs.plugin) && c->p->abs.plugin[0] &&
 	    plugin_from_file(c->p, c->path, msg, sizeof msg) != 0) {
 		fail(c, line, "%s.%s: %s", section, name, msg);
 		return 0;

@@ -476,9 +476,6 @@ void summary_write_json(const summary *m, FILE *f)
 	jstr(f, "preset", m->preset);
 	jstr(f, "abs_mode", abs_mode_name(p->abs.mode));
 	jstr(f, "abs_reference", p->abs.reference == ABS_REF_ESTIMATED ? "estimated" : "true");
-	jstr(f, "truth", abs_ctrl_truth(&p->abs) ? "on" : "off");
-	if (p->abs.mode == ABS_PLUGIN)
-		jstr(f, "abs_plugin", p->abs.plugin);
 	jstr(f, "wheel_integrator", p->solver.wheel == WHEEL_IDA ? "ida" : "analytic");
 	jstr(f, "status", sim_strerror(m->status));
 	jkey(f, "mu", p->mu, 1);
@@ -527,12 +524,15 @@ void summary_write_json(const summary *m, FILE *f)
 	fprintf(f, "  \"solver\": {\"steps\": %ld, \"residual_evals\": %ld, "
 	        "\"jacobian_evals\": %ld, \"reinits\": %ld, \"valve_restarts\": %ld, "
 	        "\"newton_iters\": %ld, \"err_test_fails\": %ld, \"conv_fails\": %ld, "
-	        "\"trim_iterations\": %ld, \"wall_s\": %.6f}\n",
+	        "\"trim_iterations\": %ld, \"wall_s\": %.6f},\n",
 	        m->stats.steps, m->stats.residual_evals, m->stats.jacobian_evals,
 	        m->stats.restarts, m->stats.valve_restarts, m->stats.newton_iters,
 	        m->stats.err_test_fails, m->stats.conv_fails, m->stats.trim_iterations,
 	        m->stats.wall_s);
-	fputs("}\n", f);
+	/* last, so that the columns a sweep flattens before it keep their places */
+	if (p->abs.mode == ABS_PLUGIN)
+		jstr(f, "abs_plugin", p->abs.plugin);
+	fprintf(f, "  \"truth\": \"%s\"\n}\n", abs_ctrl_truth(&p->abs) ? "on" : "off");
 }
 
 /* x with the given number of decimals, or "-" when it does not exist. */

@@ -178,7 +178,7 @@ check "--label=TEXT applied" 'grep -q MYLABEL "$T/l.gp"'
 check "--set=--VALUE (a value that looks like an option, given with =)" '[ $? -eq 0 ]'
 # presets --keys
 "$ABSIM" presets --keys > "$T/keys"; check "presets --keys exit 0" '[ $? -eq 0 ]'
-check "presets --keys lists abs.mode with its names" 'grep -qx "abs.mode off fixed variable adaptive" "$T/keys"'
+check "presets --keys lists abs.mode with its names" 'grep -qx "abs.mode off fixed variable adaptive plugin" "$T/keys"'
 check "presets --keys lists road.mu" 'grep -qx "road.mu" "$T/keys"'
 "$ABSIM" presets --keys=1 2> "$T/err"; check "presets --keys=1: exit 2" '[ $? -eq 2 ] && grep -q -- "--keys takes no value" "$T/err"'
 

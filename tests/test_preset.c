@@ -211,8 +211,9 @@ static void test_key_table(void **state)
 	(void)state;
 	/* every field of absim_params has a key: 1 + 15 + 15 + 1 + 13 + 19 + 25 + 12,
 	 * + 7 [road] + 6 [driver] + 4 procedure keys (issue 12), + 1 [brake]
-	 * proportioning and 29 [abs] adaptive, EBD and sensor keys (issue 13) */
-	assert_int_equal(n, 148);
+	 * proportioning and 29 [abs] adaptive, EBD and sensor keys (issue 13),
+	 * + 3 [abs] plugin keys (plugin, plugin_args, plugin_truth) */
+	assert_int_equal(n, 151);
 	for (int i = 0; i < n; i++) {
 		const char *key = preset_key_name(i, &sec);
 		assert_non_null(key);
@@ -372,7 +373,7 @@ static const error_case error_cases[] = {
 	{ "[road]\nmu = 0.3\n   0.5\n",
 	  "3: indented line continues the value of 'mu' (continuation lines are not "
 	  "supported; remove the indentation)" },
-	{ "[abs]\nmode = on\n", "2: abs.mode: 'on' is not one of off, fixed, variable, adaptive" },
+	{ "[abs]\nmode = on\n", "2: abs.mode: 'on' is not one of off, fixed, variable, adaptive, plugin" },
 	{ "[abs]\nreference = estimate\n",
 	  "2: abs.reference: 'estimate' is not one of true, estimated" },
 	{ "[abs]\nphase4 = DUMP\n", "2: abs.phase4: 'DUMP' is not one of dump, hold" },
@@ -559,7 +560,7 @@ static void test_set(void **state)
 	expect_set_error(&p, "vehicle.mass_kg=0",
 	                 "--set vehicle.mass_kg=0: 0 is out of range (must be >= 50 and <= 5000)");
 	expect_set_error(&p, "abs.mode=auto",
-	                 "--set abs.mode=auto: 'auto' is not one of off, fixed, variable, adaptive");
+	                 "--set abs.mode=auto: 'auto' is not one of off, fixed, variable, adaptive, plugin");
 	expect_set_error(&p, "preset.description=x ;y",
 	                 "--set preset.description=x ;y: 'x ;y' cannot be written in a "
 	                 "preset file (';' after a blank starts a comment)");
