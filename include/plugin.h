@@ -57,8 +57,14 @@ void plugin_state_load(abs_plugin *pl, const void *buf);
  * abs parameters (the sim fills the car's fields into p). */
 void plugin_calibration(const abs_params *p, absim_calibration *c);
 
-/* Called from the crash handler before absim ends (async-signal-safe
- * code only): the dashboard restores the terminal there. */
+/* The guard of the command-line program: handlers of the fatal signals
+ * that name a crashing plugin and end absim; after (async-signal-safe, may
+ * be NULL) runs last, before _exit(1) (the temporary files go there).  An
+ * embedding installs nothing: a crash in a plugin is the host's. */
+void plugin_guard_install(void (*after)(void));
+
+/* Called from the crash handler first (async-signal-safe code only): the
+ * dashboard restores the terminal there. */
 void plugin_set_crash_hook(void (*fn)(void));
 
 #endif

@@ -10,8 +10,10 @@
  *
  * Every call into a plugin runs inside the guard: the plugin's name and the
  * simulated time are noted in plain static variables, so that the handler
- * of a fatal signal can name them with write(2) alone; it then calls the
- * crash hook, removes the registered temporary files and _exit(1)s.  The
+ * of a fatal signal (installed by the command-line front end,
+ * plugin_guard_install) can name them with write(2) alone; it calls the
+ * crash hook first, then the front end's (which removes the temporary
+ * files) and _exit(1)s.  The
  * handler runs on an alternate stack, so that a plugin's stack overflow is
  * reported too.  Outside a plugin call the signal takes its default action.
  */
@@ -26,7 +28,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "cleanup.h"
 #include "plugin.h"
 
 #define MAX_LOADED 8
@@ -47,7 +48,8 @@ static int nloaded;
 
 static const char *volatile guard_name;  /* non-NULL inside a plugin call  */
 static volatile double guard_t;
-static void (*crash_hook)(void);
+static void (*crash_hook)(void);   /* first: the dashboard's terminal    */
+static void (*crash_after)(void);  /* then: the front end's temp files   */
 static int guard_installed;
 static const int fatal[] = { SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT };
 
@@ -123,16 +125,18 @@ static void on_fatal(int sig)
 	put(") at t = ");
 	put_time(guard_t);
 	put(" s\n");
-	cleanup_remove_all();
+	if (crash_after)
+		crash_after();
 	_exit(1);
 }
 
-static void guard_install(void)
+void plugin_guard_install(void (*after)(void))
 {
 	static char altstack[64 * 1024];
 	stack_t ss = { .ss_sp = altstack, .ss_size = sizeof altstack, .ss_flags = 0 };
 	struct sigaction sa;
 
+	crash_after = after;
 	if (guard_installed)
 		return;
 	guard_installed = 1;
@@ -211,7 +215,6 @@ static const absim_controller *open_plugin(const char *path, char *err, size_t e
 		return NULL;
 	}
 	memcpy(&entry, &sym, sizeof entry);
-	guard_install();
 	guard_t = NAN;
 	guard_name = path;
 	const absim_controller *d = entry(ABSIM_CONTROLLER_ABI);
