@@ -54,26 +54,41 @@ int sim_finite_state(const sim *s)
 	return 1;
 }
 
-static void sense(const sim *s, abs_sense *in)
+/* The two input records of a tick (include/absim/controller.h): what an
+ * ECU measures, and what only the simulation knows. */
+static void sense(const sim *s, absim_sensors *in, absim_truth *tr)
 {
 	input_modes m = s->mode;
 	brake_line bl;
+	model_params tmp;
 
 	in->t_s = s->t;
 	sim_line_at(s, &m, sim_pedal_at(s, &m, s->t), &bl);
 	double d = sim_steer_at(s, &m, s->t);
+	const model_params *mp = sim_model_at(s, s->y, &tmp);
 	for (int k = 0; k < 4; k++) {
 		in->omega_radps[k] = s->y[IX_W0 + k];
-		in->V_true_mps[k] = vehicle_heading_speed(&s->p.vehicle, k, s->y[IX_VX],
-		                                          s->y[IX_VY], s->y[IX_R], d);
 		in->P_line_Pa[k] = circuit_line(&bl, k);
 		in->Pw_Pa[k] = s->y[IX_PW0 + k];
+		tr->V_ref_mps[k] = vehicle_heading_speed(&s->p.vehicle, k, s->y[IX_VX],
+		                                         s->y[IX_VY], s->y[IX_R], d);
+		double u = s->p.vehicle.rw_m * s->y[IX_W0 + k];
+		tr->slip[k] = (tr->V_ref_mps[k] - u) / fmax(tr->V_ref_mps[k], s->p.solver.V_eps_mps);
+		tr->mu_road[k] = vehicle_wheel_mu(mp, k);
 	}
-	in->rw_m = s->p.vehicle.rw_m;
-	in->mu_road = s->mp.mu_road;
 	in->P_mc_Pa = bl.Pmc_Pa;
 	in->ax_mps2 = s->y[IX_AX];
+	in->ay_mps2 = HAS_AY(s) ? s->y[IX_AY] : 0.0;
 	in->brake_switch = sim_pedal_at(s, &m, s->t) > 0.0;
+	tr->mu_nominal = s->mp.mu_road;
+	tr->t_analysis_s = s->t_stab;
+	tr->zeta_pair = s->stab.zeta_pair;
+	tr->spin = s->stab.spin;
+	for (int i = 0; i < 3; i++) {
+		tr->eig_re[i] = s->stab.re[i];
+		tr->eig_im[i] = s->stab.im[i];
+	}
+	tr->t_brake_s = s->t_b;
 }
 
 static void analyse(sim *s)
@@ -97,23 +112,34 @@ static void analyse(sim *s)
 	stability_analyze(mp, &io.in, &x, o.Fz_N, o.slip, s->p.solver.jac,
 	                  s->p.abs.sigma_spin, &s->stab);
 	s->t_stab = s->t;
-	s->thr_rear_used = abs_threshold(&s->p.abs, &s->abs, W_RL);
+	s->thr_rear_used = abs_fitted(s) ? sim_ctrl_threshold(s, W_RL) : NAN;
 	s->t_thr = s->t;
-	if (s->p.abs.mode == ABS_VARIABLE && s->t >= s->t_b - T_SAME_S)
-		abs_update_threshold(&s->p.abs, &s->abs, s->stab.zeta_pair, s->stab.spin,
-		                     s->p.solver.stab_dt_s);
+	const abs_ctrl_type *ct = sim_ctrl_type(s);
+	if (ct->analysed && s->t >= s->t_b - T_SAME_S) {
+		abs_ctrl c = sim_ctrl(s);
+		absim_sensors in;
+		absim_truth tr;
+		sense(s, &in, &tr);
+		ct->analysed(&c, &tr);
+	}
 }
 
-/* Work at tick j (doc/model.md 14.1 steps 1 and 3). */
-static void do_tick(sim *s)
+/* Work at tick j (doc/model.md 14.1 steps 1 and 3); 0, or -1 when the
+ * controller failed (its message in s->err). */
+static int do_tick(sim *s)
 {
 	if (!(sim_wheel_flags(s) & SIM_WT_HELD_MODES))
 		sim_modes_at(s, s->t, &s->mode);
-	abs_sense in;
-	sense(s, &in);
+	absim_sensors in;
+	absim_truth tr;
+	sense(s, &in, &tr);
 	if (s->p.abs.wheel_teeth > 0.0)
 		abs_tooth_sample(&s->p.abs, &s->abs.tooth, s->t, in.omega_radps, in.omega_radps);
-	unsigned changed = abs_tick(&s->p.abs, &s->abs, &in);
+	const abs_ctrl_type *ct = sim_ctrl_type(s);
+	abs_ctrl c = sim_ctrl(s);
+	unsigned changed = 0;
+	if (ct->tick(&c, &in, ct->truth(&s->p.abs) ? &tr : NULL, &changed) != 0)
+		return -1;
 	sim_driver_tick(s);
 	if (changed && abs_fitted(s)) {
 		s->stats.valve_restarts++;
@@ -122,6 +148,7 @@ static void do_tick(sim *s)
 	}
 	if (!s->no_stability && s->tick % s->n_stab == 0)
 		analyse(s);
+	return 0;
 }
 
 static sim_status finish(sim *s, sim_status st)
@@ -217,7 +244,8 @@ sim_status sim_advance_tick(sim *s)
 		record(s);
 		return finish(s, SIM_END);
 	}
-	do_tick(s);
+	if (do_tick(s) != 0)
+		return finish(s, SIM_ERR_CONTROLLER);
 	if (s->tick % s->n_stab == 0)
 		record(s);
 	if (s->ring)
@@ -234,6 +262,8 @@ void sim_current_sample(const sim *s, sim_sample *out)
 	const double *y = s->y;
 	model_params tmp;
 	const model_params *mp = sim_model_at(s, y, &tmp);
+	abs_ctrl c = sim_ctrl_view(s);
+	const absim_controller *desc = abs_ctrl_desc(&c);
 
 	if (sim_wheel_flags(s) & SIM_WT_HELD_MODES)
 		m = s->mode;
@@ -281,6 +311,7 @@ void sim_current_sample(const sim *s, sim_sample *out)
 		           ? o.Tb_eff_Nm[k] : io.in.Tb_Nm[k];
 		w->Td_Nm = io.in.Td_Nm[k];
 		w->phase = abs_fitted(s) ? (int)s->abs.phase[k] : 0;
+		w->role = abs_ctrl_role(desc, w->phase);
 		w->valve = (int)s->abs.valve[k];
 		w->abs_cycles = s->abs.cycles[k];
 		w->lam_ctrl = s->abs.lam[k];
@@ -295,12 +326,12 @@ void sim_current_sample(const sim *s, sim_sample *out)
 	out->stab = s->stab;
 	out->t_stab_s = s->t_stab;
 	out->abs_mode = (int)s->p.abs.mode;
-	out->slip_thr_front = abs_fitted(s) ? abs_threshold(&s->p.abs, &s->abs, W_FL) : NAN;
+	out->slip_thr_front = abs_fitted(s) ? sim_ctrl_threshold(s, W_FL) : NAN;
 	/* In force at this instant: at an analysis instant the one the ABS used
 	 * there, not the update that acts from the next tick on (doc/model.md 14.1). */
 	out->slip_thr_rear = !abs_fitted(s) ? NAN
 	                     : s->t_thr == s->t ? s->thr_rear_used
-	                     : abs_threshold(&s->p.abs, &s->abs, W_RL);
+	                     : sim_ctrl_threshold(s, W_RL);
 	out->mu_road = s->mp.mu_road;
 	out->road_s_m = s->ix_s >= 0 && s->road_live ? y[s->ix_s] - s->s_origin : NAN;
 	out->abs_decel_est_mps2 = s->p.abs.mode == ABS_ADAPTIVE ? s->abs.ecu.a_est_mps2 : NAN;
@@ -462,9 +493,29 @@ static void init_model(sim *s, const absim_params *p, double delta_rad)
 	s->p.abs.ecu.Po_rear_Pa = p->brake.Por_Pa;
 	s->p.abs.ecu.Iw_kgm2 = p->vehicle.Iw_kgm2;
 	s->p.abs.ecu.mass_kg = p->vehicle.mass_kg;
-	abs_init(&s->p.abs, &s->abs, s->y + IX_W0, s->V0);
+	s->p.abs.rw_m = p->vehicle.rw_m;
+	s->p.abs.analysis_dt_s = p->solver.stab_dt_s;
 	abs_tooth_init(&s->p.abs, &s->abs.tooth, 0.0, s->y + IX_W0);
 	sim_road_locate(s);  /* s = 0: the wheels at their offsets (from the start) */
+}
+
+/* The controller's start (its calibration is in s->p.abs by now); with
+ * abs.plugin given, the plugin's instance, whatever the mode (the
+ * dashboard's `a` may switch to it).  0, or -1 with the message in err. */
+static int init_controller(sim *s, char *err, size_t errlen)
+{
+	if (s->p.abs.mode == ABS_PLUGIN && !s->p.abs.plugin[0]) {
+		snprintf(err, errlen, "abs.mode = plugin needs abs.plugin = PATH");
+		return -1;
+	}
+	if (s->p.abs.plugin[0]) {
+		s->plug = plugin_new(&s->p.abs, err, errlen);
+		if (!s->plug)
+			return -1;
+	}
+	abs_ctrl c = sim_ctrl(s);
+	sim_ctrl_type(s)->init(&c, s->y + IX_W0, s->V0);
+	return 0;
 }
 
 sim *sim_create(const absim_params *p, double delta_rad, int no_stability,
@@ -483,6 +534,10 @@ sim *sim_create(const absim_params *p, double delta_rad, int no_stability,
 		return NULL;
 	}
 	init_model(s, p, delta_rad);
+	if (init_controller(s, err, errlen) != 0) {
+		free(s);
+		return NULL;
+	}
 	/* Absolute tolerances: atol on SI states; pressures in MPa. */
 	for (int i = 0; i < s->n; i++)
 		s->atol[i] = p->solver.atol;
@@ -499,8 +554,7 @@ sim *sim_create(const absim_params *p, double delta_rad, int no_stability,
 	}
 	/* Tick 0 (doc/model.md 14.1: ABS tick and analysis on the state at t = 0). */
 	s->tick = 0;
-	do_tick(s);
-	if (s->need_restart && sim_restart(s, 0) != 0) {
+	if (do_tick(s) != 0 || (s->need_restart && sim_restart(s, 0) != 0)) {
 		snprintf(err, errlen, "%s", s->err);
 		sim_free(s);
 		return NULL;
@@ -514,6 +568,7 @@ void sim_free(sim *s)
 		return;
 	if (sim_wheel(s)->free)
 		sim_wheel(s)->free(s);
+	plugin_free(s->plug);
 	free(s);
 }
 
@@ -564,6 +619,7 @@ const char *sim_strerror(sim_status st)
 	case SIM_ERR_SOLVER: return "solver failure";
 	case SIM_ERR_NONFINITE: return "non-finite state";
 	case SIM_ERR_REVERSE: return "vehicle reversed before stopping";
+	case SIM_ERR_CONTROLLER: return "the ABS controller failed";
 	}
 	return "unknown status";
 }
@@ -616,46 +672,55 @@ void sim_set_mu(sim *s, double mu)
 	sim_want_restart(s, RESTART_COLD);
 }
 
-void sim_set_abs_mode(sim *s, abs_mode m)
+int sim_set_abs_mode(sim *s, abs_mode m)
 {
 	s->eval_cached = 0;
-	if (s->done || m == s->p.abs.mode)
-		return;
-	int was_fitted = abs_fitted(s);
+	const abs_ctrl_type *to = abs_ctrl_of(m);
+	if (s->done || m == s->p.abs.mode || !to || (to->needs_plugin && !s->plug))
+		return 0;
+	abs_mode from = s->p.abs.mode;
+	abs_switch w;
+	input_modes md = s->mode;
+	brake_line bl;
+	sim_line_at(s, &md, sim_pedal_at(s, &md, s->t), &bl);
+	for (int k = 0; k < 4; k++) {
+		w.omega_radps[k] = s->y[IX_W0 + k];
+		w.P_line_Pa[k] = circuit_line(&bl, k);
+		w.Pw_Pa[k] = s->y[IX_PW0 + k];
+	}
+	w.V0_mps = hypot(s->y[IX_VX], s->y[IX_VY]);
 	s->p.abs.mode = m;
-	if (!was_fitted) {
-		/* The unit is switched in: phases start over from the current
-		 * wheel speeds; Pw starts at the line pressure (already in y). */
-		int c[4];
-		for (int k = 0; k < 4; k++)
-			c[k] = s->abs.cycles[k];
-		abs_init(&s->p.abs, &s->abs, s->y + IX_W0, hypot(s->y[IX_VX], s->y[IX_VY]));
-		for (int k = 0; k < 4; k++)
-			s->abs.cycles[k] = s->abs.ecu.cycles[k] = c[k];
-	} else if (m == ABS_ADAPTIVE) {
-		int c[4];
-		for (int k = 0; k < 4; k++)
-			c[k] = s->abs.cycles[k];
-		abs_init(&s->p.abs, &s->abs, s->y + IX_W0, hypot(s->y[IX_VX], s->y[IX_VY]));
-		for (int k = 0; k < 4; k++)
-			s->abs.cycles[k] = s->abs.ecu.cycles[k] = c[k];
-	} else if (m == ABS_FIXED) {
-		s->abs.lam1_rear = s->p.abs.slip_threshold_rear;
-	} else if (m == ABS_VARIABLE) {
-		s->abs.lam1_rear = s->p.abs.slip_threshold_rear_min;
-		s->abs.zeta_init = 0;
-	}
-	if (m == ABS_ADAPTIVE) {
-		/* The ECU starts from the current wheel speeds; with its valves
-		 * open it takes the wheel pressures to be the line pressures. */
-		input_modes md = s->mode;
-		brake_line bl;
-		sim_line_at(s, &md, sim_pedal_at(s, &md, s->t), &bl);
-		for (int k = 0; k < 4; k++)
-			s->abs.ecu.P_est_Pa[k] = s->abs.ecu.valve[k] == VALVE_APPLY
-			                         ? circuit_line(&bl, k) : s->y[IX_PW0 + k];
-	}
+	abs_ctrl c = sim_ctrl(s);
+	/* the row carries over what the controllers share, or starts over */
+	int rc = to->switch_in(&c, from, &w);
 	sim_want_restart(s, RESTART_COLD);
+	if (rc != 0) {
+		s->p.abs.mode = from;
+		return -1;
+	}
+	return 0;
+}
+
+const absim_controller *sim_controller(const sim *s)
+{
+	abs_ctrl c = sim_ctrl_view(s);
+	return abs_ctrl_desc(&c);
+}
+
+const char *sim_abs_label(const sim *s)
+{
+	if (s->p.abs.mode == ABS_PLUGIN)
+		return sim_controller(s)->name;
+	return abs_mode_name(s->p.abs.mode);
+}
+
+const char *sim_phase_name(const sim *s, int ph)
+{
+	const absim_controller *d = sim_controller(s);
+
+	if (ph == 0)
+		return "none";
+	return ph > 0 && ph < d->nphases ? d->phase_names[ph] : "?";
 }
 
 /* ---- branches (sim.h) ------------------------------------------------- */

@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "abs_ctrl.h"
 #include "absim.h"
 #include "charts.h"
 #include "numfmt.h"
@@ -145,7 +146,8 @@ int summary_add(summary *m, const sim_sample *s)
 		m->lock_passive[k] = s->w[k].lock_passive;
 		m->cycles[k] = s->w[k].abs_cycles;
 		if (s->braking) {
-			if (s->w[k].phase > 1 && dt > 0)
+			int role = s->w[k].role;
+			if (role != ABSIM_ROLE_OFF && role != ABSIM_ROLE_PASSIVE && dt > 0)
 				m->abs_active_time[k] += dt;
 			if (s->w[k].slip > m->max_slip[k])
 				m->max_slip[k] = s->w[k].slip;
@@ -522,12 +524,15 @@ void summary_write_json(const summary *m, FILE *f)
 	fprintf(f, "  \"solver\": {\"steps\": %ld, \"residual_evals\": %ld, "
 	        "\"jacobian_evals\": %ld, \"reinits\": %ld, \"valve_restarts\": %ld, "
 	        "\"newton_iters\": %ld, \"err_test_fails\": %ld, \"conv_fails\": %ld, "
-	        "\"trim_iterations\": %ld, \"wall_s\": %.6f}\n",
+	        "\"trim_iterations\": %ld, \"wall_s\": %.6f},\n",
 	        m->stats.steps, m->stats.residual_evals, m->stats.jacobian_evals,
 	        m->stats.restarts, m->stats.valve_restarts, m->stats.newton_iters,
 	        m->stats.err_test_fails, m->stats.conv_fails, m->stats.trim_iterations,
 	        m->stats.wall_s);
-	fputs("}\n", f);
+	/* last, so that the columns a sweep flattens before it keep their places */
+	if (p->abs.mode == ABS_PLUGIN)
+		jstr(f, "abs_plugin", p->abs.plugin);
+	fprintf(f, "  \"truth\": \"%s\"\n}\n", abs_ctrl_truth(&p->abs) ? "on" : "off");
 }
 
 /* x with the given number of decimals, or "-" when it does not exist. */
@@ -548,6 +553,10 @@ void summary_write_text(const summary *m, FILE *f)
 	        m->preset, p->mu, p->maneuver.speed_kph, p->maneuver.pedal_kgf,
 	        p->maneuver.steer_deg, abs_mode_name(p->abs.mode),
 	        p->solver.wheel == WHEEL_IDA ? "IDA" : "analytic wheels");
+	fprintf(f, "  truth: %s", abs_ctrl_truth(&p->abs) ? "on" : "off");
+	if (p->abs.mode == ABS_PLUGIN)
+		fprintf(f, " (plugin %s)", p->abs.plugin);
+	fputc('\n', f);
 	if (!v->road_uniform) {
 		fputs("  road not uniform: mean mu under", f);
 		for (int k = 0; k < ABSIM_NWHEELS; k++) {
