@@ -29,6 +29,14 @@ typedef struct abs_plugin abs_plugin;
  * descriptor), which is exit 2. */
 const absim_controller *plugin_load(const char *path, char *err, size_t errlen);
 
+/* A descriptor of the embedding program's own (libabsim's
+ * absim_config_set_controller: a controller written in C in the program,
+ * or in Python through the binding) under key, a name with a '/' that
+ * plugin_load then finds without opening a file; checked as a loaded
+ * plugin's is.  A key registered again takes the new descriptor (running
+ * instances keep theirs).  0, or -1 with the message. */
+int plugin_register(const char *key, const absim_controller *d, char *err, size_t errlen);
+
 /* The path dlopen is given for abs.plugin: "./" before a name without a
  * slash (dlopen would search the library path). */
 void plugin_path(const char *given, char *out, size_t outlen);

@@ -17,6 +17,7 @@
 #include "abs.h"
 #include "absim.h"
 #include "params_load.h"
+#include "plugin.h"
 #include "preset.h"
 #include "record.h"
 #include "run.h"
@@ -84,6 +85,32 @@ void absim_config_free(absim_config *c)
 const char *absim_config_name(const absim_config *c)
 {
 	return c->name;
+}
+
+int absim_config_set_controller(absim_config *c, const absim_controller *desc,
+                                const char *args, int truth, char *err, size_t errlen)
+{
+	abs_params *a = &c->p.abs;
+	char key[sizeof a->plugin];
+
+	if (!desc || !desc->name) {
+		snprintf(err, errlen, "no controller descriptor, or one without a name");
+		return -1;
+	}
+	if ((size_t)snprintf(key, sizeof key, "(in-process)/%s", desc->name) >= sizeof key ||
+	    strlen(args ? args : "") >= sizeof a->plugin_args) {
+		snprintf(err, errlen, "controller %s: its name or arguments are too long",
+		         desc->name);
+		return -1;
+	}
+	if (plugin_register(key, desc, err, errlen) != 0)
+		return -1;
+	snprintf(a->plugin, sizeof a->plugin, "%s", key);
+	snprintf(a->plugin_args, sizeof a->plugin_args, "%s", args ? args : "");
+	a->plugin_from[0] = '\0';
+	a->plugin_truth = truth != 0;
+	a->mode = ABS_PLUGIN;
+	return 0;
 }
 
 /* One line of preset_list: "NAME  DESCRIPTION  [ORIGIN]". */
@@ -352,7 +379,22 @@ out:
 
 absim_snapshot *absim_run_snapshot(const absim_run *a, char *err, size_t errlen)
 {
-	absim_snapshot *s = malloc(sizeof *s);
+	const sim *sm = run_sim_const(a->r);
+	const abs_params *ap = sm ? &sim_params(sm)->abs : NULL;
+	absim_snapshot *s;
+
+	if (ap && ap->plugin[0]) {
+		/* a controller's state goes into a snapshot only as plain data */
+		const absim_controller *d = plugin_load(ap->plugin, err, errlen);
+		if (!d)
+			return NULL;
+		if (d->state_bytes == 0) {
+			snprintf(err, errlen, "controller %s: its state cannot be copied "
+			         "(state_bytes 0), so its runs take no snapshots", d->name);
+			return NULL;
+		}
+	}
+	s = malloc(sizeof *s);
 
 	if (!s || !run_sim_const(a->r) || !(s->snap = sim_snapshot_take(run_sim_const(a->r)))) {
 		free(s);

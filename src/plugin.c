@@ -260,6 +260,37 @@ const absim_controller *plugin_load(const char *given, char *err, size_t errlen)
 	return d;
 }
 
+int plugin_register(const char *key, const absim_controller *d, char *err, size_t errlen)
+{
+	int i;
+
+	if (!strchr(key, '/') || strlen(key) >= sizeof loaded[0].path) {
+		snprintf(err, errlen, "%s: not a key for an in-process controller", key);
+		return -1;
+	}
+	if (d->abi != ABSIM_CONTROLLER_ABI) {
+		snprintf(err, errlen, "%s: the controller speaks ABI %d, absim speaks %d", key,
+		         d->abi, ABSIM_CONTROLLER_ABI);
+		return -1;
+	}
+	if (desc_ok(d, key, err, errlen) != 0)
+		return -1;
+	for (i = 0; i < nloaded; i++)
+		if (strcmp(loaded[i].path, key) == 0)
+			break;
+	if (i == nloaded) {
+		if (nloaded == MAX_LOADED) {
+			snprintf(err, errlen, "%s: more than %d plugins in one process", key,
+			         MAX_LOADED);
+			return -1;
+		}
+		snprintf(loaded[i].path, sizeof loaded[i].path, "%s", key);
+		nloaded++;
+	}
+	loaded[i].d = d;
+	return 0;
+}
+
 /* ---- instances ---------------------------------------------------------- */
 
 void plugin_calibration(const abs_params *p, absim_calibration *c)

@@ -16,7 +16,8 @@
  *   absim_run_free(r);
  *   absim_config_free(c);
  *
- * Self-contained: this header includes only standard C headers.  Units
+ * Self-contained: this header includes only standard C headers and
+ * absim/controller.h.  Units
  * are SI unless a name says otherwise (steer_hw_deg, set_steer_deg,
  * set_pedal_kgf).  Strings returned are the library's, valid until the
  * object they came from is freed (or, for absim_run_error, changed);
@@ -36,6 +37,8 @@
 #define ABSIM_ABSIM_PUBLIC_H
 
 #include <stddef.h>
+
+#include "absim/controller.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -66,6 +69,19 @@ ABSIM_API absim_config *absim_config_load(const char *preset, const char *const 
                                           int nsets, char *err, size_t errlen);
 ABSIM_API void absim_config_free(absim_config *c);        /* NULL: no-op */
 ABSIM_API const char *absim_config_name(const absim_config *c);  /* "fig3-4-abs" */
+
+/* Run c's ABS with a controller of the program's own: desc (the interface
+ * of absim/controller.h, as a plugin's entry would return it, alive as
+ * long as any run of c) with the argument string args for its create()
+ * and, when truth is nonzero, the truth record for its tick()
+ * (abs.plugin_truth).  Sets abs.mode = plugin; the run's JSON names the
+ * plugin "(in-process)/NAME".  A descriptor whose state_bytes is 0 makes
+ * the runs' snapshots refused.  Up to 8 controllers (plugins and these,
+ * by name) per process.  0, or -1 with the message in err (a malformed
+ * descriptor, an ABI other than ABSIM_CONTROLLER_ABI). */
+ABSIM_API int absim_config_set_controller(absim_config *c, const absim_controller *desc,
+                                          const char *args, int truth, char *err,
+                                          size_t errlen);
 
 /* The presets found, one callback per name (sorted, each once, the first
  * found wins as in `absim presets`).  Returns how many, or -1 with the

@@ -114,18 +114,24 @@ class Snapshot:
 
 
 class Sim:
-    """A run stepped live, as the dashboard steps it.
+    """A run stepped live, as the dashboard steps it (controller: as for
+    absim.run).
 
     Every output sample (every solver.dt_out_s, t = 0 first) is kept;
     .samples is them so far, .sample the current one, .summary the dict of
     `absim run --json` once the run has ended."""
 
-    def __init__(self, preset, sets=None):
+    def __init__(self, preset, sets=None, controller=None):
         self._cfg = _Config(preset, sets)
+        self._ctrl_key = None
+        if controller is not None:
+            from . import controller as _ctrl
+            self._ctrl_key = _ctrl.attach(self._cfg.ptr, controller)
+            self._controller = controller
         err = ffi.new("char[]", _ERRLEN)
         r = lib.absim_run_new(self._cfg.ptr, err, _ERRLEN)
         if r == ffi.NULL:
-            raise Error(ffi.string(err).decode())
+            self._raise(ffi.string(err).decode())
         self._ptr = ffi.gc(r, lib.absim_run_free)
         self._rows = []
         self._ncol = lib.absim_sample_columns()
@@ -154,9 +160,17 @@ class Sim:
     def done(self):
         return bool(lib.absim_run_done(self._ptr))
 
+    def _raise(self, msg):
+        cause = None
+        if self._ctrl_key is not None:
+            from . import controller as _ctrl
+            cause = _ctrl.failure(self._ctrl_key)
+        raise Error(msg) from cause
+
     def _check(self, state):
         if state < 0:
-            raise Error("%s: %s" % (self.preset, ffi.string(lib.absim_run_error(self._ptr)).decode()))
+            self._raise("%s: %s" % (self.preset,
+                                    ffi.string(lib.absim_run_error(self._ptr)).decode()))
         return state
 
     def step(self, dt=None):
@@ -250,10 +264,11 @@ class Result:
             self.preset, len(self.samples), d)
 
 
-def run(preset, sets=None):
+def run(preset, sets=None, controller=None):
     """Run preset (a name or a path) with the assignments sets ({"road.mu":
-    0.5} or ["road.mu=0.5"]) to its end.  Returns a Result; raises Error
-    with absim's message."""
-    s = Sim(preset, sets)
+    0.5} or ["road.mu=0.5"]) to its end.  controller: an ABS controller
+    written in Python (absim.controller), in place of the preset's.
+    Returns a Result; raises Error with absim's message."""
+    s = Sim(preset, sets, controller)
     s.run_to_end()
     return Result(s.preset, s.summary, s.samples)

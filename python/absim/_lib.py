@@ -9,6 +9,86 @@ import os
 
 from cffi import FFI
 
+# include/absim/controller.h's records, as the C compiler lays them out
+# (python/tests/test_controller.py compares every size and offset with the
+# compiler's).
+CDEF_CONTROLLER = """
+typedef struct {
+    double t_s;
+    double omega_radps[4];
+    int brake_switch;
+    double P_mc_Pa;
+    double ax_mps2;
+    double ay_mps2;
+    double Pw_Pa[4];
+    double P_line_Pa[4];
+} absim_sensors;
+typedef struct {
+    double slip[4];
+    double V_ref_mps[4];
+    double mu_road[4];
+    double mu_nominal;
+    double t_analysis_s;
+    double zeta_pair;
+    int spin;
+    double eig_re[3], eig_im[3];
+    double t_brake_s;
+} absim_truth;
+typedef struct {
+    double period_s;
+    double rw_m;
+    double g_mps2;
+    double V_eps_mps;
+    double V_min_mps;
+    double P_arm_Pa;
+    double a_dec_g, a_acc_g;
+    double slip_threshold_front;
+    double slip_threshold_rear;
+    double slip_threshold_rear_min;
+    double slip_threshold_rear_max;
+    double slip_trigger_margin;
+    double lam_hi;
+    double kappa5;
+    double rec_frac;
+    int phase4_hold;
+    int reference_true;
+    double ref_decel_g;
+    double zeta_lo, zeta_hi;
+    double tau_zeta_s;
+    int ebd;
+    double ebd_margin;
+    double tau_h_s, R_fast_Paps, R_slow_Paps, R_dump_Paps;
+    double Pk_Pa, alpha_p;
+    double mass_kg, Iw_kgm2;
+    double kT_front, kT_rear;
+    double Po_front_Pa, Po_rear_Pa;
+    double wheel_teeth;
+    double analysis_period_s;
+} absim_calibration;
+typedef struct {
+    int valve[4];
+    int phase[4];
+    double signal[4][4];
+} absim_ctrl_output;
+typedef struct absim_controller {
+    int abi;
+    const char *name;
+    int nphases;
+    const char *const *phase_names;
+    const int *phase_roles;
+    int nsignals;
+    const char *const *signal_names;
+    size_t state_bytes;
+    void *(*create)(const absim_calibration *cal, const char *args,
+                    char *err, size_t errlen);
+    int (*tick)(void *state, const absim_sensors *in, const absim_truth *truth,
+                absim_ctrl_output *out, char *err, size_t errlen);
+    void (*free)(void *state);
+} absim_controller;
+int absim_config_set_controller(absim_config *c, const absim_controller *desc,
+                                const char *args, int truth, char *err, size_t errlen);
+"""
+
 CDEF = """
 const char *absim_version(void);
 int absim_api_version(void);
@@ -55,6 +135,7 @@ void free(void *);
 
 ffi = FFI()
 ffi.cdef(CDEF)
+ffi.cdef(CDEF_CONTROLLER)
 
 
 def _library_path():
