@@ -63,7 +63,11 @@ typedef struct {
 	double rise_s, level_mps2, yaw_peak_radps;
 	/* split-mu */
 	double hw_2s_deg, hw_all_deg;
-	/* the key run's summary */
+	/* the key run */
+	int spun;                   /* the car turned round (vx <= 0) before
+	                               it stopped: a lock, or a FAIL        */
+	double t_spun_s;            /* when, after brake onset; NaN         */
+	int abs_cycles;             /* ABS cycles, summed over the wheels   */
 	summary_values sv;
 	double wall_s;
 } task_out;
@@ -107,10 +111,14 @@ typedef struct {
 	absim_params p;             /* as running                           */
 	double t_lock[4];
 	int lock_passive[4];
+	int spun;                   /* ended by SIM_ERR_REVERSE: the trace and
+	                               summary run up to the reversal       */
+	double t_spun_s;            /* after brake onset                    */
 } run_result;
 
 /* One run: 0, or -1 with o->status and o->msg set.  Its command line goes
- * into lines; rr->tr must be empty (proc_trace_clear). */
+ * into lines; rr->tr must be empty (proc_trace_clear).  A car that turns
+ * round (SIM_ERR_REVERSE) is a result, not a failure: 0 with rr->spun. */
 int proc_do_run(proc_ctx *c, const run_spec *rs, run_result *rr, task_out *o, strbuf *lines);
 
 /* c->type, ps, tasks and ntasks set: run every task (c->out, c->lines).
@@ -124,7 +132,10 @@ void proc_print_runs(const proc_ctx *c, FILE *out);
 
 /* ---- checks --------------------------------------------------------------- */
 
-enum { V_INFO = 0, V_PASS = 1, V_FAIL = 2 };
+/* A check's verdict: informational, passed, failed, or INVALID: the test
+ * itself did not meet the procedure's conditions (a surface outside its
+ * definition, an ABS that never cycled), so the figure proves nothing. */
+enum { V_INFO = 0, V_PASS = 1, V_FAIL = 2, V_INVALID = 3 };
 #define MAX_FIGS 12
 
 typedef struct {
@@ -133,6 +144,7 @@ typedef struct {
 	char what[200];
 	char limit[64];
 	int verdict;
+	char reason[160];           /* why INVALID, or a note on a PASS; ""  */
 	const char *bound;          /* NULL, "lower", "upper"                  */
 	double value;
 	int nfig;
@@ -159,9 +171,13 @@ void proc_check_run(check *k, const proc_ctx *c, long id);
 void proc_jstr(FILE *f, const char *s);
 void proc_jnum(FILE *f, double x);
 
+/* The overall verdict: FAIL if a check fails, else INVALID if one is,
+ * else PASS. */
+int proc_overall(const checklist *l);
 /* The report of a procedure with checks: with --verbose the runs, then
- * header (one line), the table, "NAME: VERDICT (n passed, n failed)", the
- * JSON when asked for.  The exit status: 0, EXIT_FAIL, EXIT_IO. */
+ * header (one line), the table (a check's reason on the line below it),
+ * "NAME: VERDICT (n passed, n failed, n invalid)", the JSON when asked for.
+ * The exit status: 0, EXIT_FAIL (a FAIL or an INVALID), EXIT_IO. */
 int proc_report(const proc_ctx *c, const checklist *l, const char *header, FILE *out);
 /* The JSON file alone: verdict V_INFO/V_PASS/V_FAIL, extra (NULL: none) a
  * member named extra_key after the checks. */

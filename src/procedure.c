@@ -29,6 +29,7 @@
 #include "pool.h"
 #include "preset.h"
 #include "proc_impl.h"
+#include "run.h"
 #include "strbuf.h"
 #include "summary.h"
 
@@ -348,17 +349,34 @@ static int keep_last(void *ctx, const sim_sample *smp)
 	return 0;
 }
 
+/* The run's figures into rr once it has ended (well, or turned round). */
+static void take_result(run *r, const last_ctx *lc, run_result *rr)
+{
+	rr->p = *sim_params(run_sim_const(r));
+	for (int k = 0; k < 4; k++) {
+		rr->t_lock[k] = lc->last.w[k].t_lock_s - rr->tr.t_b;
+		rr->lock_passive[k] = lc->last.w[k].lock_passive;
+	}
+	if (run_summary(r)) {
+		rr->sv = *summary_get(run_summary(r));
+	} else {
+		summary *m = summary_new();     /* NaN figures, as a run without a stop */
+		if (m)
+			rr->sv = *summary_get(m);
+		summary_free(m);
+	}
+}
+
 int proc_do_run(proc_ctx *c, const run_spec *rs, run_result *rr, task_out *o, strbuf *lines)
 {
 	char err[600];
 	absim_params p = c->ps->base;
-	sim *s = NULL;
-	summary *m = NULL;
 	last_ctx lc;
-	int rc = -1;
 
 	command_line(c, rs, lines);
 	o->nruns++;
+	rr->spun = 0;
+	rr->t_spun_s = NAN;
 	for (int i = 0; i < rs->n; i++)
 		if (preset_apply_set(&p, rs->set[i], err, sizeof err) != 0) {
 			o->status = EXIT_USAGE;
@@ -370,45 +388,31 @@ int proc_do_run(proc_ctx *c, const run_spec *rs, run_result *rr, task_out *o, st
 		snprintf(o->msg, sizeof o->msg, "%s", err);
 		return -1;
 	}
-	m = summary_new();
-	if (!m)
-		goto oom;
-	s = sim_new_memo(&p, c->trim, err, sizeof err);
-	if (!s) {
-		o->status = EXIT_SIM;
-		snprintf(o->msg, sizeof o->msg, "simulation failed: %s", err);
-		goto out;
-	}
+	memset(&lc, 0, sizeof lc);
 	rr->tr.t_b = p.maneuver.brake_start_s;     /* the onset, not the first sample after */
-	summary_set_tap(m, proc_trace_add, &rr->tr);
-	int oom = 0;
-	sim_status st = summary_run(m, s, keep_last, &lc, &oom);
-	if (oom || rr->tr.oom)
-		goto oom;
-	if (st < 0) {
+	run_desc d = { .params = &p, .name = c->ps->preset_name, .trim_memo = c->trim,
+	               .ideal_memo = c->ideal };
+	run_sinks k = { .sample = keep_last, .sample_ctx = &lc, .record = proc_trace_add,
+	                .record_ctx = &rr->tr };
+	run *r = run_new(&d, &k);
+	if (!r || (run_to_end(r), rr->tr.oom)) {
 		o->status = EXIT_SIM;
-		snprintf(o->msg, sizeof o->msg, "simulation failed: %s: %s", sim_strerror(st),
-		         sim_error(s));
-		goto out;
+		snprintf(o->msg, sizeof o->msg, "out of memory");
+		run_free(r);
+		return -1;
 	}
-	sim_stats stats;
-	sim_get_stats(s, &stats);
-	summary_set_ideal_decel(m, charts_ideal_decel_memo(c->ideal, sim_params(s)));
-	summary_finish(m, sim_params(s), c->ps->preset_name, st, &stats, &p);
-	rr->sv = *summary_get(m);
-	rr->p = *sim_params(s);
-	for (int k = 0; k < 4; k++) {
-		rr->t_lock[k] = lc.last.w[k].t_lock_s - rr->tr.t_b;
-		rr->lock_passive[k] = lc.last.w[k].lock_passive;
+	int rc = 0;
+	if (run_status(r) == EXIT_SIM && run_sim_status(r) == SIM_ERR_REVERSE) {
+		rr->spun = 1;
+		rr->t_spun_s = lc.last.t_s - rr->tr.t_b;
+	} else if (run_status(r) != 0) {
+		o->status = run_status(r);
+		snprintf(o->msg, sizeof o->msg, "%s", run_error(r));
+		rc = -1;
 	}
-	rc = 0;
-	goto out;
-oom:
-	o->status = EXIT_SIM;
-	snprintf(o->msg, sizeof o->msg, "out of memory");
-out:
-	sim_free(s);
-	summary_free(m);
+	if (rc == 0)
+		take_result(r, &lc, rr);
+	run_free(r);
 	return rc;
 }
 
@@ -600,7 +604,7 @@ void proc_jnum(FILE *f, double x)
 
 static const char *verdict_name(int v)
 {
-	return v == V_PASS ? "PASS" : v == V_FAIL ? "FAIL" : "-";
+	return v == V_PASS ? "PASS" : v == V_FAIL ? "FAIL" : v == V_INVALID ? "INVALID" : "-";
 }
 
 static void print_checks(const checklist *l, FILE *out)
@@ -611,6 +615,9 @@ static void print_checks(const checklist *l, FILE *out)
 		const check *k = &l->c[i];
 		fprintf(out, "%-3s %-8s %-4s %-72s %-30s %s\n", k->id, k->load, k->road, k->what,
 		        k->limit[0] ? k->limit : "-", verdict_name(k->verdict));
+		if (k->reason[0])
+			fprintf(out, "%-3s %-8s %-4s %s: %s\n", "", "", "",
+			        k->verdict == V_INVALID ? "invalid" : "note", k->reason);
 	}
 }
 
@@ -630,6 +637,11 @@ static void json_check(const proc_ctx *c, const check *k, FILE *f)
 	proc_jstr(f, k->limit);
 	fputs(", \"verdict\": ", f);
 	proc_jstr(f, verdict_name(k->verdict));
+	fputs(", \"reason\": ", f);
+	if (k->reason[0])
+		proc_jstr(f, k->reason);
+	else
+		fputs("null", f);
 	fputs(", \"bound\": ", f);
 	if (k->bound)
 		proc_jstr(f, k->bound);
@@ -726,25 +738,34 @@ void proc_check_run(check *k, const proc_ctx *c, long id)
 	k->run = c->out[id].key_run;
 }
 
+int proc_overall(const checklist *l)
+{
+	int nfail = 0, ninvalid = 0;
+	for (int i = 0; i < l->n; i++) {
+		nfail += l->c[i].verdict == V_FAIL;
+		ninvalid += l->c[i].verdict == V_INVALID;
+	}
+	return nfail ? V_FAIL : ninvalid ? V_INVALID : V_PASS;
+}
+
 int proc_report(const proc_ctx *c, const checklist *l, const char *header, FILE *out)
 {
-	int v = V_PASS, npass = 0, nfail = 0, rc = 0;
+	int v = proc_overall(l), npass = 0, nfail = 0, ninvalid = 0, rc = 0;
 
 	for (int i = 0; i < l->n; i++) {
 		npass += l->c[i].verdict == V_PASS;
 		nfail += l->c[i].verdict == V_FAIL;
+		ninvalid += l->c[i].verdict == V_INVALID;
 	}
-	if (nfail)
-		v = V_FAIL;
 	if (c->ps->verbose)
 		proc_print_runs(c, out);
 	fprintf(out, "%s\n", header);
 	print_checks(l, out);
-	fprintf(out, "%s: %s (%d passed, %d failed)\n", c->type->name, verdict_name(v), npass,
-	        nfail);
+	fprintf(out, "%s: %s (%d passed, %d failed, %d invalid)\n", c->type->name,
+	        verdict_name(v), npass, nfail, ninvalid);
 	if (c->ps->json_path)
 		rc = proc_write_json(c, l, v, NULL, NULL);
-	if (rc == 0 && v == V_FAIL)
+	if (rc == 0 && (v == V_FAIL || v == V_INVALID))
 		rc = EXIT_FAIL;
 	return rc;
 }
