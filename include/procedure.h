@@ -142,7 +142,15 @@ typedef struct proc_type {
 	const char *keys;               /* the test.* keys it reads         */
 	unsigned flags;
 	int (*run)(const proc_setup *ps, FILE *out);
+	/* Keys the procedure sets itself, in pairs: the key and what sets it
+	 * ("road.mu", "test.mu_high and test.mu_low"); NULL-terminated.  A
+	 * --set of one is refused (exit 2) rather than silently replaced. */
+	const char *const *owned;
 } proc_type;
+
+/* The owner of the key of "KEY=VALUE" under pt (its pair's second), or
+ * NULL when the procedure leaves that key to the user. */
+const char *proc_key_owner(const proc_type *pt, const char *assignment);
 
 /* The table: a new procedure is one more NEXT(name) here and its file.
  * FIRST/NEXT let the usage line be built from it at compile time. */

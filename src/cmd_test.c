@@ -143,11 +143,20 @@ static const proc_type *check_args(test_args *a, const proc_setup *ps)
 	return pt;
 }
 
-/* The procedure keys into ps, the others into user (preset overrides). */
-static int split_sets(const test_args *a, proc_setup *ps, const char **user, int *nuser)
+/* The procedure keys into ps, the others into user (preset overrides);
+ * a key the procedure sets itself is refused, naming what sets it. */
+static int split_sets(const test_args *a, const proc_type *pt, proc_setup *ps,
+                      const char **user, int *nuser)
 {
 	char err[1024];
 	for (int i = 0; i < a->nsets; i++) {
+		const char *owner = proc_key_owner(pt, a->sets[i]);
+		if (owner) {
+			report_error("test %s: --set %s: %s sets %.*s itself (%s)", pt->name,
+			             a->sets[i], pt->name, (int)strcspn(a->sets[i], "="), a->sets[i],
+			             owner);
+			return -1;
+		}
 		if (strncmp(a->sets[i], "test.", 5) == 0) {
 			if (proc_setup_key(ps, a->sets[i], err, sizeof err) != 0) {
 				report_error("%s", err);
@@ -182,7 +191,7 @@ int cmd_test(int argc, char **argv)
 		rc = pr > 0 ? 0 : EXIT_USAGE;
 		goto out;
 	}
-	if (!(pt = check_args(&a, ps)) || split_sets(&a, ps, user, &nuser) != 0)
+	if (!(pt = check_args(&a, ps)) || split_sets(&a, pt, ps, user, &nuser) != 0)
 		goto out;
 	rc = params_load(a.preset, user, nuser, &ps->base, name, sizeof name);
 	if (rc != 0)

@@ -24,12 +24,18 @@
 
 static int run_iso7975(const proc_setup *ps, FILE *out);
 
+static const char *const iso_owned[] = {
+	"maneuver.pedal_kgf", "test.pedal_full_kgf and test.stops (the pedal series)",
+	NULL
+};
+
 const proc_type proc_type_iso7975 = {
 	.name = "iso7975",
 	.title = "braking in a turn (ISO 7975)",
 	.keys = "test.pedal_full_kgf, test.stops",
 	.flags = PROC_SERIES,
 	.run = run_iso7975,
+	.owned = iso_owned,
 };
 
 static int task_iso(proc_ctx *c, const task_def *t, task_out *o, strbuf *lines)

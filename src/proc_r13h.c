@@ -28,8 +28,31 @@
 #define RISE_LIMIT_S 1.0
 #define HW_2S_LIMIT_DEG 120.0
 #define HW_ALL_LIMIT_DEG 240.0
+/* The surfaces the procedure is defined on, by their measured k (Annex 6:
+ * a high-adhesion surface, a low-adhesion surface, and as the split-mu
+ * pair k_H >= 0.5 with k_H / k_L >= 2). */
+#define K_HIGH_MIN 0.5
+#define K_LOW_MAX 0.3
+#define K_RATIO_MIN 2.0
+/* epsilon above 1: the adhesion coefficients are measured again and the
+ * result stands within this tolerance (a deterministic model measures the
+ * same k again) */
+#define EPS_TOLERANCE 1.10
+#define EBD_NO_VALVE_KNEE_MPA 100.0 /* the knee above any line pressure:
+                                       no proportioning                */
 
 static int run_r13h(const proc_setup *ps, FILE *out);
+
+static const char *const r13h_owned[] = {
+	"road.mu", "test.mu_high and test.mu_low",
+	"road.mu_left", "test.mu_high and test.mu_low (check 5's split)",
+	"road.mu_right", "test.mu_high and test.mu_low (check 5's split)",
+	"road.segments", "test.mu_high and test.mu_low (check 4's jumps)",
+	"maneuver.speed_kph", "the procedure (40, 50, 55 km/h and 0.8 vehicle.v_max_kph)",
+	"maneuver.pedal_kgf", "test.pedal_full_kgf (and the k runs' bisection)",
+	"maneuver.radius_m", "the procedure (a straight road)",
+	NULL
+};
 
 const proc_type proc_type_r13h = {
 	.name = "r13h",
@@ -37,6 +60,7 @@ const proc_type proc_type_r13h = {
 	.keys = "test.pedal_full_kgf, test.mu_high, test.mu_low",
 	.flags = 0,
 	.run = run_r13h,
+	.owned = r13h_owned,
 };
 
 /* ---- formulas ----------------------------------------------------------- */
@@ -134,6 +158,11 @@ static void take_locks(task_out *o, const run_result *rr, double v_min_kph, doub
 		o->first_lock_passive[k] = rr->lock_passive[k];
 	}
 	o->sv = rr->sv;
+	o->spun = rr->spun;
+	o->t_spun_s = rr->t_spun_s;
+	o->abs_cycles = 0;
+	for (int k = 0; k < 4; k++)
+		o->abs_cycles += rr->sv.abs_cycles[k];
 }
 
 /* Check 1: the pedal bisected for the highest rate without lock. */
@@ -155,6 +184,10 @@ static int task_k(proc_ctx *c, const task_def *t, task_out *o, strbuf *lines)
 		run_spec rs = { .n = 0 };
 		spec_r13h(c, &rs, t->load, mu_of(c->ps, t->road));
 		spec_add(&rs, "abs.mode=off");
+		/* with the ABS disconnected an EBD car has no proportioning: its
+		 * rear line gets the master-cylinder pressure */
+		if (c->ps->base.brake.proportioning == BRAKE_PROP_EBD)
+			spec_num(&rs, "brake.knee_MPa", EBD_NO_VALVE_KNEE_MPA);
 		spec_add(&rs, "brake.axles=%s", t->axle ? "rear" : "front");
 		spec_num(&rs, "maneuver.speed_kph", 50.0);
 		spec_num(&rs, "maneuver.pedal_kgf", pedal);
@@ -164,7 +197,7 @@ static int task_k(proc_ctx *c, const task_def *t, task_out *o, strbuf *lines)
 		proc_locks lk;
 		proc_lock_scan(&rr.tr, rr.p.solver.omega_lock_radps, K_LOCK_V_MIN_KPH * KPH, 0.0,
 		               mask, &lk);
-		int locked = lk.n_long > 0;
+		int locked = lk.n_long > 0 || rr.spun;   /* a spin: the axle locked */
 		if (it < 0) {
 			o->lockable = locked;
 			if (!locked) {
@@ -276,6 +309,8 @@ static int task_jump(proc_ctx *c, const task_def *t, task_out *o, strbuf *lines)
 	spec_abs_stop(c, &rs, t->load, mu1, v0, 1);
 	if (proc_do_run(c, &rs, &rr, o, lines) != 0)
 		goto out;
+	if (rr.spun)
+		goto spun;
 	double s_v = proc_dist_at_speed(&rr.tr, v * KPH);
 	if (isnan(s_v)) {
 		o->status = EXIT_SIM;
@@ -290,6 +325,8 @@ static int task_jump(proc_ctx *c, const task_def *t, task_out *o, strbuf *lines)
 		spec_abs_stop(c, &ref, t->load, mu2, v, 1);
 		if (proc_do_run(c, &ref, &rr, o, lines) != 0)
 			goto out;
+		if (rr.spun)
+			goto spun;
 		o->level_mps2 = (45.0 - 15.0) * KPH / proc_time_between_kph(&rr.tr, 45.0, 15.0);
 	}
 	proc_num_text(n1, sizeof n1, o->boundary_m);
@@ -336,6 +373,13 @@ static int task_jump(proc_ctx *c, const task_def *t, task_out *o, strbuf *lines)
 		if (n > 0 && sum / n >= RISE_FRACTION * o->level_mps2)
 			o->rise_s = q->t - rr.tr.t_b - o->t_cross_s;
 	}
+	rc = 0;
+	goto out;
+spun:
+	/* a run that turned round places no boundary: its checks fail on it */
+	take_locks(o, &rr, LOCK_V_MIN_KPH, LOCK_SHORT_S, 0xFu);
+	o->boundary_m = o->v_cross_kph = o->t_cross_s = o->rise_s = NAN;
+	o->level_mps2 = o->yaw_peak_radps = NAN;
 	rc = 0;
 out:
 	proc_trace_clear(&rr.tr);
@@ -390,7 +434,10 @@ typedef struct {
 
 static void lock_text(const task_out *o, char *buf, size_t len)
 {
-	if (o->lk.n_long)
+	if (o->spun)
+		snprintf(buf, len, "the car turned round %.2f s after onset (%d lock%s)",
+		         o->t_spun_s, o->lk.n_long, o->lk.n_long == 1 ? "" : "s");
+	else if (o->lk.n_long)
 		snprintf(buf, len, "%s locked at %.1f km/h for %.2f s (%d lock%s > %.1f s)",
 		         absim_wheel_uc(o->lk.long_wheel), o->lk.long_v_kph, o->lk.long_dur_s,
 		         o->lk.n_long, o->lk.n_long > 1 ? "s" : "", LOCK_SHORT_S);
@@ -499,6 +546,23 @@ static void check_eps(const proc_ctx *c, const r13h_index *x, int load, int road
 		         "45-15 km/h)", eps, ke->z, ke->t_m_s);
 	snprintf(k->limit, sizeof k->limit, ">= 0.75");
 	k->verdict = eps >= 0.75 ? V_PASS : V_FAIL;
+	if (ke->spun) {
+		k->verdict = V_FAIL;
+		snprintf(k->reason, sizeof k->reason, "the car turned round %.2f s after onset",
+		         ke->t_spun_s);
+	} else if (ke->abs_cycles == 0) {
+		k->verdict = V_INVALID;
+		snprintf(k->reason, sizeof k->reason, "the ABS never cycled (abs.mode=%s): epsilon "
+		         "measures an ABS that modulates", c->abs_on);
+	} else if (eps > EPS_TOLERANCE) {
+		k->verdict = V_INVALID;
+		snprintf(k->reason, sizeof k->reason, "epsilon > 1: the k runs measured again give "
+		         "the same k (a deterministic model), outside the 10 %% tolerance");
+	} else if (eps > 1.0) {
+		snprintf(k->reason, sizeof k->reason, "epsilon > 1: the k runs measured again give "
+		         "the same k (a deterministic model): within the 10 %% tolerance");
+	}
+	proc_fig(k, "abs_cycles", ke->abs_cycles);
 	proc_fig(k, "epsilon", eps);
 	proc_fig(k, "z_AL", ke->z);
 	proc_fig(k, "t_m_s", ke->t_m_s);
@@ -518,7 +582,7 @@ static check *lock_check(const proc_ctx *c, long id, const char *chk, const char
 	snprintf(k->what, sizeof k->what, "%.60s: %s", what, lt);
 	snprintf(k->limit, sizeof k->limit, "no lock > %.1f s above %.0f km/h", LOCK_SHORT_S,
 	         LOCK_V_MIN_KPH);
-	k->verdict = o->lk.n_long ? V_FAIL : V_PASS;
+	k->verdict = o->lk.n_long || o->spun ? V_FAIL : V_PASS;
 	k->value = o->lk.n_long;
 	proc_check_run(k, c, id);
 	return k;
@@ -557,7 +621,7 @@ static void checks_jump_hl(const proc_ctx *c, const r13h_index *x, int load, che
 		         o->v_cross_kph, o->boundary_m, lt, placed ? "" : " MISPLACED");
 		snprintf(k->limit, sizeof k->limit, "no lock > %.1f s above %.0f km/h", LOCK_SHORT_S,
 		         LOCK_V_MIN_KPH);
-		k->verdict = o->lk.n_long || !placed ? V_FAIL : V_PASS;
+		k->verdict = o->lk.n_long || o->spun || !placed ? V_FAIL : V_PASS;
 		k->value = o->lk.n_long;
 		proc_check_run(k, c, x->hl[sp]);
 		proc_fig(k, "target_kph", vk);
@@ -580,7 +644,10 @@ static void checks_jump_lh(const proc_ctx *c, const r13h_index *x, int load, che
 	         "%.0f%% of %.2f m/s^2 after %.3f s%s", o->v_cross_kph, o->boundary_m,
 	         100 * RISE_FRACTION, o->level_mps2, o->rise_s, placed ? "" : " MISPLACED");
 	snprintf(k->limit, sizeof k->limit, "<= %.0f s", RISE_LIMIT_S);
-	k->verdict = placed && o->rise_s <= RISE_LIMIT_S ? V_PASS : V_FAIL;
+	k->verdict = placed && !o->spun && o->rise_s <= RISE_LIMIT_S ? V_PASS : V_FAIL;
+	if (o->spun)
+		snprintf(k->reason, sizeof k->reason, "the car turned round %.2f s after onset",
+		         o->t_spun_s);
 	k->value = o->rise_s;
 	proc_check_run(k, c, x->lh);
 	proc_fig(k, "rise_s", o->rise_s);
@@ -635,6 +702,15 @@ static void checks_split(const proc_ctx *c, const r13h_index *x, int load, const
 	snprintf(k->limit, sizeof k->limit, ">= %.3f %s", lim,
 	         lim == kL ? "(k_L)" : "(0.75(4k_L+k_H)/5)");
 	k->verdict = o->z >= lim ? V_PASS : V_FAIL;
+	if (o->spun) {
+		k->verdict = V_FAIL;
+		snprintf(k->reason, sizeof k->reason, "the car turned round %.2f s after onset",
+		         o->t_spun_s);
+	} else if (o->abs_cycles == 0) {
+		k->verdict = V_INVALID;
+		snprintf(k->reason, sizeof k->reason, "the ABS never cycled (abs.mode=%s): z_MALS "
+		         "measures an ABS that modulates", c->abs_on);
+	}
 	k->value = o->z;
 	k->bound = bnd ? "limit_lower" : NULL;
 	proc_check_run(k, c, x->split);
@@ -653,6 +729,47 @@ static void checks_split(const proc_ctx *c, const r13h_index *x, int load, const
 		proc_fig(k, "hw_correction_deg", o->hw_all_deg);
 }
 
+/* A surface is what the procedure says only by its measured k: PASS, or
+ * INVALID with the reason (the test was not on the regulation's surface). */
+static void surface_check(checklist *l, const char *load, const char *road, const char *what,
+                          double value, int bound, int ok, const char *limit)
+{
+	check *k = proc_add_check(l, "1", load, road);
+	if (!k)
+		return;
+	snprintf(k->what, sizeof k->what, "%s %s %.3f", what, bound ? ">=" : "=", value);
+	snprintf(k->limit, sizeof k->limit, "%s", limit);
+	k->value = value;
+	k->bound = bound ? "lower" : NULL;
+	k->verdict = ok ? V_PASS : V_INVALID;
+	if (!ok)
+		snprintf(k->reason, sizeof k->reason, "not the surface the procedure is defined on "
+		         "(%s%s)", limit, bound ? "; k only bounded below" : "");
+}
+
+/* The surface of a road by its k_M. */
+static void check_surface(const char *ln, int road, double kM, int kb, checklist *l)
+{
+	char lim[64];
+	if (road == 0) {
+		snprintf(lim, sizeof lim, "k_H >= %.1f", K_HIGH_MIN);
+		surface_check(l, ln, "H", "high-adhesion surface: k_H", kM, kb, kM >= K_HIGH_MIN, lim);
+	} else {
+		snprintf(lim, sizeof lim, "k_L <= %.1f", K_LOW_MAX);
+		surface_check(l, ln, "L", "low-adhesion surface: k_L", kM, kb, !kb && kM <= K_LOW_MAX,
+		              lim);
+	}
+}
+
+/* The split-mu pair by the two k_M. */
+static void check_pair(const char *ln, const double kM[2], const int kb[2], checklist *l)
+{
+	char lim[64];
+	snprintf(lim, sizeof lim, "k_H/k_L >= %.0f", K_RATIO_MIN);
+	surface_check(l, ln, "H|L", "split-mu pair: k_H/k_L", kM[0] / kM[1], kb[0] && !kb[1],
+	              kM[0] / kM[1] >= K_RATIO_MIN && !kb[1], lim);
+}
+
 static void r13h_load_checks(const proc_ctx *c, const r13h_index *x, int load, checklist *l)
 {
 	r13h_vehicle rv;
@@ -662,11 +779,13 @@ static void r13h_load_checks(const proc_ctx *c, const r13h_index *x, int load, c
 	load_vehicle(c->ps, load, &rv);
 	for (int road = 0; road < 2; road++) {
 		checks_k(c, x, load, road, &rv, l, &kM[road], &kb[road]);
+		check_surface(load_names[load], road, kM[road], kb[road], l);
 		check_eps(c, x, load, road, kM[road], kb[road], l);
 		checks_lock(c, x, load, road, l);
 	}
 	checks_jump_hl(c, x, load, l);
 	checks_jump_lh(c, x, load, l);
+	check_pair(load_names[load], kM, kb, l);
 	checks_split(c, x, load, kM, kb, l);
 }
 
@@ -750,6 +869,7 @@ static int run_r13h(const proc_setup *ps, FILE *out)
 	memset(tasks, 0, sizeof tasks);
 	c.type = &proc_type_r13h;
 	c.ps = ps;
+	c.abs_on = abs_mode_name(ps->base.abs.mode);     /* off runs without ABS */
 	for (int load = 0; load < nloads; load++)
 		n = r13h_tasks(ps, load, tasks, n, &ix[load]);
 	c.tasks = tasks;

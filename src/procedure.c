@@ -49,6 +49,15 @@ const proc_type *proc_find(const char *name)
 	return NULL;
 }
 
+const char *proc_key_owner(const proc_type *pt, const char *as)
+{
+	size_t kl = strcspn(as, "=");
+	for (int i = 0; pt->owned && pt->owned[i]; i += 2)
+		if (strlen(pt->owned[i]) == kl && strncmp(as, pt->owned[i], kl) == 0)
+			return pt->owned[i + 1];
+	return NULL;
+}
+
 void proc_list_names(char *buf, size_t len, unsigned flag, const char *conj)
 {
 	int n = 0, total = 0;
@@ -501,7 +510,12 @@ int proc_run_tasks(proc_ctx *c)
 		c->out[i].status = -1;
 	}
 	params_default(&c->defaults);
-	c->abs_on = abs_mode_name(c->ps->base.abs.mode == ABS_OFF ? ABS_FIXED : c->ps->base.abs.mode);
+	/* "ABS on" is the preset's mode; a procedure that compares off and on
+	 * (iso7975) takes fixed for a preset without ABS, one that tests the
+	 * car as it is (r13h) sets c->abs_on itself */
+	if (!c->abs_on)
+		c->abs_on = abs_mode_name(c->ps->base.abs.mode == ABS_OFF ? ABS_FIXED
+		                                                         : c->ps->base.abs.mode);
 	c->trim = sim_trim_memo_new();
 	c->ideal = charts_memo_new();
 	int jobs = c->ps->jobs > 0 ? c->ps->jobs : pool_default_jobs();

@@ -32,16 +32,16 @@ for mode in fixed variable; do
 	check "r13h $mode: exit 0 or 4 (got $rc)" '[ $rc -eq 0 ] || [ $rc -eq 4 ]'
 	check "r13h $mode: nothing on stderr" '[ ! -s "$T/err" ]'
 	check "r13h $mode: a verdict line per check, and the summary" \
-		'[ "$(grep -c "^[1-5]  *laden .* \(PASS\|FAIL\|-\)$" "$T/r13h-$mode.txt")" -ge 20 ] &&
-		 grep -q "^r13h: \(PASS\|FAIL\) ([0-9]* passed, [0-9]* failed)$" "$T/r13h-$mode.txt"'
+		'[ "$(grep -c "^[1-5]  *laden .* \(PASS\|FAIL\|INVALID\|-\)$" "$T/r13h-$mode.txt")" -ge 20 ] &&
+		 grep -q "^r13h: \(PASS\|FAIL\|INVALID\) ([0-9]* passed, [0-9]* failed, [0-9]* invalid)$" "$T/r13h-$mode.txt"'
 	check "r13h $mode: every check 1-5 is there" \
 		'(for n in 1 2 3 4 5; do grep -q "^$n " "$T/r13h-$mode.txt" || exit 1; done)'
-	check "r13h $mode: exit 4 exactly when a check fails" \
-		'if grep -q " FAIL$" "$T/r13h-$mode.txt"; then [ $rc -eq 4 ]; else [ $rc -eq 0 ]; fi'
+	check "r13h $mode: exit 4 exactly when a check fails or is invalid" \
+		'if grep -q " \(FAIL\|INVALID\)$" "$T/r13h-$mode.txt"; then [ $rc -eq 4 ]; else [ $rc -eq 0 ]; fi'
 	check "r13h $mode: JSON verdict agrees" \
-		'v=$(jq -r .verdict "$T/r13h-$mode.json"); [ "$v" = PASS -a $rc -eq 0 ] || [ "$v" = FAIL -a $rc -eq 4 ]'
+		'v=$(jq -r .verdict "$T/r13h-$mode.json"); [ "$v" = PASS -a $rc -eq 0 ] || [ "$v" = FAIL -a $rc -eq 4 ] || [ "$v" = INVALID -a $rc -eq 4 ]'
 	check "r13h $mode: JSON checks = text lines" \
-		'[ "$(jq ".checks | length" "$T/r13h-$mode.json")" -eq "$(grep -c "^[1-5]  *laden" "$T/r13h-$mode.txt")" ]'
+		'[ "$(jq ".checks | length" "$T/r13h-$mode.json")" -eq "$(grep -c "^[1-5]  *\(laden\|unladen\)" "$T/r13h-$mode.txt")" ]'
 	check "r13h $mode: the ABS runs use abs.mode=$mode, the k runs abs.mode=off" \
 		'jq -r ".runs[]" "$T/r13h-$mode.json" | grep -q "abs.mode=$mode --set maneuver.speed_kph=55" &&
 		 jq -r ".runs[]" "$T/r13h-$mode.json" | grep -q "abs.mode=off --set brake.axles=rear"'
@@ -81,12 +81,62 @@ check "check 2 (mu low): epsilon = 0.849 / t_m / k_M from its run" \
 	'near "$eps" "$(awk -v a="$t15" -v b="$t45" -v k="$kM" "BEGIN { printf \"%.15g\", 0.849 / (a - b) / k }")" 1e-6'
 
 # a controller that never releases (thresholds at slip 1) locks: exit 4
-"$ABSIM" test r13h default -j2 --set abs.slip_threshold_front=1 --set abs.slip_threshold_rear=1 \
+"$ABSIM" test r13h default -j2 --set abs.mode=fixed --set abs.slip_threshold_front=1 --set abs.slip_threshold_rear=1 \
 	--set abs.lam_hi=1 --set abs.decel_threshold_g=100 > "$T/fail.txt" 2>&1
 rc=$?
 check "a controller that lets the wheels lock: exit 4 (got $rc)" '[ $rc -eq 4 ]'
 check "... and check 3 says FAIL with the lock" \
 	'grep "^3 .*locked at .* FAIL$" "$T/fail.txt" | grep -q "full pedal step at 40 km/h"'
+
+# the regulation's conditions (each of these failed before: the surfaces,
+# the epsilon rule, EBD, a spin, ABS off, an ABS that never cycles, the
+# unladen car, procedure-owned keys)
+"$ABSIM" test r13h default -j2 --set abs.mode=fixed --set test.mu_low=0.5 --json "$T/mu5.json" \
+	> "$T/mu5.txt" 2>&1
+rc=$?
+check "test.mu_low=0.5: the low surface (k_L 0.46) is INVALID, exit 4 (got $rc)" \
+	'[ $rc -eq 4 ] && grep -q "^1  *laden  *L  *low-adhesion surface: k_L = 0\.4.* INVALID$" "$T/mu5.txt" &&
+	 [ "$(jq -r "[.checks[] | select(.verdict == \"INVALID\" and .road == \"L\" and .check == \"1\")][0].reason" "$T/mu5.json")" != null ]'
+check "r13h fixed: epsilon 1.119 on L is INVALID (outside the 10 % tolerance), the reason in text and JSON" \
+	'grep -A1 "^2  *laden  *L  *epsilon = z_AL/k_M = 1\.119.* INVALID$" "$T/r13h-fixed.txt" | grep -q "invalid: .*10 % tolerance" &&
+	 [ "$(jq -r "[.checks[] | select(.check == \"2\" and .road == \"L\")][0].verdict" "$J")" = INVALID ] &&
+	 jq -r "[.checks[] | select(.check == \"2\" and .road == \"L\")][0].reason" "$J" | grep -q "10 % tolerance" &&
+	 [ "$(jq -r .verdict "$J")" != PASS ]'
+"$ABSIM" test r13h default -j2 --set abs.mode=adaptive --set brake.proportioning=ebd \
+	--json "$T/ebd.json" > "$T/ebd.txt" 2>&1
+check "EBD: the rear k run on H has no proportioning (knee above any pressure) and k_r is measured, not a bound" \
+	'jq -r ".runs[]" "$T/ebd.json" | grep -q "abs.mode=off --set brake.knee_MPa=100 --set brake.axles=rear" &&
+	 [ "$(jq -r "[.checks[] | select(.check == \"1\" and .road == \"H\")][1].bound" "$T/ebd.json")" = null ]'
+check "EBD: epsilon in (1, 1.10] passes with the re-measurement note" \
+	'grep -A1 "^2  *laden  *H  *epsilon = z_AL/k_M = 1\.0[0-9]* .* PASS$" "$T/ebd.txt" | grep -q "note: .*within the 10 % tolerance"'
+"$ABSIM" test r13h default -j2 --set abs.mode=fixed --set test.mu_high=0.4 --set test.mu_low=0.2 \
+	> "$T/spin.txt" 2> "$T/err"
+rc=$?
+check "mu 0.4 / 0.2: the rear k run that spins is a lock, the procedure goes on (exit $rc, want 4)" \
+	'[ $rc -eq 4 ] && ! grep -q reversed "$T/err" && grep -q "^r13h: FAIL" "$T/spin.txt" &&
+	 grep -q "^1  *laden  *L  *k_r = " "$T/spin.txt"'
+"$ABSIM" test r13h default -j2 --set abs.mode=off --set test.mu_high=0.4 --set test.mu_low=0.2 \
+	> "$T/spin2.txt" 2> "$T/err"
+rc=$?
+check "mu 0.4 / 0.2 without ABS: the split-mu run that spins FAILs its checks (exit $rc, want 4)" \
+	'[ $rc -eq 4 ] && ! grep -q reversed "$T/err" && grep -q "^5  *laden .*turned round .* FAIL$" "$T/spin2.txt"'
+"$ABSIM" test r13h default -j2 --set abs.mode=off --json "$T/off.json" > "$T/off.txt" 2>&1
+rc=$?
+check "abs.mode=off: runs without ABS and fails the lock checks (exit $rc)" \
+	'[ $rc -eq 4 ] && grep -q "^r13h on default: ABS off," "$T/off.txt" &&
+	 jq -r ".runs[]" "$T/off.json" | grep -q "abs.mode=off --set maneuver.speed_kph=40" &&
+	 grep -q "^3  *laden .*locked at .* FAIL$" "$T/off.txt"'
+check "abs.mode=off: epsilon and z_MALS are INVALID (the ABS never cycled)" \
+	'[ "$(jq "[.checks[] | select((.check == \"2\" or (.check == \"5\" and (.measured | startswith(\"z_MALS\")))) and .verdict == \"INVALID\")] | length" "$T/off.json")" -eq 6 ]'
+check "a controller that never releases: epsilon INVALID, not PASS" \
+	'grep -A1 "^2  *laden  *L .* INVALID$" "$T/fail.txt" | grep -q "never cycled"'
+check "the default car is tested laden and unladen (vehicle.mass_unladen_kg in the preset)" \
+	'grep -q "laden 1300 kg, unladen 1000 kg$" "$T/r13h-fixed.txt" &&
+	 [ "$(grep -c "^[1-5]  *unladen" "$T/r13h-fixed.txt")" -eq "$(grep -c "^[1-5]  *laden" "$T/r13h-fixed.txt")" ]'
+"$ABSIM" test r13h default --set road.mu=0.05 > /dev/null 2> "$T/err"
+check "--set road.mu: refused (exit 2) naming test.mu_high" '[ $? -eq 2 ] && grep -q "road.mu.*test.mu_high" "$T/err"'
+"$ABSIM" test r13h default --set maneuver.pedal_kgf=50 > /dev/null 2> "$T/err"
+check "--set maneuver.pedal_kgf: refused naming test.pedal_full_kgf" '[ $? -eq 2 ] && grep -q "test.pedal_full_kgf" "$T/err"'
 
 # laden and unladen
 "$ABSIM" test r13h default -j2 --set vehicle.mass_unladen_kg=1000 \
