@@ -23,6 +23,7 @@
 
 #define KPH (1.0 / 3.6)             /* m/s per km/h */
 #define PROC_T_END_S 60.0           /* every procedure run's length after onset */
+#define PROC_BRAKE_AT_S 0.5         /* brake onset of a straight-road run     */
 
 /* ---- a run's assignments ------------------------------------------------ */
 
@@ -40,6 +41,14 @@ void spec_num(run_spec *rs, const char *key, double x);
 /* The fewest digits that read back as exactly x, without an exponent where
  * none is needed ("60", not "6e+01"); the C locale. */
 void proc_num_text(char *buf, size_t len, double x);
+
+typedef struct proc_ctx proc_ctx;
+
+/* The sets a straight-road run starts with: a straight road of uniform mu,
+ * braking at PROC_BRAKE_AT_S, t_end PROC_T_END_S, the open driver, both
+ * axles braked, the load (0 laden; 1 unladen: vehicle.mass_unladen_kg,
+ * its CG height, the yaw inertia scaled with the mass). */
+void proc_spec_straight(const proc_ctx *c, run_spec *rs, int load, double mu);
 
 /* ---- tasks ---------------------------------------------------------------- */
 
@@ -72,7 +81,6 @@ typedef struct {
 	double wall_s;
 } task_out;
 
-typedef struct proc_ctx proc_ctx;
 typedef struct task_def task_def;
 
 /* A task: 0, or -1 with o->status and o->msg set. */

@@ -14,7 +14,6 @@
 #include "proc_impl.h"
 
 /* The procedure's fixed choices (man absim(1), PROCEDURES). */
-#define BRAKE_AT_S 0.5              /* brake onset on the straight         */
 #define BISECT_ITER 9               /* pedal bisection: 200 kgf / 2^9      */
 #define LOCK_V_MIN_KPH 15.0         /* ABS wheels must not lock above      */
 #define LOCK_SHORT_S 0.1            /* shorter locks are allowed           */
@@ -97,45 +96,6 @@ double r13h_k_M(const r13h_vehicle *v, double kf, double kr, double z_AL)
 
 /* ---- the tasks ---------------------------------------------------------- */
 
-/* The sets every r13h run starts with: a straight road of uniform mu,
- * braking at BRAKE_AT_S, the open driver, both axles braked, the load. */
-static void spec_r13h(const proc_ctx *c, run_spec *rs, int load, double mu)
-{
-	const absim_params *b = &c->ps->base, *d = &c->defaults;
-
-	spec_add(rs, "maneuver.radius_m=0");
-	if (!isnan(b->maneuver.steer_deg))
-		spec_add(rs, "maneuver.steer_deg=");
-	if (!isnan(b->maneuver.lat_accel_mps2))
-		spec_add(rs, "maneuver.lat_accel_mps2=");
-	spec_num(rs, "maneuver.brake_start_s", BRAKE_AT_S);
-	spec_num(rs, "maneuver.t_end_s", PROC_T_END_S);
-	spec_num(rs, "road.mu", mu);
-	if (!(isnan(b->road.mu_left) && isnan(d->road.mu_left)) && !(b->road.mu_left == d->road.mu_left))
-		spec_add(rs, "road.mu_left=");
-	if (!(isnan(b->road.mu_right) && isnan(d->road.mu_right)) && !(b->road.mu_right == d->road.mu_right))
-		spec_add(rs, "road.mu_right=");
-	if (b->road.both.n)
-		spec_add(rs, "road.segments=");
-	if (b->road.left.n)
-		spec_add(rs, "road.segments_left=");
-	if (b->road.right.n)
-		spec_add(rs, "road.segments_right=");
-	if (b->road.transition_m != d->road.transition_m)
-		spec_add(rs, "road.transition_m=");
-	if (b->driver.mode != DRIVER_OPEN)
-		spec_add(rs, "driver.mode=open");
-	if (b->brake.axles != BRAKE_AXLES_BOTH)
-		spec_add(rs, "brake.axles=both");
-	if (load) {
-		const vehicle_params *v = &b->vehicle;
-		double h = isnan(v->cg_height_unladen_m) ? v->cg_height_m : v->cg_height_unladen_m;
-		spec_num(rs, "vehicle.mass_kg", v->mass_unladen_kg);
-		if (h != v->cg_height_m)
-			spec_num(rs, "vehicle.cg_height_m", h);
-		spec_num(rs, "vehicle.yaw_inertia_kgm2", v->Iz_kgm2 * v->mass_unladen_kg / v->mass_kg);
-	}
-}
 
 static double mu_of(const proc_setup *ps, int road)
 {
@@ -182,7 +142,7 @@ static int task_k(proc_ctx *c, const task_def *t, task_out *o, strbuf *lines)
 	for (int it = -1; it < BISECT_ITER; it++) {
 		double pedal = it < 0 ? hi : 0.5 * (lo + hi);
 		run_spec rs = { .n = 0 };
-		spec_r13h(c, &rs, t->load, mu_of(c->ps, t->road));
+		proc_spec_straight(c, &rs, t->load, mu_of(c->ps, t->road));
 		spec_add(&rs, "abs.mode=off");
 		/* with the ABS disconnected an EBD car has no proportioning: its
 		 * rear line gets the master-cylinder pressure */
@@ -248,7 +208,7 @@ fail:
 static void spec_abs_stop(const proc_ctx *c, run_spec *rs, int load, double mu, double v_kph,
                           int sudden)
 {
-	spec_r13h(c, rs, load, mu);
+	proc_spec_straight(c, rs, load, mu);
 	spec_add(rs, "abs.mode=%s", c->abs_on);
 	spec_num(rs, "maneuver.speed_kph", v_kph);
 	spec_num(rs, "maneuver.pedal_kgf", c->ps->pedal_full_kgf);

@@ -333,6 +333,44 @@ void spec_num(run_spec *rs, const char *key, double x)
 	spec_add(rs, "%s=%s", key, n);
 }
 
+void proc_spec_straight(const proc_ctx *c, run_spec *rs, int load, double mu)
+{
+	const absim_params *b = &c->ps->base, *d = &c->defaults;
+
+	spec_add(rs, "maneuver.radius_m=0");
+	if (!isnan(b->maneuver.steer_deg))
+		spec_add(rs, "maneuver.steer_deg=");
+	if (!isnan(b->maneuver.lat_accel_mps2))
+		spec_add(rs, "maneuver.lat_accel_mps2=");
+	spec_num(rs, "maneuver.brake_start_s", PROC_BRAKE_AT_S);
+	spec_num(rs, "maneuver.t_end_s", PROC_T_END_S);
+	spec_num(rs, "road.mu", mu);
+	if (!(isnan(b->road.mu_left) && isnan(d->road.mu_left)) && !(b->road.mu_left == d->road.mu_left))
+		spec_add(rs, "road.mu_left=");
+	if (!(isnan(b->road.mu_right) && isnan(d->road.mu_right)) && !(b->road.mu_right == d->road.mu_right))
+		spec_add(rs, "road.mu_right=");
+	if (b->road.both.n)
+		spec_add(rs, "road.segments=");
+	if (b->road.left.n)
+		spec_add(rs, "road.segments_left=");
+	if (b->road.right.n)
+		spec_add(rs, "road.segments_right=");
+	if (b->road.transition_m != d->road.transition_m)
+		spec_add(rs, "road.transition_m=");
+	if (b->driver.mode != DRIVER_OPEN)
+		spec_add(rs, "driver.mode=open");
+	if (b->brake.axles != BRAKE_AXLES_BOTH)
+		spec_add(rs, "brake.axles=both");
+	if (load) {
+		const vehicle_params *v = &b->vehicle;
+		double h = isnan(v->cg_height_unladen_m) ? v->cg_height_m : v->cg_height_unladen_m;
+		spec_num(rs, "vehicle.mass_kg", v->mass_unladen_kg);
+		if (h != v->cg_height_m)
+			spec_num(rs, "vehicle.cg_height_m", h);
+		spec_num(rs, "vehicle.yaw_inertia_kgm2", v->Iz_kgm2 * v->mass_unladen_kg / v->mass_kg);
+	}
+}
+
 static void command_line(const proc_ctx *c, const run_spec *rs, strbuf *b)
 {
 	strbuf_str(b, "absim run ");

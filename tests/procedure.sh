@@ -168,6 +168,29 @@ check "-j 0: exit 2" '[ $? -eq 2 ]'
 "$ABSIM" test r13h default -j2 --json /nonexistent-dir/x.json > /dev/null 2>&1
 check "--json into a missing directory: exit 3" '[ $? -eq 3 ]'
 
+# type0: the smallest pedal force meeting s <= 0.1 v + 0.0060 v^2 and
+# d_m >= 6.43 m/s^2 from 100 km/h, laden and unladen
+"$ABSIM" test type0 default -j2 --set abs.mode=fixed --json "$T/t0.json" > "$T/t0.txt" 2> "$T/err"
+rc=$?
+check "type0 fixed: exit 0, three checks per load, the verdict in JSON" \
+	'[ $rc -eq 0 ] && [ "$(grep -c "^0  *laden " "$T/t0.txt")" -eq 3 ] &&
+	 [ "$(grep -c "^0  *unladen " "$T/t0.txt")" -eq 3 ] && [ "$(jq -r .verdict "$T/t0.json")" = PASS ]'
+run=$(jq -r '.checks[1].run' "$T/t0.json")
+sd=$(jq -r '.checks[1].value' "$T/t0.json")
+dm=$(jq -r '.checks[2].value' "$T/t0.json")
+eval "\"\$ABSIM\" ${run#absim } --json \"\$T/t0run.json\" -q"
+check "type0: s and d_m are those of the absim run it names, within the limits" \
+	'[ "$(jq .stopping_distance_m "$T/t0run.json")" = "$sd" ] && [ "$(jq .mfdd_mps2 "$T/t0run.json")" = "$dm" ] &&
+	 awk -v s="$sd" -v d="$dm" "BEGIN { exit !(s <= 70 && d >= 6.43) }"'
+f=$(echo "$run" | sed -n 's/.*maneuver.pedal_kgf=\([0-9.]*\).*/\1/p')
+less=$(awk -v f="$f" 'BEGIN { printf "%.4f", f - 0.25 * 10 / 9.80665 }')
+eval "\"\$ABSIM\" $(echo "${run#absim }" | sed "s/maneuver.pedal_kgf=[0-9.]*/maneuver.pedal_kgf=$less/") --json \"\$T/t0less.json\" -q"
+check "type0: the force is the smallest: 0.25 daN less misses d_m >= 6.43" \
+	'awk -v d="$(jq .mfdd_mps2 "$T/t0less.json")" -v s="$(jq .stopping_distance_m "$T/t0less.json")" "BEGIN { exit !(d < 6.43 || s > 70) }"'
+"$ABSIM" test type0 default -j2 --set abs.mode=off > "$T/t0off.txt" 2>&1
+check "type0 without ABS on mu 0.8: no force up to 50 daN meets d_m (exit 4)" \
+	'[ $? -eq 4 ] && grep -q "^0  *laden .*no pedal force up to 50 daN meets both limits .* FAIL$" "$T/t0off.txt"'
+
 # the procedures come from one table: the usage line, the error messages
 # and the man page's synopsis list the same names
 procs=$("$ABSIM" test --help | sed -n 's/^usage: absim test \([a-z0-9|]*\) .*/\1/p')
