@@ -8,6 +8,7 @@
 # make bench      speed of the thesis presets (not a test)
 # make bench-callgrind  instruction counts of whole runs (valgrind)
 # make bench-sweep   the 1020-case reference sweep, in-process and per process
+# make bench-merge   peak memory of sweep --merge on 10^6 rows (not a test)
 # make bench-abs  the ABS modes side by side (fixed, variable, adaptive; true
 #                 and estimated reference; scripts/bench-abs, needs jq)
 # make install    honours PREFIX, DESTDIR and the directories below
@@ -117,12 +118,12 @@ LIB_OBJ  = $(filter-out $(FRONT_SRC:src/%.c=$(BUILD)/%.o),$(CORE_OBJ))
 TEST_SRC = $(wildcard tests/test_*.c)
 # The fuzz harnesses of tests/fuzz/, replayed on their corpus by make check
 # (tests/fuzz/replay.c's main, no clang needed) as build/test_fuzz_NAME.
-FUZZ_NAMES = preset csv
+FUZZ_NAMES = preset csv cases shard journal
 FUZZ_TIME ?= 60
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%) $(FUZZ_NAMES:%=$(BUILD)/test_fuzz_%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: all run check check-unit check-sanitize fuzz bench bench-callgrind bench-sweep bench-abs bench-tui install uninstall \
+.PHONY: all run check check-unit check-sanitize fuzz bench bench-callgrind bench-sweep bench-merge bench-abs bench-tui install uninstall \
         clean \
         distclean FORCE
 .DEFAULT_GOAL := all
@@ -266,6 +267,10 @@ bench-callgrind: absim
 
 bench-sweep: absim
 	@sh bench/sweep.sh ./absim $(BENCH_JOBS)
+
+# The memory of a streaming --merge of 10^6 rows (peak RSS, /usr/bin/time).
+bench-merge: absim
+	@sh bench/merge.sh ./absim $(BENCH_MERGE_ROWS)
 
 # The ABS modes side by side (issue 13): not a test.
 bench-abs: absim
