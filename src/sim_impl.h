@@ -23,7 +23,9 @@
 
 #include <stddef.h>
 
+#include "abs_ctrl.h"
 #include "dae.h"
+#include "plugin.h"
 #include "road.h"
 #include "sim.h"
 
@@ -137,10 +139,10 @@ struct sim {
 	sim_sample rec;
 	int rec_valid;
 
-	/* POINTER MEMBERS: these four and no others.  A snapshot
+	/* POINTER MEMBERS: these five and no others.  A snapshot
 	 * (sim_snapshot_take) is a copy of this whole struct value, so every
 	 * plain field added above is captured without further code; restore
-	 * keeps the target's values of these four (its own solver, recorder
+	 * keeps the target's values of these five (its own solver, recorder
 	 * and ring).  A heap pointer added anywhere else would be shared
 	 * between a run and its snapshots: keep new run state in plain fields
 	 * or fixed arrays (tests/test_snapshot.c frees the source of a branch
@@ -149,11 +151,38 @@ struct sim {
 	sim_sink_fn rec_fn;
 	void *rec_ctx;
 	sim_snapring *ring;      /* automatic snapshots (sim_set_snapring)    */
+	abs_plugin *plug;        /* abs.plugin given: the plugin's instance   */
 };
 
 static inline int abs_fitted(const sim *s)
 {
 	return s->p.abs.mode != ABS_OFF;
+}
+
+/* The controller in force, as the table's functions take it (abs_ctrl.h). */
+static inline abs_ctrl sim_ctrl(sim *s)
+{
+	abs_ctrl c = { &s->p.abs, &s->abs, s->plug, s->err, sizeof s->err };
+	return c;
+}
+
+/* A read-only view for the functions that take a const abs_ctrl (the
+ * descriptor, the threshold): nothing is written through it. */
+static inline abs_ctrl sim_ctrl_view(const sim *s)
+{
+	abs_ctrl c = { &s->p.abs, (abs_state *)&s->abs, s->plug, NULL, 0 };
+	return c;
+}
+
+static inline const abs_ctrl_type *sim_ctrl_type(const sim *s)
+{
+	return abs_ctrl_of(s->p.abs.mode);
+}
+
+static inline double sim_ctrl_threshold(const sim *s, int k)
+{
+	abs_ctrl c = sim_ctrl_view(s);
+	return sim_ctrl_type(s)->threshold(&c, k);
 }
 
 /* Pw is a state of its own with the ABS fitted (modulator) or with the

@@ -252,19 +252,14 @@ void sim_want_restart(sim *s, int kind)
 
 /* ---- events ------------------------------------------------------------ */
 
-static double reference_speed(const sim *s, int k)
-{
-	if (s->p.abs.reference == ABS_REF_ESTIMATED)
-		return s->abs.V_ref_est_mps;
-	return vehicle_heading_speed(&s->p.vehicle, k, s->y[IX_VX], s->y[IX_VY],
-	                             s->y[IX_R], sim_steer_at(s, &s->mode, s->t));
-}
-
 void sim_record_lock(sim *s, int k, double t)
 {
 	if (!isnan(s->t_lock[k]))
 		return;
 	s->t_lock[k] = t;
+	/* by role: a lock while the controller's phase is a PASSIVE one */
+	abs_ctrl c = sim_ctrl_view(s);
 	s->lock_passive[k] = abs_fitted(s) &&
-	                     reference_speed(s, k) < s->p.abs.V_min_mps;
+	                     abs_ctrl_role(abs_ctrl_desc(&c), (int)s->abs.phase[k]) ==
+	                     ABSIM_ROLE_PASSIVE;
 }
