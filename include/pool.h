@@ -42,7 +42,16 @@ typedef struct {
 	void *tick_ctx;
 	int tick_ms;                    /* tick at least this often          */
 	volatile sig_atomic_t *stop;    /* may be NULL                       */
+	/* A case's wall-time limit, kept from outside: a worker still on one
+	 * case POOL_GRACE_S after timeout_s (a run that loops in a plugin
+	 * controller, never reaching the run's own check) is sent SIGTERM,
+	 * then SIGKILL a second later, and its case is reported done with
+	 * died = POOL_TIMED_OUT.  0: no limit. */
+	double timeout_s;
 } pool_config;
+
+#define POOL_TIMED_OUT (-1)
+#define POOL_GRACE_S 0.5
 
 /* Run ids[0..n-1].  Returns 0 when all are done, 1 when stopped by *stop,
  * -1 with err on a system failure (pipe, fork); workers are reaped in

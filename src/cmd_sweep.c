@@ -464,6 +464,14 @@ static int worker_case(void *ctx, long id, char **out, size_t *len)
 	double t = now_s();
 	if (!f)
 		return -1;
+	/* A test hook (tests/sweep_data.sh): the case whose id is in
+	 * ABSIM_SWEEP_TEST_HANG never ends, as a run looping inside a plugin
+	 * controller would not, so that the pool's limit from outside is
+	 * what ends it. */
+	const char *hang = getenv("ABSIM_SWEEP_TEST_HANG");
+	if (hang && *hang && strtol(hang, NULL, 10) == id)
+		for (;;)
+			pause();
 	run_case(w, id, &status, &msg, f);
 	*out = make_row(w, id, status, msg.s ? msg.s : "", f, now_s() - t);
 	flat_clear(f);
@@ -586,8 +594,12 @@ static void on_done(void *ctx, long id, const char *data, size_t len, int died)
 	if (data) {
 		row = strndup(data, len);
 	} else {
-		char msg[128];
-		if (WIFSIGNALED(died))
+		char msg[256], num[NUMFMT_BUFSZ];
+		numfmt_g(num, w->case_timeout_s, 6);
+		if (died == POOL_TIMED_OUT)
+			snprintf(msg, sizeof msg, "wall-time limit of %s s per case passed: the run "
+			         "did not stop itself, and its worker was stopped from outside", num);
+		else if (WIFSIGNALED(died))
 			snprintf(msg, sizeof msg, "the worker died running this case: signal %d (%s)",
 			         WTERMSIG(died), strsignal(WTERMSIG(died)));
 		else
@@ -1270,7 +1282,7 @@ int cmd_sweep(int argc, char **argv)
 	pool_config pc = {
 		.jobs = w.jobs, .work = worker_case, .work_ctx = &w,
 		.done = on_done, .done_ctx = &w, .tick = on_tick, .tick_ctx = &w,
-		.tick_ms = 200, .stop = &stop_signal,
+		.tick_ms = 200, .stop = &stop_signal, .timeout_s = w.case_timeout_s,
 	};
 	w.trim_memo = sim_trim_memo_new();      /* NULL (no memo) still works */
 	w.ideal_memo = charts_memo_new();

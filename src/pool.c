@@ -18,6 +18,7 @@
 #include <sys/prctl.h>
 #include <sys/types.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "cleanup.h"
@@ -28,7 +29,35 @@ typedef struct {
 	int cmd_fd;             /* parent writes ids          */
 	int res_fd;             /* parent reads results       */
 	long id;                /* case in hand, -1 none      */
+	double started;         /* when it got that case      */
+	double term_at;         /* when it was sent SIGTERM   */
+	int timed_out;          /* past the case's limit      */
 } worker;
+
+static double mono_now(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Stop the workers past their case's limit: SIGTERM (its temporary files
+ * are removed, cleanup.h), SIGKILL a second later if it is still there. */
+static void enforce_timeout(const pool_config *c, worker *w, int nw)
+{
+	double t = mono_now();
+	for (int i = 0; i < nw && c->timeout_s > 0; i++) {
+		if (w[i].pid <= 0 || w[i].id < 0)
+			continue;
+		if (!w[i].timed_out && t - w[i].started > c->timeout_s + POOL_GRACE_S) {
+			kill(w[i].pid, SIGTERM);
+			w[i].timed_out = 1;
+			w[i].term_at = t;
+		} else if (w[i].timed_out && t - w[i].term_at > 1.0) {
+			kill(w[i].pid, SIGKILL);
+		}
+	}
+}
 
 int pool_default_jobs(void)
 {
@@ -167,6 +196,7 @@ static int reap(worker *w)
 		;
 	w->pid = 0;
 	w->id = -1;
+	w->timed_out = 0;
 	return status;
 }
 
@@ -227,6 +257,8 @@ int pool_run(const pool_config *c, const long *ids, long n, char *err, size_t er
 				continue;
 			}
 			w[i].id = ids[next++];
+			w[i].started = mono_now();
+			w[i].timed_out = 0;
 		}
 		int np = 0;
 		for (int i = 0; i < nw; i++)
@@ -244,6 +276,7 @@ int pool_run(const pool_config *c, const long *ids, long n, char *err, size_t er
 		}
 		if (c->tick)
 			c->tick(c->tick_ctx);
+		enforce_timeout(c, w, nw);
 		if (pr <= 0)
 			continue;
 		for (int k = 0; k < np; k++) {
@@ -262,11 +295,12 @@ int pool_run(const pool_config *c, const long *ids, long n, char *err, size_t er
 				r = read_full(x->res_fd, data, len);
 			if (r != 1) {
 				long lost = x->id;
+				int timed_out = x->timed_out;
 				int st = reap(x);
 				free(data);
 				if (st == 0)
 					st = 1 << 8;    /* exit status 1: it quit with a case in hand */
-				c->done(c->done_ctx, lost, NULL, 0, st);
+				c->done(c->done_ctx, lost, NULL, 0, timed_out ? POOL_TIMED_OUT : st);
 				done++;
 				continue;
 			}

@@ -198,5 +198,22 @@ printf '\357\273\277road.mu,"abs.mode"\n"0.3","off"\n' > "$T/q2.csv"
 "$ABSIM" sweep "$P" --cases "$T/q2.csv" --dry-run > "$T/out" 2> "$T/err"
 check "a BOM before the header is skipped" '[ $? -eq 0 ] && grep -q "set road.mu=0.3 --set abs.mode=off" "$T/out"'
 
+# ---- --case-timeout kept from outside ----
+# case 1 never ends (the test hook stands for a run looping in a plugin
+# controller, which never reaches the run's own check of the limit)
+mkdir "$T/kr"
+ABSIM_SWEEP_TEST_HANG=1 "$ABSIM" sweep "$P" --vary road.mu=0.3,0.5,0.7,0.9 --case-timeout 1 -j 2 \
+	--keep-runs "$T/kr" --out "$T/to.csv" -q 2> "$T/err" &
+tp=$!
+wait $tp
+st=$?
+"$ABSIM" sweep "$P" --vary road.mu=0.3,0.5,0.7,0.9 --out "$T/to_ref.csv" -q
+check "case-timeout: a case that never ends is stopped from outside, reported failed (exit 1)" \
+	'[ $st -eq 1 ] && grep -q "^1,0.5,failed,\"wall-time limit of 1 s per case passed: the run did not stop itself, and its worker was stopped from outside\"" "$T/to.csv"'
+check "case-timeout: every other case completes as in a run without the hang" \
+	'[ "$(grep -v "^1," "$T/to.csv" | sed "s/,[^,]*$//")" = "$(grep -v "^1," "$T/to_ref.csv" | sed "s/,[^,]*$//")" ]'
+check "case-timeout: no worker left, no temporary file of the stopped case" \
+	'! pgrep -P $tp >/dev/null 2>&1 && [ -z "$(ls -A "$T/kr" | grep -v "^[0-9]*\.\(csv\|json\)$")" ] && [ ! -e "$T/kr/1.csv" ]'
+
 echo "sweep_data: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
