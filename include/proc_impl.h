@@ -23,6 +23,7 @@
 
 #define KPH (1.0 / 3.6)             /* m/s per km/h */
 #define PROC_T_END_S 60.0           /* every procedure run's length after onset */
+#define PROC_BRAKE_AT_S 0.5         /* brake onset of a straight-road run     */
 
 /* ---- a run's assignments ------------------------------------------------ */
 
@@ -40,6 +41,14 @@ void spec_num(run_spec *rs, const char *key, double x);
 /* The fewest digits that read back as exactly x, without an exponent where
  * none is needed ("60", not "6e+01"); the C locale. */
 void proc_num_text(char *buf, size_t len, double x);
+
+typedef struct proc_ctx proc_ctx;
+
+/* The sets a straight-road run starts with: a straight road of uniform mu,
+ * braking at PROC_BRAKE_AT_S, t_end PROC_T_END_S, the open driver, both
+ * axles braked, the load (0 laden; 1 unladen: vehicle.mass_unladen_kg,
+ * its CG height, the yaw inertia scaled with the mass). */
+void proc_spec_straight(const proc_ctx *c, run_spec *rs, int load, double mu);
 
 /* ---- tasks ---------------------------------------------------------------- */
 
@@ -63,12 +72,15 @@ typedef struct {
 	double rise_s, level_mps2, yaw_peak_radps;
 	/* split-mu */
 	double hw_2s_deg, hw_all_deg;
-	/* the key run's summary */
+	/* the key run */
+	int spun;                   /* the car turned round (vx <= 0) before
+	                               it stopped: a lock, or a FAIL        */
+	double t_spun_s;            /* when, after brake onset; NaN         */
+	int abs_cycles;             /* ABS cycles, summed over the wheels   */
 	summary_values sv;
 	double wall_s;
 } task_out;
 
-typedef struct proc_ctx proc_ctx;
 typedef struct task_def task_def;
 
 /* A task: 0, or -1 with o->status and o->msg set. */
@@ -107,10 +119,14 @@ typedef struct {
 	absim_params p;             /* as running                           */
 	double t_lock[4];
 	int lock_passive[4];
+	int spun;                   /* ended by SIM_ERR_REVERSE: the trace and
+	                               summary run up to the reversal       */
+	double t_spun_s;            /* after brake onset                    */
 } run_result;
 
 /* One run: 0, or -1 with o->status and o->msg set.  Its command line goes
- * into lines; rr->tr must be empty (proc_trace_clear). */
+ * into lines; rr->tr must be empty (proc_trace_clear).  A car that turns
+ * round (SIM_ERR_REVERSE) is a result, not a failure: 0 with rr->spun. */
 int proc_do_run(proc_ctx *c, const run_spec *rs, run_result *rr, task_out *o, strbuf *lines);
 
 /* c->type, ps, tasks and ntasks set: run every task (c->out, c->lines).
@@ -124,7 +140,10 @@ void proc_print_runs(const proc_ctx *c, FILE *out);
 
 /* ---- checks --------------------------------------------------------------- */
 
-enum { V_INFO = 0, V_PASS = 1, V_FAIL = 2 };
+/* A check's verdict: informational, passed, failed, or INVALID: the test
+ * itself did not meet the procedure's conditions (a surface outside its
+ * definition, an ABS that never cycled), so the figure proves nothing. */
+enum { V_INFO = 0, V_PASS = 1, V_FAIL = 2, V_INVALID = 3 };
 #define MAX_FIGS 12
 
 typedef struct {
@@ -133,6 +152,7 @@ typedef struct {
 	char what[200];
 	char limit[64];
 	int verdict;
+	char reason[160];           /* why INVALID, or a note on a PASS; ""  */
 	const char *bound;          /* NULL, "lower", "upper"                  */
 	double value;
 	int nfig;
@@ -159,9 +179,13 @@ void proc_check_run(check *k, const proc_ctx *c, long id);
 void proc_jstr(FILE *f, const char *s);
 void proc_jnum(FILE *f, double x);
 
+/* The overall verdict: FAIL if a check fails, else INVALID if one is,
+ * else PASS. */
+int proc_overall(const checklist *l);
 /* The report of a procedure with checks: with --verbose the runs, then
- * header (one line), the table, "NAME: VERDICT (n passed, n failed)", the
- * JSON when asked for.  The exit status: 0, EXIT_FAIL, EXIT_IO. */
+ * header (one line), the table (a check's reason on the line below it),
+ * "NAME: VERDICT (n passed, n failed, n invalid)", the JSON when asked for.
+ * The exit status: 0, EXIT_FAIL (a FAIL or an INVALID), EXIT_IO. */
 int proc_report(const proc_ctx *c, const checklist *l, const char *header, FILE *out);
 /* The JSON file alone: verdict V_INFO/V_PASS/V_FAIL, extra (NULL: none) a
  * member named extra_key after the checks. */
