@@ -95,7 +95,11 @@ endif
 
 # POSIX.1-2008 for every file; curses' own flags only for the dashboard's.
 ABSIM_CPPFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -Iinclude -I$(BUILD) $(SUNDIALS_CPPFLAGS)
-VERSION  = 1.0.0
+# The release number (NEWS.md's newest entry; its tag is vRELEASE) and the
+# version every output carries: scripts/version (a tarball's VERSION file,
+# else git describe, else the release number).
+RELEASE  = 1.0.0
+VERSION := $(shell sh scripts/version $(RELEASE))
 LIBS     = $(SUNDIALS_LIBS) $(LAPACKE_LIBS) $(INIH_LIBS) $(CURSES_LIBS) -lm
 
 BUILD   ?= build
@@ -123,7 +127,7 @@ FUZZ_TIME ?= 60
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%) $(FUZZ_NAMES:%=$(BUILD)/test_fuzz_%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: all run check check-unit check-sanitize fuzz bench bench-callgrind bench-sweep bench-merge bench-abs bench-tui install uninstall \
+.PHONY: dist distcheck all run check check-unit check-sanitize fuzz bench bench-callgrind bench-sweep bench-merge bench-abs bench-tui install uninstall \
         clean \
         distclean FORCE
 .DEFAULT_GOAL := all
@@ -317,6 +321,32 @@ uninstall:
 	  $(DESTDIR)$(LIBDIR)/libabsim.a $(addprefix $(DESTDIR)$(INCLUDEDIR)/absim/,$(notdir $(LIB_HEADERS))) \
 	  $(DESTDIR)$(PKGCONFIGDIR)/absim.pc $(DESTDIR)$(PKGCONFIGDIR)/absim-controller.pc
 	rmdir $(DESTDIR)$(INCLUDEDIR)/absim 2>/dev/null || true
+
+# make dist: absim-VERSION.tar.gz of the files git tracks plus a VERSION
+# file (no .git, no deps/: scripts/install-deps fetches the SUNDIALS source
+# in the unpacked tree as in a checkout).  make distcheck unpacks it in a
+# scratch directory and runs make and make check there.
+DIST = absim-$(VERSION)
+dist:
+	@git rev-parse --git-dir > /dev/null 2>&1 || { echo "make dist: needs a git checkout (it packs the files git tracks)" >&2; exit 2; }
+	rm -rf $(BUILD)/dist && mkdir -p $(BUILD)/dist/$(DIST)
+	git ls-files -z | xargs -0 cp --parents -t $(BUILD)/dist/$(DIST)
+	echo '$(VERSION)' > $(BUILD)/dist/$(DIST)/VERSION
+	tar -C $(BUILD)/dist --owner=0 --group=0 --numeric-owner --sort=name -czf $(DIST).tar.gz.tmp $(DIST)
+	mv -f $(DIST).tar.gz.tmp $(DIST).tar.gz
+	rm -rf $(BUILD)/dist
+	@echo "make dist: $(DIST).tar.gz ($$(wc -c < $(DIST).tar.gz) bytes)"
+
+distcheck: dist
+	rm -rf $(BUILD)/distcheck && mkdir -p $(BUILD)/distcheck
+	tar -C $(BUILD)/distcheck -xzf $(DIST).tar.gz
+	@test ! -e $(BUILD)/distcheck/$(DIST)/.git
+	@test "$$(cat $(BUILD)/distcheck/$(DIST)/VERSION)" = '$(VERSION)'
+	$(MAKE) -C $(BUILD)/distcheck/$(DIST) -j2 SUNDIALS_LIBS='$(SUNDIALS_LIBS:deps/%=$(CURDIR)/deps/%)' SUNDIALS_CPPFLAGS='$(SUNDIALS_CPPFLAGS:-Ideps/%=-I$(CURDIR)/deps/%)' all
+	$(MAKE) -C $(BUILD)/distcheck/$(DIST) SUNDIALS_LIBS='$(SUNDIALS_LIBS:deps/%=$(CURDIR)/deps/%)' SUNDIALS_CPPFLAGS='$(SUNDIALS_CPPFLAGS:-Ideps/%=-I$(CURDIR)/deps/%)' check
+	@v=$$($(BUILD)/distcheck/$(DIST)/absim --version | head -n 1); test "$$v" = 'absim $(VERSION)' || { echo "distcheck: --version says '$$v'"; exit 1; }
+	rm -rf $(BUILD)/distcheck
+	@echo "make distcheck: $(DIST).tar.gz builds and passes make check unpacked"
 
 clean:
 	rm -rf $(BUILD) build build-san build-fuzz absim
