@@ -61,6 +61,7 @@ typedef struct {
 	const char *name;            /* the preset's name: JSON "preset"; copied */
 	sim_trim_memo *trim_memo;    /* many runs of one vehicle (sim_new_memo); NULL: none */
 	charts_memo *ideal_memo;     /* the same for the ideal deceleration; NULL: none */
+	const char *version;         /* the JSON's "absim_version"; NULL: none */
 } run_desc;
 
 /* Where the samples go.  Every member may be zero / NULL. */

@@ -64,6 +64,10 @@ sim_status summary_run(summary *m, sim *s, summary_each_fn each, void *ctx, int 
  * and the recording grid of summary_run) to fn(ctx, smp), for a caller
  * that measures more from the same stream (absim test); fn NULL: none. */
 void summary_set_tap(summary *m, sim_sink_fn fn, void *ctx);
+/* The JSON's "absim_version" (after "preset"): absim run and libabsim set
+ * it (the run pipeline's run_desc.version); a summary without it writes
+ * none (a sweep keeps the version in its metadata, not in a column). */
+void summary_set_version(summary *m, const char *version);
 const summary_values *summary_get(const summary *m);
 void summary_write_json(const summary *m, FILE *f);
 void summary_write_text(const summary *m, FILE *f);

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "absim/absim.h"
 #include "cli.h"
 #include "opts.h"
 #include "outfile.h"
@@ -220,7 +221,7 @@ static int run_act(const absim_params *p, const char *name, const run_args *ra)
 	int rc = run_open(&cf, &jf, ra);
 
 	if (rc == 0) {
-		run_desc d = { .params = p, .name = name };
+		run_desc d = { .params = p, .name = name, .version = absim_version() };
 		run_sinks k = { .csv = cf ? outfile_stream(cf) : NULL };
 
 		r = run_new(&d, &k);

@@ -205,7 +205,7 @@ static int on_sample(void *ctx, const sim_sample *smp)
 absim_run *absim_run_new(const absim_config *c, char *err, size_t errlen)
 {
 	absim_run *a = calloc(1, sizeof *a);
-	run_desc d = { .params = &c->p, .name = c->name };
+	run_desc d = { .params = &c->p, .name = c->name, .version = ABSIM_VERSION };
 
 	if (!a) {
 		snprintf(err, errlen, "out of memory");

@@ -19,6 +19,7 @@
 struct run {
 	absim_params given;        /* the description's parameters, as given */
 	char name[256];
+	char version[96];
 	charts_memo *ideal_memo;
 	run_sinks k;
 	sim *s;
@@ -92,6 +93,8 @@ run *run_new(const run_desc *d, const run_sinks *k)
 	r->given = *d->params;
 	snprintf(r->name, sizeof r->name, "%s", d->name ? d->name : "");
 	r->ideal_memo = d->ideal_memo;
+	snprintf(r->version, sizeof r->version, "%s", d->version ? d->version : "");
+	summary_set_version(r->sum, r->version);
 	r->st = SIM_RUNNING;
 	run_set_sinks(r, k);
 	if (r->k.csv && record_csv_write_header(r->k.csv) != 0)
@@ -177,6 +180,7 @@ int run_restore(run *r, const sim_snapshot *snap, summary *m, char *err, size_t 
 {
 	summary_free(r->sum);
 	r->sum = m;
+	summary_set_version(r->sum, r->version);
 	summary_set_tap(r->sum, r->k.record, r->k.record_ctx);
 	r->done = r->stopped = r->finished = r->status = 0;
 	r->err[0] = 0;

@@ -30,6 +30,7 @@ struct summary {
 	summary_values v;
 	/* copies for the JSON */
 	char preset[256];       /* a file name (NAME_MAX 255) fits whole */
+	char version[96];       /* summary_set_version; "" writes none   */
 	absim_params p;
 	double steer_given_deg;
 	sim_status status;
@@ -89,6 +90,11 @@ sim_status summary_run(summary *m, sim *s, summary_each_fn each, void *ctx, int 
 	if (oom)
 		*oom = r.oom;
 	return st;
+}
+
+void summary_set_version(summary *m, const char *version)
+{
+	snprintf(m->version, sizeof m->version, "%s", version ? version : "");
 }
 
 void summary_set_tap(summary *m, sim_sink_fn fn, void *ctx)
@@ -474,6 +480,8 @@ void summary_write_json(const summary *m, FILE *f)
 
 	fputs("{\n", f);
 	jstr(f, "preset", m->preset);
+	if (m->version[0])
+		jstr(f, "absim_version", m->version);
 	jstr(f, "abs_mode", abs_mode_name(p->abs.mode));
 	jstr(f, "abs_reference", p->abs.reference == ABS_REF_ESTIMATED ? "estimated" : "true");
 	jstr(f, "wheel_integrator", p->solver.wheel == WHEEL_IDA ? "ida" : "analytic");
@@ -530,8 +538,12 @@ void summary_write_json(const summary *m, FILE *f)
 	        m->stats.err_test_fails, m->stats.conv_fails, m->stats.trim_iterations,
 	        m->stats.wall_s);
 	/* last, so that the columns a sweep flattens before it keep their places */
+	/* every run has the same fields whatever its keys (null where one
+	 * does not apply), so a sweep's columns never depend on them */
 	if (p->abs.mode == ABS_PLUGIN)
 		jstr(f, "abs_plugin", p->abs.plugin);
+	else
+		fputs("  \"abs_plugin\": null,\n", f);
 	fprintf(f, "  \"truth\": \"%s\"\n}\n", abs_ctrl_truth(&p->abs) ? "on" : "off");
 }
 

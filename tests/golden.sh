@@ -42,6 +42,10 @@ compare() {
 				# "truth" (on|off) came after the references were
 				# made: its key and value are not compared
 				if (t == "\"truth\"") { skiptruth = 1; continue }
+				# "absim_version" changes with every commit
+				if (t == "\"absim_version\"") { skiptruth = 1; continue }
+				# so did "abs_plugin" (null unless abs.mode = plugin)
+				if (t == "\"abs_plugin\"") { skiptruth = 1; continue }
 				if (skiptruth) { skiptruth = 0; continue }
 				if (skip && t != "") { t = "(timing)"; skip = 0 }
 				if (t == "\"wall_s\"") skip = 1
