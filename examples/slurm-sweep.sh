@@ -16,8 +16,10 @@
 #   -a ABSIM   the absim program on the nodes (default $ABSIM, else absim)
 #
 # Submits `sbatch --array=0-(SHARDS-1)`: task K runs
-#   ABSIM sweep PRESET ... --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT
+#   ABSIM sweep PRESET ... --shard $SLURM_ARRAY_TASK_ID/SHARDS
 #         --resume --out DIR/shard-K.csv
+# (SHARDS written into DIR/shard.sh, not Slurm's task count, so that
+# `sbatch --array=K1,K2 DIR/shard.sh` reruns only tasks K1 and K2)
 # (shard K of N holds the case ids with id mod N = K; --resume makes a
 # requeued or resubmitted task run only the ids its journal lacks), then
 #   sbatch --dependency=afterok:ARRAY --kill-on-invalid-dep=yes
@@ -28,6 +30,11 @@
 # The merge refuses shards of different sweeps, a missing shard or a case
 # given twice.  A relative PRESET, RESULTS or DIR is taken from the
 # directory you submit from (the jobs run there too).
+#
+# Before submitting, `sbatch --test-only` checks that Slurm can run the
+# array at all; when it cannot (more CPUs per task than any node has, an
+# unknown partition), the script says why and exits 3 with nothing
+# submitted, instead of leaving jobs pending forever.
 #
 # Partition, account, time limit and the like come from sbatch's own input
 # environment variables (SBATCH_PARTITION, SBATCH_ACCOUNT, SBATCH_TIMELIMIT,
@@ -79,7 +86,7 @@ cat >"$dir/shard.sh" <<EOF
 #!/bin/sh
 # one shard of the sweep; written by slurm-sweep.sh
 k=\$SLURM_ARRAY_TASK_ID
-$(q "$absim") sweep$args --shard "\$k/\$SLURM_ARRAY_TASK_COUNT" --resume --out $(q "$dir")/shard-"\$k".csv --quiet
+$(q "$absim") sweep$args --shard "\$k/$n" --resume --out $(q "$dir")/shard-"\$k".csv --quiet
 rc=\$?
 [ \$rc -eq 1 ] && exit 0   # failed or rejected cases are results; the merge reports them
 exit \$rc
@@ -95,6 +102,17 @@ cat >"$dir/merge.sh" <<EOF
 # the merge of the sweep's shards; written by slurm-sweep.sh
 exec $(q "$absim") sweep --merge $(q "$out")$files
 EOF
+
+# Ask Slurm first whether the request can run at all: a request no
+# partition can fit (more CPUs per task than any node has, a partition
+# that does not exist) is otherwise accepted and stays pending forever.
+if ! why=$(sbatch --test-only --job-name=absim-sweep --array=0-$((n - 1)) \
+	${cpus:+--cpus-per-task="$cpus"} --output=/dev/null "$dir/shard.sh" 2>&1); then
+	echo "$0: Slurm cannot run this request (sbatch --test-only):" >&2
+	printf '%s\n' "$why" | sed 's/^/  /' >&2
+	echo "$0: nothing submitted; check -c against the nodes' CPUs (sinfo -o '%P %c %D') and SBATCH_PARTITION" >&2
+	exit 3
+fi
 
 array=$(sbatch --parsable --job-name=absim-sweep --array=0-$((n - 1)) \
 	${cpus:+--cpus-per-task="$cpus"} --output="$dir/shard-%a.log" "$dir/shard.sh")

@@ -262,6 +262,37 @@ int cmd_run(int argc, char **argv)
 	return rc;
 }
 
+/* The description of a preset shown after --set: the assignments appended
+ * ("...; changed: road.mu=0.5"), so that `absim presets` does not describe
+ * the new file as the old one; the old text is cut (with "...") to keep
+ * within the key's 160 characters.  A --set of preset.description itself
+ * is the user's own wording and stays. */
+#define SHOW_DESC_MAX 160
+static void mark_changed(absim_params *p, const char *const *sets, int nsets)
+{
+	char tail[SHOW_DESC_MAX + 1] = "; changed:";
+	size_t n = strlen(tail), old;
+
+	if (nsets == 0)
+		return;
+	for (int i = 0; i < nsets; i++)
+		if (strncmp(sets[i], "preset.description=", 19) == 0)
+			return;
+	for (int i = 0; i < nsets && n < SHOW_DESC_MAX; i++)
+		n += (size_t)snprintf(tail + n, sizeof tail - n, " %s", sets[i]);
+	if (n > SHOW_DESC_MAX / 2) {            /* many sets: name how many */
+		snprintf(tail, sizeof tail, "; changed by %d --set", nsets);
+		n = strlen(tail);
+	}
+	old = strlen(p->description);
+	if (old + n > SHOW_DESC_MAX) {
+		old = SHOW_DESC_MAX - n - 3;
+		memcpy(p->description + old, "...", 4);
+		old += 3;
+	}
+	snprintf(p->description + old, sizeof p->description - old, "%s", tail);
+}
+
 int cmd_show(int argc, char **argv)
 {
 	common_args ca = { NULL, NULL, 0 };
@@ -276,6 +307,7 @@ int cmd_show(int argc, char **argv)
 	absim_params p;
 	rc = params_load(ca.preset, ca.sets, ca.nsets, &p, NULL, 0);
 	if (rc == 0) {
+		mark_changed(&p, ca.sets, ca.nsets);
 		preset_show(stdout, &p);        /* checked at exit (outfile_close_stdio) */
 	}
 out:

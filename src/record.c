@@ -1,6 +1,7 @@
 /*
  * record.c - the CSV time history of doc/interface.md: header and rows.
- * RFC 4180, no spaces, SI units, NaN as an empty field.
+ * RFC 4180, no spaces, SI units (steer_hw_deg, the hand-wheel angle, in
+ * degrees: its name says so), NaN as an empty field.
  */
 #include <math.h>
 #include <stdio.h>
