@@ -188,7 +188,7 @@ check-unit: $(TEST_BIN)
 	@sh tests/run $(BUILD)
 
 # float-cast-overflow is not in GCC's "undefined" group; it catches an
-# out-of-range double-to-integer conversion (issue 8 finding 2).
+# out-of-range double-to-integer conversion (a huge --dt-out or tick ratio).
 SANITIZE = address,undefined,float-cast-overflow
 check-sanitize:
 	$(MAKE) BUILD=build-san CFLAGS='-O1 -g -fsanitize=$(SANITIZE) -fno-omit-frame-pointer -fno-sanitize-recover=all' \
@@ -231,7 +231,7 @@ bench-callgrind: absim
 bench-sweep: absim
 	@sh bench/sweep.sh ./absim $(BENCH_JOBS)
 
-# The ABS modes side by side (issue 13): not a test.
+# The ABS modes side by side (doc/adaptive-abs.md): not a test.
 bench-abs: absim
 	@sh scripts/bench-abs ./absim
 

@@ -1,5 +1,5 @@
 #!/bin/sh
-# bench/sweep.sh ABSIM [JOBS]: the reference sweep of issue 11 (default
+# bench/sweep.sh ABSIM [JOBS]: the reference sweep of doc/sweeps.md (default
 # preset, road.mu 0.2-1.0 in 20 values x maneuver.pedal_kgf 10-80 in 17
 # values x abs.mode off, fixed, variable = 1020 cases), once in-process with
 # absim sweep, once as one `absim run` process per case (xargs -P JOBS) for

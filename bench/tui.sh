@@ -1,5 +1,5 @@
 #!/bin/sh
-# bench/tui.sh ABSIM [SECONDS]: the dashboard's cost (issue 14), measured in
+# bench/tui.sh ABSIM [SECONDS]: the dashboard's cost (doc/performance.md), measured in
 # a detached tmux at 100x30 while fig3-7-abs runs at 1x: one run, then
 # compare mode (--compare-abs).  For each: CPU of one core over SECONDS of
 # wall clock from t = 0.5 s (/proc/PID/stat), the frame time the help

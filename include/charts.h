@@ -1,7 +1,8 @@
 /*
  * charts.h - the characteristic curves and reference figures that the front
  * ends draw or report, computed from the physics modules (tire, brake,
- * vehicle) so that no front end calls the physics directly.  Pure functions
+ * vehicle): plots and summaries take their curves from here instead of
+ * evaluating the tire and brake models themselves.  Pure functions
  * over the parameter structs; SI units unless a name says otherwise.
  */
 #ifndef ABSIM_CHARTS_H
@@ -40,7 +41,7 @@ double charts_brake_jump_in_N(const brake_params *b);
  * ideal_decel_mps2), m/s^2, on the uniform road p->mu. */
 double charts_ideal_decel(const absim_params *p);
 /* The same with friction mu[k] under wheel k (FL, FR, RL, RR): the ideal
- * deceleration of a non-uniform road (issue 12). */
+ * deceleration of a non-uniform road (split mu, segments). */
 double charts_ideal_decel_wheels(const absim_params *p, const double mu[ABSIM_NWHEELS]);
 
 /* A memo of charts_ideal_decel for many runs of one vehicle (a sweep's

@@ -1,7 +1,8 @@
 /*
  * cli.h - shared pieces of the command-line front ends (absim run, show,
  * presets, plot, tui).  Each cmd_* returns the process exit status:
- * 0 success, 1 simulation failed, 2 usage or preset error, 3 I/O error.
+ * 0 success, 1 simulation failed, 2 usage or preset error, 3 I/O error,
+ * 4 a check of `absim test` failed (absim.h's EXIT_*).
  */
 #ifndef ABSIM_CLI_H
 #define ABSIM_CLI_H

@@ -17,8 +17,8 @@
  * bytes plus its separator, then the line ending and the NUL. */
 #define RECORD_CSV_ROW_BUFSZ (RECORD_CSV_COLUMNS * NUMFMT_BUFSZ + 2)
 
-/* The header row: doc/interface.md's columns, then those of issue 12 (mu_fl ..
- * mu_rr, steer_hw_deg), no newline. */
+/* The header row: doc/interface.md's columns, the road's and the driver's
+ * last (mu_fl .. mu_rr, steer_hw_deg), no newline. */
 const char *record_csv_header(void);
 /* Number of CSV columns. */
 int record_csv_columns(void);

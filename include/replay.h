@@ -1,6 +1,6 @@
 /*
  * replay.h - going back to an instant of a recorded run and running on
- * from there (the dashboard's branch key, issue 15).  No curses.
+ * from there (the dashboard's branch key).  No curses.
  *
  * A run keeps a snapshot ring (sim.h: sim_snapring, attached with
  * sim_set_snapring, a snapshot pushed after every live input change) and

@@ -1,5 +1,5 @@
 /*
- * road.h - friction along and across the path (issue 12, man absim-preset.5
+ * road.h - friction along and across the path (man absim-preset.5
  * [road]).  Pure functions over a plain struct built once from the
  * parameters: no globals, no I/O, no heap.
  *

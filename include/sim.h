@@ -163,7 +163,7 @@ void sim_set_abs_mode(sim *s, abs_mode m);
  * the statistics.  It is a copy of the sim's value (sim.c keeps no heap
  * pointer in it besides the solver, the recorder and the ring, which the
  * restored run keeps its own of).  sim_snapshot_bytes() bytes each, about
- * 7 kB (7040 bytes on x86-64 with the road segments of params.h).
+ * 8 kB (8,336 bytes on x86-64 with the road segments of params.h).
  *
  * Restoring goes through a solver restart (IDAReInit at the instant, from
  * the state, at order 1, first step the original's last step): IDA's step

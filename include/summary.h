@@ -30,7 +30,7 @@ typedef struct {
 	double min_zeta_pair, max_eig_re, mean_zeta_pair_3s;
 	double unstable_time_s, unstable_time_pair_s;
 	double max_slip_after_onset[4];
-	/* issue 12: roads and the driver */
+	/* roads and the driver */
 	int road_uniform;                 /* every wheel saw road.mu throughout */
 	double mu_wheel_mean[4];          /* friction under each wheel, time mean
 	                                     from onset to the end             */

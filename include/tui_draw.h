@@ -272,7 +272,7 @@ void tui_plot_vline(tui_grid *g, double xv, double x0, double x1, char c,
 void tui_plot_zeta_rays(tui_grid *g, double zeta, double x0, double x1,
                         double y0, double y1, char c, unsigned char cls);
 
-/* ---- the road (issue 12) ------------------------------------------------ */
+/* ---- the road: split-mu and friction segments --------------------------- */
 
 /* The friction ahead on one side of the road: w cells, cell i for the road
  * coordinate x0_m + (i + 0.5) span_m / w, each the tenths digit of mu there

@@ -3,7 +3,7 @@
  * sim, the record of every sample it produced (the ring), the run metrics
  * fed exactly as `absim run` feeds them (summary.h), and the event log.
  * Compare mode is two of these on one clock; replay and scrubbing
- * (issue 15) read the same record.
+ * read the same record.
  *
  * The API for front ends that build on the dashboard (replay, branch):
  *

@@ -266,7 +266,7 @@ static int run_open(run_ctx *c, outfile **jf, const run_args *ra)
 
 /* The run: the first sample, then sim_step until the end or a failure. */
 /* The metrics come from the run's recording grid, not from the rows
- * --dt-out prints (issue 8 finding 6): summary_run keeps the two apart. */
+ * --dt-out prints (a coarser --dt-out must not move a metric): summary_run keeps the two apart. */
 static sim_status run_loop(sim *s, run_ctx *c)
 {
 	int oom;

@@ -1310,7 +1310,7 @@ static int path_onset(const runtable *t, const int idx[6], double o[5])
 	       isfinite(o[4]);
 }
 
-/* The friction zones (issue 12): on a run whose CSV has the mu_* columns
+/* The friction zones: on a run whose CSV has the mu_* columns
  * and whose wheels did not all see one friction, a band 1 m to each side
  * of the path, coloured by the friction under that side's wheels (the
  * mean of its front and rear wheel), into $S<k>_mu_left / _right.

@@ -724,7 +724,7 @@ static void export_csv(tui_app *a)
 /* getch() gives ERR on a timeout and also when read() returns 0 or fails
  * (EIO: the pty master closed without a SIGHUP).  Ask the terminal itself:
  * a hang-up or error on it, or input pending that read() cannot deliver,
- * means it is gone (issue 8 finding 8: no busy loop on a dead terminal). */
+ * means it is gone (so a dead terminal never leaves a busy loop). */
 static int terminal_gone(void)
 {
 	struct pollfd pf = { .fd = STDIN_FILENO, .events = POLLIN };
@@ -927,7 +927,7 @@ static int tui_act(tui_app *a)
 		return EXIT_USAGE;
 	}
 	set_term(tui_screen);
-	/* One write() a frame instead of one per cursor move (issue 14): until
+	/* One write() a frame instead of one per cursor move: until
 	 * the first endwin(), ncurses 6.4 counts the screen as not yet set up
 	 * and flushes after every cursor motion of doupdate (about 980
 	 * writes/s at 100x30, measured with strace); an endwin() and refresh()

@@ -815,7 +815,7 @@ void tui_plot_zeta_rays(tui_grid *g, double zeta, double x0, double x1,
 	}
 }
 
-/* ---- the road (issue 12) ------------------------------------------------ */
+/* ---- the road: split-mu and friction segments --------------------------- */
 
 #define TUI_ROAD_AHEAD_M 40.0
 

@@ -1,5 +1,5 @@
 /*
- * tui_replay.h - the dashboard's time machine (issue 15), private to the
+ * tui_replay.h - the dashboard's time machine, private to the
  * dashboard: replay of the record (scrubbing every panel back and forth),
  * branching the run(s) at the scrubbed instant through the snapshots of
  * sim.h, and the plots shown inside the terminal (gnuplot's dumb or sixel

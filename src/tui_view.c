@@ -999,7 +999,7 @@ static void draw_compare(tui_app *a)
 
 /* ---- the common rows ----------------------------------------------------- */
 
-/* On a non-uniform road (issue 12), the friction under each wheel of run
+/* On a non-uniform road (split mu, segments), the friction under each wheel of run
  * A and the road ahead of its front wheels; 0 on a uniform road. */
 static int draw_road(const tui_app *a, tui_rect r)
 {

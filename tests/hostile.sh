@@ -1,5 +1,5 @@
 #!/bin/sh
-# tests/hostile.sh - the hostile-input corpus of issue 8: every file of
+# tests/hostile.sh - the hostile-input corpus: every file of
 # tests/hostile/ (presets *.ini given to `absim run`, CSV files *.csv given
 # to `absim plot --from`), every line of tests/hostile/args.txt (options
 # after `absim run default`), and inputs made here at test time (endless
@@ -157,7 +157,7 @@ run_case "plot --from a 6000-row CSV" "$gen/long.csv" plot.txt -- plot --kind ti
 long=$(awk 'BEGIN { for (i = 0; i < 100000; i++) printf "9" }')
 run_case "--set with a 100000-character value" - "" -- run "$top/presets/default.ini" -q --set "road.mu=$long"
 
-# One named regression test per finding of issue 8 handled here, on the
+# One named regression test per hostile-input finding handled here, on the
 # real binary (the unit tests test_sim.c / test_preset.c hold the rest).
 expect() {  # expect NAME RC MESSAGE-PREFIX -- ARGS...
 	name=$1
@@ -223,7 +223,7 @@ else
 	echo "FAIL - finding6: the JSON depends on --dt-out"
 fi
 
-# today's audit (issues 12-15): status 3 for a lost summary wins over
+# status 3 for a lost summary wins over
 # absim test's failed check (4); r13h fails on default (hand-wheel checks)
 (cd "$cwd" && exec timeout 60 "$ABSIM" test r13h "$D" -j 2) >/dev/full 2>"$work/err" </dev/null
 rc=$?

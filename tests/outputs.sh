@@ -1,6 +1,6 @@
 #!/bin/sh
-# Output files, signals and write errors (issue 8, findings 1, 3, 5, 9, 10,
-# 12), each test named after its finding, driving the real binary.  Needs
+# Output files, signals and write errors: temporary-and-rename outputs, no
+# partial file after a signal, write errors as exit 3; driving the real binary.  Needs
 # $ABSIM (set by tests/run).  Cases that need root (a tmpfs mount, a
 # read-only mount, /dev/null as root) print SKIPPED with the reason
 # otherwise.  Prints "ok - ..." / "not ok - ..." and a closing

@@ -1,5 +1,5 @@
 #!/bin/sh
-# road.sh - [road] and [driver] keys (issue 12): segment syntax errors name
+# road.sh - [road] and [driver] keys: segment syntax errors name
 # FILE:LINE: KEY and exit 2; the keys round-trip through `absim show`.
 set -u
 . "$(dirname "$0")/lib/common.sh"

@@ -1,6 +1,6 @@
 /*
  * test_abs_adaptive.c - the adaptive ABS mode, EBD and the toothed-wheel
- * sensor (issue 13; man absim(1) ADAPTIVE ABS):
+ * sensor (man absim(1) ADAPTIVE ABS):
  *   - no wheel lock while the ABS is active on every bundled preset run
  *     with abs.mode = adaptive (EBD on and off, both references), and on
  *     the roads of absim test r13h (uniform, mu jumps, split mu with the

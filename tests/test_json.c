@@ -1,5 +1,4 @@
-/* test_json.c - the JSON summary's strings and numbers (issue 8, finding
- * 12): valid UTF-8 for any preset name (a byte that starts no valid
+/* test_json.c - the JSON summary's strings and numbers: valid UTF-8 for any preset name (a byte that starts no valid
  * sequence is U+FFFD, a name too long for the summary is cut before a
  * character, never inside one), and numbers that read back exactly. */
 #include <math.h>

@@ -210,8 +210,8 @@ static void test_key_table(void **state)
 	const char *sec;
 	(void)state;
 	/* every field of absim_params has a key: 1 + 15 + 15 + 1 + 13 + 19 + 25 + 12,
-	 * + 7 [road] + 6 [driver] + 4 procedure keys (issue 12), + 1 [brake]
-	 * proportioning and 29 [abs] adaptive, EBD and sensor keys (issue 13) */
+	 * + 7 [road] + 6 [driver] + 4 procedure keys, + 1 [brake] proportioning
+	 * and 29 [abs] adaptive, EBD and sensor keys */
 	assert_int_equal(n, 148);
 	for (int i = 0; i < n; i++) {
 		const char *key = preset_key_name(i, &sec);
@@ -962,7 +962,7 @@ static void test_outfile(void **state)
 	assert_int_equal(dir_entries(dir, names, 8), 1);
 }
 
-/* ---- issue 8 findings 4, 7, 11 ---------------------------------------- */
+/* ---- hostile values: NUL bytes, huge times, tiny steps ------------------ */
 
 /* Finding 11: a cross-field error names the line of the key it blames, or
  * the override that set it; an option's error names the option. */

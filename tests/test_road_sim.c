@@ -1,5 +1,5 @@
 /*
- * test_road_sim.c - friction changes in the running model (issue 12): the
+ * test_road_sim.c - friction changes in the running model: the
  * crossing instant of each wheel on a straight coast against the analytic
  * one, the ramp of road.transition_m, the analytic wheel variant's crossing
  * at its macro steps, a uniform segment list giving the uniform run.

@@ -789,7 +789,7 @@ static void test_live_pedal_change(void **st)
 	sim_free(s);
 }
 
-/* ---- issue 8 finding 2: tick ratios out of int range ------------------ */
+/* ---- tick ratios out of int range ----------------------------------- */
 
 /* Output and analysis intervals far longer than the run (2^31 ABS ticks and
  * more) used to be converted to int out of range and divided by: SIGFPE.
@@ -844,7 +844,7 @@ static void test_finding2_tick_ratio_overflow(void **state)
 	sim_free(s);
 }
 
-/* ---- issue 8 finding 6: metrics independent of dt_out ------------------ */
+/* ---- metrics independent of dt_out ----------------------------------- */
 
 static void test_finding6_metrics_independent_of_dt_out(void **state)
 {
@@ -876,7 +876,7 @@ static void test_finding6_metrics_independent_of_dt_out(void **state)
 	}
 }
 
-/* ---- issue 8 finding 13: slip_thr_rear is the threshold in force -------- */
+/* ---- slip_thr_rear is the threshold in force -------------------------- */
 
 typedef struct {
 	double t_b;

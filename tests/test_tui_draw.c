@@ -636,7 +636,7 @@ static void test_ring(void **state)
 	ring_free(r);
 }
 
-/* ---- issue 14: slip scale, verdict, key line, columns, compare layout -- */
+/* ---- slip scale, verdict, key line, columns, compare layout ----------- */
 
 static void test_slip_frac(void **state)
 {

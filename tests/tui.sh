@@ -250,7 +250,7 @@ else
 fi
 
 # single step: exactly one controller tick (abs.period_s = 5 ms; the
-# dashboard keeps every tick, issue 14), not the preset's dt_out (10 ms)
+# dashboard keeps every tick), not the preset's dt_out (10 ms)
 t1=$(sim_t)
 want=$(awk "BEGIN { printf \"%.3f\", $t1 + 0.005 }")
 T send-keys -t t n
@@ -383,7 +383,7 @@ else
 	bad "p: no plot message" "$scr"
 fi
 if command -v gnuplot >/dev/null 2>&1; then
-	# issue 15: an absolute name, and (no DISPLAY) the plot on screen,
+	# an absolute name, and (no DISPLAY) the plot on screen,
 	# which Esc closes
 	if wait_for 'plot phase: wrote /[^ ]*/absim-default-phase-[0-9-]+\.png' 300; then
 		f=$(sed -n 's/.*plot phase: wrote \(\/[^ ]*\/absim-default-phase-[0-9-]*\.png\).*/\1/p' "$scr" | head -n 1)
@@ -531,7 +531,7 @@ else
 	bad "unknown preset: status '$estatus'" "$scr"
 fi
 
-# issue 8 finding 8: Ctrl-\ (SIGQUIT) restores the terminal (canonical
+# Ctrl-\ (SIGQUIT) restores the terminal (canonical
 # mode, echo, main screen) and absim dies of the signal
 start 80 24 "$ABSIM" tui "$PRESET" || { bad "tmux"; exit 1; }
 if wait_for 'Eigenvalues'; then
@@ -597,7 +597,7 @@ if command -v python3 >/dev/null 2>&1; then
 fi
 
 
-# ---------------------------------------------------------------- issue 14
+# ------------------- compare mode, wheel focus, event log, result panel
 PRESETS=$(pwd)/presets
 
 # an unknown or dumb TERM is refused with a message and exit 2
@@ -605,9 +605,9 @@ for term in dumb no-such-terminal-xyz; do
 	start 80 24 TERM=$term "$ABSIM" tui "$PRESET" || { bad "tmux"; exit 1; }
 	if wait_dead 100 && [ "$estatus" = 2 ] &&
 	   T capture-pane -p -J -S -100 -t t | grep -q "absim: tui: terminal type '$term'.*absim run"; then
-		ok "issue14: TERM=$term: a message and exit 2"
+		ok "dashboard: TERM=$term: a message and exit 2"
 	else
-		bad "issue14: TERM=$term: status '$estatus'" "$scr"
+		bad "dashboard: TERM=$term: status '$estatus'" "$scr"
 	fi
 done
 
@@ -623,11 +623,11 @@ jval() { sed -n "s/^  \"$2\": \([-0-9.e+]*\),*$/\1/p" "$1"; }
 start 100 30 "$ABSIM" tui "$PRESETS/fig3-7-abs.ini" --compare "$PRESETS/fig3-7.ini" || { bad "tmux"; exit 1; }
 if wait_for '^B fig3-7 +ABS off ' && grep -Eq '^A fig3-7-abs +ABS fixed ' "$scr" &&
    [ "$(grep -Ec '^(FL|RL) \[.*(FR|RR) \[' "$scr")" -eq 4 ] && grep -q '^compare ' "$scr"; then
-	ok "issue14: compare: runs A and B labelled with their ABS modes, four wheels each"
+	ok "dashboard: compare: runs A and B labelled with their ABS modes, four wheels each"
 else
-	bad "issue14: compare: labels" "$scr"
+	bad "dashboard: compare: labels" "$scr"
 fi
-if grep -q 'A\* .* Bo ' "$scr"; then ok "issue14: compare: strip charts overlaid (A * B o)"; else bad "issue14: compare strips" "$scr"; fi
+if grep -q 'A\* .* Bo ' "$scr"; then ok "dashboard: compare: strip charts overlaid (A * B o)"; else bad "dashboard: compare strips" "$scr"; fi
 i=0
 while [ $i -lt 7 ]; do T send-keys -t t +; i=$((i + 1)); done
 if wait_for '^stop dist m ' 600; then
@@ -642,36 +642,36 @@ if wait_for '^stop dist m ' 600; then
 		done
 	done
 	if [ $good = 1 ]; then
-		ok "issue14: compare: stop times and distances of A and B = absim run --json"
+		ok "dashboard: compare: stop times and distances of A and B = absim run --json"
 	else
-		bad "issue14: compare: result table" "$scr"
+		bad "dashboard: compare: result table" "$scr"
 	fi
 	if grep -Eq '^result +A +B +A - B' "$scr" && grep -Eq '^lock FL s ' "$scr" && grep -Eq '^MFDD' "$scr"; then
-		ok "issue14: compare: the result table has A, B, A - B and the lock times"
+		ok "dashboard: compare: the result table has A, B, A - B and the lock times"
 	else
-		bad "issue14: compare: table layout" "$scr"
+		bad "dashboard: compare: table layout" "$scr"
 	fi
 	# stopped cars: the verdict LOW SPEED, not a SPIN / UNSTABLE flicker
 	if [ "$(grep -Ec '^[AB] .* LOW SPEED +STOP' "$scr")" -eq 2 ]; then
-		ok "issue14: compare: both stopped cars judged LOW SPEED"
+		ok "dashboard: compare: both stopped cars judged LOW SPEED"
 	else
-		bad "issue14: compare: table layout" "$scr"
+		bad "dashboard: compare: table layout" "$scr"
 	fi
 else
-	bad "issue14: compare: no result table" "$scr"
+	bad "dashboard: compare: no result table" "$scr"
 fi
 T send-keys -t t e
 if wait_for 'exported A [0-9]+ rows to absim-fig3-7-abs-A-.*B [0-9]+ rows to absim-fig3-7-B-' 100; then
-	ok "issue14: compare: e exports both runs, named by run"
+	ok "dashboard: compare: e exports both runs, named by run"
 else
-	bad "issue14: compare export" "$scr"
+	bad "dashboard: compare export" "$scr"
 fi
 T send-keys -t t c
-if wait_for '^fig3-7-abs +t= ' 100 && ! grep -q '^B ' "$scr"; then ok "issue14: c leaves compare mode"; else bad "issue14: c back" "$scr"; fi
+if wait_for '^fig3-7-abs +t= ' 100 && ! grep -q '^B ' "$scr"; then ok "dashboard: c leaves compare mode"; else bad "dashboard: c back" "$scr"; fi
 T send-keys -t t c
-if wait_for '^B fig3-7-abs +ABS off ' 100; then ok "issue14: c pairs the preset with itself, ABS off"; else bad "issue14: c" "$scr"; fi
+if wait_for '^B fig3-7-abs +ABS off ' 100; then ok "dashboard: c pairs the preset with itself, ABS off"; else bad "dashboard: c" "$scr"; fi
 T send-keys -t t Tab
-if wait_for 'keys: A \(Tab\)' 100; then ok "issue14: Tab: keys act on A"; else bad "issue14: Tab" "$scr"; fi
+if wait_for 'keys: A \(Tab\)' 100; then ok "dashboard: Tab: keys act on A"; else bad "dashboard: Tab" "$scr"; fi
 T send-keys -t t q
 wait_dead 100 >/dev/null
 
@@ -679,9 +679,9 @@ wait_dead 100 >/dev/null
 start 80 24 "$ABSIM" tui "$PRESETS/fig3-7-abs.ini" --compare-abs || { bad "tmux"; exit 1; }
 if wait_for '^B fig3-7-abs +ABS off' && [ "$(grep -Ec '^(FL|RL) \[.*(FR|RR) \[' "$scr")" -eq 4 ] &&
    grep -q '^?Help' "$scr" && awk 'length($0) > 80 { bad = 1 } END { exit bad }' "$scr"; then
-	ok "issue14: 80x24 compare: both runs' wheels and ?Help fit"
+	ok "dashboard: 80x24 compare: both runs' wheels and ?Help fit"
 else
-	bad "issue14: 80x24 compare" "$scr"
+	bad "dashboard: 80x24 compare" "$scr"
 fi
 T send-keys -t t q
 wait_dead 100 >/dev/null
@@ -702,29 +702,29 @@ for k in 1 2; do
 		cyc=$(printf '%s\n' "$ph" | sed 's/^[^3]*3*//; s/3*[^3]*$//' | tr -s 3 '\n' | grep -c .)
 		no4=$(printf '%s\n' "$ph" | sed 's/^[^3]*3*//; s/3*[^3]*$//' | tr -s 3 '\n' | grep -vc 4)
 		if [ "$cyc" -ge 3 ] && [ "$no4" -eq 0 ]; then
-			ok "issue14: focus $w: phase 4 in each of $cyc cycles"
+			ok "dashboard: focus $w: phase 4 in each of $cyc cycles"
 		else
-			bad "issue14: focus $w: $cyc cycles, $no4 without phase 4: $ph" "$scr"
+			bad "dashboard: focus $w: $cyc cycles, $no4 without phase 4: $ph" "$scr"
 		fi
 		if grep -Eq '^valve +[AFSHD ]*D' "$scr" && grep -q '^aw ' "$scr" && grep -q '^sl% ' "$scr" && grep -q '^MPa ' "$scr"; then
-			ok "issue14: focus $w: slip, aw, pressure, valve and phase traces"
+			ok "dashboard: focus $w: slip, aw, pressure, valve and phase traces"
 		else
-			bad "issue14: focus $w: traces" "$scr"
+			bad "dashboard: focus $w: traces" "$scr"
 		fi
 	else
-		bad "issue14: focus $w" "$scr"
+		bad "dashboard: focus $w" "$scr"
 	fi
 done
 t1=$(sim_t)
 want=$(awk "BEGIN { printf \"%.3f\", $t1 + 0.005 }")
 T send-keys -t t n
 if wait_for "t= *$want s" 100 && sleep 0.3 && [ "$(sim_t)" = "$want" ]; then
-	ok "issue14: focus: n moves the clock by 5 ms ($t1 -> $want)"
+	ok "dashboard: focus: n moves the clock by 5 ms ($t1 -> $want)"
 else
-	bad "issue14: focus: n: expected $want" "$scr"
+	bad "dashboard: focus: n: expected $want" "$scr"
 fi
 T send-keys -t t w w w
-if wait_gone '^(FL|FR|RL|RR)  slip ' 100 && grep -q 'Eigenvalues' "$scr"; then ok "issue14: w cycles the focus off"; else bad "issue14: w" "$scr"; fi
+if wait_gone '^(FL|FR|RL|RR)  slip ' 100 && grep -q 'Eigenvalues' "$scr"; then ok "dashboard: w cycles the focus off"; else bad "dashboard: w" "$scr"; fi
 
 # event log: the first dump of each front wheel at the first phase-3 row
 # of the CSV
@@ -737,32 +737,32 @@ if wait_for 'events +dump/hold' 100; then
 		got=$(sed -n "s/.*$w *[0-9]*\/ *[0-9]*\/ *[0-9]*\/[0-9]* 1st dump \([0-9.]*\).*/\1/p" "$scr" | head -n 1)
 		[ -n "$want" ] && [ "$got" = "$want" ] || { good=0; echo "# $w: log $got, CSV $want"; }
 	done
-	if [ $good = 1 ]; then ok "issue14: event log: first dumps at the CSV's first phase 3"; else bad "issue14: event log" "$scr"; fi
+	if [ $good = 1 ]; then ok "dashboard: event log: first dumps at the CSV's first phase 3"; else bad "dashboard: event log" "$scr"; fi
 	if grep -Eq ' [0-9]+\.[0-9]{3} (FL|FR|RL|RR) (dump \(3\)|hold \(4\)|reapply \(5\))' "$scr"; then
-		ok "issue14: event log lists dump / hold / reapply with times"
+		ok "dashboard: event log lists dump / hold / reapply with times"
 	else
-		bad "issue14: event log entries" "$scr"
+		bad "dashboard: event log entries" "$scr"
 	fi
 else
-	bad "issue14: L: no event log" "$scr"
+	bad "dashboard: L: no event log" "$scr"
 fi
 T send-keys -t t Up
-if wait_for ' [0-9]+\.[0-9]{3} -- pedal 35 kgf' 100; then ok "issue14: event log: a live input change"; else bad "issue14: input event" "$scr"; fi
+if wait_for ' [0-9]+\.[0-9]{3} -- pedal 35 kgf' 100; then ok "dashboard: event log: a live input change"; else bad "dashboard: input event" "$scr"; fi
 
 # the help: every key, then the page on reading the screen
 T send-keys -t t '?'
 if wait_for 'absim tui - keys' 100 && grep -q 'compare' "$scr" && grep -q 'wheel focus' "$scr" &&
    grep -q 'event log' "$scr"; then
-	ok "issue14: help lists the new keys"
+	ok "dashboard: help lists the new keys"
 else
-	bad "issue14: help keys" "$scr"
+	bad "dashboard: help keys" "$scr"
 fi
 T send-keys -t t '?'
 if wait_for 'reading the screen' 100 && grep -q 'LOW SPEED' "$scr" && grep -q 'UNSTABLE' "$scr" &&
    grep -q 'zeta_pair' "$scr"; then
-	ok "issue14: help explains the verdict"
+	ok "dashboard: help explains the verdict"
 else
-	bad "issue14: help page 2" "$scr"
+	bad "dashboard: help page 2" "$scr"
 fi
 T send-keys -t t x
 wait_gone 'reading the screen' 100 >/dev/null
@@ -770,15 +770,15 @@ wait_gone 'reading the screen' 100 >/dev/null
 # (the preset's inputs again) its numbers are those of absim run
 T send-keys -t t L Space + + + + + + +
 if wait_for 'result \(= absim run' 600; then
-	ok "issue14: the result panel at the end"
+	ok "dashboard: the result panel at the end"
 else
-	bad "issue14: result panel" "$scr"
+	bad "dashboard: result panel" "$scr"
 fi
 T send-keys -t t - - - - - - - r
 if wait_for ' RUN ' 100 && wait_gone 'result \(= absim run' 100; then
-	ok "issue14: the result panel stays until the restart"
+	ok "dashboard: the result panel stays until the restart"
 else
-	bad "issue14: result panel after r" "$scr"
+	bad "dashboard: result panel after r" "$scr"
 fi
 T send-keys -t t + + + + + + +
 if wait_for 'result \(= absim run' 600; then
@@ -787,17 +787,17 @@ if wait_for 'result \(= absim run' 600; then
 	want2=$(awk -v v="$(jval "$work/a.json" stop_time_s)" 'BEGIN { printf "%.3f", v }')
 	got2=$(sed -n 's/^stop time s  *\([0-9.]*\).*/\1/p' "$scr")
 	if [ "$got" = "$want" ] && [ "$got2" = "$want2" ]; then
-		ok "issue14: result panel = absim run --json ($got m, $got2 s)"
+		ok "dashboard: result panel = absim run --json ($got m, $got2 s)"
 	else
-		bad "issue14: result panel: $got m $got2 s, absim run: $want m $want2 s" "$scr"
+		bad "dashboard: result panel: $got m $got2 s, absim run: $want m $want2 s" "$scr"
 	fi
 else
-	bad "issue14: no result panel after the second run" "$scr"
+	bad "dashboard: no result panel after the second run" "$scr"
 fi
 T send-keys -t t q
 wait_dead 100 >/dev/null
 
-# ---- issue 15: replay, branch, plots inside the terminal ------------------
+# ---- replay, branch, plots inside the terminal ---------------------------
 "$ABSIM" run "$PRESETS/fig3-7-abs.ini" --csv "$work/r15.csv" --dt-out 0.005 --json "$work/r15.json" -q
 # column of a CSV field by name
 csv_col() { head -n 1 "$work/r15.csv" | tr ',' '\n' | grep -nx "$1" | cut -d: -f1; }
@@ -828,9 +828,9 @@ wait_for 'stopped at t=' 600 >/dev/null
 T send-keys -t t 1
 if to_first_dump && [ "$(sim_t)" = "$dump_t" ] && [ "$(fl_slip)" = "$dump_slip" ] &&
    grep -q "^fig3-7-abs *t= *$dump_t s .* REPLAY " "$scr"; then
-	ok "issue15: ] scrubs to the first FL dump: t=$dump_t s and slip $dump_slip % as the CSV"
+	ok "replay: ] scrubs to the first FL dump: t=$dump_t s and slip $dump_slip % as the CSV"
 else
-	bad "issue15: replay to the first dump (CSV: t=$dump_t slip $dump_slip; screen t=$(sim_t) slip $(fl_slip))" "$scr"
+	bad "replay: replay to the first dump (CSV: t=$dump_t slip $dump_slip; screen t=$(sim_t) slip $(fl_slip))" "$scr"
 fi
 # , and . : one recorded tick back and on, the CSV's row there
 prev_t=$(awk "BEGIN { printf \"%.3f\", $dump_t - 0.005 }")
@@ -838,10 +838,10 @@ prev_slip=$(awk -F, -v ct=$c_t -v cs=$c_sl -v t=$prev_t 'NR > 1 && sprintf("%.3f
 T send-keys -t t ','
 if wait_for "t= *$prev_t s" 100 && [ "$(fl_slip)" = "$prev_slip" ]; then
 	T send-keys -t t '.'
-	if wait_for "t= *$dump_t s" 100; then ok "issue15: , and . step one tick ($prev_t s, slip $prev_slip %)"
-	else bad "issue15: ." "$scr"; fi
+	if wait_for "t= *$dump_t s" 100; then ok "replay: , and . step one tick ($prev_t s, slip $prev_slip %)"
+	else bad "replay: ." "$scr"; fi
 else
-	bad "issue15: , (want t=$prev_t slip $prev_slip)" "$scr"
+	bad "replay: , (want t=$prev_t slip $prev_slip)" "$scr"
 fi
 # branch there with the pedal released, slowly, then 0.5 s (100 ticks) on
 T send-keys -t t - - - - - - - - - - - - -
@@ -855,9 +855,9 @@ if wait_for "branched at t=$dump_t s with new inputs" 100; then
 	# the newest entries of the log: the branch and its input
 	T send-keys -t t 0 L
 	if wait_for " $dump_t -- branch at $dump_t s" 100 && grep -q " $dump_t -- pedal 0 kgf" "$scr"; then
-		ok "issue15: the branch and its input in the event log"
+		ok "replay: the branch and its input in the event log"
 	else
-		bad "issue15: branch in the log" "$scr"
+		bad "replay: branch in the log" "$scr"
 	fi
 	T send-keys -t t L
 	wait_for 'Eigenvalues' 100 >/dev/null
@@ -871,12 +871,12 @@ if wait_for "branched at t=$dump_t s with new inputs" 100; then
 	big=$(printf '%s\n' "$slips" | awk '$1 > 2.0 || $1 < -2.0' | head -n 1)
 	if [ "$(sim_t)" = "$(awk "BEGIN { printf \"%.3f\", $dump_t + 0.5 }")" ] && [ "$nsl" -eq 4 ] &&
 	   [ -z "$big" ] && ! grep -q LOCKED "$scr" && is_true "$fl1 > $fl0"; then
-		ok "issue15: branch with the pedal released: 0.5 s later no wheel locked, slips $(echo $slips), FL $fl0 -> $fl1 km/h"
+		ok "replay: branch with the pedal released: 0.5 s later no wheel locked, slips $(echo $slips), FL $fl0 -> $fl1 km/h"
 	else
-		bad "issue15: branch, pedal released (t=$(sim_t), slips $(echo $slips), FL $fl0 -> $fl1)" "$scr"
+		bad "replay: branch, pedal released (t=$(sim_t), slips $(echo $slips), FL $fl0 -> $fl1)" "$scr"
 	fi
 else
-	bad "issue15: b (pedal released)" "$scr"
+	bad "replay: b (pedal released)" "$scr"
 fi
 # branch with nothing changed: the stop of the original run
 want_d=$(sed -n 's/.*"stopping_distance_m": *\([-0-9.e+]*\).*/\1/p' "$work/r15.json" | head -n 1)
@@ -890,12 +890,12 @@ if to_first_dump && T send-keys -t t - - - - - - b && wait_for "branched at t=$d
    T send-keys -t t + + + + + + && wait_for 'stopped at t=' 600; then
 	got_d=$(sed -n 's/^stop dist m *\([0-9.]*\).*/\1/p' "$scr" | head -n 1)
 	if [ "$got_d" = "$want_d" ]; then
-		ok "issue15: branch unchanged at the first dump: stop distance $got_d m = absim run --json"
+		ok "replay: branch unchanged at the first dump: stop distance $got_d m = absim run --json"
 	else
-		bad "issue15: branch unchanged: stop distance $got_d, JSON $want_d" "$scr"
+		bad "replay: branch unchanged: stop distance $got_d, JSON $want_d" "$scr"
 	fi
 else
-	bad "issue15: branch unchanged" "$scr"
+	bad "replay: branch unchanged" "$scr"
 fi
 # the slip plot: on screen (no DISPLAY: gnuplot's text), Esc closes it,
 # the PNG at its absolute path, in the event log; twice within a second:
@@ -905,14 +905,14 @@ if command -v gnuplot >/dev/null 2>&1; then
 	if wait_for 'Wheel slips in the ABS band' 300 && wait_for 'plot slip: wrote /' 300; then
 		png=$(sed -n 's/.*plot slip: wrote \(\/[^ ]*\.png\).*/\1/p' "$scr" | head -n 1)
 		if [ -s "$png" ] && [ "$(head -c 4 "$png" | tail -c 3)" = PNG ] && grep -q '^ plot slip (text; Esc closes) /' "$scr"; then
-			ok "issue15: s draws the slip plot on screen and writes $png"
+			ok "replay: s draws the slip plot on screen and writes $png"
 		else
-			bad "issue15: s: PNG '$png'" "$scr"
+			bad "replay: s: PNG '$png'" "$scr"
 		fi
 		T send-keys -t t Escape
-		if wait_gone 'Wheel slips in the ABS band' 100; then ok "issue15: Esc closes the plot"; else bad "issue15: Esc" "$scr"; fi
+		if wait_gone 'Wheel slips in the ABS band' 100; then ok "replay: Esc closes the plot"; else bad "replay: Esc" "$scr"; fi
 		T send-keys -t t L
-		if wait_for ' -- plot slip /' 100; then ok "issue15: the PNG's path is in the event log"; else bad "issue15: plot in the log" "$scr"; fi
+		if wait_for ' -- plot slip /' 100; then ok "replay: the PNG's path is in the event log"; else bad "replay: plot in the log" "$scr"; fi
 		T send-keys -t t L
 		n0=$(ls "$work"/absim-fig3-7-abs-slip-*.png | wc -l)
 		T send-keys -t t s s
@@ -922,14 +922,14 @@ if command -v gnuplot >/dev/null 2>&1; then
 			i=$((i + 1))
 		done
 		if [ "$(ls "$work"/absim-fig3-7-abs-slip-*.png | wc -l)" -eq $((n0 + 2)) ]; then
-			ok "issue15: s twice within a second: two PNG files"
+			ok "replay: s twice within a second: two PNG files"
 		else
-			bad "issue15: s s: $(ls "$work"/absim-fig3-7-abs-slip-*.png)" "$scr"
+			bad "replay: s s: $(ls "$work"/absim-fig3-7-abs-slip-*.png)" "$scr"
 		fi
 		wait_for 'Wheel slips in the ABS band' 300 >/dev/null
 		T send-keys -t t Escape
 	else
-		bad "issue15: s: no plot on screen" "$scr"
+		bad "replay: s: no plot on screen" "$scr"
 	fi
 fi
 T send-keys -t t q
@@ -943,14 +943,14 @@ if command -v gnuplot >/dev/null 2>&1; then
 	T send-keys -t t j
 	if wait_for 'plot path: wrote /[^ ]*absim-fig3-7-abs-A-fig3-7-B-path-' 300 &&
 	   grep -q 'A: fig3-7-abs (ABS fixed)' "$scr" && grep -q 'B: fig3-7 (ABS off)' "$scr"; then
-		ok "issue15: compare: the path plot overlays A and B"
+		ok "replay: compare: the path plot overlays A and B"
 	else
-		bad "issue15: compare plot" "$scr"
+		bad "replay: compare plot" "$scr"
 	fi
 	T send-keys -t t Escape
 	wait_gone 'Trajectory and the initial circle' 100 >/dev/null
 	T send-keys -t t Home ']' ']' b
-	if wait_for 'branched at t=[0-9.]* s \(both runs\)' 100; then ok "issue15: compare: b branches both runs"; else bad "issue15: compare branch" "$scr"; fi
+	if wait_for 'branched at t=[0-9.]* s \(both runs\)' 100; then ok "replay: compare: b branches both runs"; else bad "replay: compare branch" "$scr"; fi
 	T send-keys -t t q
 	wait_dead 100 >/dev/null
 fi
@@ -963,9 +963,9 @@ start 100 30 DISPLAY= "$ABSIM" tui "$PRESETS/fig3-7-abs.ini" --plots png || { ba
 wait_for 't= +[1-9]' 300 >/dev/null
 T send-keys -t t s
 if wait_for 'plot slip: wrote /' 300 && ! grep -q 'Wheel slips in the ABS band' "$scr"; then
-	ok "issue15: --plots png: the PNG, no overlay"
+	ok "replay: --plots png: the PNG, no overlay"
 else
-	bad "issue15: --plots png" "$scr"
+	bad "replay: --plots png" "$scr"
 fi
 # a reply to the DA1 query that comes late (a slow link) is not taken for
 # keys: ESC [ ? 1 ; 2 c would otherwise be Esc, [ (replay), ? (help), 1
@@ -975,17 +975,17 @@ sleep 0.5
 cap
 if ! grep -q 'absim tui - keys' "$scr" && ! grep -q ' REPLAY ' "$scr" && ! grep -q '^B ' "$scr" &&
    ! grep -q '^FL  slip ' "$scr"; then
-	ok "issue15: a late DA1 reply is swallowed, not read as keys"
+	ok "replay: a late DA1 reply is swallowed, not read as keys"
 else
-	bad "issue15: late DA1 reply" "$scr"
+	bad "replay: late DA1 reply" "$scr"
 fi
 T send-keys -t t q
 wait_dead 100 >/dev/null
 out=$(script -qc "$ABSIM tui --plots jpeg" /dev/null 2>&1 </dev/null)
 if printf '%s\n' "$out" | grep -q -- '--plots jpeg: expected sixel, text, png or window'; then
-	ok "issue15: --plots with a bad value: the message"
+	ok "replay: --plots with a bad value: the message"
 else
-	bad "issue15: --plots jpeg: $out"
+	bad "replay: --plots jpeg: $out"
 fi
 
 echo "tui: $pass passed, $fail failed"

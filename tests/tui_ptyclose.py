@@ -1,5 +1,6 @@
 # absim tui on a pty that is not its controlling terminal, so closing the
-# master sends no SIGHUP: read() then returns EIO (issue 8 finding 8).
+# master sends no SIGHUP: read() then returns EIO, and absim must
+# exit, not spin.
 # Prints "exit STATUS after S s cpu C" or "hang".
 import os, sys, time, signal
 absim = sys.argv[1]

@@ -1,6 +1,6 @@
 /*
  * fuzz_preset.c - libFuzzer harness for the preset loader with --set
- * overrides (issue 8).
+ * overrides: no input may crash or hang it.
  *
  * Input: the preset file's text, then optionally a NUL byte and up to 8
  * NUL-separated --set assignments.  The text is written to a scratch file
