@@ -81,10 +81,48 @@
 #include "params.h"
 #include "runtable.h"
 
+/* A plot kind is its index in plot_kinds[] (plot_kinds.c).  The kinds a
+ * front end names in code have these constants (plot_kinds.c keeps them
+ * at these places); any kind is found by name (plot_kind_parse). */
 typedef enum {
 	PLOT_PHASE = 0, PLOT_ROOTLOCUS, PLOT_TIME, PLOT_SLIP, PLOT_PATH,
-	PLOT_TIRE, PLOT_BRAKE, PLOT_KIND_COUNT
+	PLOT_TIRE, PLOT_BRAKE
 } plot_kind;
+
+/* What a kind draws from. */
+typedef enum {
+	PLOT_FROM_RUNS,      /* presets run here or --from RUN.csv: plot_request sources */
+	PLOT_FROM_PARAMS,    /* a preset's parameters, no run                           */
+	PLOT_FROM_RESULTS,   /* --from RESULTS.csv of absim sweep (sweepplot.h)         */
+	PLOT_FROM_SERIES     /* --from SERIES.csv of absim test iso7975 --out           */
+} plot_from;
+
+struct plot_ctx;
+struct sweepplot_request;
+
+/* A row of the table of kinds (htop's MeterClass, GSL's step types): a
+ * new kind is a file of its family with its builder and row, and a line
+ * of plot_kinds.c; absim plot, its --help, the man page's list and the
+ * completion take the kinds from the table (tests/plot_kinds.sh checks
+ * the last two against it). */
+typedef struct {
+	const char *name;            /* --kind NAME                                 */
+	plot_from from;
+	const char *what;            /* one line: what it draws (plot --help)       */
+	/* PLOT_FROM_RUNS, PLOT_FROM_PARAMS: the data blocks and plot commands
+	 * of plot_request's sources (plot_impl.h); 0 or PLOT_USAGE. */
+	int (*build)(struct plot_ctx *c);
+	/* PLOT_FROM_RESULTS, PLOT_FROM_SERIES: the body of a results table
+	 * (malloc'd into *body); 0, 2 or 3 with a message in err. */
+	int (*build_table)(const struct sweepplot_request *rq, char **body, char *err,
+	                   size_t errlen);
+} plot_kind_class;
+
+/* The kinds, in --help order, NULL-terminated. */
+extern const plot_kind_class *const plot_kinds[];
+int plot_kind_count(void);
+/* The row of kind k, or NULL when k is not a kind. */
+const plot_kind_class *plot_kind_class_of(plot_kind k);
 
 typedef struct {
 	const runtable *table;       /* the run; NULL for PLOT_TIRE, PLOT_BRAKE  */
@@ -121,11 +159,11 @@ const char *plot_range_error(double lo, double hi);
 /* Defaults: PLOT_PHASE, no sources, NULL paths, sizes 0, NaN ranges. */
 void plot_request_init(plot_request *rq);
 
-/* "phase", "rootlocus", "time", "slip", "path", "tire", "brake". */
+/* The kind's name ("phase", ...), "?" when k is not a kind. */
 const char *plot_kind_name(plot_kind k);
 /* 0 and *out, or -1 for an unknown name. */
 int plot_kind_parse(const char *name, plot_kind *out);
-/* 1 if the kind draws a run (needs tables), 0 for tire and brake. */
+/* 1 if the kind draws runs (plot_request sources with tables). */
 int plot_kind_needs_run(plot_kind k);
 
 /* Absolute path of an executable gnuplot on PATH: 0, or -1 if none. */

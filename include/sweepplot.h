@@ -23,16 +23,15 @@
 
 #include <stddef.h>
 
-typedef struct {
+typedef struct sweepplot_request {
 	const char *path;       /* RESULTS.csv                                 */
-	int heatmap;            /* 0: sweep, 1: heatmap                        */
-	int iso7975;            /* 1: the series of absim test iso7975 --out   */
 	const char *x, *y, *z, *by, *diff;
 	double xmin, xmax, ymin, ymax;   /* NaN: automatic                     */
 } sweepplot_request;
 
-/* The body into *body (malloc'd).  Returns 0, 2 (bad request or table,
- * "FILE:LINE: ..." where it applies) or 3 (cannot read), message in err. */
-int sweepplot_body(const sweepplot_request *rq, char **body, char *err, size_t errlen);
+/* The kinds sweep, heatmap and iso7975 are rows of plot.h's table
+ * (plot_kinds.c); their build_table writes the body into *body (malloc'd)
+ * and returns 0, 2 (bad request or table, "FILE:LINE: ..." where it
+ * applies) or 3 (cannot read), with a message in err. */
 
 #endif

@@ -204,10 +204,24 @@ typedef struct {
 	source *src;
 	const char **sets, **labels;
 	int nsrc, nsets, nlabels;
-	int have_kind, sweep_kind, sweep_opts;
+	const plot_kind_class *kc;   /* --kind: its row of plot_kinds.c     */
+	int sweep_opts;
 	plot_request rq;
 	sweepplot_request sp;
 } plot_args;
+
+/* The kinds' names: "a, b, ... or z". */
+static void kind_list(char *out, size_t len)
+{
+	size_t n = 0;
+	int k, count = plot_kind_count();
+
+	out[0] = '\0';
+	for (k = 0; k < count && n < len; k++)
+		n += (size_t)snprintf(out + n, len - n, "%s%s",
+		                      k == 0 ? "" : k == count - 1 ? " or " : ", ",
+		                      plot_kinds[k]->name);
+}
 
 /* One option; 0 or EXIT_USAGE with the message. */
 static int plot_option(plot_args *a, int c, const char *val)
@@ -222,17 +236,13 @@ static int plot_option(plot_args *a, int c, const char *val)
 		a->nsrc++;
 		break;
 	case OPT_KIND:
-		a->have_kind = 1;
-		a->sweep_kind = strcmp(val, "sweep") == 0 || strcmp(val, "heatmap") == 0 ||
-		                strcmp(val, "iso7975") == 0;
-		if (a->sweep_kind) {
-			a->sp.heatmap = val[0] == 'h';
-			a->sp.iso7975 = val[0] == 'i';
-		} else if (plot_kind_parse(val, &rq->kind) != 0) {
-			report_error("--kind %s: unknown (phase, rootlocus, time, slip, path, "
-			          "tire, brake, sweep, heatmap or iso7975)", val);
+		if (plot_kind_parse(val, &rq->kind) != 0) {
+			char names[512];
+			kind_list(names, sizeof names);
+			report_error("--kind %s: unknown (%s)", val, names);
 			return EXIT_USAGE;
 		}
+		a->kc = plot_kind_class_of(rq->kind);
 		break;
 	case OPT_LABEL: a->labels[a->nlabels++] = val; break;
 	case OPT_OUT: rq->out_path = val; break;
@@ -277,12 +287,12 @@ static int plot_check(const plot_args *a)
 {
 	const plot_request *rq = &a->rq;
 
-	if (a->sweep_opts && !a->sweep_kind) {
+	if (a->sweep_opts && !(a->kc && a->kc->build_table)) {
 		report_error("plot: --x, --y, --z, --by and --diff belong to --kind sweep and heatmap");
 		return EXIT_USAGE;
 	}
-	if (!a->have_kind || a->nsrc == 0) {
-		report_error(!a->have_kind ? "plot: --kind is required"
+	if (!a->kc || a->nsrc == 0) {
+		report_error(!a->kc ? "plot: --kind is required"
 		                        : "plot: nothing to plot: give a PRESET or --from RUN.csv");
 		opts_usage(stderr, &cli_plot_command);
 		return EXIT_USAGE;
@@ -305,6 +315,20 @@ static int plot_check(const plot_args *a)
 	return 0;
 }
 
+/* The table of kinds, after the usage of --help. */
+static void print_kinds(FILE *f)
+{
+	static const char *const from[] = {
+		[PLOT_FROM_RUNS] = "runs", [PLOT_FROM_PARAMS] = "preset",
+		[PLOT_FROM_RESULTS] = "sweep", [PLOT_FROM_SERIES] = "iso7975"
+	};
+	fprintf(f, "kinds (from: runs = presets or --from RUN.csv, preset = its parameters,\n"
+	        "sweep = --from RESULTS.csv, iso7975 = --from SERIES.csv):\n");
+	for (int k = 0; plot_kinds[k]; k++)
+		fprintf(f, "  %-10s %-8s %s\n", plot_kinds[k]->name, from[plot_kinds[k]->from],
+		        plot_kinds[k]->what);
+}
+
 /* Parse: an exit status, or -1 to go on. */
 static int plot_parse(int argc, char **argv, plot_args *a)
 {
@@ -314,8 +338,10 @@ static int plot_parse(int argc, char **argv, plot_args *a)
 
 	opts_init(&op, &cli_plot_command, argc, argv);
 	while ((c = opts_next(&op, &val)) != OPTS_DONE) {
-		if (c == OPTS_HELP)
+		if (c == OPTS_HELP) {
+			print_kinds(stdout);
 			return 0;
+		}
 		if (c == OPTS_ERROR)
 			return EXIT_USAGE;
 		if ((rc = plot_option(a, c, val)))
@@ -325,8 +351,8 @@ static int plot_parse(int argc, char **argv, plot_args *a)
 	return rc ? rc : -1;
 }
 
-/* --kind sweep|heatmap: one --from of absim sweep results, drawn from its
- * table into *body. */
+/* A kind of results tables (sweep, heatmap, iso7975): one --from, drawn
+ * from its table by the kind's build_table into *body. */
 static int plot_sweep_body(plot_args *a, char **body)
 {
 	char err[2048];
@@ -334,7 +360,7 @@ static int plot_sweep_body(plot_args *a, char **body)
 
 	if (a->nsrc != 1 || !a->src[0].is_csv || a->nsets || a->nlabels) {
 		report_error("plot --kind %s: one --from RESULTS.csv of absim sweep (no preset, "
-		          "--set or --label)", a->sp.iso7975 ? "iso7975" : a->sp.heatmap ? "heatmap" : "sweep");
+		          "--set or --label)", a->kc->name);
 		return EXIT_USAGE;
 	}
 	a->sp.path = a->src[0].arg;
@@ -343,13 +369,13 @@ static int plot_sweep_body(plot_args *a, char **body)
 	a->sp.ymin = a->rq.ymin;
 	a->sp.ymax = a->rq.ymax;
 	a->rq.xmin = a->rq.xmax = a->rq.ymin = a->rq.ymax = NAN;
-	rc = sweepplot_body(&a->sp, body, err, sizeof err);
+	rc = a->kc->build_table(&a->sp, body, err, sizeof err);
 	if (rc) {
 		report_error("%s", err);
 		return rc;
 	}
 	a->rq.body = *body;
-	a->rq.body_name = a->sp.iso7975 ? "iso7975" : a->sp.heatmap ? "heatmap" : "sweep";
+	a->rq.body_name = a->kc->name;
 	return 0;
 }
 
@@ -471,7 +497,7 @@ int cmd_plot(int argc, char **argv)
 	rc = plot_parse(argc, argv, &a);
 	if (rc >= 0)
 		goto out;
-	if (a.sweep_kind) {
+	if (a.kc->build_table) {
 		rc = plot_sweep_body(&a, &body);
 	} else if ((rc = plot_load(&a)) == 0) {
 		ps = calloc((size_t)a.nsrc, sizeof *ps);
@@ -487,8 +513,7 @@ int cmd_plot(int argc, char **argv)
 		}
 		a.rq.src = ps;
 		a.rq.nsrc = a.nsrc;
-		if (a.rq.kind == PLOT_TIRE)
-			a.rq.tire_mu = sets_road_mu(a.sets, a.nsets);
+		a.rq.tire_mu = sets_road_mu(a.sets, a.nsets);      /* --kind tire */
 	}
 	if (rc == 0)
 		rc = plot_draw(&a.rq);

@@ -579,10 +579,27 @@ static void test_kind_names(void **state)
 	int k;
 	plot_kind out;
 	(void)state;
-	for (k = 0; k < PLOT_KIND_COUNT; k++) {
+	for (k = 0; k < plot_kind_count(); k++) {
+		const plot_kind_class *kc = plot_kind_class_of((plot_kind)k);
+		assert_non_null(kc);
 		assert_int_equal(plot_kind_parse(plot_kind_name((plot_kind)k), &out), 0);
 		assert_int_equal((int)out, k);
+		/* a kind has exactly one builder, of the kind its sources need */
+		assert_true((kc->build != NULL) != (kc->build_table != NULL));
+		assert_int_equal(kc->build != NULL,
+		                 kc->from == PLOT_FROM_RUNS || kc->from == PLOT_FROM_PARAMS);
+		assert_non_null(kc->what);
 	}
+	assert_null(plot_kinds[plot_kind_count()]);
+	assert_null(plot_kind_class_of((plot_kind)plot_kind_count()));
+	/* plot.h's constants name their rows */
+	assert_string_equal(plot_kind_name(PLOT_PHASE), "phase");
+	assert_string_equal(plot_kind_name(PLOT_ROOTLOCUS), "rootlocus");
+	assert_string_equal(plot_kind_name(PLOT_TIME), "time");
+	assert_string_equal(plot_kind_name(PLOT_SLIP), "slip");
+	assert_string_equal(plot_kind_name(PLOT_PATH), "path");
+	assert_string_equal(plot_kind_name(PLOT_TIRE), "tire");
+	assert_string_equal(plot_kind_name(PLOT_BRAKE), "brake");
 	assert_int_equal(plot_kind_parse("bode", &out), -1);
 }
 
@@ -603,10 +620,13 @@ static void test_render_script_same(void **state)
 
 	assert_non_null(mkdtemp(dir));
 	snprintf(gp, sizeof gp, "%s/s.gp", dir);
-	for (int k = 0; k < PLOT_KIND_COUNT; k++) {
+	for (int k = 0; k < plot_kind_count(); k++) {
 		char *want, *got;
 		long n;
 		FILE *f;
+
+		if (!plot_kinds[k]->build)
+			continue;       /* a results table's kind: sweepplot.h */
 
 		request(&rq, &src, (plot_kind)k, fx, "same");
 		want = script_of(&rq);
