@@ -102,13 +102,12 @@ struct sweepplot_request;
 
 /* A row of the table of kinds (htop's MeterClass, GSL's step types): a
  * new kind is a file of its family with its builder and row, and a line
- * of plot_kinds.c; absim plot, its --help, the man page's list and the
- * completion take the kinds from the table (tests/plot_kinds.sh checks
- * the last two against it). */
+ * of plot_kinds.c.  absim plot finds kinds by name in the table and names
+ * them from it; tests/plot_kinds.sh checks its synopsis (which the
+ * completion reads), absim(1) and the completion against the table. */
 typedef struct {
 	const char *name;            /* --kind NAME                                 */
 	plot_from from;
-	const char *what;            /* one line: what it draws (plot --help)       */
 	/* PLOT_FROM_RUNS, PLOT_FROM_PARAMS: the data blocks and plot commands
 	 * of plot_request's sources (plot_impl.h); 0 or PLOT_USAGE. */
 	int (*build)(struct plot_ctx *c);

@@ -315,20 +315,6 @@ static int plot_check(const plot_args *a)
 	return 0;
 }
 
-/* The table of kinds, after the usage of --help. */
-static void print_kinds(FILE *f)
-{
-	static const char *const from[] = {
-		[PLOT_FROM_RUNS] = "runs", [PLOT_FROM_PARAMS] = "preset",
-		[PLOT_FROM_RESULTS] = "sweep", [PLOT_FROM_SERIES] = "iso7975"
-	};
-	fprintf(f, "kinds (from: runs = presets or --from RUN.csv, preset = its parameters,\n"
-	        "sweep = --from RESULTS.csv, iso7975 = --from SERIES.csv):\n");
-	for (int k = 0; plot_kinds[k]; k++)
-		fprintf(f, "  %-10s %-8s %s\n", plot_kinds[k]->name, from[plot_kinds[k]->from],
-		        plot_kinds[k]->what);
-}
-
 /* Parse: an exit status, or -1 to go on. */
 static int plot_parse(int argc, char **argv, plot_args *a)
 {
@@ -338,10 +324,8 @@ static int plot_parse(int argc, char **argv, plot_args *a)
 
 	opts_init(&op, &cli_plot_command, argc, argv);
 	while ((c = opts_next(&op, &val)) != OPTS_DONE) {
-		if (c == OPTS_HELP) {
-			print_kinds(stdout);
+		if (c == OPTS_HELP)
 			return 0;
-		}
 		if (c == OPTS_ERROR)
 			return EXIT_USAGE;
 		if ((rc = plot_option(a, c, val)))

@@ -204,9 +204,9 @@ static int kind_brake(plot_ctx *c)
 }
 
 const plot_kind_class plot_kind_tire = {
-	"tire", PLOT_FROM_PARAMS, "tire forces against slip, no run (Figs. 2-6, 2-9)", kind_tire, NULL
+	"tire", PLOT_FROM_PARAMS, kind_tire, NULL
 };
 
 const plot_kind_class plot_kind_brake = {
-	"brake", PLOT_FROM_PARAMS, "brake torques against pedal force, no run (Fig. 3-1)", kind_brake, NULL
+	"brake", PLOT_FROM_PARAMS, kind_brake, NULL
 };

@@ -311,9 +311,9 @@ static int kind_rootlocus(plot_ctx *c)
 }
 
 const plot_kind_class plot_kind_phase = {
-	"phase", PLOT_FROM_RUNS, "yaw acceleration against yaw rate (Figs. 3-6b, 3-7b)", kind_phase, NULL
+	"phase", PLOT_FROM_RUNS, kind_phase, NULL
 };
 
 const plot_kind_class plot_kind_rootlocus = {
-	"rootlocus", PLOT_FROM_RUNS, "eigenvalues of the body Jacobian over time (Fig. 3-10)", kind_rootlocus, NULL
+	"rootlocus", PLOT_FROM_RUNS, kind_rootlocus, NULL
 };

@@ -833,17 +833,13 @@ static int iso7975_body(const sweepplot_request *rq, char **body, char *err, siz
 }
 
 const plot_kind_class plot_kind_sweep = {
-	"sweep", PLOT_FROM_RESULTS, "a metric against a varied key, a line per --by value",
-	NULL, sweep_body
+	"sweep", PLOT_FROM_RESULTS, NULL, sweep_body
 };
 
 const plot_kind_class plot_kind_heatmap = {
-	"heatmap", PLOT_FROM_RESULTS, "a metric over two varied keys, a map per --by value",
-	NULL, heatmap_body
+	"heatmap", PLOT_FROM_RESULTS, NULL, heatmap_body
 };
 
 const plot_kind_class plot_kind_iso7975 = {
-	"iso7975", PLOT_FROM_SERIES,
-	"yaw-rate ratio, path deviation at 1 s against decel",
-	NULL, iso7975_body
+	"iso7975", PLOT_FROM_SERIES, NULL, iso7975_body
 };

@@ -1,8 +1,8 @@
 #!/bin/sh
 # tests/plot_kinds.sh - the plot kinds have one source, the table of
-# src/plot_kinds.c, which `absim plot --help` prints: the synopsis of
-# absim plot names exactly its kinds, absim(1) documents exactly them, and
-# the bash completion offers exactly them after --kind.  Needs $ABSIM;
+# src/plot_kinds.c, whose names absim plot gives for an unknown --kind:
+# the synopsis of absim plot names exactly its kinds, absim(1) documents
+# exactly them, and the bash completion offers exactly them after --kind.  Needs $ABSIM;
 # the completion part needs bash.
 set -u
 : "${ABSIM:?set ABSIM to the absim binary}"
@@ -16,10 +16,14 @@ ok() { pass=$((pass + 1)); }
 bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
 
 "$ABSIM" plot --help >"$T/help" || bad "absim plot --help: exit $?"
-# the table: the lines after "kinds (...):", first word
-sed -n '/^kinds (/,$p' "$T/help" | sed -n '3,$p' | awk '{ print $1 }' | sort >"$T/table"
+# the table: absim plot names its kinds from it when one is unknown
+"$ABSIM" plot default --kind bode 2>"$T/err" >/dev/null
+rc=$?
+[ $rc -eq 2 ] && ok || bad "--kind bode: exit $rc"
+sed -n 's/.*--kind bode: unknown (\(.*\))$/\1/p' "$T/err" | sed 's/ or /, /' | tr ',' '\n' |
+	sed 's/^ *//' | grep -v '^$' | sort >"$T/table"
 n=$(wc -l <"$T/table")
-[ "$n" -ge 10 ] && ok || bad "plot --help lists $n kinds"
+[ "$n" -ge 10 ] && ok || bad "absim plot names $n kinds: $(cat "$T/err")"
 
 # the synopsis: every word of "--kind a|b|c" and "--kind x" in the usage
 sed '/^options:/,$d' "$T/help" | grep -o -- '--kind [a-z0-9|]*' | sed 's/^--kind //' |

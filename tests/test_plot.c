@@ -588,7 +588,6 @@ static void test_kind_names(void **state)
 		assert_true((kc->build != NULL) != (kc->build_table != NULL));
 		assert_int_equal(kc->build != NULL,
 		                 kc->from == PLOT_FROM_RUNS || kc->from == PLOT_FROM_PARAMS);
-		assert_non_null(kc->what);
 	}
 	assert_null(plot_kinds[plot_kind_count()]);
 	assert_null(plot_kind_class_of((plot_kind)plot_kind_count()));
