@@ -110,7 +110,7 @@ CORE_SRC = $(filter-out src/main.c,$(SRC))
 CORE_OBJ = $(CORE_SRC:src/%.c=$(BUILD)/%.o)
 # The front ends, in the static archive (the program and the tests) but
 # not in the shared library.
-FRONT_SRC = src/cli.c $(wildcard src/cmd_*.c src/tui*.c src/sweep*.c) src/plot.c src/replay.c \
+FRONT_SRC = src/cli.c $(wildcard src/cmd_*.c src/tui*.c src/sweep*.c src/plot*.c) src/replay.c \
             src/design.c src/runtable.c src/pool.c src/opts.c src/termq.c $(wildcard src/proc*.c) \
             src/cleanup.c src/outfile.c
 LIB_OBJ  = $(filter-out $(FRONT_SRC:src/%.c=$(BUILD)/%.o),$(CORE_OBJ))
