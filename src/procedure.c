@@ -32,6 +32,8 @@
 #include "run.h"
 #include "strbuf.h"
 #include "summary.h"
+#include "json.h"
+#include "monoclock.h"
 
 #define PROC_ROW_(n) &proc_type_##n,
 const proc_type *const proc_types[] = { ABSIM_PROCEDURES(PROC_ROW_, PROC_ROW_) NULL };
@@ -465,9 +467,7 @@ int proc_do_run(proc_ctx *c, const run_spec *rs, run_result *rr, task_out *o, st
 
 static double now_s(void)
 {
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+	return monoclock_s();
 }
 
 static int work(void *ctx, long id, char **out, size_t *len)
@@ -635,23 +635,12 @@ void proc_fig(check *k, const char *name, double v)
 
 void proc_jstr(FILE *f, const char *s)
 {
-	fputc('"', f);
-	for (; *s; s++) {
-		if (*s == '"' || *s == '\\')
-			fprintf(f, "\\%c", *s);
-		else if ((unsigned char)*s < 0x20)
-			fprintf(f, "\\u%04x", (unsigned char)*s);
-		else
-			fputc(*s, f);
-	}
-	fputc('"', f);
+	json_fstr(f, s);
 }
 
 void proc_jnum(FILE *f, double x)
 {
-	char b[NUMFMT_BUFSZ];
-	numfmt_shortest(b, x);
-	fputs(b, f);
+	json_fnum(f, x);
 }
 
 static const char *verdict_name(int v)

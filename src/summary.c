@@ -15,6 +15,7 @@
 #include "abs_ctrl.h"
 #include "absim.h"
 #include "charts.h"
+#include "json.h"
 #include "numfmt.h"
 #include "summary.h"
 
@@ -178,40 +179,6 @@ static double at(const summary *m, double t, size_t off)
 
 #define AT(m, t, field) at((m), (t), offsetof(trace, field))
 
-/* Length of the valid UTF-8 sequence at s (1 to 4 bytes), or 0 when the
- * byte at s does not start one (RFC 3629: no overlong forms, no
- * surrogates, nothing above U+10FFFF). */
-static size_t utf8_len(const unsigned char *s)
-{
-	unsigned char c = s[0];
-	size_t n, i;
-	unsigned long cp;
-
-	if (c < 0x80)
-		return 1;
-	if (c >= 0xC2 && c <= 0xDF) {
-		n = 2;
-		cp = c & 0x1F;
-	} else if (c >= 0xE0 && c <= 0xEF) {
-		n = 3;
-		cp = c & 0x0F;
-	} else if (c >= 0xF0 && c <= 0xF4) {
-		n = 4;
-		cp = c & 0x07;
-	} else {
-		return 0;
-	}
-	for (i = 1; i < n; i++) {
-		if ((s[i] & 0xC0) != 0x80)
-			return 0;
-		cp = (cp << 6) | (s[i] & 0x3F);
-	}
-	if ((n == 3 && (cp < 0x800 || (cp >= 0xD800 && cp <= 0xDFFF))) ||
-	    (n == 4 && (cp < 0x10000 || cp > 0x10FFFF)))
-		return 0;
-	return n;
-}
-
 /* Copy src into dst (size len) without cutting a UTF-8 sequence: when it
  * does not fit, the copy ends before the first character that does not. */
 static void utf8_copy(char *dst, size_t len, const char *src)
@@ -222,7 +189,7 @@ static void utf8_copy(char *dst, size_t len, const char *src)
 	if (!len)
 		return;
 	while (s[at]) {
-		size_t n = utf8_len(s + at);
+		size_t n = json_utf8_len(s + at);
 		if (!n)
 			n = 1;          /* an invalid byte: kept, escaped by jstr */
 		if (at + n >= len)
@@ -233,34 +200,24 @@ static void utf8_copy(char *dst, size_t len, const char *src)
 	dst[at] = '\0';
 }
 
-void summary_finish(summary *m, const absim_params *params, const char *preset,
-                    sim_status final_status, const sim_stats *stats,
-                    const absim_params *given)
+/* The first trace row at or after the brake onset t0 (m->n if none). */
+static size_t onset_index(const summary *m, double t0)
 {
-	summary_values *v = &m->v;
-	double t0 = params->maneuver.brake_start_s;
-
-	m->p = *params;
-	m->steer_given_deg = given->maneuver.steer_deg;
-	utf8_copy(m->preset, sizeof m->preset, preset);
-	m->status = final_status;
-	m->stats = *stats;
-	v->t_b = t0;
-	v->stopped = final_status == SIM_STOPPED;
-
-	double V0 = AT(m, t0, V), r0 = AT(m, t0, r), ay0 = AT(m, t0, ay);
-	double tl = m->n ? m->tr[m->n - 1].t : 0.0;
-	double Vl = m->n ? m->tr[m->n - 1].V : NAN;
-	v->V_at_brake_mps = V0;
-	v->yaw_rate_at_brake_radps = r0;
-	v->ay_at_brake_mps2 = ay0;
-	v->stop_time_s = v->stopped ? tl - t0 : NAN;
-
-	/* Path length from t0 (trapezoid), with the MFDD crossings. */
-	double sdist = 0.0, vb = 0.8 * V0, ve = 0.1 * V0, sb = NAN, se = NAN;
 	size_t i0 = 0;
 	while (i0 < m->n && m->tr[i0].t < t0 - 1e-9)
 		i0++;
+	return i0;
+}
+
+/* Path length from t0 (trapezoid), with the MFDD crossings; mean
+ * deceleration and MFDD (doc/model.md 13.2). */
+static void finish_distance(summary *m, double t0, double V0, size_t i0)
+{
+	summary_values *v = &m->v;
+	double tl = m->n ? m->tr[m->n - 1].t : 0.0;
+	double Vl = m->n ? m->tr[m->n - 1].V : NAN;
+	double sdist = 0.0, vb = 0.8 * V0, ve = 0.1 * V0, sb = NAN, se = NAN;
+
 	for (size_t i = i0 + 1; i < m->n; i++) {
 		const trace *a = &m->tr[i - 1], *b = &m->tr[i];
 		double ds = 0.5 * (a->V + b->V) * (b->t - a->t);
@@ -278,10 +235,16 @@ void summary_finish(summary *m, const absim_params *params, const char *preset,
 		v->stopping_distance_m = NAN;
 		v->mean_decel_mps2 = NAN;
 	}
-	/* The friction under each wheel averaged over time from onset to the
-	 * end (trapezoid); a road is uniform when every wheel saw road.mu at
-	 * every instant.  On a non-uniform road the ideal deceleration is the
-	 * one of these mean frictions (charts_ideal_decel_wheels). */
+}
+
+/* The friction under each wheel averaged over time from onset to the end
+ * (trapezoid); a road is uniform when every wheel saw road.mu at every
+ * instant.  On a non-uniform road the ideal deceleration is the one of
+ * these mean frictions (charts_ideal_decel_wheels). */
+static void finish_road(summary *m, const absim_params *params, size_t i0)
+{
+	summary_values *v = &m->v;
+
 	v->road_uniform = 1;
 	for (size_t i = 0; i < m->n; i++)
 		for (int k = 0; k < 4; k++)
@@ -307,20 +270,31 @@ void summary_finish(summary *m, const absim_params *params, const char *preset,
 	else
 		v->ideal_decel_mps2 = charts_ideal_decel_wheels(params, v->mu_wheel_mean);
 	v->decel_ratio = v->mfdd_mps2 / v->ideal_decel_mps2;
+}
 
-	/* Hand-wheel corrections: the largest |H(t) - H(t_b)| over the first
-	 * 2 s after onset and over the whole stop. */
+/* Hand-wheel corrections: the largest |H(t) - H(t_b)| over the first 2 s
+ * after onset and over the whole stop. */
+static void finish_hand_wheel(summary *m, double t0, size_t i0)
+{
+	summary_values *v = &m->v;
 	double hw0 = AT(m, t0, hw);
+
 	v->hw_correction_2s_deg = v->hw_correction_max_deg = NAN;
-	if (!isnan(hw0)) {
-		v->hw_correction_2s_deg = v->hw_correction_max_deg = 0.0;
-		for (size_t i = i0; i < m->n; i++) {
-			double c = fabs(m->tr[i].hw - hw0);
-			if (m->tr[i].t <= t0 + 2.0 + 1e-9)
-				v->hw_correction_2s_deg = fmax(v->hw_correction_2s_deg, c);
-			v->hw_correction_max_deg = fmax(v->hw_correction_max_deg, c);
-		}
+	if (isnan(hw0))
+		return;
+	v->hw_correction_2s_deg = v->hw_correction_max_deg = 0.0;
+	for (size_t i = i0; i < m->n; i++) {
+		double c = fabs(m->tr[i].hw - hw0);
+		if (m->tr[i].t <= t0 + 2.0 + 1e-9)
+			v->hw_correction_2s_deg = fmax(v->hw_correction_2s_deg, c);
+		v->hw_correction_max_deg = fmax(v->hw_correction_max_deg, c);
 	}
+}
+
+/* Locks, ABS cycles and slips per wheel. */
+static void finish_wheels(summary *m, double t0)
+{
+	summary_values *v = &m->v;
 
 	for (int k = 0; k < 4; k++) {
 		int passive = m->lock_passive[k];
@@ -332,10 +306,17 @@ void summary_finish(summary *m, const absim_params *params, const char *preset,
 		                          ? m->cycles[k] / m->abs_active_time[k] : NAN;
 		v->max_slip_after_onset[k] = m->max_slip[k];
 	}
+}
 
-	/* Fixed-time metrics after t0. */
-	double t1 = t0 + 1.0;
+/* Fixed-time metrics after t0, and the path deviation from the initial
+ * circle at 1 s and at the stop. */
+static void finish_fixed_time(summary *m, double t0, size_t i0)
+{
+	summary_values *v = &m->v;
+	double V0 = v->V_at_brake_mps, r0 = v->yaw_rate_at_brake_radps;
+	double ay0 = v->ay_at_brake_mps2, t1 = t0 + 1.0;
 	double V1 = AT(m, t1, V), r1 = AT(m, t1, r), ay1 = AT(m, t1, ay);
+
 	v->yaw_rate_0p5s_radps = AT(m, t0 + 0.5, r);
 	/* Ratios to the onset values exist only in a turn. */
 	v->yaw_rate_ratio_1s = fabs(r0) > 1e-6 ? r1 / r0 : NAN;
@@ -362,11 +343,15 @@ void summary_finish(summary *m, const absim_params *params, const char *preset,
 			v->path_deviation_m = hypot(m->tr[m->n - 1].X - cx, m->tr[m->n - 1].Y - cy)
 			                      - fabs(Rb);
 	}
+}
 
-	/* Eigenvalue metrics after t0, on the analysis grid. */
+/* Eigenvalue metrics after t0, on the analysis grid. */
+static void finish_eigen(summary *m, double t0, double dts, size_t i0)
+{
+	summary_values *v = &m->v;
 	double zmin = NAN, remax = NAN, zsum = 0.0, tu = 0.0, tup = 0.0, last = -1.0;
 	long zn = 0;
-	double dts = params->solver.stab_dt_s;
+
 	for (size_t i = i0; i < m->n; i++) {
 		const trace *a = &m->tr[i];
 		if (a->t <= t0 + 1e-9 || a->t_stab == last)
@@ -392,19 +377,47 @@ void summary_finish(summary *m, const absim_params *params, const char *preset,
 	v->mean_zeta_pair_3s = zn ? zsum / (double)zn : NAN;
 }
 
+void summary_finish(summary *m, const absim_params *params, const char *preset,
+                    sim_status final_status, const sim_stats *stats,
+                    const absim_params *given)
+{
+	summary_values *v = &m->v;
+	double t0 = params->maneuver.brake_start_s;
+	size_t i0;
+
+	m->p = *params;
+	m->steer_given_deg = given->maneuver.steer_deg;
+	utf8_copy(m->preset, sizeof m->preset, preset);
+	m->status = final_status;
+	m->stats = *stats;
+	v->t_b = t0;
+	v->stopped = final_status == SIM_STOPPED;
+
+	double V0 = AT(m, t0, V), r0 = AT(m, t0, r), ay0 = AT(m, t0, ay);
+	double tl = m->n ? m->tr[m->n - 1].t : 0.0;
+	v->V_at_brake_mps = V0;
+	v->yaw_rate_at_brake_radps = r0;
+	v->ay_at_brake_mps2 = ay0;
+	v->stop_time_s = v->stopped ? tl - t0 : NAN;
+
+	i0 = onset_index(m, t0);
+	finish_distance(m, t0, V0, i0);
+	finish_road(m, params, i0);
+	finish_hand_wheel(m, t0, i0);
+	finish_wheels(m, t0);
+	finish_fixed_time(m, t0, i0);
+	finish_eigen(m, t0, params->solver.stab_dt_s, i0);
+}
+
 const summary_values *summary_get(const summary *m)
 {
 	return &m->v;
 }
 
-/* A JSON number that reads back as exactly x (numfmt.h); null when x is
- * not finite. */
+/* A JSON number that reads back as exactly x; null when x is not finite. */
 static void jnum(FILE *f, double x)
 {
-	char buf[NUMFMT_BUFSZ];
-
-	numfmt_shortest(buf, x);
-	fputs(buf, f);
+	json_fnum(f, x);
 }
 
 static void jkey(FILE *f, const char *k, double x, int comma)
@@ -438,33 +451,12 @@ static void jwheels_i(FILE *f, const char *k, const int w[4], int boolean)
 	}
 }
 
-/* A JSON string member: valid UTF-8 whatever the bytes of s (a byte that
- * does not start a valid sequence becomes U+FFFD), quotes, backslashes and
- * control characters escaped. */
+/* A JSON string member "k": "s", (json.h: valid UTF-8 whatever the bytes). */
 static void jstr(FILE *f, const char *k, const char *s)
 {
-	const unsigned char *u = (const unsigned char *)s;
-
-	fprintf(f, "  \"%s\": \"", k);
-	while (*u) {
-		size_t n = utf8_len(u);
-		if (n == 0) {
-			fputs("\\ufffd", f);
-			u++;
-		} else if (n > 1) {
-			fwrite(u, 1, n, f);
-			u += n;
-		} else {
-			if (*u == '"' || *u == '\\')
-				fprintf(f, "\\%c", *u);
-			else if (*u < 0x20 || *u == 0x7F)
-				fprintf(f, "\\u%04x", *u);
-			else
-				fputc(*u, f);
-			u++;
-		}
-	}
-	fputs("\",\n", f);
+	fprintf(f, "  \"%s\": ", k);
+	json_fstr(f, s);
+	fputs(",\n", f);
 }
 
 void summary_write_json(const summary *m, FILE *f)

@@ -12,6 +12,7 @@
 #include "linereader.h"
 #include "outfile.h"
 #include "sweep_out.h"
+#include "json.h"
 
 void sweep_csv_field(strbuf *b, const char *s, int first, int always_quote)
 {
@@ -82,20 +83,7 @@ static int json_number(const char *s)
 
 void sweep_json_str(strbuf *b, const char *s)
 {
-	char u[8];
-	strbuf_add(b, "\"", 1);
-	for (; *s; s++) {
-		if (*s == '"' || *s == '\\') {
-			strbuf_add(b, "\\", 1);
-			strbuf_add(b, s, 1);
-		} else if ((unsigned char)*s < 0x20) {
-			snprintf(u, sizeof u, "\\u%04x", (unsigned char)*s);
-			strbuf_str(b, u);
-		} else {
-			strbuf_add(b, s, 1);
-		}
-	}
-	strbuf_add(b, "\"", 1);
+	json_bstr(b, s);
 }
 
 void sweep_json_row(strbuf *b, char **names, int n, const char *row)
