@@ -55,6 +55,7 @@
 #include "sweep_merge.h"
 #include "sweep_out.h"
 #include "linereader.h"
+#include "monoclock.h"
 
 #ifndef ABSIM_VERSION
 #define ABSIM_VERSION "dev"
@@ -256,7 +257,7 @@ typedef struct {
 	int journal_fd;
 	int io_error;
 	char io_msg[1100];
-	struct timespec t0;
+	double t0;                  /* monoclock_s() at the start */
 	double last_tick;
 	long done_at_start;
 	int tty;
@@ -275,9 +276,7 @@ static void on_signal(int sig)
 
 static double now_s(void)
 {
-	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
-	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+	return monoclock_s();
 }
 
 static void preset_name_of(const char *path, char *out, size_t len)
@@ -549,7 +548,7 @@ static const char *journal_row(sweep *w, long id, char **buf, size_t *cap)
 
 static void progress(sweep *w, int final)
 {
-	double t = now_s(), el = t - ((double)w->t0.tv_sec + 1e-9 * (double)w->t0.tv_nsec);
+	double t = now_s(), el = t - w->t0;
 	char rate[NUMFMT_BUFSZ], eta[NUMFMT_BUFSZ];
 	long run = w->ndone - w->done_at_start;
 	double r = el > 0 ? (double)run / el : 0;
@@ -1262,7 +1261,7 @@ int cmd_sweep(int argc, char **argv)
 			ids[nids++] = id;
 	w.done_at_start = w.ndone;
 	w.tty = isatty(STDERR_FILENO);
-	clock_gettime(CLOCK_MONOTONIC, &w.t0);
+	w.t0 = monoclock_s();
 	w.last_tick = now_s();
 	if (w.jobs == 0)
 		w.jobs = pool_default_jobs();
@@ -1338,10 +1337,7 @@ int cmd_sweep(int argc, char **argv)
 	}
 	if (!w.quiet) {
 		char el[NUMFMT_BUFSZ];
-		struct timespec t1;
-		clock_gettime(CLOCK_MONOTONIC, &t1);
-		numfmt_g(el, (double)(t1.tv_sec - w.t0.tv_sec) +
-		         1e-9 * (double)(t1.tv_nsec - w.t0.tv_nsec), 3);
+		numfmt_g(el, monoclock_s() - w.t0, 3);
 		fprintf(stderr, "absim: sweep: %ld cases (%ld run now), %ld failed, %ld rejected, "
 		        "%s s, -j %d -> %s\n", w.nmine, w.ndone - w.done_at_start, w.nfail,
 		        w.nreject, el, w.jobs, w.out);

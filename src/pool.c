@@ -23,6 +23,7 @@
 
 #include "cleanup.h"
 #include "pool.h"
+#include "monoclock.h"
 
 typedef struct {
 	pid_t pid;              /* 0: no worker in this slot */
@@ -36,9 +37,7 @@ typedef struct {
 
 static double mono_now(void)
 {
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+	return monoclock_s();
 }
 
 /* Stop the workers past their case's limit: SIGTERM (its temporary files

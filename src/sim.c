@@ -20,6 +20,7 @@
 #include <time.h>
 
 #include "sim_impl.h"
+#include "monoclock.h"
 
 /* The wheel integrators, indexed by solver.wheel (params.h). */
 const sim_wheel_type *const sim_wheel_types[] = {
@@ -29,10 +30,7 @@ const sim_wheel_type *const sim_wheel_types[] = {
 
 double sim_now_s(void)
 {
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+	return monoclock_s();
 }
 
 void sim_set_err(sim *s, const char *fmt, ...)

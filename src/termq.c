@@ -11,13 +11,11 @@
 
 #include "plot.h"
 #include "termq.h"
+#include "monoclock.h"
 
 static double mono_ms(void)
 {
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
+	return 1e3 * monoclock_s();
 }
 
 /* A complete reply CSI ? ... c is in buf. */

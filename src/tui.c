@@ -46,6 +46,7 @@
 #include "tui_replay.h"
 #include "params_load.h"
 #include "report.h"
+#include "monoclock.h"
 #include <term.h>         /* setupterm, tigetstr: the TERM check */
 
 #define ADVANCE_BUDGET_S 0.020   /* simulation work per pass, wall seconds */
@@ -179,10 +180,7 @@ static void restore_at_exit(void)
 
 double tui_now_s(void)
 {
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+	return monoclock_s();
 }
 
 #define now_s tui_now_s
