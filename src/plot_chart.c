@@ -99,11 +99,11 @@ static int kind_tire(plot_ctx *c)
 /* ------------------------------------------------------------------ */
 /* brake: S1 characteristic.                                            */
 
-static int kind_brake(plot_ctx *c)
+/* $S<k>_brake: pedal force against front and rear torque, 0-100 kgf;
+ * *Tmax widens to the largest torque. */
+static int brake_data(plot_ctx *c, double *Tmax)
 {
-	plotcmd pc;
-	int k, panel;
-	double Tmax = 0.0;
+	int k;
 
 	for (k = 0; k < c->rq->nsrc; k++) {
 		const absim_params *p = c->rq->src[k].params;
@@ -141,14 +141,25 @@ static int kind_brake(plot_ctx *c)
 				sb_num(c->b, Tf);
 				sb_num(c->b, Tr);
 				sb_puts(c->b, "\n");
-				if (isfinite(Tf) && Tf > Tmax)
-					Tmax = Tf;
-				if (isfinite(Tr) && Tr > Tmax)
-					Tmax = Tr;
+				if (isfinite(Tf) && Tf > *Tmax)
+					*Tmax = Tf;
+				if (isfinite(Tr) && Tr > *Tmax)
+					*Tmax = Tr;
 			}
 		}
 		sb_puts(c->b, "EOD\n");
 	}
+	return 0;
+}
+
+static int kind_brake(plot_ctx *c)
+{
+	plotcmd pc;
+	int k, panel, rc;
+	double Tmax = 0.0;
+
+	if ((rc = brake_data(c, &Tmax)))
+		return rc;
 	main_title(c, "Brake characteristic: pedal force to brake torque", 1, "1,2");
 	sb_puts(c->b, "set grid\n");
 	key_inside(c, "top left");

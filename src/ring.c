@@ -4,6 +4,7 @@
  */
 #include <stdlib.h>
 #include "ring.h"
+#include "lowerbound.h"
 
 struct ring {
 	sim_sample *buf;
@@ -90,20 +91,14 @@ const sim_sample *ring_last(const ring *r)
 	return r->count ? ring_at(r, r->count - 1) : NULL;
 }
 
+static double ring_time(const void *r, size_t i)
+{
+	return ring_at(r, i)->t_s;
+}
+
 size_t ring_find_time(const ring *r, double t_s_min)
 {
-	size_t lo = 0, hi = r->count;
-
-	/* first index whose time is >= t_s_min (binary search) */
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
-
-		if (ring_at(r, mid)->t_s < t_s_min)
-			lo = mid + 1;
-		else
-			hi = mid;
-	}
-	return lo;
+	return lower_bound(r->count, t_s_min, ring_time, r);
 }
 
 void ring_truncate(ring *r, size_t n)

@@ -10,6 +10,7 @@
 
 #include "abs.h"
 #include "tui_run.h"
+#include "lowerbound.h"
 
 /* ---- the event log ----------------------------------------------------- */
 
@@ -49,19 +50,14 @@ const tui_event *tui_events_at(const tui_events *ev, size_t i)
 	return i < ev->n ? &ev->e[(ev->head + i) % TUI_EV_MAX] : NULL;
 }
 
+static double event_time(const void *ev, size_t i)
+{
+	return tui_events_at(ev, i)->t_s;
+}
+
 size_t tui_events_find_time(const tui_events *ev, double t_s)
 {
-	size_t lo = 0, hi = ev->n;
-
-	while (lo < hi) {
-		size_t mid = lo + (hi - lo) / 2;
-
-		if (tui_events_at(ev, mid)->t_s < t_s)
-			lo = mid + 1;
-		else
-			hi = mid;
-	}
-	return lo;
+	return lower_bound(ev->n, t_s, event_time, ev);
 }
 
 const tui_event *tui_events_first(const tui_events *ev, int wheel, tui_event_kind kind)
