@@ -234,7 +234,7 @@ wait_job() {
 	done
 }
 shards_ok() {
-	for k in 0 1 2 3; do grep -q "^# shard: $k/4$" res.shards/shard-$k.csv || return 1; done
+	for k in 0 1 2 3; do grep -q "\"shard\": \"$k/4\"" res.shards/shard-$k.csv.meta.json || return 1; done
 }
 merge_id() { sed -n 's/^merge job: \([0-9][0-9]*\).*/\1/p' "$1"; }
 array_id() { sed -n 's/^array job: \([0-9][0-9]*\).*/\1/p' "$1"; }
@@ -251,6 +251,11 @@ jobs_submitted="$(array_id bad.out) $(merge_id bad.out)"
 sh "$SRC/examples/slurm-sweep.sh" -n 2 -c 2 -d rej-dir -a "$ABSIM" rej.csv -- "$P" --vary road.mu=0.05,0.3 > rej.out 2>&1
 check "slurm-sweep.sh (a rejected case) submits: exit 0" '[ $? -eq 0 ] && [ -n "$(merge_id rej.out)" ]' || cat rej.out
 jobs_submitted="$jobs_submitted $(array_id rej.out) $(merge_id rej.out)"
+# a request the node cannot fit (4 CPUs a task, the node has 2): refused
+# before submitting, with Slurm's reason, instead of pending forever
+sh "$SRC/examples/slurm-sweep.sh" -n 8 -c 4 -d fit-dir -a "$ABSIM" fit.csv -- "$P" --vary road.mu=0.3,0.5 > fit.out 2>&1
+check "slurm-sweep.sh -c 4 on a 2-CPU node: exit 3, says why, submits nothing" \
+	'[ $? -eq 3 ] && grep -q "cannot run this request (sbatch --test-only)" fit.out && ! grep -q "^array job:" fit.out' || cat fit.out
 t0=$(now)
 sh "$SRC/examples/slurm-sweep.sh" -n 4 -a "$ABSIM" res.csv -- "$P" $V > good.out 2>&1
 check "slurm-sweep.sh submits: exit 0" '[ $? -eq 0 ] && [ -n "$(merge_id good.out)" ]' || cat good.out

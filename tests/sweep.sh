@@ -60,6 +60,7 @@ for k, v in j.items():
     else:
         flat["run_status" if k == "status" else k] = v
 del flat["solver.wall_s"]
+flat.pop("absim_version", None)     # absim run's, not a sweep column
 n = 0
 for k, v in flat.items():
     got = r[k]
@@ -154,7 +155,7 @@ mkdir "$T/runs"
 "$ABSIM" sweep default --vary road.mu=0.3,0.9 --vary abs.mode=fixed --keep-runs "$T/runs" --out "$T/kr.csv" -q
 "$ABSIM" run default --set road.mu=0.9 --set abs.mode=fixed --csv "$T/kr1.csv" --json "$T/kr1.json" --quiet
 check "--keep-runs: ID.csv = absim run --csv" '[ -s "$T/runs/1.csv" ] && cmp -s "$T/runs/1.csv" "$T/kr1.csv"'
-check "--keep-runs: ID.json = absim run --json but for wall_s" '[ "$(grep -v wall_s "$T/runs/1.json")" = "$(grep -v wall_s "$T/kr1.json")" ] && [ -s "$T/runs/0.json" ]'
+check "--keep-runs: ID.json = absim run --json but for wall_s and absim_version" '[ "$(grep -v -e wall_s -e absim_version "$T/runs/1.json")" = "$(grep -v -e wall_s -e absim_version "$T/kr1.json")" ] && [ -s "$T/runs/0.json" ]'
 check "--keep-runs: no temporary files left" '[ "$(ls -A "$T/runs" | tr "\n" " ")" = "0.csv 0.json 1.csv 1.json " ]'
 
 # JSON lines, --cases, LHS, dry run
