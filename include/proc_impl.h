@@ -111,6 +111,8 @@ struct proc_ctx {
 	task_out *out;
 	char **lines;
 	int *died;
+	double t_start_s;           /* monotonic clock at proc_run_tasks    */
+	double task_t0_s;           /* worker: its task's start             */
 };
 
 typedef struct {
@@ -187,6 +189,11 @@ int proc_overall(const checklist *l);
  * "NAME: VERDICT (n passed, n failed, n invalid)", the JSON when asked for.
  * The exit status: 0, EXIT_FAIL (a FAIL or an INVALID), EXIT_IO. */
 int proc_report(const proc_ctx *c, const checklist *l, const char *header, FILE *out);
+/* The JUnit XML file (ps->junit_path): one testsuite (procedure.preset),
+ * one testcase per check: a FAIL a <failure> with the measured value and
+ * the limit, an INVALID an <error> with its reason, a line without a limit
+ * <skipped>; the procedure's wall time.  0 or EXIT_IO. */
+int proc_write_junit(const proc_ctx *c, const checklist *l);
 /* The JSON file alone: verdict V_INFO/V_PASS/V_FAIL, extra (NULL: none) a
  * member named extra_key after the checks. */
 int proc_write_json(const proc_ctx *c, const checklist *l, int verdict, const char *extra_key,

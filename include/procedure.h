@@ -112,6 +112,9 @@ typedef struct {
 	int jobs, verbose;
 	const char *json_path;          /* NULL: none                        */
 	const char *csv_path;           /* iso7975 --out; NULL: none         */
+	const char *junit_path;         /* --junit FILE; NULL: none          */
+	double case_timeout_s;          /* --case-timeout: a run's wall-time
+	                                   limit; 0: none                    */
 	const char *command_line;       /* for the CSV's comment             */
 	/* the procedure keys (--set test.KEY=VALUE) */
 	double pedal_full_kgf;          /* test.pedal_full_kgf, default 100  */

@@ -10,6 +10,7 @@
  * over 4.
  */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -22,7 +23,7 @@
 #include "params_load.h"
 #include "report.h"
 
-enum { OPT_SET = 1, OPT_JSON, OPT_VERBOSE, OPT_JOBS, OPT_OUT };
+enum { OPT_SET = 1, OPT_JSON, OPT_VERBOSE, OPT_JOBS, OPT_OUT, OPT_JUNIT, OPT_TIMEOUT };
 
 static const opts_spec test_opts[] = {
 	{ "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE",
@@ -34,12 +35,16 @@ static const opts_spec test_opts[] = {
 	  "worker processes (default: the CPUs this process may use)" },
 	{ "out", 'o', OPTS_VALUE, OPT_OUT, "FILE.csv",
 	  "iso7975: the series as a results table (absim plot --kind iso7975)" },
+	{ "junit", 0, OPTS_VALUE, OPT_JUNIT, "FILE",
+	  "write a JUnit XML report: a testcase per check (FAIL: failure, INVALID: error)" },
+	{ "case-timeout", 0, OPTS_VALUE, OPT_TIMEOUT, "SECONDS",
+	  "stop a run that takes longer (wall time): the procedure fails (exit 1)" },
 	OPTS_END_TABLE
 };
 
 const opts_command cli_test_command = {
 	"test", PROC_NAMES_ALT " [PRESET] [--set SECTION.KEY=VALUE]... [--json FILE|-]\n"
-	"[--verbose] [-j N] [--out FILE.csv]",
+	"[--verbose] [-j N] [--out FILE.csv] [--junit FILE] [--case-timeout SECONDS]",
 	"Run a test procedure on PRESET (default: default) and print a verdict per check; "
 	"procedure keys: --set test.pedal_full_kgf=KGF (100), test.mu_high=MU (0.8), "
 	"test.mu_low=MU (0.3), test.stops=N (iso7975, 8).  Exit 4 when a check fails.",
@@ -85,6 +90,19 @@ static int parse_args(int argc, char **argv, test_args *a, proc_setup *ps)
 		case OPT_OUT:
 			ps->csv_path = val;
 			break;
+		case OPT_JUNIT:
+			ps->junit_path = val;
+			break;
+		case OPT_TIMEOUT: {
+			char *end;
+			double x = strtod(val, &end);
+			if (end == val || *end || !(x > 0) || !isfinite(x)) {
+				report_error("test: --case-timeout %s: a wall time in seconds, above 0", val);
+				return -1;
+			}
+			ps->case_timeout_s = x;
+			break;
+		}
 		case OPT_JOBS: {
 			char *end;
 			errno = 0;
@@ -133,6 +151,16 @@ static const proc_type *check_args(test_args *a, const proc_setup *ps)
 	}
 	if (ps->csv_path && outfile_is_stdout(ps->csv_path)) {
 		report_error("test: --out -: the series goes to a file");
+		return NULL;
+	}
+	if (ps->junit_path && outfile_is_stdout(ps->junit_path)) {
+		report_error("test: --junit -: the report goes to a file");
+		return NULL;
+	}
+	if (ps->junit_path && ((ps->json_path && outfile_same(ps->junit_path, ps->json_path)) ||
+	                       (ps->csv_path && outfile_same(ps->junit_path, ps->csv_path)))) {
+		report_error("test: --junit %s names the same file as --json or --out",
+		             ps->junit_path);
 		return NULL;
 	}
 	if (ps->csv_path && ps->json_path && outfile_same(ps->csv_path, ps->json_path)) {

@@ -185,6 +185,35 @@ static void iso_json(const proc_ctx *c, FILE *f)
 	fputs("\n  ]", f);
 }
 
+/* The series as JUnit testcases: a stop is an informational line (the
+ * procedure has no limits), <skipped> with its figures. */
+static int iso_junit(const proc_ctx *c)
+{
+	checklist l = { 0 };
+	const absim_params *b = &c->ps->base;
+	for (long id = 0; id < c->ntasks; id++) {
+		const task_def *t = &c->tasks[id];
+		const task_out *r = &c->out[id];
+		check *k = proc_add_check(&l, "-", "laden", t->abs_on ? "on" : "off");
+		if (!k)
+			break;
+		snprintf(k->what, sizeof k->what, "R %.1f m, %.1f km/h, ABS %s, pedal %.2f kgf: "
+		         "decel %.3f m/s^2, yaw-rate ratio %.3f, deviation %.3f m at 1 s",
+		         t->radius_m > 0 ? t->radius_m : b->maneuver.radius_m,
+		         t->radius_m > 0 ? t->v_kph : b->maneuver.speed_kph,
+		         t->abs_on ? c->abs_on : "off", t->pedal_kgf, r->sv.mean_decel_mps2,
+		         r->sv.yaw_rate_ratio_1s, r->sv.path_deviation_1s_m);
+		k->verdict = V_INFO;
+		k->value = r->sv.mean_decel_mps2;
+		proc_check_run(k, c, id);
+	}
+	int rc = l.oom ? EXIT_SIM : proc_write_junit(c, &l);
+	if (l.oom)
+		fprintf(stderr, "absim: test: out of memory\n");
+	free(l.c);
+	return rc;
+}
+
 /* Stop i of 1..stops: a geometric series from pedal_full / 64 up to
  * pedal_full (one stop: pedal_full), rounded to 0.01 kgf. */
 static double iso_pedal(const proc_setup *ps, int i)
@@ -262,6 +291,8 @@ static int run_iso7975(const proc_setup *ps, FILE *out)
 			checklist l = { 0 };
 			rc = proc_write_json(&c, &l, V_INFO, "stops", iso_json);
 		}
+		if (rc == 0 && ps->junit_path)
+			rc = iso_junit(&c);
 		if (rc == 0 && ps->csv_path)
 			rc = write_iso_csv(&c);
 	}

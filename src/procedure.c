@@ -388,12 +388,18 @@ static void command_line(const proc_ctx *c, const run_spec *rs, strbuf *b)
 
 typedef struct {
 	sim_sample last;
+	double t0_s, timeout_s;     /* the run's start (monotonic) and limit */
 } last_ctx;
 
+static double now_s(void);
+
+/* The output-grid sink: the last sample, and the --case-timeout clock
+ * (nonzero stops the run: run_stopped). */
 static int keep_last(void *ctx, const sim_sample *smp)
 {
-	((last_ctx *)ctx)->last = *smp;
-	return 0;
+	last_ctx *lc = ctx;
+	lc->last = *smp;
+	return lc->timeout_s > 0 && now_s() - lc->t0_s > lc->timeout_s;
 }
 
 /* The run's figures into rr once it has ended (well, or turned round). */
@@ -436,6 +442,8 @@ int proc_do_run(proc_ctx *c, const run_spec *rs, run_result *rr, task_out *o, st
 		return -1;
 	}
 	memset(&lc, 0, sizeof lc);
+	lc.timeout_s = c->ps->case_timeout_s;
+	lc.t0_s = c->task_t0_s;
 	rr->tr.t_b = p.maneuver.brake_start_s;     /* the onset, not the first sample after */
 	run_desc d = { .params = &p, .name = c->ps->preset_name, .trim_memo = c->trim,
 	               .ideal_memo = c->ideal };
@@ -449,7 +457,12 @@ int proc_do_run(proc_ctx *c, const run_spec *rs, run_result *rr, task_out *o, st
 		return -1;
 	}
 	int rc = 0;
-	if (run_status(r) == EXIT_SIM && run_sim_status(r) == SIM_ERR_REVERSE) {
+	if (run_stopped(r)) {
+		o->status = EXIT_SIM;
+		snprintf(o->msg, sizeof o->msg, "the task took longer than --case-timeout %g s "
+		         "(wall time): its run was stopped", lc.timeout_s);
+		rc = -1;
+	} else if (run_status(r) == EXIT_SIM && run_sim_status(r) == SIM_ERR_REVERSE) {
 		rr->spun = 1;
 		rr->t_spun_s = lc.last.t_s - rr->tr.t_b;
 	} else if (run_status(r) != 0) {
@@ -477,6 +490,7 @@ static int work(void *ctx, long id, char **out, size_t *len)
 	task_out o;
 	strbuf lines = { 0 };
 	double t0 = now_s();
+	c->task_t0_s = t0;
 
 	memset(&o, 0, sizeof o);
 	o.key_run = -1;
@@ -505,7 +519,7 @@ static void done(void *ctx, long id, const char *data, size_t len, int died)
 {
 	proc_ctx *c = ctx;
 	if (!data || len < sizeof(task_out)) {
-		c->died[id] = died ? died : -1;
+		c->died[id] = died ? died : -2;   /* no result, not a timeout */
 		return;
 	}
 	memcpy(&c->out[id], data, sizeof(task_out));
@@ -533,6 +547,7 @@ void proc_run_line(const proc_ctx *c, long id, int i, strbuf *b)
 int proc_run_tasks(proc_ctx *c)
 {
 	char err[512];
+	c->t_start_s = now_s();
 	long *ids = malloc((size_t)c->ntasks * sizeof *ids);
 	c->out = calloc((size_t)c->ntasks, sizeof *c->out);
 	c->lines = calloc((size_t)c->ntasks, sizeof *c->lines);
@@ -562,6 +577,7 @@ int proc_run_tasks(proc_ctx *c)
 	pool_config pc = {
 		.jobs = jobs, .work = work, .work_ctx = c, .done = done, .done_ctx = c,
 		.tick = NULL, .tick_ctx = NULL, .tick_ms = 1000, .stop = NULL,
+		.timeout_s = c->ps->case_timeout_s,
 	};
 	int pr = pool_run(&pc, ids, c->ntasks, err, sizeof err);
 	sim_trim_memo_free(c->trim);
@@ -575,6 +591,12 @@ int proc_run_tasks(proc_ctx *c)
 	int rc = 0;
 	for (long i = 0; i < c->ntasks; i++) {
 		const task_out *o = &c->out[i];
+		if (c->died[i] == POOL_TIMED_OUT) {
+			fprintf(stderr, "absim: test: %s: task %ld took longer than --case-timeout %g s "
+			        "(wall time) and its worker was killed\n", c->ps->preset_name, i,
+			        c->ps->case_timeout_s);
+			return EXIT_SIM;
+		}
 		if (c->died[i]) {
 			fprintf(stderr, "absim: test: a worker died (status %d) running task %ld\n",
 			        c->died[i], i);
@@ -817,7 +839,127 @@ int proc_report(const proc_ctx *c, const checklist *l, const char *header, FILE 
 	        verdict_name(v), npass, nfail, ninvalid);
 	if (c->ps->json_path)
 		rc = proc_write_json(c, l, v, NULL, NULL);
+	if (rc == 0 && c->ps->junit_path)
+		rc = proc_write_junit(c, l);
 	if (rc == 0 && (v == V_FAIL || v == V_INVALID))
 		rc = EXIT_FAIL;
 	return rc;
+}
+
+/* ---- JUnit XML ------------------------------------------------------------ */
+
+/* Text for an XML attribute or element: the five entities escaped, control
+ * characters other than tab and newline dropped (not allowed in XML 1.0). */
+static void xml_text(FILE *f, const char *s)
+{
+	for (; *s; s++) {
+		unsigned char ch = (unsigned char)*s;
+		switch (ch) {
+		case '&': fputs("&amp;", f); break;
+		case '<': fputs("&lt;", f); break;
+		case '>': fputs("&gt;", f); break;
+		case '"': fputs("&quot;", f); break;
+		case '\'': fputs("&apos;", f); break;
+		default:
+			if (ch >= 0x20 || ch == '\t' || ch == '\n')
+				fputc(ch, f);
+		}
+	}
+}
+
+/* A check's short label: its measured text up to the first figure or
+ * separator ("k_f", "epsilon", "full pedal step at 40 km/h"). */
+static void check_label(const check *k, char *buf, size_t len)
+{
+	size_t n = 0;
+	const char *w = k->what;
+	for (size_t i = 0; w[i] && n + 1 < len; i++) {
+		if (w[i] == ':' || w[i] == ',' ||
+		    (w[i] == ' ' && (strchr("=<>(", w[i + 1]) || (w[i + 1] >= '0' && w[i + 1] <= '9' &&
+		                                                    i > 0 && w[i - 1] != 't'))))
+			break;
+		buf[n++] = w[i];
+	}
+	buf[n] = '\0';
+	if (n < 3)                      /* a figure first: up to the colon */
+		snprintf(buf, len, "%.*s", (int)strcspn(w, ":"), w);
+}
+
+static void junit_case(const proc_ctx *c, const check *k, FILE *f)
+{
+	char label[200], num[NUMFMT_BUFSZ];
+	check_label(k, label, sizeof label);
+	fputs("    <testcase classname=\"", f);
+	xml_text(f, c->type->name);
+	fputc('.', f);
+	xml_text(f, c->ps->preset_name);
+	fputs("\" name=\"", f);
+	fprintf(f, "check %s %s %s: ", k->id, k->load, k->road);
+	xml_text(f, label);
+	numfmt_g(num, k->task >= 0 ? c->out[k->task].wall_s : 0.0, 6);
+	fprintf(f, "\" time=\"%s\">\n", num);
+	numfmt_shortest(num, k->value);
+	if (k->verdict == V_FAIL) {
+		fputs("      <failure type=\"FAIL\" message=\"measured ", f);
+		xml_text(f, num);
+		fputs(", limit ", f);
+		xml_text(f, k->limit[0] ? k->limit : "-");
+		if (k->reason[0]) {
+			fputs(": ", f);
+			xml_text(f, k->reason);
+		}
+		fputs("\">", f);
+		xml_text(f, k->what);
+		fputs("</failure>\n", f);
+	} else if (k->verdict == V_INVALID) {
+		fputs("      <error type=\"INVALID\" message=\"", f);
+		xml_text(f, k->reason);
+		fputs("\">", f);
+		xml_text(f, k->what);
+		fputs("</error>\n", f);
+	} else if (k->verdict == V_INFO) {
+		fputs("      <skipped message=\"informational: ", f);
+		xml_text(f, k->what);
+		fputs("\"/>\n", f);
+	}
+	fputs("      <system-out>", f);
+	xml_text(f, k->what);
+	fputs("</system-out>\n    </testcase>\n", f);
+}
+
+int proc_write_junit(const proc_ctx *c, const checklist *l)
+{
+	char err[1200], num[NUMFMT_BUFSZ];
+	int nfail = 0, nerr = 0, nskip = 0;
+	outfile *o = outfile_open(c->ps->junit_path, err, sizeof err);
+	if (!o) {
+		fprintf(stderr, "absim: %s\n", err);
+		return EXIT_IO;
+	}
+	FILE *f = outfile_stream(o);
+	for (int i = 0; i < l->n; i++) {
+		nfail += l->c[i].verdict == V_FAIL;
+		nerr += l->c[i].verdict == V_INVALID;
+		nskip += l->c[i].verdict == V_INFO;
+	}
+	numfmt_g(num, now_s() - c->t_start_s, 6);
+	fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"", f);
+	xml_text(f, c->type->name);
+	fputc('.', f);
+	xml_text(f, c->ps->preset_name);
+	fprintf(f, "\" tests=\"%d\" failures=\"%d\" errors=\"%d\" skipped=\"%d\" time=\"%s\">\n",
+	        l->n, nfail, nerr, nskip, num);
+	fputs("    <properties>\n      <property name=\"command\" value=\"", f);
+	xml_text(f, c->ps->command_line ? c->ps->command_line : "");
+	fputs("\"/>\n      <property name=\"abs_mode\" value=\"", f);
+	xml_text(f, c->abs_on ? c->abs_on : "");
+	fputs("\"/>\n    </properties>\n", f);
+	for (int i = 0; i < l->n; i++)
+		junit_case(c, &l->c[i], f);
+	fputs("  </testsuite>\n</testsuites>\n", f);
+	if (outfile_commit(o, err, sizeof err) != 0) {
+		fprintf(stderr, "absim: %s\n", err);
+		return EXIT_IO;
+	}
+	return 0;
 }

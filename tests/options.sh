@@ -41,7 +41,7 @@ plot:--x plot:--y plot:--z plot:--by plot:--diff
 sweep:--vary sweep:--cases sweep:--design sweep:--samples sweep:--seed sweep:--jobs
 sweep:--shard sweep:--resume sweep:--keep-runs sweep:--case-timeout sweep:--force
 sweep:--out sweep:--json-lines sweep:--dry-run sweep:--quiet sweep:--set sweep:--merge
-test:--set test:--json test:--verbose test:--jobs test:--out"
+test:--set test:--json test:--verbose test:--jobs test:--out test:--junit test:--case-timeout"
 for c in $COMMANDS; do
 	"$ABSIM" $c --help | sed -n 's/^  \(-[a-z], \)\{0,1\}\(--[a-z][a-z-]*\).*/\2/p' > "$T/opts.$c"
 	check "$c: options listed" '[ -s "$T/opts.$c" ]'
@@ -141,6 +141,8 @@ form "test --set" --set test.stops=1 - -- test iso7975 default -j 2
 form "test --json" --json "$T/t.json" "$T/t.json" -- test $I -j 2
 form "test --jobs" --jobs 2 - -- test $I
 form "test --out" --out "$T/t.csv" - -- test $I -j 2
+form "test --junit" --junit "$T/t.xml" - -- test $I -j 2
+form "test --case-timeout" --case-timeout 600 - -- test $I -j 2
 expect_rc=2 form "sweep --merge (no shard files: refused alike)" --merge "$T/m.csv" - -- sweep
 if command -v gnuplot > /dev/null 2>&1; then
 	form "plot --out" --out "$T/o.txt" "$T/o.txt" -- plot default --kind brake --size 60x20

@@ -191,6 +191,43 @@ check "type0: the force is the smallest: 0.25 daN less misses d_m >= 6.43" \
 check "type0 without ABS on mu 0.8: no force up to 50 daN meets d_m (exit 4)" \
 	'[ $? -eq 4 ] && grep -q "^0  *laden .*no pedal force up to 50 daN meets both limits .* FAIL$" "$T/t0off.txt"'
 
+# --junit: well-formed, a testcase per check line, a <failure> exactly on
+# the FAIL lines, an <error> on the INVALID ones, the exit status unchanged
+"$ABSIM" test r13h default -j2 --set abs.mode=fixed --junit "$T/r13h.xml" > "$T/ju.txt" 2>&1
+rc=$?
+check "--junit: exit status as without it (got $rc, want 4)" '[ $rc -eq 4 ]'
+if command -v xmllint > /dev/null; then
+	check "--junit: well-formed (xmllint --noout)" 'xmllint --noout "$T/r13h.xml"'
+else
+	check "--junit: xmllint installed (scripts/install-deps: libxml2-utils)" false
+fi
+awk '/^[0-9] / { print $NF }' "$T/ju.txt" > "$T/ju-text"
+awk '/<testcase / { if (n++) print v; v = "PASS" }
+	/<failure / { v = "FAIL" } /<error / { v = "INVALID" } /<skipped / { v = "-" }
+	END { if (n) print v }' "$T/r13h.xml" > "$T/ju-xml"
+check "--junit: one testcase per check line ($(wc -l < "$T/ju-text") lines)" \
+	'[ "$(grep -c "<testcase " "$T/r13h.xml")" -eq "$(wc -l < "$T/ju-text")" ] && [ -s "$T/ju-text" ]'
+check "--junit: failures exactly on the FAIL lines, errors on the INVALID ones, in order" \
+	'cmp -s "$T/ju-text" "$T/ju-xml" && grep -q FAIL "$T/ju-xml" && grep -q INVALID "$T/ju-xml" &&
+	 grep -q "failures=\"$(grep -c "^FAIL$" "$T/ju-text")\" errors=\"$(grep -c "^INVALID$" "$T/ju-text")\"" "$T/r13h.xml"'
+check "--junit: a failure gives the measured value and the limit" \
+	'grep -q "<failure type=\"FAIL\" message=\"measured 421\.[0-9]*, limit &lt;= 120 deg\"" "$T/r13h.xml"'
+check "--junit: one testsuite named procedure.preset with the wall time" \
+	'[ "$(grep -c "<testsuite " "$T/r13h.xml")" -eq 1 ] && grep -q "<testsuite name=\"r13h.default\" tests=\"[0-9]*\" .* time=\"[0-9.e-]*\">" "$T/r13h.xml"'
+"$ABSIM" test type0 default -j2 --set abs.mode=fixed --junit "$T/t0.xml" > /dev/null 2>&1
+check "--junit on type0: three passing testcases per load" \
+	'[ $? -eq 0 ] && [ "$(grep -c "<testcase " "$T/t0.xml")" -eq 6 ] && ! grep -q "<failure" "$T/t0.xml"'
+"$ABSIM" test iso7975 default -j2 --set test.stops=2 --junit "$T/iso.xml" > /dev/null 2>&1
+check "--junit on iso7975: every stop an informational (skipped) testcase" \
+	'[ $? -eq 0 ] && [ "$(grep -c "<skipped " "$T/iso.xml")" -eq 4 ] && [ "$(grep -c "<testcase " "$T/iso.xml")" -eq 4 ]'
+"$ABSIM" test r13h default --junit - > /dev/null 2>&1
+check "--junit -: exit 2" '[ $? -eq 2 ]'
+"$ABSIM" test r13h default -j2 --set abs.mode=fixed --case-timeout 0.000001 > /dev/null 2> "$T/err"
+check "--case-timeout: a run over it is stopped, the procedure fails (exit 1) saying so" \
+	'[ $? -eq 1 ] && grep -q "case-timeout" "$T/err"'
+"$ABSIM" test r13h default --case-timeout 0 > /dev/null 2>&1
+check "--case-timeout 0: exit 2" '[ $? -eq 2 ]'
+
 # the procedures come from one table: the usage line, the error messages
 # and the man page's synopsis list the same names
 procs=$("$ABSIM" test --help | sed -n 's/^usage: absim test \([a-z0-9|]*\) .*/\1/p')
