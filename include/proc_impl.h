@@ -72,6 +72,10 @@ typedef struct {
 	double rise_s, level_mps2, yaw_peak_radps;
 	/* split-mu */
 	double hw_2s_deg, hw_all_deg;
+	/* scorecard */
+	double max_slip_late;       /* max |slip| after onset + 0.5 s          */
+	int locked_wheels;          /* wheels with a lock above 15 km/h        */
+	double drift_m;             /* max |Y - Y(onset)| over the stop        */
 	/* the key run */
 	int spun;                   /* the car turned round (vx <= 0) before
 	                               it stopped: a lock, or a FAIL        */
@@ -113,6 +117,7 @@ struct proc_ctx {
 	int *died;
 	double t_start_s;           /* monotonic clock at proc_run_tasks    */
 	double task_t0_s;           /* worker: its task's start             */
+	const void *extra_ctx;      /* for a procedure's own JSON member    */
 };
 
 typedef struct {

@@ -53,6 +53,8 @@ typedef struct {
 	double s;                       /* CG arc length from the start    */
 	double omega[4];                /* wheel spin, rad/s               */
 	double mu[4];                   /* friction under each wheel       */
+	double slip[4];                 /* longitudinal slip               */
+	double Y;                       /* lateral position of the CG, m   */
 	double hw_deg;                  /* hand-wheel angle                */
 	int braking;
 } proc_point;
@@ -157,7 +159,7 @@ const char *proc_key_owner(const proc_type *pt, const char *assignment);
 
 /* The table: a new procedure is one more NEXT(name) here and its file.
  * FIRST/NEXT let the usage line be built from it at compile time. */
-#define ABSIM_PROCEDURES(FIRST, NEXT) FIRST(r13h) NEXT(type0) NEXT(iso7975)
+#define ABSIM_PROCEDURES(FIRST, NEXT) FIRST(r13h) NEXT(type0) NEXT(iso7975) NEXT(scorecard)
 
 #define PROC_DECLARE_(n) extern const proc_type proc_type_##n;
 ABSIM_PROCEDURES(PROC_DECLARE_, PROC_DECLARE_)

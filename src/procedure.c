@@ -121,8 +121,10 @@ void proc_trace_add(void *ctx, const sim_sample *s)
 	for (int k = 0; k < 4; k++) {
 		pt.omega[k] = s->w[k].omega_radps;
 		pt.mu[k] = s->w[k].mu;
+		pt.slip[k] = s->w[k].slip;
 	}
 	pt.hw_deg = s->steer_hw_deg;
+	pt.Y = s->Y_m;
 	pt.braking = s->braking;
 	if (!tr->oom)
 		proc_trace_push(tr, &pt);
@@ -899,6 +901,7 @@ static void junit_case(const proc_ctx *c, const check *k, FILE *f)
 	numfmt_g(num, k->task >= 0 ? c->out[k->task].wall_s : 0.0, 6);
 	fprintf(f, "\" time=\"%s\">\n", num);
 	numfmt_shortest(num, k->value);
+	fprintf(f, "      <properties><property name=\"value\" value=\"%s\"/></properties>\n", num);
 	if (k->verdict == V_FAIL) {
 		fputs("      <failure type=\"FAIL\" message=\"measured ", f);
 		xml_text(f, num);

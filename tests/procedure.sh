@@ -228,6 +228,26 @@ check "--case-timeout: a run over it is stopped, the procedure fails (exit 1) sa
 "$ABSIM" test r13h default --case-timeout 0 > /dev/null 2>&1
 check "--case-timeout 0: exit 2" '[ $? -eq 2 ]'
 
+# scorecard: every scenario runs for off, fixed and adaptive; off scores
+# lower than both wherever its wheels lock (a physical expectation)
+for m in off fixed adaptive; do
+	"$ABSIM" test scorecard default -j2 --set abs.mode=$m --json "$T/sc-$m.json" \
+		--junit "$T/sc-$m.xml" > "$T/sc-$m.txt" 2> "$T/err"
+	rc=$?
+	check "scorecard $m: exit 0, every scenario scored (13), the overall the mean" \
+		'[ $rc -eq 0 ] && [ ! -s "$T/err" ] && [ "$(jq ".checks | length" "$T/sc-$m.json")" -eq 13 ] &&
+		 jq -e "(.overall_score - ([.checks[].value] | add / length)) | fabs < 1e-9" "$T/sc-$m.json" > /dev/null &&
+		 jq -e "[.checks[].value] | all(. >= 0 and . <= 100)" "$T/sc-$m.json" > /dev/null'
+	check "scorecard $m --junit: a testcase per scenario with its score, failures exactly where a wheel locked" \
+		'xmllint --noout "$T/sc-$m.xml" && [ "$(grep -c "<testcase " "$T/sc-$m.xml")" -eq 13 ] &&
+		 [ "$(grep -c "<failure " "$T/sc-$m.xml")" -eq "$(jq "[.checks[] | select(.figures.locked_wheels > 0 or (.reason != null))] | length" "$T/sc-$m.json")" ] &&
+		 grep -q "<property name=\"value\" value=\"[0-9.]*\"/>" "$T/sc-$m.xml"'
+done
+check "scorecard: off locks somewhere, and scores lower than fixed and adaptive wherever it does" \
+	'jq -n --slurpfile o "$T/sc-off.json" --slurpfile f "$T/sc-fixed.json" --slurpfile a "$T/sc-adaptive.json" -e "
+		[range(0; 13) | select(\$o[0].checks[.].figures.locked_wheels > 0)] as \$l | (\$l | length) > 0 and
+		(\$l | all(\$o[0].checks[.].value < \$f[0].checks[.].value and \$o[0].checks[.].value < \$a[0].checks[.].value))" > /dev/null'
+
 # the procedures come from one table: the usage line, the error messages
 # and the man page's synopsis list the same names
 procs=$("$ABSIM" test --help | sed -n 's/^usage: absim test \([a-z0-9|]*\) .*/\1/p')
