@@ -46,6 +46,7 @@
 #include "tui_replay.h"
 #include "params_load.h"
 #include "report.h"
+#include "monoclock.h"
 #include <term.h>         /* setupterm, tigetstr: the TERM check */
 
 #define ADVANCE_BUDGET_S 0.020   /* simulation work per pass, wall seconds */
@@ -179,10 +180,7 @@ static void restore_at_exit(void)
 
 double tui_now_s(void)
 {
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+	return monoclock_s();
 }
 
 #define now_s tui_now_s
@@ -731,7 +729,7 @@ static void export_csv(tui_app *a)
 /* getch() gives ERR on a timeout and also when read() returns 0 or fails
  * (EIO: the pty master closed without a SIGHUP).  Ask the terminal itself:
  * a hang-up or error on it, or input pending that read() cannot deliver,
- * means it is gone (issue 8 finding 8: no busy loop on a dead terminal). */
+ * means it is gone (so a dead terminal never leaves a busy loop). */
 static int terminal_gone(void)
 {
 	struct pollfd pf = { .fd = STDIN_FILENO, .events = POLLIN };
@@ -934,7 +932,7 @@ static int tui_act(tui_app *a)
 		return EXIT_USAGE;
 	}
 	set_term(tui_screen);
-	/* One write() a frame instead of one per cursor move (issue 14): until
+	/* One write() a frame instead of one per cursor move: until
 	 * the first endwin(), ncurses 6.4 counts the screen as not yet set up
 	 * and flushes after every cursor motion of doupdate (about 980
 	 * writes/s at 100x30, measured with strace); an endwin() and refresh()
