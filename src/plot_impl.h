@@ -109,4 +109,17 @@ void pc_next(plotcmd *pc);
 /* Ends the command; a panel without any series still draws its axes. */
 void pc_end(plotcmd *pc);
 
+/* plot.c, for plot_gnuplot.c: the request's checks, the script's header
+ * and body for the terminal in use, --script, and gnuplot's stderr. */
+int plot_check_request(const plot_request *rq, char *err, size_t errlen);
+void plot_build_head(const plot_request *rq, const term_choice *tc,
+                     const char *output, sbuf *b);
+int plot_script_term(const plot_request *rq, int probe, term_choice *tc,
+                     char *err, size_t errlen);
+int plot_build_script(const plot_request *rq, const term_choice *tc, sbuf *head,
+                      sbuf *body, char *err, size_t errlen);
+int plot_save_script(const char *path, const sbuf *head, const sbuf *body,
+                     char *err, size_t errlen);
+void plot_drain_stderr(int fd, int quiet, char *msg, size_t msglen);
+
 #endif
