@@ -13,7 +13,13 @@ cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 . "$TESTS/lib/common.sh"
 
+# The library is not taken from the sanitizer build (a program linked to
+# it would need the sanitizer runtime first): there the normal build's;
+# and the make calls below get none of the calling make's command-line
+# flags (MAKEFLAGS), so the copy is installed with its own.
 B=${BUILD:-build}
+case $B in *build-san* | *build-fuzz*) B=build ;; esac
+unset MAKEFLAGS MFLAGS MAKELEVEL
 [ -f "$B/libabsim.so.1" ] || make -s -C "$ROOT" BUILD="$B" "$B/libabsim.so" > /dev/null
 cp -pR "$B" "$T/build"
 MK="make -s --no-print-directory -C $ROOT BUILD=$T/build"
