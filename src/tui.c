@@ -46,7 +46,6 @@
 #include <term.h>         /* setupterm, tigetstr: the TERM check */
 
 #define ADVANCE_BUDGET_S 0.020   /* simulation work per pass, wall seconds */
-#define MSG_SECONDS 4.0          /* how long a message stays               */
 #define PEDAL_STEP_KGF 5.0
 #define STEER_STEP_DEG 0.1
 #define MU_STEP 0.05
@@ -71,13 +70,11 @@ const opts_command cli_tui_command = {
 	"The live dashboard of PRESET (default: default) on the terminal.", tui_opts
 };
 
-/* ---- process-wide state: signal flags and the terminal ---------------- */
+/* ---- process-wide state: the signal flags, and only they --------------- */
 
 static volatile sig_atomic_t sig_quit;      /* SIGINT: quit like 'q'        */
 static volatile sig_atomic_t sig_fatal;     /* SIGTERM, SIGHUP, SIGQUIT     */
 
-static SCREEN *tui_screen;                  /* non-NULL while curses is up  */
-static int err_fd = -1, saved_stderr = -1;  /* the stderr redirection       */
 
 static void on_signal(int sig)
 {
@@ -102,7 +99,7 @@ static int install_signals(void)
 }
 
 /* stderr into an unlinked temporary file while the screen is ours. */
-static void stderr_redirect(void)
+static void stderr_redirect(tui_term *tm)
 {
 	const char *dir = getenv("TMPDIR");
 	char path[4096];
@@ -116,31 +113,31 @@ static void stderr_redirect(void)
 		return;             /* then stderr stays where it is */
 	unlink(path);
 	fflush(stderr);
-	saved_stderr = dup(STDERR_FILENO);
-	if (saved_stderr < 0 || dup2(fd, STDERR_FILENO) < 0) {
-		if (saved_stderr >= 0)
-			close(saved_stderr);
-		saved_stderr = -1;
+	tm->saved_stderr = dup(STDERR_FILENO);
+	if (tm->saved_stderr < 0 || dup2(fd, STDERR_FILENO) < 0) {
+		if (tm->saved_stderr >= 0)
+			close(tm->saved_stderr);
+		tm->saved_stderr = -1;
 		close(fd);
 		return;
 	}
-	err_fd = fd;
+	tm->err_fd = fd;
 }
 
 /* Put stderr back and replay what was written meanwhile. */
-static void stderr_restore(void)
+static void stderr_restore(tui_term *tm)
 {
 	char buf[4096];
 	ssize_t n;
 
-	if (saved_stderr < 0)
+	if (tm->saved_stderr < 0)
 		return;
 	fflush(stderr);
-	dup2(saved_stderr, STDERR_FILENO);
-	close(saved_stderr);
-	saved_stderr = -1;
-	if (lseek(err_fd, 0, SEEK_SET) == 0) {
-		while ((n = read(err_fd, buf, sizeof buf)) > 0) {
+	dup2(tm->saved_stderr, STDERR_FILENO);
+	close(tm->saved_stderr);
+	tm->saved_stderr = -1;
+	if (lseek(tm->err_fd, 0, SEEK_SET) == 0) {
+		while ((n = read(tm->err_fd, buf, sizeof buf)) > 0) {
 			ssize_t off = 0;
 
 			while (off < n) {
@@ -154,49 +151,25 @@ static void stderr_restore(void)
 				break;
 		}
 	}
-	close(err_fd);
-	err_fd = -1;
+	close(tm->err_fd);
+	tm->err_fd = -1;
 }
 
 /* Leave curses and give the terminal back; safe to call more than once. */
-static void terminal_restore(void)
+static void terminal_restore(tui_term *tm)
 {
-	if (tui_screen) {
+	if (tm->screen) {
 		endwin();
-		delscreen(tui_screen);
-		tui_screen = NULL;
+		delscreen(tm->screen);
+		tm->screen = NULL;
 	}
-	stderr_restore();
+	stderr_restore(tm);
 }
 
-static void restore_at_exit(void)
-{
-	terminal_restore();
-}
-
-double tui_now_s(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 #define now_s tui_now_s
 
 /* ---- the application --------------------------------------------------- */
-
-void tui_set_msg(tui_app *a, int pair, const char *fmt, ...)
-{
-	va_list ap;
-
-	va_start(ap, fmt);
-	vsnprintf(a->msg, sizeof a->msg, fmt, ap);
-	va_end(ap);
-	a->msg_pair = pair;
-	a->msg_until = now_s() + MSG_SECONDS;
-	a->dirty = 1;
-}
 
 #define set_msg tui_set_msg
 
@@ -210,13 +183,6 @@ static double clamp_to_key(double v, const char *section, const char *key)
 	if (preset_key_limits(section, key, &lo, &hi) != 0)
 		return v;
 	return fmin(fmax(v, lo), hi);
-}
-
-double tui_steer_now_deg(const sim *s)
-{
-	const absim_params *p = sim_params(s);
-
-	return isnan(p->maneuver.steer_deg) ? sim_steer_trimmed_deg(s) : p->maneuver.steer_deg;
 }
 
 /* The runs that live keys act on: run j is targeted? */
@@ -527,6 +493,79 @@ static void live_abs(tui_app *a)
 
 static void export_csv(tui_app *a);
 
+/* The live inputs: pedal, steer, mu, ABS; 1 when ch was one. */
+static int live_key(tui_app *a, int ch)
+{
+	switch (ch) {
+	case KEY_UP:
+	case KEY_DOWN:
+		if (live_ok(a))
+			live_input(a, LIVE_PEDAL, ch == KEY_UP ? PEDAL_STEP_KGF : -PEDAL_STEP_KGF);
+		break;
+	case KEY_LEFT:
+	case KEY_RIGHT:
+		if (live_ok(a))
+			live_input(a, LIVE_STEER, ch == KEY_RIGHT ? STEER_STEP_DEG : -STEER_STEP_DEG);
+		break;
+	case 'm':
+	case 'M':
+		if (live_ok(a))
+			live_input(a, LIVE_MU, ch == 'M' ? MU_STEP : -MU_STEP);
+		break;
+	case 'a':
+		if (live_ok(a))
+			live_abs(a);
+		break;
+	default:
+		return 0;
+	}
+	return 1;
+}
+
+/* What the screen shows: focus, log, eigenvalues, help, export, size;
+ * 1 when ch was one of these keys. */
+static int view_key(tui_app *a, int ch)
+{
+	switch (ch) {
+	case '1':
+	case '2':
+	case '3':
+	case '4':
+		a->focus = ch - '1';
+		break;
+	case 'w':
+		a->focus = a->focus >= 3 ? -1 : a->focus + 1;
+		break;
+	case '0':
+	case 27:                    /* Escape */
+		a->focus = -1;
+		break;
+	case 'L':
+		a->show_log = !a->show_log;
+		break;
+	case 'e':
+		export_csv(a);
+		break;
+	case 'v':
+		a->eig_history = !a->eig_history;
+		break;
+	case '?':
+	case 'h':
+	case KEY_F(1):
+		a->help = 1;
+		break;
+	case KEY_RESIZE:
+		tui_relayout(a);
+		break;
+	case 12:                    /* ^L */
+		clearok(curscr, TRUE);
+		break;
+	default:
+		return 0;
+	}
+	return 1;
+}
+
 static void handle_key(tui_app *a, int ch)
 {
 	if (tui_replay_key(a, ch)) {     /* replay, branch, plots (tui_replay.c) */
@@ -570,25 +609,6 @@ static void handle_key(tui_app *a, int ch)
 		a->speed_idx = tui_speed_step(a->speed_idx, -1);
 		set_msg(a, 0, "speed %s", tui_speed_label(a->speed_idx));
 		break;
-	case KEY_UP:
-	case KEY_DOWN:
-		if (live_ok(a))
-			live_input(a, LIVE_PEDAL, ch == KEY_UP ? PEDAL_STEP_KGF : -PEDAL_STEP_KGF);
-		break;
-	case KEY_LEFT:
-	case KEY_RIGHT:
-		if (live_ok(a))
-			live_input(a, LIVE_STEER, ch == KEY_RIGHT ? STEER_STEP_DEG : -STEER_STEP_DEG);
-		break;
-	case 'm':
-	case 'M':
-		if (live_ok(a))
-			live_input(a, LIVE_MU, ch == 'M' ? MU_STEP : -MU_STEP);
-		break;
-	case 'a':
-		if (live_ok(a))
-			live_abs(a);
-		break;
 	case 'r':
 		restart(a, 0);
 		break;
@@ -606,41 +626,9 @@ static void handle_key(tui_app *a, int ch)
 		a->target = a->target < 0 ? 0 : a->target == 0 ? 1 : -1;
 		set_msg(a, 0, "keys act on %s", a->target < 0 ? "A and B" : a->target ? "B" : "A");
 		break;
-	case '1':
-	case '2':
-	case '3':
-	case '4':
-		a->focus = ch - '1';
-		break;
-	case 'w':
-		a->focus = a->focus >= 3 ? -1 : a->focus + 1;
-		break;
-	case '0':
-	case 27:                    /* Escape */
-		a->focus = -1;
-		break;
-	case 'L':
-		a->show_log = !a->show_log;
-		break;
-	case 'e':
-		export_csv(a);
-		break;
-	case 'v':
-		a->eig_history = !a->eig_history;
-		break;
-	case '?':
-	case 'h':
-	case KEY_F(1):
-		a->help = 1;
-		break;
-	case KEY_RESIZE:
-		tui_relayout(a);
-		break;
-	case 12:                    /* ^L */
-		clearok(curscr, TRUE);
-		break;
 	default:
-		a->dirty = 0;
+		if (!live_key(a, ch) && !view_key(a, ch))
+			a->dirty = 0;
 		break;
 	}
 }
@@ -755,6 +743,22 @@ static int terminal_gone(void)
 	return 0;
 }
 
+/* One frame: the panels, the replay's line and overlay, the help page on
+ * top; then the screen, and a sixel picture after it. */
+static void frame(tui_app *a)
+{
+	double t0 = now_s();
+
+	tui_draw(a);
+	if (!a->small)
+		tui_replay_draw(a);
+	tui_draw_help(a);
+	refresh();
+	tui_replay_after_refresh(a);
+	a->draw_ms += 0.1 * (1e3 * (now_s() - t0) - a->draw_ms);
+	a->dirty = 0;
+}
+
 static void loop(tui_app *a)
 {
 	const double frame_s = TUI_FRAME_MS / 1000.0;
@@ -773,7 +777,7 @@ static void loop(tui_app *a)
 			a->dirty = 1;
 		}
 		if (!idle || a->dirty)
-			tui_draw(a);
+			frame(a);
 		t1 = now_s();
 		if (moved) {
 			double f = 1e3 * (t1 - t0);
@@ -800,6 +804,7 @@ typedef struct {
 	int compare_abs;        /* --compare-abs                             */
 	const char **sets;
 	int nsets;
+	plots_mode plots;       /* --plots                                   */
 } tui_args;
 
 /* The terminal must address the cursor: an unknown, dumb or unset TERM is
@@ -854,7 +859,7 @@ static int tui_parse(int argc, char **argv, tui_args *ta)
 		else if (c == OPT_COMPARE_ABS)
 			ta->compare_abs = 1;
 		else if (c == OPT_PLOTS) {
-			if (tui_replay_option(val) != 0) {
+			if (tui_replay_option(val, &ta->plots) != 0) {
 				cli_error("--plots %s: expected sixel, text, png or window", val);
 				return EXIT_USAGE;
 			}
@@ -914,19 +919,19 @@ static int tui_load(tui_app *a, const char *preset, const absim_params *pa, cons
 /* Act: the dashboard on the terminal until the user quits. */
 static int tui_act(tui_app *a)
 {
-	/* the terminal is ours from here to terminal_restore() */
+	/* the terminal is ours from here to terminal_restore(); every way out
+	 * of here passes it */
 	setlocale(LC_CTYPE, "");
-	atexit(restore_at_exit);
-	stderr_redirect();
-	tui_replay_probe();         /* the DA1 query, before curses */
-	tui_screen = newterm(NULL, stdout, stdin);
-	if (!tui_screen) {
-		terminal_restore();
+	stderr_redirect(&a->term);
+	tui_replay_probe(a);         /* the DA1 query, before curses */
+	a->term.screen = newterm(NULL, stdout, stdin);
+	if (!a->term.screen) {
+		terminal_restore(&a->term);
 		cli_error("cannot start curses on terminal type '%s'",
 		          getenv("TERM") ? getenv("TERM") : "(unset)");
 		return EXIT_USAGE;
 	}
-	set_term(tui_screen);
+	set_term(a->term.screen);
 	/* One write() a frame instead of one per cursor move (issue 14): until
 	 * the first endwin(), ncurses 6.4 counts the screen as not yet set up
 	 * and flushes after every cursor motion of doupdate (about 980
@@ -948,7 +953,7 @@ static int tui_act(tui_app *a)
 	if (a->nrun == 2 && !a->C.show_p)
 		set_msg(a, 0, "compare mode below 100 columns: the wheel pressures are left out");
 	loop(a);
-	terminal_restore();
+	terminal_restore(&a->term);
 	if (a->term_lost) {
 		cli_error("the terminal went away (end of input)");
 		return EXIT_IO;
@@ -968,7 +973,7 @@ static void tui_free(tui_app *a)
 	free(a->xs);
 	for (k = 0; k < 4; k++)
 		free(a->ys[k]);
-	tui_replay_free();
+	tui_replay_free(a);
 	tui_run_free(&a->run[0]);
 	tui_run_free(&a->run[1]);
 	free(a);
@@ -976,7 +981,7 @@ static void tui_free(tui_app *a)
 
 int cmd_tui(int argc, char **argv)
 {
-	tui_args ta = { NULL, NULL, 0, NULL, 0 };
+	tui_args ta = { NULL, NULL, 0, NULL, 0, PM_AUTO };
 	absim_params pa, pb;
 	char name[256], other[256];
 	int rc;
@@ -1007,6 +1012,8 @@ int cmd_tui(int argc, char **argv)
 		cli_error("out of memory");
 		return EXIT_SIM;
 	}
+	a->term.err_fd = a->term.saved_stderr = -1;
+	a->rp.mode = ta.plots;
 	rc = tui_load(a, name, &pa, other, ta.compare || ta.compare_abs ? &pb : NULL);
 	if (rc == 0)
 		rc = tui_act(a);

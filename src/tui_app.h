@@ -1,8 +1,12 @@
 /*
- * tui_app.h - private to the dashboard (src/tui.c: terminal, loop, keys,
- * export, plots; src/tui_view.c: drawing; src/tui_replay.c: replay, branch,
- * the plot overlay).  The only files that include <curses.h>, and the only
- * ones the Makefile compiles with curses' flags.
+ * tui_app.h - private to the dashboard: the one state of a dashboard
+ * session, handed down from the top.  src/tui.c (terminal, loop, keys,
+ * export) calls src/tui_view.c (drawing) and src/tui_replay.c (replay,
+ * branch, the plot overlay); all three call src/tui_app.c (the clock, the
+ * message line, what the app state says); none calls back up.  Everything
+ * a session keeps is in tui_app; the only file-scope variables are
+ * tui.c's signal flags.  The only files that include <curses.h>, and the
+ * only ones the Makefile compiles with curses' flags.
  *
  * The app holds one run (tui_run.h) or two in compare mode, on one clock.
  * Everything drawn comes from tui_run_view() of each run and its record
@@ -32,6 +36,48 @@ enum {
 	CP_STATUS = 1, CP_GREEN, CP_YELLOW, CP_RED, CP_CYAN, CP_MAGENTA, CP_BLUE,
 	CP_KEY, CP_COUNT
 };
+
+/* How the plot keys show a plot (--plots). */
+typedef enum { PM_AUTO = 0, PM_SIXEL, PM_TEXT, PM_PNG, PM_WINDOW } plots_mode;
+
+/* A plot being drawn in a forked child (tui_replay.c). */
+typedef struct {
+	pid_t pid;
+	int fd;                 /* the child's result line            */
+	int mode;               /* plots_mode in use (not PM_AUTO)     */
+	char kind[16];
+	char png[1024];
+	char ovl[1024];         /* the overlay's temporary file, or "" */
+	int ovl_id;             /* its cleanup registration            */
+} tui_plot_child;
+
+/* The time machine's state (tui_replay.c): snapshots, the replayed
+ * instant, the branch's inputs, the plot children and the overlay. */
+typedef struct {
+	plots_mode mode;
+	int sixel;              /* the terminal answered DA1 with 4    */
+	/* snapshots, per run */
+	sim_snapring *snaps[2];
+	int inputs_seen[2];
+	/* replay */
+	int active;
+	double t;
+	int set_pedal, set_mu, set_steer, set_abs;
+	double pedal_kgf, mu, steer_deg;
+	abs_mode abs;
+	/* plots */
+	tui_plot_child child[MAX_PLOTS];
+	char *ovl;              /* the overlay shown, NULL: none       */
+	size_t ovl_len;
+	int ovl_sixel, ovl_drawn;
+	char ovl_title[1200];
+} tui_replay_st;
+
+/* The terminal while the dashboard has it (tui.c). */
+typedef struct {
+	SCREEN *screen;         /* non-NULL while curses is up  */
+	int err_fd, saved_stderr;   /* the stderr redirection, -1: none */
+} tui_term;
 
 typedef struct {
 	tui_run run[2];
@@ -64,16 +110,27 @@ typedef struct {
 	long frames;
 	int quit;
 	int term_lost;          /* the terminal went away (EOF, EIO)        */
+	tui_replay_st rp;       /* replay, branch, plots (tui_replay.c)     */
+	tui_term term;
 } tui_app;
 
-/* tui.c */
-double tui_now_s(void);
+/* tui_app.c: the bottom of the dashboard */
+double tui_now_s(void);         /* the monotonic clock, seconds */
 void tui_set_msg(tui_app *a, int pair, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+/* The road-wheel steer in use: the preset's, or the trimmed one (degrees). */
 double tui_steer_now_deg(const sim *s);
+/* "REPLAY" while the record is replayed, else NULL. */
+const char *tui_app_replay_state(const tui_app *a);
+/* Plot children still drawing (the status line's "plotting N"). */
+int tui_app_plots_running(const tui_app *a);
 
 /* tui_view.c */
 void tui_colors_init(tui_app *a);
+/* The panels, the message and key lines into curses' screen (erased
+ * first); no refresh. */
 void tui_draw(tui_app *a);
+/* The help page over everything drawn, when it is open. */
+void tui_draw_help(tui_app *a);
 void tui_relayout(tui_app *a);
 
 #endif

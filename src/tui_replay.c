@@ -61,56 +61,25 @@
 #define MU_STEP 0.05
 #define DA1_TIMEOUT_MS 150
 
-typedef enum { PM_AUTO = 0, PM_SIXEL, PM_TEXT, PM_PNG, PM_WINDOW } plots_mode;
-
-typedef struct {
-	pid_t pid;
-	int fd;                 /* the child's result line            */
-	int mode;               /* plots_mode in use (not PM_AUTO)     */
-	char kind[16];
-	char png[1024];
-	char ovl[1024];         /* the overlay's temporary file, or "" */
-	int ovl_id;             /* its cleanup registration            */
-} rp_child;
-
-static struct {
-	plots_mode mode;
-	int sixel;              /* the terminal answered DA1 with 4    */
-	/* snapshots, per run */
-	sim_snapring *snaps[2];
-	int inputs_seen[2];
-	/* replay */
-	int active;
-	double t;
-	int set_pedal, set_mu, set_steer, set_abs;
-	double pedal_kgf, mu, steer_deg;
-	abs_mode abs;
-	/* plots */
-	rp_child child[MAX_PLOTS];
-	char *ovl;              /* the overlay shown, NULL: none       */
-	size_t ovl_len;
-	int ovl_sixel, ovl_drawn;
-	char ovl_title[1200];
-} R;
 
 /* ---- options and the terminal ------------------------------------------ */
 
-int tui_replay_option(const char *value)
+int tui_replay_option(const char *value, plots_mode *mode)
 {
 	static const char *const names[] = { "auto", "sixel", "text", "png", "window" };
 
 	for (int i = 0; i < 5; i++)
 		if (strcmp(value, names[i]) == 0) {
-			R.mode = (plots_mode)i;
+			*mode = (plots_mode)i;
 			return 0;
 		}
 	return -1;
 }
 
-void tui_replay_probe(void)
+void tui_replay_probe(tui_app *a)
 {
-	if (R.mode == PM_AUTO || R.mode == PM_SIXEL)
-		R.sixel = termq_sixel(STDIN_FILENO, STDOUT_FILENO, DA1_TIMEOUT_MS) == 1;
+	if (a->rp.mode == PM_AUTO || a->rp.mode == PM_SIXEL)
+		a->rp.sixel = termq_sixel(STDIN_FILENO, STDOUT_FILENO, DA1_TIMEOUT_MS) == 1;
 }
 
 /* ---- helpers ------------------------------------------------------------ */
@@ -161,15 +130,15 @@ static size_t index_at(const tui_run *r, double t)
 static void set_views(tui_app *a)
 {
 	for (int j = 0; j < a->nrun; j++)
-		a->run[j].view = ring_count(a->run[j].rg) ? (long)index_at(&a->run[j], R.t) : -1;
+		a->run[j].view = ring_count(a->run[j].rg) ? (long)index_at(&a->run[j], a->rp.t) : -1;
 	a->dirty = 1;
 }
 
 static void leave_replay(tui_app *a)
 {
-	if (!R.active)
+	if (!a->rp.active)
 		return;
-	R.active = 0;
+	a->rp.active = 0;
 	for (int j = 0; j < a->nrun; j++)
 		a->run[j].view = -1;
 	a->dirty = 1;
@@ -180,16 +149,16 @@ static void enter_replay(tui_app *a)
 	const tui_run *r = &a->run[a->target == 1 ? 1 : 0];
 	const absim_params *p = sim_params(r->s);
 
-	if (R.active)
+	if (a->rp.active)
 		return;
 	a->paused = 1;
-	R.active = 1;
-	R.t = ring_count(clock_run(a)->rg) ? ring_last(clock_run(a)->rg)->t_s : 0.0;
-	R.set_pedal = R.set_mu = R.set_steer = R.set_abs = 0;
-	R.pedal_kgf = p->maneuver.pedal_kgf;
-	R.mu = p->mu;
-	R.steer_deg = tui_steer_now_deg(r->s);
-	R.abs = p->abs.mode;
+	a->rp.active = 1;
+	a->rp.t = ring_count(clock_run(a)->rg) ? ring_last(clock_run(a)->rg)->t_s : 0.0;
+	a->rp.set_pedal = a->rp.set_mu = a->rp.set_steer = a->rp.set_abs = 0;
+	a->rp.pedal_kgf = p->maneuver.pedal_kgf;
+	a->rp.mu = p->mu;
+	a->rp.steer_deg = tui_steer_now_deg(r->s);
+	a->rp.abs = p->abs.mode;
 }
 
 /* ---- snapshots ---------------------------------------------------------- */
@@ -202,24 +171,24 @@ void tui_replay_poll(tui_app *a)
 	for (int j = 0; j < a->nrun; j++) {
 		tui_run *r = &a->run[j];
 
-		if (!R.snaps[j] && !(R.snaps[j] = sim_snapring_new(TUI_SNAP_CAPACITY,
+		if (!a->rp.snaps[j] && !(a->rp.snaps[j] = sim_snapring_new(TUI_SNAP_CAPACITY,
 		                                                   TUI_SNAP_INTERVAL_S)))
 			continue;
-		if (sim_get_snapring(r->s) != R.snaps[j]) {
+		if (sim_get_snapring(r->s) != a->rp.snaps[j]) {
 			/* a new run (start, restart, compare): snapshots from here */
-			sim_snapring_clear(R.snaps[j]);
-			sim_set_snapring(r->s, R.snaps[j]);
-			R.inputs_seen[j] = input_count(r);
-		} else if (input_count(r) != R.inputs_seen[j]) {
+			sim_snapring_clear(a->rp.snaps[j]);
+			sim_set_snapring(r->s, a->rp.snaps[j]);
+			a->rp.inputs_seen[j] = input_count(r);
+		} else if (input_count(r) != a->rp.inputs_seen[j]) {
 			/* a live change since the last pass: its state, exact (the
 			 * change asked the solver for a restart) */
 			if (!r->done)
-				sim_snapring_push(R.snaps[j], r->s);
-			R.inputs_seen[j] = input_count(r);
+				sim_snapring_push(a->rp.snaps[j], r->s);
+			a->rp.inputs_seen[j] = input_count(r);
 		}
 	}
-	if (R.active && a->nrun == 1 && a->run[0].view < 0)
-		R.active = 0;
+	if (a->rp.active && a->nrun == 1 && a->run[0].view < 0)
+		a->rp.active = 0;
 	reap(a);
 }
 
@@ -275,7 +244,7 @@ static void rerec_sink(void *ctx, const sim_sample *smp)
 static int branch_run(tui_app *a, int j, double t, char *err, size_t errlen)
 {
 	tui_run *r = &a->run[j];
-	double ts = replay_snapshot_time(R.snaps[j], t);
+	double ts = replay_snapshot_time(a->rp.snaps[j], t);
 	tui_events *old;
 	summary *m;
 	size_t keep, i;
@@ -315,7 +284,7 @@ static int branch_run(tui_app *a, int j, double t, char *err, size_t errlen)
 	r->sum_done = 0;
 	sim_set_recorder(r->s, rp_recorder, r);
 	/* the state at the snapshot, re-simulated to t */
-	if (replay_branch(r->s, R.snaps[j], t, rerec_sink, &c, NULL, err, errlen) != 0) {
+	if (replay_branch(r->s, a->rp.snaps[j], t, rerec_sink, &c, NULL, err, errlen) != 0) {
 		free(old);
 		r->done = 1;
 		r->st = SIM_ERR_SOLVER;
@@ -331,7 +300,7 @@ static int branch_run(tui_app *a, int j, double t, char *err, size_t errlen)
 static void branch(tui_app *a)
 {
 	char err[512];
-	double t = R.t;
+	double t = a->rp.t;
 	int j, n = 0;
 
 	for (j = 0; j < a->nrun; j++) {
@@ -351,24 +320,24 @@ static void branch(tui_app *a)
 		tui_run_input(r, "branch at %.3f s", t);
 		if (!is_targeted(a, j))
 			continue;
-		if (R.set_pedal) {
-			sim_set_pedal_kgf(r->s, R.pedal_kgf);
-			tui_run_input(r, "pedal %.0f kgf", R.pedal_kgf);
+		if (a->rp.set_pedal) {
+			sim_set_pedal_kgf(r->s, a->rp.pedal_kgf);
+			tui_run_input(r, "pedal %.0f kgf", a->rp.pedal_kgf);
 		}
-		if (R.set_steer) {
-			sim_set_steer_deg(r->s, R.steer_deg);
-			tui_run_input(r, "steer %+.2f deg", R.steer_deg);
+		if (a->rp.set_steer) {
+			sim_set_steer_deg(r->s, a->rp.steer_deg);
+			tui_run_input(r, "steer %+.2f deg", a->rp.steer_deg);
 		}
-		if (R.set_mu) {
-			sim_set_mu(r->s, R.mu);
-			tui_run_input(r, "mu %.2f", R.mu);
+		if (a->rp.set_mu) {
+			sim_set_mu(r->s, a->rp.mu);
+			tui_run_input(r, "mu %.2f", a->rp.mu);
 		}
-		if (R.set_abs) {
-			sim_set_abs_mode(r->s, R.abs);
-			tui_run_input(r, "ABS %s", abs_mode_name(R.abs));
+		if (a->rp.set_abs) {
+			sim_set_abs_mode(r->s, a->rp.abs);
+			tui_run_input(r, "ABS %s", abs_mode_name(a->rp.abs));
 		}
 	}
-	R.active = 0;
+	a->rp.active = 0;
 	for (j = 0; j < a->nrun; j++)
 		a->run[j].view = -1;
 	if (!n) {
@@ -382,7 +351,7 @@ static void branch(tui_app *a)
 	a->rate = 0;
 	a->dirty = 1;
 	tui_set_msg(a, CP_GREEN, "branched at t=%.3f s%s%s", t,
-	            R.set_pedal || R.set_mu || R.set_steer || R.set_abs ? " with new inputs" : "",
+	            a->rp.set_pedal || a->rp.set_mu || a->rp.set_steer || a->rp.set_abs ? " with new inputs" : "",
 	            a->nrun > 1 ? " (both runs)" : "");
 }
 
@@ -402,20 +371,20 @@ static void scrub(tui_app *a, int ch)
 	if (!n)
 		return;
 	enter_replay(a);
-	i = index_at(cr, R.t);
+	i = index_at(cr, a->rp.t);
 	switch (ch) {
 	case ',': i = i > 0 ? i - 1 : 0; break;
 	case '.':
 	case 'n': i = i + 1 < n ? i + 1 : n - 1; break;
 	case '<':
-	case KEY_PPAGE: i = index_at(cr, R.t - TUI_REPLAY_BIG_S); break;
+	case KEY_PPAGE: i = index_at(cr, a->rp.t - TUI_REPLAY_BIG_S); break;
 	case '>':
-	case KEY_NPAGE: i = index_at(cr, R.t + TUI_REPLAY_BIG_S); break;
+	case KEY_NPAGE: i = index_at(cr, a->rp.t + TUI_REPLAY_BIG_S); break;
 	case KEY_HOME: i = 0; break;
 	case KEY_END: i = n - 1; break;
 	case '[':
 	case ']': {
-		size_t k = tui_events_find_time(ev, ch == ']' ? R.t + T_SAME : R.t - T_SAME);
+		size_t k = tui_events_find_time(ev, ch == ']' ? a->rp.t + T_SAME : a->rp.t - T_SAME);
 		const tui_event *e;
 		if (ch == '[') {
 			if (k == 0) {
@@ -434,7 +403,7 @@ static void scrub(tui_app *a, int ch)
 		break;
 	}
 	}
-	R.t = ring_at(cr->rg, i)->t_s;
+	a->rp.t = ring_at(cr->rg, i)->t_s;
 	set_views(a);
 }
 
@@ -444,28 +413,28 @@ static int branch_input_key(tui_app *a, int ch)
 	switch (ch) {
 	case KEY_UP:
 	case KEY_DOWN:
-		R.pedal_kgf = clamp_key(R.pedal_kgf + (ch == KEY_UP ? PEDAL_STEP : -PEDAL_STEP),
+		a->rp.pedal_kgf = clamp_key(a->rp.pedal_kgf + (ch == KEY_UP ? PEDAL_STEP : -PEDAL_STEP),
 		                        "maneuver", "pedal_kgf");
-		R.set_pedal = 1;
-		tui_set_msg(a, 0, "branch input: pedal %.0f kgf (b branches)", R.pedal_kgf);
+		a->rp.set_pedal = 1;
+		tui_set_msg(a, 0, "branch input: pedal %.0f kgf (b branches)", a->rp.pedal_kgf);
 		return 1;
 	case KEY_LEFT:
 	case KEY_RIGHT:
-		R.steer_deg = clamp_key(R.steer_deg + (ch == KEY_RIGHT ? STEER_STEP : -STEER_STEP),
+		a->rp.steer_deg = clamp_key(a->rp.steer_deg + (ch == KEY_RIGHT ? STEER_STEP : -STEER_STEP),
 		                        "maneuver", "steer_deg");
-		R.set_steer = 1;
-		tui_set_msg(a, 0, "branch input: steer %+.2f deg (b branches)", R.steer_deg);
+		a->rp.set_steer = 1;
+		tui_set_msg(a, 0, "branch input: steer %+.2f deg (b branches)", a->rp.steer_deg);
 		return 1;
 	case 'm':
 	case 'M':
-		R.mu = clamp_key(R.mu + (ch == 'M' ? MU_STEP : -MU_STEP), "road", "mu");
-		R.set_mu = 1;
-		tui_set_msg(a, 0, "branch input: mu %.2f (b branches)", R.mu);
+		a->rp.mu = clamp_key(a->rp.mu + (ch == 'M' ? MU_STEP : -MU_STEP), "road", "mu");
+		a->rp.set_mu = 1;
+		tui_set_msg(a, 0, "branch input: mu %.2f (b branches)", a->rp.mu);
 		return 1;
 	case 'a':
-		R.abs = (abs_mode)(((int)R.abs + 1) % ABS_NMODES);
-		R.set_abs = 1;
-		tui_set_msg(a, 0, "branch input: ABS %s (b branches)", abs_mode_name(R.abs));
+		a->rp.abs = (abs_mode)(((int)a->rp.abs + 1) % ABS_NMODES);
+		a->rp.set_abs = 1;
+		tui_set_msg(a, 0, "branch input: ABS %s (b branches)", abs_mode_name(a->rp.abs));
 		return 1;
 	}
 	return 0;
@@ -473,13 +442,13 @@ static int branch_input_key(tui_app *a, int ch)
 
 /* ---- plots -------------------------------------------------------------- */
 
-static plots_mode mode_now(void)
+static plots_mode mode_now(const tui_app *a)
 {
-	if (R.mode != PM_AUTO)
-		return R.mode;
+	if (a->rp.mode != PM_AUTO)
+		return a->rp.mode;
 	if (plot_window_available(NULL, 0))
 		return PM_WINDOW;
-	return R.sixel ? PM_SIXEL : PM_TEXT;
+	return a->rp.sixel ? PM_SIXEL : PM_TEXT;
 }
 
 static void close_fds_except(int a, int b)
@@ -509,9 +478,9 @@ static int write_all_fd(int fd, const char *s, size_t n)
 
 /* The child: tables of every run's record, the PNG, the overlay; one
  * result line to wfd ("ok", or the error); _exit. */
-static void rp_plot_main(const tui_app *a, plot_kind kind, const rp_child *c, int ovl_fd,
+static void rp_plot_main(const tui_app *a, plot_kind kind, const tui_plot_child *c, int ovl_fd,
                        int cols, int rows, int px_w, int px_h, int wfd) __attribute__((noreturn));
-static void rp_plot_main(const tui_app *a, plot_kind kind, const rp_child *c, int ovl_fd,
+static void rp_plot_main(const tui_app *a, plot_kind kind, const tui_plot_child *c, int ovl_fd,
                        int cols, int rows, int px_w, int px_h, int wfd)
 {
 	char err[1024], row[RECORD_CSV_ROW_BUFSZ], res[1200], label[2][300], term[64];
@@ -596,10 +565,10 @@ static void start_plot(tui_app *a, plot_kind kind)
 	int fds[2], slot, ovl_fd = -1, cols = COLS - 2, rows = LINES - 4, px_w, px_h;
 	/* rows: the overlay (LINES - 3 rows from row 1) less its title row */
 	struct winsize ws;
-	rp_child *c;
+	tui_plot_child *c;
 	pid_t pid;
 
-	for (slot = 0; slot < MAX_PLOTS && R.child[slot].pid > 0; slot++)
+	for (slot = 0; slot < MAX_PLOTS && a->rp.child[slot].pid > 0; slot++)
 		;
 	if (slot == MAX_PLOTS) {
 		tui_set_msg(a, CP_YELLOW, "plot: %d plots are still being drawn", MAX_PLOTS);
@@ -609,10 +578,10 @@ static void start_plot(tui_app *a, plot_kind kind)
 		tui_set_msg(a, CP_YELLOW, "plot: nothing to plot yet");
 		return;
 	}
-	c = &R.child[slot];
+	c = &a->rp.child[slot];
 	memset(c, 0, sizeof *c);
 	c->ovl_id = -1;
-	c->mode = mode_now();
+	c->mode = mode_now(a);
 	snprintf(c->kind, sizeof c->kind, "%s", plot_kind_name(kind));
 	if (a->nrun > 1)
 		snprintf(stem, sizeof stem, "%s-A-%s-B-%s", a->run[0].preset, a->run[1].preset,
@@ -686,13 +655,13 @@ fail:
 
 static void overlay_close(tui_app *a)
 {
-	if (!R.ovl)
+	if (!a->rp.ovl)
 		return;
-	free(R.ovl);
-	R.ovl = NULL;
-	if (R.ovl_sixel)
+	free(a->rp.ovl);
+	a->rp.ovl = NULL;
+	if (a->rp.ovl_sixel)
 		clearok(curscr, TRUE);  /* the picture is not curses' to erase */
-	R.ovl_sixel = 0;
+	a->rp.ovl_sixel = 0;
 	a->dirty = 1;
 }
 
@@ -727,7 +696,7 @@ static int read_file(const char *path, char **out, size_t *len)
 static void reap(tui_app *a)
 {
 	for (int i = 0; i < MAX_PLOTS; i++) {
-		rp_child *c = &R.child[i];
+		tui_plot_child *c = &a->rp.child[i];
 		char res[1200];
 		ssize_t n;
 		int status, ok;
@@ -750,12 +719,12 @@ static void reap(tui_app *a)
 				size_t len;
 				if (read_file(c->ovl, &buf, &len) == 0) {
 					overlay_close(a);
-					R.ovl = buf;
-					R.ovl_len = len;
-					R.ovl_sixel = c->mode == PM_SIXEL;
-					R.ovl_drawn = 0;
-					snprintf(R.ovl_title, sizeof R.ovl_title, " plot %s (%s; Esc closes) %s ",
-					         c->kind, R.ovl_sixel ? "sixel" : "text", c->png);
+					a->rp.ovl = buf;
+					a->rp.ovl_len = len;
+					a->rp.ovl_sixel = c->mode == PM_SIXEL;
+					a->rp.ovl_drawn = 0;
+					snprintf(a->rp.ovl_title, sizeof a->rp.ovl_title, " plot %s (%s; Esc closes) %s ",
+					         c->kind, a->rp.ovl_sixel ? "sixel" : "text", c->png);
 				}
 			}
 			tui_set_msg(a, CP_GREEN, "plot %s: wrote %s", c->kind, c->png);
@@ -778,7 +747,7 @@ static void reap(tui_app *a)
  * so that its characters never act as keys ('[' is a replay key); a DA1
  * reply gives its sixel answer.  Anything that is not ESC [ ... is given
  * back.  1 when a sequence was swallowed. */
-static int late_csi(void)
+static int late_csi(tui_app *a)
 {
 	int got[32], n = 0, c, final = 0;
 	char buf[40];
@@ -802,7 +771,7 @@ static int late_csi(void)
 			for (int i = 0; i < n && i < 38; i++)
 				buf[i + 1] = (char)got[i];
 			if (plot_da1_has_sixel(buf, (size_t)n + 1) == 1)
-				R.sixel = 1;
+				a->rp.sixel = 1;
 		}
 		return 1;
 	}
@@ -813,15 +782,15 @@ static int late_csi(void)
 
 int tui_replay_key(tui_app *a, int ch)
 {
-	if (ch == 27 && late_csi())
+	if (ch == 27 && late_csi(a))
 		return 1;
-	if (R.ovl) {
+	if (a->rp.ovl) {
 		if (ch == 27) {
 			overlay_close(a);
 			return 1;
 		}
 		if (ch == KEY_RESIZE || ch == 12)
-			R.ovl_drawn = 0;
+			a->rp.ovl_drawn = 0;
 		/* quitting and resizing still work; other keys wait */
 		return !(ch == 'q' || ch == KEY_F(10) || ch == 3 || ch == KEY_RESIZE || ch == 12);
 	}
@@ -846,14 +815,14 @@ int tui_replay_key(tui_app *a, int ch)
 		scrub(a, ch);
 		return 1;
 	case 'b':
-		if (!R.active)
+		if (!a->rp.active)
 			tui_set_msg(a, CP_YELLOW, "b branches at a replayed instant: scrub there with , . "
 			            "< > [ ] first");
 		else
 			branch(a);
 		return 1;
 	}
-	if (!R.active)
+	if (!a->rp.active)
 		return 0;
 	switch (ch) {
 	case 'n':
@@ -873,18 +842,12 @@ int tui_replay_key(tui_app *a, int ch)
 	return branch_input_key(a, ch);
 }
 
-const char *tui_replay_state(const tui_app *a)
-{
-	(void)a;
-	return R.active ? "REPLAY" : NULL;
-}
-
 /* ---- drawing ------------------------------------------------------------ */
 
 static void draw_overlay(tui_app *a)
 {
 	int y0 = 1, h = LINES - 3, w = COLS, y, x;   /* the message and key rows stay */
-	const char *p = R.ovl;
+	const char *p = a->rp.ovl;
 
 	if (h < 4 || w < 20)
 		return;
@@ -892,9 +855,9 @@ static void draw_overlay(tui_app *a)
 		mvhline(y, 0, ' ', w);
 	attrset(A_REVERSE);
 	mvhline(y0, 0, ' ', w);
-	mvaddnstr(y0, 0, R.ovl_title, w);
+	mvaddnstr(y0, 0, a->rp.ovl_title, w);
 	attrset(A_NORMAL);
-	if (R.ovl_sixel)
+	if (a->rp.ovl_sixel)
 		return;
 	/* the dumb terminal's lines, clipped to the frame */
 	for (y = y0 + 1; y < y0 + h && *p; y++) {
@@ -910,14 +873,14 @@ static void draw_overlay(tui_app *a)
 
 void tui_replay_draw(tui_app *a)
 {
-	if (R.active && !R.ovl) {
+	if (a->rp.active && !a->rp.ovl) {
 		tui_rect m = a->nrun > 1 ? a->C.msg : a->L.msg;
 		char line[512];
 
 		if (!(a->msg[0] && tui_now_s() < a->msg_until)) {
 			snprintf(line, sizeof line, "REPLAY t=%.3f s  , . tick  < > %.1f s  [ ] event  "
-			         "b branch%s%s  Esc live", R.t, TUI_REPLAY_BIG_S,
-			         R.set_pedal || R.set_mu || R.set_steer || R.set_abs ? " (new inputs)"
+			         "b branch%s%s  Esc live", a->rp.t, TUI_REPLAY_BIG_S,
+			         a->rp.set_pedal || a->rp.set_mu || a->rp.set_steer || a->rp.set_abs ? " (new inputs)"
 			                                                            : "",
 			         "");
 			attrset(A_BOLD);
@@ -926,7 +889,7 @@ void tui_replay_draw(tui_app *a)
 			attrset(A_NORMAL);
 		}
 	}
-	if (R.ovl)
+	if (a->rp.ovl)
 		draw_overlay(a);
 }
 
@@ -934,40 +897,30 @@ void tui_replay_after_refresh(tui_app *a)
 {
 	char pos[32];
 
-	(void)a;
-	if (!R.ovl || !R.ovl_sixel || R.ovl_drawn)
+	if (!a->rp.ovl || !a->rp.ovl_sixel || a->rp.ovl_drawn)
 		return;
 	/* the picture below the overlay's title row (cursor addressing: 1-based) */
 	snprintf(pos, sizeof pos, "\0337\033[%d;%dH", 3, 2);
 	if (write_all_fd(STDOUT_FILENO, pos, strlen(pos)) == 0 &&
-	    write_all_fd(STDOUT_FILENO, R.ovl, R.ovl_len) == 0)
+	    write_all_fd(STDOUT_FILENO, a->rp.ovl, a->rp.ovl_len) == 0)
 		write_all_fd(STDOUT_FILENO, "\0338", 2);
-	R.ovl_drawn = 1;
+	a->rp.ovl_drawn = 1;
 }
 
-int tui_replay_plots_running(void)
-{
-	int n = 0;
-
-	for (int i = 0; i < MAX_PLOTS; i++)
-		n += R.child[i].pid > 0;
-	return n;
-}
-
-void tui_replay_free(void)
+void tui_replay_free(tui_app *a)
 {
 	for (int j = 0; j < 2; j++) {
-		sim_snapring_free(R.snaps[j]);
-		R.snaps[j] = NULL;
+		sim_snapring_free(a->rp.snaps[j]);
+		a->rp.snaps[j] = NULL;
 	}
 	for (int i = 0; i < MAX_PLOTS; i++)
-		if (R.child[i].pid > 0) {
-			close(R.child[i].fd);
-			if (R.child[i].ovl[0]) {
-				unlink(R.child[i].ovl);
-				cleanup_forget(R.child[i].ovl_id);
+		if (a->rp.child[i].pid > 0) {
+			close(a->rp.child[i].fd);
+			if (a->rp.child[i].ovl[0]) {
+				unlink(a->rp.child[i].ovl);
+				cleanup_forget(a->rp.child[i].ovl_id);
 			}
 		}
-	free(R.ovl);
-	R.ovl = NULL;
+	free(a->rp.ovl);
+	a->rp.ovl = NULL;
 }

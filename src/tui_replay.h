@@ -1,14 +1,15 @@
 /*
- * tui_replay.h - the dashboard's time machine (issue 15), private to the
+ * tui_replay.h - the dashboard's time machine, private to the
  * dashboard: replay of the record (scrubbing every panel back and forth),
  * branching the run(s) at the scrubbed instant through the snapshots of
  * sim.h, and the plots shown inside the terminal (gnuplot's dumb or sixel
  * terminal) with the PNG written beside them.  src/tui_replay.c; tui.c
- * and tui_view.c call these hooks and nothing else of it.
+ * alone calls these hooks, and nothing else of it.
  *
  * Hooks, in the order the dashboard calls them:
- *   tui_replay_option(value)   --plots sixel|text|png|window (0, or -1: bad)
- *   tui_replay_probe()         before curses starts: asks the terminal for
+ *   tui_replay_option(value, &mode) --plots sixel|text|png|window (0, or
+ *                              -1: bad), the mode for tui_app.rp.mode
+ *   tui_replay_probe(a)        before curses starts: asks the terminal for
  *                              sixel (DA1) unless --plots says what to use
  *   tui_replay_poll(a)         every loop pass, before the runs advance:
  *                              attaches a snapshot ring to every new sim,
@@ -16,11 +17,12 @@
  *                              change, reaps finished plot children
  *   tui_replay_key(a, ch)      first look at every key: 1 when it was the
  *                              replay's, the overlay's or a plot key
- *   tui_replay_state(a)        "REPLAY" for the status line, or NULL
  *   tui_replay_draw(a)         after the dashboard's drawing, before
  *                              refresh(): the replay line, the overlay
  *   tui_replay_after_refresh(a) after refresh(): the sixel picture, if any
- *   tui_replay_free()          at the end
+ *   tui_replay_free(a)         at the end
+ * Its state is tui_app.rp (tui_app.h); what the status line reads of it,
+ * tui_app.c answers (tui_app_replay_state, tui_app_plots_running).
  */
 #ifndef ABSIM_TUI_REPLAY_H
 #define ABSIM_TUI_REPLAY_H
@@ -37,15 +39,12 @@
 /* Larger replay steps (<, >, PgUp, PgDn), simulated seconds. */
 #define TUI_REPLAY_BIG_S 0.1
 
-int tui_replay_option(const char *value);
-void tui_replay_probe(void);
+int tui_replay_option(const char *value, plots_mode *mode);
+void tui_replay_probe(tui_app *a);
 void tui_replay_poll(tui_app *a);
 int tui_replay_key(tui_app *a, int ch);
-const char *tui_replay_state(const tui_app *a);
 void tui_replay_draw(tui_app *a);
 void tui_replay_after_refresh(tui_app *a);
-void tui_replay_free(void);
-/* Plot children still drawing (the status line's "plotting N"). */
-int tui_replay_plots_running(void);
+void tui_replay_free(tui_app *a);
 
 #endif

@@ -13,7 +13,6 @@
 
 #include "abs.h"
 #include "tui_app.h"
-#include "tui_replay.h"
 
 /* ---- colours and attributes -------------------------------------------- */
 
@@ -209,7 +208,7 @@ static void draw_status(tui_app *a)
 	st.preset = r->preset;
 	st.t_s = view_t(r);
 	st.speed = tui_speed_label(a->speed_idx);
-	st.state = tui_replay_state(a) ? tui_replay_state(a) : run_state(a, r);
+	st.state = tui_app_replay_state(a) ? tui_app_replay_state(a) : run_state(a, r);
 	st.mu = p->mu;
 	st.pedal_kgf = p->maneuver.pedal_kgf;
 	st.steer_deg = tui_steer_now_deg(r->s);
@@ -724,18 +723,53 @@ static double focus_s_per_col(double tick_s, int w)
 	return fmax(n, 1.0) * tick_s;
 }
 
+/* The focus view's valve and phase rows at y, y + 1: one column per spc
+ * seconds from t0, the valve and the phase that matter in it. */
+static void focus_codes(const tui_app *a, const tui_run *run, int k, size_t i0, size_t iv,
+                        double t0, double spc, int y, int x, int lab, int w)
+{
+	static const char valve_ch[5] = { 'A', 'F', 'S', 'H', 'D' };
+	size_t i = i0;
+
+	put(y, x, lab, A_BOLD, "valve");
+	put(y + 1, x, lab, A_BOLD, "phase");
+	for (int col = 0; col < w; col++) {
+		double ce = t0 + (col + 1) * spc;
+		int vals[64], phs[64];
+		size_t n = 0;
+
+		while (i <= iv && i < ring_count(run->rg) && ring_at(run->rg, i)->t_s < ce) {
+			const sim_sample *s = ring_at(run->rg, i);
+
+			if (n < 64) {
+				vals[n] = s->w[k].valve;
+				phs[n] = s->w[k].phase;
+				n++;
+			}
+			i++;
+		}
+		if (n) {
+			int v = tui_column_pick(vals, n, "43210"), ph_c = tui_column_pick(phs, n, "43521");
+
+			if (phs[n - 1] != 0 && v >= 0 && v < 5)
+				mvaddch(y, x + lab + col, (chtype)valve_ch[v]);
+			if (ph_c > 0)
+				mvaddch(y + 1, x + lab + col, (chtype)('0' + ph_c) | phase_attr(a, ph_c));
+		}
+	}
+}
+
 /* Stacked traces of wheel k of run j over the last focus_s_per_col x width
  * seconds: slip with its threshold, wheel acceleration with -a / +a,
  * pressures, valve command and phase, one column per 2 or 3 ticks. */
 static void draw_focus(tui_app *a, int j, int k, tui_rect r)
 {
-	static const char valve_ch[5] = { 'A', 'F', 'S', 'H', 'D' };
 	const int lab = 8;
 	const tui_run *run = &a->run[j];
 	const absim_params *p = sim_params(run->s);
 	size_t iv = view_index(run), i0, i, m;
 	const sim_sample *c = tui_run_view(run);
-	int w = r.w - lab, avail = r.h - 3, hs, ha, hp, col, y;
+	int w = r.w - lab, avail = r.h - 3, hs, ha, hp, y;
 	double t1, t0, g = ABSIM_G, adec = p->abs.a_dec_g, aacc = p->abs.a_acc_g;
 	double alo = -2.0 * adec, ahi = 2.0 * aacc, plo = 0, phi = run->p_scale_Pa / 1e6;
 	double aw, thr = k < 2 ? c->slip_thr_front : c->slip_thr_rear;
@@ -818,35 +852,7 @@ static void draw_focus(tui_app *a, int j, int k, tui_rect r)
 	trace_labels(y, r.x, hp, "MPa", phi, plo);
 	draw_grid(a, gp, y, r.x + lab);
 	y += hp;
-	put(y, r.x, lab, A_BOLD, "valve");
-	put(y + 1, r.x, lab, A_BOLD, "phase");
-	/* one column per spc seconds: the valve and phase that matter */
-	i = i0;
-	for (col = 0; col < w; col++) {
-		double ce = t0 + (col + 1) * spc;
-		int vals[64], phs[64];
-		size_t n = 0;
-
-		while (i <= iv && i < ring_count(run->rg) && ring_at(run->rg, i)->t_s < ce) {
-			const sim_sample *s = ring_at(run->rg, i);
-
-			if (n < 64) {
-				vals[n] = s->w[k].valve;
-				phs[n] = s->w[k].phase;
-				n++;
-			}
-			i++;
-		}
-		if (n) {
-			int v = tui_column_pick(vals, n, "43210"), ph_c = tui_column_pick(phs, n, "43521");
-
-			if (phs[n - 1] != 0 && v >= 0 && v < 5)
-				mvaddch(y, r.x + lab + col, (chtype)valve_ch[v]);
-			if (ph_c > 0)
-				mvaddch(y + 1, r.x + lab + col,
-				        (chtype)('0' + ph_c) | phase_attr(a, ph_c));
-		}
-	}
+	focus_codes(a, run, k, i0, iv, t0, spc, y, r.x, lab, w);
 }
 
 /* ---- the event log ----------------------------------------------------- */
@@ -906,13 +912,13 @@ static void draw_cstatus(const tui_app *a)
 	if (a->C.cols >= 100)
 		snprintf(line, sizeof line, "compare  t=%7.3f s  %-5s  %-5s  mu %.2f  pedal %3.0f kgf  "
 		         "steer %+.2f deg  keys: %s (Tab)", t, tui_speed_label(a->speed_idx),
-		         tui_replay_state(a) ? tui_replay_state(a)
+		         tui_app_replay_state(a) ? tui_app_replay_state(a)
 		         : state_run ? (a->paused ? "PAUSE" : "RUN") : "STOP", p->mu,
 		         p->maneuver.pedal_kgf, tui_steer_now_deg(r->s), keys);
 	else
 		snprintf(line, sizeof line, "compare t=%6.3fs %-5s %-5s mu=%.2f pedal=%.0fkgf "
 		         "steer=%+.2fdeg keys=%s", t, tui_speed_label(a->speed_idx),
-		         tui_replay_state(a) ? tui_replay_state(a)
+		         tui_app_replay_state(a) ? tui_app_replay_state(a)
 		         : state_run ? (a->paused ? "PAUSE" : "RUN") : "STOP", p->mu,
 		         p->maneuver.pedal_kgf, tui_steer_now_deg(r->s), keys);
 	attrset(at);
@@ -969,7 +975,7 @@ static void draw_cwheel(const tui_app *a, int j, int k)
 static void draw_compare(tui_app *a)
 {
 	/* replaying: the panels of the scrubbed instant, not the result */
-	int j, k, done = a->run[0].done && a->run[1].done && !tui_replay_state(a);
+	int j, k, done = a->run[0].done && a->run[1].done && !tui_app_replay_state(a);
 	tui_rect left = a->C.left, right = a->C.right;
 
 	draw_cstatus(a);
@@ -1022,7 +1028,7 @@ static int draw_road(const tui_app *a, tui_rect r)
 
 static void draw_msg(const tui_app *a, tui_rect r)
 {
-	int running = tui_replay_plots_running();
+	int running = tui_app_plots_running(a);
 	if (a->msg[0] && tui_now_s() < a->msg_until)
 		put(r.y, r.x, r.w, pair_attr(a, a->msg_pair) | A_BOLD, a->msg);
 	else if (!a->run[0].done && draw_road(a, r))
@@ -1171,7 +1177,7 @@ static void draw_single(tui_app *a)
 	}
 	left = a->L.eig;
 	left.h += a->L.eigplot.h;
-	if (a->run[0].done && !tui_replay_state(a)) {
+	if (a->run[0].done && !tui_app_replay_state(a)) {
 		draw_result(a, left);
 	} else {
 		draw_eig(a);
@@ -1190,26 +1196,23 @@ static void draw_single(tui_app *a)
 
 void tui_draw(tui_app *a)
 {
-	double t0 = tui_now_s();
-
 	erase();
 	if (a->small) {
 		draw_too_small(a);
-	} else {
-		if (a->nrun == 2)
-			draw_compare(a);
-		else
-			draw_single(a);
-		draw_msg(a, a->L.msg);
-		draw_help_line(a, a->L.help);
-		tui_replay_draw(a);
-		if (a->help)
-			draw_help_overlay(a);
+		return;
 	}
-	refresh();
-	tui_replay_after_refresh(a);
-	a->draw_ms += 0.1 * (1e3 * (tui_now_s() - t0) - a->draw_ms);
-	a->dirty = 0;
+	if (a->nrun == 2)
+		draw_compare(a);
+	else
+		draw_single(a);
+	draw_msg(a, a->L.msg);
+	draw_help_line(a, a->L.help);
+}
+
+void tui_draw_help(tui_app *a)
+{
+	if (!a->small && a->help)
+		draw_help_overlay(a);
 }
 
 /* Lay out for the current terminal size. */
