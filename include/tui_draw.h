@@ -154,6 +154,9 @@ typedef struct {
 	double pedal_kgf;       /* driver's pedal force setting               */
 	double steer_deg;       /* road-wheel angle in use                    */
 	const char *abs_mode;   /* "off", "fixed", "variable"                 */
+	double mu_right;        /* NaN: one level, mu; else mu is the left
+	                           side's and this the right side's ("mu
+	                           0.80|0.30")                                */
 } tui_status;
 
 /* Compose the status line into buf, at most width characters (and < len):

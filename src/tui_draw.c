@@ -346,6 +346,7 @@ int tui_status_line(char *buf, size_t len, int width, const tui_status *st)
 	char rest[256];
 	const char *pre = st->preset ? st->preset : "";
 	int plen = (int)strlen(pre), rlen, avail, n;
+	char mu[24];
 
 	if (len == 0)
 		return 0;
@@ -353,17 +354,21 @@ int tui_status_line(char *buf, size_t len, int width, const tui_status *st)
 		width = (int)len - 1;
 	if (width < 0)
 		width = 0;
+	if (isnan(st->mu_right))
+		snprintf(mu, sizeof mu, "%.2f", st->mu);
+	else
+		snprintf(mu, sizeof mu, "%.2f|%.2f", st->mu, st->mu_right);
 	rlen = snprintf(rest, sizeof rest,
-	                "t=%7.3f s  %-5s  %-5s  mu %.2f  pedal %3.0f kgf  steer %+.2f deg  ABS %s",
-	                st->t_s, st->speed, st->state, st->mu, st->pedal_kgf,
+	                "t=%7.3f s  %-5s  %-5s  mu %s  pedal %3.0f kgf  steer %+.2f deg  ABS %s",
+	                st->t_s, st->speed, st->state, mu, st->pedal_kgf,
 	                st->steer_deg, st->abs_mode);
 	if (plen + 2 + rlen <= width) {
 		n = snprintf(buf, len, "%s  %s", pre, rest);
 		return n;
 	}
 	rlen = snprintf(rest, sizeof rest,
-	                "t=%6.3fs %-5s %-5s mu=%.2f pedal=%.0fkgf steer=%+.2fdeg ABS=%s",
-	                st->t_s, st->speed, st->state, st->mu, st->pedal_kgf,
+	                "t=%6.3fs %-5s %-5s mu=%s pedal=%.0fkgf steer=%+.2fdeg ABS=%s",
+	                st->t_s, st->speed, st->state, mu, st->pedal_kgf,
 	                st->steer_deg, st->abs_mode);
 	if (rlen >= (int)sizeof rest)
 		rlen = (int)sizeof rest - 1;

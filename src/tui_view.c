@@ -197,6 +197,39 @@ static int wheel_state(const tui_run *r, const sim_sample *c, int k, char *buf, 
 
 /* ---- one run: status, vehicle, wheels, car, eigenvalues ---------------- */
 
+/* The road-wheel steer in use (degrees): the recorded one in a replay or
+ * while the path driver steers, else the setting the keys change (the run
+ * takes it at its next tick). */
+static double steer_in_use_deg(const tui_run *r)
+{
+	if (r->view >= 0 || sim_params(r->s)->driver.mode == DRIVER_PATH)
+		return tui_run_view(r)->delta_rad * 180.0 / M_PI;
+	return tui_steer_now_deg(r->s);
+}
+
+/* The road's base level under each side: *left (the one level when the
+ * sides are alike), and the right side's, or NaN when it is the same. */
+static double road_mu_sides(const absim_params *p, double *left)
+{
+	double l = isnan(p->road.mu_left) ? p->mu : p->road.mu_left;
+	double r = isnan(p->road.mu_right) ? p->mu : p->road.mu_right;
+
+	*left = l;
+	return r == l ? NAN : r;
+}
+
+/* "0.30", or "0.80|0.30" (left|right) on a split road. */
+static const char *mu_text(char *buf, size_t len, const absim_params *p)
+{
+	double l, r = road_mu_sides(p, &l);
+
+	if (isnan(r))
+		snprintf(buf, len, "%.2f", l);
+	else
+		snprintf(buf, len, "%.2f|%.2f", l, r);
+	return buf;
+}
+
 static void draw_status(tui_app *a)
 {
 	const tui_run *r = &a->run[0];
@@ -209,9 +242,9 @@ static void draw_status(tui_app *a)
 	st.t_s = view_t(r);
 	st.speed = tui_speed_label(a->speed_idx);
 	st.state = tui_app_replay_state(a) ? tui_app_replay_state(a) : run_state(a, r);
-	st.mu = p->mu;
+	st.mu_right = road_mu_sides(p, &st.mu);
 	st.pedal_kgf = p->maneuver.pedal_kgf;
-	st.steer_deg = tui_steer_now_deg(r->s);
+	st.steer_deg = steer_in_use_deg(r);
 	st.abs_mode = abs_mode_name(p->abs.mode);
 	tui_status_line(line, sizeof line, a->L.cols, &st);
 	attrset(at);
@@ -905,22 +938,24 @@ static void draw_cstatus(const tui_app *a)
 	const absim_params *p = sim_params(r->s);
 	attr_t at = a->color ? pair_attr(a, CP_STATUS) : A_REVERSE;
 	const char *keys = a->target < 0 ? "A+B" : a->target == 0 ? "A" : "B";
-	char line[256];
+	char line[256], mu[24];
 	double t = fmax(view_t(&a->run[0]), view_t(&a->run[1]));
 	int state_run = !a->run[0].done || !a->run[1].done;
 
+	mu_text(mu, sizeof mu, p);
+
 	if (a->C.cols >= 100)
-		snprintf(line, sizeof line, "compare  t=%7.3f s  %-5s  %-5s  mu %.2f  pedal %3.0f kgf  "
+		snprintf(line, sizeof line, "compare  t=%7.3f s  %-5s  %-5s  mu %s  pedal %3.0f kgf  "
 		         "steer %+.2f deg  keys: %s (Tab)", t, tui_speed_label(a->speed_idx),
 		         tui_app_replay_state(a) ? tui_app_replay_state(a)
-		         : state_run ? (a->paused ? "PAUSE" : "RUN") : "STOP", p->mu,
-		         p->maneuver.pedal_kgf, tui_steer_now_deg(r->s), keys);
+		         : state_run ? (a->paused ? "PAUSE" : "RUN") : "STOP", mu,
+		         p->maneuver.pedal_kgf, steer_in_use_deg(r), keys);
 	else
-		snprintf(line, sizeof line, "compare t=%6.3fs %-5s %-5s mu=%.2f pedal=%.0fkgf "
+		snprintf(line, sizeof line, "compare t=%6.3fs %-5s %-5s mu=%s pedal=%.0fkgf "
 		         "steer=%+.2fdeg keys=%s", t, tui_speed_label(a->speed_idx),
 		         tui_app_replay_state(a) ? tui_app_replay_state(a)
-		         : state_run ? (a->paused ? "PAUSE" : "RUN") : "STOP", p->mu,
-		         p->maneuver.pedal_kgf, tui_steer_now_deg(r->s), keys);
+		         : state_run ? (a->paused ? "PAUSE" : "RUN") : "STOP", mu,
+		         p->maneuver.pedal_kgf, steer_in_use_deg(r), keys);
 	attrset(at);
 	mvhline(0, 0, ' ' | at, a->C.cols);
 	mvaddnstr(0, 0, line, a->C.cols);

@@ -311,7 +311,7 @@ static void test_frame_clock(void **state)
 static void test_status_line(void **state)
 {
 	char b[256];
-	tui_status st = { "default", 3.45, "1x", "RUN", 0.3, 30.0, 1.7106, "variable" };
+	tui_status st = { "default", 3.45, "1x", "RUN", 0.3, 30.0, 1.7106, "variable", NAN };
 	int n;
 
 	(void)state;
@@ -332,6 +332,18 @@ static void test_status_line(void **state)
 	assert_non_null(strstr(b, "mu=0.30"));
 	assert_non_null(strstr(b, "pedal=30kgf"));
 	assert_non_null(strstr(b, "ABS=variable"));
+
+	/* split mu: both levels, left | right, in either form */
+	st.mu = 0.8;
+	st.mu_right = 0.3;
+	tui_status_line(b, sizeof b, 100, &st);
+	assert_non_null(strstr(b, "mu 0.80|0.30  pedal"));
+	n = tui_status_line(b, sizeof b, 80, &st);
+	assert_true(n <= 80);
+	assert_non_null(strstr(b, "mu=0.80|0.30 pedal"));
+	assert_non_null(strstr(b, "ABS=variable"));
+	st.mu = 0.3;
+	st.mu_right = NAN;
 
 	/* a long preset name is shortened first, every other field stays */
 	st.preset = "fig3-11c-variable-threshold-on-a-slippery-road";
