@@ -1,6 +1,5 @@
 /*
- * cli.c - the headless front end: absim run, show, presets, and the
- * parameter loading shared by every command.
+ * cli.c - the headless front end: absim run, show, presets.
  */
 #include <errno.h>
 #include <math.h>
@@ -13,71 +12,11 @@
 #include "opts.h"
 #include "outfile.h"
 #include "preset.h"
-#include "record.h"
-#include "sim.h"
+#include "run.h"
 #include "summary.h"
 #include "tire.h"
-
-void cli_error(const char *fmt, ...)
-{
-	va_list ap;
-
-	fputs("absim: ", stderr);
-	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
-	va_end(ap);
-	fputc('\n', stderr);
-}
-
-static void preset_name_of(const char *path, char *out, size_t len)
-{
-	const char *b = strrchr(path, '/');
-	b = b ? b + 1 : path;
-	snprintf(out, len, "%s", b);
-	size_t n = strlen(out);
-	if (n > 4 && strcmp(out + n - 4, ".ini") == 0)
-		out[n - 4] = 0;
-}
-
-int cli_load_params_opts(const char *preset, const char *const *sets, int nsets,
-                         const char *const *opt_sets, const char *const *opt_names,
-                         int nopts, absim_params *p, char *name_out, size_t namelen)
-{
-	char path[4096], err[1024];
-	preset_origin *o = malloc(sizeof *o);
-	int rc = EXIT_USAGE;
-
-	if (!o) {
-		cli_error("out of memory");
-		return EXIT_SIM;
-	}
-	if (preset_resolve(preset, path, sizeof path, err, sizeof err) != 0)
-		goto fail;
-	if (preset_load_origin(path, p, o, err, sizeof err) != 0)
-		goto fail;
-	for (int i = 0; i < nsets; i++)
-		if (preset_apply_override(p, sets[i], NULL, o, err, sizeof err) != 0)
-			goto fail;
-	for (int i = 0; i < nopts; i++)
-		if (preset_apply_override(p, opt_sets[i], opt_names[i], o, err, sizeof err) != 0)
-			goto fail;
-	if (preset_validate_origin(p, o, err, sizeof err) != 0)
-		goto fail;
-	if (name_out)
-		preset_name_of(path, name_out, namelen);
-	free(o);
-	return 0;
-fail:
-	cli_error("%s", err);
-	free(o);
-	return rc;
-}
-
-int cli_load_params(const char *preset, const char *const *sets, int nsets,
-                    absim_params *p, char *name_out, size_t namelen)
-{
-	return cli_load_params_opts(preset, sets, nsets, NULL, NULL, 0, p, name_out, namelen);
-}
+#include "params_load.h"
+#include "report.h"
 
 /* The option tables (opts.h).  The synopses are those of doc/interface.md. */
 enum { OPT_SET = 1, OPT_CSV, OPT_JSON, OPT_DT_OUT, OPT_QUIET, OPT_KEYS };
@@ -155,11 +94,11 @@ static int parse_common(const opts_command *cmd, common_args *ca, int argc, char
 		}
 	}
 	if (extra) {
-		cli_error("%s: more than one preset ('%s' and '%s')", cmd->name, ca->preset, extra);
+		report_error("%s: more than one preset ('%s' and '%s')", cmd->name, ca->preset, extra);
 		return OPTS_ERROR;
 	}
 	if (!ca->preset) {
-		cli_error("%s: no preset given", cmd->name);
+		report_error("%s: no preset given", cmd->name);
 		opts_usage(stderr, cmd);
 		return OPTS_ERROR;
 	}
@@ -190,27 +129,6 @@ static int run_take(void *ctx, int id, const char *val)
 	}
 }
 
-typedef struct {
-	outfile *csv;
-	summary *sum;
-	int io_error;
-	int write_failed;       /* the CSV stream has an error: stop, commit says why */
-} run_ctx;
-
-/* One output row; nonzero stops the run (summary_run). */
-static int run_sample(void *ctx, const sim_sample *s)
-{
-	run_ctx *c = ctx;
-
-	if (c->csv) {
-		if (record_csv_write_row(outfile_stream(c->csv), s) != 0)
-			c->io_error = 1;
-		if (ferror(outfile_stream(c->csv)))
-			c->write_failed = 1;
-	}
-	return c->io_error || c->write_failed;
-}
-
 /* Parse: the options and the checks that need no file.  An exit status,
  * or -1 to go on; dtset gets --dt-out as a preset assignment. */
 static int run_parse(int argc, char **argv, common_args *ca, run_args *ra, char *dtset,
@@ -223,17 +141,17 @@ static int run_parse(int argc, char **argv, common_args *ca, run_args *ra, char 
 		return rc;
 	if (csv && json && outfile_same(csv, json)) {
 		if (outfile_is_stdout(csv) && outfile_is_stdout(json))
-			cli_error("run: --csv %s and --json %s cannot both write to standard output",
-			          csv, json);
+			report_error("run: --csv %s and --json %s cannot both write to standard output",
+			             csv, json);
 		else
-			cli_error("run: --csv %s and --json %s name the same file", csv, json);
+			report_error("run: --csv %s and --json %s name the same file", csv, json);
 		return EXIT_USAGE;
 	}
 	if (dtout) {
 		char *end;
 		double v = strtod(dtout, &end);
 		if (end == dtout || *end || !(v > 0) || !isfinite(v)) {
-			cli_error("--dt-out %s: not a positive number of seconds", dtout);
+			report_error("--dt-out %s: not a positive number of seconds", dtout);
 			return EXIT_USAGE;
 		}
 		snprintf(dtset, dtlen, "solver.dt_out_s=%s", dtout);
@@ -241,40 +159,20 @@ static int run_parse(int argc, char **argv, common_args *ca, run_args *ra, char 
 	return -1;
 }
 
-/* Open --csv (with its header) and --json; 0 or EXIT_IO. */
-static int run_open(run_ctx *c, outfile **jf, const run_args *ra)
+/* Open --csv and --json; 0 or EXIT_IO. */
+static int run_open(outfile **cf, outfile **jf, const run_args *ra)
 {
 	char err[1024];
 
-	if (ra->csv) {
-		c->csv = outfile_open(ra->csv, err, sizeof err);
-		if (!c->csv) {
-			cli_error("%s", err);
-			return EXIT_IO;
-		}
-		record_csv_write_header(outfile_stream(c->csv));
+	if (ra->csv && !(*cf = outfile_open(ra->csv, err, sizeof err))) {
+		report_error("%s", err);
+		return EXIT_IO;
 	}
-	if (ra->json) {
-		*jf = outfile_open(ra->json, err, sizeof err);
-		if (!*jf) {
-			cli_error("%s", err);
-			return EXIT_IO;
-		}
+	if (ra->json && !(*jf = outfile_open(ra->json, err, sizeof err))) {
+		report_error("%s", err);
+		return EXIT_IO;
 	}
 	return 0;
-}
-
-/* The run: the first sample, then sim_step until the end or a failure. */
-/* The metrics come from the run's recording grid, not from the rows
- * --dt-out prints (issue 8 finding 6): summary_run keeps the two apart. */
-static sim_status run_loop(sim *s, run_ctx *c)
-{
-	int oom;
-	sim_status st = summary_run(c->sum, s, run_sample, c, &oom);
-
-	if (oom)
-		c->io_error = 1;
-	return st;
 }
 
 /* Commit *o (taken: *o becomes NULL); 0 or EXIT_IO with the message. */
@@ -285,71 +183,58 @@ static int run_commit(outfile **o)
 
 	*o = NULL;
 	if (f && outfile_commit(f, err, sizeof err) != 0) {
-		cli_error("%s", err);
+		report_error("%s", err);
 		return EXIT_IO;
 	}
 	return 0;
 }
 
-/* After the loop: the failures, else the summary into --json, the files
- * committed and the text summary. */
-static int run_report(run_ctx *c, outfile **jf, sim *s, sim_status st, const char *name,
-                      const absim_params *given, const run_args *ra)
+/* After the run: its failure, else the summary into --json, the files
+ * committed and the text summary.  A CSV stream with a write error is
+ * reported by committing it (outfile names the file and the errno). */
+static int run_report(run *r, outfile **cf, outfile **jf, const run_args *ra)
 {
 	FILE *human = outfile_is_stdout(ra->csv) || outfile_is_stdout(ra->json) ? stderr : stdout;
-	sim_stats stats;
+	int rc = run_status(r);
 
-	if (c->write_failed) {
-		run_commit(&c->csv);
-		return EXIT_IO;
+	if (rc) {
+		if (*cf && ferror(outfile_stream(*cf)) && run_commit(cf))
+			return EXIT_IO;
+		report_error("%s: %s", run_name(r), run_error(r));
+		return rc;
 	}
-	if (c->io_error) {
-		cli_error("%s: cannot record the run (out of memory)", name);
-		return EXIT_IO;
-	}
-	if (st < 0) {
-		cli_error("%s: simulation failed: %s: %s", name, sim_strerror(st), sim_error(s));
-		return EXIT_SIM;
-	}
-	sim_get_stats(s, &stats);
-	summary_finish(c->sum, sim_params(s), name, st, &stats, given);
 	if (*jf)
-		summary_write_json(c->sum, outfile_stream(*jf));
-	if (run_commit(&c->csv) || run_commit(jf))
+		summary_write_json(run_summary(r), outfile_stream(*jf));
+	if (run_commit(cf) || run_commit(jf))
 		return EXIT_IO;
 	if (!ra->quiet)
-		summary_write_text(c->sum, human);
+		summary_write_text(run_summary(r), human);
 	return 0;
 }
 
-/* Act: run p, write what the options ask for. */
+/* Act: run p through the pipeline, write what the options ask for. */
 static int run_act(const absim_params *p, const char *name, const run_args *ra)
 {
-	char err[1024];
-	run_ctx c = { NULL, summary_new(), 0, 0 };
-	outfile *jf = NULL;
-	sim *s = NULL;
-	int rc;
+	outfile *cf = NULL, *jf = NULL;
+	run *r = NULL;
+	int rc = run_open(&cf, &jf, ra);
 
-	if (!c.sum) {
-		cli_error("out of memory");
-		rc = EXIT_SIM;
-		goto out;
+	if (rc == 0) {
+		run_desc d = { .params = p, .name = name };
+		run_sinks k = { .csv = cf ? outfile_stream(cf) : NULL };
+
+		r = run_new(&d, &k);
+		if (!r) {
+			report_error("out of memory");
+			rc = EXIT_SIM;
+		} else {
+			run_to_end(r);
+			rc = run_report(r, &cf, &jf, ra);
+		}
 	}
-	s = sim_new(p, err, sizeof err);
-	if (!s) {
-		cli_error("%s: simulation failed: %s", name, err);
-		rc = EXIT_SIM;
-		goto out;
-	}
-	rc = run_open(&c, &jf, ra);
-	if (rc == 0)
-		rc = run_report(&c, &jf, s, run_loop(s, &c), name, p, ra);
-out:
-	sim_free(s);
-	outfile_abort(c.csv);
+	run_free(r);
+	outfile_abort(cf);
 	outfile_abort(jf);
-	summary_free(c.sum);
 	return rc;
 }
 
@@ -367,7 +252,7 @@ int cmd_run(int argc, char **argv)
 	rc = run_parse(argc, argv, &ca, &ra, dtset, sizeof dtset);
 	if (rc < 0) {
 		const char *opt_sets[] = { dtset }, *opt_names[] = { "--dt-out" };
-		rc = cli_load_params_opts(ca.preset, ca.sets, ca.nsets, opt_sets, opt_names,
+		rc = params_load_opts(ca.preset, ca.sets, ca.nsets, opt_sets, opt_names,
 		                          ra.dtout ? 1 : 0, &p, name, sizeof name);
 		if (rc == 0)
 			rc = run_act(&p, name, &ra);
@@ -388,7 +273,7 @@ int cmd_show(int argc, char **argv)
 	if (rc >= 0)
 		goto out;
 	absim_params p;
-	rc = cli_load_params(ca.preset, ca.sets, ca.nsets, &p, NULL, 0);
+	rc = params_load(ca.preset, ca.sets, ca.nsets, &p, NULL, 0);
 	if (rc == 0) {
 		preset_show(stdout, &p);        /* checked at exit (outfile_close_stdio) */
 	}
@@ -437,7 +322,7 @@ int cmd_presets(int argc, char **argv)
 			keys = 1;
 	}
 	if (extra) {
-		cli_error("presets: takes no argument ('%s')", extra);
+		report_error("presets: takes no argument ('%s')", extra);
 		opts_usage(stderr, &cli_presets_command);
 		return EXIT_USAGE;
 	}
@@ -446,7 +331,7 @@ int cmd_presets(int argc, char **argv)
 		return 0;
 	}
 	if (preset_list(stdout, err, sizeof err) != 0) {
-		cli_error("%s", err);
+		report_error("%s", err);
 		return EXIT_IO;
 	}
 	return 0;
