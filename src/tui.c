@@ -52,7 +52,7 @@
 #define STEER_STEP_DEG 0.1
 #define MU_STEP 0.05
 
-enum { OPT_SET = 1, OPT_COMPARE, OPT_COMPARE_ABS, OPT_PLOTS };
+enum { OPT_SET = 1, OPT_COMPARE, OPT_COMPARE_ABS, OPT_PLOTS, OPT_SET_A, OPT_SET_B };
 
 static const opts_spec tui_opts[] = {
 	{ "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE",
@@ -61,6 +61,10 @@ static const opts_spec tui_opts[] = {
 	  "compare mode: run PRESET (A) and preset OTHER (B) side by side" },
 	{ "compare-abs", 0, OPTS_FLAG, OPT_COMPARE_ABS, NULL,
 	  "compare mode: PRESET (A) against itself with ABS off, or fixed (B)" },
+	{ "set-a", 0, OPTS_VALUE, OPT_SET_A, "SECTION.KEY=VALUE",
+	  "compare mode: override a key of run A only, after --set; repeatable" },
+	{ "set-b", 0, OPTS_VALUE, OPT_SET_B, "SECTION.KEY=VALUE",
+	  "compare mode: override a key of run B only, after --set; repeatable" },
 	{ "plots", 0, OPTS_VALUE, OPT_PLOTS, "sixel|text|png|window",
 	  "plot keys: picture in the terminal (sixel, text), the PNG only, or a window" },
 	OPTS_END_TABLE
@@ -68,7 +72,7 @@ static const opts_spec tui_opts[] = {
 
 const opts_command cli_tui_command = {
 	"tui", "[PRESET] [--compare OTHER | --compare-abs] [--plots sixel|text|png|window]\n"
-	"[--set SECTION.KEY=VALUE]...",
+	"[--set SECTION.KEY=VALUE]... [--set-a SECTION.KEY=VALUE]... [--set-b SECTION.KEY=VALUE]...",
 	"The live dashboard of PRESET (default: default) on the terminal.", tui_opts
 };
 
@@ -487,6 +491,13 @@ static void live_abs(tui_app *a)
 		if (!targeted(a, j) || r->done)
 			continue;
 		m = (abs_mode)(((int)sim_params(r->s)->abs.mode + 1) % ABS_NMODES);
+		/* compare mode, one run targeted: when the other run is the one
+		 * without ABS, this one cycles through the ABS modes only (fixed
+		 * against adaptive stays fixed, variable, adaptive, fixed, ...: no
+		 * overshoot through off) */
+		if (m == ABS_OFF && a->nrun == 2 && a->target == j &&
+		    sim_params(a->run[1 - j].s)->abs.mode == ABS_OFF)
+			m = ABS_FIXED;
 		sim_set_abs_mode(r->s, m);
 		tui_run_input(r, "ABS %s", abs_mode_name(m));
 	}
@@ -804,8 +815,10 @@ typedef struct {
 	const char *preset;
 	const char *compare;    /* --compare OTHER, or NULL                  */
 	int compare_abs;        /* --compare-abs                             */
-	const char **sets;
+	const char **sets;      /* --set, then room for --set-a or --set-b   */
 	int nsets;
+	const char **sets_ab[2];/* --set-a, --set-b                          */
+	int nsets_ab[2];
 	plots_mode plots;       /* --plots                                   */
 } tui_args;
 
@@ -866,7 +879,10 @@ static int tui_parse(int argc, char **argv, tui_args *ta)
 				return EXIT_USAGE;
 			}
 		}
-		else
+		else if (c == OPT_SET_A || c == OPT_SET_B) {
+			int j = c == OPT_SET_B;
+			ta->sets_ab[j][ta->nsets_ab[j]++] = val;
+		} else
 			ta->sets[ta->nsets++] = val;
 	}
 	if (extra) {
@@ -875,6 +891,12 @@ static int tui_parse(int argc, char **argv, tui_args *ta)
 	}
 	if (ta->compare && ta->compare_abs) {
 		report_error("tui: --compare and --compare-abs exclude each other");
+		return EXIT_USAGE;
+	}
+	if ((ta->nsets_ab[0] || ta->nsets_ab[1]) && !ta->compare && !ta->compare_abs) {
+		report_error("tui: --set-%s %s: only in compare mode (--compare OTHER or --compare-abs)",
+		             ta->nsets_ab[0] ? "a" : "b", ta->nsets_ab[0] ? ta->sets_ab[0][0]
+		                                                         : ta->sets_ab[1][0]);
 		return EXIT_USAGE;
 	}
 	if (!ta->preset)
@@ -981,33 +1003,71 @@ static void tui_free(tui_app *a)
 	free(a);
 }
 
+/* --set-a / --set-b j (0 A, 1 B): ta->sets followed by them, in
+ * ta->sets (which has room for every argument). */
+static int sets_for(tui_args *ta, int j)
+{
+	for (int i = 0; i < ta->nsets_ab[j]; i++)
+		ta->sets[ta->nsets + i] = ta->sets_ab[j][i];
+	return ta->nsets + ta->nsets_ab[j];
+}
+
+/* The parameters of run A (pa) and, in compare mode, run B (pb): the
+ * preset(s), --set, then --set-a or --set-b; B of --compare-abs is A's
+ * preset with --set, ABS off or fixed, then --set-b.  0 or an exit status
+ * with the message. */
+static int tui_params(tui_args *ta, absim_params *pa, char *name, size_t nlen,
+                      absim_params *pb, char *other, size_t olen)
+{
+	absim_params base;
+	char err[1024];
+	int rc;
+
+	rc = params_load(ta->preset, ta->sets, sets_for(ta, 0), pa, name, nlen);
+	if (rc == 0 && ta->compare)
+		rc = params_load(ta->compare, ta->sets, sets_for(ta, 1), pb, other, olen);
+	if (rc || !ta->compare_abs)
+		return rc;
+	rc = params_load(ta->preset, ta->sets, ta->nsets, &base, NULL, 0);
+	if (rc)
+		return rc;
+	compare_abs_params(&base, pb);
+	snprintf(other, olen, "%s", name);
+	for (int i = 0; i < ta->nsets_ab[1]; i++)
+		if (preset_apply_set(pb, ta->sets_ab[1][i], err, sizeof err) != 0) {
+			report_error("--set-b %s: %s", ta->sets_ab[1][i], err);
+			return EXIT_USAGE;
+		}
+	if (preset_validate(pb, err, sizeof err) != 0) {
+		report_error("--set-b: run B: %s", err);
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
 int cmd_tui(int argc, char **argv)
 {
-	tui_args ta = { NULL, NULL, 0, NULL, 0, PM_AUTO };
+	tui_args ta = { NULL, NULL, 0, NULL, 0, { NULL, NULL }, { 0, 0 }, PM_AUTO };
 	absim_params pa, pb;
 	char name[256], other[256];
 	int rc;
 	tui_app *a;
 
 	ta.sets = calloc((size_t)argc + 1, sizeof *ta.sets);
-	if (!ta.sets) {
+	ta.sets_ab[0] = calloc((size_t)argc + 1, sizeof *ta.sets);
+	ta.sets_ab[1] = calloc((size_t)argc + 1, sizeof *ta.sets);
+	if (!ta.sets || !ta.sets_ab[0] || !ta.sets_ab[1]) {
 		report_error("out of memory");
-		return EXIT_SIM;
+		rc = EXIT_SIM;
+	} else {
+		rc = tui_parse(argc, argv, &ta);    /* -1: go on */
 	}
-	rc = tui_parse(argc, argv, &ta);
-	if (rc >= 0) {
-		free(ta.sets);
-		return rc;
-	}
-	rc = params_load(ta.preset, ta.sets, ta.nsets, &pa, name, sizeof name);
-	if (rc == 0 && ta.compare)
-		rc = params_load(ta.compare, ta.sets, ta.nsets, &pb, other, sizeof other);
-	if (rc == 0 && ta.compare_abs) {
-		compare_abs_params(&pa, &pb);
-		snprintf(other, sizeof other, "%s", name);
-	}
+	if (rc < 0 && (rc = tui_params(&ta, &pa, name, sizeof name, &pb, other, sizeof other)) == 0)
+		rc = -1;            /* loaded: on to the dashboard */
 	free(ta.sets);
-	if (rc)
+	free(ta.sets_ab[0]);
+	free(ta.sets_ab[1]);
+	if (rc >= 0)
 		return rc;
 	a = calloc(1, sizeof *a);
 	if (!a) {

@@ -35,7 +35,7 @@ done
 # every option of every command is in the top-level help, and each has a
 # case below (a new option without one fails here)
 CASES="run:--set run:--csv run:--json run:--dt-out run:--quiet show:--set presets:--keys
-tui:--set tui:--compare tui:--compare-abs tui:--plots plot:--from plot:--kind plot:--label plot:--out plot:--size plot:--term
+tui:--set tui:--compare tui:--compare-abs tui:--set-a tui:--set-b tui:--plots plot:--from plot:--kind plot:--label plot:--out plot:--size plot:--term
 plot:--script plot:--set plot:--xrange plot:--yrange
 plot:--x plot:--y plot:--z plot:--by plot:--diff
 sweep:--vary sweep:--cases sweep:--design sweep:--samples sweep:--seed sweep:--jobs
@@ -93,6 +93,10 @@ check "tui --compare-abs parses (the error is the terminal)" 'grep -q "needs a t
 check "tui --compare-abs=1: exit 2" '[ $? -eq 2 ] && grep -q -- "--compare-abs takes no value" "$T/err"'
 "$ABSIM" tui fig3-7-abs --compare-abs --compare fig3-7 < /dev/null 2> "$T/err"
 check "tui --compare with --compare-abs: exit 2" '[ $? -eq 2 ] && grep -q "exclude each other" "$T/err"'
+expect_rc=2 form "tui --set-a (no terminal: parsed, then refused)" --set-a abs.mode=adaptive - -- tui fig3-7-abs --compare-abs
+expect_rc=2 form "tui --set-b (no terminal: parsed, then refused)" --set-b abs.mode=adaptive - -- tui fig3-7-abs --compare-abs
+"$ABSIM" tui fig3-7-abs --set-b abs.mode=adaptive < /dev/null 2> "$T/err"
+check "tui --set-b without compare mode: exit 2, named" '[ $? -eq 2 ] && grep -q -- "--set-b abs.mode=adaptive: only in compare mode" "$T/err"'
 "$ABSIM" tui fig3-7-abs --plots=text < /dev/null 2> "$T/err"
 check "tui --plots=text parses (the error is the terminal)" 'grep -q "needs a terminal" "$T/err"'
 "$ABSIM" tui fig3-7-abs --plots=jpeg < /dev/null 2> "$T/err"
