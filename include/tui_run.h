@@ -101,6 +101,15 @@ size_t tui_events_find_time(const tui_events *ev, double t_s);
 const tui_event *tui_events_first(const tui_events *ev, int wheel, tui_event_kind kind);
 const char *tui_event_kind_name(tui_event_kind k);
 
+/* ---- phases ------------------------------------------------------------ */
+
+/* Phases a controller of the run may name: 0 (no ABS) .. TUI_NPHASES - 1. */
+#define TUI_NPHASES 6
+/* The controller's own name of phase ph of a run with parameters p
+ * ("build", "dump", "reaccel", ...): the one place the dashboard (panels,
+ * help, event log) takes a phase's name from. */
+const char *tui_phase_name(const absim_params *p, int ph);
+
 /* ---- one run ----------------------------------------------------------- */
 
 typedef struct {
@@ -138,6 +147,8 @@ sim_status tui_run_step(tui_run *r);
 void tui_run_input(tui_run *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 const summary_values *tui_run_result(const tui_run *r);
 const sim_sample *tui_run_view(const tui_run *r);
+/* tui_phase_name() of the run's controller. */
+const char *tui_run_phase_name(const tui_run *r, int ph);
 /* The stability verdict (with hysteresis, tui_draw.h) at the view sample:
  * the live one, or for a view into the record the verdict replayed over
  * the kept samples up to it. */

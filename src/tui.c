@@ -555,6 +555,16 @@ static int view_key(tui_app *a, int ch)
 		break;
 	case 'L':
 		a->show_log = !a->show_log;
+		if (a->focus >= 0)  /* the focus view covers the log's place */
+			set_msg(a, 0, "event log %s: it shows when the wheel focus is off (0)",
+			        a->show_log ? "on" : "off");
+		break;
+	case 'f':
+		if (a->focus < 0) {
+			set_msg(a, CP_YELLOW, "f: the next trace of the wheel focus (1-4 first)");
+			break;
+		}
+		a->focus_trace = (a->focus_trace + 1) % FOCUS_NTRACES;
 		break;
 	case 'e':
 		export_csv(a);

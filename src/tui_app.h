@@ -31,6 +31,8 @@
 #define STRIP_S_PER_COL 0.2      /* strip chart: simulated seconds a column */
 #define FOCUS_S_PER_COL 0.01     /* focus traces: at least 2 ticks of 5 ms a column */
 #define FOCUS_MIN_S 1.0          /* focus traces: at least this much history  */
+#define FOCUS_MIN_ROWS 4         /* focus traces: rows of each trace at least  */
+enum { FOCUS_SLIP = 0, FOCUS_AW, FOCUS_P, FOCUS_NTRACES };
 
 enum {
 	CP_STATUS = 1, CP_GREEN, CP_YELLOW, CP_RED, CP_CYAN, CP_MAGENTA, CP_BLUE,
@@ -97,6 +99,7 @@ typedef struct {
 	int help;               /* 0 off, 1 keys, 2 reading the screen      */
 	int eig_history;        /* 0 root locus, 1 Re(eig) against time     */
 	int focus;              /* -1 off, else the wheel in focus          */
+	int focus_trace;        /* the first focus trace shown (f cycles)   */
 	int show_log;           /* the event log instead of a strip chart   */
 	int dirty;
 	tui_grid *g_eig, *g_strip[2], *g_focus[3];

@@ -80,7 +80,7 @@ const tui_event *tui_events_first(const tui_events *ev, int wheel, tui_event_kin
 const char *tui_event_kind_name(tui_event_kind k)
 {
 	static const char *const names[TUI_EV_KINDS] = {
-		"brake", "dump", "hold", "reapply", "lock", "release", "passive", "input", "end",
+		"brake", "dump", "reaccel", "reapply", "lock", "release", "passive", "input", "end",
 		"plot"
 	};
 
@@ -116,12 +116,15 @@ void tui_events_observe(tui_events *ev, const sim_sample *smp, const absim_param
 		int ph = w->phase, pas;
 
 		if (ph != ev->phase[k]) {
+			char text[32];
+
+			snprintf(text, sizeof text, "%s (%d)", tui_phase_name(p, ph), ph);
 			if (ph == ABS_PHASE_DUMP)
-				tui_events_add(ev, smp->t_s, k, TUI_EV_DUMP, "dump (3)");
+				tui_events_add(ev, smp->t_s, k, TUI_EV_DUMP, text);
 			else if (ph == ABS_PHASE_REACCEL)
-				tui_events_add(ev, smp->t_s, k, TUI_EV_HOLD, "hold (4)");
+				tui_events_add(ev, smp->t_s, k, TUI_EV_HOLD, text);
 			else if (ph == ABS_PHASE_REAPPLY)
-				tui_events_add(ev, smp->t_s, k, TUI_EV_REAPPLY, "reapply (5)");
+				tui_events_add(ev, smp->t_s, k, TUI_EV_REAPPLY, text);
 			ev->phase[k] = ph;
 		}
 		if (!ev->locked[k] && w->omega_radps <= TUI_EV_LOCK_RADPS) {
@@ -138,6 +141,14 @@ void tui_events_observe(tui_events *ev, const sim_sample *smp, const absim_param
 			tui_events_add(ev, smp->t_s, k, TUI_EV_PASSIVE, "ABS passive");
 		ev->passive[k] = pas;
 	}
+}
+
+/* ---- phases ------------------------------------------------------------ */
+
+const char *tui_phase_name(const absim_params *p, int ph)
+{
+	(void)p;                /* one phase table for every built-in mode */
+	return abs_phase_name((abs_phase)ph);
 }
 
 /* ---- one run ----------------------------------------------------------- */
@@ -347,4 +358,9 @@ tui_stab tui_run_verdict(const tui_run *r)
 		tui_verdict_update(&v, &s->stab, s->t_stab_s, s->V_mps);
 	}
 	return v.shown;
+}
+
+const char *tui_run_phase_name(const tui_run *r, int ph)
+{
+	return tui_phase_name(sim_params(r->s), ph);
 }

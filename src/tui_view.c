@@ -191,7 +191,7 @@ static int wheel_state(const tui_run *r, const sim_sample *c, int k, char *buf, 
 	if (!c->braking || w->p_line_Pa < p->abs.P_arm_Pa || w->V_mps < p->abs.V_min_mps)
 		snprintf(buf, len, "%d passive", w->phase);
 	else
-		snprintf(buf, len, "%d %s", w->phase, abs_phase_name((abs_phase)w->phase));
+		snprintf(buf, len, "%d %s", w->phase, tui_run_phase_name(r, w->phase));
 	return w->phase;
 }
 
@@ -885,7 +885,8 @@ static void focus_codes(const tui_app *a, const tui_run *run, int k, size_t i0, 
 	put(y, x, lab, A_BOLD, "valve");
 	put(y + 1, x, lab, A_BOLD, "phase");
 	for (int col = 0; col < w; col++) {
-		double ce = t0 + (col + 1) * spc;
+		/* the last column ends with the view sample (it is the cursor) */
+		double ce = col == w - 1 ? INFINITY : t0 + (col + 1) * spc;
 		int vals[64], phs[64];
 		size_t n = 0;
 
@@ -910,100 +911,167 @@ static void focus_codes(const tui_app *a, const tui_run *run, int k, size_t i0, 
 	}
 }
 
+/* The focus view's window: wheel k of run over the w columns that end at
+ * the view sample (t0 .. t1, spc seconds a column), the record from i0 to
+ * iv, and each trace's range. */
+typedef struct {
+	const tui_run *run;
+	int k, w;
+	size_t i0, iv;
+	double t0, t1, spc;
+	double thr, trig;               /* slip threshold and dump trigger, %  */
+	double slo, shi, alo, ahi, plo, phi;
+} focus_win;
+
+/* The ranges: slip from the lowest shown (or the threshold) to what the
+ * window holds (at least 1.5 x the threshold and the trigger, at most
+ * 30 %), in steps of 5; aw at least -2a .. +2a (at most 5 a); the
+ * wheel-cylinder pressure fills its trace (the line pressure, higher
+ * while the ABS works, is clipped at the top). */
+static void focus_ranges(focus_win *f, const absim_params *p)
+{
+	double adec = p->abs.a_dec_g, aacc = p->abs.a_acc_g, pmax = 0.5;
+	size_t i;
+
+	f->shi = isnan(f->thr) ? 10 : fmax(1.5 * f->thr, f->trig + 1);
+	f->slo = isnan(f->thr) ? 0 : f->thr;
+	f->alo = -2.0 * adec;
+	f->ahi = 2.0 * aacc;
+	for (i = f->i0; i <= f->iv && i < ring_count(f->run->rg); i++) {
+		double sl = 100 * ring_at(f->run->rg, i)->w[f->k].slip;
+		double av = wheel_accel(f->run, i, f->k) / ABSIM_G;
+
+		f->shi = fmax(f->shi, fmin(sl, 30));
+		f->slo = fmin(f->slo, sl);
+		pmax = fmax(pmax, ring_at(f->run->rg, i)->w[f->k].p_Pa / 1e6);
+		if (isfinite(av)) {
+			f->alo = fmin(f->alo, fmax(av, -5 * adec));
+			f->ahi = fmax(f->ahi, fmin(av, 5 * aacc));
+		}
+	}
+	f->plo = 0;
+	f->phi = 0.5 * ceil(1.2 * pmax / 0.5);
+	f->shi = 5 * ceil(f->shi / 5);
+	f->slo = fmax(0, 5 * floor(f->slo / 5));
+	if (f->slo >= f->shi)
+		f->slo = f->shi - 5;
+}
+
+/* Trace n (FOCUS_SLIP, _AW, _P) of the window into grid g. */
+static void focus_trace(tui_app *a, const focus_win *f, int n, tui_grid *g)
+{
+	const absim_params *p = sim_params(f->run->s);
+	double lo[3] = { f->slo, f->alo, f->plo }, hi[3] = { f->shi, f->ahi, f->phi };
+	size_t i, m = 0;
+
+	for (i = f->i0; i <= f->iv && i < ring_count(f->run->rg) && m < a->nscr; i++, m++) {
+		const sim_sample *s = ring_at(f->run->rg, i);
+		const sim_wheel_sample *w = &s->w[f->k];
+		double thr = 100 * (f->k < 2 ? s->slip_thr_front : s->slip_thr_rear);
+
+		a->xs[m] = s->t_s;
+		a->ys[0][m] = n == FOCUS_SLIP ? clampd(100 * w->slip, lo[n], hi[n])
+		            : n == FOCUS_AW ? clampd(wheel_accel(f->run, i, f->k) / ABSIM_G, lo[n], hi[n])
+		            : clampd(w->p_Pa / 1e6, lo[n], hi[n]);
+		a->ys[1][m] = n == FOCUS_SLIP ? clampd(thr, lo[n], hi[n])
+		            : n == FOCUS_P ? clampd(w->p_line_Pa / 1e6, lo[n], hi[n]) : NAN;
+		a->ys[2][m] = n == FOCUS_SLIP ? clampd(thr + 100 * p->abs.dlam_trigger,
+		                                       lo[n], hi[n]) : NAN;
+	}
+	if (n == FOCUS_SLIP) {
+		tui_plot_line(g, a->xs, a->ys[2], m, f->t0, f->t1, lo[n], hi[n], '=', TUI_CELL_GUIDE);
+		tui_plot_line(g, a->xs, a->ys[1], m, f->t0, f->t1, lo[n], hi[n], '-', TUI_CELL_GUIDE);
+	} else if (n == FOCUS_AW) {
+		tui_plot_hline(g, 0.0, lo[n], hi[n], '.', TUI_CELL_GUIDE);
+		tui_plot_hline(g, -p->abs.a_dec_g, lo[n], hi[n], '-', TUI_CELL_GUIDE);
+		tui_plot_hline(g, p->abs.a_acc_g, lo[n], hi[n], '-', TUI_CELL_GUIDE);
+	} else {
+		tui_plot_line(g, a->xs, a->ys[1], m, f->t0, f->t1, lo[n], hi[n], '.', TUI_CELL_SERIES2);
+	}
+	tui_plot_line(g, a->xs, a->ys[0], m, f->t0, f->t1, lo[n], hi[n], '*', TUI_CELL_SERIES1);
+}
+
+/* The time axis under the traces at row y: a label every 10 columns or
+ * more (s, the left edge of its column), and the cursor '|' at the view
+ * sample (the right edge: the window ends there). */
+static void focus_axis(const focus_win *f, int y, int x, int lab)
+{
+	char b[16];
+	int col, step = f->w >= 60 ? 12 : 10;
+
+	put(y, x, lab, A_BOLD, "t s");
+	mvhline(y, x + lab, '-', f->w);
+	for (col = 0; col + 6 < f->w - 8; col += step) {
+		snprintf(b, sizeof b, "+%.2f", f->t0 + col * f->spc);
+		mvaddch(y, x + lab + col, '+');
+		put(y, x + lab + col + 1, 5, A_NORMAL, b + 1);
+	}
+	snprintf(b, sizeof b, "%.3f|", f->t1);
+	put(y, x + lab + f->w - (int)strlen(b), (int)strlen(b), A_BOLD, b);
+}
+
+/* Traces shown for a trace area of avail rows: all three when each gets
+ * FOCUS_MIN_ROWS, else as many as do, from a->focus_trace on (f cycles). */
+static int focus_ntraces(int avail)
+{
+	int n = avail / FOCUS_MIN_ROWS;
+
+	return n > FOCUS_NTRACES ? FOCUS_NTRACES : n < 1 ? 1 : n;
+}
+
 /* Stacked traces of wheel k of run j over the last focus_s_per_col x width
- * seconds: slip with its threshold, wheel acceleration with -a / +a,
- * pressures, valve command and phase, one column per 2 or 3 ticks. */
+ * seconds: slip with its threshold '-' and the slip-only dump trigger '='
+ * (threshold + abs.slip_trigger_margin), wheel acceleration with -a / +a,
+ * pressures, then the valve command and phase rows and the time axis. */
 static void draw_focus(tui_app *a, int j, int k, tui_rect r)
 {
+	static const char *const names[FOCUS_NTRACES] = { "sl%", "aw", "MPa" };
 	const int lab = 8;
 	const tui_run *run = &a->run[j];
 	const absim_params *p = sim_params(run->s);
-	size_t iv = view_index(run), i0, i, m;
 	const sim_sample *c = tui_run_view(run);
-	int w = r.w - lab, avail = r.h - 3, hs, ha, hp, y;
-	double t1, t0, g = ABSIM_G, adec = p->abs.a_dec_g, aacc = p->abs.a_acc_g;
-	double alo = -2.0 * adec, ahi = 2.0 * aacc, plo = 0, phi = run->p_scale_Pa / 1e6;
-	double aw, thr = k < 2 ? c->slip_thr_front : c->slip_thr_rear;
-	double shi = 100 * (isnan(thr) ? 0.1 : 1.5 * thr), slo = isnan(thr) ? 0 : 100 * thr;
-	double pmax = 0.5, spc;
-	char b1[32], b2[32], b3[32], b4[32], ph[32];
-	tui_grid *gs, *ga, *gp;
+	focus_win f;
+	int avail = r.h - 4, nt, y, q;
+	char b1[32], b2[32], b3[32], b4[32], b5[32], ph[32];
 
-	if (w < 10 || avail < 6)
+	f.run = run;
+	f.k = k;
+	f.w = r.w - lab;
+	if (f.w < 10 || avail < 3)
 		return;
-	hp = avail >= 14 ? 3 : 2;
-	ha = (avail - hp) / 2;
-	hs = avail - hp - ha;
-	aw = wheel_accel(run, iv, k) / g;
+	f.iv = view_index(run);
+	f.thr = 100 * (k < 2 ? c->slip_thr_front : c->slip_thr_rear);
+	f.trig = f.thr + 100 * p->abs.dlam_trigger;
+	f.spc = focus_s_per_col(p->solver.dt_out_s, f.w);
+	f.t1 = c->t_s;
+	f.t0 = f.t1 - f.spc * f.w;
+	f.i0 = ring_find_time(run->rg, f.t0);
+	focus_ranges(&f, p);
 	wheel_state(run, c, k, ph, sizeof ph);
 	putf(r.y, r.x, r.w, A_BOLD,
-	     "%s%s%s  slip %s%% thr %s  aw %s g (-a %.1f +a %.1f)  p %s MPa  %s",
+	     "%s%s%s  slip %s%% thr %s trig %s  aw %s g (-a %.1f +a %.1f)  p %s MPa  %s",
 	     a->nrun > 1 ? run->label : "", a->nrun > 1 ? " " : "", absim_wheel_uc(k),
-	     tui_fmt(b1, sizeof b1, 100 * c->w[k].slip, 5, 1),
-	     tui_fmt(b2, sizeof b2, 100 * thr, 4, 1), tui_fmt(b3, sizeof b3, aw, 5, 2), adec,
-	     aacc, tui_fmt(b4, sizeof b4, c->w[k].p_Pa / 1e6, 4, 2), ph);
-	spc = focus_s_per_col(p->solver.dt_out_s, w);
-	t1 = c->t_s;
-	t0 = t1 - spc * w;
-	i0 = ring_find_time(run->rg, t0);
-	gs = grid_fit(&a->g_focus[0], w, hs);
-	ga = grid_fit(&a->g_focus[1], w, ha);
-	gp = grid_fit(&a->g_focus[2], w, hp);
-	if (!gs || !ga || !gp)
-		return;
-	/* the ranges: slip from 0 to what the window holds (at least 1.5 x
-	 * the threshold, at most 30 %), aw at least -2a .. +2a (at most 5 a) */
-	for (i = i0; i <= iv && i < ring_count(run->rg); i++) {
-		double sl = 100 * ring_at(run->rg, i)->w[k].slip, av = wheel_accel(run, i, k) / g;
-
-		shi = fmax(shi, fmin(sl, 30));
-		slo = fmin(slo, sl);
-		pmax = fmax(pmax, ring_at(run->rg, i)->w[k].p_Pa / 1e6);
-		if (isfinite(av)) {
-			alo = fmin(alo, fmax(av, -5 * adec));
-			ahi = fmax(ahi, fmin(av, 5 * aacc));
-		}
-	}
-	/* the wheel-cylinder pressure fills its trace (the line pressure,
-	 * higher while the ABS works, is clipped at the top) */
-	phi = 0.5 * ceil(1.2 * pmax / 0.5);
-	/* zoomed on the band: from the lowest slip (or threshold) shown */
-	shi = 5 * ceil(shi / 5);
-	slo = fmax(0, 5 * floor(slo / 5));
-	if (slo >= shi)
-		slo = shi - 5;
-	/* slip and its threshold */
-	m = 0;
-	for (i = i0; i <= iv && i < ring_count(run->rg) && m < a->nscr; i++, m++) {
-		const sim_sample *s = ring_at(run->rg, i);
-
-		a->xs[m] = s->t_s;
-		a->ys[0][m] = clampd(100 * s->w[k].slip, slo, shi);
-		a->ys[1][m] = clampd(100 * (k < 2 ? s->slip_thr_front : s->slip_thr_rear), slo, shi);
-		a->ys[2][m] = clampd(wheel_accel(run, i, k) / g, alo, ahi);
-		a->ys[3][m] = clampd(s->w[k].p_line_Pa / 1e6, plo, phi);
-	}
-	tui_plot_line(gs, a->xs, a->ys[1], m, t0, t1, slo, shi, '-', TUI_CELL_GUIDE);
-	tui_plot_line(gs, a->xs, a->ys[0], m, t0, t1, slo, shi, '*', TUI_CELL_SERIES1);
-	tui_plot_hline(ga, 0.0, alo, ahi, '.', TUI_CELL_GUIDE);
-	tui_plot_hline(ga, -adec, alo, ahi, '-', TUI_CELL_GUIDE);
-	tui_plot_hline(ga, aacc, alo, ahi, '-', TUI_CELL_GUIDE);
-	tui_plot_line(ga, a->xs, a->ys[2], m, t0, t1, alo, ahi, '*', TUI_CELL_SERIES1);
-	tui_plot_line(gp, a->xs, a->ys[3], m, t0, t1, plo, phi, '.', TUI_CELL_SERIES2);
-	for (i = 0; i < m; i++)
-		a->ys[3][i] = clampd(ring_at(run->rg, i0 + i)->w[k].p_Pa / 1e6, plo, phi);
-	tui_plot_line(gp, a->xs, a->ys[3], m, t0, t1, plo, phi, '*', TUI_CELL_SERIES1);
+	     tui_fmt(b1, sizeof b1, 100 * c->w[k].slip, 5, 1), tui_fmt(b2, sizeof b2, f.thr, 4, 1),
+	     tui_fmt(b5, sizeof b5, f.trig, 4, 1),
+	     tui_fmt(b3, sizeof b3, wheel_accel(run, f.iv, k) / ABSIM_G, 5, 2), p->abs.a_dec_g,
+	     p->abs.a_acc_g, tui_fmt(b4, sizeof b4, c->w[k].p_Pa / 1e6, 4, 2), ph);
+	nt = focus_ntraces(avail);
 	y = r.y + 1;
-	trace_labels(y, r.x, hs, "sl%", shi, slo);
-	draw_grid(a, gs, y, r.x + lab);
-	y += hs;
-	trace_labels(y, r.x, ha, "aw", ahi, alo);
-	draw_grid(a, ga, y, r.x + lab);
-	y += ha;
-	trace_labels(y, r.x, hp, "MPa", phi, plo);
-	draw_grid(a, gp, y, r.x + lab);
-	y += hp;
-	focus_codes(a, run, k, i0, iv, t0, spc, y, r.x, lab, w);
+	for (q = 0; q < nt; q++) {
+		int n = (a->focus_trace + q) % FOCUS_NTRACES;
+		int h = avail / nt + (q < avail % nt);
+		double lo[3] = { f.slo, f.alo, f.plo }, hi[3] = { f.shi, f.ahi, f.phi };
+		tui_grid *g = grid_fit(&a->g_focus[q], f.w, h);
+
+		if (!g)
+			return;
+		focus_trace(a, &f, n, g);
+		trace_labels(y, r.x, h, names[n], hi[n], lo[n]);
+		draw_grid(a, g, y, r.x + lab);
+		y += h;
+	}
+	focus_codes(a, run, k, f.i0, f.iv, f.t0, f.spc, y, r.x, lab, f.w);
+	focus_axis(&f, y + 2, r.x, lab);
 }
 
 /* ---- the event log ----------------------------------------------------- */
@@ -1017,7 +1085,7 @@ static void draw_log(const tui_app *a, int j, tui_rect r)
 	char line[160], b[32];
 	int k, y, rows;
 
-	putf(r.y, r.x, r.w, A_BOLD, "events%s%s  dump/hold/reapply/lock  (L closes)",
+	putf(r.y, r.x, r.w, A_BOLD, "events%s%s  dump/reaccel/reapply/lock  (L closes)",
 	     a->nrun > 1 ? " " : "", a->nrun > 1 ? run->label : "");
 	/* per wheel: dumps/holds/reapplies/locks and the first dump; two
 	 * wheels a row when they fit */
@@ -1233,7 +1301,8 @@ static const char *const help_keys[] = {
 	"c          compare with ABS off (or fixed) / back to one run",
 	"Tab        compare: keys act on A+B -> A -> B",
 	"1-4 w 0    wheel focus FL FR RL RR, w next wheel, 0 off",
-	"L          event log (dump, hold, reapply, lock, inputs)",
+	"f          focus: the next trace when not all three fit",
+	"L          event log (dump, reaccel, reapply, lock, inputs)",
 	"e          export the run(s) so far as CSV",
 	"p l t j s  plot phase, root locus, time, path, slip on screen (Esc)",
 	", . < > [ ] Home End  replay; b branches there (arrows m M a: inputs)",
@@ -1254,12 +1323,30 @@ static const char *const help_screen[] = {
 	"LOW SPEED below 7.2 km/h (2 m/s) the analysis is not judged",
 	"  a new verdict shows once it held 5 analyses (50 ms) in a row",
 	"zeta_pair damping ratio of the pair (-1: a real root > 0)",
-	"focus: slip * with threshold -, wheel accel aw with -a/+a,",
-	"  p * wheel . line; valve A apply F fast S slow H hold D dump",
-	"  phase 1 build 2 slow 3 dump 4 reaccel 5 reapply (2 ticks/col)",
+	"focus: slip * with threshold - and dump trigger = (thr + margin),",
+	"  aw with -a/+a; p * wheel . line; valve A apply F fast S slow",
+	"  H hold D dump",
+	NULL,   /* the phase names and ticks a column: help_phases() */
 	"compare: A* and Bo overlaid; results = absim run --json",
 	"strips: ':' brake onset, '!' a live input change",
 };
+
+/* "  phase 1 build ... (3 ticks/col)": the controller's phase names and
+ * the ticks a focus column holds at this width. */
+static const char *help_phases(const tui_app *a, char *buf, size_t len)
+{
+	const tui_run *r = &a->run[0];
+	double tick = sim_params(r->s)->solver.dt_out_s;
+	int w = (a->nrun > 1 ? a->C.bottom.w : a->L.bottom.w) - 8, n, ph;
+
+	n = snprintf(buf, len, "  phase");
+	for (ph = 1; ph < TUI_NPHASES && n < (int)len; ph++)
+		n += snprintf(buf + n, len - (size_t)n, " %d %s", ph, tui_run_phase_name(r, ph));
+	if (n < (int)len)
+		snprintf(buf + n, len - (size_t)n, " (%.0f ticks/col)",
+		         round(focus_s_per_col(tick, w) / tick));
+	return buf;
+}
 
 static void draw_help_overlay(const tui_app *a)
 {
@@ -1268,7 +1355,7 @@ static void draw_help_overlay(const tui_app *a)
 	                      : (int)(sizeof help_keys / sizeof help_keys[0]);
 	int rows = a->L.rows, cols = a->L.cols, h = nl + 4, w = 72, y0, x0, i;
 	const tui_run *r = &a->run[0];
-	char stats[160], kept[160];
+	char stats[160], kept[160], phases[160];
 
 	if (w > cols - 2)
 		w = cols - 2;
@@ -1295,7 +1382,8 @@ static void draw_help_overlay(const tui_app *a)
 	mvaddch(y0 + h - 1, x0 + w - 1, ACS_LRCORNER);
 	attrset(A_NORMAL);
 	for (i = 0; i < nl && i < h - 4; i++)
-		put(y0 + 1 + i, x0 + 2, w - 4, i == 0 ? A_BOLD : A_NORMAL, lines[i]);
+		put(y0 + 1 + i, x0 + 2, w - 4, i == 0 ? A_BOLD : A_NORMAL,
+		    lines[i] ? lines[i] : help_phases(a, phases, sizeof phases));
 	put(y0 + h - 3, x0 + 2, w - 4, A_NORMAL, stats);
 	put(y0 + h - 2, x0 + 2, w - 4, A_NORMAL, kept);
 }

@@ -600,7 +600,7 @@ if wait_gone '^(FL|FR|RL|RR)  slip ' 100 && grep -q 'Eigenvalues' "$scr"; then o
 # event log: the first dump of each front wheel at the first phase-3 row
 # of the CSV
 T send-keys -t t L
-if wait_for 'events +dump/hold' 100; then
+if wait_for 'events +dump/reaccel' 100; then
 	good=1
 	for w in FL FR; do
 		col=21; [ $w = FR ] && col=30
@@ -609,8 +609,8 @@ if wait_for 'events +dump/hold' 100; then
 		[ -n "$want" ] && [ "$got" = "$want" ] || { good=0; echo "# $w: log $got, CSV $want"; }
 	done
 	if [ $good = 1 ]; then ok "issue14: event log: first dumps at the CSV's first phase 3"; else bad "issue14: event log" "$scr"; fi
-	if grep -Eq ' [0-9]+\.[0-9]{3} (FL|FR|RL|RR) (dump \(3\)|hold \(4\)|reapply \(5\))' "$scr"; then
-		ok "issue14: event log lists dump / hold / reapply with times"
+	if grep -Eq ' [0-9]+\.[0-9]{3} (FL|FR|RL|RR) (dump \(3\)|reaccel \(4\)|reapply \(5\))' "$scr"; then
+		ok "issue14: event log lists dump / reaccel / reapply with times"
 	else
 		bad "issue14: event log entries" "$scr"
 	fi
