@@ -151,7 +151,7 @@ $(BUILD)/libabsim.a: $(CORE_OBJ)
 $(BUILD)/%.o: src/%.c $(BUILD)/flags.stamp | $(BUILD) $(SUNDIALS_STAMP)
 	$(CC) $(ABSIM_CPPFLAGS) $(OBJ_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(CFLAGS) -MMD -MP -c -o $@ $<
 
-$(BUILD)/tui.o $(BUILD)/tui_app.o $(BUILD)/tui_view.o $(BUILD)/tui_replay.o: OBJ_CPPFLAGS = $(CURSES_CFLAGS)
+$(BUILD)/tui.o $(BUILD)/tui_app.o $(BUILD)/tui_lesson.o $(BUILD)/tui_view.o $(BUILD)/tui_replay.o: OBJ_CPPFLAGS = $(CURSES_CFLAGS)
 $(BUILD)/presetdir.o: OBJ_CPPFLAGS = -DABSIM_PRESET_DIR='"$(PRESETDIR)"'
 $(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/procedure.o: OBJ_CPPFLAGS = -DABSIM_VERSION='"$(VERSION)"'
 $(BUILD)/presetdir.o $(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/procedure.o: $(BUILD)/paths.stamp

@@ -42,6 +42,7 @@
 #include "ring.h"
 #include "sim.h"
 #include "tui_app.h"
+#include "tui_lesson.h"
 #include "tui_replay.h"
 #include "params_load.h"
 #include "report.h"
@@ -52,7 +53,7 @@
 #define STEER_STEP_DEG 0.1
 #define MU_STEP 0.05
 
-enum { OPT_SET = 1, OPT_COMPARE, OPT_COMPARE_ABS, OPT_PLOTS, OPT_SET_A, OPT_SET_B };
+enum { OPT_SET = 1, OPT_COMPARE, OPT_COMPARE_ABS, OPT_PLOTS, OPT_SET_A, OPT_SET_B, OPT_LESSON };
 
 static const opts_spec tui_opts[] = {
 	{ "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE",
@@ -65,13 +66,16 @@ static const opts_spec tui_opts[] = {
 	  "compare mode: override a key of run A only, after --set; repeatable" },
 	{ "set-b", 0, OPTS_VALUE, OPT_SET_B, "SECTION.KEY=VALUE",
 	  "compare mode: override a key of run B only, after --set; repeatable" },
+	{ "lesson", 0, OPTS_VALUE, OPT_LESSON, "NAME|FILE",
+	  "run a lesson: its runs, steps and captions (absim(1) LESSONS)" },
 	{ "plots", 0, OPTS_VALUE, OPT_PLOTS, "sixel|text|png|window",
 	  "plot keys: picture in the terminal (sixel, text), the PNG only, or a window" },
 	OPTS_END_TABLE
 };
 
 const opts_command cli_tui_command = {
-	"tui", "[PRESET] [--compare OTHER | --compare-abs] [--plots sixel|text|png|window]\n"
+	"tui", "[PRESET] [--compare OTHER | --compare-abs] [--lesson NAME|FILE]\n"
+	"[--plots sixel|text|png|window]\n"
 	"[--set SECTION.KEY=VALUE]... [--set-a SECTION.KEY=VALUE]... [--set-b SECTION.KEY=VALUE]...",
 	"The live dashboard of PRESET (default: default) on the terminal.", tui_opts
 };
@@ -256,8 +260,10 @@ static int advance(tui_app *a)
 		                         fmax(0.25 * factor, 2.0 * dt_out));
 		goal = a->goal_s;
 	}
+	/* a watch on a time caps the goal; one on an event steps tick by tick */
+	goal = fmin(goal, tui_watch_time(a));
 	while (!all_done(a)) {
-		double lim = t + a->slice * dt_out, target, w0, w1;
+		double lim = t + (tui_watch_tickwise(a) ? 1 : a->slice) * dt_out, target, w0, w1;
 
 		target = tui_step_target(t, goal < lim ? goal : lim, dt_out);
 		if (!(target > t))
@@ -273,6 +279,8 @@ static int advance(tui_app *a)
 			note_finished(a);
 			break;
 		}
+		if (tui_watch_hit(a) && a->paused)
+			break;
 		dt_out = sim_params(lead->s)->solver.dt_out_s;
 		/* keep one call well inside the budget */
 		if (w1 - w0 > ADVANCE_BUDGET_S / 4 && a->slice > 1)
@@ -431,6 +439,7 @@ static void single_step(tui_app *a)
 				tui_run_advance(&a->run[j], t - 1e-9);
 	}
 	note_finished(a);
+	tui_watch_hit(a);
 	a->goal_s = sim_time(lead_run(a)->s);
 	a->dirty = 1;
 }
@@ -559,6 +568,12 @@ static int view_key(tui_app *a, int ch)
 			set_msg(a, 0, "event log %s: it shows when the wheel focus is off (0)",
 			        a->show_log ? "on" : "off");
 		break;
+	case 'x':
+		tui_watch_break_key(a);
+		break;
+	case 'H':
+		a->strip2 = a->strip2 == STRIP_HW ? STRIP_SPEED : STRIP_HW;
+		break;
 	case 'f':
 		if (a->focus < 0) {
 			set_msg(a, CP_YELLOW, "f: the next trace of the wheel focus (1-4 first)");
@@ -591,6 +606,8 @@ static int view_key(tui_app *a, int ch)
 
 static void handle_key(tui_app *a, int ch)
 {
+	if (tui_lesson_key(a, ch))       /* Space n N while a caption is up */
+		return;
 	if (tui_replay_key(a, ch)) {     /* replay, branch, plots (tui_replay.c) */
 		a->dirty = 1;
 		return;
@@ -775,6 +792,7 @@ static void frame(tui_app *a)
 	tui_draw(a);
 	if (!a->small)
 		tui_replay_draw(a);
+	tui_lesson_draw(a);
 	tui_draw_help(a);
 	refresh();
 	tui_replay_after_refresh(a);
@@ -794,6 +812,7 @@ static void loop(tui_app *a)
 		tui_replay_poll(a);
 		if (!a->paused && !all_done(a))
 			moved = advance(a);
+		tui_watch_hit(a);       /* the stop, a time reached while paused */
 		idle = a->paused || all_done(a);
 		if (a->msg_until < t0 && a->msg[0] && a->msg_until > 0) {
 			a->msg[0] = '\0';
@@ -830,6 +849,7 @@ typedef struct {
 	const char **sets_ab[2];/* --set-a, --set-b                          */
 	int nsets_ab[2];
 	plots_mode plots;       /* --plots                                   */
+	const char *lesson;     /* --lesson                                  */
 } tui_args;
 
 /* The terminal must address the cursor: an unknown, dumb or unset TERM is
@@ -889,6 +909,8 @@ static int tui_parse(int argc, char **argv, tui_args *ta)
 				return EXIT_USAGE;
 			}
 		}
+		else if (c == OPT_LESSON)
+			ta->lesson = val;
 		else if (c == OPT_SET_A || c == OPT_SET_B) {
 			int j = c == OPT_SET_B;
 			ta->sets_ab[j][ta->nsets_ab[j]++] = val;
@@ -903,7 +925,12 @@ static int tui_parse(int argc, char **argv, tui_args *ta)
 		report_error("tui: --compare and --compare-abs exclude each other");
 		return EXIT_USAGE;
 	}
-	if ((ta->nsets_ab[0] || ta->nsets_ab[1]) && !ta->compare && !ta->compare_abs) {
+	if (ta->lesson && (ta->preset || ta->compare || ta->compare_abs)) {
+		report_error("tui: --lesson %s sets up its own runs: no PRESET, --compare or "
+		             "--compare-abs with it", ta->lesson);
+		return EXIT_USAGE;
+	}
+	if ((ta->nsets_ab[0] || ta->nsets_ab[1]) && !ta->compare && !ta->compare_abs && !ta->lesson) {
 		report_error("tui: --set-%s %s: only in compare mode (--compare OTHER or --compare-abs)",
 		             ta->nsets_ab[0] ? "a" : "b", ta->nsets_ab[0] ? ta->sets_ab[0][0]
 		                                                         : ta->sets_ab[1][0]);
@@ -931,6 +958,8 @@ static int tui_load(tui_app *a, const char *preset, const absim_params *pa, cons
 	a->focus = -1;
 	a->target = -1;
 	a->speed_idx = TUI_SPEED_1X;
+	/* the second strip: the hand-wheel angle when the path driver steers */
+	a->strip2 = pa->driver.mode == DRIVER_PATH ? STRIP_HW : STRIP_SPEED;
 	a->slice = 4;
 	a->nrun = pb ? 2 : 1;
 	if (run_open(a, 0, preset, pa, err, sizeof err) != 0 ||
@@ -986,6 +1015,7 @@ static int tui_act(tui_app *a)
 	tui_relayout(a);
 	if (a->nrun == 2 && !a->C.show_p)
 		set_msg(a, 0, "compare mode below 100 columns: the wheel pressures are left out");
+	tui_lesson_start(a);
 	loop(a);
 	terminal_restore(&a->term);
 	if (a->term_lost) {
@@ -1008,6 +1038,7 @@ static void tui_free(tui_app *a)
 	for (k = 0; k < 4; k++)
 		free(a->ys[k]);
 	tui_replay_free(a);
+	tui_lesson_free(a->lesson);
 	tui_run_free(&a->run[0]);
 	tui_run_free(&a->run[1]);
 	free(a);
@@ -1022,17 +1053,54 @@ static int sets_for(tui_args *ta, int j)
 	return ta->nsets + ta->nsets_ab[j];
 }
 
+/* Prepend n assignments to a list of *count (room for them is there). */
+static void prepend(const char **list, int *count, const char *const *add, int n)
+{
+	memmove(list + n, list, (size_t)*count * sizeof *list);
+	for (int i = 0; i < n; i++)
+		list[i] = add[i];
+	*count += n;
+}
+
+/* --lesson: load it (into *lesson) and take its run set-up; its set,
+ * set_a, set_b go before those of the command line.  0, or -1 with the
+ * message. */
+static int lesson_args(tui_args *ta, tui_lesson **lesson)
+{
+	const char *const *ls[3];
+	char err[4600];
+	int ln[3];
+
+	*lesson = tui_lesson_load(ta->lesson, err, sizeof err);
+	if (!*lesson) {
+		report_error("tui: --lesson: %s", err);
+		return -1;
+	}
+	tui_lesson_setup(*lesson, &ta->preset, &ta->compare, &ta->compare_abs, ls, ln);
+	prepend(ta->sets, &ta->nsets, ls[0], ln[0]);
+	prepend(ta->sets_ab[0], &ta->nsets_ab[0], ls[1], ln[1]);
+	prepend(ta->sets_ab[1], &ta->nsets_ab[1], ls[2], ln[2]);
+	if ((ta->nsets_ab[0] || ta->nsets_ab[1]) && !ta->compare && !ta->compare_abs) {
+		report_error("tui: --lesson %s: set_a, set_b and --set-a, --set-b need a comparison "
+		             "(compare or compare_abs)", ta->lesson);
+		return -1;
+	}
+	return 0;
+}
+
 /* The parameters of run A (pa) and, in compare mode, run B (pb): the
  * preset(s), --set, then --set-a or --set-b; B of --compare-abs is A's
  * preset with --set, ABS off or fixed, then --set-b.  0 or an exit status
  * with the message. */
-static int tui_params(tui_args *ta, absim_params *pa, char *name, size_t nlen,
-                      absim_params *pb, char *other, size_t olen)
+static int tui_params(tui_args *ta, tui_lesson **lesson, absim_params *pa, char *name,
+                      size_t nlen, absim_params *pb, char *other, size_t olen)
 {
 	absim_params base;
 	char err[1024];
 	int rc;
 
+	if (ta->lesson && lesson_args(ta, lesson) != 0)
+		return EXIT_USAGE;
 	rc = params_load(ta->preset, ta->sets, sets_for(ta, 0), pa, name, nlen);
 	if (rc == 0 && ta->compare)
 		rc = params_load(ta->compare, ta->sets, sets_for(ta, 1), pb, other, olen);
@@ -1057,33 +1125,41 @@ static int tui_params(tui_args *ta, absim_params *pa, char *name, size_t nlen,
 
 int cmd_tui(int argc, char **argv)
 {
-	tui_args ta = { NULL, NULL, 0, NULL, 0, { NULL, NULL }, { 0, 0 }, PM_AUTO };
+	tui_args ta = { NULL, NULL, 0, NULL, 0, { NULL, NULL }, { 0, 0 }, PM_AUTO, NULL };
 	absim_params pa, pb;
 	char name[256], other[256];
 	int rc;
 	tui_app *a;
 
-	ta.sets = calloc((size_t)argc + 1, sizeof *ta.sets);
-	ta.sets_ab[0] = calloc((size_t)argc + 1, sizeof *ta.sets);
-	ta.sets_ab[1] = calloc((size_t)argc + 1, sizeof *ta.sets);
+	size_t room = (size_t)argc + 1 + 3 * TUI_LESSON_MAX_SETS;
+	tui_lesson *lesson = NULL;
+
+	ta.sets = calloc(room, sizeof *ta.sets);
+	ta.sets_ab[0] = calloc(room, sizeof *ta.sets);
+	ta.sets_ab[1] = calloc(room, sizeof *ta.sets);
 	if (!ta.sets || !ta.sets_ab[0] || !ta.sets_ab[1]) {
 		report_error("out of memory");
 		rc = EXIT_SIM;
 	} else {
 		rc = tui_parse(argc, argv, &ta);    /* -1: go on */
 	}
-	if (rc < 0 && (rc = tui_params(&ta, &pa, name, sizeof name, &pb, other, sizeof other)) == 0)
+	if (rc < 0 && (rc = tui_params(&ta, &lesson, &pa, name, sizeof name, &pb, other,
+	                               sizeof other)) == 0)
 		rc = -1;            /* loaded: on to the dashboard */
 	free(ta.sets);
 	free(ta.sets_ab[0]);
 	free(ta.sets_ab[1]);
-	if (rc >= 0)
+	if (rc >= 0) {
+		tui_lesson_free(lesson);
 		return rc;
+	}
 	a = calloc(1, sizeof *a);
 	if (!a) {
 		report_error("out of memory");
+		tui_lesson_free(lesson);
 		return EXIT_SIM;
 	}
+	a->lesson = lesson;
 	a->term.err_fd = a->term.saved_stderr = -1;
 	a->rp.mode = ta.plots;
 	rc = tui_load(a, name, &pa, other, ta.compare || ta.compare_abs ? &pb : NULL);

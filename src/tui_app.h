@@ -33,6 +33,7 @@
 #define FOCUS_MIN_S 1.0          /* focus traces: at least this much history  */
 #define FOCUS_MIN_ROWS 4         /* focus traces: rows of each trace at least  */
 enum { FOCUS_SLIP = 0, FOCUS_AW, FOCUS_P, FOCUS_NTRACES };
+enum { STRIP_YAW = 0, STRIP_SPEED, STRIP_HW };   /* strip chart channels */
 
 enum {
 	CP_STATUS = 1, CP_GREEN, CP_YELLOW, CP_RED, CP_CYAN, CP_MAGENTA, CP_BLUE,
@@ -75,6 +76,21 @@ typedef struct {
 	char ovl_title[1200];
 } tui_replay_st;
 
+/* What a watch waits for (tui_lesson.h): a time, an event (kind, of a
+ * wheel or any, in a run or any), or the stop of every run. */
+typedef enum { WATCH_OFF = 0, WATCH_TIME, WATCH_EVENT, WATCH_STOP } watch_kind;
+
+typedef struct {
+	watch_kind kind;
+	double t_s;             /* WATCH_TIME                                */
+	unsigned kinds;         /* WATCH_EVENT: bit mask of tui_event_kind   */
+	int wheel;              /* -1 any wheel (and the run's own events)   */
+	int run;                /* -1 either run, else 0 A, 1 B              */
+	int base[2][5][TUI_EV_KINDS];   /* event counts when it was armed    */
+} tui_watch;
+
+typedef struct tui_lesson tui_lesson;
+
 /* The terminal while the dashboard has it (tui.c). */
 typedef struct {
 	SCREEN *screen;         /* non-NULL while curses is up  */
@@ -101,6 +117,7 @@ typedef struct {
 	int focus;              /* -1 off, else the wheel in focus          */
 	int focus_trace;        /* the first focus trace shown (f cycles)   */
 	int show_log;           /* the event log instead of a strip chart   */
+	int strip2;             /* the second strip: STRIP_SPEED or _HW (H) */
 	int dirty;
 	tui_grid *g_eig, *g_strip[2], *g_focus[3];
 	double *xs, *ys[4];     /* plot scratch, 3 x ring capacity + 1 each */
@@ -114,6 +131,8 @@ typedef struct {
 	int quit;
 	int term_lost;          /* the terminal went away (EOF, EIO)        */
 	tui_replay_st rp;       /* replay, branch, plots (tui_replay.c)     */
+	tui_watch brk;          /* the break key's watch (x)                */
+	tui_lesson *lesson;     /* --lesson, or NULL (tui_lesson.c)         */
 	tui_term term;
 } tui_app;
 

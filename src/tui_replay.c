@@ -384,17 +384,26 @@ static void scrub(tui_app *a, int ch)
 	case KEY_END: i = n - 1; break;
 	case '[':
 	case ']': {
+		/* the next or previous entry; with a wheel in focus, its own */
 		size_t k = tui_events_find_time(ev, ch == ']' ? a->rp.t + T_SAME : a->rp.t - T_SAME);
+		size_t ne = tui_events_count(ev);
 		const tui_event *e;
+
 		if (ch == '[') {
+			while (k > 0 && a->focus >= 0 && tui_events_at(ev, k - 1)->wheel != a->focus)
+				k--;
 			if (k == 0) {
-				tui_set_msg(a, CP_YELLOW, "no earlier event");
+				tui_set_msg(a, CP_YELLOW, "no earlier event%s", a->focus >= 0 ? " of the wheel" : "");
 				return;
 			}
 			k--;
-		} else if (k >= tui_events_count(ev)) {
-			tui_set_msg(a, CP_YELLOW, "no later event");
-			return;
+		} else {
+			while (k < ne && a->focus >= 0 && tui_events_at(ev, k)->wheel != a->focus)
+				k++;
+			if (k >= ne) {
+				tui_set_msg(a, CP_YELLOW, "no later event%s", a->focus >= 0 ? " of the wheel" : "");
+				return;
+			}
 		}
 		e = tui_events_at(ev, k);
 		i = index_at(cr, e->t_s);
@@ -840,6 +849,27 @@ int tui_replay_key(tui_app *a, int ch)
 		return 0;
 	}
 	return branch_input_key(a, ch);
+}
+
+void tui_replay_goto(tui_app *a, double t)
+{
+	tui_run *cr = clock_run(a);
+
+	if (!ring_count(cr->rg))
+		return;
+	enter_replay(a);
+	a->rp.t = ring_at(cr->rg, index_at(cr, t))->t_s;
+	set_views(a);
+}
+
+void tui_replay_leave(tui_app *a)
+{
+	leave_replay(a);
+}
+
+int tui_replay_plot(tui_app *a, int key)
+{
+	return strchr("pltjs", key) && key ? tui_replay_key(a, key) : 0;
 }
 
 /* ---- drawing ------------------------------------------------------------ */

@@ -46,5 +46,11 @@ int tui_replay_key(tui_app *a, int ch);
 void tui_replay_draw(tui_app *a);
 void tui_replay_after_refresh(tui_app *a);
 void tui_replay_free(tui_app *a);
+/* Replay the instant t (the recorded sample at or before it); leave the
+ * replay (the live screen again). */
+void tui_replay_goto(tui_app *a, double t);
+void tui_replay_leave(tui_app *a);
+/* A plot key (p l t j s) as if pressed: 1 when it was one. */
+int tui_replay_plot(tui_app *a, int key);
 
 #endif

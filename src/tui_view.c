@@ -524,6 +524,13 @@ static void get_speed(const sim_sample *s, double *x, double y[3])
 	y[2] = NAN;
 }
 
+static void get_hw(const sim_sample *s, double *x, double y[3])
+{
+	*x = s->t_s;
+	y[0] = s->steer_hw_deg;
+	y[1] = y[2] = NAN;
+}
+
 /* Markers at live input changes ('!') of run r in the window. */
 static void mark_inputs(tui_grid *g, const tui_run *r, double t0, double t1)
 {
@@ -543,11 +550,14 @@ static void mark_inputs(tui_grid *g, const tui_run *r, double t0, double t1)
 	}
 }
 
-/* Channel 0 yaw rate, channel 1 speeds, in rect r with grid *gp; the last
- * STRIP_S_PER_COL x width simulated seconds. */
+/* Channel STRIP_YAW yaw rate, STRIP_SPEED speeds, STRIP_HW hand-wheel
+ * angle, in rect r with grid *gp; the last STRIP_S_PER_COL x width
+ * simulated seconds. */
 static void draw_strip(tui_app *a, int ch, tui_rect r, tui_grid **gp)
 {
 	static const char mark[2] = { '*', 'o' };
+	void (*get)(const sim_sample *, double *, double[3]) =
+		ch == STRIP_YAW ? get_yaw : ch == STRIP_SPEED ? get_speed : get_hw;
 	const int lab = 7;
 	const tui_run *r0 = &a->run[0];
 	tui_grid *g = grid_fit(gp, r.w - lab, r.h - 1);
@@ -569,9 +579,9 @@ static void draw_strip(tui_app *a, int ch, tui_rect r, tui_grid **gp)
 		double l, h;
 		size_t i;
 
-		n[j] = collect(a, &a->run[j], t0, 2, ch == 0 ? get_yaw : get_speed);
-		if (ch == 0) {
-			tui_nice_range(a->ys[0], n[j], 0.02, &l, &h);
+		n[j] = collect(a, &a->run[j], t0, 2, get);
+		if (ch != STRIP_SPEED) {
+			tui_nice_range(a->ys[0], n[j], ch == STRIP_YAW ? 0.02 : 10.0, &l, &h);
 		} else {
 			double v2[2] = { 0.0, 0.0 };
 
@@ -590,22 +600,25 @@ static void draw_strip(tui_app *a, int ch, tui_rect r, tui_grid **gp)
 		const tui_run *rr = &a->run[j];
 
 		mark_inputs(g, rr, t0, t1);
-		n[j] = collect(a, rr, t0, 2, ch == 0 ? get_yaw : get_speed);
-		if (ch == 1 && a->nrun == 1)
+		n[j] = collect(a, rr, t0, 2, get);
+		if (ch == STRIP_SPEED && a->nrun == 1)
 			tui_plot_line(g, a->xs, a->ys[1], n[j], t0, t1, lo, hi, '.', TUI_CELL_SERIES2);
 		tui_plot_line(g, a->xs, a->ys[0], n[j], t0, t1, lo, hi, mark[j],
 		              j ? TUI_CELL_SERIES2 : TUI_CELL_SERIES1);
-		if (ch == 0)
+		if (ch == STRIP_YAW)
 			tui_fmt(v[j], sizeof v[j], tui_run_view(rr)->r_radps, 7, 3);
-		else
+		else if (ch == STRIP_SPEED)
 			tui_fmt(v[j], sizeof v[j], tui_run_view(rr)->V_mps * 3.6, 5, 1);
+		else
+			tui_fmt(v[j], sizeof v[j], tui_run_view(rr)->steer_hw_deg, 6, 1);
 	}
 	if (a->nrun == 1)
-		snprintf(title, sizeof title, ch == 0 ? "yaw rate r [rad/s] %s"
-		         : "speed [km/h] %s  (* car . slowest wheel)", v[0]);
+		snprintf(title, sizeof title, ch == STRIP_YAW ? "yaw rate r [rad/s] %s"
+		         : ch == STRIP_SPEED ? "speed [km/h] %s  (* car . slowest wheel)"
+		         : "hand-wheel [deg] %s  (H: speed)", v[0]);
 	else
-		snprintf(title, sizeof title, "%s A* %s  Bo %s", ch == 0 ? "yaw rate [rad/s]"
-		         : "speed [km/h]", v[0], v[1]);
+		snprintf(title, sizeof title, "%s A* %s  Bo %s", ch == STRIP_YAW ? "yaw rate [rad/s]"
+		         : ch == STRIP_SPEED ? "speed [km/h]" : "hand-wheel [deg]", v[0], v[1]);
 	put(r.y, r.x, r.w, A_BOLD, title);
 	put(r.y + 1, r.x, lab - 1, A_NORMAL, tui_fmt_sig(l1, sizeof l1, hi, lab - 1, 3));
 	put(r.y + r.h - 1, r.x, lab - 1, A_NORMAL, tui_fmt_sig(l0, sizeof l0, lo, lab - 1, 3));
@@ -643,8 +656,9 @@ RV(rv_yaw, v->yaw_rate_ratio_1s)
 RV(rv_path, v->path_deviation_m)
 RV(rv_lock, v->lock_time_s[k])
 RV(rv_cycles, (double)v->abs_cycles[k])
-RV(rv_hw_2s, v->hw_correction_2s_deg)
-RV(rv_hw_max, v->hw_correction_max_deg)
+/* the hand-wheel correction: the path driver's (none without it) */
+RV(rv_hw_2s, sim_params(r->s)->driver.mode == DRIVER_PATH ? v->hw_correction_2s_deg : NAN)
+RV(rv_hw_max, sim_params(r->s)->driver.mode == DRIVER_PATH ? v->hw_correction_max_deg : NAN)
 /* the time-mean friction under a side (k 0: left FL RL, 1: right FR RR),
  * on a road whose friction was not uniform */
 RV(rv_mu_side, v->road_uniform ? NAN : 0.5 * (v->mu_wheel_mean[k] + v->mu_wheel_mean[k + 2]))
@@ -687,7 +701,6 @@ static const result_row result_rows[] = {
 	{ "hw corr 2s deg", 1, rv_hw_2s, 0, RS_FINITE, RG_NONE },
 	{ "hw corr deg", 1, rv_hw_max, 0, RS_FINITE, RG_NONE },
 	{ "Y at stop m", 2, rv_y_stop, 0, RS_FINITE, RG_NONE },
-	{ "peak |r| rad/s", 3, rv_peak_r, 0, RS_ALWAYS, RG_NONE },
 	{ "yaw ratio 1s", 3, rv_yaw, 0, RS_FINITE, RG_NONE },
 	{ "path dev m", 2, rv_path, 0, RS_FINITE, RG_NONE },
 	{ "mu left", 2, rv_mu_side, 0, RS_FINITE, RG_MU },
@@ -700,6 +713,7 @@ static const result_row result_rows[] = {
 	{ "cycles FR", 0, rv_cycles, 1, RS_NONZERO, RG_CYCLES },
 	{ "cycles RL", 0, rv_cycles, 2, RS_NONZERO, RG_CYCLES },
 	{ "cycles RR", 0, rv_cycles, 3, RS_NONZERO, RG_CYCLES },
+	{ "peak |r| rad/s", 3, rv_peak_r, 0, RS_ALWAYS, RG_NONE },
 };
 #define N_RESULT_ROWS ((int)(sizeof result_rows / sizeof result_rows[0]))
 
@@ -1221,7 +1235,7 @@ static void draw_compare(tui_app *a)
 	if (a->show_log)
 		draw_log(a, a->target == 1 ? 1 : 0, right);
 	else
-		draw_strip(a, 1, right, &a->g_strip[1]);
+		draw_strip(a, a->strip2, right, &a->g_strip[1]);
 }
 
 /* ---- the common rows ----------------------------------------------------- */
@@ -1302,6 +1316,8 @@ static const char *const help_keys[] = {
 	"Tab        compare: keys act on A+B -> A -> B",
 	"1-4 w 0    wheel focus FL FR RL RR, w next wheel, 0 off",
 	"f          focus: the next trace when not all three fit",
+	"H          second strip chart: speed / hand-wheel angle",
+	"x          break: pause at the next event (of the focused wheel)",
 	"L          event log (dump, reaccel, reapply, lock, inputs)",
 	"e          export the run(s) so far as CSV",
 	"p l t j s  plot phase, root locus, time, path, slip on screen (Esc)",
@@ -1431,7 +1447,7 @@ static void draw_single(tui_app *a)
 		draw_log(a, 0, r);
 	} else {
 		draw_strip(a, 0, a->L.strip[0], &a->g_strip[0]);
-		draw_strip(a, 1, a->L.strip[1], &a->g_strip[1]);
+		draw_strip(a, a->strip2, a->L.strip[1], &a->g_strip[1]);
 	}
 }
 

@@ -577,8 +577,13 @@ for k in 1 2; do
 		else
 			bad "issue14: focus $w: $cyc cycles, $no4 without phase 4: $ph" "$scr"
 		fi
-		if grep -Eq '^valve +[AFSHD ]*D' "$scr" && grep -q '^aw ' "$scr" && grep -q '^sl% ' "$scr" && grep -q '^MPa ' "$scr"; then
-			ok "issue14: focus $w: slip, aw, pressure, valve and phase traces"
+		# 100x30: two traces of at least 4 rows (slip, aw); f brings the
+		# pressure in
+		sl=$(grep -c '^sl% ' "$scr"); T send-keys -t t f
+		if wait_for '^MPa ' 100 && grep -Eq '^valve +[AFSHD ]*D' "$scr" && grep -q '^aw ' "$scr" &&
+		   [ "$sl" = 1 ] && ! grep -q '^sl% ' "$scr"; then
+			T send-keys -t t f f
+			ok "issue14: focus $w: slip, aw, pressure (f), valve and phase traces"
 		else
 			bad "issue14: focus $w: traces" "$scr"
 		fi
