@@ -240,12 +240,17 @@ bench-tui: absim
 	@sh bench/tui.sh ./absim
 
 PRESET_FILES = $(notdir $(wildcard presets/*.ini))
+# The dashboard's lessons: beside the presets (absim(1) LESSONS).
+LESSONDIR = $(patsubst %/,%,$(dir $(PRESETDIR)))/lessons
+LESSON_FILES = $(notdir $(wildcard lessons/*.ini))
 
 install: $(BUILD)/absim
 	$(INSTALL) -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(PRESETDIR) $(DESTDIR)$(MANDIR)/man1 \
 	  $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(BASHCOMPDIR)
 	$(INSTALL) -m 755 $(BUILD)/absim $(DESTDIR)$(BINDIR)/absim
 	$(INSTALL) -m 644 $(addprefix presets/,$(PRESET_FILES)) $(DESTDIR)$(PRESETDIR)/
+	$(INSTALL) -d $(DESTDIR)$(LESSONDIR)
+	$(INSTALL) -m 644 $(addprefix lessons/,$(LESSON_FILES)) $(DESTDIR)$(LESSONDIR)/
 	$(INSTALL) -m 644 man/absim.1 $(DESTDIR)$(MANDIR)/man1/absim.1
 	$(INSTALL) -m 644 man/absim-preset.5 $(DESTDIR)$(MANDIR)/man5/absim-preset.5
 	$(INSTALL) -m 644 completions/absim.bash $(DESTDIR)$(BASHCOMPDIR)/absim
@@ -257,6 +262,8 @@ uninstall:
 	  $(DESTDIR)$(MANDIR)/man5/absim-preset.5 $(DESTDIR)$(BASHCOMPDIR)/absim
 	rm -f $(addprefix $(DESTDIR)$(PRESETDIR)/,$(PRESET_FILES))
 	rmdir $(DESTDIR)$(PRESETDIR) 2>/dev/null || true
+	rm -f $(addprefix $(DESTDIR)$(LESSONDIR)/,$(LESSON_FILES))
+	rmdir $(DESTDIR)$(LESSONDIR) 2>/dev/null || true
 	rmdir $(DESTDIR)$(DATADIR)/absim 2>/dev/null || true
 
 clean:

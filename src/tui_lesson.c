@@ -9,6 +9,7 @@
  *   do = ACTION[, ACTION...]                                    on firing
  *   speed = 1x | 0.1x | max | ...          while waiting for the trigger
  *   caption = TEXT                         (repeatable: lines run on)
+ *   place = top | bottom                   where the caption box goes
  * EVENT is an event of the log (brake, dump, reaccel, reapply, lock,
  * release, passive, end): the controller's dump, reaccel and reapply
  * events are entries into a phase of that role, so a lesson holds for any
@@ -47,6 +48,7 @@ typedef struct {
 	int plot;               /* a plot key, or 0                         */
 	int scrub_kind, scrub_wheel;    /* scrub_kind -1: none             */
 	char caption[LESSON_TEXT];
+	int bottom;             /* the caption box at the bottom, not the top */
 	double fired_t;         /* NaN until it fired                       */
 } lesson_step;
 
@@ -255,12 +257,20 @@ static int step_key(tui_lesson *l, lesson_step *s, const char *name, const char 
 	}
 	if (strcmp(name, "speed") == 0 && (s->speed = parse_speed(v)) >= 0)
 		return 0;
+	if (strcmp(name, "place") == 0 && (strcmp(v, "top") == 0 || strcmp(v, "bottom") == 0)) {
+		s->bottom = strcmp(v, "bottom") == 0;
+		return 0;
+	}
+	if (strcmp(name, "place") == 0) {
+		snprintf(l->err, sizeof l->err, "place = %s: expected top or bottom", v);
+		return -1;
+	}
 	if (strcmp(name, "speed") == 0)
 		snprintf(l->err, sizeof l->err, "speed = %s: expected a speed of the + - keys "
 		         "(0.01x .. 1x .. 50x, max)", v);
 	else
 		snprintf(l->err, sizeof l->err, "unknown key '%s' in [%s] (at, when, do, speed, "
-		         "caption)", name, s->name);
+		         "caption, place)", name, s->name);
 	return -1;
 }
 
@@ -324,6 +334,25 @@ static int find_lesson(const char *name, char *out, size_t len, char *err, size_
 	return -1;
 }
 
+/* A preset name of a lesson is first looked up beside it: NAME.ini in
+ * the presets directory next to the lesson's directory (a bundled lesson
+ * finds the bundled presets wherever both are installed); else it stays
+ * a name for the usual lookup. */
+static void beside(const tui_lesson *l, char *preset, size_t len)
+{
+	const char *slash = strrchr(l->path, '/');
+	char path[4096 + 600];
+	struct stat st;
+
+	if (!preset[0] || strchr(preset, '/') ||
+	    (strlen(preset) > 4 && strcmp(preset + strlen(preset) - 4, ".ini") == 0))
+		return;
+	snprintf(path, sizeof path, "%.*s../presets/%s.ini", slash ? (int)(slash - l->path) + 1 : 0,
+	         l->path, preset);
+	if (stat(path, &st) == 0 && S_ISREG(st.st_mode) && strlen(path) < len)
+		snprintf(preset, len, "%s", path);
+}
+
 tui_lesson *tui_lesson_load(const char *arg, char *err, size_t errlen)
 {
 	tui_lesson *l = calloc(1, sizeof *l);
@@ -365,6 +394,8 @@ tui_lesson *tui_lesson_load(const char *arg, char *err, size_t errlen)
 	}
 	if (!l->title[0])
 		snprintf(l->title, sizeof l->title, "%s", arg);
+	beside(l, l->preset, sizeof l->preset);
+	beside(l, l->compare, sizeof l->compare);
 	return l;
 }
 
@@ -641,7 +672,7 @@ void tui_lesson_draw(tui_app *a)
 	const tui_lesson *l = a->lesson;
 	const lesson_step *s;
 	char lines[12][128], head[192];
-	int cols = a->nrun > 1 ? a->C.cols : a->L.cols;
+	int cols = a->nrun > 1 ? a->C.cols : a->L.cols, rows = a->nrun > 1 ? a->C.rows : a->L.rows;
 	int w, n, h, y0, x0, i;
 
 	if (!l || !l->shown || a->small)
@@ -650,7 +681,9 @@ void tui_lesson_draw(tui_app *a)
 	w = cols - 4 < 76 ? cols - 4 : 76;
 	n = wrap(s->caption, w - 4, lines, 12);
 	h = n + 3;
-	y0 = 1;                 /* over the run rows: the traces and strips stay */
+	/* top: over the run rows (the traces, strips and results stay);
+	 * bottom: over the strips (the wheels stay) */
+	y0 = s->bottom ? rows - 2 - h : 1;
 	x0 = (cols - w) / 2;
 	if (y0 < 1)
 		y0 = 1;

@@ -25,6 +25,7 @@ for f in bin/absim share/man/man1/absim.1 share/man/man5/absim-preset.5 \
 	check "installed $f" '[ -f "$S/$f" ]'
 done
 check "every bundled preset installed" '[ "$(ls "$S/share/absim/presets" | wc -l)" -eq "$(ls presets/*.ini | wc -l)" ]'
+check "every bundled lesson installed beside the presets" '[ "$(ls "$S/share/absim/lessons" | wc -l)" -eq "$(ls lessons/*.ini | wc -l)" ]'
 check "binary executable" '[ -x "$S/bin/absim" ]'
 
 # the staged program, from another directory with no ./presets, finds the

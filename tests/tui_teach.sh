@@ -14,7 +14,8 @@ if ! command -v tmux >/dev/null 2>&1; then
 	exit 0
 fi
 
-PRESETS=$(pwd)/presets
+ROOT=$(pwd)
+PRESETS=$ROOT/presets
 # a value of the driver object of absim run --json: dval FILE KEY
 dval() { sed -n "s/.*\"$2\": \([-0-9.e+]*\).*/\1/p" "$1" | head -n 1; }
 # a number at a precision: fix VALUE PREC
@@ -120,6 +121,131 @@ if wait_dead 100 && [ "$estatus" = 2 ] &&
 	ok "--set-b with an unknown key: exit 2, the option named"
 else
 	bad "--set-b abs.nosuch=1: status '$estatus'" "$scr"
+fi
+
+# ---- 80x24: the focus view's traces have at least 4 rows each ----------
+start 80 24 "$ABSIM" tui "$PRESETS/fig3-7-abs.ini" || { bad "tmux"; exit 1; }
+wait_for 't= *[3-9]\.' 300 >/dev/null
+T send-keys -t t Space 1
+if wait_for '^FL  slip .* trig 11\.0 ' 100; then
+	top=$(line_of '^FL  slip '); vl=$(line_of '^valve ')
+	labels=$(sed -n "$((top + 1)),$((vl - 1))p" "$scr" | grep -Ec '^(sl%|aw|MPa) ')
+	rows=$((vl - top - 1))
+	if [ "$labels" -ge 1 ] && [ $((rows / labels)) -ge 4 ] && grep -q '^phase ' "$scr" &&
+	   grep -Eq '^t s +\+[0-9]' "$scr" && grep -Eq '[0-9]\.[0-9]{3}\|$' "$scr"; then
+		ok "80x24 focus: $labels trace(s) of $((rows / labels)) rows, the trigger printed, a time axis with the cursor"
+	else
+		bad "80x24 focus: $labels traces in $rows rows" "$scr"
+	fi
+	T send-keys -t t f
+	if wait_for '^aw ' 100 && ! grep -q '^sl% ' "$scr"; then
+		ok "80x24 focus: f cycles to the next trace"
+	else
+		bad "80x24 focus: f" "$scr"
+	fi
+else
+	bad "80x24 focus: no title with the trigger" "$scr"
+fi
+# x: a break at the next event of the focused wheel (FL)
+T send-keys -t t x
+if wait_for 'break: an event at t=[0-9.]+ s' 200; then
+	bt=$(sed -n 's/.*break: an event at t=\([0-9.]*\) s.*/\1/p' "$scr" | head -n 1)
+	if grep -q ' PAUSE ' "$scr" && [ "$(sim_t)" = "$bt" ]; then
+		ok "x: paused at the next event of FL, t=$bt"
+	else
+		bad "x: not paused at $bt" "$scr"
+	fi
+else
+	bad "x: no break" "$scr"
+fi
+
+# ---- lessons ------------------------------------------------------------
+# lesson_to_end NAME STEPS: n through every step to "lesson over"
+lesson_to_end() {
+	k=1
+	while [ $k -le "$2" ]; do
+		wait_for "lesson .*: step $k/$2 at t=" 900 || return 1
+		T send-keys -t t n
+		k=$((k + 1))
+	done
+	wait_for 'lesson over' 100
+}
+# one-cycle: the first FL dump at the CSV's first phase_fl = 3 row
+"$ABSIM" run "$PRESETS/fig3-7-abs.ini" --csv "$work/abs.csv" --dt-out 0.005 -q
+c_ph=$(head -n 1 "$work/abs.csv" | tr ',' '\n' | grep -nx phase_fl | cut -d: -f1)
+dump_t=$(awk -F, -v c="$c_ph" 'NR > 1 && $c == 3 { printf "%.3f", $1; exit }' "$work/abs.csv")
+start 100 30 "$ABSIM" tui --lesson "$ROOT/lessons/one-cycle.ini" || { bad "tmux"; exit 1; }
+if wait_for 'lesson One ABS cycle: step 1/6 at t=0\.000 s' 300 && grep -q ' PAUSE ' "$scr"; then
+	ok "one-cycle: paused at t=0 with the first caption"
+else
+	bad "one-cycle: step 1" "$scr"
+fi
+T send-keys -t t n
+if wait_for 'step 2/6 at t=' 600 && grep -q 'The first dump of FL' "$scr" && grep -q ' PAUSE ' "$scr" &&
+   [ "$(sim_t)" = "$dump_t" ] && grep -Eq '^FL  slip .* 3 dump' "$scr"; then
+	ok "one-cycle: paused at the first FL dump, t=$dump_t = the CSV's first phase_fl 3, caption shown"
+else
+	bad "one-cycle: first dump at $(sim_t), CSV $dump_t" "$scr"
+fi
+T send-keys -t t n
+if wait_for 'step 3/6 at t=' 300 && grep -Eq '^FL  slip .* 4 reaccel' "$scr"; then
+	ok "one-cycle: n goes on to the next step (phase 4, reaccel)"
+else
+	bad "one-cycle: n" "$scr"
+fi
+T send-keys -t t N
+if wait_for 'step 2/6 at t=' 100 && grep -q ' REPLAY ' "$scr" && [ "$(sim_t)" = "$dump_t" ]; then
+	ok "one-cycle: N goes back a step, the screen at its instant"
+else
+	bad "one-cycle: N" "$scr"
+fi
+# n again: step 3 (seen: its instant), then on through 4..6 to the end
+T send-keys -t t n
+k=3; good=1
+while [ $k -le 6 ]; do
+	wait_for "step $k/6 at t=" 900 || { good=0; break; }
+	T send-keys -t t n
+	k=$((k + 1))
+done
+if [ $good = 1 ] && wait_for 'lesson over' 100 && grep -q ' STOP ' "$scr"; then
+	ok "one-cycle: runs to its end"
+else
+	bad "one-cycle: the end (step $k)" "$scr"
+fi
+for ln in "why-abs 4" "split-mu 3"; do
+	set -- $ln
+	start 100 30 "$ABSIM" tui --lesson "$ROOT/lessons/$1.ini" || { bad "tmux"; exit 1; }
+	if lesson_to_end "$1" "$2" && grep -q ' STOP ' "$scr" && grep -q '^result ' "$scr"; then
+		ok "$1: every step, to its end and the result table"
+	else
+		bad "$1: did not run to its end" "$scr"
+	fi
+done
+
+# a lesson file with a bad line: FILE:LINE and exit 2; an unknown name
+printf '[lesson]\npreset = default\n[step 1]\nat = 0\ndo = jump\n' >"$work/bad.ini"
+start 100 30 "$ABSIM" tui --lesson "$work/bad.ini" || { bad "tmux"; exit 1; }
+if wait_dead 100 && [ "$estatus" = 2 ] &&
+   T capture-pane -p -J -S -100 -t t | grep -q "bad.ini:5: do: unknown action 'jump'"; then
+	ok "--lesson with a bad action: FILE:LINE, exit 2"
+else
+	bad "--lesson bad.ini: status '$estatus'" "$scr"
+fi
+# by name: ./lessons (the dashboard runs in the scratch directory), the
+# lesson's preset found beside it
+ln -s "$ROOT/lessons" "$work/lessons"
+start 100 30 "$ABSIM" tui --lesson why-abs || { bad "tmux"; exit 1; }
+if wait_for 'lesson Why ABS: step 1/4 at t=0\.000 s' 300 && grep -q '^compare ' "$scr"; then
+	ok "--lesson why-abs: found in ./lessons by name, its preset beside it"
+else
+	bad "--lesson NAME" "$scr"
+fi
+start 100 30 "$ABSIM" tui --lesson no-such-lesson || { bad "tmux"; exit 1; }
+if wait_dead 100 && [ "$estatus" = 2 ] &&
+   T capture-pane -p -J -S -100 -t t | grep -q "no lesson 'no-such-lesson' in .*lessons"; then
+	ok "--lesson NAME not found: the directories named, exit 2"
+else
+	bad "--lesson no-such-lesson: status '$estatus'" "$scr"
 fi
 
 echo "tui_teach: $pass passed, $fail failed"
