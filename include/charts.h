@@ -24,6 +24,12 @@ double charts_tire_mu0(const tire_params *t, double Fz_N, double mu_road);
 void charts_tire_curve(const tire_params *t, double Fz_N, double mu_road, double alpha_rad,
                        int n, charts_tire_point *out);
 
+/* The braking-force coefficient F_B / Fz of one tire at longitudinal slip
+ * s (0 .. 1), load Fz_N, road friction mu_road and slip angle alpha_rad:
+ * a point of the wheel's mu-slip curve (0 for Fz_N <= 0). */
+double charts_mu_slip(const tire_params *t, double Fz_N, double mu_road, double alpha_rad,
+                      double slip);
+
 /* The brake characteristic (doc/model.md 6): front and rear brake torque of
  * one wheel at a steady pedal force. */
 typedef struct {

@@ -41,6 +41,18 @@ void charts_tire_curve(const tire_params *t, double Fz_N, double mu_road, double
 	}
 }
 
+double charts_mu_slip(const tire_params *t, double Fz_N, double mu_road, double alpha_rad,
+                      double slip)
+{
+	tire_input in = { Fz_N, alpha_rad, slip, mu_road };
+	tire_output o;
+
+	if (!(Fz_N > 0))
+		return 0.0;
+	tire_forces(t, &in, &o);
+	return o.FB_N / Fz_N;
+}
+
 void charts_brake_point_at(const brake_params *b, double pedal_N, charts_brake_point *out)
 {
 	brake_line bl;

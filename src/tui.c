@@ -574,6 +574,12 @@ static int view_key(tui_app *a, int ch)
 	case 'H':
 		a->strip2 = a->strip2 == STRIP_HW ? STRIP_SPEED : STRIP_HW;
 		break;
+	case 'u':
+	case 'g':
+		a->focus = -1;
+		a->bview = a->bview == (ch == 'u' ? BVIEW_MUSLIP : BVIEW_PATH) ? BVIEW_NONE
+		           : ch == 'u' ? BVIEW_MUSLIP : BVIEW_PATH;
+		break;
 	case 'f':
 		if (a->focus < 0) {
 			set_msg(a, CP_YELLOW, "f: the next trace of the wheel focus (1-4 first)");
@@ -1032,7 +1038,7 @@ static void tui_free(tui_app *a)
 	tui_grid_free(a->g_eig);
 	for (k = 0; k < 2; k++)
 		tui_grid_free(a->g_strip[k]);
-	for (k = 0; k < 3; k++)
+	for (k = 0; k < 4; k++)
 		tui_grid_free(a->g_focus[k]);
 	free(a->xs);
 	for (k = 0; k < 4; k++)

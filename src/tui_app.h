@@ -34,6 +34,7 @@
 #define FOCUS_MIN_ROWS 4         /* focus traces: rows of each trace at least  */
 enum { FOCUS_SLIP = 0, FOCUS_AW, FOCUS_P, FOCUS_NTRACES };
 enum { STRIP_YAW = 0, STRIP_SPEED, STRIP_HW };   /* strip chart channels */
+enum { BVIEW_NONE = 0, BVIEW_MUSLIP, BVIEW_PATH }; /* the bottom's views */
 
 enum {
 	CP_STATUS = 1, CP_GREEN, CP_YELLOW, CP_RED, CP_CYAN, CP_MAGENTA, CP_BLUE,
@@ -74,6 +75,9 @@ typedef struct {
 	size_t ovl_len;
 	int ovl_sixel, ovl_drawn;
 	char ovl_title[1200];
+	/* the path of each run before its last branch, for the path view */
+	double *ghost_x[2], *ghost_y[2];
+	size_t nghost[2];
 } tui_replay_st;
 
 /* What a watch waits for (tui_lesson.h): a time, an event (kind, of a
@@ -118,8 +122,9 @@ typedef struct {
 	int focus_trace;        /* the first focus trace shown (f cycles)   */
 	int show_log;           /* the event log instead of a strip chart   */
 	int strip2;             /* the second strip: STRIP_SPEED or _HW (H) */
+	int bview;              /* the bottom's view (u mu-slip, g path)    */
 	int dirty;
-	tui_grid *g_eig, *g_strip[2], *g_focus[3];
+	tui_grid *g_eig, *g_strip[2], *g_focus[4];
 	double *xs, *ys[4];     /* plot scratch, 3 x ring capacity + 1 each */
 	size_t nscr;
 	char msg[256];

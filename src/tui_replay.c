@@ -175,8 +175,10 @@ void tui_replay_poll(tui_app *a)
 		                                                   TUI_SNAP_INTERVAL_S)))
 			continue;
 		if (sim_get_snapring(r->s) != a->rp.snaps[j]) {
-			/* a new run (start, restart, compare): snapshots from here */
+			/* a new run (start, restart, compare): snapshots from here,
+			 * no ghost of an earlier one */
 			sim_snapring_clear(a->rp.snaps[j]);
+			a->rp.nghost[j] = 0;
 			sim_set_snapring(r->s, a->rp.snaps[j]);
 			a->rp.inputs_seen[j] = input_count(r);
 		} else if (input_count(r) != a->rp.inputs_seen[j]) {
@@ -241,6 +243,29 @@ static void rerec_sink(void *ctx, const sim_sample *smp)
 	c->r->cur = *smp;
 }
 
+/* The path of run j as recorded, before a branch cuts it: the path view's
+ * ghost (at most GHOST_MAX points, evenly thinned). */
+#define GHOST_MAX 2000
+static void keep_ghost(tui_app *a, int j)
+{
+	const tui_run *r = &a->run[j];
+	size_t n = ring_count(r->rg), step = n / GHOST_MAX + 1, m = 0;
+
+	if (!a->rp.ghost_x[j]) {
+		a->rp.ghost_x[j] = malloc(GHOST_MAX * sizeof(double));
+		a->rp.ghost_y[j] = malloc(GHOST_MAX * sizeof(double));
+	}
+	if (!a->rp.ghost_x[j] || !a->rp.ghost_y[j]) {
+		a->rp.nghost[j] = 0;
+		return;
+	}
+	for (size_t i = 0; i < n && m < GHOST_MAX; i += step, m++) {
+		a->rp.ghost_x[j][m] = ring_at(r->rg, i)->X_m;
+		a->rp.ghost_y[j][m] = ring_at(r->rg, i)->Y_m;
+	}
+	a->rp.nghost[j] = m;
+}
+
 static int branch_run(tui_app *a, int j, double t, char *err, size_t errlen)
 {
 	tui_run *r = &a->run[j];
@@ -263,6 +288,7 @@ static int branch_run(tui_app *a, int j, double t, char *err, size_t errlen)
 		return -1;
 	}
 	*old = r->ev;
+	keep_ghost(a, j);
 	/* the record, the log and the metrics as they were at the snapshot */
 	keep = ring_find_time(r->rg, ts + T_SAME);
 	ring_truncate(r->rg, keep);
@@ -939,6 +965,10 @@ void tui_replay_after_refresh(tui_app *a)
 
 void tui_replay_free(tui_app *a)
 {
+	for (int j = 0; j < 2; j++) {
+		free(a->rp.ghost_x[j]);
+		free(a->rp.ghost_y[j]);
+	}
 	for (int j = 0; j < 2; j++) {
 		sim_snapring_free(a->rp.snaps[j]);
 		a->rp.snaps[j] = NULL;

@@ -35,7 +35,7 @@ done
 # every option of every command is in the top-level help, and each has a
 # case below (a new option without one fails here)
 CASES="run:--set run:--csv run:--json run:--dt-out run:--quiet show:--set presets:--keys
-tui:--set tui:--compare tui:--compare-abs tui:--set-a tui:--set-b tui:--plots plot:--from plot:--kind plot:--label plot:--out plot:--size plot:--term
+tui:--set tui:--compare tui:--compare-abs tui:--set-a tui:--set-b tui:--lesson tui:--plots plot:--from plot:--kind plot:--label plot:--out plot:--size plot:--term
 plot:--script plot:--set plot:--xrange plot:--yrange
 plot:--x plot:--y plot:--z plot:--by plot:--diff
 sweep:--vary sweep:--cases sweep:--design sweep:--samples sweep:--seed sweep:--jobs
@@ -95,6 +95,9 @@ check "tui --compare-abs=1: exit 2" '[ $? -eq 2 ] && grep -q -- "--compare-abs t
 check "tui --compare with --compare-abs: exit 2" '[ $? -eq 2 ] && grep -q "exclude each other" "$T/err"'
 expect_rc=2 form "tui --set-a (no terminal: parsed, then refused)" --set-a abs.mode=adaptive - -- tui fig3-7-abs --compare-abs
 expect_rc=2 form "tui --set-b (no terminal: parsed, then refused)" --set-b abs.mode=adaptive - -- tui fig3-7-abs --compare-abs
+expect_rc=2 form "tui --lesson (no terminal: parsed, then refused)" --lesson why-abs - -- tui
+"$ABSIM" tui fig3-7-abs --lesson why-abs < /dev/null 2> "$T/err"
+check "tui --lesson with a PRESET: exit 2, named" '[ $? -eq 2 ] && grep -q -- "--lesson why-abs sets up its own runs" "$T/err"'
 "$ABSIM" tui fig3-7-abs --set-b abs.mode=adaptive < /dev/null 2> "$T/err"
 check "tui --set-b without compare mode: exit 2, named" '[ $? -eq 2 ] && grep -q -- "--set-b abs.mode=adaptive: only in compare mode" "$T/err"'
 "$ABSIM" tui fig3-7-abs --plots=text < /dev/null 2> "$T/err"

@@ -159,6 +159,37 @@ else
 	bad "x: no break" "$scr"
 fi
 
+# ---- the mu-slip view: the operating point is the CSV's slip -------------
+"$ABSIM" run "$PRESETS/fig3-7-abs.ini" --csv "$work/abs5.csv" --dt-out 0.005 -q
+start 100 30 "$ABSIM" tui "$PRESETS/fig3-7-abs.ini" || { bad "tmux"; exit 1; }
+wait_for 't= *[3-9]\.' 300 >/dev/null
+T send-keys -t t Space u
+if wait_for '^FL s +[0-9.]+% mu ' 100 && grep -q 'pk 0\.[0-9][0-9]@' "$scr"; then
+	t=$(sim_t)
+	got=$(sed -n 's/^FL s *\([0-9.]*\)% mu .*/\1/p' "$scr" | head -n 1)
+	c_sl=$(head -n 1 "$work/abs5.csv" | tr ',' '\n' | grep -nx slip_fl | cut -d: -f1)
+	want=$(awk -F, -v c="$c_sl" -v t="$t" 'NR > 1 && $1 + 0 >= t - 1e-9 { printf "%.1f", 100 * $c; exit }' "$work/abs5.csv")
+	if [ -n "$want" ] && [ "$got" = "$want" ] && grep -q '@' "$scr" && grep -q '|' "$scr"; then
+		ok "mu-slip view: FL's operating point at t=$t is the CSV's slip ($got %), peak labelled"
+	else
+		bad "mu-slip view: FL slip $got, CSV $want at t=$t" "$scr"
+	fi
+else
+	bad "mu-slip view: no frames" "$scr"
+fi
+T send-keys -t t u
+wait_gone '^FL s ' 100 >/dev/null
+# the path view: both runs marked
+start 100 30 "$ABSIM" tui "$PRESETS/fig3-7-abs.ini" --compare-abs || { bad "tmux"; exit 1; }
+wait_for 't= *[3-9]\.' 300 >/dev/null
+T send-keys -t t Space g
+if wait_for '^path \(top down, equal aspect' 100 && grep -q 'A' "$scr" && grep -Eq '\*.*o|o.*\*' "$scr" &&
+   [ "$(sed -n '/^path (top/,$p' "$scr" | grep -c 'B')" -ge 1 ] && grep -q ':' "$scr"; then
+	ok "path view: A and B paths, both positions and the intended circle"
+else
+	bad "path view" "$scr"
+fi
+
 # ---- lessons ------------------------------------------------------------
 # lesson_to_end NAME STEPS: n through every step to "lesson over"
 lesson_to_end() {
