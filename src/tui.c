@@ -35,6 +35,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "abs_ctrl.h"
 #include "cli.h"
 #include "outfile.h"
 #include "record.h"
@@ -499,16 +500,20 @@ static void live_abs(tui_app *a)
 
 		if (!targeted(a, j) || r->done)
 			continue;
-		m = (abs_mode)(((int)sim_params(r->s)->abs.mode + 1) % ABS_NMODES);
+		const absim_params *p = sim_params(r->s);
+		m = abs_ctrl_next(p->abs.mode, p->abs.plugin[0] != '\0');
 		/* compare mode, one run targeted: when the other run is the one
-		 * without ABS, this one cycles through the ABS modes only (fixed
-		 * against adaptive stays fixed, variable, adaptive, fixed, ...: no
-		 * overshoot through off) */
+		 * without ABS, this one cycles through the ABS modes only (no
+		 * overshoot through off: fixed against adaptive stays one press
+		 * of a apart) */
 		if (m == ABS_OFF && a->nrun == 2 && a->target == j &&
 		    sim_params(a->run[1 - j].s)->abs.mode == ABS_OFF)
-			m = ABS_FIXED;
-		sim_set_abs_mode(r->s, m);
-		tui_run_input(r, "ABS %s", abs_mode_name(m));
+			m = abs_ctrl_next(m, p->abs.plugin[0] != '\0');
+		if (sim_set_abs_mode(r->s, m) != 0) {
+			set_msg(a, 1, "ABS %s: %s", abs_mode_name(m), sim_error(r->s));
+			return;
+		}
+		tui_run_input(r, "ABS %s", sim_abs_label(r->s));
 	}
 	set_msg(a, 0, "ABS %s", abs_mode_name(m));
 }

@@ -46,6 +46,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "abs_ctrl.h"
 #include "cleanup.h"
 #include "plot.h"
 #include "preset.h"
@@ -237,7 +238,7 @@ static void rerec_sink(void *ctx, const sim_sample *smp)
 	rerec *c = ctx;
 
 	ring_push(c->r->rg, smp);
-	tui_events_observe(&c->r->ev, smp, sim_params(c->r->s));
+	tui_events_observe(&c->r->ev, smp, c->r->s);
 	tui_verdict_update(&c->r->verdict, &smp->stab, smp->t_stab_s, smp->V_mps);
 	rerec_events(c, smp->t_s);
 	c->r->cur = *smp;
@@ -300,7 +301,7 @@ static int branch_run(tui_app *a, int j, double t, char *err, size_t errlen)
 	for (i = 0; i < keep; i++) {
 		const sim_sample *smp = ring_at(r->rg, i);
 
-		tui_events_observe(&r->ev, smp, sim_params(r->s));
+		tui_events_observe(&r->ev, smp, r->s);
 		tui_verdict_update(&r->verdict, &smp->stab, smp->t_stab_s, smp->V_mps);
 		rerec_events(&c, smp->t_s);
 	}
@@ -467,7 +468,7 @@ static int branch_input_key(tui_app *a, int ch)
 		tui_set_msg(a, 0, "branch input: mu %.2f (b branches)", a->rp.mu);
 		return 1;
 	case 'a':
-		a->rp.abs = (abs_mode)(((int)a->rp.abs + 1) % ABS_NMODES);
+		a->rp.abs = abs_ctrl_next(a->rp.abs, a->run[0].given.abs.plugin[0] != '\0');
 		a->rp.set_abs = 1;
 		tui_set_msg(a, 0, "branch input: ABS %s (b branches)", abs_mode_name(a->rp.abs));
 		return 1;

@@ -94,8 +94,9 @@ static int wheel_passive(const sim_wheel_sample *w, const absim_params *p)
 	return w->p_line_Pa < p->abs.P_arm_Pa || w->V_mps < p->abs.V_min_mps;
 }
 
-void tui_events_observe(tui_events *ev, const sim_sample *smp, const absim_params *p)
+void tui_events_observe(tui_events *ev, const sim_sample *smp, const sim *s)
 {
+	const absim_params *p = sim_params(s);
 	int k;
 
 	if (!ev->have_prev) {
@@ -116,15 +117,17 @@ void tui_events_observe(tui_events *ev, const sim_sample *smp, const absim_param
 		int ph = w->phase, pas;
 
 		if (ph != ev->phase[k]) {
-			char text[32];
-
-			snprintf(text, sizeof text, "%s (%d)", tui_phase_name(p, ph), ph);
-			if (ph == ABS_PHASE_DUMP)
-				tui_events_add(ev, smp->t_s, k, TUI_EV_DUMP, text);
-			else if (ph == ABS_PHASE_REACCEL)
-				tui_events_add(ev, smp->t_s, k, TUI_EV_HOLD, text);
-			else if (ph == ABS_PHASE_REAPPLY)
-				tui_events_add(ev, smp->t_s, k, TUI_EV_REAPPLY, text);
+			/* by the phase's role, so for every controller; named as
+			 * the controller names it */
+			char txt[32];
+			int role = w->role;
+			tui_event_kind kind = role == ABSIM_ROLE_DUMP ? TUI_EV_DUMP
+			                      : role == ABSIM_ROLE_REAPPLY ? TUI_EV_REAPPLY
+			                                                   : TUI_EV_HOLD;
+			snprintf(txt, sizeof txt, "%s (%d)", sim_phase_name(s, ph), ph);
+			if (role == ABSIM_ROLE_DUMP || role == ABSIM_ROLE_REAPPLY ||
+			    role == ABSIM_ROLE_HOLD || role == ABSIM_ROLE_REACCEL)
+				tui_events_add(ev, smp->t_s, k, kind, txt);
 			ev->phase[k] = ph;
 		}
 		if (!ev->locked[k] && w->omega_radps <= TUI_EV_LOCK_RADPS) {
@@ -141,14 +144,6 @@ void tui_events_observe(tui_events *ev, const sim_sample *smp, const absim_param
 			tui_events_add(ev, smp->t_s, k, TUI_EV_PASSIVE, "ABS passive");
 		ev->passive[k] = pas;
 	}
-}
-
-/* ---- phases ------------------------------------------------------------ */
-
-const char *tui_phase_name(const absim_params *p, int ph)
-{
-	(void)p;                /* one phase table for every built-in mode */
-	return abs_phase_name((abs_phase)ph);
 }
 
 /* ---- one run ----------------------------------------------------------- */
@@ -189,7 +184,7 @@ static void run_sink(void *ctx, const sim_sample *smp)
 	tui_run *r = ctx;
 
 	ring_push(r->rg, smp);
-	tui_events_observe(&r->ev, smp, sim_params(r->s));
+	tui_events_observe(&r->ev, smp, r->s);
 	tui_verdict_update(&r->verdict, &smp->stab, smp->t_stab_s, smp->V_mps);
 	note(r, smp);
 }
@@ -362,5 +357,5 @@ tui_stab tui_run_verdict(const tui_run *r)
 
 const char *tui_run_phase_name(const tui_run *r, int ph)
 {
-	return tui_phase_name(sim_params(r->s), ph);
+	return sim_phase_name(r->s, ph);
 }

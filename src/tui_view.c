@@ -246,7 +246,7 @@ static void draw_status(tui_app *a)
 	st.mu_right = road_mu_sides(p, &st.mu);
 	st.pedal_kgf = p->maneuver.pedal_kgf;
 	st.steer_deg = steer_in_use_deg(r);
-	st.abs_mode = abs_mode_name(p->abs.mode);
+	st.abs_mode = sim_abs_label(r->s);
 	tui_status_line(line, sizeof line, a->L.cols, &st);
 	attrset(at);
 	mvhline(0, 0, ' ' | at, a->L.cols);
@@ -1360,7 +1360,7 @@ static void draw_chead(tui_app *a, int j)
 	x = h.x + 2;
 	putf(h.y, x, h.w - 2, A_NORMAL,
 	     "%s ABS %-8s t=%6.3fs V %5.1f km/h r %+6.3f", pre,
-	     abs_mode_name(sim_params(r->s)->abs.mode), c->t_s, c->V_mps * 3.6, c->r_radps);
+	     sim_abs_label(r->s), c->t_s, c->V_mps * 3.6, c->r_radps);
 	x += 61;
 	put(h.y, x, h.w - x, verdict_attr(a, v), tui_stab_label(v));
 	x += 10;
@@ -1550,7 +1550,7 @@ static const char *help_phases(const tui_app *a, char *buf, size_t len)
 	int w = (a->nrun > 1 ? a->C.bottom.w : a->L.bottom.w) - 8, n, ph;
 
 	n = snprintf(buf, len, "  phase");
-	for (ph = 1; ph < TUI_NPHASES && n < (int)len; ph++)
+	for (ph = 1; ph < sim_controller(r->s)->nphases && n < (int)len; ph++)
 		n += snprintf(buf + n, len - (size_t)n, " %d %s", ph, tui_run_phase_name(r, ph));
 	if (n < (int)len)
 		snprintf(buf + n, len - (size_t)n, " (%.0f ticks/col)",
