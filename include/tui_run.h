@@ -84,6 +84,7 @@ typedef struct {
 	int count[5][TUI_EV_KINDS];     /* [wheel + 1][kind], whole run     */
 	/* detector state: the previous sample's view of each wheel */
 	int have_prev, braking;
+	double t_prev;          /* the previous observed sample's time      */
 	int phase[4], locked[4], passive[4];
 } tui_events;
 

@@ -102,6 +102,7 @@ void tui_events_observe(tui_events *ev, const sim_sample *smp, const sim *s)
 	if (!ev->have_prev) {
 		ev->have_prev = 1;
 		ev->braking = smp->braking;
+		ev->t_prev = smp->t_s;
 		for (k = 0; k < 4; k++) {
 			ev->phase[k] = smp->w[k].phase;
 			ev->locked[k] = smp->w[k].omega_radps <= TUI_EV_LOCK_RADPS;
@@ -109,9 +110,13 @@ void tui_events_observe(tui_events *ev, const sim_sample *smp, const sim *s)
 		}
 		return;
 	}
+	/* the onset at the preset's instant when it lies in this step (the
+	 * first sample with the brake on comes a tick after it) */
 	if (smp->braking && !ev->braking)
-		tui_events_add(ev, smp->t_s, -1, TUI_EV_BRAKE, "brake onset");
+		tui_events_add(ev, fmax(ev->t_prev, fmin(smp->t_s, p->maneuver.brake_start_s)), -1,
+		               TUI_EV_BRAKE, "brake onset");
 	ev->braking = smp->braking;
+	ev->t_prev = smp->t_s;
 	for (k = 0; k < 4; k++) {
 		const sim_wheel_sample *w = &smp->w[k];
 		int ph = w->phase, pas;

@@ -497,8 +497,9 @@ static void draw_eigplot(tui_app *a)
 		tui_plot_line(g, a->xs, a->ys[2], m, x0, x1, y0, y1, '3', TUI_CELL_SERIES3);
 		tui_plot_line(g, a->xs, a->ys[1], m, x0, x1, y0, y1, '2', TUI_CELL_SERIES2);
 		tui_plot_line(g, a->xs, a->ys[0], m, x0, x1, y0, y1, '1', TUI_CELL_SERIES1);
+		/* the legend: trace n is the n-th row of the list above */
 		putf(r.y, r.x, r.w, A_BOLD, "Re(eig) history");
-		putf(r.y, r.x + 16, r.w - 16, A_NORMAL, "%s..%s 1/s (v)",
+		putf(r.y, r.x + 16, r.w - 16, A_NORMAL, "%s..%s 1/s  1 2 3: rows above (v)",
 		     num2(l0, sizeof l0, y0), num2(l1, sizeof l1, y1));
 	}
 	draw_grid(a, g, r.y + 1, r.x);

@@ -112,8 +112,12 @@ static void test_events_at_phase_changes(void **state)
 		;
 	assert_non_null(tui_events_first(&r.ev, 0, TUI_EV_DUMP));
 	assert_close(tui_events_first(&r.ev, 0, TUI_EV_DUMP)->t_s, ring_at(r.rg, j)->t_s, 0.0);
-	/* the brake onset once, the end last */
+	/* the brake onset once, at the preset's instant (the first sample with
+	 * the brake on is the tick after it), the end last */
 	assert_int_equal(r.ev.count[0][TUI_EV_BRAKE], 1);
+	for (j = 0; tui_events_at(&r.ev, j)->kind != TUI_EV_BRAKE; j++)
+		;
+	assert_close(tui_events_at(&r.ev, j)->t_s, p.maneuver.brake_start_s, 1e-12);
 	assert_int_equal(tui_events_at(&r.ev, n - 1)->kind, TUI_EV_END);
 	tui_run_free(&r);
 }
