@@ -552,6 +552,22 @@ static void mark_inputs(tui_grid *g, const tui_run *r, double t0, double t1)
 	}
 }
 
+/* A strip chart's time axis at row y: seconds every 10 columns or more
+ * (whole or half seconds: a column is STRIP_S_PER_COL), "t s" in the label
+ * column. */
+static void strip_axis(int w, double t0, double t1, int y, int x, int lab)
+{
+	char b[16];
+	int step = w >= 50 ? 10 : 5;
+
+	put(y, x, lab, A_NORMAL, "t s");
+	for (int col = 0; col + 5 < w; col += step) {
+		snprintf(b, sizeof b, "%.0f", t0 + (t1 - t0) * col / w);
+		mvaddch(y, x + lab + col, '+');
+		put(y, x + lab + col + 1, 4, A_NORMAL, b);
+	}
+}
+
 /* Channel STRIP_YAW yaw rate, STRIP_SPEED speeds, STRIP_HW hand-wheel
  * angle, in rect r with grid *gp; the last STRIP_S_PER_COL x width
  * simulated seconds. */
@@ -562,7 +578,8 @@ static void draw_strip(tui_app *a, int ch, tui_rect r, tui_grid **gp)
 		ch == STRIP_YAW ? get_yaw : ch == STRIP_SPEED ? get_speed : get_hw;
 	const int lab = 7;
 	const tui_run *r0 = &a->run[0];
-	tui_grid *g = grid_fit(gp, r.w - lab, r.h - 1);
+	int axis = r.h >= 8;    /* room for a time axis under the chart */
+	tui_grid *g = grid_fit(gp, r.w - lab, r.h - 1 - axis);
 	double win, t1 = 0, t0, lo = INFINITY, hi = -INFINITY,
 	       tb = sim_params(r0->s)->maneuver.brake_start_s;
 	char l0[32], l1[32], v[2][32], title[160];
@@ -623,8 +640,10 @@ static void draw_strip(tui_app *a, int ch, tui_rect r, tui_grid **gp)
 		         : ch == STRIP_SPEED ? "speed [km/h]" : "hand-wheel [deg]", v[0], v[1]);
 	put(r.y, r.x, r.w, A_BOLD, title);
 	put(r.y + 1, r.x, lab - 1, A_NORMAL, tui_fmt_sig(l1, sizeof l1, hi, lab - 1, 3));
-	put(r.y + r.h - 1, r.x, lab - 1, A_NORMAL, tui_fmt_sig(l0, sizeof l0, lo, lab - 1, 3));
+	put(r.y + r.h - 1 - axis, r.x, lab - 1, A_NORMAL, tui_fmt_sig(l0, sizeof l0, lo, lab - 1, 3));
 	draw_grid(a, g, r.y + 1, r.x + lab);
+	if (axis)
+		strip_axis(g->w, t0, t1, r.y + r.h - 1, r.x, lab);
 }
 
 /* ---- results ----------------------------------------------------------- */
