@@ -1261,6 +1261,13 @@ static void draw_path(tui_app *a, tui_rect r)
 			y0 = fmin(y0, a->ys[0][i]);
 			y1 = fmax(y1, a->ys[0][i]);
 		}
+	for (j = 0; j < a->nrun; j++)
+		for (size_t i = 0; i < a->rp.nghost[j]; i++) {
+			x0 = fmin(x0, a->rp.ghost_x[j][i]);
+			x1 = fmax(x1, a->rp.ghost_x[j][i]);
+			y0 = fmin(y0, a->rp.ghost_y[j][i]);
+			y1 = fmax(y1, a->rp.ghost_y[j][i]);
+		}
 	if (!(x1 >= x0))
 		return;
 	/* equal aspect: metres per column sc, per row 2 sc, with a margin */

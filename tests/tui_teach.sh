@@ -190,6 +190,24 @@ else
 	bad "path view" "$scr"
 fi
 
+# the path view after a branch: the original run stays as a ghost ','
+start 100 30 "$ABSIM" tui "$PRESETS/fig3-7-abs.ini" || { bad "tmux"; exit 1; }
+wait_for 't= *[4-9]\.' 300 >/dev/null
+T send-keys -t t Space Home
+wait_for ' REPLAY ' 100 >/dev/null
+T send-keys -t t '>' '>' '>' '>' '>' '>' '>' '>' '>' '>' Down Down Down Down Down Down b
+if wait_for 'branched at t=' 200; then
+	T send-keys -t t Space g
+	if wait_for '^path \(top down' 100 && sed -n '/^path (top/,$p' "$scr" | sed 1d | grep -v '^?Help' | grep -q ',' &&
+	   sed -n '/^path (top/,$p' "$scr" | sed 1d | grep -v '^?Help' | grep -q '\*'; then
+		ok "path view after a branch: the original run as a ghost beside the branch"
+	else
+		bad "path view: no ghost" "$scr"
+	fi
+else
+	bad "path view: no branch" "$scr"
+fi
+
 # ---- lessons ------------------------------------------------------------
 # lesson_to_end NAME STEPS: n through every step to "lesson over"
 lesson_to_end() {
