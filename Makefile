@@ -111,7 +111,7 @@ CORE_SRC = $(filter-out src/main.c,$(SRC))
 CORE_OBJ = $(CORE_SRC:src/%.c=$(BUILD)/%.o)
 # The front ends, in the static archive (the program and the tests) but
 # not in the shared library.
-FRONT_SRC = src/cli.c $(wildcard src/cmd_*.c src/tui*.c src/sweep*.c) src/plot.c src/replay.c \
+FRONT_SRC = src/cli.c $(wildcard src/cmd_*.c src/tui*.c src/sweep*.c src/plot*.c) src/replay.c \
             src/design.c src/runtable.c src/pool.c src/opts.c src/termq.c $(wildcard src/proc*.c) \
             src/cleanup.c src/outfile.c
 LIB_OBJ  = $(filter-out $(FRONT_SRC:src/%.c=$(BUILD)/%.o),$(CORE_OBJ))
@@ -225,7 +225,7 @@ check-unit: $(TEST_BIN)
 	@sh tests/run $(BUILD)
 
 # float-cast-overflow is not in GCC's "undefined" group; it catches an
-# out-of-range double-to-integer conversion (issue 8 finding 2).
+# out-of-range double-to-integer conversion (a huge --dt-out or tick ratio).
 SANITIZE = address,undefined,float-cast-overflow
 check-sanitize:
 	$(MAKE) BUILD=build-san CFLAGS='-O1 -g -fsanitize=$(SANITIZE) -fno-omit-frame-pointer -fno-sanitize-recover=all' \
@@ -272,7 +272,7 @@ bench-sweep: absim
 bench-merge: absim
 	@sh bench/merge.sh ./absim $(BENCH_MERGE_ROWS)
 
-# The ABS modes side by side (issue 13): not a test.
+# The ABS modes side by side (doc/adaptive-abs.md): not a test.
 bench-abs: absim
 	@sh scripts/bench-abs ./absim
 

@@ -6,18 +6,14 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
-#include <time.h>
-
+#include "monoclock.h"
 #include "tui_app.h"
 
 #define MSG_SECONDS 4.0          /* how long a message stays */
 
 double tui_now_s(void)
 {
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+	return monoclock_s();
 }
 
 void tui_set_msg(tui_app *a, int pair, const char *fmt, ...)
