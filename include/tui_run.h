@@ -84,6 +84,7 @@ typedef struct {
 	int count[5][TUI_EV_KINDS];     /* [wheel + 1][kind], whole run     */
 	/* detector state: the previous sample's view of each wheel */
 	int have_prev, braking;
+	double t_prev;          /* the previous observed sample's time      */
 	int phase[4], locked[4], passive[4];
 } tui_events;
 
@@ -92,7 +93,7 @@ void tui_events_add(tui_events *ev, double t_s, int wheel, tui_event_kind kind,
                     const char *text);
 /* Detect the events between the previous observed sample and smp (the
  * ABS's P_arm and V_min from ap; abs_fitted 0: no ABS events). */
-void tui_events_observe(tui_events *ev, const sim_sample *smp, const absim_params *p);
+void tui_events_observe(tui_events *ev, const sim_sample *smp, const sim *s);
 size_t tui_events_count(const tui_events *ev);
 const tui_event *tui_events_at(const tui_events *ev, size_t i);  /* 0 oldest */
 /* The first event at or after t_s (tui_events_count() if none). */
@@ -138,6 +139,10 @@ sim_status tui_run_step(tui_run *r);
 void tui_run_input(tui_run *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 const summary_values *tui_run_result(const tui_run *r);
 const sim_sample *tui_run_view(const tui_run *r);
+/* The name of phase ph as the run's controller names it ("build", "dump",
+ * "reaccel", ..., a plugin's own): the one place the dashboard (panels,
+ * help, event log, lessons) takes a phase's name from. */
+const char *tui_run_phase_name(const tui_run *r, int ph);
 /* The stability verdict (with hysteresis, tui_draw.h) at the view sample:
  * the live one, or for a view into the record the verdict replayed over
  * the kept samples up to it. */
