@@ -122,7 +122,7 @@ FUZZ_TIME ?= 60
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%) $(FUZZ_NAMES:%=$(BUILD)/test_fuzz_%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: all run check check-unit check-sanitize fuzz bench bench-callgrind bench-sweep bench-abs bench-tui install uninstall \
+.PHONY: all examples run check check-unit check-sanitize fuzz bench bench-callgrind bench-sweep bench-abs bench-tui install uninstall \
         clean \
         distclean FORCE
 .DEFAULT_GOAL := all
@@ -140,7 +140,17 @@ $(BUILD)/flags.stamp: FORCE | $(BUILD)
 $(BUILD)/paths.stamp: FORCE | $(BUILD)
 	$(call stamp,$@,'$(VERSION)')
 
-all: absim $(BUILD)/libabsim.so
+all: absim $(BUILD)/libabsim.so examples
+
+# The example controller plugins (examples/controllers/, absim-controller(3)):
+# each built against include/absim/controller.h alone, as a user builds one.
+EXAMPLES = $(patsubst examples/controllers/%.c,$(BUILD)/controllers/%.so,\
+             $(wildcard examples/controllers/*.c))
+examples: $(EXAMPLES)
+$(BUILD)/controllers/%.so: examples/controllers/%.c examples/controllers/thesis-fixed.c \
+                           include/absim/controller.h
+	@mkdir -p $(@D)
+	$(CC) -std=c11 -shared -fPIC $(WARNINGS) $(CFLAGS) -Iinclude -o $@ $< -lm
 
 # copied beside, then renamed: a running ./absim (a dashboard, a bench)
 # keeps its file and never makes the build fail with "Text file busy"
@@ -217,7 +227,7 @@ run: absim
 
 # The whole suite: unit and behaviour tests, then the CLI and dashboard
 # tests that drive ./absim.  tests/run prints one closing summary line.
-check: absim $(TEST_BIN)
+check: absim $(TEST_BIN) examples
 	@sh tests/run $(BUILD) ./absim
 
 check-unit: $(TEST_BIN)

@@ -57,6 +57,15 @@ void plugin_state_load(abs_plugin *pl, const void *buf);
  * abs parameters (the sim fills the car's fields into p). */
 void plugin_calibration(const abs_params *p, absim_calibration *c);
 
+/* Trust (man absim-controller(3) SECURITY): a preset is data, a plugin is
+ * code.  A plugin named by a file (a preset, a sweep's cases file:
+ * p->plugin_from) is loaded only when allowed: --allow-plugins
+ * (plugin_allow) or ABSIM_ALLOW_PLUGINS=1 in the environment; one given on
+ * the command line (--set) always is.  0, or -1 with a message saying which
+ * file names which plugin and how to allow it (exit 2). */
+void plugin_allow(int on);
+int plugin_trusted(const abs_params *p, char *err, size_t errlen);
+
 /* The guard of the command-line program: handlers of the fatal signals
  * that name a crashing plugin and end absim; after (async-signal-safe, may
  * be NULL) runs last, before _exit(1) (the temporary files go there).  An

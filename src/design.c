@@ -52,6 +52,8 @@ struct design {
 	double *lhs;                       /* samples x nrange              */
 	/* cases file */
 	int have_cases;                    /* a --cases file was given      */
+	char cases_path[ABS_PLUGIN_PATH_MAX];  /* its path: the origin of a
+	                                      plugin it names (--allow-plugins) */
 	char *cases_text;                  /* its bytes, for the fingerprint */
 	size_t cases_len, cases_cap;
 	int ncols;
@@ -600,6 +602,7 @@ int design_load_cases(design *d, const char *path, char *err, size_t errlen)
 		return -2;
 	}
 	d->have_cases = 1;
+	snprintf(d->cases_path, sizeof d->cases_path, "%.*s", (int)sizeof d->cases_path - 1, path);
 	if (lr_open(&r, path, LR_ROW_MAX, LR_CASES_FILE) != 0) {
 		set_err(err, errlen, "%s", r.err);
 		return -1;
@@ -846,5 +849,11 @@ int design_apply(const design *d, long id, absim_params *p, char *err, size_t er
 			return -2;
 		}
 	}
+	/* a plugin a cases file names comes from that file, not the command line */
+	if (d->have_cases && p->abs.plugin[0] && !p->abs.plugin_from[0])
+		for (int k = 0; k < design_nkeys(d); k++)
+			if (strcmp(design_key(d, k), "abs.plugin") == 0)
+				snprintf(p->abs.plugin_from, sizeof p->abs.plugin_from, "%s",
+				         d->cases_path);
 	return 0;
 }

@@ -93,6 +93,28 @@ static int dispatch(int argc, char **argv)
 	return EXIT_USAGE;
 }
 
+/* --allow-plugins, accepted by every command anywhere before a "--": the
+ * plugins that preset and cases files name may load (plugin.h); taken out
+ * of argv before the command parses its own options. */
+static int take_allow_plugins(int argc, char **argv)
+{
+	int n = 1;
+
+	for (int i = 1; i < argc; i++) {
+		if (strcmp(argv[i], "--") == 0) {
+			while (i < argc)
+				argv[n++] = argv[i++];
+			break;
+		}
+		if (strcmp(argv[i], "--allow-plugins") == 0)
+			plugin_allow(1);
+		else
+			argv[n++] = argv[i];
+	}
+	argv[n] = NULL;
+	return n;
+}
+
 /* The headless commands clean up their temporary files on a signal (the
  * dashboard installs its own handlers); every command's output is checked
  * at exit, so a summary lost to a full disk is status 3. */
@@ -104,6 +126,7 @@ int main(int argc, char **argv)
 	}
 	/* a crashing controller plugin ends absim naming it (plugin.h) */
 	plugin_guard_install(cleanup_remove_all);
+	argc = take_allow_plugins(argc, argv);
 	int rc = dispatch(argc, argv);
 	/* a lost summary wins over absim test's failed check (status 4) */
 	if (outfile_close_stdio() != 0 && (rc == 0 || rc == EXIT_FAIL))

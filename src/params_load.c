@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "plugin.h"
 #include "absim.h"
 #include "params_load.h"
 #include "preset.h"
@@ -42,8 +43,14 @@ int params_load_msg(const char *preset, const char *const *sets, int nsets,
 	for (int i = 0; i < nopts; i++)
 		if (preset_apply_override(p, opt_sets[i], opt_names[i], o, err, errlen) != 0)
 			goto out;
-	if (preset_validate_origin(p, o, err, errlen) != 0)
+	if (preset_validate_origin(p, o, err, errlen) != 0 ||
+	    plugin_trusted(&p->abs, err, errlen) != 0 ||
+	    (p->abs.plugin[0] && !plugin_load(p->abs.plugin, err, errlen)))
 		goto out;
+	if (p->abs.mode == ABS_PLUGIN && !p->abs.plugin[0]) {
+		snprintf(err, errlen, "abs.mode = plugin needs abs.plugin = PATH");
+		goto out;
+	}
 	if (name_out)
 		preset_name_of(path, name_out, namelen);
 	rc = 0;

@@ -152,6 +152,27 @@ void plugin_guard_install(void (*after)(void))
 #define GUARD_ENTER(d, t) (guard_t = (t), guard_name = (d)->name)
 #define GUARD_LEAVE() (guard_name = NULL)
 
+/* ---- trust -------------------------------------------------------------- */
+
+static int allow_flag;
+
+void plugin_allow(int on)
+{
+	allow_flag = on;
+}
+
+int plugin_trusted(const abs_params *p, char *err, size_t errlen)
+{
+	const char *env = getenv("ABSIM_ALLOW_PLUGINS");
+
+	if (!p->plugin[0] || !p->plugin_from[0] || allow_flag || (env && strcmp(env, "1") == 0))
+		return 0;
+	snprintf(err, errlen, "%s names the controller plugin %s (abs.plugin): a preset is "
+	         "data, a plugin is native code run by absim; load it with --allow-plugins "
+	         "or ABSIM_ALLOW_PLUGINS=1 if you trust it", p->plugin_from, p->plugin);
+	return -1;
+}
+
 /* ---- loading ------------------------------------------------------------ */
 
 void plugin_path(const char *given, char *out, size_t outlen)
@@ -307,6 +328,8 @@ void plugin_calibration(const abs_params *p, absim_calibration *c)
 
 abs_plugin *plugin_new(const abs_params *p, char *err, size_t errlen)
 {
+	if (plugin_trusted(p, err, errlen) != 0)
+		return NULL;
 	const absim_controller *d = plugin_load(p->plugin, err, errlen);
 	absim_calibration cal;
 	char args[ABS_PLUGIN_ARGS_MAX];
