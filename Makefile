@@ -302,6 +302,8 @@ install: $(BUILD)/absim $(BUILD)/libabsim.so $(BUILD)/libabsim-pub.a
 	$(INSTALL) -m 644 $(addprefix presets/,$(PRESET_FILES)) $(DESTDIR)$(PRESETDIR)/
 	$(INSTALL) -m 644 man/absim.1 $(DESTDIR)$(MANDIR)/man1/absim.1
 	$(INSTALL) -m 644 man/absim-preset.5 $(DESTDIR)$(MANDIR)/man5/absim-preset.5
+	$(INSTALL) -d $(DESTDIR)$(MANDIR)/man3
+	$(INSTALL) -m 644 man/absim-controller.3 $(DESTDIR)$(MANDIR)/man3/absim-controller.3
 	$(INSTALL) -m 644 completions/absim.bash $(DESTDIR)$(BASHCOMPDIR)/absim
 	$(INSTALL) -m 644 $(BUILD)/libabsim.so.$(SOVERSION) $(DESTDIR)$(LIBDIR)/libabsim.so.$(SOVERSION)
 	ln -sf libabsim.so.$(SOVERSION) $(DESTDIR)$(LIBDIR)/libabsim.so
@@ -314,7 +316,8 @@ install: $(BUILD)/absim $(BUILD)/libabsim.so $(BUILD)/libabsim-pub.a
 # share directory go only when that leaves them empty.
 uninstall:
 	rm -f $(DESTDIR)$(BINDIR)/absim $(DESTDIR)$(MANDIR)/man1/absim.1 \
-	  $(DESTDIR)$(MANDIR)/man5/absim-preset.5 $(DESTDIR)$(BASHCOMPDIR)/absim
+	  $(DESTDIR)$(MANDIR)/man5/absim-preset.5 $(DESTDIR)$(MANDIR)/man3/absim-controller.3 \
+	  $(DESTDIR)$(BASHCOMPDIR)/absim
 	rm -f $(addprefix $(DESTDIR)$(PRESETDIR)/,$(PRESET_FILES))
 	rmdir $(DESTDIR)$(PRESETDIR) 2>/dev/null || true
 	rmdir $(DESTDIR)$(DATADIR)/absim 2>/dev/null || true

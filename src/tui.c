@@ -38,6 +38,7 @@
 #include "abs_ctrl.h"
 #include "cli.h"
 #include "outfile.h"
+#include "plugin.h"
 #include "record.h"
 #include "preset.h"
 #include "ring.h"
@@ -915,6 +916,8 @@ static int tui_load(tui_app *a, const char *preset, const absim_params *pa, cons
 		report_error("sigaction: %s", strerror(errno));
 		return EXIT_SIM;
 	}
+	/* a crashing controller plugin: the terminal first, then its message */
+	plugin_set_crash_hook(terminal_restore);
 	return 0;
 }
 

@@ -13,12 +13,12 @@ ok() { pass=$((pass + 1)); }
 bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
 
 if command -v mandoc > /dev/null 2>&1; then
-	for m in man/absim.1 man/absim-preset.5; do
+	for m in man/absim.1 man/absim-preset.5 man/absim-controller.3; do
 		out=$(mandoc -Tlint -W warning "$m" 2>&1)
 		if [ -z "$out" ]; then ok; else bad "mandoc -Tlint $m:"; echo "$out" | head -10; fi
 	done
 	# both are clean at the style level too
-	for m in man/absim.1 man/absim-preset.5; do
+	for m in man/absim.1 man/absim-preset.5 man/absim-controller.3; do
 		out=$(mandoc -Tlint "$m" 2>&1)
 		if [ -z "$out" ]; then ok; else bad "mandoc -Tlint (style) $m:"; echo "$out" | head -10; fi
 	done
