@@ -161,6 +161,31 @@ _Static_assert((int)ABS_PHASE_BUILD == ABS_ECU_PH_BUILD && (int)ABS_PHASE_SLOW =
                (int)ABS_PHASE_DUMP == ABS_ECU_PH_DUMP && (int)ABS_PHASE_REACCEL == ABS_ECU_PH_HOLD &&
                (int)ABS_PHASE_REAPPLY == ABS_ECU_PH_REAPPLY, "phase numbers of abs.h and abs_ecu.h");
 
+void abs_ecu_calibration(const abs_params *p, double rw_m, abs_ecu_params *c)
+{
+	*c = p->ecu;
+	c->period_s = p->period_s;
+	c->rw_m = rw_m;
+	c->V_eps_mps = p->V_eps_mps;
+	c->V_min_mps = p->V_min_mps;
+	c->P_arm_Pa = p->P_arm_Pa;
+	c->tau_h_s = p->tau_h_s;
+	c->R_fast_Paps = p->R_fast_Paps;
+	c->R_slow_Paps = p->R_slow_Paps;
+	c->R_dump_Paps = p->R_dump_Paps;
+	c->Pk_Pa = p->Pk_Pa;
+	c->alpha_p = p->alpha_p;
+	c->ebd = p->ebd;
+	c->ebd_margin = p->ebd_margin;
+	c->lam_front_lo = p->slip_threshold_front;
+	c->lam_rear_lo = p->slip_threshold_rear;
+	c->a_dec_g = p->a_dec_g;
+	c->a_acc_g = p->a_acc_g;
+	c->dlam_trigger = p->dlam_trigger;
+	c->lam_hi = p->lam_hi;
+	c->rec_frac = p->rec_frac;
+}
+
 /* One row of the table: the phase after this tick for an active wheel. */
 static abs_phase next_phase(const abs_params *p, abs_phase ph, double aw, double lam,
                             double lam1, double Pw, double P_dump)

@@ -339,33 +339,11 @@ static int next_phase(const abs_ecu_params *p, const abs_ecu_state *s, int k, do
 	}
 }
 
-unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_input *in)
+/* Step 5: the thresholds, the step rate and -a in force. */
+static void adapt(const abs_ecu_params *p, abs_ecu_state *s)
 {
-	double Ts = p->period_s, u[ABS_ECU_NWHEELS];
-	int old[ABS_ECU_NWHEELS];
-	unsigned changed = 0;
 	int k;
 
-	/* 1. the hydraulic model over the last interval */
-	if (s->have_prev)
-		advance_pressures(p, s, Ts);
-	line_model(p, in, s->P_line_Pa);
-
-	/* 2. wheel accelerations */
-	for (k = 0; k < ABS_ECU_NWHEELS; k++) {
-		double om = in->omega_radps[k];
-
-		u[k] = p->rw_m * om;
-		s->aw_mps2[k] = s->have_prev ? p->rw_m * (om - s->omega_prev[k]) / Ts : 0.0;
-		s->omega_prev[k] = om;
-		old[k] = s->valve[k];
-	}
-	s->have_prev = 1;
-
-	/* 3, 4. reference speed and estimated deceleration */
-	reference(p, s, in, u);
-
-	/* 5. adaptation */
 	if (p->use_adapt) {
 		double G = p->a_hi_g > p->a_lo_g
 		           ? clampd((s->a_est_mps2 / ECU_G - p->a_lo_g) / (p->a_hi_g - p->a_lo_g), 0, 1)
@@ -382,45 +360,54 @@ unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 		s->R_step_Paps = p->R_step_lo_Paps;
 		s->a_dec_mps2 = p->a_dec_g * ECU_G;
 	}
+}
 
-	/* 6. slips and the phase table */
-	int brake_off = !in->brake_switch || (in->have_pmc && in->P_mc_Pa < p->P_arm_Pa);
-	for (k = 0; k < ABS_ECU_NWHEELS; k++) {
-		double V = s->V_ref_mps[k];
-		int ph;
+/* Step 6 for wheel k: slip, passive condition, phase, memory and valve. */
+static void wheel_phase(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_input *in,
+                        int k, double u, int brake_off)
+{
+	double Ts = p->period_s;
+	double V = s->V_ref_mps[k];
+	int ph;
 
-		s->lam[k] = clampd((V - u[k]) / fmax(V, p->V_eps_mps), -1.0, 1.0);
-		s->passive[k] = brake_off || V < p->V_min_mps;
-		ph = s->passive[k] ? ABS_ECU_PH_BUILD : next_phase(p, s, k, s->lam1[k]);
-		if (ph == ABS_ECU_PH_DUMP && s->phase[k] != ABS_ECU_PH_DUMP &&
-		    s->phase[k] != ABS_ECU_PH_HOLD) {
-			s->cycles[k]++;
-			if (p->use_memory) {
-				if (!(s->P_mem_Pa[k] > 0.0))
-					s->t_mem_s[k] = in->t_s;
-				s->P_mem_Pa[k] = s->P_est_Pa[k];
-			}
+	s->lam[k] = clampd((V - u) / fmax(V, p->V_eps_mps), -1.0, 1.0);
+	s->passive[k] = brake_off || V < p->V_min_mps;
+	ph = s->passive[k] ? ABS_ECU_PH_BUILD : next_phase(p, s, k, s->lam1[k]);
+	if (ph == ABS_ECU_PH_DUMP && s->phase[k] != ABS_ECU_PH_DUMP &&
+	    s->phase[k] != ABS_ECU_PH_HOLD) {
+		s->cycles[k]++;
+		if (p->use_memory) {
+			if (!(s->P_mem_Pa[k] > 0.0))
+				s->t_mem_s[k] = in->t_s;
+			s->P_mem_Pa[k] = s->P_est_Pa[k];
 		}
-		if (ph == ABS_ECU_PH_DUMP && s->phase[k] != ABS_ECU_PH_DUMP)
-			s->reacc[k] = 0;
-		else if ((ph == ABS_ECU_PH_DUMP || ph == ABS_ECU_PH_HOLD) &&
-		         s->aw_mps2[k] >= p->a_acc_g * ECU_G)
-			s->reacc[k] = 1;
-		if (ph == ABS_ECU_PH_STEP && s->phase[k] != ABS_ECU_PH_STEP) {
-			s->P_goal_Pa[k] = s->P_est_Pa[k];
-			s->t_step_s[k] = in->t_s;
-		} else if (ph == ABS_ECU_PH_STEP) {
-			/* the longer the wheel takes the steps without locking, the
-			 * faster they come (the road may have become better) */
-			double f = p->t_step_ramp_s > 0.0
-			           ? 1.0 + (in->t_s - s->t_step_s[k]) / p->t_step_ramp_s : 1.0;
-			s->P_goal_Pa[k] += f * s->R_step_Paps * Ts;
-		}
-		s->phase[k] = ph;
-		s->valve[k] = phase_valve(p, s, k);
 	}
+	if (ph == ABS_ECU_PH_DUMP && s->phase[k] != ABS_ECU_PH_DUMP)
+		s->reacc[k] = 0;
+	else if ((ph == ABS_ECU_PH_DUMP || ph == ABS_ECU_PH_HOLD) &&
+	         s->aw_mps2[k] >= p->a_acc_g * ECU_G)
+		s->reacc[k] = 1;
+	if (ph == ABS_ECU_PH_STEP && s->phase[k] != ABS_ECU_PH_STEP) {
+		s->P_goal_Pa[k] = s->P_est_Pa[k];
+		s->t_step_s[k] = in->t_s;
+	} else if (ph == ABS_ECU_PH_STEP) {
+		/* the longer the wheel takes the steps without locking, the
+		 * faster they come (the road may have become better) */
+		double f = p->t_step_ramp_s > 0.0
+		           ? 1.0 + (in->t_s - s->t_step_s[k]) / p->t_step_ramp_s : 1.0;
+		s->P_goal_Pa[k] += f * s->R_step_Paps * Ts;
+	}
+	s->phase[k] = ph;
+	s->valve[k] = phase_valve(p, s, k);
+}
 
-	/* 7. overrides: EBD, yaw-moment build-up delay, select-low */
+/* Step 7: the overrides of the valve commands, EBD, the yaw-moment
+ * build-up delay, select-low. */
+static void overrides(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_input *in)
+{
+	double Ts = p->period_s;
+	int k;
+
 	for (k = 2; k < ABS_ECU_NWHEELS; k++)
 		if (p->ebd && !s->passive[k] && raises(s->valve[k]) &&
 		    abs_ebd_hold(s->lam[k], s->lam[0], s->lam[1], p->ebd_margin))
@@ -466,6 +453,12 @@ unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 		}
 	}
 
+}
+
+/* Step 8: the support pulse of the estimated reference. */
+static void support_pulse(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_input *in,
+                          const double u[ABS_ECU_NWHEELS], int brake_off)
+{
 	/* 8. support pulse (estimated reference): when no wheel has set the
 	 * reference for t_unsupported, the faster rear wheel is released until
 	 * it has spun up to the car's speed (its acceleration peaked, or it set
@@ -503,6 +496,47 @@ unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_i
 			}
 		}
 	}
+}
+
+unsigned abs_ecu_tick(const abs_ecu_params *p, abs_ecu_state *s, const abs_ecu_input *in)
+{
+	double Ts = p->period_s, u[ABS_ECU_NWHEELS];
+	int old[ABS_ECU_NWHEELS];
+	unsigned changed = 0;
+	int k;
+
+	/* 1. the hydraulic model over the last interval */
+	if (s->have_prev)
+		advance_pressures(p, s, Ts);
+	line_model(p, in, s->P_line_Pa);
+
+	/* 2. wheel accelerations */
+	for (k = 0; k < ABS_ECU_NWHEELS; k++) {
+		double om = in->omega_radps[k];
+
+		u[k] = p->rw_m * om;
+		s->aw_mps2[k] = s->have_prev ? p->rw_m * (om - s->omega_prev[k]) / Ts : 0.0;
+		s->omega_prev[k] = om;
+		old[k] = s->valve[k];
+	}
+	s->have_prev = 1;
+
+	/* 3, 4. reference speed and estimated deceleration */
+	reference(p, s, in, u);
+
+	/* 5. adaptation */
+	adapt(p, s);
+
+	/* 6. slips and the phase table */
+	int brake_off = !in->brake_switch || (in->have_pmc && in->P_mc_Pa < p->P_arm_Pa);
+	for (k = 0; k < ABS_ECU_NWHEELS; k++)
+		wheel_phase(p, s, in, k, u[k], brake_off);
+
+	/* 7. overrides: EBD, yaw-moment build-up delay, select-low */
+	overrides(p, s, in);
+
+	/* 8. support pulse (estimated reference) */
+	support_pulse(p, s, in, u, brake_off);
 
 	for (k = 0; k < ABS_ECU_NWHEELS; k++)
 		if (s->valve[k] != old[k])

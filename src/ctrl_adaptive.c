@@ -37,31 +37,6 @@ static const absim_controller *adaptive_describe(const abs_ctrl *c)
 	return &adaptive_desc;
 }
 
-void abs_ecu_calibration(const abs_params *p, double rw_m, abs_ecu_params *c)
-{
-	*c = p->ecu;
-	c->period_s = p->period_s;
-	c->rw_m = rw_m;
-	c->V_eps_mps = p->V_eps_mps;
-	c->V_min_mps = p->V_min_mps;
-	c->P_arm_Pa = p->P_arm_Pa;
-	c->tau_h_s = p->tau_h_s;
-	c->R_fast_Paps = p->R_fast_Paps;
-	c->R_slow_Paps = p->R_slow_Paps;
-	c->R_dump_Paps = p->R_dump_Paps;
-	c->Pk_Pa = p->Pk_Pa;
-	c->alpha_p = p->alpha_p;
-	c->ebd = p->ebd;
-	c->ebd_margin = p->ebd_margin;
-	c->lam_front_lo = p->slip_threshold_front;
-	c->lam_rear_lo = p->slip_threshold_rear;
-	c->a_dec_g = p->a_dec_g;
-	c->a_acc_g = p->a_acc_g;
-	c->dlam_trigger = p->dlam_trigger;
-	c->lam_hi = p->lam_hi;
-	c->rec_frac = p->rec_frac;
-}
-
 static int adaptive_truth(const abs_params *p)
 {
 	return p->reference == ABS_REF_TRUE;
