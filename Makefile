@@ -203,7 +203,7 @@ $(BUILD)/libabsim-pub.a: $(LIB_OBJ)
 $(BUILD)/%.o: src/%.c $(BUILD)/flags.stamp | $(BUILD) $(SUNDIALS_STAMP)
 	$(CC) $(ABSIM_CPPFLAGS) $(OBJ_CPPFLAGS) $(CPPFLAGS) $(WARNINGS) $(LIB_CFLAGS) $(CFLAGS) -MMD -MP -c -o $@ $<
 
-$(BUILD)/tui.o $(BUILD)/tui_view.o $(BUILD)/tui_replay.o: OBJ_CPPFLAGS = $(CURSES_CFLAGS)
+$(BUILD)/tui.o $(BUILD)/tui_app.o $(BUILD)/tui_lesson.o $(BUILD)/tui_view.o $(BUILD)/tui_replay.o: OBJ_CPPFLAGS = $(CURSES_CFLAGS)
 $(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/proc_iso7975.o $(BUILD)/libabsim.o: OBJ_CPPFLAGS = -DABSIM_VERSION='"$(VERSION)"'
 $(BUILD)/main.o $(BUILD)/cmd_sweep.o $(BUILD)/proc_iso7975.o $(BUILD)/libabsim.o: $(BUILD)/paths.stamp
 $(BUILD)/main.o: $(BUILD)/sundials_build.h
@@ -295,6 +295,9 @@ bench-tui: absim
 	@sh bench/tui.sh ./absim
 
 PRESET_FILES = $(notdir $(wildcard presets/*.ini))
+# The dashboard's lessons: beside the presets (absim(1) LESSONS).
+LESSONDIR = $(patsubst %/,%,$(dir $(PRESETDIR)))/lessons
+LESSON_FILES = $(notdir $(wildcard lessons/*.ini))
 
 # The pkg-config files, for the directories of this install (written at
 # install time: the objects do not depend on PREFIX, so installing to
@@ -309,6 +312,8 @@ install: $(BUILD)/absim $(BUILD)/libabsim.so $(BUILD)/libabsim-pub.a
 	  $(DESTDIR)$(INCLUDEDIR)/absim $(DESTDIR)$(PKGCONFIGDIR)
 	$(INSTALL) -m 755 $(BUILD)/absim $(DESTDIR)$(BINDIR)/absim
 	$(INSTALL) -m 644 $(addprefix presets/,$(PRESET_FILES)) $(DESTDIR)$(PRESETDIR)/
+	$(INSTALL) -d $(DESTDIR)$(LESSONDIR)
+	$(INSTALL) -m 644 $(addprefix lessons/,$(LESSON_FILES)) $(DESTDIR)$(LESSONDIR)/
 	$(INSTALL) -m 644 man/absim.1 $(DESTDIR)$(MANDIR)/man1/absim.1
 	$(INSTALL) -m 644 man/absim-preset.5 $(DESTDIR)$(MANDIR)/man5/absim-preset.5
 	$(INSTALL) -d $(DESTDIR)$(MANDIR)/man3
@@ -329,6 +334,8 @@ uninstall:
 	  $(DESTDIR)$(BASHCOMPDIR)/absim
 	rm -f $(addprefix $(DESTDIR)$(PRESETDIR)/,$(PRESET_FILES))
 	rmdir $(DESTDIR)$(PRESETDIR) 2>/dev/null || true
+	rm -f $(addprefix $(DESTDIR)$(LESSONDIR)/,$(LESSON_FILES))
+	rmdir $(DESTDIR)$(LESSONDIR) 2>/dev/null || true
 	rmdir $(DESTDIR)$(DATADIR)/absim 2>/dev/null || true
 	rm -f $(DESTDIR)$(LIBDIR)/libabsim.so.$(SOVERSION) $(DESTDIR)$(LIBDIR)/libabsim.so \
 	  $(DESTDIR)$(LIBDIR)/libabsim.a $(addprefix $(DESTDIR)$(INCLUDEDIR)/absim/,$(notdir $(LIB_HEADERS))) \

@@ -44,6 +44,7 @@
 #include "ring.h"
 #include "sim.h"
 #include "tui_app.h"
+#include "tui_lesson.h"
 #include "tui_replay.h"
 #include "params_load.h"
 #include "report.h"
@@ -51,12 +52,11 @@
 #include <term.h>         /* setupterm, tigetstr: the TERM check */
 
 #define ADVANCE_BUDGET_S 0.020   /* simulation work per pass, wall seconds */
-#define MSG_SECONDS 4.0          /* how long a message stays               */
 #define PEDAL_STEP_KGF 5.0
 #define STEER_STEP_DEG 0.1
 #define MU_STEP 0.05
 
-enum { OPT_SET = 1, OPT_COMPARE, OPT_COMPARE_ABS, OPT_PLOTS };
+enum { OPT_SET = 1, OPT_COMPARE, OPT_COMPARE_ABS, OPT_PLOTS, OPT_SET_A, OPT_SET_B, OPT_LESSON };
 
 static const opts_spec tui_opts[] = {
 	{ "set", 0, OPTS_VALUE, OPT_SET, "SECTION.KEY=VALUE",
@@ -65,24 +65,29 @@ static const opts_spec tui_opts[] = {
 	  "compare mode: run PRESET (A) and preset OTHER (B) side by side" },
 	{ "compare-abs", 0, OPTS_FLAG, OPT_COMPARE_ABS, NULL,
 	  "compare mode: PRESET (A) against itself with ABS off, or fixed (B)" },
+	{ "set-a", 0, OPTS_VALUE, OPT_SET_A, "SECTION.KEY=VALUE",
+	  "compare mode: override a key of run A only, after --set; repeatable" },
+	{ "set-b", 0, OPTS_VALUE, OPT_SET_B, "SECTION.KEY=VALUE",
+	  "compare mode: override a key of run B only, after --set; repeatable" },
+	{ "lesson", 0, OPTS_VALUE, OPT_LESSON, "NAME|FILE",
+	  "run a lesson: its runs, steps and captions (absim(1) LESSONS)" },
 	{ "plots", 0, OPTS_VALUE, OPT_PLOTS, "sixel|text|png|window",
 	  "plot keys: picture in the terminal (sixel, text), the PNG only, or a window" },
 	OPTS_END_TABLE
 };
 
 const opts_command cli_tui_command = {
-	"tui", "[PRESET] [--compare OTHER | --compare-abs] [--plots sixel|text|png|window]\n"
-	"[--set SECTION.KEY=VALUE]...",
+	"tui", "[PRESET] [--compare OTHER | --compare-abs] [--lesson NAME|FILE]\n"
+	"[--plots sixel|text|png|window]\n"
+	"[--set SECTION.KEY=VALUE]... [--set-a SECTION.KEY=VALUE]... [--set-b SECTION.KEY=VALUE]...",
 	"The live dashboard of PRESET (default: default) on the terminal.", tui_opts
 };
 
-/* ---- process-wide state: signal flags and the terminal ---------------- */
+/* ---- process-wide state: the signal flags, and only they --------------- */
 
 static volatile sig_atomic_t sig_quit;      /* SIGINT: quit like 'q'        */
 static volatile sig_atomic_t sig_fatal;     /* SIGTERM, SIGHUP, SIGQUIT     */
 
-static SCREEN *tui_screen;                  /* non-NULL while curses is up  */
-static int err_fd = -1, saved_stderr = -1;  /* the stderr redirection       */
 
 static void on_signal(int sig)
 {
@@ -107,7 +112,7 @@ static int install_signals(void)
 }
 
 /* stderr into an unlinked temporary file while the screen is ours. */
-static void stderr_redirect(void)
+static void stderr_redirect(tui_term *tm)
 {
 	const char *dir = getenv("TMPDIR");
 	char path[4096];
@@ -121,31 +126,31 @@ static void stderr_redirect(void)
 		return;             /* then stderr stays where it is */
 	unlink(path);
 	fflush(stderr);
-	saved_stderr = dup(STDERR_FILENO);
-	if (saved_stderr < 0 || dup2(fd, STDERR_FILENO) < 0) {
-		if (saved_stderr >= 0)
-			close(saved_stderr);
-		saved_stderr = -1;
+	tm->saved_stderr = dup(STDERR_FILENO);
+	if (tm->saved_stderr < 0 || dup2(fd, STDERR_FILENO) < 0) {
+		if (tm->saved_stderr >= 0)
+			close(tm->saved_stderr);
+		tm->saved_stderr = -1;
 		close(fd);
 		return;
 	}
-	err_fd = fd;
+	tm->err_fd = fd;
 }
 
 /* Put stderr back and replay what was written meanwhile. */
-static void stderr_restore(void)
+static void stderr_restore(tui_term *tm)
 {
 	char buf[4096];
 	ssize_t n;
 
-	if (saved_stderr < 0)
+	if (tm->saved_stderr < 0)
 		return;
 	fflush(stderr);
-	dup2(saved_stderr, STDERR_FILENO);
-	close(saved_stderr);
-	saved_stderr = -1;
-	if (lseek(err_fd, 0, SEEK_SET) == 0) {
-		while ((n = read(err_fd, buf, sizeof buf)) > 0) {
+	dup2(tm->saved_stderr, STDERR_FILENO);
+	close(tm->saved_stderr);
+	tm->saved_stderr = -1;
+	if (lseek(tm->err_fd, 0, SEEK_SET) == 0) {
+		while ((n = read(tm->err_fd, buf, sizeof buf)) > 0) {
 			ssize_t off = 0;
 
 			while (off < n) {
@@ -159,46 +164,25 @@ static void stderr_restore(void)
 				break;
 		}
 	}
-	close(err_fd);
-	err_fd = -1;
+	close(tm->err_fd);
+	tm->err_fd = -1;
 }
 
 /* Leave curses and give the terminal back; safe to call more than once. */
-static void terminal_restore(void)
+static void terminal_restore(tui_term *tm)
 {
-	if (tui_screen) {
+	if (tm->screen) {
 		endwin();
-		delscreen(tui_screen);
-		tui_screen = NULL;
+		delscreen(tm->screen);
+		tm->screen = NULL;
 	}
-	stderr_restore();
+	stderr_restore(tm);
 }
 
-static void restore_at_exit(void)
-{
-	terminal_restore();
-}
-
-double tui_now_s(void)
-{
-	return monoclock_s();
-}
 
 #define now_s tui_now_s
 
 /* ---- the application --------------------------------------------------- */
-
-void tui_set_msg(tui_app *a, int pair, const char *fmt, ...)
-{
-	va_list ap;
-
-	va_start(ap, fmt);
-	vsnprintf(a->msg, sizeof a->msg, fmt, ap);
-	va_end(ap);
-	a->msg_pair = pair;
-	a->msg_until = now_s() + MSG_SECONDS;
-	a->dirty = 1;
-}
 
 #define set_msg tui_set_msg
 
@@ -212,13 +196,6 @@ static double clamp_to_key(double v, const char *section, const char *key)
 	if (preset_key_limits(section, key, &lo, &hi) != 0)
 		return v;
 	return fmin(fmax(v, lo), hi);
-}
-
-double tui_steer_now_deg(const sim *s)
-{
-	const absim_params *p = sim_params(s);
-
-	return isnan(p->maneuver.steer_deg) ? sim_steer_trimmed_deg(s) : p->maneuver.steer_deg;
 }
 
 /* The runs that live keys act on: run j is targeted? */
@@ -286,8 +263,10 @@ static int advance(tui_app *a)
 		                         fmax(0.25 * factor, 2.0 * dt_out));
 		goal = a->goal_s;
 	}
+	/* a watch on a time caps the goal; one on an event steps tick by tick */
+	goal = fmin(goal, tui_watch_time(a));
 	while (!all_done(a)) {
-		double lim = t + a->slice * dt_out, target, w0, w1;
+		double lim = t + (tui_watch_tickwise(a) ? 1 : a->slice) * dt_out, target, w0, w1;
 
 		target = tui_step_target(t, goal < lim ? goal : lim, dt_out);
 		if (!(target > t))
@@ -303,6 +282,8 @@ static int advance(tui_app *a)
 			note_finished(a);
 			break;
 		}
+		if (tui_watch_hit(a) && a->paused)
+			break;
 		dt_out = sim_params(lead->s)->solver.dt_out_s;
 		/* keep one call well inside the budget */
 		if (w1 - w0 > ADVANCE_BUDGET_S / 4 && a->slice > 1)
@@ -461,6 +442,7 @@ static void single_step(tui_app *a)
 				tui_run_advance(&a->run[j], t - 1e-9);
 	}
 	note_finished(a);
+	tui_watch_hit(a);
 	a->goal_s = sim_time(lead_run(a)->s);
 	a->dirty = 1;
 }
@@ -522,6 +504,13 @@ static void live_abs(tui_app *a)
 			continue;
 		const absim_params *p = sim_params(r->s);
 		m = abs_ctrl_next(p->abs.mode, p->abs.plugin[0] != '\0');
+		/* compare mode, one run targeted: when the other run is the one
+		 * without ABS, this one cycles through the ABS modes only (no
+		 * overshoot through off: fixed against adaptive stays one press
+		 * of a apart) */
+		if (m == ABS_OFF && a->nrun == 2 && a->target == j &&
+		    sim_params(a->run[1 - j].s)->abs.mode == ABS_OFF)
+			m = abs_ctrl_next(m, p->abs.plugin[0] != '\0');
 		if (sim_set_abs_mode(r->s, m) != 0) {
 			set_msg(a, 1, "ABS %s: %s", abs_mode_name(m), sim_error(r->s));
 			return;
@@ -533,8 +522,105 @@ static void live_abs(tui_app *a)
 
 static void export_csv(tui_app *a);
 
+/* The live inputs: pedal, steer, mu, ABS; 1 when ch was one. */
+static int live_key(tui_app *a, int ch)
+{
+	switch (ch) {
+	case KEY_UP:
+	case KEY_DOWN:
+		if (live_ok(a))
+			live_input(a, LIVE_PEDAL, ch == KEY_UP ? PEDAL_STEP_KGF : -PEDAL_STEP_KGF);
+		break;
+	case KEY_LEFT:
+	case KEY_RIGHT:
+		if (live_ok(a))
+			live_input(a, LIVE_STEER, ch == KEY_RIGHT ? STEER_STEP_DEG : -STEER_STEP_DEG);
+		break;
+	case 'm':
+	case 'M':
+		if (live_ok(a))
+			live_input(a, LIVE_MU, ch == 'M' ? MU_STEP : -MU_STEP);
+		break;
+	case 'a':
+		if (live_ok(a))
+			live_abs(a);
+		break;
+	default:
+		return 0;
+	}
+	return 1;
+}
+
+/* What the screen shows: focus, log, eigenvalues, help, export, size;
+ * 1 when ch was one of these keys. */
+static int view_key(tui_app *a, int ch)
+{
+	switch (ch) {
+	case '1':
+	case '2':
+	case '3':
+	case '4':
+		a->focus = ch - '1';
+		break;
+	case 'w':
+		a->focus = a->focus >= 3 ? -1 : a->focus + 1;
+		break;
+	case '0':
+	case 27:                    /* Escape */
+		a->focus = -1;
+		break;
+	case 'L':
+		a->show_log = !a->show_log;
+		if (a->focus >= 0)  /* the focus view covers the log's place */
+			set_msg(a, 0, "event log %s: it shows when the wheel focus is off (0)",
+			        a->show_log ? "on" : "off");
+		break;
+	case 'x':
+		tui_watch_break_key(a);
+		break;
+	case 'H':
+		a->strip2 = a->strip2 == STRIP_HW ? STRIP_SPEED : STRIP_HW;
+		break;
+	case 'u':
+	case 'g':
+		a->focus = -1;
+		a->bview = a->bview == (ch == 'u' ? BVIEW_MUSLIP : BVIEW_PATH) ? BVIEW_NONE
+		           : ch == 'u' ? BVIEW_MUSLIP : BVIEW_PATH;
+		break;
+	case 'f':
+		if (a->focus < 0) {
+			set_msg(a, CP_YELLOW, "f: the next trace of the wheel focus (1-4 first)");
+			break;
+		}
+		a->focus_trace = (a->focus_trace + 1) % FOCUS_NTRACES;
+		break;
+	case 'e':
+		export_csv(a);
+		break;
+	case 'v':
+		a->eig_history = !a->eig_history;
+		break;
+	case '?':
+	case 'h':
+	case KEY_F(1):
+		a->help = 1;
+		break;
+	case KEY_RESIZE:
+		tui_relayout(a);
+		break;
+	case 12:                    /* ^L */
+		clearok(curscr, TRUE);
+		break;
+	default:
+		return 0;
+	}
+	return 1;
+}
+
 static void handle_key(tui_app *a, int ch)
 {
+	if (tui_lesson_key(a, ch))       /* Space n N while a caption is up */
+		return;
 	if (tui_replay_key(a, ch)) {     /* replay, branch, plots (tui_replay.c) */
 		a->dirty = 1;
 		return;
@@ -576,25 +662,6 @@ static void handle_key(tui_app *a, int ch)
 		a->speed_idx = tui_speed_step(a->speed_idx, -1);
 		set_msg(a, 0, "speed %s", tui_speed_label(a->speed_idx));
 		break;
-	case KEY_UP:
-	case KEY_DOWN:
-		if (live_ok(a))
-			live_input(a, LIVE_PEDAL, ch == KEY_UP ? PEDAL_STEP_KGF : -PEDAL_STEP_KGF);
-		break;
-	case KEY_LEFT:
-	case KEY_RIGHT:
-		if (live_ok(a))
-			live_input(a, LIVE_STEER, ch == KEY_RIGHT ? STEER_STEP_DEG : -STEER_STEP_DEG);
-		break;
-	case 'm':
-	case 'M':
-		if (live_ok(a))
-			live_input(a, LIVE_MU, ch == 'M' ? MU_STEP : -MU_STEP);
-		break;
-	case 'a':
-		if (live_ok(a))
-			live_abs(a);
-		break;
 	case 'r':
 		restart(a, 0);
 		break;
@@ -612,41 +679,9 @@ static void handle_key(tui_app *a, int ch)
 		a->target = a->target < 0 ? 0 : a->target == 0 ? 1 : -1;
 		set_msg(a, 0, "keys act on %s", a->target < 0 ? "A and B" : a->target ? "B" : "A");
 		break;
-	case '1':
-	case '2':
-	case '3':
-	case '4':
-		a->focus = ch - '1';
-		break;
-	case 'w':
-		a->focus = a->focus >= 3 ? -1 : a->focus + 1;
-		break;
-	case '0':
-	case 27:                    /* Escape */
-		a->focus = -1;
-		break;
-	case 'L':
-		a->show_log = !a->show_log;
-		break;
-	case 'e':
-		export_csv(a);
-		break;
-	case 'v':
-		a->eig_history = !a->eig_history;
-		break;
-	case '?':
-	case 'h':
-	case KEY_F(1):
-		a->help = 1;
-		break;
-	case KEY_RESIZE:
-		tui_relayout(a);
-		break;
-	case 12:                    /* ^L */
-		clearok(curscr, TRUE);
-		break;
 	default:
-		a->dirty = 0;
+		if (!live_key(a, ch) && !view_key(a, ch))
+			a->dirty = 0;
 		break;
 	}
 }
@@ -761,6 +796,23 @@ static int terminal_gone(void)
 	return 0;
 }
 
+/* One frame: the panels, the replay's line and overlay, the help page on
+ * top; then the screen, and a sixel picture after it. */
+static void frame(tui_app *a)
+{
+	double t0 = now_s();
+
+	tui_draw(a);
+	if (!a->small)
+		tui_replay_draw(a);
+	tui_lesson_draw(a);
+	tui_draw_help(a);
+	refresh();
+	tui_replay_after_refresh(a);
+	a->draw_ms += 0.1 * (1e3 * (now_s() - t0) - a->draw_ms);
+	a->dirty = 0;
+}
+
 static void loop(tui_app *a)
 {
 	const double frame_s = TUI_FRAME_MS / 1000.0;
@@ -773,13 +825,14 @@ static void loop(tui_app *a)
 		tui_replay_poll(a);
 		if (!a->paused && !all_done(a))
 			moved = advance(a);
+		tui_watch_hit(a);       /* the stop, a time reached while paused */
 		idle = a->paused || all_done(a);
 		if (a->msg_until < t0 && a->msg[0] && a->msg_until > 0) {
 			a->msg[0] = '\0';
 			a->dirty = 1;
 		}
 		if (!idle || a->dirty)
-			tui_draw(a);
+			frame(a);
 		t1 = now_s();
 		if (moved) {
 			double f = 1e3 * (t1 - t0);
@@ -804,8 +857,12 @@ typedef struct {
 	const char *preset;
 	const char *compare;    /* --compare OTHER, or NULL                  */
 	int compare_abs;        /* --compare-abs                             */
-	const char **sets;
+	const char **sets;      /* --set, then room for --set-a or --set-b   */
 	int nsets;
+	const char **sets_ab[2];/* --set-a, --set-b                          */
+	int nsets_ab[2];
+	plots_mode plots;       /* --plots                                   */
+	const char *lesson;     /* --lesson                                  */
 } tui_args;
 
 /* The terminal must address the cursor: an unknown, dumb or unset TERM is
@@ -860,12 +917,17 @@ static int tui_parse(int argc, char **argv, tui_args *ta)
 		else if (c == OPT_COMPARE_ABS)
 			ta->compare_abs = 1;
 		else if (c == OPT_PLOTS) {
-			if (tui_replay_option(val) != 0) {
+			if (tui_replay_option(val, &ta->plots) != 0) {
 				report_error("--plots %s: expected sixel, text, png or window", val);
 				return EXIT_USAGE;
 			}
 		}
-		else
+		else if (c == OPT_LESSON)
+			ta->lesson = val;
+		else if (c == OPT_SET_A || c == OPT_SET_B) {
+			int j = c == OPT_SET_B;
+			ta->sets_ab[j][ta->nsets_ab[j]++] = val;
+		} else
 			ta->sets[ta->nsets++] = val;
 	}
 	if (extra) {
@@ -874,6 +936,17 @@ static int tui_parse(int argc, char **argv, tui_args *ta)
 	}
 	if (ta->compare && ta->compare_abs) {
 		report_error("tui: --compare and --compare-abs exclude each other");
+		return EXIT_USAGE;
+	}
+	if (ta->lesson && (ta->preset || ta->compare || ta->compare_abs)) {
+		report_error("tui: --lesson %s sets up its own runs: no PRESET, --compare or "
+		             "--compare-abs with it", ta->lesson);
+		return EXIT_USAGE;
+	}
+	if ((ta->nsets_ab[0] || ta->nsets_ab[1]) && !ta->compare && !ta->compare_abs && !ta->lesson) {
+		report_error("tui: --set-%s %s: only in compare mode (--compare OTHER or --compare-abs)",
+		             ta->nsets_ab[0] ? "a" : "b", ta->nsets_ab[0] ? ta->sets_ab[0][0]
+		                                                         : ta->sets_ab[1][0]);
 		return EXIT_USAGE;
 	}
 	if (!ta->preset)
@@ -898,6 +971,8 @@ static int tui_load(tui_app *a, const char *preset, const absim_params *pa, cons
 	a->focus = -1;
 	a->target = -1;
 	a->speed_idx = TUI_SPEED_1X;
+	/* the second strip: the hand-wheel angle when the path driver steers */
+	a->strip2 = pa->driver.mode == DRIVER_PATH ? STRIP_HW : STRIP_SPEED;
 	a->slice = 4;
 	a->nrun = pb ? 2 : 1;
 	if (run_open(a, 0, preset, pa, err, sizeof err) != 0 ||
@@ -922,19 +997,19 @@ static int tui_load(tui_app *a, const char *preset, const absim_params *pa, cons
 /* Act: the dashboard on the terminal until the user quits. */
 static int tui_act(tui_app *a)
 {
-	/* the terminal is ours from here to terminal_restore() */
+	/* the terminal is ours from here to terminal_restore(); every way out
+	 * of here passes it */
 	setlocale(LC_CTYPE, "");
-	atexit(restore_at_exit);
-	stderr_redirect();
-	tui_replay_probe();         /* the DA1 query, before curses */
-	tui_screen = newterm(NULL, stdout, stdin);
-	if (!tui_screen) {
-		terminal_restore();
+	stderr_redirect(&a->term);
+	tui_replay_probe(a);         /* the DA1 query, before curses */
+	a->term.screen = newterm(NULL, stdout, stdin);
+	if (!a->term.screen) {
+		terminal_restore(&a->term);
 		report_error("cannot start curses on terminal type '%s'",
 		          getenv("TERM") ? getenv("TERM") : "(unset)");
 		return EXIT_USAGE;
 	}
-	set_term(tui_screen);
+	set_term(a->term.screen);
 	/* One write() a frame instead of one per cursor move: until
 	 * the first endwin(), ncurses 6.4 counts the screen as not yet set up
 	 * and flushes after every cursor motion of doupdate (about 980
@@ -955,8 +1030,9 @@ static int tui_act(tui_app *a)
 	tui_relayout(a);
 	if (a->nrun == 2 && !a->C.show_p)
 		set_msg(a, 0, "compare mode below 100 columns: the wheel pressures are left out");
+	tui_lesson_start(a);
 	loop(a);
-	terminal_restore();
+	terminal_restore(&a->term);
 	if (a->term_lost) {
 		report_error("the terminal went away (end of input)");
 		return EXIT_IO;
@@ -971,50 +1047,136 @@ static void tui_free(tui_app *a)
 	tui_grid_free(a->g_eig);
 	for (k = 0; k < 2; k++)
 		tui_grid_free(a->g_strip[k]);
-	for (k = 0; k < 3; k++)
+	for (k = 0; k < 4; k++)
 		tui_grid_free(a->g_focus[k]);
 	free(a->xs);
 	for (k = 0; k < 4; k++)
 		free(a->ys[k]);
-	tui_replay_free();
+	tui_replay_free(a);
+	tui_lesson_free(a->lesson);
 	tui_run_free(&a->run[0]);
 	tui_run_free(&a->run[1]);
 	free(a);
 }
 
+/* --set-a / --set-b j (0 A, 1 B): ta->sets followed by them, in
+ * ta->sets (which has room for every argument). */
+static int sets_for(tui_args *ta, int j)
+{
+	for (int i = 0; i < ta->nsets_ab[j]; i++)
+		ta->sets[ta->nsets + i] = ta->sets_ab[j][i];
+	return ta->nsets + ta->nsets_ab[j];
+}
+
+/* Prepend n assignments to a list of *count (room for them is there). */
+static void prepend(const char **list, int *count, const char *const *add, int n)
+{
+	memmove(list + n, list, (size_t)*count * sizeof *list);
+	for (int i = 0; i < n; i++)
+		list[i] = add[i];
+	*count += n;
+}
+
+/* --lesson: load it (into *lesson) and take its run set-up; its set,
+ * set_a, set_b go before those of the command line.  0, or -1 with the
+ * message. */
+static int lesson_args(tui_args *ta, tui_lesson **lesson)
+{
+	const char *const *ls[3];
+	char err[4600];
+	int ln[3];
+
+	*lesson = tui_lesson_load(ta->lesson, err, sizeof err);
+	if (!*lesson) {
+		report_error("tui: --lesson: %s", err);
+		return -1;
+	}
+	tui_lesson_setup(*lesson, &ta->preset, &ta->compare, &ta->compare_abs, ls, ln);
+	prepend(ta->sets, &ta->nsets, ls[0], ln[0]);
+	prepend(ta->sets_ab[0], &ta->nsets_ab[0], ls[1], ln[1]);
+	prepend(ta->sets_ab[1], &ta->nsets_ab[1], ls[2], ln[2]);
+	if ((ta->nsets_ab[0] || ta->nsets_ab[1]) && !ta->compare && !ta->compare_abs) {
+		report_error("tui: --lesson %s: set_a, set_b and --set-a, --set-b need a comparison "
+		             "(compare or compare_abs)", ta->lesson);
+		return -1;
+	}
+	return 0;
+}
+
+/* The parameters of run A (pa) and, in compare mode, run B (pb): the
+ * preset(s), --set, then --set-a or --set-b; B of --compare-abs is A's
+ * preset with --set, ABS off or fixed, then --set-b.  0 or an exit status
+ * with the message. */
+static int tui_params(tui_args *ta, tui_lesson **lesson, absim_params *pa, char *name,
+                      size_t nlen, absim_params *pb, char *other, size_t olen)
+{
+	absim_params base;
+	char err[1024];
+	int rc;
+
+	if (ta->lesson && lesson_args(ta, lesson) != 0)
+		return EXIT_USAGE;
+	rc = params_load(ta->preset, ta->sets, sets_for(ta, 0), pa, name, nlen);
+	if (rc == 0 && ta->compare)
+		rc = params_load(ta->compare, ta->sets, sets_for(ta, 1), pb, other, olen);
+	if (rc || !ta->compare_abs)
+		return rc;
+	rc = params_load(ta->preset, ta->sets, ta->nsets, &base, NULL, 0);
+	if (rc)
+		return rc;
+	compare_abs_params(&base, pb);
+	snprintf(other, olen, "%s", name);
+	for (int i = 0; i < ta->nsets_ab[1]; i++)
+		if (preset_apply_set(pb, ta->sets_ab[1][i], err, sizeof err) != 0) {
+			report_error("--set-b %s: %s", ta->sets_ab[1][i], err);
+			return EXIT_USAGE;
+		}
+	if (preset_validate(pb, err, sizeof err) != 0) {
+		report_error("--set-b: run B: %s", err);
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
 int cmd_tui(int argc, char **argv)
 {
-	tui_args ta = { NULL, NULL, 0, NULL, 0 };
+	tui_args ta = { NULL, NULL, 0, NULL, 0, { NULL, NULL }, { 0, 0 }, PM_AUTO, NULL };
 	absim_params pa, pb;
 	char name[256], other[256];
 	int rc;
 	tui_app *a;
 
-	ta.sets = calloc((size_t)argc + 1, sizeof *ta.sets);
-	if (!ta.sets) {
+	size_t room = (size_t)argc + 1 + 3 * TUI_LESSON_MAX_SETS;
+	tui_lesson *lesson = NULL;
+
+	ta.sets = calloc(room, sizeof *ta.sets);
+	ta.sets_ab[0] = calloc(room, sizeof *ta.sets);
+	ta.sets_ab[1] = calloc(room, sizeof *ta.sets);
+	if (!ta.sets || !ta.sets_ab[0] || !ta.sets_ab[1]) {
 		report_error("out of memory");
-		return EXIT_SIM;
+		rc = EXIT_SIM;
+	} else {
+		rc = tui_parse(argc, argv, &ta);    /* -1: go on */
 	}
-	rc = tui_parse(argc, argv, &ta);
-	if (rc >= 0) {
-		free(ta.sets);
-		return rc;
-	}
-	rc = params_load(ta.preset, ta.sets, ta.nsets, &pa, name, sizeof name);
-	if (rc == 0 && ta.compare)
-		rc = params_load(ta.compare, ta.sets, ta.nsets, &pb, other, sizeof other);
-	if (rc == 0 && ta.compare_abs) {
-		compare_abs_params(&pa, &pb);
-		snprintf(other, sizeof other, "%s", name);
-	}
+	if (rc < 0 && (rc = tui_params(&ta, &lesson, &pa, name, sizeof name, &pb, other,
+	                               sizeof other)) == 0)
+		rc = -1;            /* loaded: on to the dashboard */
 	free(ta.sets);
-	if (rc)
+	free(ta.sets_ab[0]);
+	free(ta.sets_ab[1]);
+	if (rc >= 0) {
+		tui_lesson_free(lesson);
 		return rc;
+	}
 	a = calloc(1, sizeof *a);
 	if (!a) {
 		report_error("out of memory");
+		tui_lesson_free(lesson);
 		return EXIT_SIM;
 	}
+	a->lesson = lesson;
+	a->term.err_fd = a->term.saved_stderr = -1;
+	a->rp.mode = ta.plots;
 	rc = tui_load(a, name, &pa, other, ta.compare || ta.compare_abs ? &pb : NULL);
 	if (rc == 0)
 		rc = tui_act(a);
