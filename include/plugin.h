@@ -80,8 +80,8 @@ int plugin_trusted(const abs_params *p, char *err, size_t errlen);
  * embedding installs nothing: a crash in a plugin is the host's. */
 void plugin_guard_install(void (*after)(void));
 
-/* Called from the crash handler first (async-signal-safe code only): the
- * dashboard restores the terminal there. */
-void plugin_set_crash_hook(void (*fn)(void));
+/* fn(ctx) is called from the crash handler first: the dashboard restores
+ * the terminal there. */
+void plugin_set_crash_hook(void (*fn)(void *), void *ctx);
 
 #endif

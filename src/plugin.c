@@ -48,14 +48,16 @@ static int nloaded;
 
 static const char *volatile guard_name;  /* non-NULL inside a plugin call  */
 static volatile double guard_t;
-static void (*crash_hook)(void);   /* first: the dashboard's terminal    */
+static void (*crash_hook)(void *); /* first: the dashboard's terminal    */
+static void *crash_ctx;
 static void (*crash_after)(void);  /* then: the front end's temp files   */
 static int guard_installed;
 static const int fatal[] = { SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT };
 
-void plugin_set_crash_hook(void (*fn)(void))
+void plugin_set_crash_hook(void (*fn)(void *), void *ctx)
 {
 	crash_hook = fn;
+	crash_ctx = ctx;
 }
 
 static void put(const char *s)
@@ -117,7 +119,7 @@ static void on_fatal(int sig)
 		return;
 	}
 	if (crash_hook)
-		crash_hook();
+		crash_hook(crash_ctx);
 	put("absim: plugin ");
 	put(name);
 	put(" crashed (");

@@ -169,6 +169,14 @@ static void stderr_restore(tui_term *tm)
 }
 
 /* Leave curses and give the terminal back; safe to call more than once. */
+static void terminal_restore(tui_term *tm);
+
+/* A crashing controller plugin (plugin.h): the terminal before its message. */
+static void crash_restore(void *tm)
+{
+	terminal_restore(tm);
+}
+
 static void terminal_restore(tui_term *tm)
 {
 	if (tm->screen) {
@@ -990,7 +998,7 @@ static int tui_load(tui_app *a, const char *preset, const absim_params *pa, cons
 		return EXIT_SIM;
 	}
 	/* a crashing controller plugin: the terminal first, then its message */
-	plugin_set_crash_hook(terminal_restore);
+	plugin_set_crash_hook(crash_restore, &a->term);
 	return 0;
 }
 
