@@ -143,8 +143,44 @@ static int jacobian(double t, double cj, const double *y, const double *yp,
 static double next_corner(const sim *s, double t);
 static long quiet_end_tick(sim *s, double tc);
 
+/* The time derivatives of the algebraic components at a restart (Pw
+ * without a modulator, ax, ay), by a forward difference of their defining
+ * equations along the state's rates.  IDA predicts every component from
+ * y and y' at its first step; with y' = 0 there an algebraic component
+ * that moves (the line pressure of a rising pedal, ax as the brakes bite)
+ * makes the first steps' error estimate O(h |dy/dt|) instead of O(h^2),
+ * which the error test meets only with a tiny step (or, at tight
+ * tolerances, not at all). */
+#define ALG_RATE_DT_S 1e-6
+static void algebraic_rates(sim *s)
+{
+	const double dt = ALG_RATE_DT_S;
+	double y2[NX_MAX];
+	inputs io;
+	vehicle_motion x;
+	vehicle_eval_out o;
+	model_params tmp;
+
+	for (int i = 0; i < s->n; i++)
+		y2[i] = s->id[i] != 0.0 ? s->y[i] + dt * s->yp[i] : s->y[i];
+	sim_inputs_at(s, &s->mode, s->t + dt, y2, &io);
+	if (!pw_dynamic(s))
+		for (int k = 0; k < 4; k++)
+			s->yp[IX_PW0 + k] = (circuit_line(&io.line, k) - s->y[IX_PW0 + k]) / dt;
+	for (int k = 0; k < 4 && !pw_dynamic(s); k++)
+		y2[IX_PW0 + k] = circuit_line(&io.line, k);
+	sim_inputs_at(s, &s->mode, s->t + dt, y2, &io);
+	motion_of(y2, &x);
+	vehicle_eval_consistent(sim_model_at(s, y2, &tmp), &io.in, &x, s->y[IX_AX],
+	                        HAS_AY(s) ? s->y[IX_AY] : 0.0, &o);
+	s->yp[IX_AX] = (o.ax_mps2 - s->y[IX_AX]) / dt;
+	if (HAS_AY(s))
+		s->yp[IX_AY] = (o.ay_mps2 - s->y[IX_AY]) / dt;
+}
+
 static int ida_restart(sim *s, int calc_ic, int warm)
 {
+	algebraic_rates(s);
 	/* Jacobian reuse, measured (callgrind, make bench): with valves that
 	 * switch every few ms a stale Jacobian costs less than forming it again
 	 * (0.5); without them the Newton iterations a fresh one saves win (0.1,

@@ -276,6 +276,27 @@ static void test_integrators_agree(void **state)
 	}
 }
 
+/* The tightest tolerances the key table allows (rtol 1e-9, atol 1e-13)
+ * hold on the split road with the path driver: its update at every tick
+ * restarts IDA while the line pressure rises, and a restart that handed
+ * IDA y' = 0 for the algebraic components (Pw without a modulator, ax)
+ * made the first step's error estimate O(h dPw/dt), which failed the error
+ * test down to IDA's minimum step at t = 2.505 s.  The tight run agrees
+ * with the default one to the default tolerance's order. */
+static void test_tight_tolerances_split(void **state)
+{
+	static const char *const presets[] = { "split-mu", "split-mu-abs" };
+	const char *const tight[] = { "solver.rtol=1e-9", "solver.atol=1e-13", NULL };
+	(void)state;
+	for (size_t i = 0; i < sizeof presets / sizeof presets[0]; i++) {
+		summary_values a, b;
+		test_run(presets[i], NULL, &a, NULL, NULL);
+		assert_int_equal(test_run(presets[i], tight, &b, NULL, NULL), SIM_STOPPED);
+		assert_rel(b.stopping_distance_m, a.stopping_distance_m, 1e-3);
+		assert_rel(b.stop_time_s, a.stop_time_s, 1e-3);
+	}
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -287,6 +308,7 @@ int main(void)
 		cmocka_unit_test(test_driver_circle),
 		cmocka_unit_test(test_driver_limits),
 		cmocka_unit_test(test_integrators_agree),
+		cmocka_unit_test(test_tight_tolerances_split),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
