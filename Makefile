@@ -6,6 +6,7 @@
 # make fuzz       libFuzzer (clang) on the preset loader and the CSV reader,
 #                 FUZZ_TIME seconds each (default 60)
 # make bench      speed of the thesis presets (not a test)
+# make bench-agreement  fixed_step against IDA (bench/agreement, not a test)
 # make bench-callgrind  instruction counts of whole runs (valgrind)
 # make bench-sweep   the 1020-case reference sweep, in-process and per process
 # make bench-abs  the ABS modes side by side (fixed, variable, adaptive; true
@@ -103,7 +104,7 @@ FUZZ_TIME ?= 60
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%) $(FUZZ_NAMES:%=$(BUILD)/test_fuzz_%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: all run check check-unit check-sanitize fuzz bench bench-callgrind bench-sweep bench-abs bench-tui install uninstall \
+.PHONY: all run check check-unit check-sanitize fuzz bench bench-agreement bench-callgrind bench-sweep bench-abs bench-tui install uninstall \
         clean \
         distclean FORCE
 .DEFAULT_GOAL := all
@@ -223,6 +224,10 @@ $(BUILD)/bench: bench/bench.c $(BUILD)/libabsim.a $(BUILD)/sundials_build.h
 
 bench: $(BUILD)/bench
 	@$(BUILD)/bench $(BENCH_REPS)
+
+# fixed_step against IDA at rtol 1e-9, the halving rule, r13h (not a test).
+bench-agreement: absim
+	@sh bench/agreement ./absim
 
 # Instruction counts of whole runs (valgrind): the repeatable speed measure.
 bench-callgrind: absim

@@ -34,6 +34,9 @@ static double cpu_s(void)
 	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* The wheel integrator of every run (solver.wheel; NULL: the preset's). */
+static const char *bench_wheel;
+
 static int bench_one(const char *name, const char *extra, int reps)
 {
 	char path[512], err[1024];
@@ -41,7 +44,8 @@ static int bench_one(const char *name, const char *extra, int reps)
 
 	snprintf(path, sizeof path, "presets/%s.ini", name);
 	if (preset_load(path, &p, err, sizeof err) != 0 ||
-	    (extra && preset_apply_set(&p, extra, err, sizeof err) != 0)) {
+	    (extra && preset_apply_set(&p, extra, err, sizeof err) != 0) ||
+	    (bench_wheel && preset_apply_set(&p, bench_wheel, err, sizeof err) != 0)) {
 		fprintf(stderr, "bench: %s\n", err);
 		return -1;
 	}
@@ -102,13 +106,19 @@ int main(int argc, char **argv)
 	       "resid", "rstrt", "valve", "newton", "etf", "ncf");
 	printf("%-22s %6s %8s %8s %8s %8s %8s %8s\n", "", "s", "(+trim)", "(+trim)", "(no trim)",
 	       "(no trim)", "(no trim)", "(no trim)");
-	for (size_t i = 0; i < sizeof presets / sizeof presets[0]; i++)
-		rc |= bench_one(presets[i], NULL, reps);
-	/* The thesis ABS manoeuvre (S3 with ABS) and S5 with each ABS mode. */
-	printf("with ABS (S3 50 kgf, S5 30 kgf):\n");
-	rc |= bench_one("fig3-4", "abs.mode=fixed", reps);
-	rc |= bench_one("fig3-7", "abs.mode=fixed", reps);
-	rc |= bench_one("fig3-7", "abs.mode=variable", reps);
+	/* Both integrators side by side: IDA (the default), then fixed_step. */
+	static const char *const wheels[] = { NULL, "solver.wheel=fixed_step" };
+	for (size_t w = 0; w < sizeof wheels / sizeof wheels[0]; w++) {
+		bench_wheel = wheels[w];
+		printf("%s:\n", w == 0 ? "solver.wheel = ida" : "solver.wheel = fixed_step");
+		for (size_t i = 0; i < sizeof presets / sizeof presets[0]; i++)
+			rc |= bench_one(presets[i], NULL, reps);
+		/* The thesis ABS manoeuvre (S3 with ABS) and S5 with each ABS mode. */
+		printf("with ABS (S3 50 kgf, S5 30 kgf):\n");
+		rc |= bench_one("fig3-4", "abs.mode=fixed", reps);
+		rc |= bench_one("fig3-7", "abs.mode=fixed", reps);
+		rc |= bench_one("fig3-7", "abs.mode=variable", reps);
+	}
 	struct rusage ru;
 	getrusage(RUSAGE_SELF, &ru);
 	printf("peak resident memory %.1f MiB\n", (double)ru.ru_maxrss / 1024.0);

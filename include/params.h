@@ -12,7 +12,7 @@
 #include "tire.h"
 #include "vehicle.h"
 
-typedef enum { WHEEL_IDA = 0, WHEEL_ANALYTIC = 1 } wheel_integrator;
+typedef enum { WHEEL_IDA = 0, WHEEL_ANALYTIC = 1, WHEEL_FIXED_STEP = 2 } wheel_integrator;
 typedef enum { JAC_FREEZE_SLIP = 0, JAC_FREEZE_OMEGA = 1 } jac_freeze;
 
 typedef struct {
@@ -39,6 +39,7 @@ typedef struct {
 	double stab_dt_s;       /* stability / variable-threshold grid (10 ms) */
 	double h_analytic_s;    /* macro step of the analytic variant (1 ms)   */
 	int wheel_dvdt;         /* analytic variant keeps the dV/dt terms (2.2) */
+	double h_fixed_s;       /* step of the fixed_step variant; NaN = abs.period_s */
 	double V_eps_mps;       /* low-speed regularisation                    */
 	double omega_eps_radps; /* lock regularisation of the DAE (2.1)        */
 	double omega_lock_radps;/* a wheel counts as locked at or below this   */

@@ -105,6 +105,7 @@ static void solver_default(solver_params *s)
 	s->stab_dt_s = 0.01;            /* 8.2, 9.1 */
 	s->h_analytic_s = 0.001;        /* 14.2 h_a */
 	s->wheel_dvdt = 1;              /* 2.2 [C] on */
+	s->h_fixed_s = NAN;             /* = abs.period_s (man absim-preset.5) */
 	s->V_eps_mps = 0.1;             /* 0.6, 3 */
 	s->omega_eps_radps = 0.05;      /* 2.1, 14.4 */
 	s->omega_lock_radps = 0.1;      /* 2.1 */

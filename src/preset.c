@@ -117,7 +117,7 @@ static const char *const proportioning_names[] = { "valve", "ebd", NULL };
 static const char *const select_low_names[] = { "off", "on", "split", NULL };
 static const char *const abs_ref_names[] = { "true", "estimated", NULL };
 static const char *const phase4_names[] = { "dump", "hold", NULL };
-static const char *const wheel_names[] = { "ida", "analytic", NULL };
+static const char *const wheel_names[] = { "ida", "analytic", "fixed_step", NULL };
 static const char *const jac_names[] = { "slip", "omega", NULL };
 static const char *const axles_names[] = { "both", "front", "rear", NULL };
 static const char *const road_from_names[] = { "start", "brake", NULL };
@@ -425,7 +425,8 @@ static const key_def key_table[] = {
 
 	/* [solver]: doc/model.md 2.1, 2.2, 9.1, 14 */
 	ENUMK("solver", "wheel", solver.wheel, wheel_names,
-	      "ida: fully coupled DAE; analytic: thesis slip update (14.2)"),
+	      "ida: fully coupled DAE; analytic: thesis slip update (14.2); "
+	      "fixed_step: coupled model, RK4 at solver.h_fixed_s"),
 	NUM("solver", "rtol", "", solver.rtol, 1, GE, RTOL_MIN, LE, 0.01,
 	    "relative tolerance of the integrator"),
 	NUM("solver", "atol", "", solver.atol, 1, GE, ATOL_MIN, LE, 1,
@@ -436,6 +437,8 @@ static const key_def key_table[] = {
 	    "grid of the stability analysis and variable threshold (8.2, 9.1)"),
 	NUM("solver", "h_analytic_s", "s", solver.h_analytic_s, 1, GE, 1e-05, LE, 0.01,
 	    "macro step h_a of the analytic wheel variant (14.2)"),
+	NUM("solver", "h_fixed_s", "s", solver.h_fixed_s, 1, GE, 1e-05, LE, 0.01,
+	    "step of solver.wheel = fixed_step, dividing abs.period_s; empty = abs.period_s"),
 	BOOLK("solver", "wheel_dvdt", solver.wheel_dvdt,
 	      "analytic variant keeps the dV/dt terms (doc/model.md 2.2)"),
 	NUM("solver", "v_eps_mps", "m/s", solver.V_eps_mps, 1, GE, 0.0001, LE, 10,
@@ -1379,6 +1382,13 @@ int preset_validate_origin(const absim_params *p, const preset_origin *o, char *
 		         "solver.h_analytic_s = %g (solver.wheel = analytic)",
 		         a->period_s, s->h_analytic_s);
 	}
+	if (s->wheel == WHEEL_FIXED_STEP && !isnan(s->h_fixed_s) &&
+	    !is_multiple(a->period_s, s->h_fixed_s)) {
+		return vfail(o, err, errlen, (const char *const[]){ "solver.h_fixed_s", "abs.period_s", "solver.wheel", NULL },
+		             "abs.period_s = %g is not a multiple of "
+		         "solver.h_fixed_s = %g (solver.wheel = fixed_step)",
+		         a->period_s, s->h_fixed_s);
+	}
 	if (a->slip_threshold_rear_min > a->slip_threshold_rear_max) {
 		return vfail(o, err, errlen, (const char *const[]){ "abs.slip_threshold_rear_min", "abs.slip_threshold_rear_max", NULL },
 		             "abs.slip_threshold_rear_min = %g exceeds "
@@ -1471,6 +1481,12 @@ int preset_validate_origin(const absim_params *p, const preset_origin *o, char *
 		             (const char *const[]){ "maneuver.t_end_s", "solver.stab_dt_s", NULL },
 		             "maneuver.t_end_s / solver.stab_dt_s = %.0f analysis instants; at most "
 		             "%.0f are allowed", m->t_end_s / s->stab_dt_s, PRESET_MAX_RECORDS);
+	if (s->wheel == WHEEL_FIXED_STEP && !isnan(s->h_fixed_s) &&
+	    m->t_end_s / s->h_fixed_s > PRESET_MAX_TICKS)
+		return vfail(o, err, errlen,
+		             (const char *const[]){ "maneuver.t_end_s", "solver.h_fixed_s", NULL },
+		             "maneuver.t_end_s / solver.h_fixed_s = %.0f steps; at most %.0f "
+		             "are allowed", m->t_end_s / s->h_fixed_s, PRESET_MAX_TICKS);
 	if (s->wheel == WHEEL_ANALYTIC && m->t_end_s / s->h_analytic_s > PRESET_MAX_MACRO_STEPS)
 		return vfail(o, err, errlen,
 		             (const char *const[]){ "maneuver.t_end_s", "solver.h_analytic_s", NULL },

@@ -25,6 +25,7 @@
 const sim_wheel_type *const sim_wheel_types[] = {
 	[WHEEL_IDA] = &sim_wheel_ida,
 	[WHEEL_ANALYTIC] = &sim_wheel_analytic,
+	[WHEEL_FIXED_STEP] = &sim_wheel_fixed_step,
 };
 
 double sim_now_s(void)
@@ -548,6 +549,16 @@ void sim_get_stats(const sim *s, sim_stats *out)
 {
 	*out = s->stats;
 	sim_wheel(s)->stats(s, out);
+}
+
+const char *sim_wheel_name(int wheel)
+{
+	return sim_wheel_types[wheel]->name;
+}
+
+const char *sim_wheel_label(int wheel)
+{
+	return sim_wheel_types[wheel]->label;
 }
 
 const char *sim_error(const sim *s)

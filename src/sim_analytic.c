@@ -37,12 +37,31 @@ static void rk4_deriv(sim *s, double t, const double *y, double *dy, double *ax_
 		dy[IX_W0 + k] = 0.0;  /* the slips are held; omega follows them after the step */
 }
 
+/* A stage of the macro step: the body's rates with the slips held; the
+ * fixed point starts from the previous stage's ax, and stage 0's model
+ * evaluation and ax are kept. */
+typedef struct {
+	double ax[2], ax1[2];
+	vehicle_eval_out o1, o;
+} analytic_ctx;
+
+static void analytic_rates(sim *s, int stage, double t, const double *y, double *dy,
+                           void *vctx)
+{
+	analytic_ctx *c = vctx;
+
+	rk4_deriv(s, t, y, dy, c->ax, stage == 0 ? &c->o1 : &c->o);
+	if (stage == 0) {
+		c->ax1[0] = c->ax[0];
+		c->ax1[1] = c->ax[1];
+	}
+}
+
 /* One macro step of h; returns 1 if the car stopped in it. */
 static int analytic_step(sim *s, double h)
 {
-	double t0 = s->t, y0[NX_MAX], k1[NX_MAX], k2[NX_MAX], k3[NX_MAX], k4[NX_MAX];
-	double yt[NX_MAX], ax[2] = { s->y[IX_AX], HAS_AY(s) ? s->y[IX_AY] : 0.0 };
-	vehicle_eval_out o1, o;
+	double t0 = s->t, y0[NX_MAX];
+	analytic_ctx c = { .ax = { s->y[IX_AX], HAS_AY(s) ? s->y[IX_AY] : 0.0 } };
 	input_modes m0, m1;
 	inputs io0;
 	const int nb = IX_AX;  /* integrated components (omega is overwritten) */
@@ -57,24 +76,14 @@ static int analytic_step(sim *s, double h)
 	}
 	sim_modes_at(s, t0, &m0);
 	sim_inputs_at(s, &m0, t0, y0, &io0);
-	rk4_deriv(s, t0, y0, k1, ax, &o1);
-	double ax1[2] = { ax[0], ax[1] };
 	/* the integrated components: 0 .. nb-1, and s on a road with boundaries */
-	const int ni = s->ix_s >= 0 ? nb + 1 : nb;
-#define IC(c) ((c) < nb ? (c) : s->ix_s)
-	memcpy(yt, y0, sizeof yt);
-	for (int c = 0; c < ni; c++)
-		yt[IC(c)] = y0[IC(c)] + 0.5 * h * k1[IC(c)];
-	rk4_deriv(s, t0 + 0.5 * h, yt, k2, ax, &o);
-	for (int c = 0; c < ni; c++)
-		yt[IC(c)] = y0[IC(c)] + 0.5 * h * k2[IC(c)];
-	rk4_deriv(s, t0 + 0.5 * h, yt, k3, ax, &o);
-	for (int c = 0; c < ni; c++)
-		yt[IC(c)] = y0[IC(c)] + h * k3[IC(c)];
-	rk4_deriv(s, t0 + h, yt, k4, ax, &o);
-	for (int c = 0; c < ni; c++)
-		s->y[IC(c)] = y0[IC(c)] + (h / 6.0) * (k1[IC(c)] + 2 * k2[IC(c)] + 2 * k3[IC(c)] + k4[IC(c)]);
-#undef IC
+	int ix[NX_MAX], ni = 0;
+	for (int i = 0; i < nb; i++)
+		ix[ni++] = i;
+	if (s->ix_s >= 0)
+		ix[ni++] = s->ix_s;
+	sim_rk4_step(s, t0, y0, h, ix, ni, analytic_rates, &c, s->y);
+	const double *ax1 = c.ax1;
 	s->t = t0 + h;
 	s->y[IX_AX] = ax1[0];  /* the fixed point restarts from k1's ax (14.1 step 6) */
 	if (HAS_AY(s))
@@ -85,16 +94,16 @@ static int analytic_step(sim *s, double h)
 	for (int k = 0; k < 4; k++) {
 		double V1 = vehicle_heading_speed(&s->p.vehicle, k, s->y[IX_VX], s->y[IX_VY],
 		                                  s->y[IX_R], d1);
-		double dVdt = s->p.solver.wheel_dvdt ? (V1 - o1.V_mps[k]) / h : 0.0;
+		double dVdt = s->p.solver.wheel_dvdt ? (V1 - c.o1.V_mps[k]) / h : 0.0;
 		double omega_prev = y0[IX_W0 + k];
 		/* the friction of this wheel over the step (its value at the
 		 * step's start: the zones change between macro steps) */
 		model_params mk = s->mp;
 		mk.mu_road = mu_k0[k];
 		mk.mu_per_wheel = 0;
-		s->slip[k] = vehicle_slip_update(&mk, s->slip[k], o1.Fz_N[k],
-		                                 o1.alpha_rad[k], io0.in.Tb_Nm[k],
-		                                 io0.in.Td_Nm[k], o1.V_mps[k], dVdt, h);
+		s->slip[k] = vehicle_slip_update(&mk, s->slip[k], c.o1.Fz_N[k],
+		                                 c.o1.alpha_rad[k], io0.in.Tb_Nm[k],
+		                                 io0.in.Td_Nm[k], c.o1.V_mps[k], dVdt, h);
 		s->y[IX_W0 + k] = fmax(V1 * (1.0 - s->slip[k]) / s->p.vehicle.rw_m, 0.0);
 		double wl = s->p.solver.omega_lock_radps;
 		if (m1.braking && isnan(s->t_lock[k]) && s->y[IX_W0 + k] <= wl) {
@@ -114,9 +123,9 @@ static int analytic_step(sim *s, double h)
 	 * its position (a crossing inside the step acts from the next step). */
 	if (s->ix_s >= 0) {
 		sim_road_onset(s, &m1);
-		unsigned c = sim_road_locate(s);
+		unsigned moved = sim_road_locate(s);
 		for (int k = 0; k < 4; k++)
-			if (c & (1u << k))
+			if (moved & (1u << k))
 				s->t_road[k] = s->t;
 	}
 	s->stats.steps++;
@@ -162,6 +171,7 @@ static void analytic_stats(const sim *s, sim_stats *out)
 
 const sim_wheel_type sim_wheel_analytic = {
 	.name = "analytic",
+	.label = "analytic wheels",
 	.flags = 0,
 	.create = analytic_create,
 	.advance = analytic_advance,

@@ -385,6 +385,7 @@ static void ida_resume(sim *s, const sim_solver_mark *m)
 
 const sim_wheel_type sim_wheel_ida = {
 	.name = "ida",
+	.label = "IDA",
 	.flags = SIM_WT_HELD_MODES | SIM_WT_DENSE | SIM_WT_SMOOTH_BRAKE | SIM_WT_HISTORY,
 	.create = ida_create,
 	.restart = ida_restart,

@@ -115,6 +115,7 @@ struct sim {
 	double drv_kappa;        /* curvature r/V at onset, > 0 to the right;   */
 	double drv_cx, drv_cy;   /* the circle's centre (kappa != 0)            */
 	double slip[4];          /* analytic variant: the slip states         */
+	int wlocked[4];          /* fixed_step: the wheel is held at omega = 0 */
 
 	int need_restart;        /* 0 none, RESTART_WARM, RESTART_COLD        */
 	long quiet_end;          /* ABS: first tick a valve may change (valid
@@ -212,7 +213,9 @@ enum {
 	SIM_WT_SMOOTH_BRAKE = 1u << 2,
 	/* Keeps a step history outside struct sim: a snapshot is exact only
 	 * where the integrator restarts anyway (sim_snapshot_exact). */
-	SIM_WT_HISTORY = 1u << 3
+	SIM_WT_HISTORY = 1u << 3,
+	/* The steer trim's probes use this integrator too (else IDA). */
+	SIM_WT_OWN_TRIM = 1u << 4
 };
 
 /* What a snapshot keeps of an integrator with a history. */
@@ -229,7 +232,8 @@ struct sim_snapshot {
 };
 
 typedef struct sim_wheel_type {
-	const char *name;        /* the solver.wheel value                       */
+	const char *name;        /* the solver.wheel value (JSON wheel_integrator) */
+	const char *label;       /* in the text summary                          */
 	unsigned flags;          /* SIM_WT_*                                     */
 	/* Set-up once the state of t = 0 is built and consistent: 0, or -1
 	 * with the message in err (the caller frees s with sim_free). */
@@ -252,7 +256,7 @@ typedef struct sim_wheel_type {
 
 /* Indexed by wheel_integrator (params.h). */
 extern const sim_wheel_type *const sim_wheel_types[];
-extern const sim_wheel_type sim_wheel_ida, sim_wheel_analytic;
+extern const sim_wheel_type sim_wheel_ida, sim_wheel_analytic, sim_wheel_fixed_step;
 
 static inline const sim_wheel_type *sim_wheel(const sim *s)
 {
@@ -297,6 +301,15 @@ void sim_make_consistent(sim *s);
 void sim_set_ids(sim *s);
 void sim_want_restart(sim *s, int kind);
 void sim_record_lock(sim *s, int k, double t);
+
+/* sim_rk4.c: one classic RK4 step of h from (t0, y0) over the components
+ * ix[0..ni-1], into those of y1 (its others untouched; y1 may be the
+ * state the caller copied y0 from).  f gives the rates at stage 0..3, at
+ * t0, t0 + h/2, t0 + h/2, t0 + h. */
+typedef void (*sim_rate_fn)(sim *s, int stage, double t, const double *y, double *dy,
+                            void *ctx);
+void sim_rk4_step(sim *s, double t0, const double *y0, double h, const int *ix, int ni,
+                  sim_rate_fn f, void *ctx, double *y1);
 
 /* sim_driver.c */
 void sim_driver_tick(sim *s);

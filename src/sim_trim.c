@@ -11,12 +11,14 @@
 #include "sim_impl.h"
 
 /* Yaw rate at t_trim with the steer angle delta (no braking).  The probe
- * always integrates with IDA, whichever wheel integrator the run uses: the
- * wheels roll freely to t_trim, where the analytic variant's RK4 at 1 ms
- * cost 17x IDA's instructions (a trim of 32-46 ms against 1.3-1.4 ms), and
- * the two trims agreed to 1.7e-5 deg on every preset, under 1/70 of what the
- * trim's own yaw-rate tolerance allows (1e-4 rad/s is about 1.3e-3 deg on
- * the dry road).  tests/test_sim.c checks the analytic run's r(t_trim). */
+ * integrates with IDA unless the run's integrator trims with itself
+ * (SIM_WT_OWN_TRIM: fixed_step, whose runs must not pay for IDA).  The
+ * analytic variant trims with IDA: the wheels roll freely to t_trim, where
+ * its RK4 at 1 ms cost 17x IDA's instructions (a trim of 32-46 ms against
+ * 1.3-1.4 ms), and the two trims agreed to 1.7e-5 deg on every preset,
+ * under 1/70 of what the trim's own yaw-rate tolerance allows (1e-4 rad/s
+ * is about 1.3e-3 deg on the dry road).  tests/test_sim.c checks the
+ * analytic run's r(t_trim). */
 static int trim_probe(const absim_params *p, double delta, double *r_out, long *work,
                       char *err, size_t errlen)
 {
@@ -25,7 +27,8 @@ static int trim_probe(const absim_params *p, double delta, double *r_out, long *
 	q.maneuver.brake_start_s = 1e9;
 	q.maneuver.t_end_s = p->maneuver.trim_time_s;
 	q.abs.mode = ABS_OFF;
-	q.solver.wheel = WHEEL_IDA;
+	if (!(sim_wheel_types[p->solver.wheel]->flags & SIM_WT_OWN_TRIM))
+		q.solver.wheel = WHEEL_IDA;
 	sim *s = sim_create(&q, delta, 1, err, errlen);
 	if (!s)
 		return -1;

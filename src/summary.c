@@ -474,7 +474,7 @@ void summary_write_json(const summary *m, FILE *f)
 	jstr(f, "preset", m->preset);
 	jstr(f, "abs_mode", abs_mode_name(p->abs.mode));
 	jstr(f, "abs_reference", p->abs.reference == ABS_REF_ESTIMATED ? "estimated" : "true");
-	jstr(f, "wheel_integrator", p->solver.wheel == WHEEL_IDA ? "ida" : "analytic");
+	jstr(f, "wheel_integrator", sim_wheel_name(p->solver.wheel));
 	jstr(f, "status", sim_strerror(m->status));
 	jkey(f, "mu", p->mu, 1);
 	jkey(f, "speed_kph", p->maneuver.speed_kph, 1);
@@ -547,7 +547,7 @@ void summary_write_text(const summary *m, FILE *f)
 	fprintf(f, "%s: mu %.2f, %.0f km/h, pedal %.0f kgf, steer %.4f deg, ABS %s (%s)\n",
 	        m->preset, p->mu, p->maneuver.speed_kph, p->maneuver.pedal_kgf,
 	        p->maneuver.steer_deg, abs_mode_name(p->abs.mode),
-	        p->solver.wheel == WHEEL_IDA ? "IDA" : "analytic wheels");
+	        sim_wheel_label(p->solver.wheel));
 	if (!v->road_uniform) {
 		fputs("  road not uniform: mean mu under", f);
 		for (int k = 0; k < ABSIM_NWHEELS; k++) {

@@ -211,8 +211,9 @@ static void test_key_table(void **state)
 	(void)state;
 	/* every field of absim_params has a key: 1 + 15 + 15 + 1 + 13 + 19 + 25 + 12,
 	 * + 7 [road] + 6 [driver] + 4 procedure keys (issue 12), + 1 [brake]
-	 * proportioning and 29 [abs] adaptive, EBD and sensor keys (issue 13) */
-	assert_int_equal(n, 148);
+	 * proportioning and 29 [abs] adaptive, EBD and sensor keys (issue 13),
+	 * + solver.h_fixed_s */
+	assert_int_equal(n, 149);
 	for (int i = 0; i < n; i++) {
 		const char *key = preset_key_name(i, &sec);
 		assert_non_null(key);
@@ -376,7 +377,7 @@ static const error_case error_cases[] = {
 	{ "[abs]\nreference = estimate\n",
 	  "2: abs.reference: 'estimate' is not one of true, estimated" },
 	{ "[abs]\nphase4 = DUMP\n", "2: abs.phase4: 'DUMP' is not one of dump, hold" },
-	{ "[solver]\nwheel = rk4\n", "2: solver.wheel: 'rk4' is not one of ida, analytic" },
+	{ "[solver]\nwheel = rk4\n", "2: solver.wheel: 'rk4' is not one of ida, analytic, fixed_step" },
 	{ "[solver]\nwheel_dvdt = maybe\n",
 	  "2: solver.wheel_dvdt: 'maybe' is not one of on, off (or true, false, yes, no, 1, 0)" },
 	{ "[tire]\ntype = P205/55R16\n",

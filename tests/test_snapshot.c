@@ -394,6 +394,46 @@ static void test_road_ahead(void **st)
 	check_branch("fig3-7-abs", sets, 3.0, NULL, 0.02, 0.02, 0.01);
 }
 
+/* The fixed_step integrator keeps its whole state in the struct (locked
+ * wheels and road zones included): a restored snapshot continues bit for
+ * bit as the run it came from, through ABS cycles (fig3-7-abs), locked
+ * wheels (fig3-2) and a split road with the path driver (split-mu-abs). */
+static void test_fixed_step_exact(void **st)
+{
+	(void)st;
+	static const char *const presets[] = { "fig3-7-abs", "fig3-2", "split-mu-abs" };
+	const char *sets[] = { "solver.wheel=fixed_step", NULL };
+	char err[512];
+	for (size_t j = 0; j < sizeof presets / sizeof presets[0]; j++) {
+		run_t a = { 0 }, b = { 0 };
+		sim *sa = new_sim(presets[j], sets);
+		sim_snapshot *snap = run_to_snapshot(sa, &a, 3.2, NULL);
+		assert_true(sim_snapshot_exact(snap));
+		run_on(sa, &a, INFINITY);
+		sim *sb = sim_branch(snap, err, sizeof err);
+		assert_non_null(sb);
+		run_on(sb, &b, INFINITY);
+		assert_int_equal(a.st, b.st);
+		assert_true(b.out.n > 10 && a.out.n >= b.out.n);
+		size_t off = a.out.n - b.out.n;
+		for (size_t i = 0; i < b.out.n; i++) {
+			const sim_sample *x = &a.out.v[off + i], *y = &b.out.v[i];
+			assert_true(x->t_s == y->t_s && x->X_m == y->X_m && x->Y_m == y->Y_m &&
+			            x->vx_mps == y->vx_mps && x->vy_mps == y->vy_mps &&
+			            x->r_radps == y->r_radps && x->ax_mps2 == y->ax_mps2);
+			for (int k = 0; k < 4; k++)
+				assert_true(x->w[k].omega_radps == y->w[k].omega_radps &&
+				            x->w[k].p_Pa == y->w[k].p_Pa &&
+				            x->w[k].phase == y->w[k].phase);
+		}
+		run_free(&a);
+		run_free(&b);
+		sim_snapshot_free(snap);
+		sim_free(sa);
+		sim_free(sb);
+	}
+}
+
 /* The analytic wheel variant keeps no solver history: always exact. */
 static void test_analytic_exact(void **st)
 {
@@ -545,6 +585,7 @@ int main(void)
 		cmocka_unit_test(test_abs_off_before_brake),
 		cmocka_unit_test(test_road_ahead),
 		cmocka_unit_test(test_analytic_exact),
+		cmocka_unit_test(test_fixed_step_exact),
 		cmocka_unit_test(test_restore_mismatch),
 		cmocka_unit_test(test_ring_bound),
 	};
