@@ -106,8 +106,11 @@ static void analyse(sim *s)
 	mp = sim_model_at(s, s->y, &tmp);
 	sim_inputs_at(s, &s->mode, s->t, s->y, &io);
 	motion_of(s->y, &x);
-	vehicle_eval_consistent(mp, &io.in, &x, s->y[IX_AX],
-	                        HAS_AY(s) ? s->y[IX_AY] : 0.0, &o);
+	if (s->fx_valid)
+		o = s->fx_o;  /* the integrator's consistent evaluation here */
+	else
+		vehicle_eval_consistent(mp, &io.in, &x, s->y[IX_AX],
+		                        HAS_AY(s) ? s->y[IX_AY] : 0.0, &o);
 	s->eval = o;
 	s->eval_cached = 1;
 	stability_analyze(mp, &io.in, &x, o.Fz_N, o.slip, s->p.solver.jac,

@@ -53,9 +53,38 @@
 typedef struct {
 	input_modes m;
 	double ax[2];              /* the fixed point's start: the previous stage's */
+	int first_cached;          /* stage 0 is s->fx_o                            */
 	inputs io0;                /* stage 0's inputs and model evaluation         */
 	vehicle_eval_out o0;
 } fixed_ctx;
+
+#define AX_TOL 1e-10            /* |g(ax) - ax|, m/s^2: vehicle_eval_consistent's */
+#define AX_MAX_EVALS 30
+
+/* The load-transfer fixed point ax = g(ax) = FX(Fz(ax))/m (without lateral
+ * transfer) by the secant method on g(ax) - ax from ax0: the same
+ * criterion as vehicle_eval_consistent's iteration (the evaluation at the
+ * last ax, |g - ax| < 1e-10 m/s^2), in 2-3 model evaluations instead of
+ * its ~5 from the previous stage's value. */
+static void solve_ax(sim *s, const model_params *mp, const vehicle_input *in,
+                     const vehicle_motion *x, double ax0, vehicle_eval_out *o)
+{
+	double xa = ax0;
+
+	vehicle_eval(mp, in, x, xa, 0.0, o);
+	double fa = o->ax_mps2 - xa, xb = o->ax_mps2;
+	for (int it = 1; fabs(fa) >= AX_TOL && it < AX_MAX_EVALS; it++) {
+		vehicle_eval(mp, in, x, xb, 0.0, o);
+		s->rk4_evals++;
+		double fb = o->ax_mps2 - xb;
+		if (fabs(fb) < AX_TOL)
+			break;
+		double xn = fb != fa ? xb - fb * (xb - xa) / (fb - fa) : o->ax_mps2;
+		xa = xb;
+		fa = fb;
+		xb = xn;
+	}
+}
 
 /* Model evaluation at (t, y) under modes m with ax (ay) consistent. */
 static void fixed_eval(sim *s, const input_modes *m, double t, const double *y,
@@ -63,10 +92,14 @@ static void fixed_eval(sim *s, const input_modes *m, double t, const double *y,
 {
 	vehicle_motion x;
 	model_params tmp;
+	const model_params *mp = sim_model_at(s, y, &tmp);
 
 	sim_inputs_at(s, m, t, y, io);
 	motion_of(y, &x);
-	vehicle_eval_consistent(sim_model_at(s, y, &tmp), &io->in, &x, ax[0], ax[1], o);
+	if (HAS_AY(s))
+		vehicle_eval_consistent(mp, &io->in, &x, ax[0], ax[1], o);
+	else
+		solve_ax(s, mp, &io->in, &x, ax[0], o);
 	s->rk4_evals++;
 	ax[0] = o->ax_mps2;
 	ax[1] = o->ay_mps2;
@@ -79,7 +112,12 @@ static void fixed_rates(sim *s, int stage, double t, const double *y, double *dy
 	inputs io;
 	vehicle_eval_out o;
 
-	fixed_eval(s, &c->m, t, y, c->ax, &io, &o);
+	if (stage == 0 && c->first_cached) {
+		sim_inputs_at(s, &c->m, t, y, &io);
+		o = s->fx_o;
+	} else {
+		fixed_eval(s, &c->m, t, y, c->ax, &io, &o);
+	}
 	if (stage == 0) {
 		c->io0 = io;
 		c->o0 = o;
@@ -111,6 +149,8 @@ static void fixed_consistent(sim *s, const input_modes *m, inputs *io, vehicle_e
 	s->y[IX_AX] = ax[0];
 	if (HAS_AY(s))
 		s->y[IX_AY] = ax[1];
+	s->fx_o = *o;
+	s->fx_valid = 1;
 }
 
 /* Halvings of h0 the low-speed guard asks for at the current state. */
@@ -124,9 +164,13 @@ static int guard_halvings(sim *s, const input_modes *m, double h0)
 	const vehicle_params *v = &s->p.vehicle;
 	double lam = 0.0;
 
-	sim_inputs_at(s, m, s->t, s->y, &io);
-	motion_of(s->y, &x);
-	vehicle_eval(mp, &io.in, &x, s->y[IX_AX], HAS_AY(s) ? s->y[IX_AY] : 0.0, &o);
+	if (s->fx_valid) {
+		o = s->fx_o;   /* the consistent evaluation at this state */
+	} else {
+		sim_inputs_at(s, m, s->t, s->y, &io);
+		motion_of(s->y, &x);
+		vehicle_eval(mp, &io.in, &x, s->y[IX_AX], HAS_AY(s) ? s->y[IX_AY] : 0.0, &o);
+	}
 	for (int k = 0; k < 4; k++) {
 		if (s->wlocked[k])
 			continue;
@@ -257,7 +301,8 @@ static int fixed_step(sim *s, const input_modes *m, double h, double t_end)
 {
 	double t0 = s->t, y0[NX_MAX];
 	int ix[NX_MAX], ni = 0;
-	fixed_ctx c = { .m = *m, .ax = { s->y[IX_AX], HAS_AY(s) ? s->y[IX_AY] : 0.0 } };
+	fixed_ctx c = { .m = *m, .ax = { s->y[IX_AX], HAS_AY(s) ? s->y[IX_AY] : 0.0 },
+	                .first_cached = s->fx_valid };
 	inputs io1;
 	vehicle_eval_out o1;
 	fixed_events ev;
@@ -276,6 +321,8 @@ static int fixed_step(sim *s, const input_modes *m, double h, double t_end)
 		memcpy(s->y, y0, sizeof y0);
 		c.ax[0] = y0[IX_AX];
 		c.ax[1] = HAS_AY(s) ? y0[IX_AY] : 0.0;
+		c.first_cached = 1;   /* stage 0 again: the start's evaluation */
+		s->fx_o = c.o0;
 		if (he > 0.0)
 			sim_rk4_step(s, t0, y0, he, ix, ni, fixed_rates, &c, s->y);
 		s->t = t0 + he;
@@ -306,8 +353,10 @@ static int fixed_advance(sim *s, double t1)
 {
 	double h0 = s->Ts / s->n_sub;
 
-	if (s->need_restart)
+	if (s->need_restart) {
 		sim_restart(s, 0);  /* live change: re-derive the algebraic values */
+		s->fx_valid = 0;
+	}
 	while (s->t < t1 - T_SAME_S) {
 		input_modes m;
 		sim_modes_at(s, s->t, &m);

@@ -118,6 +118,11 @@ struct sim {
 	double drv_cx, drv_cy;   /* the circle's centre (kappa != 0)            */
 	double slip[4];          /* analytic variant: the slip states         */
 	int wlocked[4];          /* fixed_step: the wheel is held at omega = 0 */
+	/* fixed_step: the consistent model evaluation at (s->t, s->y) under
+	 * the current modes, the next step's first stage (valid while
+	 * fx_valid; any restart forgets it). */
+	vehicle_eval_out fx_o;
+	int fx_valid;
 
 	int need_restart;        /* 0 none, RESTART_WARM, RESTART_COLD        */
 	long quiet_end;          /* ABS: first tick a valve may change (valid

@@ -248,6 +248,7 @@ void sim_want_restart(sim *s, int kind)
 	if (kind > s->need_restart)
 		s->need_restart = kind;
 	s->quiet_end = 0;
+	s->fx_valid = 0;  /* the inputs or the model changed */
 }
 
 /* ---- events ------------------------------------------------------------ */

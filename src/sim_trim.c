@@ -19,6 +19,8 @@
  * under 1/70 of what the trim's own yaw-rate tolerance allows (1e-4 rad/s
  * is about 1.3e-3 deg on the dry road).  tests/test_sim.c checks the
  * analytic run's r(t_trim). */
+#define TRIM_TICK_FACTOR 4
+
 static int trim_probe(const absim_params *p, double delta, double *r_out, long *work,
                       char *err, size_t errlen)
 {
@@ -27,8 +29,18 @@ static int trim_probe(const absim_params *p, double delta, double *r_out, long *
 	q.maneuver.brake_start_s = 1e9;
 	q.maneuver.t_end_s = p->maneuver.trim_time_s;
 	q.abs.mode = ABS_OFF;
-	if (!(sim_wheel_types[p->solver.wheel]->flags & SIM_WT_OWN_TRIM))
+	if (!(sim_wheel_types[p->solver.wheel]->flags & SIM_WT_OWN_TRIM)) {
 		q.solver.wheel = WHEEL_IDA;
+	} else {
+		/* Without ABS and before onset nothing acts at the ticks, and the
+		 * probe's r(t_trim) is that of the steady turn: the explicit
+		 * integrator steps at TRIM_TICK_FACTOR ticks (its low-speed
+		 * guard still bounds h |lambda|).  Measured: the trimmed steer
+		 * agrees with IDA's to 2e-6 deg on every preset either way. */
+		q.abs.period_s = p->abs.period_s * TRIM_TICK_FACTOR;
+		q.solver.dt_out_s = q.solver.stab_dt_s = q.abs.period_s;
+		q.solver.h_fixed_s = NAN;
+	}
 	sim *s = sim_create(&q, delta, 1, err, errlen);
 	if (!s)
 		return -1;
