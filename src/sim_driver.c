@@ -31,8 +31,12 @@ static double driver_offset(const sim *s, double L)
 	return s->drv_kappa > 0.0 ? on - dist : dist - on;
 }
 
-/* The driver's work at a tick (IDA: at every tick from onset; the steer
- * is continuous, so the restart there is warm). */
+/* The driver's work at a tick, from onset.  The hand wheel is continuous
+ * (linear within a tick, its slope changing at the tick), so no
+ * integrator restarts for it: IDA stops at the tick (ida_advance) and
+ * steps on over the kink with its history (a restart per tick cost
+ * split-mu-abs 59 M of 192 M instructions; results within the solver's
+ * tolerance). */
 void sim_driver_tick(sim *s)
 {
 	const driver_params *d = &s->p.driver;
@@ -70,6 +74,4 @@ void sim_driver_tick(sim *s)
 	s->drv_hw0 = hw_now;
 	s->drv_hw1 = hw_next;
 	s->eval_cached = 0;
-	if (s->p.solver.wheel == WHEEL_IDA)
-		sim_want_restart(s, RESTART_WARM);
 }

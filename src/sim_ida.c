@@ -3,7 +3,7 @@
  * SUNDIALS IDA (through dae.h).  Between ticks it integrates with a stop
  * time at the next tick with work and restarts only at input corners
  * (steer ramp end, brake onset, booster jump-in), at ABS valve changes, at
- * recorded wheel locks and road boundaries, after driver updates and after
+ * recorded wheel locks and road boundaries, and after
  * live changes (doc/model.md 14.4).  The inputs that switch there are held
  * in mode flags that change only at those restarts, so no residual
  * evaluation straddles a corner.
