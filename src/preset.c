@@ -436,8 +436,7 @@ static const key_def key_table[] = {
 
 	/* [solver]: doc/model.md 2.1, 2.2, 9.1, 14 */
 	ENUMK("solver", "wheel", solver.wheel, wheel_names,
-	      "ida: fully coupled DAE; analytic: thesis slip update (14.2); "
-	      "fixed_step: coupled model, RK4 at solver.h_fixed_s"),
+	      "ida: coupled DAE; analytic: thesis slip update (14.2); fixed_step: RK4"),
 	NUM("solver", "rtol", "", solver.rtol, 1, GE, RTOL_MIN, LE, 0.01,
 	    "relative tolerance of the integrator"),
 	NUM("solver", "atol", "", solver.atol, 1, GE, ATOL_MIN, LE, 1,
@@ -449,7 +448,7 @@ static const key_def key_table[] = {
 	NUM("solver", "h_analytic_s", "s", solver.h_analytic_s, 1, GE, 1e-05, LE, 0.01,
 	    "macro step h_a of the analytic wheel variant (14.2)"),
 	NUM("solver", "h_fixed_s", "s", solver.h_fixed_s, 1, GE, 1e-05, LE, 0.01,
-	    "step of solver.wheel = fixed_step, dividing abs.period_s; empty = abs.period_s"),
+	    "fixed_step's step, dividing abs.period_s; empty = abs.period_s"),
 	BOOLK("solver", "wheel_dvdt", solver.wheel_dvdt,
 	      "analytic variant keeps the dV/dt terms (doc/model.md 2.2)"),
 	NUM("solver", "v_eps_mps", "m/s", solver.V_eps_mps, 1, GE, 0.0001, LE, 10,
