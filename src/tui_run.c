@@ -76,7 +76,7 @@ const tui_event *tui_events_first(const tui_events *ev, int wheel, tui_event_kin
 const char *tui_event_kind_name(tui_event_kind k)
 {
 	static const char *const names[TUI_EV_KINDS] = {
-		"brake", "dump", "hold", "reapply", "lock", "release", "passive", "input", "end",
+		"brake", "dump", "reaccel", "reapply", "lock", "release", "passive", "input", "end",
 		"plot"
 	};
 
@@ -90,13 +90,15 @@ static int wheel_passive(const sim_wheel_sample *w, const absim_params *p)
 	return w->p_line_Pa < p->abs.P_arm_Pa || w->V_mps < p->abs.V_min_mps;
 }
 
-void tui_events_observe(tui_events *ev, const sim_sample *smp, const absim_params *p)
+void tui_events_observe(tui_events *ev, const sim_sample *smp, const sim *s)
 {
+	const absim_params *p = sim_params(s);
 	int k;
 
 	if (!ev->have_prev) {
 		ev->have_prev = 1;
 		ev->braking = smp->braking;
+		ev->t_prev = smp->t_s;
 		for (k = 0; k < 4; k++) {
 			ev->phase[k] = smp->w[k].phase;
 			ev->locked[k] = smp->w[k].omega_radps <= TUI_EV_LOCK_RADPS;
@@ -104,22 +106,26 @@ void tui_events_observe(tui_events *ev, const sim_sample *smp, const absim_param
 		}
 		return;
 	}
+	/* the onset at the preset's instant when it lies in this step (the
+	 * first sample with the brake on comes a tick after it) */
 	if (smp->braking && !ev->braking)
-		tui_events_add(ev, smp->t_s, -1, TUI_EV_BRAKE, "brake onset");
+		tui_events_add(ev, fmax(ev->t_prev, fmin(smp->t_s, p->maneuver.brake_start_s)), -1,
+		               TUI_EV_BRAKE, "brake onset");
 	ev->braking = smp->braking;
+	ev->t_prev = smp->t_s;
 	for (k = 0; k < 4; k++) {
 		const sim_wheel_sample *w = &smp->w[k];
 		int ph = w->phase, pas;
 
 		if (ph != ev->phase[k]) {
-			/* by the phase's role, so for every controller */
+			/* by the phase's role, so for every controller; named as
+			 * the controller names it */
 			char txt[32];
 			int role = w->role;
 			tui_event_kind kind = role == ABSIM_ROLE_DUMP ? TUI_EV_DUMP
 			                      : role == ABSIM_ROLE_REAPPLY ? TUI_EV_REAPPLY
 			                                                   : TUI_EV_HOLD;
-			snprintf(txt, sizeof txt, "%s (%d)", role == ABSIM_ROLE_DUMP ? "dump"
-			         : role == ABSIM_ROLE_REAPPLY ? "reapply" : "hold", ph);
+			snprintf(txt, sizeof txt, "%s (%d)", sim_phase_name(s, ph), ph);
 			if (role == ABSIM_ROLE_DUMP || role == ABSIM_ROLE_REAPPLY ||
 			    role == ABSIM_ROLE_HOLD || role == ABSIM_ROLE_REACCEL)
 				tui_events_add(ev, smp->t_s, k, kind, txt);
@@ -179,7 +185,7 @@ static void run_sink(void *ctx, const sim_sample *smp)
 	tui_run *r = ctx;
 
 	ring_push(r->rg, smp);
-	tui_events_observe(&r->ev, smp, sim_params(r->s));
+	tui_events_observe(&r->ev, smp, r->s);
 	tui_verdict_update(&r->verdict, &smp->stab, smp->t_stab_s, smp->V_mps);
 	note(r, smp);
 }
@@ -348,4 +354,9 @@ tui_stab tui_run_verdict(const tui_run *r)
 		tui_verdict_update(&v, &s->stab, s->t_stab_s, s->V_mps);
 	}
 	return v.shown;
+}
+
+const char *tui_run_phase_name(const tui_run *r, int ph)
+{
+	return sim_phase_name(r->s, ph);
 }
