@@ -26,6 +26,7 @@
 const sim_wheel_type *const sim_wheel_types[] = {
 	[WHEEL_IDA] = &sim_wheel_ida,
 	[WHEEL_ANALYTIC] = &sim_wheel_analytic,
+	[WHEEL_FIXED_STEP] = &sim_wheel_fixed_step,
 };
 
 double sim_now_s(void)
@@ -103,8 +104,11 @@ static void analyse(sim *s)
 	mp = sim_model_at(s, s->y, &tmp);
 	sim_inputs_at(s, &s->mode, s->t, s->y, &io);
 	motion_of(s->y, &x);
-	vehicle_eval_consistent(mp, &io.in, &x, s->y[IX_AX],
-	                        HAS_AY(s) ? s->y[IX_AY] : 0.0, &o);
+	if (s->fx_valid)
+		o = s->fx_o;  /* the integrator's consistent evaluation here */
+	else
+		vehicle_eval_consistent(mp, &io.in, &x, s->y[IX_AX],
+		                        HAS_AY(s) ? s->y[IX_AY] : 0.0, &o);
 	s->eval = o;
 	s->eval_cached = 1;
 	stability_analyze(mp, &io.in, &x, o.Fz_N, o.slip, s->p.solver.jac,
@@ -601,6 +605,16 @@ void sim_get_stats(const sim *s, sim_stats *out)
 {
 	*out = s->stats;
 	sim_wheel(s)->stats(s, out);
+}
+
+const char *sim_wheel_name(int wheel)
+{
+	return sim_wheel_types[wheel]->name;
+}
+
+const char *sim_wheel_label(int wheel)
+{
+	return sim_wheel_types[wheel]->label;
 }
 
 const char *sim_error(const sim *s)
