@@ -6,6 +6,7 @@
 # make fuzz       libFuzzer (clang) on the preset loader and the CSV reader,
 #                 FUZZ_TIME seconds each (default 60)
 # make bench      speed of the thesis presets (not a test)
+# make bench-agreement  fixed_step against IDA (bench/agreement, not a test)
 # make bench-callgrind  instruction counts of whole runs (valgrind)
 # make bench-sweep   the 1020-case reference sweep, in-process and per process
 # make bench-merge   peak memory of sweep --merge on 10^6 rows (not a test)
@@ -127,7 +128,7 @@ FUZZ_TIME ?= 60
 TEST_BIN = $(TEST_SRC:tests/%.c=$(BUILD)/%) $(FUZZ_NAMES:%=$(BUILD)/test_fuzz_%)
 TEST_COMMON = $(BUILD)/testutil.o
 
-.PHONY: dist distcheck all run check check-unit check-sanitize fuzz bench bench-callgrind bench-sweep bench-merge bench-abs bench-tui install uninstall \
+.PHONY: dist distcheck all examples run check check-unit check-sanitize fuzz bench bench-agreement bench-callgrind bench-sweep bench-merge bench-abs bench-tui install uninstall \
         clean \
         distclean FORCE
 .DEFAULT_GOAL := all
@@ -145,7 +146,17 @@ $(BUILD)/flags.stamp: FORCE | $(BUILD)
 $(BUILD)/paths.stamp: FORCE | $(BUILD)
 	$(call stamp,$@,'$(VERSION)')
 
-all: absim $(BUILD)/libabsim.so
+all: absim $(BUILD)/libabsim.so examples
+
+# The example controller plugins (examples/controllers/, absim-controller(3)):
+# each built against include/absim/controller.h alone, as a user builds one.
+EXAMPLES = $(patsubst examples/controllers/%.c,$(BUILD)/controllers/%.so,\
+             $(wildcard examples/controllers/*.c))
+examples: $(EXAMPLES)
+$(BUILD)/controllers/%.so: examples/controllers/%.c examples/controllers/thesis-fixed.c \
+                           include/absim/controller.h
+	@mkdir -p $(@D)
+	$(CC) -std=c11 -shared -fPIC $(WARNINGS) $(CFLAGS) -Iinclude -o $@ $< -lm
 
 # copied beside, then renamed: a running ./absim (a dashboard, a bench)
 # keeps its file and never makes the build fail with "Text file busy"
@@ -222,7 +233,7 @@ run: absim
 
 # The whole suite: unit and behaviour tests, then the CLI and dashboard
 # tests that drive ./absim.  tests/run prints one closing summary line.
-check: absim $(BUILD)/libabsim.so $(TEST_BIN)
+check: absim $(BUILD)/libabsim.so $(TEST_BIN) examples
 	@sh tests/run $(BUILD) ./absim
 
 check-unit: $(TEST_BIN)
@@ -265,6 +276,10 @@ $(BUILD)/bench: bench/bench.c $(BUILD)/libabsim.a $(BUILD)/sundials_build.h
 bench: $(BUILD)/bench
 	@$(BUILD)/bench $(BENCH_REPS)
 
+# fixed_step against IDA at rtol 1e-9, the halving rule, r13h (not a test).
+bench-agreement: absim
+	@sh bench/agreement ./absim
+
 # Instruction counts of whole runs (valgrind): the repeatable speed measure.
 bench-callgrind: absim
 	@sh bench/callgrind ./absim
@@ -306,6 +321,8 @@ install: $(BUILD)/absim $(BUILD)/libabsim.so $(BUILD)/libabsim-pub.a
 	$(INSTALL) -m 644 $(addprefix lessons/,$(LESSON_FILES)) $(DESTDIR)$(LESSONDIR)/
 	$(INSTALL) -m 644 man/absim.1 $(DESTDIR)$(MANDIR)/man1/absim.1
 	$(INSTALL) -m 644 man/absim-preset.5 $(DESTDIR)$(MANDIR)/man5/absim-preset.5
+	$(INSTALL) -d $(DESTDIR)$(MANDIR)/man3
+	$(INSTALL) -m 644 man/absim-controller.3 $(DESTDIR)$(MANDIR)/man3/absim-controller.3
 	$(INSTALL) -m 644 completions/absim.bash $(DESTDIR)$(BASHCOMPDIR)/absim
 	$(INSTALL) -m 644 $(BUILD)/libabsim.so.$(SOVERSION) $(DESTDIR)$(LIBDIR)/libabsim.so.$(SOVERSION)
 	ln -sf libabsim.so.$(SOVERSION) $(DESTDIR)$(LIBDIR)/libabsim.so
@@ -318,7 +335,8 @@ install: $(BUILD)/absim $(BUILD)/libabsim.so $(BUILD)/libabsim-pub.a
 # share directory go only when that leaves them empty.
 uninstall:
 	rm -f $(DESTDIR)$(BINDIR)/absim $(DESTDIR)$(MANDIR)/man1/absim.1 \
-	  $(DESTDIR)$(MANDIR)/man5/absim-preset.5 $(DESTDIR)$(BASHCOMPDIR)/absim
+	  $(DESTDIR)$(MANDIR)/man5/absim-preset.5 $(DESTDIR)$(MANDIR)/man3/absim-controller.3 \
+	  $(DESTDIR)$(BASHCOMPDIR)/absim
 	rm -f $(addprefix $(DESTDIR)$(PRESETDIR)/,$(PRESET_FILES))
 	rmdir $(DESTDIR)$(PRESETDIR) 2>/dev/null || true
 	rm -f $(addprefix $(DESTDIR)$(LESSONDIR)/,$(LESSON_FILES))
