@@ -47,6 +47,7 @@
 #include "pool.h"
 #include "preset.h"
 #include "record.h"
+#include "run.h"
 #include "report.h"
 #include "sim.h"
 #include "summary.h"
@@ -298,38 +299,79 @@ static int mine(const sweep *w, long id)
 	return w->shard_n == 0 || id % w->shard_n == w->shard_k;
 }
 
-/* The run of one case, as cmd_run does it (summary_run). */
+/* The run of one case: the run pipeline (run.h), as absim run runs it. */
 typedef struct {
-	summary *sum;
-	int oom;
-	outfile *csv;
-	const sim *s;
+	const run *r;           /* NULL while run_new feeds the first sample */
 	double t_start, timeout_s;
 	int timed_out;
 } case_ctx;
 
-/* An output row (--keep-runs), and the case's wall-time limit; nonzero
- * stops the run. */
+/* The case's wall-time limit, at every output sample; nonzero stops the
+ * run. */
 static int case_sample(void *ctx, const sim_sample *smp)
 {
 	case_ctx *c = ctx;
-
-	if (c->csv && record_csv_write_row(outfile_stream(c->csv), smp) != 0)
-		c->oom = 1;
-	if (!sim_done(c->s) && now_s() - c->t_start > c->timeout_s)
+	(void)smp;
+	if (c->r && !sim_done(run_sim_const(c->r)) && now_s() - c->t_start > c->timeout_s)
 		c->timed_out = 1;
-	return c->oom || c->timed_out;
+	return c->timed_out;
 }
 
-/* Fill status, message and the metrics of case id. */
+/* --keep-runs: DIR/ID.csv and DIR/ID.json, opened (committed by keep_commit). */
+static int keep_open(const sweep *w, long id, outfile **csv, outfile **json, strbuf *msg)
+{
+	char path[4200], err[1200];
+	snprintf(path, sizeof path, "%s/%ld.csv", w->keep_runs, id);
+	if (!(*csv = outfile_open(path, err, sizeof err))) {
+		strbuf_str(msg, err);
+		return -1;
+	}
+	snprintf(path, sizeof path, "%s/%ld.json", w->keep_runs, id);
+	if (!(*json = outfile_open(path, err, sizeof err))) {
+		strbuf_str(msg, err);
+		return -1;
+	}
+	return 0;
+}
+
+static int keep_commit(outfile **o, strbuf *msg)
+{
+	char err[1200];
+	outfile *x = *o;
+	*o = NULL;
+	if (x && outfile_commit(x, err, sizeof err) != 0) {
+		strbuf_str(msg, err);
+		return -1;
+	}
+	return 0;
+}
+
+/* The metrics of a finished run into f, in the columns' order. */
+static int case_metrics(const sweep *w, const summary *m, flat *f, strbuf *msg)
+{
+	if (flatten_summary(m, f) != 0 || f->n != w->nmetrics) {
+		flat_clear(f);
+		strbuf_str(msg, "internal error: the JSON summary did not flatten to the columns");
+		return -1;
+	}
+	for (int i = 0; i < f->n; i++)
+		if (strcmp(f->name[i], w->metric[i]) != 0) {
+			flat_clear(f);
+			strbuf_str(msg, "internal error: the JSON summary's keys changed");
+			return -1;
+		}
+	return 0;
+}
+
+/* Fill status, message and the metrics of case id.  A failed run's
+ * message is the pipeline's own wording (run_error). */
 static void run_case(const sweep *w, long id, const char **status, strbuf *msg, flat *f)
 {
 	absim_params p = w->base;
-	char err[1200], path[4200];
-	char num[NUMFMT_BUFSZ];
+	char err[1200], num[NUMFMT_BUFSZ];
 	case_ctx c = { .timeout_s = w->case_timeout_s };
-	outfile *jf = NULL;
-	sim *s = NULL;
+	outfile *csv = NULL, *jf = NULL;
+	run *r = NULL;
 
 	*status = "rejected";
 	if (design_apply(w->d, id, &p, err, sizeof err) != 0 ||
@@ -338,97 +380,45 @@ static void run_case(const sweep *w, long id, const char **status, strbuf *msg, 
 		return;
 	}
 	*status = "failed";
-	c.sum = summary_new();
-	if (!c.sum) {
-		strbuf_str(msg, "out of memory");
+	if (w->keep_runs && keep_open(w, id, &csv, &jf, msg) != 0)
 		goto out;
-	}
-	s = sim_new_memo(&p, w->trim_memo, err, sizeof err);
-	if (!s) {
-		strbuf_str(msg, err);
-		goto out;
-	}
-	if (w->keep_runs) {
-		snprintf(path, sizeof path, "%s/%ld.csv", w->keep_runs, id);
-		if (!(c.csv = outfile_open(path, err, sizeof err))) {
-			strbuf_str(msg, err);
-			goto out;
-		}
-		record_csv_write_header(outfile_stream(c.csv));
-		snprintf(path, sizeof path, "%s/%ld.json", w->keep_runs, id);
-		if (!(jf = outfile_open(path, err, sizeof err))) {
-			strbuf_str(msg, err);
-			goto out;
-		}
-	}
-	c.s = s;
+	run_desc d = { .params = &p, .name = w->name, .trim_memo = w->trim_memo,
+	               .ideal_memo = w->ideal_memo };
+	run_sinks k = { .csv = csv ? outfile_stream(csv) : NULL, .sample = case_sample,
+	                .sample_ctx = &c };
 	c.t_start = now_s();
-	int sum_oom;
-	sim_status st = summary_run(c.sum, s, case_sample, &c, &sum_oom);
-	if (sum_oom)
-		c.oom = 1;
-	if (c.oom) {
+	if (!(r = run_new(&d, &k))) {
 		strbuf_str(msg, "cannot record the run (out of memory)");
 		goto out;
 	}
-	if (c.timed_out) {
+	c.r = r;
+	if (run_to_end(r) != 0) {
+		strbuf_str(msg, run_error(r));
+		goto out;
+	}
+	if (run_stopped(r)) {
 		numfmt_g(num, w->case_timeout_s, 6);
 		strbuf_str(msg, "wall-time limit of ");
 		strbuf_str(msg, num);
 		strbuf_str(msg, " s per case reached at t = ");
-		numfmt_g(num, sim_time(s), 6);
+		numfmt_g(num, sim_time(run_sim_const(r)), 6);
 		strbuf_str(msg, num);
 		strbuf_str(msg, " s");
 		goto out;
 	}
-	if (st < 0) {
-		strbuf_str(msg, sim_strerror(st));
-		strbuf_str(msg, ": ");
-		strbuf_str(msg, sim_error(s));
+	if (case_metrics(w, run_summary(r), f, msg) != 0)
 		goto out;
-	}
-	absim_params given = p;
-	sim_stats stats;
-	sim_get_stats(s, &stats);
-	summary_set_ideal_decel(c.sum, charts_ideal_decel_memo(w->ideal_memo, sim_params(s)));
-	summary_finish(c.sum, sim_params(s), w->name, st, &stats, &given);
-	if (flatten_summary(c.sum, f) != 0 || f->n != w->nmetrics) {
-		flat_clear(f);
-		strbuf_str(msg, "internal error: the JSON summary did not flatten to the columns");
-		goto out;
-	}
-	for (int i = 0; i < f->n; i++)
-		if (strcmp(f->name[i], w->metric[i]) != 0) {
-			flat_clear(f);
-			strbuf_str(msg, "internal error: the JSON summary's keys changed");
-			goto out;
-		}
 	if (jf)
-		summary_write_json(c.sum, outfile_stream(jf));
-	if (c.csv) {
-		outfile *o = c.csv;
-		c.csv = NULL;
-		if (outfile_commit(o, err, sizeof err) != 0) {
-			flat_clear(f);
-			strbuf_str(msg, err);
-			goto out;
-		}
-	}
-	if (jf) {
-		outfile *o = jf;
-		jf = NULL;
-		if (outfile_commit(o, err, sizeof err) != 0) {
-			flat_clear(f);
-			strbuf_str(msg, err);
-			goto out;
-		}
+		summary_write_json(run_summary(r), outfile_stream(jf));
+	if (keep_commit(&csv, msg) != 0 || keep_commit(&jf, msg) != 0) {
+		flat_clear(f);
+		goto out;
 	}
 	*status = "ok";
 out:
-	outfile_abort(c.csv);
+	outfile_abort(csv);
 	outfile_abort(jf);
-	sim_free(s);
-	summary_free(c.sum);
+	run_free(r);
 }
 
 /* The CSV row of a case (with its newline). */
@@ -551,8 +541,8 @@ static void progress(sweep *w, int final)
 {
 	double t = now_s(), el = t - ((double)w->t0.tv_sec + 1e-9 * (double)w->t0.tv_nsec);
 	char rate[NUMFMT_BUFSZ], eta[NUMFMT_BUFSZ];
-	long run = w->ndone - w->done_at_start;
-	double r = el > 0 ? (double)run / el : 0;
+	long nrun = w->ndone - w->done_at_start;
+	double r = el > 0 ? (double)nrun / el : 0;
 	if (w->quiet)
 		return;
 	if (!final && t - w->last_tick < (w->tty ? 0.2 : 10.0))
