@@ -46,7 +46,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	}
 	if (size < 1)
 		return 0;
-	fuzz_quiet_stderr();
 	int with_meta = data[0] & 1, json = (data[0] & 2) != 0;
 	fuzz_write(path, data + 1, size - 1);
 	if (with_meta)
