@@ -263,12 +263,101 @@ static int push_value(vary *v, long *cap, const char *text)
 	return 0;
 }
 
+/* A range A:B:N or A:B:step=D into v's values: 0, -1 (err), -2 (no memory). */
+static int vary_range(vary *v, char *spec, long *cap, const char *arg, char *err,
+                      size_t errlen)
+{
+	char num[NUMFMT_BUFSZ];
+	char *p1 = strchr(spec, ':'), *p2;
+	long n = 0;
+	double step = 0;
+	*p1 = '\0';
+	p2 = strchr(p1 + 1, ':');
+	if (!p2) {
+		set_err(err, errlen, "--vary %s: a range is A:B:N or A:B:step=D", arg);
+		return -1;
+	}
+	*p2 = '\0';
+	if (parse_num(trim(spec), &v->a) || parse_num(trim(p1 + 1), &v->b)) {
+		set_err(err, errlen, "--vary %s: range bounds must be numbers", arg);
+		return -1;
+	}
+	char *third = trim(p2 + 1);
+	if (strncmp(third, "step=", 5) == 0) {
+		if (parse_num(trim(third + 5), &step) || !(step > 0)) {
+			set_err(err, errlen, "--vary %s: step=D needs a number D > 0", arg);
+			return -1;
+		}
+		if (v->b < v->a) {
+			set_err(err, errlen, "--vary %s: A:B:step=D needs B >= A", arg);
+			return -1;
+		}
+		double q = (v->b - v->a) / step;
+		if (!(q < (double)HARD_CAP)) {
+			set_err(err, errlen, "--vary %s: more than %ld values", arg, HARD_CAP);
+			return -1;
+		}
+		n = (long)floor(q + 1e-9) + 1;
+	} else if (parse_count(third, &n) != 0) {
+		set_err(err, errlen, "--vary %s: N in A:B:N must be a whole number "
+		        "from 1 to %ld", arg, HARD_CAP);
+		return -1;
+	} else if (n == 1 && v->a != v->b) {
+		set_err(err, errlen, "--vary %s: one value (N = 1) needs A = B", arg);
+		return -1;
+	}
+	if (n > DESIGN_CASE_CAP) {
+		set_err(err, errlen, "--vary %s: %ld values, more than the cap of %ld",
+		        arg, n, DESIGN_CASE_CAP);
+		return -1;
+	}
+	v->is_range = 1;
+	for (long i = 0; i < n; i++) {
+		double x;
+		if (step > 0)
+			x = v->a + (double)i * step;
+		else
+			x = i == n - 1 ? v->b : v->a + (v->b - v->a) * (double)i / (double)(n - 1);
+		numfmt_g(num, x, NUMFMT_CSV_SIG);
+		if (push_value(v, cap, num) != 0)
+			return -2;
+	}
+	return 0;
+}
+
+/* A list V1,V2,... into v's values: 0, -1 (err), -2 (no memory). */
+static int vary_list(vary *v, char *spec, long *cap, const char *arg, char *err,
+                     size_t errlen)
+{
+	char *save = NULL, *tok;
+	size_t sl = strlen(spec);
+	if (spec[0] == ',' || spec[sl - 1] == ',' || strstr(spec, ",,")) {
+		set_err(err, errlen, "--vary %s: empty value in the list", arg);
+		return -1;
+	}
+	for (tok = strtok_r(spec, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+		tok = trim(tok);
+		if (*tok == '\0') {
+			set_err(err, errlen, "--vary %s: empty value in the list", arg);
+			return -1;
+		}
+		for (long i = 0; i < v->nvals; i++)
+			if (strcmp(v->vals[i], tok) == 0) {
+				set_err(err, errlen, "--vary %s: '%s' listed twice", arg, tok);
+				return -1;
+			}
+		if (push_value(v, cap, tok) != 0)
+			return -2;
+	}
+	return 0;
+}
+
 int design_add_vary(design *d, const char *arg, char *err, size_t errlen)
 {
 	char *copy = NULL, *key, *spec, *eq;
 	vary *v;
 	long cap = 0;
-	char msg[1024], num[NUMFMT_BUFSZ];
+	char msg[1024];
 
 	if (d->nv == DESIGN_MAX_VARIES) {
 		set_err(err, errlen, "--vary %s: more than %d varies", arg, DESIGN_MAX_VARIES);
@@ -308,83 +397,12 @@ int design_add_vary(design *d, const char *arg, char *err, size_t errlen)
 		        arg);
 		goto fail;
 	}
-	if (strchr(spec, ':')) {
-		char *p1 = strchr(spec, ':'), *p2;
-		long n = 0;
-		double step = 0;
-		*p1 = '\0';
-		p2 = strchr(p1 + 1, ':');
-		if (!p2) {
-			set_err(err, errlen, "--vary %s: a range is A:B:N or A:B:step=D", arg);
-			goto fail;
-		}
-		*p2 = '\0';
-		if (parse_num(trim(spec), &v->a) || parse_num(trim(p1 + 1), &v->b)) {
-			set_err(err, errlen, "--vary %s: range bounds must be numbers", arg);
-			goto fail;
-		}
-		char *third = trim(p2 + 1);
-		if (strncmp(third, "step=", 5) == 0) {
-			if (parse_num(trim(third + 5), &step) || !(step > 0)) {
-				set_err(err, errlen, "--vary %s: step=D needs a number D > 0", arg);
-				goto fail;
-			}
-			if (v->b < v->a) {
-				set_err(err, errlen, "--vary %s: A:B:step=D needs B >= A", arg);
-				goto fail;
-			}
-			double q = (v->b - v->a) / step;
-			if (!(q < (double)HARD_CAP)) {
-				set_err(err, errlen, "--vary %s: more than %ld values", arg, HARD_CAP);
-				goto fail;
-			}
-			n = (long)floor(q + 1e-9) + 1;
-		} else if (parse_count(third, &n) != 0) {
-			set_err(err, errlen, "--vary %s: N in A:B:N must be a whole number "
-			        "from 1 to %ld", arg, HARD_CAP);
-			goto fail;
-		} else if (n == 1 && v->a != v->b) {
-			set_err(err, errlen, "--vary %s: one value (N = 1) needs A = B", arg);
-			goto fail;
-		}
-		if (n > DESIGN_CASE_CAP) {
-			set_err(err, errlen, "--vary %s: %ld values, more than the cap of %ld",
-			        arg, n, DESIGN_CASE_CAP);
-			goto fail;
-		}
-		v->is_range = 1;
-		for (long i = 0; i < n; i++) {
-			double x;
-			if (step > 0)
-				x = v->a + (double)i * step;
-			else
-				x = i == n - 1 ? v->b : v->a + (v->b - v->a) * (double)i / (double)(n - 1);
-			numfmt_g(num, x, NUMFMT_CSV_SIG);
-			if (push_value(v, &cap, num) != 0)
-				goto nomem;
-		}
-	} else {
-		char *save = NULL, *tok;
-		size_t sl = strlen(spec);
-		if (spec[0] == ',' || spec[sl - 1] == ',' || strstr(spec, ",,")) {
-			set_err(err, errlen, "--vary %s: empty value in the list", arg);
-			goto fail;
-		}
-		for (tok = strtok_r(spec, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-			tok = trim(tok);
-			if (*tok == '\0') {
-				set_err(err, errlen, "--vary %s: empty value in the list", arg);
-				goto fail;
-			}
-			for (long i = 0; i < v->nvals; i++)
-				if (strcmp(v->vals[i], tok) == 0) {
-					set_err(err, errlen, "--vary %s: '%s' listed twice", arg, tok);
-					goto fail;
-				}
-			if (push_value(v, &cap, tok) != 0)
-				goto nomem;
-		}
-	}
+	int vr = strchr(spec, ':') ? vary_range(v, spec, &cap, arg, err, errlen)
+	                           : vary_list(v, spec, &cap, arg, err, errlen);
+	if (vr == -2)
+		goto nomem;
+	if (vr != 0)
+		goto fail;
 	for (long i = 0; i < v->nvals; i++)
 		if (check_value(d, v->key, v->vals[i], msg, sizeof msg) != 0) {
 			set_err(err, errlen, "--vary %s: %s", arg, msg);
@@ -645,6 +663,10 @@ int design_load_cases(design *d, const char *path, char *err, size_t errlen)
 		rc = -2;
 	}
 	lr_close(&r);
+	/* a message quoting the file shows its control characters as '?' */
+	for (unsigned char *p = (unsigned char *)err; rc != 0 && *p; p++)
+		if (*p < 0x20 || *p == 0x7f)
+			*p = '?';
 	return rc;
 }
 
@@ -655,6 +677,38 @@ static int product(long a, long b, long limit, long *out)
 	if (a > 0 && b > limit / a)
 		return -1;
 	*out = a * b;
+	return 0;
+}
+
+/* The hypercube's points: each range's strata shuffled (Fisher-Yates),
+ * a uniform draw within each.  0, or -2 with err. */
+static int lhs_points(design *d, long samples, uint64_t seed, char *err, size_t errlen)
+{
+	long *perm = malloc((size_t)samples * sizeof *perm);
+	design_rng r;
+	if (!perm) {
+		set_err(err, errlen, "--samples %ld: %s", samples, strerror(ENOMEM));
+		return -2;
+	}
+	design_rng_seed(&r, seed);
+	for (int k = 0; k < d->nv; k++) {
+		int c = d->range_of[k];
+		if (c < 0)
+			continue;
+		for (long i = 0; i < samples; i++)
+			perm[i] = i;
+		for (long i = samples - 1; i > 0; i--) {     /* Fisher-Yates */
+			long j = (long)design_rng_below(&r, (uint64_t)i + 1);
+			long t = perm[i];
+			perm[i] = perm[j];
+			perm[j] = t;
+		}
+		for (long s = 0; s < samples; s++) {
+			double u = ((double)perm[s] + design_rng_unit(&r)) / (double)samples;
+			d->lhs[s * d->nrange + c] = d->v[k].a + u * (d->v[k].b - d->v[k].a);
+		}
+	}
+	free(perm);
 	return 0;
 }
 
@@ -727,33 +781,8 @@ int design_expand(design *d, design_kind kind, long samples, uint64_t seed, int 
 		set_err(err, errlen, "--samples %ld: %s", samples, strerror(ENOMEM));
 		return -2;
 	}
-	{
-		long *perm = malloc((size_t)samples * sizeof *perm);
-		design_rng r;
-		if (!perm) {
-			set_err(err, errlen, "--samples %ld: %s", samples, strerror(ENOMEM));
-			return -2;
-		}
-		design_rng_seed(&r, seed);
-		for (int k = 0; k < d->nv; k++) {
-			int c = d->range_of[k];
-			if (c < 0)
-				continue;
-			for (long i = 0; i < samples; i++)
-				perm[i] = i;
-			for (long i = samples - 1; i > 0; i--) {     /* Fisher-Yates */
-				long j = (long)design_rng_below(&r, (uint64_t)i + 1);
-				long t = perm[i];
-				perm[i] = perm[j];
-				perm[j] = t;
-			}
-			for (long s = 0; s < samples; s++) {
-				double u = ((double)perm[s] + design_rng_unit(&r)) / (double)samples;
-				d->lhs[s * d->nrange + c] = d->v[k].a + u * (d->v[k].b - d->v[k].a);
-			}
-		}
-		free(perm);
-	}
+	if (lhs_points(d, samples, seed, err, errlen) != 0)
+		return -2;
 	d->count = count;
 	d->expanded = 1;
 	return 0;

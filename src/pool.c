@@ -200,6 +200,72 @@ static int reap(worker *w)
 	return status;
 }
 
+/* Give every idle worker the next id (a dead one is replaced first):
+ * 0, or -1 when a worker cannot be started. */
+static int hand_out(const pool_config *c, worker *w, int nw, const long *ids, long n,
+                    long *next, char *err, size_t errlen)
+{
+	for (int i = 0; i < nw && *next < n; i++) {
+		if (w[i].pid <= 0) {
+			if (spawn(c, w, nw, i, err, errlen) != 0) {
+				return -1;
+			}
+		}
+		if (w[i].id >= 0)
+			continue;
+		int64_t id = ids[*next];
+		if (write_full(w[i].cmd_fd, &id, sizeof id) != 0) {
+			int st = reap(&w[i]);      /* died idle: start another */
+			(void)st;
+			i--;
+			continue;
+		}
+		w[i].id = ids[(*next)++];
+		w[i].started = mono_now();
+		w[i].timed_out = 0;
+	}
+	return 0;
+}
+
+/* The results of the workers poll found ready: each case reported done
+ * (c->done); returns how many. */
+static long collect(const pool_config *c, worker *w, const struct pollfd *pfd,
+                    const int *slot_of, int np)
+{
+	long done = 0;
+	for (int k = 0; k < np; k++) {
+		worker *x = &w[slot_of[k]];
+		int64_t id;
+		uint64_t len;
+		if (!(pfd[k].revents & (POLLIN | POLLHUP | POLLERR)))
+			continue;
+		int r = read_full(x->res_fd, &id, sizeof id);
+		if (r == 1)
+			r = read_full(x->res_fd, &len, sizeof len);
+		char *data = NULL;
+		if (r == 1 && (id != x->id || !(data = malloc(len ? len : 1))))
+			r = -1;
+		if (r == 1 && len > 0)
+			r = read_full(x->res_fd, data, len);
+		if (r != 1) {
+			long lost = x->id;
+			int timed_out = x->timed_out;
+			int st = reap(x);
+			free(data);
+			if (st == 0)
+				st = 1 << 8;    /* exit status 1: it quit with a case in hand */
+			c->done(c->done_ctx, lost, NULL, 0, timed_out ? POOL_TIMED_OUT : st);
+			done++;
+			continue;
+		}
+		x->id = -1;
+		c->done(c->done_ctx, (long)id, data, len, 0);
+		free(data);
+		done++;
+	}
+	return done;
+}
+
 int pool_run(const pool_config *c, const long *ids, long n, char *err, size_t errlen)
 {
 	int nw = c->jobs < 1 ? 1 : c->jobs;
@@ -239,26 +305,9 @@ int pool_run(const pool_config *c, const long *ids, long n, char *err, size_t er
 			rc = 1;
 			goto out;
 		}
-		/* hand out work */
-		for (int i = 0; i < nw && next < n; i++) {
-			if (w[i].pid <= 0) {
-				if (spawn(c, w, nw, i, err, errlen) != 0) {
-					rc = -1;
-					goto out;
-				}
-			}
-			if (w[i].id >= 0)
-				continue;
-			int64_t id = ids[next];
-			if (write_full(w[i].cmd_fd, &id, sizeof id) != 0) {
-				int st = reap(&w[i]);      /* died idle: start another */
-				(void)st;
-				i--;
-				continue;
-			}
-			w[i].id = ids[next++];
-			w[i].started = mono_now();
-			w[i].timed_out = 0;
+		if (hand_out(c, w, nw, ids, n, &next, err, errlen) != 0) {
+			rc = -1;
+			goto out;
 		}
 		int np = 0;
 		for (int i = 0; i < nw; i++)
@@ -279,36 +328,7 @@ int pool_run(const pool_config *c, const long *ids, long n, char *err, size_t er
 		enforce_timeout(c, w, nw);
 		if (pr <= 0)
 			continue;
-		for (int k = 0; k < np; k++) {
-			worker *x = &w[slot_of[k]];
-			int64_t id;
-			uint64_t len;
-			if (!(pfd[k].revents & (POLLIN | POLLHUP | POLLERR)))
-				continue;
-			int r = read_full(x->res_fd, &id, sizeof id);
-			if (r == 1)
-				r = read_full(x->res_fd, &len, sizeof len);
-			char *data = NULL;
-			if (r == 1 && (id != x->id || !(data = malloc(len ? len : 1))))
-				r = -1;
-			if (r == 1 && len > 0)
-				r = read_full(x->res_fd, data, len);
-			if (r != 1) {
-				long lost = x->id;
-				int timed_out = x->timed_out;
-				int st = reap(x);
-				free(data);
-				if (st == 0)
-					st = 1 << 8;    /* exit status 1: it quit with a case in hand */
-				c->done(c->done_ctx, lost, NULL, 0, timed_out ? POOL_TIMED_OUT : st);
-				done++;
-				continue;
-			}
-			x->id = -1;
-			c->done(c->done_ctx, (long)id, data, len, 0);
-			free(data);
-			done++;
-		}
+		done += collect(c, w, pfd, slot_of, np);
 	}
 out:
 	if (rc != 0)

@@ -269,6 +269,16 @@ typedef struct {
 	size_t cells_max;       /* numbers the table may hold */
 } feeder;
 
+/* A message that quotes the input shows its control characters as '?'
+ * (a line of random bytes must not write to the terminal). */
+static int fail_clean(char *err)
+{
+	for (unsigned char *p = (unsigned char *)err; *p; p++)
+		if (*p < 0x20 || *p == 0x7f)
+			*p = '?';
+	return -1;
+}
+
 static int feed(feeder *f, char *line, long lineno, char *err, size_t errlen)
 {
 	char msg[256];
@@ -281,7 +291,7 @@ static int feed(feeder *f, char *line, long lineno, char *err, size_t errlen)
 		f->t = runtable_new(line, msg, sizeof msg);
 		if (!f->t) {
 			snprintf(err, errlen, "%s:%ld: %s", f->source, lineno, msg);
-			return -1;
+			return fail_clean(err);
 		}
 		return 0;
 	}
@@ -301,7 +311,7 @@ static int feed(feeder *f, char *line, long lineno, char *err, size_t errlen)
 	}
 	if (append_locked(f->t, line, msg, sizeof msg) != 0) {
 		snprintf(err, errlen, "%s:%ld: %s", f->source, lineno, msg);
-		return -1;
+		return fail_clean(err);
 	}
 	return 0;
 }
