@@ -234,7 +234,7 @@ wait_job() {
 	done
 }
 shards_ok() {
-	for k in 0 1 2 3; do grep -q "^# shard: $k/4$" res.shards/shard-$k.csv || return 1; done
+	for k in 0 1 2 3; do grep -q "\"shard\": \"$k/4\"" res.shards/shard-$k.csv.meta.json || return 1; done
 }
 merge_id() { sed -n 's/^merge job: \([0-9][0-9]*\).*/\1/p' "$1"; }
 array_id() { sed -n 's/^array job: \([0-9][0-9]*\).*/\1/p' "$1"; }
