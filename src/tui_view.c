@@ -12,8 +12,8 @@
 #include <string.h>
 
 #include "abs.h"
+#include "charts.h"
 #include "tui_app.h"
-#include "tui_replay.h"
 
 /* ---- colours and attributes -------------------------------------------- */
 
@@ -192,11 +192,44 @@ static int wheel_state(const tui_run *r, const sim_sample *c, int k, char *buf, 
 	if (!c->braking || w->p_line_Pa < p->abs.P_arm_Pa || w->V_mps < p->abs.V_min_mps)
 		snprintf(buf, len, "%d passive", w->phase);
 	else
-		snprintf(buf, len, "%d %s", w->phase, sim_phase_name(r->s, w->phase));
+		snprintf(buf, len, "%d %s", w->phase, tui_run_phase_name(r, w->phase));
 	return w->phase;
 }
 
 /* ---- one run: status, vehicle, wheels, car, eigenvalues ---------------- */
+
+/* The road-wheel steer in use (degrees): the recorded one in a replay or
+ * while the path driver steers, else the setting the keys change (the run
+ * takes it at its next tick). */
+static double steer_in_use_deg(const tui_run *r)
+{
+	if (r->view >= 0 || sim_params(r->s)->driver.mode == DRIVER_PATH)
+		return tui_run_view(r)->delta_rad * 180.0 / M_PI;
+	return tui_steer_now_deg(r->s);
+}
+
+/* The road's base level under each side: *left (the one level when the
+ * sides are alike), and the right side's, or NaN when it is the same. */
+static double road_mu_sides(const absim_params *p, double *left)
+{
+	double l = isnan(p->road.mu_left) ? p->mu : p->road.mu_left;
+	double r = isnan(p->road.mu_right) ? p->mu : p->road.mu_right;
+
+	*left = l;
+	return r == l ? NAN : r;
+}
+
+/* "0.30", or "0.80|0.30" (left|right) on a split road. */
+static const char *mu_text(char *buf, size_t len, const absim_params *p)
+{
+	double l, r = road_mu_sides(p, &l);
+
+	if (isnan(r))
+		snprintf(buf, len, "%.2f", l);
+	else
+		snprintf(buf, len, "%.2f|%.2f", l, r);
+	return buf;
+}
 
 static void draw_status(tui_app *a)
 {
@@ -209,10 +242,10 @@ static void draw_status(tui_app *a)
 	st.preset = r->preset;
 	st.t_s = view_t(r);
 	st.speed = tui_speed_label(a->speed_idx);
-	st.state = tui_replay_state(a) ? tui_replay_state(a) : run_state(a, r);
-	st.mu = p->mu;
+	st.state = tui_app_replay_state(a) ? tui_app_replay_state(a) : run_state(a, r);
+	st.mu_right = road_mu_sides(p, &st.mu);
 	st.pedal_kgf = p->maneuver.pedal_kgf;
-	st.steer_deg = tui_steer_now_deg(r->s);
+	st.steer_deg = steer_in_use_deg(r);
 	st.abs_mode = sim_abs_label(r->s);
 	tui_status_line(line, sizeof line, a->L.cols, &st);
 	attrset(at);
@@ -464,8 +497,9 @@ static void draw_eigplot(tui_app *a)
 		tui_plot_line(g, a->xs, a->ys[2], m, x0, x1, y0, y1, '3', TUI_CELL_SERIES3);
 		tui_plot_line(g, a->xs, a->ys[1], m, x0, x1, y0, y1, '2', TUI_CELL_SERIES2);
 		tui_plot_line(g, a->xs, a->ys[0], m, x0, x1, y0, y1, '1', TUI_CELL_SERIES1);
+		/* the legend: trace n is the n-th row of the list above */
 		putf(r.y, r.x, r.w, A_BOLD, "Re(eig) history");
-		putf(r.y, r.x + 16, r.w - 16, A_NORMAL, "%s..%s 1/s (v)",
+		putf(r.y, r.x + 16, r.w - 16, A_NORMAL, "%s..%s 1/s  1 2 3: rows above (v)",
 		     num2(l0, sizeof l0, y0), num2(l1, sizeof l1, y1));
 	}
 	draw_grid(a, g, r.y + 1, r.x);
@@ -492,6 +526,13 @@ static void get_speed(const sim_sample *s, double *x, double y[3])
 	y[2] = NAN;
 }
 
+static void get_hw(const sim_sample *s, double *x, double y[3])
+{
+	*x = s->t_s;
+	y[0] = s->steer_hw_deg;
+	y[1] = y[2] = NAN;
+}
+
 /* Markers at live input changes ('!') of run r in the window. */
 static void mark_inputs(tui_grid *g, const tui_run *r, double t0, double t1)
 {
@@ -511,14 +552,34 @@ static void mark_inputs(tui_grid *g, const tui_run *r, double t0, double t1)
 	}
 }
 
-/* Channel 0 yaw rate, channel 1 speeds, in rect r with grid *gp; the last
- * STRIP_S_PER_COL x width simulated seconds. */
+/* A strip chart's time axis at row y: seconds every 10 columns or more
+ * (whole or half seconds: a column is STRIP_S_PER_COL), "t s" in the label
+ * column. */
+static void strip_axis(int w, double t0, double t1, int y, int x, int lab)
+{
+	char b[16];
+	int step = w >= 50 ? 10 : 5;
+
+	put(y, x, lab, A_NORMAL, "t s");
+	for (int col = 0; col + 5 < w; col += step) {
+		snprintf(b, sizeof b, "%.0f", t0 + (t1 - t0) * col / w);
+		mvaddch(y, x + lab + col, '+');
+		put(y, x + lab + col + 1, 4, A_NORMAL, b);
+	}
+}
+
+/* Channel STRIP_YAW yaw rate, STRIP_SPEED speeds, STRIP_HW hand-wheel
+ * angle, in rect r with grid *gp; the last STRIP_S_PER_COL x width
+ * simulated seconds. */
 static void draw_strip(tui_app *a, int ch, tui_rect r, tui_grid **gp)
 {
 	static const char mark[2] = { '*', 'o' };
+	void (*get)(const sim_sample *, double *, double[3]) =
+		ch == STRIP_YAW ? get_yaw : ch == STRIP_SPEED ? get_speed : get_hw;
 	const int lab = 7;
 	const tui_run *r0 = &a->run[0];
-	tui_grid *g = grid_fit(gp, r.w - lab, r.h - 1);
+	int axis = r.h >= 8;    /* room for a time axis under the chart */
+	tui_grid *g = grid_fit(gp, r.w - lab, r.h - 1 - axis);
 	double win, t1 = 0, t0, lo = INFINITY, hi = -INFINITY,
 	       tb = sim_params(r0->s)->maneuver.brake_start_s;
 	char l0[32], l1[32], v[2][32], title[160];
@@ -537,9 +598,9 @@ static void draw_strip(tui_app *a, int ch, tui_rect r, tui_grid **gp)
 		double l, h;
 		size_t i;
 
-		n[j] = collect(a, &a->run[j], t0, 2, ch == 0 ? get_yaw : get_speed);
-		if (ch == 0) {
-			tui_nice_range(a->ys[0], n[j], 0.02, &l, &h);
+		n[j] = collect(a, &a->run[j], t0, 2, get);
+		if (ch != STRIP_SPEED) {
+			tui_nice_range(a->ys[0], n[j], ch == STRIP_YAW ? 0.02 : 10.0, &l, &h);
 		} else {
 			double v2[2] = { 0.0, 0.0 };
 
@@ -558,71 +619,180 @@ static void draw_strip(tui_app *a, int ch, tui_rect r, tui_grid **gp)
 		const tui_run *rr = &a->run[j];
 
 		mark_inputs(g, rr, t0, t1);
-		n[j] = collect(a, rr, t0, 2, ch == 0 ? get_yaw : get_speed);
-		if (ch == 1 && a->nrun == 1)
+		n[j] = collect(a, rr, t0, 2, get);
+		if (ch == STRIP_SPEED && a->nrun == 1)
 			tui_plot_line(g, a->xs, a->ys[1], n[j], t0, t1, lo, hi, '.', TUI_CELL_SERIES2);
 		tui_plot_line(g, a->xs, a->ys[0], n[j], t0, t1, lo, hi, mark[j],
 		              j ? TUI_CELL_SERIES2 : TUI_CELL_SERIES1);
-		if (ch == 0)
+		if (ch == STRIP_YAW)
 			tui_fmt(v[j], sizeof v[j], tui_run_view(rr)->r_radps, 7, 3);
-		else
+		else if (ch == STRIP_SPEED)
 			tui_fmt(v[j], sizeof v[j], tui_run_view(rr)->V_mps * 3.6, 5, 1);
+		else
+			tui_fmt(v[j], sizeof v[j], tui_run_view(rr)->steer_hw_deg, 6, 1);
 	}
 	if (a->nrun == 1)
-		snprintf(title, sizeof title, ch == 0 ? "yaw rate r [rad/s] %s"
-		         : "speed [km/h] %s  (* car . slowest wheel)", v[0]);
+		snprintf(title, sizeof title, ch == STRIP_YAW ? "yaw rate r [rad/s] %s"
+		         : ch == STRIP_SPEED ? "speed [km/h] %s  (* car . slowest wheel)"
+		         : "hand-wheel [deg] %s  (H: speed)", v[0]);
 	else
-		snprintf(title, sizeof title, "%s A* %s  Bo %s", ch == 0 ? "yaw rate [rad/s]"
-		         : "speed [km/h]", v[0], v[1]);
+		snprintf(title, sizeof title, "%s A* %s  Bo %s", ch == STRIP_YAW ? "yaw rate [rad/s]"
+		         : ch == STRIP_SPEED ? "speed [km/h]" : "hand-wheel [deg]", v[0], v[1]);
 	put(r.y, r.x, r.w, A_BOLD, title);
 	put(r.y + 1, r.x, lab - 1, A_NORMAL, tui_fmt_sig(l1, sizeof l1, hi, lab - 1, 3));
-	put(r.y + r.h - 1, r.x, lab - 1, A_NORMAL, tui_fmt_sig(l0, sizeof l0, lo, lab - 1, 3));
+	put(r.y + r.h - 1 - axis, r.x, lab - 1, A_NORMAL, tui_fmt_sig(l0, sizeof l0, lo, lab - 1, 3));
 	draw_grid(a, g, r.y + 1, r.x + lab);
+	if (axis)
+		strip_axis(g->w, t0, t1, r.y + r.h - 1, r.x, lab);
 }
 
 /* ---- results ----------------------------------------------------------- */
 
+/* A row of the result panel and the compare table: its value for run r
+ * with metrics v (k: a wheel); shown when show says so for some run. */
+typedef enum {
+	RS_ALWAYS = 0,
+	RS_FINITE,              /* when finite for some run                  */
+	RS_NONZERO              /* when finite and nonzero for some run      */
+} result_show;
+typedef enum { RG_NONE = 0, RG_LOCK, RG_CYCLES, RG_MU } result_group;
+
 typedef struct {
 	const char *label;      /* padded to 15 */
 	int prec;
-	double (*get)(const summary_values *v, int k);
+	double (*get)(const tui_run *r, const summary_values *v, int k);
 	int k;
+	result_show show;
+	result_group group;     /* the single panel's lines of four (or two) */
 } result_row;
 
-static double rv_stop_time(const summary_values *v, int k) { (void)k; return v->stop_time_s; }
-static double rv_dist(const summary_values *v, int k) { (void)k; return v->stopping_distance_m; }
-static double rv_mfdd(const summary_values *v, int k) { (void)k; return v->mfdd_mps2; }
-static double rv_ratio(const summary_values *v, int k) { (void)k; return v->decel_ratio; }
-static double rv_yaw(const summary_values *v, int k) { (void)k; return v->yaw_rate_ratio_1s; }
-static double rv_path(const summary_values *v, int k) { (void)k; return v->path_deviation_m; }
-static double rv_lock(const summary_values *v, int k) { return v->lock_time_s[k]; }
+#define RV(name, expr) \
+	static double name(const tui_run *r, const summary_values *v, int k) \
+	{ (void)r; (void)v; (void)k; return (expr); }
+RV(rv_stop_time, v->stop_time_s)
+RV(rv_dist, v->stopping_distance_m)
+RV(rv_mfdd, v->mfdd_mps2)
+RV(rv_ratio, v->decel_ratio)
+RV(rv_yaw, v->yaw_rate_ratio_1s)
+RV(rv_path, v->path_deviation_m)
+RV(rv_lock, v->lock_time_s[k])
+RV(rv_cycles, (double)v->abs_cycles[k])
+/* the hand-wheel correction: the path driver's (none without it) */
+RV(rv_hw_2s, sim_params(r->s)->driver.mode == DRIVER_PATH ? v->hw_correction_2s_deg : NAN)
+RV(rv_hw_max, sim_params(r->s)->driver.mode == DRIVER_PATH ? v->hw_correction_max_deg : NAN)
+/* the time-mean friction under a side (k 0: left FL RL, 1: right FR RR),
+ * on a road whose friction was not uniform */
+RV(rv_mu_side, v->road_uniform ? NAN : 0.5 * (v->mu_wheel_mean[k] + v->mu_wheel_mean[k + 2]))
+#undef RV
+
+/* The largest |yaw rate| (rad/s) recorded from the brake onset on. */
+static double rv_peak_r(const tui_run *r, const summary_values *v, int k)
+{
+	size_t n = ring_count(r->rg), i = ring_find_time(r->rg, v->t_b - 1e-9);
+	double m = NAN;
+
+	(void)k;
+	for (; i < n; i++) {
+		double x = fabs(ring_at(r->rg, i)->r_radps);
+
+		if (isnan(m) || x > m)
+			m = x;
+	}
+	return m;
+}
+
+/* The lateral position at the end (m): the offset from the lane the path
+ * driver holds (it holds the path the car was on at the brake onset, the
+ * line Y = Y(t_b) of a straight run); NaN without the path driver. */
+static double rv_y_stop(const tui_run *r, const summary_values *v, int k)
+{
+	size_t n = ring_count(r->rg), i = ring_find_time(r->rg, v->t_b - 1e-9);
+
+	(void)k;
+	if (sim_params(r->s)->driver.mode != DRIVER_PATH || !n || i >= n)
+		return NAN;
+	return ring_last(r->rg)->Y_m - ring_at(r->rg, i)->Y_m;
+}
 
 static const result_row result_rows[] = {
-	{ "stop time s", 3, rv_stop_time, 0 },
-	{ "stop dist m", 2, rv_dist, 0 },
-	{ "MFDD m/s2", 2, rv_mfdd, 0 },
-	{ "decel ratio", 3, rv_ratio, 0 },
-	{ "yaw ratio 1s", 3, rv_yaw, 0 },
-	{ "path dev m", 2, rv_path, 0 },
-	{ "lock FL s", 3, rv_lock, 0 },
-	{ "lock FR s", 3, rv_lock, 1 },
-	{ "lock RL s", 3, rv_lock, 2 },
-	{ "lock RR s", 3, rv_lock, 3 },
+	{ "stop time s", 3, rv_stop_time, 0, RS_ALWAYS, RG_NONE },
+	{ "stop dist m", 2, rv_dist, 0, RS_ALWAYS, RG_NONE },
+	{ "MFDD m/s2", 2, rv_mfdd, 0, RS_ALWAYS, RG_NONE },
+	{ "decel ratio", 3, rv_ratio, 0, RS_ALWAYS, RG_NONE },
+	{ "hw corr 2s deg", 1, rv_hw_2s, 0, RS_FINITE, RG_NONE },
+	{ "hw corr deg", 1, rv_hw_max, 0, RS_FINITE, RG_NONE },
+	{ "Y at stop m", 2, rv_y_stop, 0, RS_FINITE, RG_NONE },
+	{ "yaw ratio 1s", 3, rv_yaw, 0, RS_FINITE, RG_NONE },
+	{ "path dev m", 2, rv_path, 0, RS_FINITE, RG_NONE },
+	{ "mu left", 2, rv_mu_side, 0, RS_FINITE, RG_MU },
+	{ "mu right", 2, rv_mu_side, 1, RS_FINITE, RG_MU },
+	{ "lock FL s", 3, rv_lock, 0, RS_FINITE, RG_LOCK },
+	{ "lock FR s", 3, rv_lock, 1, RS_FINITE, RG_LOCK },
+	{ "lock RL s", 3, rv_lock, 2, RS_FINITE, RG_LOCK },
+	{ "lock RR s", 3, rv_lock, 3, RS_FINITE, RG_LOCK },
+	{ "cycles FL", 0, rv_cycles, 0, RS_NONZERO, RG_CYCLES },
+	{ "cycles FR", 0, rv_cycles, 1, RS_NONZERO, RG_CYCLES },
+	{ "cycles RL", 0, rv_cycles, 2, RS_NONZERO, RG_CYCLES },
+	{ "cycles RR", 0, rv_cycles, 3, RS_NONZERO, RG_CYCLES },
+	{ "peak |r| rad/s", 3, rv_peak_r, 0, RS_ALWAYS, RG_NONE },
 };
 #define N_RESULT_ROWS ((int)(sizeof result_rows / sizeof result_rows[0]))
+
+static double row_value(const result_row *rw, const tui_run *r, const summary_values *v)
+{
+	return v ? rw->get(r, v, rw->k) : NAN;
+}
+
+/* Does row rw show, with the values x[0..n) of the runs? */
+static int row_shown(const result_row *rw, const double *x, int n)
+{
+	for (int j = 0; j < n; j++)
+		if (rw->show == RS_ALWAYS || (isfinite(x[j]) && (rw->show == RS_FINITE || x[j] != 0)))
+			return 1;
+	return 0;
+}
 
 static const char *end_word(const tui_run *r)
 {
 	return r->st == SIM_STOPPED ? "stopped" : r->st == SIM_END ? "reached t_end" : "failed";
 }
 
-/* The result panel of one run (rect r): the metrics of absim run --json. */
+/* The single panel's line of a group: the four wheels (or the two sides)
+ * on one line, "--" for none. */
+static void group_line(const tui_run *run, const summary_values *v, result_group g, char *line,
+                       size_t len)
+{
+	static const char *const head[] = { "", "lock s", "ABS cycles", "mu" };
+	static const char *const side[] = { "left", "right" };
+	char num[32];
+	int n = snprintf(line, len, "%s", head[g]);
+
+	for (int i = 0; i < N_RESULT_ROWS; i++) {
+		const result_row *rw = &result_rows[i];
+		double x;
+
+		if (rw->group != g)
+			continue;
+		x = rw->get(run, v, rw->k);
+		if (isnan(x))
+			snprintf(num, sizeof num, "--");
+		else
+			snprintf(num, sizeof num, "%.*f", rw->prec, x);
+		n += snprintf(line + (size_t)n, len - (size_t)n, " %s %s",
+		              g == RG_MU ? side[rw->k] : absim_wheel_uc(rw->k), num);
+		if (n >= (int)len)
+			break;
+	}
+}
+
+/* The result panel of one run (rect r): the metrics of absim run --json
+ * and what the record adds (peak yaw rate, offset at the stop). */
 static void draw_result(const tui_app *a, tui_rect r)
 {
 	const tui_run *run = &a->run[0];
 	const summary_values *v = tui_run_result(run);
 	char num[32], line[160];
-	int i, y = r.y + 1, k;
+	int i, y = r.y + 1, done[4] = { 0, 0, 0, 0 };
 
 	putf(r.y, r.x, r.w, A_BOLD, "result (= absim run --json)");
 	if (!v) {
@@ -630,24 +800,37 @@ static void draw_result(const tui_app *a, tui_rect r)
 		                                        : "no metrics: the run failed");
 		return;
 	}
-	for (i = 0; i < 6 && y < r.y + r.h; i++, y++)
-		putf(y, r.x, r.w, A_NORMAL, "%-14s %s", result_rows[i].label,
-		     tui_fmt(num, sizeof num, result_rows[i].get(v, 0), 9, result_rows[i].prec));
-	if (y < r.y + r.h) {
-		int n = snprintf(line, sizeof line, "lock s");
+	for (i = 0; i < N_RESULT_ROWS && y < r.y + r.h; i++) {
+		const result_row *rw = &result_rows[i];
+		double x = row_value(rw, run, v);
 
-		for (k = 0; k < 4; k++)
-			n += snprintf(line + n, sizeof line - (size_t)n, " %s %s", absim_wheel_uc(k),
-			              isnan(v->lock_time_s[k]) ? "--"
-			              : tui_fmt(num, sizeof num, v->lock_time_s[k], 5, 3));
-		put(y++, r.x, r.w, A_NORMAL, line);
+		if (rw->group != RG_NONE) {
+			/* a group is one line, shown when any of it is */
+			int any = 0;
+
+			if (done[rw->group])
+				continue;
+			for (int q = i; q < N_RESULT_ROWS; q++)
+				if (result_rows[q].group == rw->group) {
+					double z = row_value(&result_rows[q], run, v);
+					any |= row_shown(&result_rows[q], &z, 1);
+				}
+			done[rw->group] = 1;
+			if (!any && rw->group != RG_LOCK)
+				continue;
+			group_line(run, v, rw->group, line, sizeof line);
+			put(y++, r.x, r.w, A_NORMAL, line);
+			continue;
+		}
+		if (!row_shown(rw, &x, 1))
+			continue;
+		putf(y++, r.x, r.w, A_NORMAL, "%-14s %s", rw->label,
+		     tui_fmt(num, sizeof num, x, 9, rw->prec));
 	}
-	if (y < r.y + r.h)
-		putf(y++, r.x, r.w, A_NORMAL, "ABS cycles %d %d %d %d", v->abs_cycles[0],
-		     v->abs_cycles[1], v->abs_cycles[2], v->abs_cycles[3]);
 }
 
-/* The result table of A and B and A - B (rect r). */
+/* The result table of A and B and A - B (rect r): the rows shown for
+ * either run. */
 static void draw_result_table(const tui_app *a, tui_rect r)
 {
 	const summary_values *va = tui_run_result(&a->run[0]), *vb = tui_run_result(&a->run[1]);
@@ -655,14 +838,16 @@ static void draw_result_table(const tui_app *a, tui_rect r)
 	int i, y = r.y + 1;
 
 	putf(r.y, r.x, r.w, A_BOLD, "%-14s %9s %9s %9s", "result", "A", "B", "A - B");
-	for (i = 0; i < N_RESULT_ROWS && y < r.y + r.h; i++, y++) {
+	for (i = 0; i < N_RESULT_ROWS && y < r.y + r.h; i++) {
 		const result_row *rw = &result_rows[i];
-		double x = va ? rw->get(va, rw->k) : NAN, z = vb ? rw->get(vb, rw->k) : NAN;
+		double x[2] = { row_value(rw, &a->run[0], va), row_value(rw, &a->run[1], vb) };
 
-		tui_fmt(n1, sizeof n1, x, 9, rw->prec);
-		tui_fmt(n2, sizeof n2, z, 9, rw->prec);
-		tui_fmt(n3, sizeof n3, x - z, 9, rw->prec);
-		putf(y, r.x, r.w, A_NORMAL, "%-14s %s %s %s", rw->label, n1, n2, n3);
+		if (!row_shown(rw, x, 2))
+			continue;
+		tui_fmt(n1, sizeof n1, x[0], 9, rw->prec);
+		tui_fmt(n2, sizeof n2, x[1], 9, rw->prec);
+		tui_fmt(n3, sizeof n3, x[0] - x[1], 9, rw->prec);
+		putf(y++, r.x, r.w, A_NORMAL, "%-14s %s %s %s", rw->label, n1, n2, n3);
 	}
 }
 
@@ -724,106 +909,19 @@ static double focus_s_per_col(double tick_s, int w)
 	return fmax(n, 1.0) * tick_s;
 }
 
-/* Stacked traces of wheel k of run j over the last focus_s_per_col x width
- * seconds: slip with its threshold, wheel acceleration with -a / +a,
- * pressures, valve command and phase, one column per 2 or 3 ticks. */
-static void draw_focus(tui_app *a, int j, int k, tui_rect r)
+/* The focus view's valve and phase rows at y, y + 1: one column per spc
+ * seconds from t0, the valve and the phase that matter in it. */
+static void focus_codes(const tui_app *a, const tui_run *run, int k, size_t i0, size_t iv,
+                        double t0, double spc, int y, int x, int lab, int w)
 {
 	static const char valve_ch[5] = { 'A', 'F', 'S', 'H', 'D' };
-	const int lab = 8;
-	const tui_run *run = &a->run[j];
-	const absim_params *p = sim_params(run->s);
-	size_t iv = view_index(run), i0, i, m;
-	const sim_sample *c = tui_run_view(run);
-	int w = r.w - lab, avail = r.h - 3, hs, ha, hp, col, y;
-	double t1, t0, g = ABSIM_G, adec = p->abs.a_dec_g, aacc = p->abs.a_acc_g;
-	double alo = -2.0 * adec, ahi = 2.0 * aacc, plo = 0, phi = run->p_scale_Pa / 1e6;
-	double aw, thr = k < 2 ? c->slip_thr_front : c->slip_thr_rear;
-	double shi = 100 * (isnan(thr) ? 0.1 : 1.5 * thr), slo = isnan(thr) ? 0 : 100 * thr;
-	double pmax = 0.5, spc;
-	char b1[32], b2[32], b3[32], b4[32], ph[32];
-	tui_grid *gs, *ga, *gp;
+	size_t i = i0;
 
-	if (w < 10 || avail < 6)
-		return;
-	hp = avail >= 14 ? 3 : 2;
-	ha = (avail - hp) / 2;
-	hs = avail - hp - ha;
-	aw = wheel_accel(run, iv, k) / g;
-	wheel_state(run, c, k, ph, sizeof ph);
-	putf(r.y, r.x, r.w, A_BOLD,
-	     "%s%s%s  slip %s%% thr %s  aw %s g (-a %.1f +a %.1f)  p %s MPa  %s",
-	     a->nrun > 1 ? run->label : "", a->nrun > 1 ? " " : "", absim_wheel_uc(k),
-	     tui_fmt(b1, sizeof b1, 100 * c->w[k].slip, 5, 1),
-	     tui_fmt(b2, sizeof b2, 100 * thr, 4, 1), tui_fmt(b3, sizeof b3, aw, 5, 2), adec,
-	     aacc, tui_fmt(b4, sizeof b4, c->w[k].p_Pa / 1e6, 4, 2), ph);
-	spc = focus_s_per_col(p->solver.dt_out_s, w);
-	t1 = c->t_s;
-	t0 = t1 - spc * w;
-	i0 = ring_find_time(run->rg, t0);
-	gs = grid_fit(&a->g_focus[0], w, hs);
-	ga = grid_fit(&a->g_focus[1], w, ha);
-	gp = grid_fit(&a->g_focus[2], w, hp);
-	if (!gs || !ga || !gp)
-		return;
-	/* the ranges: slip from 0 to what the window holds (at least 1.5 x
-	 * the threshold, at most 30 %), aw at least -2a .. +2a (at most 5 a) */
-	for (i = i0; i <= iv && i < ring_count(run->rg); i++) {
-		double sl = 100 * ring_at(run->rg, i)->w[k].slip, av = wheel_accel(run, i, k) / g;
-
-		shi = fmax(shi, fmin(sl, 30));
-		slo = fmin(slo, sl);
-		pmax = fmax(pmax, ring_at(run->rg, i)->w[k].p_Pa / 1e6);
-		if (isfinite(av)) {
-			alo = fmin(alo, fmax(av, -5 * adec));
-			ahi = fmax(ahi, fmin(av, 5 * aacc));
-		}
-	}
-	/* the wheel-cylinder pressure fills its trace (the line pressure,
-	 * higher while the ABS works, is clipped at the top) */
-	phi = 0.5 * ceil(1.2 * pmax / 0.5);
-	/* zoomed on the band: from the lowest slip (or threshold) shown */
-	shi = 5 * ceil(shi / 5);
-	slo = fmax(0, 5 * floor(slo / 5));
-	if (slo >= shi)
-		slo = shi - 5;
-	/* slip and its threshold */
-	m = 0;
-	for (i = i0; i <= iv && i < ring_count(run->rg) && m < a->nscr; i++, m++) {
-		const sim_sample *s = ring_at(run->rg, i);
-
-		a->xs[m] = s->t_s;
-		a->ys[0][m] = clampd(100 * s->w[k].slip, slo, shi);
-		a->ys[1][m] = clampd(100 * (k < 2 ? s->slip_thr_front : s->slip_thr_rear), slo, shi);
-		a->ys[2][m] = clampd(wheel_accel(run, i, k) / g, alo, ahi);
-		a->ys[3][m] = clampd(s->w[k].p_line_Pa / 1e6, plo, phi);
-	}
-	tui_plot_line(gs, a->xs, a->ys[1], m, t0, t1, slo, shi, '-', TUI_CELL_GUIDE);
-	tui_plot_line(gs, a->xs, a->ys[0], m, t0, t1, slo, shi, '*', TUI_CELL_SERIES1);
-	tui_plot_hline(ga, 0.0, alo, ahi, '.', TUI_CELL_GUIDE);
-	tui_plot_hline(ga, -adec, alo, ahi, '-', TUI_CELL_GUIDE);
-	tui_plot_hline(ga, aacc, alo, ahi, '-', TUI_CELL_GUIDE);
-	tui_plot_line(ga, a->xs, a->ys[2], m, t0, t1, alo, ahi, '*', TUI_CELL_SERIES1);
-	tui_plot_line(gp, a->xs, a->ys[3], m, t0, t1, plo, phi, '.', TUI_CELL_SERIES2);
-	for (i = 0; i < m; i++)
-		a->ys[3][i] = clampd(ring_at(run->rg, i0 + i)->w[k].p_Pa / 1e6, plo, phi);
-	tui_plot_line(gp, a->xs, a->ys[3], m, t0, t1, plo, phi, '*', TUI_CELL_SERIES1);
-	y = r.y + 1;
-	trace_labels(y, r.x, hs, "sl%", shi, slo);
-	draw_grid(a, gs, y, r.x + lab);
-	y += hs;
-	trace_labels(y, r.x, ha, "aw", ahi, alo);
-	draw_grid(a, ga, y, r.x + lab);
-	y += ha;
-	trace_labels(y, r.x, hp, "MPa", phi, plo);
-	draw_grid(a, gp, y, r.x + lab);
-	y += hp;
-	put(y, r.x, lab, A_BOLD, "valve");
-	put(y + 1, r.x, lab, A_BOLD, "phase");
-	/* one column per spc seconds: the valve and phase that matter */
-	i = i0;
-	for (col = 0; col < w; col++) {
-		double ce = t0 + (col + 1) * spc;
+	put(y, x, lab, A_BOLD, "valve");
+	put(y + 1, x, lab, A_BOLD, "phase");
+	for (int col = 0; col < w; col++) {
+		/* the last column ends with the view sample (it is the cursor) */
+		double ce = col == w - 1 ? INFINITY : t0 + (col + 1) * spc;
 		int vals[64], phs[64];
 		size_t n = 0;
 
@@ -841,12 +939,364 @@ static void draw_focus(tui_app *a, int j, int k, tui_rect r)
 			int v = tui_column_pick(vals, n, "43210"), ph_c = tui_column_pick(phs, n, "43521");
 
 			if (phs[n - 1] != 0 && v >= 0 && v < 5)
-				mvaddch(y, r.x + lab + col, (chtype)valve_ch[v]);
+				mvaddch(y, x + lab + col, (chtype)valve_ch[v]);
 			if (ph_c > 0)
-				mvaddch(y + 1, r.x + lab + col,
-				        (chtype)('0' + ph_c) | phase_attr(a, ph_c));
+				mvaddch(y + 1, x + lab + col, (chtype)('0' + ph_c) | phase_attr(a, ph_c));
 		}
 	}
+}
+
+/* The focus view's window: wheel k of run over the w columns that end at
+ * the view sample (t0 .. t1, spc seconds a column), the record from i0 to
+ * iv, and each trace's range. */
+typedef struct {
+	const tui_run *run;
+	int k, w;
+	size_t i0, iv;
+	double t0, t1, spc;
+	double thr, trig;               /* slip threshold and dump trigger, %  */
+	double slo, shi, alo, ahi, plo, phi;
+} focus_win;
+
+/* The ranges: slip from the lowest shown (or the threshold) to what the
+ * window holds (at least 1.5 x the threshold and the trigger, at most
+ * 30 %), in steps of 5; aw at least -2a .. +2a (at most 5 a); the
+ * wheel-cylinder pressure fills its trace (the line pressure, higher
+ * while the ABS works, is clipped at the top). */
+static void focus_ranges(focus_win *f, const absim_params *p)
+{
+	double adec = p->abs.a_dec_g, aacc = p->abs.a_acc_g, pmax = 0.5;
+	size_t i;
+
+	f->shi = isnan(f->thr) ? 10 : fmax(1.5 * f->thr, f->trig + 1);
+	f->slo = isnan(f->thr) ? 0 : f->thr;
+	f->alo = -2.0 * adec;
+	f->ahi = 2.0 * aacc;
+	for (i = f->i0; i <= f->iv && i < ring_count(f->run->rg); i++) {
+		double sl = 100 * ring_at(f->run->rg, i)->w[f->k].slip;
+		double av = wheel_accel(f->run, i, f->k) / ABSIM_G;
+
+		f->shi = fmax(f->shi, fmin(sl, 30));
+		f->slo = fmin(f->slo, sl);
+		pmax = fmax(pmax, ring_at(f->run->rg, i)->w[f->k].p_Pa / 1e6);
+		if (isfinite(av)) {
+			f->alo = fmin(f->alo, fmax(av, -5 * adec));
+			f->ahi = fmax(f->ahi, fmin(av, 5 * aacc));
+		}
+	}
+	f->plo = 0;
+	f->phi = 0.5 * ceil(1.2 * pmax / 0.5);
+	f->shi = 5 * ceil(f->shi / 5);
+	f->slo = fmax(0, 5 * floor(f->slo / 5));
+	if (f->slo >= f->shi)
+		f->slo = f->shi - 5;
+}
+
+/* Trace n (FOCUS_SLIP, _AW, _P) of the window into grid g. */
+static void focus_trace(tui_app *a, const focus_win *f, int n, tui_grid *g)
+{
+	const absim_params *p = sim_params(f->run->s);
+	double lo[3] = { f->slo, f->alo, f->plo }, hi[3] = { f->shi, f->ahi, f->phi };
+	size_t i, m = 0;
+
+	for (i = f->i0; i <= f->iv && i < ring_count(f->run->rg) && m < a->nscr; i++, m++) {
+		const sim_sample *s = ring_at(f->run->rg, i);
+		const sim_wheel_sample *w = &s->w[f->k];
+		double thr = 100 * (f->k < 2 ? s->slip_thr_front : s->slip_thr_rear);
+
+		a->xs[m] = s->t_s;
+		a->ys[0][m] = n == FOCUS_SLIP ? clampd(100 * w->slip, lo[n], hi[n])
+		            : n == FOCUS_AW ? clampd(wheel_accel(f->run, i, f->k) / ABSIM_G, lo[n], hi[n])
+		            : clampd(w->p_Pa / 1e6, lo[n], hi[n]);
+		a->ys[1][m] = n == FOCUS_SLIP ? clampd(thr, lo[n], hi[n])
+		            : n == FOCUS_P ? clampd(w->p_line_Pa / 1e6, lo[n], hi[n]) : NAN;
+		a->ys[2][m] = n == FOCUS_SLIP ? clampd(thr + 100 * p->abs.dlam_trigger,
+		                                       lo[n], hi[n]) : NAN;
+	}
+	if (n == FOCUS_SLIP) {
+		tui_plot_line(g, a->xs, a->ys[2], m, f->t0, f->t1, lo[n], hi[n], '=', TUI_CELL_GUIDE);
+		tui_plot_line(g, a->xs, a->ys[1], m, f->t0, f->t1, lo[n], hi[n], '-', TUI_CELL_GUIDE);
+	} else if (n == FOCUS_AW) {
+		tui_plot_hline(g, 0.0, lo[n], hi[n], '.', TUI_CELL_GUIDE);
+		tui_plot_hline(g, -p->abs.a_dec_g, lo[n], hi[n], '-', TUI_CELL_GUIDE);
+		tui_plot_hline(g, p->abs.a_acc_g, lo[n], hi[n], '-', TUI_CELL_GUIDE);
+	} else {
+		tui_plot_line(g, a->xs, a->ys[1], m, f->t0, f->t1, lo[n], hi[n], '.', TUI_CELL_SERIES2);
+	}
+	tui_plot_line(g, a->xs, a->ys[0], m, f->t0, f->t1, lo[n], hi[n], '*', TUI_CELL_SERIES1);
+}
+
+/* The time axis under the traces at row y: a label every 10 columns or
+ * more (s, the left edge of its column), and the cursor '|' at the view
+ * sample (the right edge: the window ends there). */
+static void focus_axis(const focus_win *f, int y, int x, int lab)
+{
+	char b[16];
+	int col, step = f->w >= 60 ? 12 : 10;
+
+	put(y, x, lab, A_BOLD, "t s");
+	mvhline(y, x + lab, '-', f->w);
+	for (col = 0; col + 6 < f->w - 8; col += step) {
+		snprintf(b, sizeof b, "+%.2f", f->t0 + col * f->spc);
+		mvaddch(y, x + lab + col, '+');
+		put(y, x + lab + col + 1, 5, A_NORMAL, b + 1);
+	}
+	snprintf(b, sizeof b, "%.3f|", f->t1);
+	put(y, x + lab + f->w - (int)strlen(b), (int)strlen(b), A_BOLD, b);
+}
+
+/* Traces shown for a trace area of avail rows: all three when each gets
+ * FOCUS_MIN_ROWS, else as many as do, from a->focus_trace on (f cycles). */
+static int focus_ntraces(int avail)
+{
+	int n = avail / FOCUS_MIN_ROWS;
+
+	return n > FOCUS_NTRACES ? FOCUS_NTRACES : n < 1 ? 1 : n;
+}
+
+/* Stacked traces of wheel k of run j over the last focus_s_per_col x width
+ * seconds: slip with its threshold '-' and the slip-only dump trigger '='
+ * (threshold + abs.slip_trigger_margin), wheel acceleration with -a / +a,
+ * pressures, then the valve command and phase rows and the time axis. */
+static void draw_focus(tui_app *a, int j, int k, tui_rect r)
+{
+	static const char *const names[FOCUS_NTRACES] = { "sl%", "aw", "MPa" };
+	const int lab = 8;
+	const tui_run *run = &a->run[j];
+	const absim_params *p = sim_params(run->s);
+	const sim_sample *c = tui_run_view(run);
+	focus_win f;
+	int avail = r.h - 4, nt, y, q;
+	char b1[32], b2[32], b3[32], b4[32], b5[32], ph[32];
+
+	f.run = run;
+	f.k = k;
+	f.w = r.w - lab;
+	if (f.w < 10 || avail < 3)
+		return;
+	f.iv = view_index(run);
+	f.thr = 100 * (k < 2 ? c->slip_thr_front : c->slip_thr_rear);
+	f.trig = f.thr + 100 * p->abs.dlam_trigger;
+	f.spc = focus_s_per_col(p->solver.dt_out_s, f.w);
+	f.t1 = c->t_s;
+	f.t0 = f.t1 - f.spc * f.w;
+	f.i0 = ring_find_time(run->rg, f.t0);
+	focus_ranges(&f, p);
+	wheel_state(run, c, k, ph, sizeof ph);
+	putf(r.y, r.x, r.w, A_BOLD,
+	     "%s%s%s  slip %s%% thr %s trig %s  aw %s g (-a %.1f +a %.1f)  p %s MPa  %s",
+	     a->nrun > 1 ? run->label : "", a->nrun > 1 ? " " : "", absim_wheel_uc(k),
+	     tui_fmt(b1, sizeof b1, 100 * c->w[k].slip, 5, 1), tui_fmt(b2, sizeof b2, f.thr, 4, 1),
+	     tui_fmt(b5, sizeof b5, f.trig, 4, 1),
+	     tui_fmt(b3, sizeof b3, wheel_accel(run, f.iv, k) / ABSIM_G, 5, 2), p->abs.a_dec_g,
+	     p->abs.a_acc_g, tui_fmt(b4, sizeof b4, c->w[k].p_Pa / 1e6, 4, 2), ph);
+	nt = focus_ntraces(avail);
+	y = r.y + 1;
+	for (q = 0; q < nt; q++) {
+		int n = (a->focus_trace + q) % FOCUS_NTRACES;
+		int h = avail / nt + (q < avail % nt);
+		double lo[3] = { f.slo, f.alo, f.plo }, hi[3] = { f.shi, f.ahi, f.phi };
+		tui_grid *g = grid_fit(&a->g_focus[q], f.w, h);
+
+		if (!g)
+			return;
+		focus_trace(a, &f, n, g);
+		trace_labels(y, r.x, h, names[n], hi[n], lo[n]);
+		draw_grid(a, g, y, r.x + lab);
+		y += h;
+	}
+	focus_codes(a, run, k, f.i0, f.iv, f.t0, f.spc, y, r.x, lab, f.w);
+	focus_axis(&f, y + 2, r.x, lab);
+}
+
+/* ---- the mu-slip view ---------------------------------------------------- */
+
+#define MUSLIP_MAX 0.4          /* the frames' slip axis: 0 .. 40 %          */
+
+/* One run's curve of wheel k into g: F_B/Fz over slip 0 .. MUSLIP_MAX at
+ * the wheel's load and slip angle now (the tire model through charts.h),
+ * in cls; its operating point (mark); the peak's slip and value. */
+static void muslip_curve(tui_app *a, const tui_run *run, int k, tui_grid *g, double muhi,
+                         char mark, unsigned char cls, double *s_pk, double *mu_pk)
+{
+	const absim_params *p = sim_params(run->s);
+	const sim_wheel_sample *w = &tui_run_view(run)->w[k];
+	int n = g->w * 2 < (int)a->nscr ? g->w * 2 : (int)a->nscr;
+	double xs[2], ys[2];
+
+	*mu_pk = -1;
+	*s_pk = 0;
+	for (int i = 0; i < n; i++) {
+		a->xs[i] = MUSLIP_MAX * i / (n - 1);
+		a->ys[0][i] = charts_mu_slip(&p->tire, w->Fz_N, w->mu, w->alpha_rad, a->xs[i]);
+		if (a->ys[0][i] > *mu_pk) {
+			*mu_pk = a->ys[0][i];
+			*s_pk = a->xs[i];
+		}
+	}
+	tui_plot_line(g, a->xs, a->ys[0], (size_t)n, 0, MUSLIP_MAX, 0, muhi, '.', cls);
+	xs[0] = fmin(w->slip, MUSLIP_MAX);
+	ys[0] = w->Fz_N > 0 ? w->FB_N / w->Fz_N : 0;
+	xs[1] = xs[0];
+	ys[1] = ys[0];
+	tui_plot_line(g, xs, ys, 2, 0, MUSLIP_MAX, 0, muhi, mark, cls);
+}
+
+/* The mu-slip frame of wheel k in rect r: every run's curve and point
+ * (A '.' and '@', B in its colour and 'O'), the threshold '|' and the
+ * slip-only dump trigger '!' of the run the keys act on, the peak '^'. */
+static void draw_muslip_wheel(tui_app *a, int k, tui_rect r, tui_grid **gp)
+{
+	const tui_run *run = &a->run[a->target == 1 ? 1 : 0];
+	const sim_sample *c = tui_run_view(run);
+	double thr = k < 2 ? c->slip_thr_front : c->slip_thr_rear, muhi = 0.2, s_pk, mu_pk;
+	double trig = thr + sim_params(run->s)->abs.dlam_trigger;
+	tui_grid *g = grid_fit(gp, r.w - 5, r.h - 2);
+	char pk[40] = "", b[16];
+	int j;
+
+	if (!g)
+		return;
+	for (j = 0; j < a->nrun; j++) {
+		const sim_wheel_sample *w = &tui_run_view(&a->run[j])->w[k];
+		muhi = fmax(muhi, 1.15 * w->mu * 1.2);
+	}
+	muhi = 0.1 * ceil(muhi / 0.1);
+	if (!isnan(thr)) {
+		tui_plot_vline(g, trig, 0, MUSLIP_MAX, '!', TUI_CELL_GUIDE);
+		tui_plot_vline(g, thr, 0, MUSLIP_MAX, '|', TUI_CELL_GUIDE);
+	}
+	for (j = a->nrun - 1; j >= 0; j--) {
+		muslip_curve(a, &a->run[j], k, g, muhi, j ? 'O' : '@',
+		             j ? TUI_CELL_SERIES2 : TUI_CELL_SERIES1, &s_pk, &mu_pk);
+		if (j == 0 && mu_pk > 0) {
+			int x = tui_scale(s_pk, 0, MUSLIP_MAX, g->w);
+
+			tui_grid_set(g, x, 0, '^', TUI_CELL_GUIDE);
+			snprintf(pk, sizeof pk, "pk %.2f@%.0f%%", mu_pk, 100 * s_pk);
+		}
+	}
+	putf(r.y, r.x, r.w, A_BOLD, "%s s %s%% mu %.2f", absim_wheel_uc(k),
+	     tui_fmt(b, sizeof b, 100 * c->w[k].slip, 5, 1),
+	     c->w[k].Fz_N > 0 ? c->w[k].FB_N / c->w[k].Fz_N : 0.0);
+	put(r.y + 1, r.x, 5, A_NORMAL, tui_fmt_sig(b, sizeof b, muhi, 4, 2));
+	put(r.y + r.h - 2, r.x, 5, A_NORMAL, "0");
+	draw_grid(a, g, r.y + 1, r.x + 5);
+	putf(r.y + r.h - 1, r.x, r.w, A_NORMAL, "0 slip %.0f%%  %s", 100 * MUSLIP_MAX, pk);
+}
+
+/* The four wheels' mu-slip frames side by side in rect r. */
+static void draw_muslip(tui_app *a, tui_rect r)
+{
+	int w = r.w / 4;
+
+	for (int k = 0; k < 4; k++) {
+		tui_rect f = { r.y, r.x + k * w, r.h, w - 1 };
+
+		draw_muslip_wheel(a, k, f, &a->g_focus[k]);
+	}
+}
+
+/* ---- the path view ------------------------------------------------------- */
+
+/* The intended path of run r at its brake onset: the circle it was on
+ * (R_b = V_0 / r_0, as absim plot's path kind) into xs/ys, or the
+ * straight lane along its course then.  How many points. */
+static size_t intended_path(tui_app *a, const tui_run *r, double span)
+{
+	const absim_params *p = sim_params(r->s);
+	size_t i = ring_find_time(r->rg, p->maneuver.brake_start_s - 1e-9), n = 0;
+	const sim_sample *o;
+	double V0, chi;
+
+	if (i >= ring_count(r->rg) || a->nscr < 400)
+		return 0;
+	o = ring_at(r->rg, i);
+	V0 = hypot(o->vx_mps, o->vy_mps);
+	chi = o->psi_rad + atan2(o->vy_mps, o->vx_mps);
+	if (V0 > 0 && fabs(o->r_radps) * 1e4 > V0) {
+		double Rb = V0 / o->r_radps, cx = o->X_m - Rb * sin(chi), cy = o->Y_m + Rb * cos(chi);
+
+		for (n = 0; n < 361; n++) {
+			a->xs[n] = cx + fabs(Rb) * cos(2 * M_PI * (double)n / 360);
+			a->ys[0][n] = cy + fabs(Rb) * sin(2 * M_PI * (double)n / 360);
+		}
+		return n;
+	}
+	a->xs[0] = o->X_m - span * cos(chi);
+	a->ys[0][0] = o->Y_m - span * sin(chi);
+	a->xs[1] = o->X_m + span * cos(chi);
+	a->ys[0][1] = o->Y_m + span * sin(chi);
+	return 2;
+}
+
+/* Run j's recorded path up to its view sample into xs/ys. */
+static size_t path_of(tui_app *a, const tui_run *r)
+{
+	size_t iv = view_index(r), n = 0;
+
+	for (size_t i = 0; i <= iv && i < ring_count(r->rg) && n < a->nscr; i++, n++) {
+		a->xs[n] = ring_at(r->rg, i)->X_m;
+		a->ys[0][n] = ring_at(r->rg, i)->Y_m;
+	}
+	return n;
+}
+
+/* Top-down paths of the runs on one equal-aspect frame (a cell is taken
+ * twice as tall as wide) in rect r: the intended circle or lane ':', the
+ * original run before a branch as a ghost ',', A '*' and B 'o', the
+ * current positions 'A' and 'B'. */
+static void draw_path(tui_app *a, tui_rect r)
+{
+	tui_grid *g = grid_fit(&a->g_focus[0], r.w - 2, r.h - 1);
+	double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY, sc, cx, cy;
+	int j;
+
+	if (!g)
+		return;
+	for (j = 0; j < a->nrun; j++)
+		for (size_t i = 0, n = path_of(a, &a->run[j]); i < n; i++) {
+			x0 = fmin(x0, a->xs[i]);
+			x1 = fmax(x1, a->xs[i]);
+			y0 = fmin(y0, a->ys[0][i]);
+			y1 = fmax(y1, a->ys[0][i]);
+		}
+	for (j = 0; j < a->nrun; j++)
+		for (size_t i = 0; i < a->rp.nghost[j]; i++) {
+			x0 = fmin(x0, a->rp.ghost_x[j][i]);
+			x1 = fmax(x1, a->rp.ghost_x[j][i]);
+			y0 = fmin(y0, a->rp.ghost_y[j][i]);
+			y1 = fmax(y1, a->rp.ghost_y[j][i]);
+		}
+	if (!(x1 >= x0))
+		return;
+	/* equal aspect: metres per column sc, per row 2 sc, with a margin */
+	sc = fmax(fmax((x1 - x0) / g->w, (y1 - y0) / (2.0 * g->h)), 0.05) * 1.1;
+	cx = 0.5 * (x0 + x1);
+	cy = 0.5 * (y0 + y1);
+	x0 = cx - 0.5 * sc * g->w;
+	x1 = cx + 0.5 * sc * g->w;
+	y0 = cy - sc * g->h;
+	y1 = cy + sc * g->h;
+	tui_plot_line(g, a->xs, a->ys[0], intended_path(a, &a->run[0], 4 * sc * g->w), x0, x1,
+	              y0, y1, ':', TUI_CELL_GUIDE);
+	for (j = 0; j < a->nrun; j++)
+		tui_plot_line(g, a->rp.ghost_x[j], a->rp.ghost_y[j], a->rp.nghost[j], x0, x1, y0, y1,
+		              ',', TUI_CELL_GUIDE);
+	for (j = a->nrun - 1; j >= 0; j--) {
+		size_t n = path_of(a, &a->run[j]);
+
+		tui_plot_line(g, a->xs, a->ys[0], n, x0, x1, y0, y1, j ? 'o' : '*',
+		              j ? TUI_CELL_SERIES2 : TUI_CELL_SERIES1);
+		if (n)
+			tui_grid_set(g, tui_scale(a->xs[n - 1], x0, x1, g->w),
+			             g->h - 1 - tui_scale(a->ys[0][n - 1], y0, y1, g->h), j ? 'B' : 'A',
+			             TUI_CELL_GUIDE);
+	}
+	putf(r.y, r.x, r.w, A_BOLD, "path (top down, equal aspect; %.1f m a column)  %s%s  "
+	     "': intended  ,: before the branch", sc, a->nrun > 1 ? "A* Bo" : "*",
+	     a->nrun > 1 ? "" : " A now");
+	draw_grid(a, g, r.y + 1, r.x + 1);
 }
 
 /* ---- the event log ----------------------------------------------------- */
@@ -860,7 +1310,7 @@ static void draw_log(const tui_app *a, int j, tui_rect r)
 	char line[160], b[32];
 	int k, y, rows;
 
-	putf(r.y, r.x, r.w, A_BOLD, "events%s%s  dump/hold/reapply/lock  (L closes)",
+	putf(r.y, r.x, r.w, A_BOLD, "events%s%s  dump/reaccel/reapply/lock  (L closes)",
 	     a->nrun > 1 ? " " : "", a->nrun > 1 ? run->label : "");
 	/* per wheel: dumps/holds/reapplies/locks and the first dump; two
 	 * wheels a row when they fit */
@@ -899,22 +1349,24 @@ static void draw_cstatus(const tui_app *a)
 	const absim_params *p = sim_params(r->s);
 	attr_t at = a->color ? pair_attr(a, CP_STATUS) : A_REVERSE;
 	const char *keys = a->target < 0 ? "A+B" : a->target == 0 ? "A" : "B";
-	char line[256];
+	char line[256], mu[24];
 	double t = fmax(view_t(&a->run[0]), view_t(&a->run[1]));
 	int state_run = !a->run[0].done || !a->run[1].done;
 
+	mu_text(mu, sizeof mu, p);
+
 	if (a->C.cols >= 100)
-		snprintf(line, sizeof line, "compare  t=%7.3f s  %-5s  %-5s  mu %.2f  pedal %3.0f kgf  "
+		snprintf(line, sizeof line, "compare  t=%7.3f s  %-5s  %-5s  mu %s  pedal %3.0f kgf  "
 		         "steer %+.2f deg  keys: %s (Tab)", t, tui_speed_label(a->speed_idx),
-		         tui_replay_state(a) ? tui_replay_state(a)
-		         : state_run ? (a->paused ? "PAUSE" : "RUN") : "STOP", p->mu,
-		         p->maneuver.pedal_kgf, tui_steer_now_deg(r->s), keys);
+		         tui_app_replay_state(a) ? tui_app_replay_state(a)
+		         : state_run ? (a->paused ? "PAUSE" : "RUN") : "STOP", mu,
+		         p->maneuver.pedal_kgf, steer_in_use_deg(r), keys);
 	else
-		snprintf(line, sizeof line, "compare t=%6.3fs %-5s %-5s mu=%.2f pedal=%.0fkgf "
+		snprintf(line, sizeof line, "compare t=%6.3fs %-5s %-5s mu=%s pedal=%.0fkgf "
 		         "steer=%+.2fdeg keys=%s", t, tui_speed_label(a->speed_idx),
-		         tui_replay_state(a) ? tui_replay_state(a)
-		         : state_run ? (a->paused ? "PAUSE" : "RUN") : "STOP", p->mu,
-		         p->maneuver.pedal_kgf, tui_steer_now_deg(r->s), keys);
+		         tui_app_replay_state(a) ? tui_app_replay_state(a)
+		         : state_run ? (a->paused ? "PAUSE" : "RUN") : "STOP", mu,
+		         p->maneuver.pedal_kgf, steer_in_use_deg(r), keys);
 	attrset(at);
 	mvhline(0, 0, ' ' | at, a->C.cols);
 	mvaddnstr(0, 0, line, a->C.cols);
@@ -969,7 +1421,7 @@ static void draw_cwheel(const tui_app *a, int j, int k)
 static void draw_compare(tui_app *a)
 {
 	/* replaying: the panels of the scrubbed instant, not the result */
-	int j, k, done = a->run[0].done && a->run[1].done && !tui_replay_state(a);
+	int j, k, done = a->run[0].done && a->run[1].done && !tui_app_replay_state(a);
 	tui_rect left = a->C.left, right = a->C.right;
 
 	draw_cstatus(a);
@@ -980,6 +1432,14 @@ static void draw_compare(tui_app *a)
 	}
 	if (a->focus >= 0) {
 		draw_focus(a, a->target == 1 ? 1 : 0, a->focus, a->C.bottom);
+		return;
+	}
+	if (a->bview == BVIEW_MUSLIP) {
+		draw_muslip(a, a->C.bottom);
+		return;
+	}
+	if (a->bview == BVIEW_PATH) {
+		draw_path(a, a->C.bottom);
 		return;
 	}
 	if (done) {
@@ -994,7 +1454,7 @@ static void draw_compare(tui_app *a)
 	if (a->show_log)
 		draw_log(a, a->target == 1 ? 1 : 0, right);
 	else
-		draw_strip(a, 1, right, &a->g_strip[1]);
+		draw_strip(a, a->strip2, right, &a->g_strip[1]);
 }
 
 /* ---- the common rows ----------------------------------------------------- */
@@ -1022,7 +1482,7 @@ static int draw_road(const tui_app *a, tui_rect r)
 
 static void draw_msg(const tui_app *a, tui_rect r)
 {
-	int running = tui_replay_plots_running();
+	int running = tui_app_plots_running(a);
 	if (a->msg[0] && tui_now_s() < a->msg_until)
 		put(r.y, r.x, r.w, pair_attr(a, a->msg_pair) | A_BOLD, a->msg);
 	else if (!a->run[0].done && draw_road(a, r))
@@ -1074,7 +1534,12 @@ static const char *const help_keys[] = {
 	"c          compare with ABS off (or fixed) / back to one run",
 	"Tab        compare: keys act on A+B -> A -> B",
 	"1-4 w 0    wheel focus FL FR RL RR, w next wheel, 0 off",
-	"L          event log (dump, hold, reapply, lock, inputs)",
+	"f          focus: the next trace when not all three fit",
+	"H          second strip chart: speed / hand-wheel angle",
+	"u          mu-slip view: each wheel on its tire's curve now",
+	"g          path view: A and B from above, the intended path",
+	"x          break: pause at the next event (of the focused wheel)",
+	"L          event log (dump, reaccel, reapply, lock, inputs)",
 	"e          export the run(s) so far as CSV",
 	"p l t j s  plot phase, root locus, time, path, slip on screen (Esc)",
 	", . < > [ ] Home End  replay; b branches there (arrows m M a: inputs)",
@@ -1095,12 +1560,30 @@ static const char *const help_screen[] = {
 	"LOW SPEED below 7.2 km/h (2 m/s) the analysis is not judged",
 	"  a new verdict shows once it held 5 analyses (50 ms) in a row",
 	"zeta_pair damping ratio of the pair (-1: a real root > 0)",
-	"focus: slip * with threshold -, wheel accel aw with -a/+a,",
-	"  p * wheel . line; valve A apply F fast S slow H hold D dump",
-	"  phase 1 build 2 slow 3 dump 4 reaccel 5 reapply (2 ticks/col)",
+	"focus: slip * with threshold - and dump trigger = (thr + margin),",
+	"  aw with -a/+a; p * wheel . line; valve A apply F fast S slow",
+	"  H hold D dump",
+	NULL,   /* the phase names and ticks a column: help_phases() */
 	"compare: A* and Bo overlaid; results = absim run --json",
 	"strips: ':' brake onset, '!' a live input change",
 };
+
+/* "  phase 1 build ... (3 ticks/col)": the controller's phase names and
+ * the ticks a focus column holds at this width. */
+static const char *help_phases(const tui_app *a, char *buf, size_t len)
+{
+	const tui_run *r = &a->run[0];
+	double tick = sim_params(r->s)->solver.dt_out_s;
+	int w = (a->nrun > 1 ? a->C.bottom.w : a->L.bottom.w) - 8, n, ph;
+
+	n = snprintf(buf, len, "  phase");
+	for (ph = 1; ph < sim_controller(r->s)->nphases && n < (int)len; ph++)
+		n += snprintf(buf + n, len - (size_t)n, " %d %s", ph, tui_run_phase_name(r, ph));
+	if (n < (int)len)
+		snprintf(buf + n, len - (size_t)n, " (%.0f ticks/col)",
+		         round(focus_s_per_col(tick, w) / tick));
+	return buf;
+}
 
 static void draw_help_overlay(const tui_app *a)
 {
@@ -1109,7 +1592,7 @@ static void draw_help_overlay(const tui_app *a)
 	                      : (int)(sizeof help_keys / sizeof help_keys[0]);
 	int rows = a->L.rows, cols = a->L.cols, h = nl + 4, w = 72, y0, x0, i;
 	const tui_run *r = &a->run[0];
-	char stats[160], kept[160];
+	char stats[160], kept[160], phases[160];
 
 	if (w > cols - 2)
 		w = cols - 2;
@@ -1136,7 +1619,8 @@ static void draw_help_overlay(const tui_app *a)
 	mvaddch(y0 + h - 1, x0 + w - 1, ACS_LRCORNER);
 	attrset(A_NORMAL);
 	for (i = 0; i < nl && i < h - 4; i++)
-		put(y0 + 1 + i, x0 + 2, w - 4, i == 0 ? A_BOLD : A_NORMAL, lines[i]);
+		put(y0 + 1 + i, x0 + 2, w - 4, i == 0 ? A_BOLD : A_NORMAL,
+		    lines[i] ? lines[i] : help_phases(a, phases, sizeof phases));
 	put(y0 + h - 3, x0 + 2, w - 4, A_NORMAL, stats);
 	put(y0 + h - 2, x0 + 2, w - 4, A_NORMAL, kept);
 }
@@ -1169,9 +1653,17 @@ static void draw_single(tui_app *a)
 		draw_focus(a, 0, a->focus, a->L.bottom);
 		return;
 	}
+	if (a->bview == BVIEW_MUSLIP) {
+		draw_muslip(a, a->L.bottom);
+		return;
+	}
+	if (a->bview == BVIEW_PATH) {
+		draw_path(a, a->L.bottom);
+		return;
+	}
 	left = a->L.eig;
 	left.h += a->L.eigplot.h;
-	if (a->run[0].done && !tui_replay_state(a)) {
+	if (a->run[0].done && !tui_app_replay_state(a)) {
 		draw_result(a, left);
 	} else {
 		draw_eig(a);
@@ -1184,32 +1676,29 @@ static void draw_single(tui_app *a)
 		draw_log(a, 0, r);
 	} else {
 		draw_strip(a, 0, a->L.strip[0], &a->g_strip[0]);
-		draw_strip(a, 1, a->L.strip[1], &a->g_strip[1]);
+		draw_strip(a, a->strip2, a->L.strip[1], &a->g_strip[1]);
 	}
 }
 
 void tui_draw(tui_app *a)
 {
-	double t0 = tui_now_s();
-
 	erase();
 	if (a->small) {
 		draw_too_small(a);
-	} else {
-		if (a->nrun == 2)
-			draw_compare(a);
-		else
-			draw_single(a);
-		draw_msg(a, a->L.msg);
-		draw_help_line(a, a->L.help);
-		tui_replay_draw(a);
-		if (a->help)
-			draw_help_overlay(a);
+		return;
 	}
-	refresh();
-	tui_replay_after_refresh(a);
-	a->draw_ms += 0.1 * (1e3 * (tui_now_s() - t0) - a->draw_ms);
-	a->dirty = 0;
+	if (a->nrun == 2)
+		draw_compare(a);
+	else
+		draw_single(a);
+	draw_msg(a, a->L.msg);
+	draw_help_line(a, a->L.help);
+}
+
+void tui_draw_help(tui_app *a)
+{
+	if (!a->small && a->help)
+		draw_help_overlay(a);
 }
 
 /* Lay out for the current terminal size. */
