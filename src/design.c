@@ -62,6 +62,7 @@ struct design {
 	char *arena;                       /* nrows x ncols cells (cell())  */
 	size_t arena_len, arena_cap;
 	uint32_t *row_at;                  /* see ROW_STRIDE                */
+	size_t row_at_cap;                 /* entries allocated in row_at   */
 	char (*vcache)[VC_LEN];            /* ncols x VC_SLOTS checked values */
 };
 
@@ -571,10 +572,17 @@ static int cases_row(design *d, char **fields, int nf, const char *path, long li
 		}
 	}
 	if (d->nrows % ROW_STRIDE == 0) {
-		uint32_t *ix = realloc(d->row_at, (size_t)(d->nrows / ROW_STRIDE + 1) * sizeof *ix);
-		if (!ix)
-			goto nomem;
-		d->row_at = ix;
+		size_t need = (size_t)(d->nrows / ROW_STRIDE) + 1;
+		if (need > d->row_at_cap) {
+			/* geometric growth: linear steps made loading n rows
+			 * quadratic where realloc copies (ASan's always does) */
+			size_t nc = 2 * need;
+			uint32_t *ix = realloc(d->row_at, nc * sizeof *ix);
+			if (!ix)
+				goto nomem;
+			d->row_at = ix;
+			d->row_at_cap = nc;
+		}
 		d->row_at[d->nrows / ROW_STRIDE] = (uint32_t)d->arena_len;
 	}
 	for (int k = 0; k < nf; k++)
