@@ -457,11 +457,23 @@ static int worker_case(void *ctx, long id, char **out, size_t *len)
 	/* A test hook (tests/sweep_data.sh): the case whose id is in
 	 * ABSIM_SWEEP_TEST_HANG never ends, as a run looping inside a plugin
 	 * controller would not, so that the pool's limit from outside is
-	 * what ends it. */
+	 * what ends it; with ID:SECONDS it waits that long first and then
+	 * runs as usual (a sweep that is surely still running while a test
+	 * starts a second one on its output). */
 	const char *hang = getenv("ABSIM_SWEEP_TEST_HANG");
-	if (hang && *hang && strtol(hang, NULL, 10) == id)
-		for (;;)
-			pause();
+	char *after = NULL;
+	if (hang && *hang && strtol(hang, &after, 10) == id) {
+		if (*after != ':')
+			for (;;)
+				pause();
+		double wait_s = strtod(after + 1, NULL);
+		if (wait_s > 0.0 && wait_s < 60.0) {
+			struct timespec ts = { (time_t)wait_s,
+			                       (long)((wait_s - floor(wait_s)) * 1e9) };
+			while (nanosleep(&ts, &ts) != 0 && errno == EINTR)
+				;
+		}
+	}
 	run_case(w, id, &status, &msg, f);
 	*out = make_row(w, id, status, msg.s ? msg.s : "", f, now_s() - t);
 	flat_clear(f);

@@ -105,14 +105,17 @@ done
 rm -f "$T/long"
 
 # ---- finding 2: one writer per output ----
-# a sweep long enough to be caught running (-j 1, 8 cases)
+# a sweep surely running while the second starts: its case 0 waits 2 s
+# first (the test hook), then all 8 run as usual (-j 1)
 L="--vary road.mu=0.2:0.9:8 -j 1"
 "$ABSIM" sweep "$P" $L --out "$T/lone.csv" -q
 check "a lone run" '[ $? -eq 0 ] && [ "$(wc -l < "$T/lone.csv")" -eq 9 ]'
-"$ABSIM" sweep "$P" $L --out "$T/k.csv" -q 2> "$T/err1" &
+ABSIM_SWEEP_TEST_HANG=0:2 "$ABSIM" sweep "$P" $L --out "$T/k.csv" -q 2> "$T/err1" &
 p1=$!
 n=0
-while [ ! -s "$T/k.csv.lock" ] && [ $n -lt 200 ]; do sleep 0.05; n=$((n + 1)); done
+while { [ ! -s "$T/k.csv.lock" ] || [ ! -e "$T/k.csv.journal" ]; } && [ $n -lt 400 ]; do
+	sleep 0.05; n=$((n + 1))
+done
 "$ABSIM" sweep "$P" $L --out "$T/k.csv" -q 2> "$T/err2"
 st2=$?
 "$ABSIM" sweep "$P" $L --out "$T/k.csv" --resume -q 2> "$T/err3"
@@ -126,9 +129,10 @@ check "finding2: --resume on a running sweep's journal: exit 2, names the pid" \
 check "finding2: the first sweep is untouched and equals a lone run" \
 	'[ $st1 -eq 0 ] && [ ! -s "$T/err1" ] && same "$T/k.csv" "$T/lone.csv" && [ ! -e "$T/k.csv.lock" ]'
 
-# a sweep killed with SIGKILL leaves no lock: --resume goes on
+# a sweep killed with SIGKILL (while its case 2 waits, the test hook)
+# leaves no lock: --resume goes on
 rm -f "$T/k.csv" "$T/k.csv.meta.json"
-"$ABSIM" sweep "$P" $L --out "$T/k.csv" -q &
+ABSIM_SWEEP_TEST_HANG=2:5 "$ABSIM" sweep "$P" $L --out "$T/k.csv" -q &
 p1=$!
 n=0
 while [ "$(rows "$T/k.csv.journal")" -lt 2 ] && [ $n -lt 400 ]; do sleep 0.05; n=$((n + 1)); done
