@@ -281,6 +281,102 @@ static int slurp(int fd, char **out, size_t *outlen)
 	return 0;
 }
 
+/* After gnuplot ran cleanly: check that the picture is complete, then
+ * hand it over (into mem, to standard output or by committing the
+ * output file *ofp, which is NULL afterwards unless it is left for the
+ * caller to abort).  0, or PLOT_IO with err set. */
+static int deliver(const plot_request *rq, const term_choice *tc, const char *name,
+                   int capfd, int gp_out, int to_stdout, outfile **ofp, char **mem,
+                   size_t *memlen, char *err, size_t errlen)
+{
+	char why[256];
+	int check_fd = capfd >= 0 ? capfd : gp_out;
+
+	if (check_fd >= 0 &&
+	    picture_complete(check_fd, name, tc->cls == TC_DUMB || tc->cls == TC_PIXEL || tc->to_file,
+	                     why, sizeof why) != 0) {
+		struct statvfs vfs;
+		if (fstatvfs(check_fd, &vfs) == 0 && vfs.f_bavail == 0)
+			snprintf(why, sizeof why, "%s", strerror(ENOSPC));
+		snprintf(err, errlen, "%s: %s", tc->to_file ? rq->out_path : "standard output", why);
+		return PLOT_IO;
+	}
+	if (to_stdout && mem) {
+		if (slurp(capfd, mem, memlen) != 0) {
+			snprintf(err, errlen, "reading gnuplot's output: %s", strerror(errno));
+			return PLOT_IO;
+		}
+		return 0;
+	}
+	if (to_stdout) {
+		*ofp = outfile_open("-", err, errlen);
+		if (!*ofp)
+			return PLOT_IO;
+	}
+	if (capfd >= 0 && *ofp && copy_out(capfd, outfile_stream(*ofp)) != 0 &&
+	    !ferror(outfile_stream(*ofp))) {
+		snprintf(err, errlen, "reading gnuplot's output: %s", strerror(errno));
+		outfile_abort(*ofp);
+		*ofp = NULL;
+		return PLOT_IO;
+	}
+	if (*ofp) {
+		outfile *o = *ofp;
+		*ofp = NULL;
+		if (outfile_commit(o, err, errlen) != 0)
+			return PLOT_IO;
+	}
+	return 0;
+}
+
+/* run_gnuplot with SIGPIPE ignored while it runs (a gnuplot that dies
+ * early must give a write error, not kill absim); the caller's handler is
+ * put back before it returns. */
+static int run_gnuplot_nosigpipe(const char *gp, int window, int gp_out, int errfd,
+                                 const sbuf *head, const sbuf *body, int *werr)
+{
+	struct sigaction ign, old_pipe;
+	int saved = 0, pipe_ignored = 0, status;
+
+	memset(&ign, 0, sizeof ign);
+	ign.sa_handler = SIG_IGN;
+	sigemptyset(&ign.sa_mask);
+	if (sigaction(SIGPIPE, &ign, &old_pipe) == 0) {
+		saved = 1;
+		pipe_ignored = old_pipe.sa_handler == SIG_IGN;
+	}
+	status = run_gnuplot(gp, window, gp_out, errfd, head, body, pipe_ignored, werr);
+	if (saved) {
+		int e = errno;
+		sigaction(SIGPIPE, &old_pipe, NULL);
+		errno = e;
+	}
+	return status;
+}
+
+/* gnuplot's exit status and write error as a message: 0 when it ran
+ * cleanly, else PLOT_IO with err set. */
+static int gnuplot_failed(int status, int werr, const char *gp, const char *gperr,
+                          char *err, size_t errlen)
+{
+	if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+		if (WIFEXITED(status) && WEXITSTATUS(status) == 127 && !gperr[0])
+			snprintf(err, errlen, "cannot start gnuplot (%s)", gp);
+		else if (gperr[0])
+			snprintf(err, errlen, "gnuplot: %s", gperr);
+		else if (WIFSIGNALED(status))
+			snprintf(err, errlen, "gnuplot was killed by signal %d", WTERMSIG(status));
+		else
+			snprintf(err, errlen, "gnuplot failed (exit status %d)", WEXITSTATUS(status));
+		return PLOT_IO;
+	}
+	if (werr) {
+		snprintf(err, errlen, "writing to gnuplot: %s", strerror(werr));
+		return PLOT_IO;
+	}
+	return 0;
+}
+
 static int render(const plot_request *rq, char **mem, size_t *memlen, char *err,
                   size_t errlen);
 
@@ -426,11 +522,10 @@ static int render(const plot_request *rq, char **mem, size_t *memlen, char *err,
 {
 	term_choice tc;
 	sbuf head_save = { 0 }, head_pipe = { 0 }, body = { 0 };
-	char gp[4096], gperr[512], name[64], why[256];
+	char gp[4096], gperr[512], name[64];
 	int rc, errfd = -1, capfd = -1, gp_out = -1, status, werr = 0;
 	outfile *of = NULL;
-	struct sigaction ign, old_pipe;
-	int sig_saved = 0, pipe_ignored = 0, to_stdout = 0, check_fd = -1;
+	int to_stdout = 0;
 	const char *what;
 
 	if (errlen)
@@ -500,86 +595,18 @@ static int render(const plot_request *rq, char **mem, size_t *memlen, char *err,
 		goto out;
 	}
 
-	memset(&ign, 0, sizeof ign);
-	ign.sa_handler = SIG_IGN;
-	sigemptyset(&ign.sa_mask);
-	if (sigaction(SIGPIPE, &ign, &old_pipe) == 0) {
-		sig_saved = 1;
-		pipe_ignored = old_pipe.sa_handler == SIG_IGN;
-	}
-	status = run_gnuplot(gp, tc.cls == TC_WINDOW, gp_out, errfd, &head_pipe, &body,
-	                     pipe_ignored, &werr);
-	if (sig_saved) {
-		sigaction(SIGPIPE, &old_pipe, NULL);
-		sig_saved = 0;
-	}
+	status = run_gnuplot_nosigpipe(gp, tc.cls == TC_WINDOW, gp_out, errfd, &head_pipe,
+	                               &body, &werr);
 	if (status == -1) {
 		snprintf(err, errlen, "cannot start gnuplot: %s", strerror(errno));
 		rc = PLOT_IO;
 		goto out;
 	}
 	plot_drain_stderr(errfd, rq->quiet, gperr, sizeof gperr);
-	if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-		if (WIFEXITED(status) && WEXITSTATUS(status) == 127 && !gperr[0])
-			snprintf(err, errlen, "cannot start gnuplot (%s)", gp);
-		else if (gperr[0])
-			snprintf(err, errlen, "gnuplot: %s", gperr);
-		else if (WIFSIGNALED(status))
-			snprintf(err, errlen, "gnuplot was killed by signal %d", WTERMSIG(status));
-		else
-			snprintf(err, errlen, "gnuplot failed (exit status %d)", WEXITSTATUS(status));
-		rc = PLOT_IO;
+	if ((rc = gnuplot_failed(status, werr, gp, gperr, err, errlen)))
 		goto out;
-	}
-	if (werr) {
-		snprintf(err, errlen, "writing to gnuplot: %s", strerror(werr));
-		rc = PLOT_IO;
-		goto out;
-	}
-	check_fd = capfd >= 0 ? capfd : gp_out;
-	if (check_fd >= 0 &&
-	    picture_complete(check_fd, name, tc.cls == TC_DUMB || tc.cls == TC_PIXEL || tc.to_file,
-	                     why, sizeof why) != 0) {
-		struct statvfs vfs;
-		if (fstatvfs(check_fd, &vfs) == 0 && vfs.f_bavail == 0)
-			snprintf(why, sizeof why, "%s", strerror(ENOSPC));
-		snprintf(err, errlen, "%s: %s", tc.to_file ? rq->out_path : "standard output", why);
-		rc = PLOT_IO;
-		goto out;
-	}
-	if (to_stdout && mem) {
-		if (slurp(capfd, mem, memlen) != 0) {
-			snprintf(err, errlen, "reading gnuplot's output: %s", strerror(errno));
-			rc = PLOT_IO;
-		}
-		goto out;
-	}
-	if (to_stdout) {
-		of = outfile_open("-", err, errlen);
-		if (!of) {
-			rc = PLOT_IO;
-			goto out;
-		}
-	}
-	if (capfd >= 0 && of && copy_out(capfd, outfile_stream(of)) != 0 &&
-	    !ferror(outfile_stream(of))) {
-		snprintf(err, errlen, "reading gnuplot's output: %s", strerror(errno));
-		outfile_abort(of);
-		of = NULL;
-		rc = PLOT_IO;
-		goto out;
-	}
-	if (of) {
-		outfile *o = of;
-		of = NULL;
-		if (outfile_commit(o, err, errlen) != 0) {
-			rc = PLOT_IO;
-			goto out;
-		}
-	}
+	rc = deliver(rq, &tc, name, capfd, gp_out, to_stdout, &of, mem, memlen, err, errlen);
 out:
-	if (sig_saved)
-		sigaction(SIGPIPE, &old_pipe, NULL);
 	outfile_abort(of);
 	if (errfd >= 0)
 		close(errfd);

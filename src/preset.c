@@ -1401,6 +1401,65 @@ static int vfail(const preset_origin *o, char *err, size_t errlen,
 	return -2;
 }
 
+/* The road's ramps and the run's bounded work (ticks, records, steps) of
+ * preset_validate_origin: 0, or vfail's -2. */
+static int validate_road_and_work(const absim_params *p, const preset_origin *o,
+                                  char *err, size_t errlen)
+{
+	const solver_params *s = &p->solver;
+	const abs_params *a = &p->abs;
+	const maneuver_params *m = &p->maneuver;
+
+	/* A ramp shorter than 1 mm is a step that IDA cannot follow (the
+	 * friction changes within ~1e-11 s: error test failures with 1e-5 m,
+	 * a ramp end equal to its start with 1e-300 m): 0 is the step. */
+	if (p->road.transition_m > 0.0 && p->road.transition_m < ROAD_TRANSITION_MIN_M)
+		return vfail(o, err, errlen, (const char *const[]){ "road.transition_m", NULL },
+		             "road.transition_m = %g: a ramp is at least %g m long (0 = a step)",
+		             p->road.transition_m, ROAD_TRANSITION_MIN_M);
+	/* A ramp after a boundary must end before the next boundary. */
+	if (p->road.transition_m > 0.0) {
+		static const char *const names[3] = {
+			"road.segments", "road.segments_left", "road.segments_right"
+		};
+		const road_segments *lists[3] = { &p->road.both, &p->road.left, &p->road.right };
+		for (int l = 0; l < 3; l++)
+			for (int i = 1; i < lists[l]->n; i++)
+				if (lists[l]->s_m[i] - lists[l]->s_m[i - 1] <= p->road.transition_m)
+					return vfail(o, err, errlen,
+					             (const char *const[]){ "road.transition_m", names[l], NULL },
+					             "road.transition_m = %g is not shorter than the "
+					             "%g m between boundaries %.12g and %.12g of %s",
+					             p->road.transition_m,
+					             lists[l]->s_m[i] - lists[l]->s_m[i - 1],
+					             lists[l]->s_m[i - 1], lists[l]->s_m[i], names[l]);
+	}
+	/* Bounded work: controller ticks, recorded samples (the metrics' trace
+	 * and the analysis), macro steps of the analytic variant. */
+	if (m->t_end_s / a->period_s > PRESET_MAX_TICKS)
+		return vfail(o, err, errlen,
+		             (const char *const[]){ "maneuver.t_end_s", "abs.period_s", NULL },
+		             "maneuver.t_end_s / abs.period_s = %.0f controller ticks; at most %.0f "
+		             "are allowed", m->t_end_s / a->period_s, PRESET_MAX_TICKS);
+	if (m->t_end_s / s->stab_dt_s > PRESET_MAX_RECORDS)
+		return vfail(o, err, errlen,
+		             (const char *const[]){ "maneuver.t_end_s", "solver.stab_dt_s", NULL },
+		             "maneuver.t_end_s / solver.stab_dt_s = %.0f analysis instants; at most "
+		             "%.0f are allowed", m->t_end_s / s->stab_dt_s, PRESET_MAX_RECORDS);
+	if (s->wheel == WHEEL_FIXED_STEP && !isnan(s->h_fixed_s) &&
+	    m->t_end_s / s->h_fixed_s > PRESET_MAX_TICKS)
+		return vfail(o, err, errlen,
+		             (const char *const[]){ "maneuver.t_end_s", "solver.h_fixed_s", NULL },
+		             "maneuver.t_end_s / solver.h_fixed_s = %.0f steps; at most %.0f "
+		             "are allowed", m->t_end_s / s->h_fixed_s, PRESET_MAX_TICKS);
+	if (s->wheel == WHEEL_ANALYTIC && m->t_end_s / s->h_analytic_s > PRESET_MAX_MACRO_STEPS)
+		return vfail(o, err, errlen,
+		             (const char *const[]){ "maneuver.t_end_s", "solver.h_analytic_s", NULL },
+		             "maneuver.t_end_s / solver.h_analytic_s = %.0f macro steps; at most %.0f "
+		             "are allowed", m->t_end_s / s->h_analytic_s, PRESET_MAX_MACRO_STEPS);
+	return 0;
+}
+
 int preset_validate_origin(const absim_params *p, const preset_origin *o, char *err,
                            size_t errlen)
 {
@@ -1488,54 +1547,7 @@ int preset_validate_origin(const absim_params *p, const preset_origin *o, char *
 		return vfail(o, err, errlen, (const char *const[]){ "abs.wheel_teeth", NULL },
 		             "abs.wheel_teeth = %g: a whole number of teeth from 1 to 1000 "
 		             "(0 = the ideal sensor)", a->wheel_teeth);
-	/* A ramp shorter than 1 mm is a step that IDA cannot follow (the
-	 * friction changes within ~1e-11 s: error test failures with 1e-5 m,
-	 * a ramp end equal to its start with 1e-300 m): 0 is the step. */
-	if (p->road.transition_m > 0.0 && p->road.transition_m < ROAD_TRANSITION_MIN_M)
-		return vfail(o, err, errlen, (const char *const[]){ "road.transition_m", NULL },
-		             "road.transition_m = %g: a ramp is at least %g m long (0 = a step)",
-		             p->road.transition_m, ROAD_TRANSITION_MIN_M);
-	/* A ramp after a boundary must end before the next boundary. */
-	if (p->road.transition_m > 0.0) {
-		static const char *const names[3] = {
-			"road.segments", "road.segments_left", "road.segments_right"
-		};
-		const road_segments *lists[3] = { &p->road.both, &p->road.left, &p->road.right };
-		for (int l = 0; l < 3; l++)
-			for (int i = 1; i < lists[l]->n; i++)
-				if (lists[l]->s_m[i] - lists[l]->s_m[i - 1] <= p->road.transition_m)
-					return vfail(o, err, errlen,
-					             (const char *const[]){ "road.transition_m", names[l], NULL },
-					             "road.transition_m = %g is not shorter than the "
-					             "%g m between boundaries %.12g and %.12g of %s",
-					             p->road.transition_m,
-					             lists[l]->s_m[i] - lists[l]->s_m[i - 1],
-					             lists[l]->s_m[i - 1], lists[l]->s_m[i], names[l]);
-	}
-	/* Bounded work: controller ticks, recorded samples (the metrics' trace
-	 * and the analysis), macro steps of the analytic variant. */
-	if (m->t_end_s / a->period_s > PRESET_MAX_TICKS)
-		return vfail(o, err, errlen,
-		             (const char *const[]){ "maneuver.t_end_s", "abs.period_s", NULL },
-		             "maneuver.t_end_s / abs.period_s = %.0f controller ticks; at most %.0f "
-		             "are allowed", m->t_end_s / a->period_s, PRESET_MAX_TICKS);
-	if (m->t_end_s / s->stab_dt_s > PRESET_MAX_RECORDS)
-		return vfail(o, err, errlen,
-		             (const char *const[]){ "maneuver.t_end_s", "solver.stab_dt_s", NULL },
-		             "maneuver.t_end_s / solver.stab_dt_s = %.0f analysis instants; at most "
-		             "%.0f are allowed", m->t_end_s / s->stab_dt_s, PRESET_MAX_RECORDS);
-	if (s->wheel == WHEEL_FIXED_STEP && !isnan(s->h_fixed_s) &&
-	    m->t_end_s / s->h_fixed_s > PRESET_MAX_TICKS)
-		return vfail(o, err, errlen,
-		             (const char *const[]){ "maneuver.t_end_s", "solver.h_fixed_s", NULL },
-		             "maneuver.t_end_s / solver.h_fixed_s = %.0f steps; at most %.0f "
-		             "are allowed", m->t_end_s / s->h_fixed_s, PRESET_MAX_TICKS);
-	if (s->wheel == WHEEL_ANALYTIC && m->t_end_s / s->h_analytic_s > PRESET_MAX_MACRO_STEPS)
-		return vfail(o, err, errlen,
-		             (const char *const[]){ "maneuver.t_end_s", "solver.h_analytic_s", NULL },
-		             "maneuver.t_end_s / solver.h_analytic_s = %.0f macro steps; at most %.0f "
-		             "are allowed", m->t_end_s / s->h_analytic_s, PRESET_MAX_MACRO_STEPS);
-	return 0;
+	return validate_road_and_work(p, o, err, errlen);
 }
 
 int preset_validate(const absim_params *p, char *err, size_t errlen)
