@@ -25,11 +25,13 @@ if ! [ -f "$lib" ]; then
 elif ! "$PY" -c 'import cffi, numpy, pytest' 2> "$T/imp"; then
 	bad "$PY lacks cffi, numpy or pytest (scripts/install-deps installs python3-cffi python3-numpy python3-pytest): $(tail -1 "$T/imp")"
 else
-	# run from a scratch directory: the presets are found beside the library
+	# run from a scratch directory (pytest's temporary directories in $T too,
+	# not in a /tmp/pytest-of-USER that every run shares): the presets are
+	# found beside the library
 	mkdir -p "$T/home" "$T/run"
 	(cd "$T/run" && HOME=$T/home XDG_DATA_HOME= ABSIM="$ABSIM" ABSIM_LIBRARY="$lib" \
 	   PYTHONPATH="$ROOT/python" PYTHONDONTWRITEBYTECODE=1 \
-	   "$PY" -m pytest -q -p no:cacheprovider "$ROOT/python/tests" > "$T/out" 2>&1)
+	   "$PY" -m pytest -q -p no:cacheprovider --basetemp="$T/pytest" "$ROOT/python/tests" > "$T/out" 2>&1)
 	rc=$?
 	tail -1 "$T/out"
 	if [ "$rc" -eq 0 ]; then ok; else cat "$T/out"; bad "pytest python/tests"; fi

@@ -419,12 +419,13 @@ fi
 
 # Ctrl-Z (SIGTSTP) suspends through ncurses (the screen given back) and fg
 # redraws; q still quits with 0.  Job control needs an interactive shell:
-# the pane runs bash -i and the command is typed into it.
+# the pane runs bash -i (its history file in the scratch directory) and the
+# command is typed into it.
 if command -v bash >/dev/null 2>&1; then
 	T kill-server >/dev/null 2>&1
 	nserv=$((nserv + 1))
 	rm -f "$work/status" "$work/pid"
-	T new-session -d -s t -x 80 -y 24 -c "$work" "env PS1='$ ' bash --norc --noprofile -i" &&
+	T new-session -d -s t -x 80 -y 24 -c "$work" "env PS1='$ ' HISTFILE='$work/bash_history' bash --norc --noprofile -i" &&
 	T send-keys -t t "sh -c 'echo \$\$ >pid; exec \"\$@\"' x '$ABSIM' tui '$PRESET'" Enter
 	if wait_for 'Eigenvalues'; then
 		pid=$(cat "$work/pid")
