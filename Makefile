@@ -1,7 +1,8 @@
 # absim - braking in a turn with and without ABS.
 # make            build ./absim
 # make run        the default preset: dashboard on a terminal, else headless
-# make check      every test (unit, behaviour, CLI, dashboard under tmux)
+# make check      every test (unit, behaviour, CLI, dashboard under tmux),
+#                 TESTS_JOBS at once (default: the online CPUs)
 # make check-sanitize   the unit and behaviour tests under ASan + UBSan
 # make check-fixed-step the unit and behaviour tests with fixed_step for IDA
 # make fuzz       libFuzzer (clang) on the preset loader and the CSV reader,
@@ -239,8 +240,10 @@ run: absim
 	  if [ $$rc -eq 2 ]; then ./absim run default; else exit $$rc; fi; \
 	else ./absim run default; fi
 
-# The whole suite: unit and behaviour tests, then the CLI and dashboard
-# tests that drive ./absim.  tests/run prints one closing summary line.
+# The whole suite: the unit and behaviour test programs and the CLI and
+# dashboard tests that drive ./absim, TESTS_JOBS of them at once (tests/run;
+# default one per online CPU, TESTS_JOBS=1 one after another).  tests/run
+# prints each test's output whole as it ends and one closing summary line.
 check: absim $(BUILD)/libabsim.so $(TEST_BIN) examples
 	@sh tests/run $(BUILD) ./absim
 

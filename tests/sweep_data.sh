@@ -142,15 +142,19 @@ wait $p1 2>/dev/null
 check "finding2: after kill -9 the resume runs (the lock died with its sweep)" \
 	'[ $? -eq 0 ] && [ ! -s "$T/err" ] && same "$T/k.csv" "$T/lone.csv"'
 
-# two sweeps started together, 20 times: exactly one runs
+# two sweeps started together, 20 times: exactly one runs.  The one that
+# wins the lock holds it at least 0.5 s (its case 0 waits first, the test
+# hook): the whole sweep takes under 0.1 s, so on a busy machine (other
+# tests beside this one) the second could otherwise start only after the
+# first had ended, and both would rightly run.
 C="--vary road.mu=0.3,0.5,0.7 -j 1"
 "$ABSIM" sweep "$P" $C --out "$T/c1.csv" -q
 i=0
 good=0
 while [ $i -lt 20 ]; do
 	rm -f "$T/cc.csv" "$T/cc.csv.meta.json"
-	"$ABSIM" sweep "$P" $C --out "$T/cc.csv" -q 2> "$T/ea" & pa=$!
-	"$ABSIM" sweep "$P" $C --out "$T/cc.csv" -q 2> "$T/eb" & pb=$!
+	ABSIM_SWEEP_TEST_HANG=0:0.5 "$ABSIM" sweep "$P" $C --out "$T/cc.csv" -q 2> "$T/ea" & pa=$!
+	ABSIM_SWEEP_TEST_HANG=0:0.5 "$ABSIM" sweep "$P" $C --out "$T/cc.csv" -q 2> "$T/eb" & pb=$!
 	wait $pa; sa=$?
 	wait $pb; sb=$?
 	if { [ $sa -eq 0 ] && [ $sb -eq 2 ] && grep -q "in use by another absim sweep (pid $pa)$" "$T/eb" && [ ! -s "$T/ea" ]; } ||
