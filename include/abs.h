@@ -179,7 +179,16 @@ void abs_calibration(const abs_params *p, absim_calibration *c);
  * the rolling radius. */
 void abs_ecu_calibration(const abs_params *p, double rw_m, abs_ecu_params *out);
 
-/* Modulator law (7.3): dPw/dt for a valve command. */
+/* Modulator law (7.5) of a valve command as a rate-limited lag:
+ * dPw/dt = clamp((P - Pw)/tau_h, -dn, up), P the line pressure (to_line)
+ * or 0, up and dn >= 0 (Pa/s, INFINITY: no limit). */
+typedef struct {
+	int to_line;
+	double up, dn;
+} abs_modulator_law;
+void abs_modulator_law_of(const abs_params *p, abs_valve v, abs_modulator_law *law);
+
+/* Modulator law (7.5): dPw/dt for a valve command. */
 double abs_modulator_rate(const abs_params *p, abs_valve v, double Pw_Pa,
                           double P_line_Pa);
 

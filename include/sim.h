@@ -154,11 +154,6 @@ sim_status sim_advance(sim *s, double t_target_s, sim_sink_fn sink, void *ctx);
  * turns it off. */
 void sim_set_recorder(sim *s, sim_sink_fn fn, void *ctx);
 
-/* The shortest wheel-pressure lag (s) that solver.wheel = fixed_step
- * integrates stably at the step h_s: its guard's smallest step is h_s /
- * 1024, and RK4 needs |h lambda| <= 2.5 for lambda = -1/tau. */
-double sim_fixed_step_min_tau_s(double h_s);
-
 int sim_done(const sim *s);             /* stopped, ended or failed */
 double sim_time(const sim *s);
 const absim_params *sim_params(const sim *s);  /* as running (after trims, live changes) */

@@ -392,31 +392,39 @@ void abs_update_threshold(const abs_params *p, abs_state *s, double zeta_pair,
 	s->lam1_rear = lo + (hi - lo) * g;
 }
 
-double abs_modulator_rate(const abs_params *p, abs_valve v, double Pw_Pa,
-                          double P_line_Pa)
+void abs_modulator_law_of(const abs_params *p, abs_valve v, abs_modulator_law *law)
 {
-	double tgt = P_line_Pa, up, dn = INFINITY;
-
+	law->to_line = 1;
+	law->up = 0.0;
+	law->dn = INFINITY;
 	switch (v) {
 	case VALVE_APPLY:
 	case VALVE_FAST:
-		up = p->R_fast_Paps;
+		law->up = p->R_fast_Paps;
 		break;
 	case VALVE_SLOW:
-		up = p->R_slow_Paps;
+		law->up = p->R_slow_Paps;
 		break;
 	case VALVE_HOLD:
-		up = 0.0;
 		break;
 	case VALVE_DUMP:
-		tgt = 0.0;
-		up = 0.0;
-		dn = p->R_dump_Paps;
+		law->to_line = 0;
+		law->dn = p->R_dump_Paps;
 		break;
 	default:
-		return 0.0;
+		law->dn = 0.0;   /* no valve: the pressure stays */
+		break;
 	}
-	return clampd((tgt - Pw_Pa) / p->tau_h_s, -dn, up);
+}
+
+double abs_modulator_rate(const abs_params *p, abs_valve v, double Pw_Pa,
+                          double P_line_Pa)
+{
+	abs_modulator_law law;
+
+	abs_modulator_law_of(p, v, &law);
+	double tgt = law.to_line ? P_line_Pa : 0.0;
+	return clampd((tgt - Pw_Pa) / p->tau_h_s, -law.dn, law.up);
 }
 
 const char *abs_phase_name(abs_phase ph)

@@ -10,7 +10,6 @@
 #include <string.h>
 
 #include "preset_impl.h"
-#include "sim.h"
 
 /* Work bounds of one run (preset_validate), each about 10 s of computing at
  * most: at the default abs.period_s (5 ms) and solver.stab_dt_s (10 ms)
@@ -208,13 +207,6 @@ int preset_validate_origin(const absim_params *p, const preset_origin *o, char *
 		         "solver.h_fixed_s = %g (solver.wheel = fixed_step)",
 		         a->period_s, s->h_fixed_s);
 	}
-	double hf = isnan(s->h_fixed_s) ? a->period_s : s->h_fixed_s;
-	if (s->wheel == WHEEL_FIXED_STEP && a->mode == ABS_OFF && p->brake.tau_line_s > 0.0 &&
-	    p->brake.tau_line_s < sim_fixed_step_min_tau_s(hf))
-		return vfail(o, err, errlen, (const char *const[]){ "brake.line_lag_s", "solver.wheel", NULL },
-		             "brake.line_lag_s = %g is too short for solver.wheel = fixed_step at a "
-		             "step of %g s (at least %g s; 0 for no lag, or solver.wheel = ida)",
-		             p->brake.tau_line_s, hf, sim_fixed_step_min_tau_s(hf));
 	if (a->slip_threshold_rear_min > a->slip_threshold_rear_max) {
 		return vfail(o, err, errlen, (const char *const[]){ "abs.slip_threshold_rear_min", "abs.slip_threshold_rear_max", NULL },
 		             "abs.slip_threshold_rear_min = %g exceeds "

@@ -5,6 +5,16 @@
  * (sim_rk4.c) at a fixed step h = solver.h_fixed_s that divides the ABS
  * period (default: one step per tick).  The fast path for many-run work.
  *
+ * The wheel pressures, where they are states (a modulator, or the line
+ * lag without one), are not RK4 components: each depends on nothing but
+ * its valve, held over the step, and the line pressure, a function of
+ * time, so each step solves it in closed form (ratelag.h, pressure_tracks)
+ * and the RK4 stages read it at their instants.  The corner where the
+ * modulator's rate leaves its limit (a dump ramp reaching tau_h R_dump, a
+ * build coming within tau_h R of the line) is then exact wherever it falls
+ * in the step; across it RK4 would drop to first order (about 1.2 kPa per
+ * dump at 5 ms, enough to move later valve decisions by a tick).
+ *
  * No step crosses a discontinuity of the inputs: valves and the path
  * driver's steer slope change only at ticks, which are step boundaries;
  * the steer ramp's end, brake onset and the booster's jump-in end a step
@@ -37,15 +47,15 @@
  * length is h_fixed_s halved until |h lambda_max| <= GUARD_HLAMBDA over the
  * wheels that turn, lambda taken at the step's start; locked wheels have
  * no such mode.  At default parameters lambda is about -1400/V 1/s, so a
- * 5 ms step halves below about 2.8 m/s.  A wheel pressure that lags its
- * source with the time constant tau has the eigenvalue -1/tau: the same
- * guard applies (the modulator's 10 ms, 5 ms steps: |h lambda| = 0.5).
+ * 5 ms step halves below about 2.8 m/s.  The pressures' own eigenvalue
+ * -1/tau bounds nothing: their closed form is exact for any tau.
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "ratelag.h"
 #include "sim_impl.h"
 #include "tire.h"
 
@@ -56,25 +66,31 @@
 
 typedef struct {
 	input_modes m;
-	double ax[2];              /* the fixed point's start: the previous stage's */
+	double ax[2];              /* the fixed point's start, then the stage's ax  */
+	double ax0, ax1, ax2;      /* ax at stage 0, 1 and 2 (the predictor's data) */
+	double axdot;              /* d ax/dt at the start (the last step's)        */
 	int first_cached;          /* stage 0 is s->fx_o                            */
 	inputs io0;                /* stage 0's inputs and model evaluation         */
 	vehicle_eval_out o0;
+	int pw_exact;              /* the wheel pressures in closed form (pw[])     */
+	double t0;                 /* the step's start, s                           */
+	ratelag pw[4];             /* each wheel's pressure over the step           */
 } fixed_ctx;
 
 #define AX_TOL 1e-10            /* |g(ax) - ax|, m/s^2: vehicle_eval_consistent's */
 #define AX_MAX_EVALS 30
-/* Evaluations of an RK4 stage's fixed point (the first at the previous
- * stage's ax, the second at g of it).  The load-transfer map contracts by
- * |g'| ~ 0.01 (a load moved per m/s^2 changes FX by about 1 % of m), so
- * one fixed-point step from the previous stage leaves the stage's ax within
- * about 1 % of the step's own change of ax, an error of the stage
- * derivative far below RK4's truncation error at 5 ms; the state at every
- * step's end stays consistent to AX_TOL (fixed_consistent).  Measured:
- * fixed_step's metrics moved by at most 0.039 of compare-metrics'
- * tolerances on the 79 cases of make bench-agreement, none of which left
- * IDA's tolerance or the halving rule; fig3-4-abs 104.1 -> 88.8 M. */
-#define STAGE_AX_EVALS 2
+/* An RK4 stage evaluates the model once, at its predicted ax, and takes
+ * ax = g(ax_pred) for the stage (one fixed-point step).  The loads then
+ * carry the predictor's error times the map's contraction |g'| ~ 0.01 (a
+ * load moved per m/s^2 changes FX by about 1 % of m).  The predictor is
+ * second order: the midpoint stages extrapolate ax from the start with the
+ * last step's slope (stage 1) and take stage 1's (stage 2, the same
+ * instant); the end stage extrapolates through the start and stage 2.
+ * Every step's end is still solved to AX_TOL (fixed_consistent).  A plain
+ * previous-stage start would leave the loads a whole stage's change of ax
+ * behind, which at one evaluation a stage moved the yaw-rate ratio of a
+ * hard turn stop by 0.16 of its tolerance (make bench-agreement). */
+#define STAGE_AX_EVALS 1
 
 /* The load-transfer fixed point ax = g(ax) = FX(Fz(ax))/m (without lateral
  * transfer) by the secant method on g(ax) - ax from ax0: the same
@@ -128,13 +144,33 @@ static void fixed_rates(sim *s, int stage, double t, const double *y, double *dy
 	fixed_ctx *c = vctx;
 	inputs io;
 	vehicle_eval_out o;
+	double yp[NX_MAX];
 
+	if (c->pw_exact && stage > 0) {
+		memcpy(yp, y, sizeof yp);
+		for (int k = 0; k < 4; k++)
+			yp[IX_PW0 + k] = ratelag_at(&c->pw[k], t - c->t0);
+		y = yp;
+	}
 	if (stage == 0 && c->first_cached) {
 		sim_inputs_at(s, &c->m, t, y, &io);
 		o = s->fx_o;
 	} else {
-		fixed_eval(s, &c->m, t, y, c->ax, STAGE_AX_EVALS, &io, &o);
+		if (stage == 1)     /* at t0 + h/2 */
+			c->ax[0] = c->ax0 + (t - c->t0) * c->axdot;
+		else if (stage == 2)
+			c->ax[0] = c->ax1;
+		else if (stage == 3)
+			c->ax[0] = 2.0 * c->ax2 - c->ax0;
+		fixed_eval(s, &c->m, t, y, c->ax, stage == 0 ? AX_MAX_EVALS : STAGE_AX_EVALS,
+		           &io, &o);
 	}
+	if (stage == 0)
+		c->ax0 = c->ax[0] = o.ax_mps2;
+	else if (stage == 1)
+		c->ax1 = c->ax[0];
+	else if (stage == 2)
+		c->ax2 = c->ax[0];
 	if (stage == 0) {
 		c->io0 = io;
 		c->o0 = o;
@@ -170,19 +206,8 @@ static void fixed_consistent(sim *s, const input_modes *m, inputs *io, vehicle_e
 	s->fx_valid = 1;
 }
 
-/* |lambda| of the wheel pressures, 1/s: where Pw is a state it follows
- * dPw/dt = (P - Pw)/tau, the line's lag (brake.line_lag_s) without a
- * modulator, the modulator's tau_h between its rate limits; the
- * eigenvalue is -1/tau.  0 where Pw is the line pressure itself. */
-static double pressure_lambda(const sim *s)
-{
-	if (!pw_dynamic(s))
-		return 0.0;
-	return 1.0 / (abs_fitted(s) ? s->p.abs.tau_h_s : s->p.brake.tau_line_s);
-}
-
 /* Halvings of h0 the low-speed guard asks for at the current state: the
- * wheels' eigenvalues (below) and the pressures' (pressure_lambda). */
+ * wheels' eigenvalues (above). */
 static int guard_halvings(sim *s, const input_modes *m, double h0)
 {
 	inputs io;
@@ -212,7 +237,6 @@ static int guard_halvings(sim *s, const input_modes *m, double h0)
 		double Vk = fmax(o.V_mps[k], s->p.solver.V_eps_mps);
 		lam = fmax(lam, v->rw_m * v->rw_m * fabs(C) / (v->Iw_kgm2 * Vk));
 	}
-	lam = fmax(lam, pressure_lambda(s));
 	int n = 0;
 	for (double hl = h0 * lam; hl > GUARD_HLAMBDA && n < GUARD_MAX_HALVINGS; hl *= 0.5)
 		n++;
@@ -342,6 +366,43 @@ static void start_ax_at_last_stage(sim *s, const fixed_ctx *c)
 		s->y[IX_AY] = c->ax[1];
 }
 
+/* The wheel pressures over [t0, t0 + h] under modes m, where Pw is a
+ * state: each follows its own rate-limited lag (ratelag.h) towards the
+ * line pressure (or 0 on a dump) under the valve it holds over the step
+ * (valves change only at ticks), with the line pressure taken through its
+ * values at the ends and the middle of the step, the three instants at
+ * which RK4 evaluates it.  Solved in closed form, not by RK4: the corner
+ * where the rate leaves or meets its limit (the end of a dump ramp, a
+ * build reaching the line) falls inside a step, where RK4 would lose its
+ * order, and the lag's eigenvalue -1/tau then bounds no step. */
+static void pressure_tracks(sim *s, const input_modes *m, double t0, double h, fixed_ctx *c)
+{
+	brake_line bl[3];
+
+	for (int i = 0; i < 3; i++)
+		sim_line_at(s, m, sim_pedal_at(s, m, t0 + 0.5 * h * i), &bl[i]);
+	for (int k = 0; k < 4; k++) {
+		abs_modulator_law law = { 1, INFINITY, INFINITY };
+		double tau = s->p.brake.tau_line_s;
+		if (abs_fitted(s)) {
+			abs_modulator_law_of(&s->p.abs, s->abs.valve[k], &law);
+			tau = s->p.abs.tau_h_s;
+		}
+		double g[3];
+		for (int i = 0; i < 3; i++)
+			g[i] = law.to_line ? circuit_line(&bl[i], k) : 0.0;
+		ratelag_solve(&c->pw[k], tau, law.up, law.dn, g[0], g[1], g[2], h,
+		              s->y[IX_PW0 + k]);
+	}
+}
+
+static void pressures_at(sim *s, const fixed_ctx *c, double tau)
+{
+	if (c->pw_exact)
+		for (int k = 0; k < 4; k++)
+			s->y[IX_PW0 + k] = ratelag_at(&c->pw[k], tau);
+}
+
 /* One RK4 step from s->t over h under modes m (ending at t_end when h
  * reaches it), cut short at the first event.  1 if the car stopped. */
 static int fixed_step(sim *s, const input_modes *m, double h, double t_end)
@@ -349,16 +410,20 @@ static int fixed_step(sim *s, const input_modes *m, double h, double t_end)
 	double t0 = s->t, y0[NX_MAX];
 	int ix[NX_MAX], ni = 0;
 	fixed_ctx c = { .m = *m, .ax = { s->y[IX_AX], HAS_AY(s) ? s->y[IX_AY] : 0.0 },
-	                .first_cached = s->fx_valid };
+	                .first_cached = s->fx_valid, .pw_exact = pw_dynamic(s), .t0 = t0,
+	                .axdot = s->fx_valid ? s->fx_axdot : 0.0 };
 	inputs io1;
 	vehicle_eval_out o1;
 	fixed_events ev;
 
 	for (int i = 0; i < s->n; i++)
-		if (s->id[i] != 0.0)
+		if (s->id[i] != 0.0 && !(c.pw_exact && i >= IX_PW0 && i < IX_PW0 + 4))
 			ix[ni++] = i;
+	if (c.pw_exact)
+		pressure_tracks(s, m, t0, h, &c);
 	memcpy(y0, s->y, sizeof y0);
 	sim_rk4_step(s, t0, y0, h, ix, ni, fixed_rates, &c, s->y);
+	pressures_at(s, &c, h);
 	s->t = t_end;
 	start_ax_at_last_stage(s, &c);
 	fixed_consistent(s, m, &io1, &o1);
@@ -373,11 +438,14 @@ static int fixed_step(sim *s, const input_modes *m, double h, double t_end)
 		s->fx_o = c.o0;
 		if (he > 0.0)
 			sim_rk4_step(s, t0, y0, he, ix, ni, fixed_rates, &c, s->y);
+		pressures_at(s, &c, he);
 		s->t = t0 + he;
 		start_ax_at_last_stage(s, &c);
 		fixed_consistent(s, m, &io1, &o1);
 	}
 	s->stats.steps++;
+	if (s->t > t0)
+		s->fx_axdot = (s->y[IX_AX] - y0[IX_AX]) / (s->t - t0);
 	/* the lock record: omega_lock crossed inside the step */
 	double wl = s->p.solver.omega_lock_radps;
 	for (int k = 0; k < 4; k++) {
@@ -430,11 +498,6 @@ static int fixed_advance(sim *s, double t1)
 	return 0;
 }
 
-double sim_fixed_step_min_tau_s(double h_s)
-{
-	return ldexp(h_s, -GUARD_MAX_HALVINGS) / GUARD_HLAMBDA;
-}
-
 static int fixed_create(sim *s, char *err, size_t errlen)
 {
 	long nsub = 1;
@@ -446,15 +509,6 @@ static int fixed_create(sim *s, char *err, size_t errlen)
 		return -1;
 	}
 	s->n_sub = (int)nsub;
-	/* A pressure lag so short that even the guard's smallest step is
-	 * unstable for it: refused, not run into a blow-up. */
-	if (sim_fixed_step_min_tau_s(s->Ts / nsub) * pressure_lambda(s) > 1.0) {
-		snprintf(err, errlen, "solver.wheel = fixed_step: a wheel-pressure time constant "
-		         "of %g s (brake.line_lag_s, abs.tau_h_s) needs steps under %g s, shorter "
-		         "than solver.h_fixed_s / %d; use solver.wheel = ida", 1.0 / pressure_lambda(s),
-		         GUARD_HLAMBDA / pressure_lambda(s), 1 << GUARD_MAX_HALVINGS);
-		return -1;
-	}
 	return 0;
 }
 

@@ -135,6 +135,8 @@ struct sim {
 	 * fx_valid; any restart forgets it). */
 	vehicle_eval_out fx_o;
 	int fx_valid;
+	double fx_axdot;         /* fixed_step: d ax/dt over the last step, m/s^3
+	                          * (used while fx_valid)                     */
 
 	int need_restart;        /* 0 none, RESTART_WARM, RESTART_COLD        */
 	long quiet_end;          /* ABS: first tick a valve may change (valid

@@ -237,13 +237,16 @@ rm -f "$D/pipe.rc" "$D/pipe.err"
 
 # ---- 5. signals leave files ----------------------------------------------
 # env --default-signal: an asynchronous list of sh starts with SIGINT and
-# SIGQUIT ignored, and absim leaves ignored signals ignored (like nohup).
+# SIGQUIT ignored, a run under nohup with SIGHUP ignored, and absim leaves
+# ignored signals ignored (as nohup wants): each signal sent here is set to
+# its default for absim first.
+SIGS="INT TERM HUP QUIT ALRM XFSZ"
 if env --default-signal=INT true 2>/dev/null; then
-	DEFSIG="env --default-signal=INT,QUIT"
+	DEFSIG="env --default-signal=$(echo $SIGS | tr ' ' ,)"
 else
 	DEFSIG=""
 fi
-for sig in INT TERM HUP QUIT ALRM XFSZ; do
+for sig in $SIGS; do
 	case $sig in INT) n=2 ;; TERM) n=15 ;; HUP) n=1 ;; QUIT) n=3 ;; ALRM) n=14 ;; XFSZ) n=25 ;; esac
 	if [ -z "$DEFSIG" ] && { [ $sig = INT ] || [ $sig = QUIT ]; }; then
 		skip "5 SIG$sig mid-run" "no env --default-signal to undo the shell's SIG$sig ignore"

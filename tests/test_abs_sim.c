@@ -773,14 +773,12 @@ static void test_eigenvalues_with_abs(void **st)
 	assert_true(on.mean_zeta_pair_3s > off.mean_zeta_pair_3s + 0.1);
 	/* The complex pair turns real at V = 7.4 m/s with ABS (4.5 without). */
 	assert_true(o.seen_real);
-#ifndef ABSIM_TEST_WHEEL
-	/* IDA's trajectory.  The speed is that of the first instant with
-	 * a real pair, and at 4.07 s (9.3 m/s) IDA's pair comes within
-	 * Im = 0.44 1/s of a double root: fixed_step at 5 ms crosses it
-	 * there for 3 instants (9.32 m/s), at 2.5 ms not (5.52 m/s), at
-	 * 1.25 ms it gives 7.41 m/s.  A near-tangency, not a bias. */
+	/* The speed of the first instant with a real pair.  At 4.07 s
+	 * (9.3 m/s) the pair comes within Im = 0.44 1/s of a double root,
+	 * so this speed is sensitive to the trajectory's valve decisions:
+	 * both integrators must get those right (fixed_step solves the
+	 * wheel pressures in closed form for that reason). */
 	assert_close(o.V_first_real, 7.4, 0.5);
-#endif
 	assert_true(o.V_first_real > oo.V_first_real);
 
 	/* S6 conditions with ABS (thesis Fig. 3-9 with ABS). */

@@ -131,18 +131,19 @@ static void test_locked_wheel_state(void **state)
 	assert_false(c.crept);
 }
 
-/* A short line lag (brake.line_lag_s = 0.1 ms, no ABS): the wheel pressure
- * is a state with the eigenvalue -1/tau = -1e4 1/s, which the guard
- * steps at |h lambda| <= 2.5 (5 ms halved 5 times); the run agrees with
- * IDA's.  Without the pressure mode in the guard RK4 at 5 ms is unstable
- * there (|h lambda| = 50) and the run does not finish. */
-static void test_pressure_lag_guard(void **state)
+/* Short line lags (brake.line_lag_s, no ABS): the wheel pressure is a
+ * state with the eigenvalue -1/tau, up to -1e6 1/s here, which RK4 at
+ * 5 ms could not step (|h lambda| = 5000); fixed_step solves it in closed
+ * form and agrees with IDA's. */
+static void test_pressure_lag_exact(void **state)
 {
+	static const char *const lags[] = { "brake.line_lag_s=1e-4", "brake.line_lag_s=1e-6",
+	                                    "brake.line_lag_s=0.05" };
 	(void)state;
-	const char *lag[] = { "brake.line_lag_s=1e-4", NULL };
-	check_close_runs("fig3-2", lag, lag);
-	assert_true(sim_fixed_step_min_tau_s(0.005) < 1e-5);
-	assert_true(sim_fixed_step_min_tau_s(0.005) > 1e-6);
+	for (size_t i = 0; i < sizeof lags / sizeof lags[0]; i++) {
+		const char *lag[] = { lags[i], NULL };
+		check_close_runs("fig3-2", lag, lag);
+	}
 }
 
 int main(void)
@@ -152,7 +153,7 @@ int main(void)
 		cmocka_unit_test(test_halving_rule),
 		cmocka_unit_test(test_own_trim),
 		cmocka_unit_test(test_locked_wheel_state),
-		cmocka_unit_test(test_pressure_lag_guard),
+		cmocka_unit_test(test_pressure_lag_exact),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
