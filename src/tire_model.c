@@ -72,16 +72,34 @@ static double coeff_lateral(const tire_model *m, const tire_params *p, double Fz
  * Maximum of fn over x = 0, step, ..., n step, then golden-section search in
  * the two grid cells around the best grid point.  The result is never below
  * the best grid value.  *x_best gets the argument.
+ *
+ * The grid is scanned coarse first (every COARSE-th point), then fine
+ * within a coarse cell of the coarse maximum: the same best point as the
+ * full scan wherever fn rises to one peak and falls after it (a tire's
+ * force against slip or slip angle), at a sixth of the evaluations.
  */
+#define COARSE 10
+
 static double peak_search(tire_coeff_fn fn, const tire_model *m, const tire_params *p,
                           double Fz_N, double mu_road, double step, int n,
                           double *x_best)
 {
 	int ibest = 0;
 	double best = fn(m, p, Fz_N, mu_road, 0.0);
-	for (int i = 1; i <= n; i++) {
+	for (int i = COARSE; i <= n; i += COARSE) {
 		double v = fn(m, p, Fz_N, mu_road, i * step);
 		if (v > best) {
+			best = v;
+			ibest = i;
+		}
+	}
+	int from = ibest > COARSE ? ibest - COARSE + 1 : 1;
+	int to = ibest + COARSE - 1 < n ? ibest + COARSE - 1 : n;
+	for (int i = from; i <= to; i++) {
+		if (i % COARSE == 0)
+			continue;
+		double v = fn(m, p, Fz_N, mu_road, i * step);
+		if (v > best || (v == best && i < ibest)) {
 			best = v;
 			ibest = i;
 		}
