@@ -200,7 +200,7 @@ fi
 if grep -q '=: line' "$scr"; then bad "path view without a line names one" "$scr"; else ok "path view without a line: no line named"; fi
 start 100 30 "$ABSIM" tui "$PRESETS/split-mu-abs.ini" --set road.split=line --compare-abs ||
 	{ bad "tmux"; exit 1; }
-wait_for 'the run is over' 600 >/dev/null
+wait_for '^A [a-z]+ at t=[0-9.]+ s, B [a-z]+ at t=[0-9.]+ s; r restarts both' 600 >/dev/null
 T send-keys -t t g
 if wait_for '^path \(top down, equal aspect.*=: line, A FR crossed, B FR RR crossed' 100 &&
    sed -n '/^path (top/,$p' "$scr" | sed 1d | grep -v '^?Help' | grep -q '===='; then
