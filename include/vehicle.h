@@ -79,6 +79,7 @@ typedef struct {
 	double dvx, dvy, dr;                    /* body derivatives (1.1)-(1.3) */
 	double domega[NWHEELS];                 /* wheel derivatives (2.1)      */
 	double ax_mps2, ay_mps2;                /* FX/m, FY/m (1.8)             */
+	double cos_delta, sin_delta;            /* of the front steer angle     */
 } vehicle_eval_out;
 
 /* The friction under wheel k: mu_wheel[k] or mu_road. */
@@ -97,6 +98,14 @@ void vehicle_loads(const vehicle_params *p, double ax_mps2, double ay_mps2,
 void vehicle_eval(const model_params *p, const vehicle_input *in,
                   const vehicle_motion *x, double ax_mps2, double ay_mps2,
                   vehicle_eval_out *out);
+
+/* vehicle_eval at other (ax, ay) for the same inputs and motion as out's
+ * last evaluation: only the loads and what follows from them are computed
+ * again (the kinematics (3.1)-(3.5) in out are kept), with the same
+ * result as vehicle_eval to the bit.  For the load-transfer fixed point. */
+void vehicle_eval_reload(const model_params *p, const vehicle_input *in,
+                         const vehicle_motion *x, double ax_mps2, double ay_mps2,
+                         vehicle_eval_out *out);
 
 /* The same with the load-transfer loop (4.2) solved by fixed-point
  * iteration from ax0 (|change| < 1e-10 m/s^2 or 30 iterations).  Returns the

@@ -106,7 +106,7 @@ static void solve_ax(sim *s, const model_params *mp, const vehicle_input *in,
 	vehicle_eval(mp, in, x, xa, 0.0, o);
 	double fa = o->ax_mps2 - xa, xb = o->ax_mps2;
 	for (int it = 1; fabs(fa) >= AX_TOL && it < max_evals; it++) {
-		vehicle_eval(mp, in, x, xb, 0.0, o);
+		vehicle_eval_reload(mp, in, x, xb, 0.0, o);
 		s->rk4_evals++;
 		double fb = o->ax_mps2 - xb;
 		if (fabs(fb) < AX_TOL)

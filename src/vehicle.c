@@ -79,20 +79,21 @@ double vehicle_heading_speed(const vehicle_params *p, int k, double vx,
  * ratios either given (slip != NULL) or computed from omega, at loads Fz.
  * Fills everything in *o except the wheel derivatives and accelerations.
  */
-static void forces(const model_params *p, double delta, double vx, double vy,
-                   double r, const double *slip, const double *omega,
-                   const double Fz[NWHEELS], vehicle_eval_out *o)
+/* The contact-point kinematics (3.1)-(3.5) of every wheel into o: what an
+ * evaluation computes that the loads do not change. */
+static void kinematics(const model_params *p, double delta, double vx, double vy,
+                       double r, const double *slip, const double *omega,
+                       vehicle_eval_out *o)
 {
 	const vehicle_params *v = &p->veh;
 	double Veps = p->V_eps_mps;
 
-	double cdf = cos(delta), sdf = sin(delta);  /* fronts; the rears are not steered */
-
-	o->FX_N = o->FY_N = o->MZ_Nm = 0.0;
+	o->cos_delta = cos(delta);  /* fronts; the rears are not steered */
+	o->sin_delta = sin(delta);
 	for (int k = 0; k < NWHEELS; k++) {
 		double xk, yk;
 		double d = k < 2 ? delta : 0.0;
-		double cd = k < 2 ? cdf : 1.0, sd = k < 2 ? sdf : 0.0;
+		double cd = k < 2 ? o->cos_delta : 1.0, sd = k < 2 ? o->sin_delta : 0.0;
 
 		vehicle_wheel_position(v, k, &xk, &yk);
 		o->u_mps[k] = vx - r * yk;
@@ -105,6 +106,22 @@ static void forces(const model_params *p, double delta, double vx, double vy,
 			double Vk = o->V_mps[k];
 			o->slip[k] = clamp((Vk - v->rw_m * omega[k]) / fmax(Vk, Veps), -1.0, 1.0);
 		}
+	}
+}
+
+/* The tire forces at the loads Fz and their sums (1.4)-(1.7), from the
+ * kinematics already in o. */
+static void tire_sums(const model_params *p, double vx, const double Fz[NWHEELS],
+                      vehicle_eval_out *o)
+{
+	const vehicle_params *v = &p->veh;
+
+	o->FX_N = o->FY_N = o->MZ_Nm = 0.0;
+	for (int k = 0; k < NWHEELS; k++) {
+		double xk, yk;
+		double cd = k < 2 ? o->cos_delta : 1.0, sd = k < 2 ? o->sin_delta : 0.0;
+
+		vehicle_wheel_position(v, k, &xk, &yk);
 		o->Fz_N[k] = Fz[k];
 
 		tire_input ti = { Fz[k], o->alpha_rad[k], o->slip[k], vehicle_wheel_mu(p, k) };
@@ -123,6 +140,14 @@ static void forces(const model_params *p, double delta, double vx, double vy,
 	if (v->c_rr != 0.0 || v->CdA_m2 != 0.0)
 		o->FX_N -= v->c_rr * v->mass_kg * ABSIM_G
 		         + 0.5 * v->rho_air_kgm3 * v->CdA_m2 * vx * fabs(vx);
+}
+
+static void forces(const model_params *p, double delta, double vx, double vy,
+                   double r, const double *slip, const double *omega,
+                   const double Fz[NWHEELS], vehicle_eval_out *o)
+{
+	kinematics(p, delta, vx, vy, r, slip, omega, o);
+	tire_sums(p, vx, Fz, o);
 }
 
 double vehicle_wheel_mu(const model_params *p, int k)
@@ -146,16 +171,15 @@ void vehicle_wheel_forces_at(const model_params *p, double delta_rad,
 	*FB_N = to.FB_N;
 }
 
-static void eval_common(const model_params *p, const vehicle_input *in,
-                        const vehicle_motion *x, const double *slip,
-                        double ax, double ay, vehicle_eval_out *o)
+/* The evaluation at the loads of (ax, ay) from the kinematics in o. */
+static void eval_loaded(const model_params *p, const vehicle_input *in,
+                        const vehicle_motion *x, double ax, double ay, vehicle_eval_out *o)
 {
 	const vehicle_params *v = &p->veh;
 	double Fz[NWHEELS];
 
 	vehicle_loads(v, ax, ay, Fz);
-	forces(p, in->delta_rad, x->vx_mps, x->vy_mps, x->r_radps, slip,
-	       x->omega_radps, Fz, o);
+	tire_sums(p, x->vx_mps, Fz, o);
 	o->ax_mps2 = o->FX_N / v->mass_kg;
 	o->ay_mps2 = o->FY_N / v->mass_kg;
 	o->dvx = o->ax_mps2 + x->vy_mps * x->r_radps;
@@ -168,6 +192,22 @@ static void eval_common(const model_params *p, const vehicle_input *in,
 		o->Tb_eff_Nm[k] = Tb;
 		o->domega[k] = (v->rw_m * o->FB_N[k] - Tb + in->Td_Nm[k]) / v->Iw_kgm2;
 	}
+}
+
+static void eval_common(const model_params *p, const vehicle_input *in,
+                        const vehicle_motion *x, const double *slip,
+                        double ax, double ay, vehicle_eval_out *o)
+{
+	kinematics(p, in->delta_rad, x->vx_mps, x->vy_mps, x->r_radps, slip,
+	           x->omega_radps, o);
+	eval_loaded(p, in, x, ax, ay, o);
+}
+
+void vehicle_eval_reload(const model_params *p, const vehicle_input *in,
+                         const vehicle_motion *x, double ax_mps2, double ay_mps2,
+                         vehicle_eval_out *out)
+{
+	eval_loaded(p, in, x, ax_mps2, ay_mps2, out);
 }
 
 void vehicle_eval(const model_params *p, const vehicle_input *in,
@@ -184,8 +224,10 @@ static int consistent(const model_params *p, const vehicle_input *in,
 {
 	int it;
 
+	kinematics(p, in->delta_rad, x->vx_mps, x->vy_mps, x->r_radps, slip,
+	           x->omega_radps, o);
 	for (it = 1; it <= 30; it++) {
-		eval_common(p, in, x, slip, ax, ay, o);
+		eval_loaded(p, in, x, ax, ay, o);
 		double dax = o->ax_mps2 - ax;
 		double day = p->veh.lat_load_transfer ? o->ay_mps2 - ay : 0.0;
 		ax = o->ax_mps2;
