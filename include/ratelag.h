@@ -24,6 +24,7 @@ typedef struct {
 	double a, b, c;          /* g(tau) = a + b tau + c tau^2                */
 	double h;                /* the step: the solution holds on [0, h]       */
 	double e_half;           /* exp(-h / (2 T))                              */
+	double P_half, P_end;    /* P at h/2 and h, the instants RK4 reads most  */
 	int n;                   /* pieces                                       */
 	double tau0[RATELAG_MAX_PIECES];  /* start of each piece                 */
 	double P[RATELAG_MAX_PIECES];     /* P at its start                      */

@@ -46,6 +46,8 @@ static double decay(const ratelag *r, double ts, double t)
 	return exp(-(t - ts) / r->T);
 }
 
+static double value_at(const ratelag *r, double tau);
+
 /* Rate u of the lag piece from (ts, Ps) at t. */
 static double lag_u(const ratelag *r, double ts, double Ps, double t)
 {
@@ -187,9 +189,11 @@ void ratelag_solve(ratelag *r, double T, double up, double dn, double g0, double
 		ts = te;
 		lim = next;
 	}
+	r->P_half = value_at(r, 0.5 * h);
+	r->P_end = value_at(r, h);
 }
 
-double ratelag_at(const ratelag *r, double tau)
+static double value_at(const ratelag *r, double tau)
 {
 	tau = fmin(fmax(tau, 0.0), r->h);
 	int i = r->n - 1;
@@ -201,4 +205,13 @@ double ratelag_at(const ratelag *r, double tau)
 	if (r->limit[i] != 0)
 		return Ps + rate_of(r, r->limit[i]) * (tau - ts);
 	return p_at(r, tau) + (Ps - p_at(r, ts)) * decay(r, ts, tau);
+}
+
+double ratelag_at(const ratelag *r, double tau)
+{
+	if (tau == 0.5 * r->h)
+		return r->P_half;
+	if (tau == r->h)
+		return r->P_end;
+	return value_at(r, tau);
 }

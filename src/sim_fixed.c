@@ -73,7 +73,7 @@ typedef struct {
 	inputs io0;                /* stage 0's inputs and model evaluation         */
 	vehicle_eval_out o0;
 	int pw_exact;              /* the wheel pressures in closed form (pw[])     */
-	double t0;                 /* the step's start, s                           */
+	double h_rk;               /* the RK4 step being taken (h, or to an event)  */
 	ratelag pw[4];             /* each wheel's pressure over the step           */
 } fixed_ctx;
 
@@ -147,9 +147,11 @@ static void fixed_rates(sim *s, int stage, double t, const double *y, double *dy
 	double yp[NX_MAX];
 
 	if (c->pw_exact && stage > 0) {
+		/* the stage's instant exactly (t - t0 would round) */
+		double tau = stage == 3 ? c->h_rk : 0.5 * c->h_rk;
 		memcpy(yp, y, sizeof yp);
 		for (int k = 0; k < 4; k++)
-			yp[IX_PW0 + k] = ratelag_at(&c->pw[k], t - c->t0);
+			yp[IX_PW0 + k] = ratelag_at(&c->pw[k], tau);
 		y = yp;
 	}
 	if (stage == 0 && c->first_cached) {
@@ -157,7 +159,7 @@ static void fixed_rates(sim *s, int stage, double t, const double *y, double *dy
 		o = s->fx_o;
 	} else {
 		if (stage == 1)     /* at t0 + h/2 */
-			c->ax[0] = c->ax0 + (t - c->t0) * c->axdot;
+			c->ax[0] = c->ax0 + 0.5 * c->h_rk * c->axdot;
 		else if (stage == 2)
 			c->ax[0] = c->ax1;
 		else if (stage == 3)
@@ -410,7 +412,7 @@ static int fixed_step(sim *s, const input_modes *m, double h, double t_end)
 	double t0 = s->t, y0[NX_MAX];
 	int ix[NX_MAX], ni = 0;
 	fixed_ctx c = { .m = *m, .ax = { s->y[IX_AX], HAS_AY(s) ? s->y[IX_AY] : 0.0 },
-	                .first_cached = s->fx_valid, .pw_exact = pw_dynamic(s), .t0 = t0,
+	                .first_cached = s->fx_valid, .pw_exact = pw_dynamic(s),
 	                .axdot = s->fx_valid ? s->fx_axdot : 0.0 };
 	inputs io1;
 	vehicle_eval_out o1;
@@ -422,6 +424,7 @@ static int fixed_step(sim *s, const input_modes *m, double h, double t_end)
 	if (c.pw_exact)
 		pressure_tracks(s, m, t0, h, &c);
 	memcpy(y0, s->y, sizeof y0);
+	c.h_rk = h;
 	sim_rk4_step(s, t0, y0, h, ix, ni, fixed_rates, &c, s->y);
 	pressures_at(s, &c, h);
 	s->t = t_end;
@@ -436,6 +439,7 @@ static int fixed_step(sim *s, const input_modes *m, double h, double t_end)
 		c.ax[1] = HAS_AY(s) ? y0[IX_AY] : 0.0;
 		c.first_cached = 1;   /* stage 0 again: the start's evaluation */
 		s->fx_o = c.o0;
+		c.h_rk = he;
 		if (he > 0.0)
 			sim_rk4_step(s, t0, y0, he, ix, ni, fixed_rates, &c, s->y);
 		pressures_at(s, &c, he);
