@@ -60,6 +60,8 @@ void brake_chain(const brake_params *p, double Fp_N, brake_line *out);
 /* Brake torque (N m, >= 0) of a front (front != 0) or rear wheel from its
  * wheel-cylinder pressure (6.7); 0 for an axle that brake.axles leaves out. */
 double brake_torque(const brake_params *p, int front, double Pw_Pa);
+/* The push-out pressure Po of (6.7), Pa: the torque's corner in Pw. */
+double brake_pushout_Pa(const brake_params *p, int front);
 
 /* Pedal force at which the booster input reaches the drag force Fbd: below
  * it the line pressure is zero, at it the pressure jumps (doc/model.md 14.4). */

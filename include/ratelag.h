@@ -39,4 +39,10 @@ void ratelag_solve(ratelag *r, double T, double up, double dn, double g0, double
 /* P at tau in [0, h] (tau is clamped to that interval). */
 double ratelag_at(const ratelag *r, double tau);
 
+/* The first tau in (0, h] at which P reaches level from the side of P0
+ * (P0 != level), found where P at the step's end lies across level (one
+ * crossing a step: a lag or a ramp passes a level once); h + 1 if it does
+ * not. */
+double ratelag_crossing(const ratelag *r, double level);
+
 #endif

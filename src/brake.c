@@ -80,6 +80,11 @@ void brake_chain(const brake_params *p, double Fp_N, brake_line *out)
 		out->Plr_Pa = p->Pk_Pa + p->alpha_p * (out->Pmc_Pa - p->Pk_Pa);
 }
 
+double brake_pushout_Pa(const brake_params *p, int front)
+{
+	return front ? p->Pof_Pa : p->Por_Pa;
+}
+
 double brake_torque(const brake_params *p, int front, double Pw_Pa)
 {
 	double A, Po, BF, rd;

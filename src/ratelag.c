@@ -215,3 +215,21 @@ double ratelag_at(const ratelag *r, double tau)
 		return r->P_end;
 	return value_at(r, tau);
 }
+
+double ratelag_crossing(const ratelag *r, double level)
+{
+	double P0 = r->P[0];
+	if (P0 == level || (r->P_end - level > 0.0) == (P0 - level > 0.0))
+		return r->h + 1.0;
+	double lo = 0.0, hi = r->h;
+	for (int i = 0; i < ROOT_ITERS; i++) {
+		double mid = 0.5 * (lo + hi);
+		if (mid <= lo || mid >= hi)
+			break;
+		if ((value_at(r, mid) - level > 0.0) == (P0 - level > 0.0))
+			lo = mid;
+		else
+			hi = mid;
+	}
+	return hi;
+}

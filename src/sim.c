@@ -57,8 +57,14 @@ int sim_finite_state(const sim *s)
  * ECU measures, and what only the simulation knows. */
 static void sense(const sim *s, absim_sensors *in, absim_truth *tr)
 {
-	input_modes m = s->mode;
+	/* The inputs in force from this instant on: at a tick that falls on
+	 * an input corner (a pedal step at onset) the sensors read the new
+	 * value whichever integrator runs; one that holds its modes switches
+	 * them only when it restarts, after the tick. */
+	input_modes m;
 	brake_line bl;
+
+	sim_modes_at(s, s->t, &m);
 	model_params tmp;
 
 	in->t_s = s->t;

@@ -18,7 +18,9 @@
  * No step crosses a discontinuity of the inputs: valves and the path
  * driver's steer slope change only at ticks, which are step boundaries;
  * the steer ramp's end, brake onset and the booster's jump-in end a step
- * (the input modes are those of the step's start, sim_modes_at).  Inside
+ * (the input modes are those of the step's start, sim_modes_at), and so
+ * does a wheel pressure reaching its push-out pressure, the brake
+ * torque's corner (pushout_corner).  Inside
  * a step the events are found on its end values and located by linear
  * interpolation between its two ends; the step is then taken again from
  * its start to the event, and the event applied there:
@@ -79,18 +81,22 @@ typedef struct {
 
 #define AX_TOL 1e-10            /* |g(ax) - ax|, m/s^2: vehicle_eval_consistent's */
 #define AX_MAX_EVALS 30
-/* An RK4 stage evaluates the model once, at its predicted ax, and takes
- * ax = g(ax_pred) for the stage (one fixed-point step).  The loads then
- * carry the predictor's error times the map's contraction |g'| ~ 0.01 (a
- * load moved per m/s^2 changes FX by about 1 % of m).  The predictor is
- * second order: the midpoint stages extrapolate ax from the start with the
- * last step's slope (stage 1) and take stage 1's (stage 2, the same
- * instant); the end stage extrapolates through the start and stage 2.
- * Every step's end is still solved to AX_TOL (fixed_consistent).  A plain
- * previous-stage start would leave the loads a whole stage's change of ax
- * behind, which at one evaluation a stage moved the yaw-rate ratio of a
- * hard turn stop by 0.16 of its tolerance (make bench-agreement). */
-#define STAGE_AX_EVALS 1
+/* An RK4 stage's ax comes from fixed-point steps ax <- g(ax) that start
+ * at a predicted ax; the loads then carry the last iterate's error times
+ * the map's contraction |g'| ~ 0.01 (a load moved per m/s^2 changes FX by
+ * about 1 % of m).  Stage 1 (t0 + h/2) predicts from the start with the
+ * last step's slope, which a valve change at the tick breaks: two steps
+ * (the second re-evaluates the loads only, vehicle_eval_reload).  Stage 2
+ * (the same instant) starts from stage 1's ax, stage 3 (t0 + h) from the
+ * line through the start and stage 2: one step each.  Every step's end is
+ * still solved to AX_TOL (fixed_consistent).  Measured on the 79 cases of
+ * make bench-agreement against IDA at rtol 1e-9 (worst fraction of a
+ * tolerance): one step at every stage 0.095 yaw-rate ratio and 0.24 path
+ * deviation on fig3-7-adaptive, and 426 against IDA's 451 deg of hand
+ * wheel on r13h's unladen split-mu adaptive run; this rule 0.016, 0.038
+ * and 450.7 deg, at 3.6 M instructions more on fig3-4-abs (two steps at
+ * every stage: 10.4 M more, no closer). */
+static const int stage_ax_evals[4] = { AX_MAX_EVALS, 2, 1, 1 };
 
 /* The load-transfer fixed point ax = g(ax) = FX(Fz(ax))/m (without lateral
  * transfer) by the secant method on g(ax) - ax from ax0: the same
@@ -164,8 +170,7 @@ static void fixed_rates(sim *s, int stage, double t, const double *y, double *dy
 			c->ax[0] = c->ax1;
 		else if (stage == 3)
 			c->ax[0] = 2.0 * c->ax2 - c->ax0;
-		fixed_eval(s, &c->m, t, y, c->ax, stage == 0 ? AX_MAX_EVALS : STAGE_AX_EVALS,
-		           &io, &o);
+		fixed_eval(s, &c->m, t, y, c->ax, stage_ax_evals[stage], &io, &o);
 	}
 	if (stage == 0)
 		c->ax0 = c->ax[0] = o.ax_mps2;
@@ -398,6 +403,23 @@ static void pressure_tracks(sim *s, const input_modes *m, double t0, double h, f
 	}
 }
 
+/* The brake torque's corner inside the step: the first instant (as a
+ * fraction of the step, > 0) at which a wheel pressure reaches its
+ * push-out pressure Po (6.7: Tb = 0 below it, linear above), or 1 + if
+ * none does.  A corner that falls within PUSHOUT_MIN of the step's start
+ * is the one the previous step ended at. */
+#define PUSHOUT_MIN 1e-9
+static double pushout_corner(const sim *s, const fixed_ctx *c, double h)
+{
+	double th = 2.0;
+	for (int k = 0; k < 4 && c->pw_exact; k++) {
+		double tau = ratelag_crossing(&c->pw[k], brake_pushout_Pa(&s->p.brake, k < 2));
+		if (tau > PUSHOUT_MIN * h && tau < h)
+			th = fmin(th, tau / h);
+	}
+	return th;
+}
+
 static void pressures_at(sim *s, const fixed_ctx *c, double tau)
 {
 	if (c->pw_exact)
@@ -421,8 +443,15 @@ static int fixed_step(sim *s, const input_modes *m, double h, double t_end)
 	for (int i = 0; i < s->n; i++)
 		if (s->id[i] != 0.0 && !(c.pw_exact && i >= IX_PW0 && i < IX_PW0 + 4))
 			ix[ni++] = i;
-	if (c.pw_exact)
+	if (c.pw_exact) {
 		pressure_tracks(s, m, t0, h, &c);
+		double th = pushout_corner(s, &c, h);
+		if (th < 1.0) {
+			/* the step ends at the corner; the tracks hold over it */
+			h *= th;
+			t_end = t0 + h;
+		}
+	}
 	memcpy(y0, s->y, sizeof y0);
 	c.h_rk = h;
 	sim_rk4_step(s, t0, y0, h, ix, ni, fixed_rates, &c, s->y);

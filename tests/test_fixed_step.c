@@ -107,6 +107,18 @@ typedef struct {
 	int locked_seen, crept;
 } lock_ctx;
 
+typedef struct {
+	double t, ax;              /* the instant asked for, ax there */
+} onset_ctx;
+
+static void on_onset_sample(void *vctx, const sim_sample *s, const sim *sm)
+{
+	onset_ctx *c = vctx;
+	(void)sm;
+	if (fabs(s->t_s - c->t) < 1e-9)
+		c->ax = s->ax_mps2;
+}
+
 static void on_sample(void *vctx, const sim_sample *s, const sim *sm)
 {
 	lock_ctx *c = vctx;
@@ -129,6 +141,63 @@ static void test_locked_wheel_state(void **state)
 	test_run("fig3-2", fx, NULL, on_sample, &c);
 	assert_true(c.locked_seen);
 	assert_false(c.crept);
+}
+
+/* A pedal step at onset (r13h's split-mu run, unladen, the adaptive ABS
+ * and the path driver): both integrators' controllers read the full pedal
+ * at the onset tick itself, and the hand-wheel correction, which the run's
+ * valve pattern decides, agrees within 5 % (compare-metrics' tolerance with
+ * ABS).  When IDA's controller read the pedal a tick late the two differed
+ * fourfold (120 against 451 deg); with one fixed-point step at every RK4
+ * stage fixed_step's was 426 deg. */
+static void test_pedal_step_onset(void **state)
+{
+	static const char *const run[] = {
+		"abs.mode=adaptive", "maneuver.radius_m=0", "maneuver.brake_start_s=0.5",
+		"vehicle.mass_kg=1000", "vehicle.yaw_inertia_kgm2=1251.5384615384614",
+		"maneuver.pedal_kgf=100", "maneuver.pedal_tau_s=0", "road.mu_left=0.8",
+		"road.mu_right=0.3", "road.split=line", "driver.mode=path", NULL
+	};
+	const char *ref[16], *nw[16];
+	summary_values a, b;
+	size_t n = 0;
+	(void)state;
+	for (; run[n]; n++)
+		ref[n] = nw[n] = run[n];
+	ref[n] = NULL;
+	nw[n] = "solver.wheel=fixed_step";
+	nw[n + 1] = NULL;
+	test_run("default", ref, &a, NULL, NULL);
+	test_run("default", nw, &b, NULL, NULL);
+	print_message("hand wheel in 2 s: IDA %.1f deg, fixed_step %.1f deg\n",
+	              a.hw_correction_2s_deg, b.hw_correction_2s_deg);
+	assert_true(a.hw_correction_2s_deg > 120.0);   /* the R13-H limit: failed */
+	assert_rel(b.hw_correction_2s_deg, a.hw_correction_2s_deg, 0.05);
+	assert_rel(b.stopping_distance_m, a.stopping_distance_m, 0.05);
+}
+
+/* The brake torque's corner at the push-out pressure (6.7) ends a step: a
+ * full pedal step on a straight stop, where the modulator's 100 MPa/s ramp
+ * passes Po 0.5 ms (front) and 1 ms (rear) after onset, inside the first
+ * 5 ms step.  Stepped across, RK4 dropped to second order there: ax at
+ * the first output after onset 2.3 % from IDA's at rtol 1e-9, now 0.12 %. */
+static void test_pushout_corner(void **state)
+{
+	const char *ref[] = { "maneuver.radius_m=0", "maneuver.brake_start_s=0.5",
+	                      "maneuver.pedal_kgf=100", "maneuver.pedal_tau_s=0",
+	                      "abs.mode=fixed", "solver.dt_out_s=0.005", "solver.rtol=1e-9",
+	                      "solver.atol=1e-11", NULL };
+	const char *nw[] = { "maneuver.radius_m=0", "maneuver.brake_start_s=0.5",
+	                     "maneuver.pedal_kgf=100", "maneuver.pedal_tau_s=0",
+	                     "abs.mode=fixed", "solver.dt_out_s=0.005",
+	                     "solver.wheel=fixed_step", NULL };
+	onset_ctx a = { 0.505, NAN }, b = { 0.505, NAN };
+	(void)state;
+	test_run("default", ref, NULL, on_onset_sample, &a);
+	test_run("default", nw, NULL, on_onset_sample, &b);
+	assert_false(isnan(a.ax));
+	assert_true(a.ax < -0.05);
+	assert_rel(b.ax, a.ax, 5e-3);
 }
 
 /* Short line lags (brake.line_lag_s, no ABS): the wheel pressure is a
@@ -154,6 +223,8 @@ int main(void)
 		cmocka_unit_test(test_own_trim),
 		cmocka_unit_test(test_locked_wheel_state),
 		cmocka_unit_test(test_pressure_lag_exact),
+		cmocka_unit_test(test_pedal_step_onset),
+		cmocka_unit_test(test_pushout_corner),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
