@@ -405,9 +405,11 @@ static void pressure_tracks(sim *s, const input_modes *m, double t0, double h, f
 
 /* The brake torque's corner inside the step: the first instant (as a
  * fraction of the step, > 0) at which a wheel pressure reaches its
- * push-out pressure Po (6.7: Tb = 0 below it, linear above), or 1 + if
+ * push-out pressure Po (6.7: Tb = 0 below it, linear above), or 2 if
  * none does.  A corner that falls within PUSHOUT_MIN of the step's start
- * is the one the previous step ended at. */
+ * is the one the previous step ended at.  Without a pressure state Pw is
+ * the line pressure, which passes Po only in the booster's jump-in, a
+ * step boundary already. */
 #define PUSHOUT_MIN 1e-9
 static double pushout_corner(const sim *s, const fixed_ctx *c, double h)
 {
