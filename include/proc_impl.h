@@ -221,6 +221,9 @@ void proc_mark_failed(const proc_ctx *c, checklist *l);
 /* JSON pieces for a procedure's extra member. */
 void proc_jstr(FILE *f, const char *s);
 void proc_jnum(FILE *f, double x);
+/* The members "truth" and "truth_note" (null when the runs agree), each
+ * after sep. */
+void proc_json_truth(FILE *f, const proc_ctx *c, const char *sep);
 
 /* c->truth_note as "  note: ..." on out, after a header line; nothing
  * when the runs agree. */

@@ -90,14 +90,13 @@ double brake_torque(const brake_params *p, int front, double Pw_Pa)
 	double A, Po, BF, rd;
 	if ((front && p->axles == BRAKE_AXLES_REAR) || (!front && p->axles == BRAKE_AXLES_FRONT))
 		return 0.0;
+	Po = brake_pushout_Pa(p, front);
 	if (front) {
 		A = p->Awf_m2;
-		Po = p->Pof_Pa;
 		BF = p->BFf;
 		rd = p->rdf_m;
 	} else {
 		A = p->Awr_m2;
-		Po = p->Por_Pa;
 		BF = p->BFr;
 		rd = p->rdr_m;
 	}

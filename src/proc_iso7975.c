@@ -128,13 +128,7 @@ static int write_iso_meta(const proc_ctx *c, char *err, size_t errlen)
 	json_fstr(f, ps->command_line ? ps->command_line : "absim test iso7975");
 	fprintf(f, ", \"cases\": %ld, \"format\": \"csv\", \"abs_mode\": ", c->ntasks);
 	json_fstr(f, c->abs_on);
-	fputs(", \"truth\": ", f);
-	json_fstr(f, c->truth ? c->truth : "off");
-	fputs(", \"truth_note\": ", f);
-	if (c->truth_note[0])
-		json_fstr(f, c->truth_note);
-	else
-		fputs("null", f);
+	proc_json_truth(f, c, ", ");
 	fputs("}\n", f);
 	return outfile_commit(o, err, errlen);
 }

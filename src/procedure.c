@@ -628,6 +628,17 @@ void proc_jstr(FILE *f, const char *s)
 	json_fstr(f, s);
 }
 
+void proc_json_truth(FILE *f, const proc_ctx *c, const char *sep)
+{
+	fprintf(f, "%s\"truth\": ", sep);
+	proc_jstr(f, c->truth ? c->truth : "off");
+	fprintf(f, "%s\"truth_note\": ", sep);
+	if (c->truth_note[0])
+		proc_jstr(f, c->truth_note);
+	else
+		fputs("null", f);
+}
+
 void proc_jnum(FILE *f, double x)
 {
 	json_fnum(f, x);
@@ -729,13 +740,7 @@ int proc_write_json(const proc_ctx *c, const checklist *l, int verdict, const ch
 	proc_jstr(f, verdict_name(verdict));
 	fputs(",\n  \"abs_mode\": ", f);
 	proc_jstr(f, c->abs_on);
-	fputs(",\n  \"truth\": ", f);
-	proc_jstr(f, c->truth ? c->truth : "off");
-	fputs(",\n  \"truth_note\": ", f);
-	if (c->truth_note[0])
-		proc_jstr(f, c->truth_note);
-	else
-		fputs("null", f);
+	proc_json_truth(f, c, ",\n  ");
 	fputs(",\n  \"pedal_full_kgf\": ", f);
 	proc_jnum(f, ps->pedal_full_kgf);
 	fputs(",\n  \"mu_high\": ", f);

@@ -69,7 +69,7 @@
 typedef struct {
 	input_modes m;
 	double ax[2];              /* the fixed point's start, then the stage's ax  */
-	double ax0, ax1, ax2;      /* ax at stage 0, 1 and 2 (the predictor's data) */
+	double axs[3];             /* ax at stages 0, 1 and 2 (the predictor's data) */
 	double axdot;              /* d ax/dt at the start (the last step's)        */
 	int first_cached;          /* stage 0 is s->fx_o                            */
 	inputs io0;                /* stage 0's inputs and model evaluation         */
@@ -165,23 +165,20 @@ static void fixed_rates(sim *s, int stage, double t, const double *y, double *dy
 		o = s->fx_o;
 	} else {
 		if (stage == 1)     /* at t0 + h/2 */
-			c->ax[0] = c->ax0 + 0.5 * c->h_rk * c->axdot;
+			c->ax[0] = c->axs[0] + 0.5 * c->h_rk * c->axdot;
 		else if (stage == 2)
-			c->ax[0] = c->ax1;
+			c->ax[0] = c->axs[1];
 		else if (stage == 3)
-			c->ax[0] = 2.0 * c->ax2 - c->ax0;
+			c->ax[0] = 2.0 * c->axs[2] - c->axs[0];
 		fixed_eval(s, &c->m, t, y, c->ax, stage_ax_evals[stage], &io, &o);
 	}
-	if (stage == 0)
-		c->ax0 = c->ax[0] = o.ax_mps2;
-	else if (stage == 1)
-		c->ax1 = c->ax[0];
-	else if (stage == 2)
-		c->ax2 = c->ax[0];
 	if (stage == 0) {
+		c->ax[0] = o.ax_mps2;
 		c->io0 = io;
 		c->o0 = o;
 	}
+	if (stage < 3)
+		c->axs[stage] = c->ax[0];
 	memset(dy, 0, sizeof(double) * NX_MAX);
 	sim_state_rates(s, &c->m, y, &io, &o, dy);
 	for (int k = 0; k < 4; k++)
@@ -414,7 +411,7 @@ static void pressure_tracks(sim *s, const input_modes *m, double t0, double h, f
 static double pushout_corner(const sim *s, const fixed_ctx *c, double h)
 {
 	double th = 2.0;
-	for (int k = 0; k < 4 && c->pw_exact; k++) {
+	for (int k = 0; k < 4; k++) {
 		double tau = ratelag_crossing(&c->pw[k], brake_pushout_Pa(&s->p.brake, k < 2));
 		if (tau > PUSHOUT_MIN * h && tau < h)
 			th = fmin(th, tau / h);
